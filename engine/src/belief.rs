@@ -1,0 +1,80 @@
+//! Beliefs: a probability per area.
+//!
+//! The paper rasterises beliefs; here each area carries its mass directly. Masses are what
+//! ranking needs, a heatmap is each polygon filled with its mass, and the cost of an update
+//! grows with the areas it touches (the spatial updates only visit areas near the support)
+//! instead of with map extent times resolution squared. A uniform prior over *areas* (not
+//! cells) also removes the raster method's bias towards big areas.
+
+/// A normalised weight per area, plus whether anything has restricted it yet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Belief {
+    pub w: Vec<f64>,
+    /// False for the uniform prior and for updates that found nothing to restrict by.
+    pub informative: bool,
+}
+
+impl Belief {
+    /// The paper's dummy prior b0: every area equally likely.
+    pub fn uniform(n: usize) -> Self {
+        Belief { w: vec![1.0 / n.max(1) as f64; n], informative: false }
+    }
+
+    /// Normalises raw non-negative weights; `None` when they sum to zero (or are not finite).
+    pub fn from_weights(mut w: Vec<f64>) -> Option<Self> {
+        for x in w.iter_mut() {
+            if !x.is_finite() || *x < 0.0 {
+                *x = 0.0;
+            }
+        }
+        let sum: f64 = w.iter().sum();
+        if !(sum.is_finite() && sum > 0.0) {
+            return None;
+        }
+        w.iter_mut().for_each(|x| *x /= sum);
+        Some(Belief { w, informative: true })
+    }
+
+    pub fn max(&self) -> f64 {
+        self.w.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// The areas holding the belief: weight at least `cutoff` x the top, at most `k` of them,
+    /// renormalised. Spatial updates spread from these.
+    pub fn support(&self, cutoff: f64, k: usize) -> Vec<(usize, f64)> {
+        let top = self.max();
+        let mut s: Vec<(usize, f64)> = self.w.iter().copied().enumerate().filter(|&(_, x)| x > 0.0 && x >= cutoff * top).collect();
+        s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        s.truncate(k);
+        let sum: f64 = s.iter().map(|x| x.1).sum();
+        if sum > 0.0 {
+            s.iter_mut().for_each(|x| x.1 /= sum);
+        }
+        s
+    }
+
+    /// Areas by decreasing weight (ties by index, for determinism).
+    pub fn ranked(&self, k: usize) -> Vec<(usize, f64)> {
+        let mut r: Vec<(usize, f64)> = self.w.iter().copied().enumerate().filter(|&(_, x)| x > 0.0).collect();
+        r.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        r.truncate(k);
+        r
+    }
+
+    /// Product of several beliefs (constraints on one head), each floored at `eps` x its top
+    /// so that one unmet constraint lowers a candidate instead of vetoing it.
+    pub fn product(parts: &[Belief], eps: f64) -> Option<Belief> {
+        let n = parts.first()?.w.len();
+        let mut w = vec![1.0; n];
+        for p in parts {
+            let top = p.max();
+            if top <= 0.0 {
+                continue;
+            }
+            for (x, y) in w.iter_mut().zip(&p.w) {
+                *x *= y / top + eps;
+            }
+        }
+        Belief::from_weights(w)
+    }
+}

@@ -1,0 +1,290 @@
+//! Evaluation: walks the parsed description bottom-up (landmarks first), applies one update per
+//! modifier, and records the chain and the trace an auditor follows.
+//!
+//! Per description: each constraint's landmark is grounded from the uniform prior b0 and turned
+//! into a belief by its relation; several constraints multiply (with a floor); the head's
+//! precise update then picks areas whose words match, within that prior (paper Eq. 7), ranked
+//! by direction and size adjectives (Eq. 9); appositions refine the result further.
+
+use beliefnav_grammar::{Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, SizeOrder, Span, Token};
+
+use crate::belief::Belief;
+use crate::result::*;
+use crate::spatial::{projection, rank_by, Spatial};
+use crate::text::words;
+use crate::Engine;
+
+#[derive(Clone)]
+struct Node {
+    b: Belief,
+    step: usize,
+}
+
+pub(crate) struct Eval<'a> {
+    e: &'a Engine,
+    input: &'a str,
+    pub chain: Vec<ChainStep>,
+    pub trace: Vec<TraceStep>,
+    pub unmatched: Vec<String>,
+}
+
+struct StepInfo {
+    words: Vec<WordMatch>,
+    unmatched: Vec<String>,
+    note: Option<String>,
+}
+
+impl<'a> Eval<'a> {
+    pub fn new(e: &'a Engine, input: &'a str) -> Self {
+        Eval { e, input, chain: Vec::new(), trace: Vec::new(), unmatched: Vec::new() }
+    }
+
+    pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
+        self.description(&cmd.destination, None).map(|n| n.b)
+    }
+
+    fn spatial(&self) -> Spatial<'a> {
+        Spatial { map: &self.e.map, p: &self.e.rules.file.updates }
+    }
+
+    fn text(&self, span: Span) -> String {
+        span.text(self.input).trim().to_string()
+    }
+
+    fn chain_step(&self, kind: StepKind, span: Span, rule: String) -> ChainStep {
+        ChainStep { text: self.text(span), span: [span.start, span.end], kind, rule }
+    }
+
+    fn push(&mut self, chain: ChainStep, inputs: Vec<usize>, b: Option<&Belief>, info: StepInfo) -> usize {
+        self.chain.push(chain.clone());
+        let top = b.filter(|b| b.informative).map(|b| self.e.ranked(b, 3)).unwrap_or_default();
+        self.unmatched.extend(info.unmatched.iter().cloned());
+        self.trace.push(TraceStep { step: self.trace.len(), chain, inputs, words: info.words, unmatched: info.unmatched, note: info.note, top });
+        self.trace.len() - 1
+    }
+
+    fn dummies(&mut self, tokens: &[Token], rule: &str) {
+        for t in tokens {
+            self.chain.push(ChainStep { text: self.text(t.span), span: [t.span.start, t.span.end], kind: StepKind::Dummy, rule: format!("{rule}[{:?}]", t.text) });
+        }
+    }
+
+    fn description(&mut self, d: &Description, outer: Option<Node>) -> Option<Node> {
+        let mut factors: Vec<Node> = outer.into_iter().collect();
+        let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
+        for c in &d.constraints {
+            self.dummies(&c.dummies, "dummies");
+            match &c.relation {
+                Relation::Region { direction } => regions.push((c, direction)),
+                _ => factors.extend(self.relation(c)),
+            }
+        }
+        let prior = match factors.len() {
+            0 => None,
+            1 => factors.pop(),
+            _ => {
+                let parts: Vec<Belief> = factors.iter().map(|n| n.b.clone()).collect();
+                let b = Belief::product(&parts, self.e.rules.file.updates.epsilon);
+                let inputs = factors.iter().map(|n| n.step).collect();
+                let chain = self.chain_step(StepKind::Combine, d.span, "product of constraints".into());
+                let info = StepInfo { words: vec![], unmatched: vec![], note: b.is_none().then(|| "constraints exclude each other".into()) };
+                let step = self.push(chain, inputs, b.as_ref(), info);
+                b.map(|b| Node { b, step })
+            }
+        };
+        self.dummies(&d.head.dummies, "articles/fillers/dummies");
+        let mut node = if !d.head.is_empty() || !regions.is_empty() { self.precise(&d.head, &regions, prior) } else { prior };
+        for a in &d.appositions {
+            node = self.description(a, node.clone()).or(node);
+        }
+        node
+    }
+
+    fn relation(&mut self, c: &Constraint) -> Option<Node> {
+        let sp = self.spatial();
+        let (kind, landmarks): (StepKind, Vec<&Description>) = match &c.relation {
+            Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
+            Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
+            Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
+            Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
+            Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
+            Relation::Region { .. } => return None,
+        };
+        let nodes: Vec<Option<Node>> = landmarks.iter().map(|l| self.description(l, None)).collect();
+        let inputs: Vec<usize> = nodes.iter().flatten().map(|n| n.step).collect();
+        let mut kind = kind;
+        if nodes.iter().any(|n| n.as_ref().is_none_or(|n| !n.b.informative)) {
+            let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
+            let note = Some("its landmark matched nothing on the map: constraint ignored".to_string());
+            self.push(chain, inputs, None, StepInfo { words: vec![], unmatched: vec![], note });
+            return None;
+        }
+        let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
+        let b = match &c.relation {
+            Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread),
+            Relation::Directional { angle, mode, .. } => {
+                let inside = match mode {
+                    DirMode::Inside => true,
+                    DirMode::Outside => false,
+                    DirMode::Auto => sp.is_container(l[0]),
+                };
+                if inside {
+                    kind = StepKind::Inside;
+                    sp.inside(l[0], *angle)
+                } else {
+                    sp.directional(l[0], *angle)
+                }
+            }
+            Relation::Across { .. } => sp.across(l[0]),
+            Relation::Containment { .. } => sp.containment(l[0]),
+            Relation::Between { .. } => sp.between(l[0], l[1]),
+            Relation::Region { .. } => None,
+        };
+        let note = b.is_none().then(|| "no area stands in this relation to its landmark: constraint ignored".to_string());
+        let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
+        let step = self.push(chain, inputs, b.as_ref(), StepInfo { words: vec![], unmatched: vec![], note });
+        b.map(|b| Node { b, step })
+    }
+
+    /// Paper Eq. 7: w(i) = gamma(i) * attention(i) * prior(i), normalised.
+    fn precise(&mut self, np: &NounPhrase, regions: &[(&Constraint, &DirWord)], prior: Option<Node>) -> Option<Node> {
+        let e = self.e;
+        let n = e.map.len();
+        let m = &e.rules.file.matching;
+        let (required, optional) = self.e.terms(np);
+        let mut info = StepInfo { words: Vec::new(), unmatched: Vec::new(), note: None };
+        // attention: weighted word coverage per area
+        let mut req_score = vec![0.0; n];
+        let mut opt_score = vec![0.0; n];
+        let mut req_weight = 0.0;
+        let mut opt_weight = 0.0;
+        for (term, is_opt) in required.iter().map(|t| (t, false)).chain(optional.iter().map(|t| (t, true))) {
+            let matches = e.similar(&term.text);
+            if matches.is_empty() {
+                if !is_opt {
+                    info.unmatched.push(term.text.clone());
+                }
+                continue;
+            }
+            let (best_t, _) = matches.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1).then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))).unwrap_or(matches[0]);
+            let weight = e.index.idf[best_t];
+            let mut best_area = vec![0.0f64; 0];
+            best_area.resize(n, 0.0);
+            for &(t, sim) in &matches {
+                for &a in &e.index.postings[t] {
+                    best_area[a] = best_area[a].max(sim);
+                }
+            }
+            let (score, total) = if is_opt { (&mut opt_score, &mut opt_weight) } else { (&mut req_score, &mut req_weight) };
+            *total += weight;
+            for (s, b) in score.iter_mut().zip(&best_area) {
+                *s += weight * b;
+            }
+            let mut shown: Vec<(String, f64)> = matches.iter().map(|&(t, s)| (e.index.terms[t].clone(), round3(s))).collect();
+            shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            shown.truncate(4);
+            info.words.push(WordMatch { word: term.text.clone(), span: [term.span.start, term.span.end], weight: round3(weight), matched: shown, optional: is_opt });
+        }
+        let matched_any = req_weight > 0.0 || opt_weight > 0.0;
+        let denom = if req_weight > 0.0 { req_weight } else { opt_weight };
+        let bonus = if req_weight > 0.0 { m.adjective_word_bonus } else { 1.0 };
+        let mut w: Vec<f64> = match &prior {
+            Some(p) => {
+                let floor = e.rules.file.updates.epsilon * p.b.max();
+                p.b.w.iter().map(|x| x + floor).collect()
+            }
+            None => vec![1.0; n],
+        };
+        if matched_any {
+            let s: Vec<f64> = (0..n).map(|i| (req_score[i] + bonus * opt_score[i]) / denom).collect();
+            let best = s.iter().copied().fold(0.0, f64::max);
+            for (x, si) in w.iter_mut().zip(&s) {
+                *x *= if *si > 0.0 { ((si - best) / m.temperature).exp() } else { 0.0 };
+            }
+        }
+        // Eq. 9: direction and size adjectives rank what is left.
+        let u = &e.rules.file.updates;
+        let mut rules: Vec<String> = vec![format!("precise[{}]", e.matcher.name())];
+        let dirs = np.directions.iter().chain(regions.iter().map(|r| r.1));
+        let mut ranked = false;
+        for d in dirs {
+            let v = e.map.direction(d.angle);
+            rank_by(&mut w, |j| projection(&e.map, j, &v), u.beta, u.candidate_fraction);
+            rules.push(format!("directions[{:?}]", d.token.text));
+            ranked = true;
+        }
+        for s in &np.sizes {
+            let sign = if s.order == SizeOrder::Larger { 1.0 } else { -1.0 };
+            rank_by(&mut w, |j| sign * e.map.areas[j].size.ln(), u.size_beta, u.candidate_fraction);
+            rules.push(format!("sizes[{:?}]", s.token.text));
+            ranked = true;
+        }
+        let span = np.span.into_iter().chain(regions.iter().map(|r| r.0.span)).reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end))).unwrap_or(Span::new(0, 0));
+        let inputs: Vec<usize> = prior.iter().map(|p| p.step).collect();
+        let informative = matched_any || ranked || prior.as_ref().is_some_and(|p| p.b.informative);
+        let b = if matched_any || ranked { Belief::from_weights(w) } else { prior.as_ref().map(|p| p.b.clone()) };
+        if !matched_any && !np.words.is_empty() {
+            info.note = Some("no word of this phrase matched the map: identity update".into());
+        }
+        if matched_any && b.is_none() {
+            info.note = Some("no area both matches these words and satisfies the constraints".into());
+        }
+        let b = b.map(|mut b| {
+            b.informative = informative;
+            b
+        });
+        let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
+        let step = self.push(chain, inputs, b.as_ref(), info);
+        match b {
+            Some(b) if b.informative => Some(Node { b, step }),
+            _ => prior,
+        }
+    }
+}
+
+/// A query term: a word, or a synonym concept covering several words.
+pub(crate) struct Term {
+    pub text: String,
+    pub span: Span,
+}
+
+impl Engine {
+    /// Required terms (content words, concepts) and optional ones (direction and size words
+    /// that some area is named with, such as "west" in "west wing").
+    pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {
+        let mut ws: Vec<(String, Span)> = Vec::new();
+        for t in &np.words {
+            for w in words(&t.text) {
+                ws.push((w, t.span));
+            }
+        }
+        let plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
+        let mut required = Vec::new();
+        let mut covered = vec![false; ws.len()];
+        for hit in self.concepts.find(&plain) {
+            let span = Span::new(ws[hit.start].1.start, ws[hit.start + hit.len - 1].1.end);
+            required.push(Term { text: hit.concept, span });
+            covered[hit.start..hit.start + hit.len].iter_mut().for_each(|c| *c = true);
+        }
+        for (k, (w, span)) in ws.iter().enumerate() {
+            if !covered[k] {
+                required.push(Term { text: w.clone(), span: *span });
+            }
+        }
+        required.sort_by_key(|t| t.span.start);
+        let optional = np
+            .directions
+            .iter()
+            .map(|d| &d.token)
+            .chain(np.sizes.iter().map(|s| &s.token))
+            .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
+            .filter(|(w, _)| self.index.get(w).is_some())
+            .map(|(text, span)| Term { text, span })
+            .collect();
+        (required, optional)
+    }
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}

@@ -1,0 +1,80 @@
+//! What the matcher searches: every area's descriptor terms, their document frequencies and an
+//! inverted index, built once per (map, rules).
+//!
+//! A term is a normalised word of the id, category, subcategory, name or aliases, or a concept
+//! (`@restroom`) from a synonym group. IDF weights make a specific word ("yosemite", "124")
+//! count far more than a word most areas share ("room").
+
+use std::collections::HashMap;
+
+use crate::map::Map;
+use crate::text::{normalize_word, words, Concepts};
+
+/// The terms of a map.
+pub struct TermIndex {
+    pub terms: Vec<String>,
+    pub idf: Vec<f64>,
+    /// term -> areas having it
+    pub postings: Vec<Vec<usize>>,
+    /// area -> its terms
+    pub area_terms: Vec<Vec<usize>>,
+    by_text: HashMap<String, usize>,
+}
+
+impl TermIndex {
+    pub fn build(map: &Map, concepts: &Concepts) -> Self {
+        let mut by_text: HashMap<String, usize> = HashMap::new();
+        let mut terms: Vec<String> = Vec::new();
+        let mut area_terms = Vec::with_capacity(map.len());
+        for a in &map.areas {
+            let mut mine: Vec<usize> = Vec::new();
+            let mut add = |t: String, mine: &mut Vec<usize>| {
+                let n = terms.len();
+                let id = *by_text.entry(t.clone()).or_insert_with(|| {
+                    terms.push(t);
+                    n
+                });
+                if !mine.contains(&id) {
+                    mine.push(id);
+                }
+            };
+            // The whole id is one term: "c-n-1" must not make "1" match a corridor.
+            add(normalize_word(&a.id), &mut mine);
+            let fields = std::iter::once(a.category.as_str())
+                .chain(a.subcategory.as_deref())
+                .chain(a.name.as_deref())
+                .chain(a.aliases.iter().map(String::as_str));
+            for field in fields {
+                let ws = words(field);
+                for hit in concepts.find(&ws) {
+                    add(hit.concept, &mut mine);
+                }
+                for w in ws {
+                    add(w, &mut mine);
+                }
+            }
+            area_terms.push(mine);
+        }
+        let mut postings = vec![Vec::new(); terms.len()];
+        for (a, ts) in area_terms.iter().enumerate() {
+            for &t in ts {
+                postings[t].push(a);
+            }
+        }
+        let n = map.len() as f64;
+        let idf = postings.iter().map(|p| (1.0 + n / p.len().max(1) as f64).ln()).collect();
+        TermIndex { terms, idf, postings, area_terms, by_text }
+    }
+
+    pub fn get(&self, term: &str) -> Option<usize> {
+        self.by_text.get(term).copied()
+    }
+
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+}

@@ -1,0 +1,155 @@
+//! beliefnav's engine: grounds a destination phrase on a map of named polygon areas by
+//! recursive belief update, and plans an area-level path there.
+//!
+//! Pipeline: [`rules::Rules`] (RON vocabulary + parameters, grammar compiled at load) ->
+//! parse ([`beliefnav_grammar`]) -> [`Engine::ground`] (one update per modifier, see
+//! ARCHITECTURE.md) -> [`result::Grounding`] (ranked areas, goal point, chain, trace, plan).
+//!
+//! ```
+//! use beliefnav_engine::{Engine, map::Map, rules::Rules};
+//! let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+//! let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+//! let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
+//! let engine = Engine::new(map, rules);
+//! let g = engine.ground("go to room 124").unwrap();
+//! assert_eq!(g.goal.unwrap().id, "124");
+//! ```
+
+pub mod belief;
+mod eval;
+pub mod index;
+pub mod map;
+pub mod matcher;
+pub mod plan;
+pub mod result;
+pub mod rules;
+pub mod spatial;
+pub mod text;
+
+use beliefnav_grammar::{Command, ParseError};
+
+use belief::Belief;
+use index::TermIndex;
+use map::Map;
+use matcher::{Lexical, Matcher};
+use plan::{DoorGraph, Planner};
+use result::*;
+use rules::Rules;
+use text::Concepts;
+
+/// A map and a rule set, ready to ground phrases. Build once, ground many.
+pub struct Engine {
+    pub map: Map,
+    pub rules: Rules,
+    pub index: TermIndex,
+    pub concepts: Concepts,
+    pub matcher: Box<dyn Matcher>,
+    graph: DoorGraph,
+}
+
+impl Engine {
+    /// An engine with the lexical matcher.
+    pub fn new(map: Map, rules: Rules) -> Self {
+        let lexical = Box::new(Lexical::new(&rules.file.matching));
+        Engine::with_matcher(map, rules, lexical)
+    }
+
+    pub fn with_matcher(map: Map, rules: Rules, matcher: Box<dyn Matcher>) -> Self {
+        let concepts = Concepts::new(&rules.file.synonyms);
+        let index = TermIndex::build(&map, &concepts);
+        let graph = DoorGraph::new(&map);
+        Engine { map, rules, index, concepts, matcher, graph }
+    }
+
+    /// Parses and grounds a phrase.
+    pub fn ground(&self, phrase: &str) -> Result<Grounding, ParseError> {
+        let cmd = self.rules.grammar.parse(phrase)?;
+        Ok(self.ground_command(&cmd))
+    }
+
+    /// Grounds an already parsed command.
+    pub fn ground_command(&self, cmd: &Command) -> Grounding {
+        let mut ev = eval::Eval::new(self, &cmd.input);
+        let belief = ev.run(cmd).filter(|b| b.informative);
+        let steps = ev.chain.iter().filter(|c| !matches!(c.kind, StepKind::Dummy | StepKind::Combine)).count();
+        let mut unmatched = ev.unmatched.clone();
+        unmatched.dedup();
+        let r = &self.rules.file.result;
+        let (status, top, question) = match &belief {
+            None => {
+                let q = if unmatched.is_empty() {
+                    "nothing in the phrase names a place on this map".to_string()
+                } else {
+                    format!("no area matches {}", unmatched.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", "))
+                };
+                (Status::NoMatch, Vec::new(), Some(q))
+            }
+            Some(b) => {
+                let top = self.ranked(b, r.top_k);
+                let close: Vec<&Ranked> = top.iter().filter(|t| t.p >= r.ambiguity_ratio * top[0].p).take(4).collect();
+                if close.len() > 1 {
+                    let names: Vec<String> = close.iter().map(|t| t.label.clone()).collect();
+                    let (last, rest) = names.split_last().expect("two or more");
+                    (Status::Ambiguous, top.clone(), Some(format!("did you mean {} or {last}?", rest.join(", "))))
+                } else {
+                    (Status::Ok, top, None)
+                }
+            }
+        };
+        let goal = top.first().map(|t| {
+            let a = &self.map.areas[self.map.index_of(&t.id).expect("ranked ids exist")];
+            Goal { id: t.id.clone(), label: t.label.clone(), p: t.p, point: [plan::round(a.goal.x), plan::round(a.goal.y)] }
+        });
+        let margin = match top.as_slice() {
+            [a, b, ..] => a.p - b.p,
+            [a] => a.p,
+            [] => 0.0,
+        };
+        Grounding {
+            input: cmd.input.clone(),
+            status,
+            goal,
+            top,
+            margin: round6(margin),
+            question,
+            unmatched,
+            steps,
+            matcher: self.matcher.name().to_string(),
+            chain: ev.chain,
+            trace: ev.trace,
+            plan: None,
+        }
+    }
+
+    /// Plans from `from` (an area id; the map's start when `None`) to the grounding's goal.
+    pub fn plan(&self, g: &Grounding, from: Option<&str>, planner: Planner) -> Result<Option<Plan>, map::MapError> {
+        let Some(goal) = &g.goal else { return Ok(None) };
+        let from = match from {
+            Some(id) => self.map.require(id, "--from")?,
+            None => match self.map.start {
+                Some(s) => s,
+                None => return Ok(None),
+            },
+        };
+        let to = self.map.require(&goal.id, "goal")?;
+        Ok(self.graph.plan(&self.map, from, to, planner))
+    }
+
+    pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {
+        if word.starts_with('@') {
+            return self.index.get(word).map(|t| vec![(t, 1.0)]).unwrap_or_default();
+        }
+        self.matcher.similar(word, &self.index)
+    }
+
+    pub(crate) fn ranked(&self, b: &Belief, k: usize) -> Vec<Ranked> {
+        b.ranked(k)
+            .into_iter()
+            .map(|(i, p)| Ranked { id: self.map.areas[i].id.clone(), label: self.map.areas[i].label(), p: round6(p) })
+            .collect()
+    }
+}
+
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}

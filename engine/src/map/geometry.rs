@@ -1,0 +1,261 @@
+//! Polygon geometry in metres: areas, centroids, distances, shared walls, interior points.
+//!
+//! Point-in-polygon, point-to-segment distance and triangulation come from parry2d; what parry
+//! has no call for (polygon-to-polygon gap, shared wall length) is built here from those pieces.
+
+use nalgebra::{Point2, Vector2};
+use parry2d_f64::query::PointQuery;
+use parry2d_f64::shape::{Segment, TriMesh};
+use parry2d_f64::utils::point_in_poly2d;
+
+pub type P2 = Point2<f64>;
+
+/// One polygon part: an outer ring and its holes, counter-clockwise, not closed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shape {
+    pub outer: Vec<P2>,
+    pub holes: Vec<Vec<P2>>,
+}
+
+/// Signed area of a ring (positive when counter-clockwise).
+pub fn signed_area(ring: &[P2]) -> f64 {
+    let n = ring.len();
+    (0..n).map(|i| {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        a.x * b.y - b.x * a.y
+    }).sum::<f64>() / 2.0
+}
+
+/// Area-weighted centroid of a ring and its signed area.
+fn ring_moments(ring: &[P2]) -> (f64, Vector2<f64>) {
+    let n = ring.len();
+    let mut a = 0.0;
+    let mut c = Vector2::zeros();
+    // Relative to the first vertex: avoids cancellation with large projected coordinates.
+    let o = ring[0];
+    for i in 0..n {
+        let p = ring[i] - o;
+        let q = ring[(i + 1) % n] - o;
+        let cross = p.x * q.y - q.x * p.y;
+        a += cross;
+        c += (p + q) * cross;
+    }
+    let area = a / 2.0;
+    if area.abs() < 1e-12 {
+        return (0.0, o.coords);
+    }
+    (area, o.coords + c / (6.0 * area))
+}
+
+impl Shape {
+    pub fn area(&self) -> f64 {
+        signed_area(&self.outer).abs() - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
+    }
+
+    /// Area-weighted centroid with holes subtracted; `None` for a degenerate shape.
+    pub fn centroid(&self) -> Option<(f64, P2)> {
+        let (a0, c0) = ring_moments(&self.outer);
+        let mut area = a0.abs();
+        let mut moment = c0 * a0.abs();
+        for h in &self.holes {
+            let (ah, ch) = ring_moments(h);
+            area -= ah.abs();
+            moment -= ch * ah.abs();
+        }
+        (area > 1e-9).then(|| (area, P2::from(moment / area)))
+    }
+
+    pub fn contains(&self, p: &P2) -> bool {
+        point_in_poly2d(p, &self.outer) && !self.holes.iter().any(|h| point_in_poly2d(p, h))
+    }
+
+    /// All boundary segments, outer and holes.
+    pub fn segments(&self) -> impl Iterator<Item = Segment> + '_ {
+        std::iter::once(&self.outer).chain(self.holes.iter()).flat_map(|r| {
+            (0..r.len()).map(move |i| Segment::new(r[i], r[(i + 1) % r.len()]))
+        })
+    }
+
+    /// Distance from `p` to the boundary.
+    pub fn boundary_distance(&self, p: &P2) -> f64 {
+        self.segments().map(|s| s.distance_to_local_point(p, true)).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Closest point of the shape (interior included) to `p`.
+    pub fn closest_point(&self, p: &P2) -> P2 {
+        if self.contains(p) {
+            return *p;
+        }
+        let mut best = (f64::INFINITY, *p);
+        for s in self.segments() {
+            let proj = s.project_local_point(p, true);
+            let d = (proj.point - p).norm();
+            if d < best.0 {
+                best = (d, proj.point);
+            }
+        }
+        best.1
+    }
+
+    /// Triangles of the outer ring (ear clipping); holes are not cut out.
+    pub fn triangles(&self) -> Vec<[P2; 3]> {
+        let Some(mesh) = TriMesh::from_polygon(self.outer.clone()) else { return Vec::new() };
+        mesh.triangles().map(|t| [t.a, t.b, t.c]).collect()
+    }
+}
+
+/// Smallest distance between two sets of shapes: 0 when they touch or overlap.
+pub fn gap(a: &[Shape], b: &[Shape]) -> f64 {
+    let mut best = f64::INFINITY;
+    for sa in a {
+        for sb in b {
+            // Containment without boundary contact.
+            if sb.outer.first().is_some_and(|p| sa.contains(p)) || sa.outer.first().is_some_and(|p| sb.contains(p)) {
+                return 0.0;
+            }
+            for s in sa.segments() {
+                for t in sb.segments() {
+                    best = best.min(segment_distance(&s, &t));
+                    if best <= 0.0 {
+                        return 0.0;
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+fn segment_distance(s: &Segment, t: &Segment) -> f64 {
+    if parry2d_f64::utils::segments_intersection2d(&s.a, &s.b, &t.a, &t.b, 1e-9).is_some() {
+        return 0.0;
+    }
+    [
+        s.distance_to_local_point(&t.a, true),
+        s.distance_to_local_point(&t.b, true),
+        t.distance_to_local_point(&s.a, true),
+        t.distance_to_local_point(&s.b, true),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+}
+
+/// Length of wall two shapes share (collinear overlapping edges within `tol`) and the midpoint
+/// of the longest shared piece, where a door would be.
+pub fn shared_wall(a: &[Shape], b: &[Shape], tol: f64) -> (f64, Option<P2>) {
+    let mut total = 0.0;
+    let mut best: Option<(f64, P2)> = None;
+    for sa in a {
+        for sb in b {
+            for s in sa.segments() {
+                let d = s.b - s.a;
+                let len = d.norm();
+                if len < 1e-9 {
+                    continue;
+                }
+                let u = d / len;
+                for t in sb.segments() {
+                    // Both ends of t within tol of the line through s: collinear.
+                    let off = |p: &P2| {
+                        let w = p - s.a;
+                        (w.x * u.y - w.y * u.x).abs()
+                    };
+                    if off(&t.a) > tol || off(&t.b) > tol {
+                        continue;
+                    }
+                    let (ta, tb) = ((t.a - s.a).dot(&u), (t.b - s.a).dot(&u));
+                    let lo = ta.min(tb).max(0.0);
+                    let hi = ta.max(tb).min(len);
+                    if hi - lo > 1e-6 {
+                        total += hi - lo;
+                        let mid = s.a + u * ((lo + hi) / 2.0);
+                        if best.is_none_or(|(l, _)| hi - lo > l) {
+                            best = Some((hi - lo, mid));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (total, best.map(|b| b.1))
+}
+
+/// Whether a ring crosses itself (non-adjacent edges intersect).
+pub fn self_intersects(ring: &[P2]) -> bool {
+    let n = ring.len();
+    if n < 4 {
+        return false;
+    }
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        for j in i + 1..n {
+            if j == i || (j + 1) % n == i || j == (i + 1) % n {
+                continue;
+            }
+            let (c, d) = (ring[j], ring[(j + 1) % n]);
+            if parry2d_f64::utils::segments_intersection2d(&a, &b, &c, &d, 1e-12).is_some() {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// A point guaranteed inside the shapes, as far from walls as cheaply found: the centroid when it
+/// is inside and clear, else the best of the triangle centroids and a grid of probes.
+pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
+    let inside = |p: &P2| shapes.iter().any(|s| s.contains(p));
+    let clearance = |p: &P2| shapes.iter().map(|s| s.boundary_distance(p)).fold(f64::INFINITY, f64::min);
+    let mut candidates: Vec<P2> = Vec::new();
+    if inside(centroid) {
+        candidates.push(*centroid);
+    }
+    for s in shapes {
+        for t in s.triangles() {
+            candidates.push(P2::from((t[0].coords + t[1].coords + t[2].coords) / 3.0));
+        }
+        let (lo, hi) = bounds(&s.outer);
+        for i in 1..8 {
+            for j in 1..8 {
+                candidates.push(P2::new(lo.x + (hi.x - lo.x) * i as f64 / 8.0, lo.y + (hi.y - lo.y) * j as f64 / 8.0));
+            }
+        }
+    }
+    candidates
+        .into_iter()
+        .filter(inside)
+        .map(|p| (clearance(&p), p))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, p)| p)
+}
+
+/// Axis-aligned bounds of a ring.
+pub fn bounds(ring: &[P2]) -> (P2, P2) {
+    let mut lo = P2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = P2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in ring {
+        lo.x = lo.x.min(p.x);
+        lo.y = lo.y.min(p.y);
+        hi.x = hi.x.max(p.x);
+        hi.y = hi.y.max(p.y);
+    }
+    (lo, hi)
+}
+
+/// Distance from segment `[a, b]` to a set of shapes: 0 when it touches or crosses one.
+pub fn segment_gap(a: &P2, b: &P2, shapes: &[Shape]) -> f64 {
+    let seg = Segment::new(*a, *b);
+    let mut best = f64::INFINITY;
+    for s in shapes {
+        if s.contains(a) || s.contains(b) {
+            return 0.0;
+        }
+        for t in s.segments() {
+            best = best.min(segment_distance(&seg, &t));
+            if best <= 0.0 {
+                return 0.0;
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,357 @@
+//! Maps: named polygon areas with derived geometry, a spatial index, adjacency and doors.
+//!
+//! Every format is read into a [`RawMap`] first; [`Map::from_raw`] validates it and derives all
+//! geometry once (centroids, sizes, interior goal points, shared walls, the BVH), so queries
+//! never recompute it and every format behaves the same afterwards.
+
+pub mod error;
+pub mod geometry;
+pub mod raw;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+
+pub use error::MapError;
+use geometry::{Shape, P2};
+pub use raw::{RawArea, RawMap};
+
+use crate::rules::MapParams;
+
+/// One area of the map with its derived geometry.
+#[derive(Debug, Clone)]
+pub struct Area {
+    pub id: String,
+    pub category: String,
+    pub subcategory: Option<String>,
+    pub name: Option<String>,
+    pub aliases: Vec<String>,
+    pub level: Option<String>,
+    pub shapes: Vec<Shape>,
+    pub centroid: P2,
+    /// Surface in square metres.
+    pub size: f64,
+    pub lo: P2,
+    pub hi: P2,
+    /// A point inside the area, away from its walls: where the robot is sent.
+    pub goal: P2,
+}
+
+impl Area {
+    /// "meeting room yosemite (124)": what a person would call it.
+    pub fn label(&self) -> String {
+        let kind = self.subcategory.as_deref().unwrap_or(&self.category);
+        match &self.name {
+            Some(n) if !n.is_empty() => format!("{kind} {n} ({})", self.id),
+            _ => format!("{kind} {}", self.id),
+        }
+    }
+}
+
+/// A connection the planner may use.
+#[derive(Debug, Clone)]
+pub struct Door {
+    pub a: usize,
+    pub b: usize,
+    /// Where to pass: the middle of the shared wall, or between the closest points.
+    pub point: P2,
+}
+
+/// A validated map.
+pub struct Map {
+    pub name: String,
+    /// Unit vector of north in map coordinates.
+    pub north: nalgebra::Vector2<f64>,
+    pub start: Option<usize>,
+    pub areas: Vec<Area>,
+    pub doors: Vec<Door>,
+    /// True when `doors` were inferred from shared walls because the map listed none.
+    pub doors_inferred: bool,
+    /// Areas sharing a wall: `(other, shared length, wall midpoint)`.
+    pub touching: Vec<Vec<(usize, f64, P2)>>,
+    pub lo: P2,
+    pub hi: P2,
+    by_id: HashMap<String, usize>,
+    bvh: Bvh,
+}
+
+impl Map {
+    /// Reads a map by extension: `.ron`, `.geojson`/`.json`, `.osm`, or an IMDF folder.
+    pub fn load(path: &Path, params: &MapParams) -> Result<Map, MapError> {
+        let raw = load_raw(path)?;
+        Map::from_raw(raw, params)
+    }
+
+    /// Validates a raw map and derives its geometry.
+    pub fn from_raw(raw: RawMap, params: &MapParams) -> Result<Map, MapError> {
+        if raw.areas.is_empty() {
+            return Err(MapError::invalid(format!("map `{}` has no areas", raw.name), Some("add at least one area with an id, a category and a polygon".into())));
+        }
+        if !raw.north.is_finite() {
+            return Err(MapError::invalid("`north` is not a finite angle", Some("give north in degrees, e.g. 90.0 for +y".into())));
+        }
+        let mut by_id = HashMap::new();
+        let mut areas = Vec::with_capacity(raw.areas.len());
+        for (i, a) in raw.areas.into_iter().enumerate() {
+            if a.id.trim().is_empty() {
+                return Err(MapError::invalid(format!("area #{i} has an empty id"), Some("give every area a unique id".into())));
+            }
+            if by_id.insert(a.id.clone(), i).is_some() {
+                return Err(MapError::invalid(format!("duplicate area id `{}`", a.id), Some("area ids must be unique; rename one of them".into())));
+            }
+            areas.push(build_area(a)?);
+        }
+        let aabbs: Vec<Aabb> = areas.iter().map(|a| Aabb::new(a.lo, a.hi)).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
+        let (mut lo, mut hi) = (areas[0].lo, areas[0].hi);
+        for a in &areas {
+            lo = lo.inf(&a.lo);
+            hi = hi.sup(&a.hi);
+        }
+        let start = match raw.start {
+            Some(s) => Some(*by_id.get(&s).ok_or_else(|| unknown_id(&s, &by_id, "start"))?),
+            None => None,
+        };
+        let rad = raw.north.to_radians();
+        let mut map = Map {
+            name: raw.name,
+            north: nalgebra::Vector2::new(rad.cos(), rad.sin()),
+            start,
+            areas,
+            doors: Vec::new(),
+            doors_inferred: raw.doors.is_empty(),
+            touching: Vec::new(),
+            lo,
+            hi,
+            by_id,
+            bvh,
+        };
+        map.touching = map.compute_touching(params);
+        map.doors = if raw.doors.is_empty() {
+            map.touching
+                .iter()
+                .enumerate()
+                .flat_map(|(a, t)| t.iter().filter(move |(b, len, _)| *b > a && *len >= params.adjacency_min_shared).map(move |(b, _, p)| Door { a, b: *b, point: *p }))
+                .collect()
+        } else {
+            let mut doors = Vec::new();
+            for (x, y) in &raw.doors {
+                let a = *map.by_id.get(x).ok_or_else(|| unknown_id(x, &map.by_id, "door"))?;
+                let b = *map.by_id.get(y).ok_or_else(|| unknown_id(y, &map.by_id, "door"))?;
+                if a == b {
+                    return Err(MapError::invalid(format!("door (`{x}`, `{y}`) connects an area to itself"), Some("a door joins two different areas".into())));
+                }
+                let point = map.touching[a].iter().find(|t| t.0 == b).map(|t| t.2).unwrap_or_else(|| {
+                    let pa = map.closest_point(a, &map.areas[b].centroid);
+                    let pb = map.closest_point(b, &map.areas[a].centroid);
+                    P2::from((pa.coords + pb.coords) / 2.0)
+                });
+                doors.push(Door { a, b, point });
+            }
+            doors
+        };
+        Ok(map)
+    }
+
+    fn compute_touching(&self, params: &MapParams) -> Vec<Vec<(usize, f64, P2)>> {
+        let tol = params.adjacency_tolerance;
+        let mut touching = vec![Vec::new(); self.areas.len()];
+        for (i, a) in self.areas.iter().enumerate() {
+            for j in self.within_box(a.lo, a.hi, tol) {
+                if j <= i || !self.same_level(i, j) {
+                    continue;
+                }
+                let (len, mid) = geometry::shared_wall(&a.shapes, &self.areas[j].shapes, tol);
+                if let Some(mid) = mid.filter(|_| len > 0.0) {
+                    touching[i].push((j, len, mid));
+                    touching[j].push((i, len, mid));
+                }
+            }
+        }
+        touching
+    }
+
+    pub fn len(&self) -> usize {
+        self.areas.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.areas.is_empty()
+    }
+
+    pub fn index_of(&self, id: &str) -> Option<usize> {
+        self.by_id.get(id).copied()
+    }
+
+    /// Like [`Map::index_of`] but with a "did you mean" error.
+    pub fn require(&self, id: &str, what: &str) -> Result<usize, MapError> {
+        self.index_of(id).ok_or_else(|| unknown_id(id, &self.by_id, what))
+    }
+
+    pub fn same_level(&self, a: usize, b: usize) -> bool {
+        self.areas[a].level == self.areas[b].level
+    }
+
+    /// Areas whose bounding boxes meet the box `[lo, hi]` grown by `margin`.
+    pub fn within_box(&self, lo: P2, hi: P2, margin: f64) -> Vec<usize> {
+        let m = nalgebra::Vector2::new(margin, margin);
+        let aabb = Aabb::new(lo - m, hi + m);
+        self.bvh.intersect_aabb(&aabb).map(|i| i as usize).collect()
+    }
+
+    /// Areas on the same level as `i` whose boxes come within `radius` of its box.
+    pub fn around(&self, i: usize, radius: f64) -> Vec<usize> {
+        let a = &self.areas[i];
+        let mut v: Vec<usize> = self.within_box(a.lo, a.hi, radius).into_iter().filter(|&j| self.same_level(i, j)).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// Gap between two areas in metres (0 when touching); infinite across levels.
+    pub fn gap(&self, a: usize, b: usize) -> f64 {
+        if !self.same_level(a, b) {
+            return f64::INFINITY;
+        }
+        let (x, y) = (&self.areas[a], &self.areas[b]);
+        // Boxes apart by more than the gap found so far cannot be closer; cheap early answer.
+        let dx = (x.lo.x - y.hi.x).max(y.lo.x - x.hi.x).max(0.0);
+        let dy = (x.lo.y - y.hi.y).max(y.lo.y - x.hi.y).max(0.0);
+        if dx > 0.0 || dy > 0.0 {
+            // Boxes do not overlap: the polygon gap is at least the box gap.
+            let box_gap = (dx * dx + dy * dy).sqrt();
+            let g = geometry::gap(&x.shapes, &y.shapes);
+            return g.max(box_gap);
+        }
+        geometry::gap(&x.shapes, &y.shapes)
+    }
+
+    /// The point of area `i` closest to `p`.
+    pub fn closest_point(&self, i: usize, p: &P2) -> P2 {
+        let mut best = (f64::INFINITY, *p);
+        for s in &self.areas[i].shapes {
+            let q = s.closest_point(p);
+            let d = (q - p).norm();
+            if d < best.0 {
+                best = (d, q);
+            }
+        }
+        best.1
+    }
+
+    /// Whether point `p` lies inside area `i`.
+    pub fn contains(&self, i: usize, p: &P2) -> bool {
+        self.areas[i].shapes.iter().any(|s| s.contains(p))
+    }
+
+    /// Areas (other than `i`) whose centroid lies inside area `i`: its rooms, if it is a wing.
+    pub fn inside(&self, i: usize) -> Vec<usize> {
+        let a = &self.areas[i];
+        self.within_box(a.lo, a.hi, 0.0)
+            .into_iter()
+            .filter(|&j| j != i && self.same_level(i, j) && self.areas[j].size < a.size && self.contains(i, &self.areas[j].centroid))
+            .collect()
+    }
+
+    /// Projection of a point on the direction `angle` (degrees from east, relative to north).
+    pub fn direction(&self, angle_deg: f64) -> nalgebra::Vector2<f64> {
+        // Map angles are given with north at 90 degrees; rotate so the map's north is honoured.
+        let north = self.north.y.atan2(self.north.x);
+        let a = angle_deg.to_radians() - std::f64::consts::FRAC_PI_2 + north;
+        nalgebra::Vector2::new(a.cos(), a.sin())
+    }
+}
+
+fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError {
+    let best = by_id.keys().map(|k| (strsim::levenshtein(k, id), k)).min().filter(|(d, _)| *d <= 3).map(|(_, k)| k.clone());
+    MapError::invalid(
+        format!("{what} names unknown area `{id}`"),
+        Some(match best {
+            Some(b) => format!("did you mean `{b}`?"),
+            None => "use an area id from the map".into(),
+        }),
+    )
+}
+
+fn to_ring(points: &[raw::Pt], id: &str, what: &str) -> Result<Vec<P2>, MapError> {
+    let mut ring: Vec<P2> = points.iter().map(|&(x, y)| P2::new(x, y)).collect();
+    if let Some(bad) = ring.iter().find(|p| !p.x.is_finite() || !p.y.is_finite()) {
+        return Err(MapError::invalid(format!("area `{id}`: {what} has a non-finite point ({}, {})", bad.x, bad.y), Some("coordinates must be numbers in metres".into())));
+    }
+    // Tolerate a closed ring (first point repeated) and repeated consecutive points.
+    ring.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
+    if ring.len() > 1 && (ring[0] - ring[ring.len() - 1]).norm() < 1e-9 {
+        ring.pop();
+    }
+    if ring.len() < 3 {
+        return Err(MapError::invalid(format!("area `{id}`: {what} has {} distinct points", ring.len()), Some("a polygon needs at least 3 distinct corners".into())));
+    }
+    if geometry::signed_area(&ring).abs() < 1e-6 {
+        return Err(MapError::invalid(format!("area `{id}`: {what} has zero area"), Some("the corners are collinear or repeated; fix the polygon".into())));
+    }
+    if geometry::self_intersects(&ring) {
+        return Err(MapError::invalid(format!("area `{id}`: {what} crosses itself"), Some("list the corners in order around the polygon".into())));
+    }
+    if geometry::signed_area(&ring) < 0.0 {
+        ring.reverse();
+    }
+    Ok(ring)
+}
+
+fn build_area(a: RawArea) -> Result<Area, MapError> {
+    let mut shapes = vec![Shape {
+        outer: to_ring(&a.polygon, &a.id, "polygon")?,
+        holes: a.holes.iter().enumerate().map(|(k, h)| to_ring(h, &a.id, &format!("hole #{k}"))).collect::<Result<_, _>>()?,
+    }];
+    for (k, p) in a.parts.iter().enumerate() {
+        shapes.push(Shape { outer: to_ring(p, &a.id, &format!("part #{k}"))?, holes: vec![] });
+    }
+    let mut size = 0.0;
+    let mut moment = nalgebra::Vector2::zeros();
+    for s in &shapes {
+        let (area, c) = s.centroid().ok_or_else(|| MapError::invalid(format!("area `{}` has no surface left once its holes are cut out", a.id), Some("holes must be smaller than the polygon".into())))?;
+        size += area;
+        moment += c.coords * area;
+    }
+    let centroid = P2::from(moment / size);
+    let (mut lo, mut hi) = geometry::bounds(&shapes[0].outer);
+    for s in &shapes[1..] {
+        let (l, h) = geometry::bounds(&s.outer);
+        lo = lo.inf(&l);
+        hi = hi.sup(&h);
+    }
+    let goal = geometry::interior_point(&shapes, &centroid)
+        .ok_or_else(|| MapError::invalid(format!("area `{}`: no interior point found", a.id), Some("check that the polygon is not a sliver".into())))?;
+    Ok(Area { id: a.id, category: a.category, subcategory: a.subcategory, name: a.name, aliases: a.aliases, level: a.level, shapes, centroid, size, lo, hi, goal })
+}
+
+/// Reads any supported map file into its raw form.
+pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    match ext.as_str() {
+        "ron" => load_ron(path),
+        _ => Err(MapError::Format { path: path.display().to_string() }),
+    }
+}
+
+/// Reads a native `.ron` map.
+pub fn load_ron(path: &Path) -> Result<RawMap, MapError> {
+    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io { path: path.display().to_string(), source })?;
+    parse_ron(&text, &path.display().to_string())
+}
+
+/// Parses native RON map text; `name` is used in messages.
+pub fn parse_ron(text: &str, name: &str) -> Result<RawMap, MapError> {
+    ron::from_str(text).map_err(|e| {
+        let offset = crate::rules::offset_of(text, e.span.start.line, e.span.start.col);
+        MapError::Syntax {
+            path: name.into(),
+            format: "RON",
+            message: format!("{} (at {}:{})", e.code, e.span.start.line, e.span.start.col),
+            src: miette::NamedSource::new(name, text.to_string()),
+            span: Some((offset, 1).into()),
+            help: Some("see maps/office.ron for the format: (name: \"...\", areas: [(id: \"...\", category: \"...\", polygon: [(x, y), ...])])".into()),
+        }
+    })
+}

@@ -1,0 +1,121 @@
+//! What a grounding returns: the decision *and* the reasons, serialisable as JSON.
+
+use serde::Serialize;
+
+/// Overall outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// One area stands out.
+    Ok,
+    /// Several areas are about as likely: ask the user (see `question`).
+    Ambiguous,
+    /// Nothing in the phrase matched the map.
+    NoMatch,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Ranked {
+    pub id: String,
+    pub label: String,
+    pub p: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Goal {
+    pub id: String,
+    pub label: String,
+    pub p: f64,
+    /// A point inside the goal polygon, in map metres.
+    pub point: [f64; 2],
+}
+
+/// One modifier of the chain, in evaluation order (landmarks before what they locate).
+#[derive(Debug, Clone, Serialize)]
+pub struct ChainStep {
+    pub text: String,
+    pub span: [usize; 2],
+    #[serde(rename = "type")]
+    pub kind: StepKind,
+    /// The RON rule that fired, e.g. `proximity["next to"]`.
+    pub rule: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepKind {
+    Dummy,
+    Precise,
+    Proximity,
+    Directional,
+    Inside,
+    Between,
+    Across,
+    Containment,
+    /// Several constraints on one head multiplied together.
+    Combine,
+}
+
+/// A query word and what it matched on the map.
+#[derive(Debug, Clone, Serialize)]
+pub struct WordMatch {
+    pub word: String,
+    pub span: [usize; 2],
+    /// IDF weight of the word on this map: specific words weigh more.
+    pub weight: f64,
+    /// `(area word, similarity)`, best first.
+    pub matched: Vec<(String, f64)>,
+    /// Direction/size words only count when some area is named with them.
+    pub optional: bool,
+}
+
+/// One step of the trace: the chain step, what it used, and the top areas after it.
+#[derive(Debug, Clone, Serialize)]
+pub struct TraceStep {
+    pub step: usize,
+    #[serde(flatten)]
+    pub chain: ChainStep,
+    /// Steps whose beliefs this one started from.
+    pub inputs: Vec<usize>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub words: Vec<WordMatch>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unmatched: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    pub top: Vec<Ranked>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Plan {
+    pub planner: String,
+    pub from: String,
+    /// Area ids from start to goal.
+    pub areas: Vec<String>,
+    /// Points to drive through: start, each door, goal.
+    pub waypoints: Vec<[f64; 2]>,
+    /// Walking length of the waypoints in metres.
+    pub length: f64,
+}
+
+/// The full answer to one phrase.
+#[derive(Debug, Clone, Serialize)]
+pub struct Grounding {
+    pub input: String,
+    pub status: Status,
+    pub goal: Option<Goal>,
+    pub top: Vec<Ranked>,
+    /// p(top-1) - p(top-2).
+    pub margin: f64,
+    /// "did you mean A or B?" when ambiguous; what found nothing when no match.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub question: Option<String>,
+    pub unmatched: Vec<String>,
+    /// Number of non-dummy modifiers (the paper's "# steps").
+    pub steps: usize,
+    pub matcher: String,
+    pub chain: Vec<ChainStep>,
+    pub trace: Vec<TraceStep>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plan: Option<Plan>,
+}

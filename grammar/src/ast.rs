@@ -1,0 +1,139 @@
+//! The parsed destination: a tree of descriptions with spans into the user's text.
+//!
+//! A [`Description`] is a noun phrase (the head) plus constraints that restrict where it is and
+//! appositions that describe the same place again. The engine flattens this tree into the
+//! paper's modifier chain (landmarks first, the head last).
+
+use serde::Serialize;
+
+/// Byte range `[start, end)` into the original input text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Self {
+        Span { start, end }
+    }
+    /// The text this span covers in `input`.
+    pub fn text<'a>(&self, input: &'a str) -> &'a str {
+        input.get(self.start..self.end).unwrap_or("")
+    }
+}
+
+impl From<Span> for miette::SourceSpan {
+    fn from(s: Span) -> Self {
+        (s.start, s.end.saturating_sub(s.start)).into()
+    }
+}
+
+/// A word or phrase of the input, lower-cased, with the RON entry it matched when it is vocabulary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Token {
+    pub text: String,
+    pub span: Span,
+}
+
+/// How a directional phrase relates the candidate to its landmark.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum DirMode {
+    /// Outside the landmark, on that side of it ("north of the lobby"): the paper's Eq. 13.
+    Outside,
+    /// Within the landmark, towards that side ("at the north end of the east wing").
+    Inside,
+    /// Inside when the landmark contains other areas, outside otherwise ("on the west side of").
+    Auto,
+}
+
+/// Which way a size adjective ranks candidates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum SizeOrder {
+    Larger,
+    Smaller,
+}
+
+/// A direction word used as an adjective or region ("the north exit", "on the west side").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirWord {
+    pub token: Token,
+    /// Degrees counter-clockwise from east: east 0, north 90, west 180, south 270.
+    pub angle: f64,
+}
+
+/// A size adjective ("big", "little").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SizeWord {
+    pub token: Token,
+    pub order: SizeOrder,
+}
+
+/// The head of a description: what kind of place, by which words.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct NounPhrase {
+    pub span: Option<Span>,
+    /// Content words for the matcher ("meeting", "room", "124", "golden", "gate").
+    pub words: Vec<Token>,
+    pub directions: Vec<DirWord>,
+    pub sizes: Vec<SizeWord>,
+    /// Articles, fillers and dummy words: identity updates, shown in the trace.
+    pub dummies: Vec<Token>,
+}
+
+impl NounPhrase {
+    /// True when nothing in it can restrict the belief.
+    pub fn is_empty(&self) -> bool {
+        self.words.is_empty() && self.directions.is_empty() && self.sizes.is_empty()
+    }
+}
+
+/// One restriction on where the described place is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Relation {
+    /// "near X": a Gaussian around X (Eq. 12); `spread` scales its width (RON).
+    Proximity { spread: f64, landmark: Box<Description> },
+    /// "north of X": a Gaussian around X masked to a half-plane (Eq. 13), or inside X.
+    Directional { angle: f64, mode: DirMode, landmark: Box<Description> },
+    /// "between X and Y".
+    Between { first: Box<Description>, second: Box<Description> },
+    /// "across (the hall) from X": the other side of the corridor X opens on.
+    Across { landmark: Box<Description> },
+    /// "in X": areas inside X, or X itself.
+    Containment { landmark: Box<Description> },
+    /// "on the north side" with no landmark: ranks the head like a direction adjective.
+    Region { direction: DirWord },
+}
+
+/// A relation with the phrase that introduced it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Constraint {
+    pub span: Span,
+    /// The relation phrase as written ("next to", "to the north of").
+    pub phrase: Token,
+    /// RON class and key that fired, e.g. `proximity["next to"]`.
+    pub rule: String,
+    pub relation: Relation,
+    /// Dummy words in front of the relation ("right", "just").
+    pub dummies: Vec<Token>,
+}
+
+/// A description of a place: head, constraints, appositions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Description {
+    pub span: Span,
+    pub head: NounPhrase,
+    pub constraints: Vec<Constraint>,
+    /// Further descriptions of the same place after a comma, "and" or a relative clause
+    /// ("Leto, the coffee place"). Those without a head of their own only add constraints.
+    pub appositions: Vec<Description>,
+}
+
+/// A whole parsed command.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Command {
+    pub input: String,
+    /// The command opener that was stripped ("could you please head over to").
+    pub opener: Option<Token>,
+    pub destination: Description,
+}

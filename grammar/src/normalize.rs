@@ -1,0 +1,55 @@
+//! Input clean-up before parsing, keeping a map back to the user's byte offsets.
+//!
+//! People type curly apostrophes, quotes and sentence punctuation; the grammar only needs words,
+//! spaces, hyphens, commas and semicolons. Every output byte remembers the input byte it came
+//! from, so spans in errors and traces point into what the user actually wrote.
+
+/// Normalised text plus the offset map.
+pub struct Normalized {
+    pub text: String,
+    /// `origin[i]` is the input byte offset of output byte `i`; one extra entry for the end.
+    origin: Vec<usize>,
+}
+
+impl Normalized {
+    pub fn new(input: &str) -> Self {
+        let mut text = String::with_capacity(input.len());
+        let mut origin = Vec::with_capacity(input.len() + 1);
+        let chars: Vec<(usize, char)> = input.char_indices().collect();
+        for (k, &(at, c)) in chars.iter().enumerate() {
+            let prev = k.checked_sub(1).map(|p| chars[p].1);
+            let next = chars.get(k + 1).map(|n| n.1);
+            let out = match c {
+                '\u{2018}' | '\u{2019}' | '\u{02bc}' | '`' | '\u{00b4}' => '\'',
+                // A dot inside a number ("100.1") is part of the word; elsewhere it ends a sentence.
+                '.' if prev.is_some_and(|p| p.is_ascii_digit()) && next.is_some_and(|n| n.is_ascii_alphanumeric()) => '.',
+                '.' | '!' | '?' | ':' | '(' | ')' | '[' | ']' | '{' | '}' | '"' | '\u{201c}' | '\u{201d}' | '\u{ab}' | '\u{bb}' => ' ',
+                c if c.is_whitespace() => ' ',
+                c => c,
+            };
+            let mut buf = [0u8; 4];
+            for _ in 0..out.encode_utf8(&mut buf).len() {
+                origin.push(at);
+            }
+            text.push(out);
+        }
+        origin.push(input.len());
+        Normalized { text, origin }
+    }
+
+    /// Maps a byte offset of the normalised text back to the input.
+    pub fn original(&self, offset: usize) -> usize {
+        self.origin.get(offset).copied().unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
+    }
+
+    /// Maps the end of a span: the input offset just after the last byte of the span.
+    pub fn original_end(&self, end: usize) -> usize {
+        if end == 0 {
+            return 0;
+        }
+        // The input character the last output byte came from, and its length in the input.
+        let last = self.original(end - 1);
+        let next = self.origin[end..].iter().copied().find(|&o| o > last);
+        next.unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
+    }
+}

@@ -1,0 +1,332 @@
+//! Composes the grammar (static structure + RON vocabulary), runs it with the pest VM and builds
+//! the [`Command`] tree with spans into the user's input.
+
+use miette::NamedSource;
+use pest::iterators::Pair;
+use pest_vm::Vm;
+
+use crate::ast::*;
+use crate::error::{GrammarError, ParseError};
+use crate::normalize::Normalized;
+use crate::vocabulary::{phrase_key, Vocabulary};
+
+/// The structural grammar; vocabulary rules are appended to it at load time.
+pub const STRUCTURE: &str = include_str!("phrase.pest");
+
+/// A compiled grammar for one vocabulary.
+pub struct Grammar {
+    vm: Vm,
+    vocab: Vocabulary,
+    source: String,
+}
+
+type P<'a> = Pair<'a, &'a str>;
+
+impl Grammar {
+    /// Builds the grammar for `vocab`. Fails on unusable phrases.
+    pub fn compile(vocab: Vocabulary) -> Result<Self, GrammarError> {
+        let source = format!("{STRUCTURE}\n// ─── generated from the RON vocabulary ───\n{}", vocab.terminal_rules()?);
+        let rules = match pest_meta::parse_and_optimize(&source) {
+            Ok((_, rules)) => rules,
+            Err(errors) => {
+                let text: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+                return Err(GrammarError::Compile(text.join("\n")));
+            }
+        };
+        Ok(Grammar { vm: Vm::new(rules), vocab, source })
+    }
+
+    /// The full composed pest source (structure plus generated terminals).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    pub fn vocabulary(&self) -> &Vocabulary {
+        &self.vocab
+    }
+
+    /// Parses a destination command.
+    pub fn parse(&self, input: &str) -> Result<Command, ParseError> {
+        let err = |message: String, span: (usize, usize), label: &str, help: Option<String>| ParseError {
+            message,
+            src: NamedSource::new("phrase", input.to_string()),
+            span: span.into(),
+            label: label.to_string(),
+            help,
+        };
+        if input.trim().is_empty() {
+            return Err(err(
+                "the destination phrase is empty".into(),
+                (0, input.len()),
+                "nothing here",
+                Some("say where to go, e.g. `the meeting room near the north exit`".into()),
+            ));
+        }
+        let chars = input.chars().count();
+        if chars > self.vocab.max_phrase_chars {
+            return Err(err(
+                format!("the phrase is {chars} characters long; at most {} are accepted", self.vocab.max_phrase_chars),
+                (0, input.len()),
+                "too long",
+                Some("describe only the destination, or raise `vocabulary.max_phrase_chars` in the rule file".into()),
+            ));
+        }
+        let norm = Normalized::new(input);
+        let pairs = match self.vm.parse("command", &norm.text) {
+            Ok(p) => p,
+            Err(e) => return Err(self.explain(input, &norm, e)),
+        };
+        let b = Builder { vocab: &self.vocab, norm: &norm };
+        let command = pairs.into_iter().next().ok_or_else(|| {
+            err("the phrase could not be read".into(), (0, input.len()), "here", None)
+        })?;
+        Ok(b.command(command, input))
+    }
+
+    fn explain(&self, input: &str, norm: &Normalized, e: pest::error::Error<&str>) -> ParseError {
+        let pos = match e.location {
+            pest::error::InputLocation::Pos(p) => p,
+            pest::error::InputLocation::Span((s, _)) => s,
+        };
+        let at = norm.original(pos);
+        // The word at the failure point and the vocabulary phrase just before it tell the user
+        // the most: "`next to` needs a place after it".
+        let rest = &norm.text[pos.min(norm.text.len())..];
+        let word: String = rest.trim_start().split([' ', ',', ';']).next().unwrap_or("").to_string();
+        let before = norm.text[..pos.min(norm.text.len())].trim_end();
+        let last_word = before.rsplit([' ', ',', ';']).next().unwrap_or("");
+        let (message, label, help) = if word.is_empty() {
+            (
+                format!("the phrase ends after `{}` but a place was expected", last_word),
+                "a place is missing here".to_string(),
+                Some(format!("finish the description, e.g. `{} the kitchen`", before.rsplit(',').next().unwrap_or(before).trim())),
+            )
+        } else {
+            (
+                format!("cannot read `{word}` here"),
+                "unexpected word".to_string(),
+                Some("a destination is a place (`the kitchen`), optionally followed by relations such as `near X`, `north of X`, `between X and Y`".into()),
+            )
+        };
+        let end = if word.is_empty() { input.len() } else { norm.original_end(pos + rest.len() - rest.trim_start().len() + word.len()) };
+        ParseError {
+            message,
+            src: NamedSource::new("phrase", input.to_string()),
+            span: (at, end.saturating_sub(at)).into(),
+            label,
+            help,
+        }
+    }
+}
+
+struct Builder<'a> {
+    vocab: &'a Vocabulary,
+    norm: &'a Normalized,
+}
+
+impl<'a> Builder<'a> {
+    fn span(&self, p: &P) -> Span {
+        let s = p.as_span();
+        Span::new(self.norm.original(s.start()), self.norm.original_end(s.end()))
+    }
+
+    fn token(&self, p: &P) -> Token {
+        Token { text: phrase_key(p.as_str()), span: self.span(p) }
+    }
+
+    fn command(&self, p: P, input: &str) -> Command {
+        let mut opener = None;
+        let mut destination = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                "lead" => opener = Some(self.token(&c)),
+                "destination" => destination = Some(self.destination(c)),
+                _ => {}
+            }
+        }
+        Command {
+            input: input.to_string(),
+            opener,
+            destination: destination.unwrap_or_else(|| Description {
+                span: Span::new(0, input.len()),
+                head: NounPhrase::default(),
+                constraints: vec![],
+                appositions: vec![],
+            }),
+        }
+    }
+
+    fn destination(&self, p: P) -> Description {
+        let mut head: Option<Description> = None;
+        let mut appositions = Vec::new();
+        for c in p.into_inner() {
+            match c.as_rule() {
+                "description" => head = Some(self.description(c)),
+                "attachment" => {
+                    if let Some(d) = c.into_inner().next() {
+                        appositions.push(self.description(d));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let mut d = head.expect("grammar: destination starts with a description");
+        d.appositions = appositions;
+        d
+    }
+
+    fn description(&self, p: P) -> Description {
+        let span = self.span(&p);
+        let mut head = NounPhrase::default();
+        let mut constraints = Vec::new();
+        for c in p.into_inner() {
+            match c.as_rule() {
+                "np" => head = self.np(c),
+                "constraint" => constraints.push(self.constraint(c)),
+                _ => {}
+            }
+        }
+        Description { span, head, constraints, appositions: vec![] }
+    }
+
+    fn np(&self, p: P) -> NounPhrase {
+        let mut np = NounPhrase { span: Some(self.span(&p)), ..Default::default() };
+        for c in p.into_inner() {
+            match c.as_rule() {
+                "head_word" => np.words.push(Token { text: c.as_str().to_lowercase(), span: self.span(&c) }),
+                "dir_adj" => {
+                    if let Some(k) = c.into_inner().next() {
+                        np.directions.push(self.dir_word(&k));
+                    }
+                }
+                "K_SIZE" => {
+                    let token = self.token(&c);
+                    let order = self.vocab.sizes.get(&token.text).copied().unwrap_or(SizeOrder::Larger);
+                    np.sizes.push(SizeWord { token, order });
+                }
+                _ => np.dummies.push(self.token(&c)),
+            }
+        }
+        np
+    }
+
+    fn dir_word(&self, k: &P) -> DirWord {
+        let token = self.token(k);
+        let angle = self.vocab.directions.get(&token.text).copied().unwrap_or(0.0);
+        DirWord { token, angle }
+    }
+
+    fn landmark(&self, p: P) -> Box<Description> {
+        let d = p.into_inner().next().expect("grammar: landmark holds a description");
+        Box::new(self.description(d))
+    }
+
+    fn constraint(&self, p: P) -> Constraint {
+        let span = self.span(&p);
+        let mut dummies = Vec::new();
+        let mut rel = None;
+        for c in p.into_inner() {
+            if c.as_rule() == "K_DUMMY" {
+                dummies.push(self.token(&c));
+            } else {
+                rel = Some(c);
+            }
+        }
+        let rel = rel.expect("grammar: a constraint holds a relation");
+        let kind = rel.as_rule();
+        let rel_span = rel.as_span();
+        let mut parts: Vec<P> = rel.into_inner().collect();
+        let landmarks: Vec<Box<Description>> = parts
+            .iter()
+            .filter(|c| c.as_rule() == "landmark")
+            .map(|c| self.landmark(c.clone()))
+            .collect();
+        parts.retain(|c| c.as_rule() != "landmark");
+        // The relation phrase: from the start of the relation to the start of its first landmark.
+        let phrase_end = landmarks.first().map(|l| l.span.start).unwrap_or_else(|| self.norm.original_end(rel_span.end()));
+        let phrase_start = self.norm.original(rel_span.start());
+        let phrase_text = parts
+            .iter()
+            .filter(|c| !matches!(c.as_rule(), "K_AND"))
+            .map(|c| c.as_str())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let phrase = Token { text: phrase_key(&phrase_text), span: Span::new(phrase_start, phrase_end.max(phrase_start)) };
+        let mut lm = landmarks.into_iter();
+        let (relation, rule) = match kind {
+            "proximity" => {
+                let key = phrase_key(parts[0].as_str());
+                let spread = self.vocab.proximity.get(&key).copied().unwrap_or(1.0);
+                (Relation::Proximity { spread, landmark: lm.next().expect("landmark") }, format!("proximity[{key:?}]"))
+            }
+            "across" => {
+                let key = phrase_key(parts[0].as_str());
+                (Relation::Across { landmark: lm.next().expect("landmark") }, format!("across[{key:?}]"))
+            }
+            "containment" => {
+                let key = phrase_key(parts[0].as_str());
+                (Relation::Containment { landmark: lm.next().expect("landmark") }, format!("containment[{key:?}]"))
+            }
+            "between" => {
+                let key = phrase_key(parts[0].as_str());
+                let first = lm.next().expect("landmark");
+                let second = lm.next().expect("landmark");
+                (Relation::Between { first, second }, format!("between[{key:?}]"))
+            }
+            "prep_directional" => {
+                let key = phrase_key(parts[0].as_str());
+                let angle = self.vocab.directional_prepositions.get(&key).copied().unwrap_or(0.0);
+                (
+                    Relation::Directional { angle, mode: DirMode::Outside, landmark: lm.next().expect("landmark") },
+                    format!("directional_prepositions[{key:?}]"),
+                )
+            }
+            "directional" => {
+                let dp = parts.iter().find(|c| c.as_rule() == "dir_phrase").cloned().expect("dir_phrase");
+                let (dir, mode, rule) = self.dir_phrase(dp);
+                let link = parts.iter().find(|c| c.as_rule() == "K_LINK").map(|c| phrase_key(c.as_str())).unwrap_or_default();
+                (
+                    Relation::Directional { angle: dir.angle, mode, landmark: lm.next().expect("landmark") },
+                    format!("{rule} + direction_links[{link:?}]"),
+                )
+            }
+            _ => {
+                // region: same parts as a dir_phrase, with no landmark
+                let (dir, _, rule) = self.dir_phrase_parts(parts);
+                (Relation::Region { direction: dir }, rule)
+            }
+        };
+        Constraint { span, phrase, rule, relation, dummies }
+    }
+
+    fn dir_phrase(&self, p: P) -> (DirWord, DirMode, String) {
+        self.dir_phrase_parts(p.into_inner().collect())
+    }
+
+    fn dir_phrase_parts(&self, parts: Vec<P>) -> (DirWord, DirMode, String) {
+        let mut dir = None;
+        let mut mode = DirMode::Outside;
+        let mut rule = Vec::new();
+        for c in &parts {
+            let key = phrase_key(c.as_str());
+            match c.as_rule() {
+                "K_DIRPREFIX" => {
+                    mode = self.vocab.direction_prefixes.get(&key).copied().unwrap_or(DirMode::Outside);
+                    rule.push(format!("direction_prefixes[{key:?}]"));
+                }
+                "K_DIR" => {
+                    dir = Some(self.dir_word(c));
+                    rule.push(format!("directions[{key:?}]"));
+                }
+                "K_DIRNOUN" => {
+                    // A noun ("side", "end") says more about the relation than the preposition.
+                    mode = self.vocab.direction_nouns.get(&key).copied().unwrap_or(mode);
+                    rule.push(format!("direction_nouns[{key:?}]"));
+                }
+                _ => {}
+            }
+        }
+        let dir = dir.expect("grammar: a direction phrase holds a direction");
+        (dir, mode, rule.join(" + "))
+    }
+}

@@ -1,0 +1,193 @@
+//! The vocabulary half of the rule file, and its translation into pest terminal rules.
+//!
+//! Each class of phrases becomes one atomic rule `K_*` appended to the static structure in
+//! `phrase.pest`. Phrases are tried longest first (PEG choice is ordered, so "next to" must be
+//! tried before "next"), case-insensitively, and must end on a word boundary.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+use crate::ast::{DirMode, SizeOrder};
+use crate::error::GrammarError;
+
+/// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vocabulary {
+    /// Politeness before a command verb: "could you", "please".
+    pub politeness: Vec<String>,
+    /// Command verbs that open a command: "go", "head", "take", "where is".
+    pub verbs: Vec<String>,
+    /// Objects after the verb: "this", "it", "me".
+    pub objects: Vec<String>,
+    /// Particles after the verb: "to", "over", "off", "in".
+    pub particles: Vec<String>,
+    /// Words ignored anywhere in a noun phrase: "please", "thanks".
+    pub fillers: Vec<String>,
+    pub articles: Vec<String>,
+    /// Identity modifiers (the paper's dummy update): "right", "just", "one", "that sits".
+    pub dummies: Vec<String>,
+    /// Relative-clause openers; what follows them attaches to the head: "that", "which".
+    pub clause_openers: Vec<String>,
+    /// Conjunctions linking constraints on one head, and the "and" of "between X and Y".
+    pub conjunctions: Vec<String>,
+    /// Proximity phrases with a spread factor (1.0 = the default Gaussian width).
+    pub proximity: BTreeMap<String, f64>,
+    pub across: Vec<String>,
+    pub between: Vec<String>,
+    pub containment: Vec<String>,
+    /// Direction words with their angle in degrees counter-clockwise from east.
+    pub directions: BTreeMap<String, f64>,
+    /// Prepositions before a direction ("to", "on", "at") and how they relate to the landmark.
+    pub direction_prefixes: BTreeMap<String, DirMode>,
+    /// Nouns after a direction ("side", "end", "corner"); they override the prefix's mode.
+    pub direction_nouns: BTreeMap<String, DirMode>,
+    /// Words joining a direction to its landmark: "of", "from".
+    pub direction_links: Vec<String>,
+    /// One-word directional prepositions with their angle: "above" 90, "below" 270.
+    pub directional_prepositions: BTreeMap<String, f64>,
+    pub sizes: BTreeMap<String, SizeOrder>,
+    /// Longest phrase accepted, in characters.
+    #[serde(default = "default_max_chars")]
+    pub max_phrase_chars: usize,
+}
+
+fn default_max_chars() -> usize {
+    500
+}
+
+/// Lower-case, fold hyphens to spaces and collapse runs of spaces: the key used to look a
+/// matched phrase up in its class.
+pub fn phrase_key(text: &str) -> String {
+    text.to_lowercase()
+        .replace(['-', '\t', '\n', '\r'], " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A class of phrases and the terminal rule it becomes.
+pub(crate) struct Class<'a> {
+    pub rule: &'static str,
+    pub field: &'static str,
+    pub phrases: Vec<&'a str>,
+}
+
+impl Vocabulary {
+    /// The phrase classes in a fixed order, with the RON field each comes from.
+    pub(crate) fn classes(&self) -> Vec<Class<'_>> {
+        fn v(x: &[String]) -> Vec<&str> {
+            x.iter().map(String::as_str).collect()
+        }
+        fn k<T>(x: &BTreeMap<String, T>) -> Vec<&str> {
+            x.keys().map(String::as_str).collect()
+        }
+        vec![
+            Class { rule: "K_POLITE", field: "politeness", phrases: v(&self.politeness) },
+            Class { rule: "K_VERB", field: "verbs", phrases: v(&self.verbs) },
+            Class { rule: "K_OBJECT", field: "objects", phrases: v(&self.objects) },
+            Class { rule: "K_PARTICLE", field: "particles", phrases: v(&self.particles) },
+            Class { rule: "K_FILLER", field: "fillers", phrases: v(&self.fillers) },
+            Class { rule: "K_ARTICLE", field: "articles", phrases: v(&self.articles) },
+            Class { rule: "K_DUMMY", field: "dummies", phrases: v(&self.dummies) },
+            Class { rule: "K_CLAUSE", field: "clause_openers", phrases: v(&self.clause_openers) },
+            Class { rule: "K_AND", field: "conjunctions", phrases: v(&self.conjunctions) },
+            Class { rule: "K_PROX", field: "proximity", phrases: k(&self.proximity) },
+            Class { rule: "K_ACROSS", field: "across", phrases: v(&self.across) },
+            Class { rule: "K_BETWEEN", field: "between", phrases: v(&self.between) },
+            Class { rule: "K_CONTAIN", field: "containment", phrases: v(&self.containment) },
+            Class { rule: "K_DIR", field: "directions", phrases: k(&self.directions) },
+            Class { rule: "K_DIRPREFIX", field: "direction_prefixes", phrases: k(&self.direction_prefixes) },
+            Class { rule: "K_DIRNOUN", field: "direction_nouns", phrases: k(&self.direction_nouns) },
+            Class { rule: "K_LINK", field: "direction_links", phrases: v(&self.direction_links) },
+            Class { rule: "K_DIRPREP", field: "directional_prepositions", phrases: k(&self.directional_prepositions) },
+            Class { rule: "K_SIZE", field: "sizes", phrases: k(&self.sizes) },
+        ]
+    }
+
+    /// Phrases claimed by two classes that can stand in the same position, so one of them can
+    /// never fire there. Returned as `(phrase, field, field)`.
+    pub fn conflicts(&self) -> Vec<(String, &'static str, &'static str)> {
+        // Classes whose members compete for the same slot of the grammar.
+        const SLOTS: &[&[&str]] = &[
+            &["K_ARTICLE", "K_FILLER", "K_SIZE", "K_DIR", "K_DUMMY", "K_AND", "K_CLAUSE"],
+            &["K_BETWEEN", "K_ACROSS", "K_PROX", "K_DIRPREP", "K_CONTAIN", "K_DIRPREFIX"],
+        ];
+        let classes = self.classes();
+        let mut out = Vec::new();
+        for slot in SLOTS {
+            let members: Vec<&Class> = classes.iter().filter(|c| slot.contains(&c.rule)).collect();
+            for (i, a) in members.iter().enumerate() {
+                for b in &members[i + 1..] {
+                    for p in &a.phrases {
+                        let key = phrase_key(p);
+                        if b.phrases.iter().any(|q| phrase_key(q) == key) {
+                            out.push((key, a.field, b.field));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The generated `K_*` rules, one per class, as pest source.
+    pub(crate) fn terminal_rules(&self) -> Result<String, GrammarError> {
+        let mut out = String::new();
+        for class in self.classes() {
+            let mut alts: Vec<Vec<String>> = Vec::new();
+            for phrase in &class.phrases {
+                let key = phrase_key(phrase);
+                if key.is_empty() {
+                    return Err(GrammarError::BadPhrase {
+                        field: class.field,
+                        phrase: phrase.to_string(),
+                        reason: "it is empty".into(),
+                    });
+                }
+                if let Some(c) = key.chars().find(|c| !is_phrase_char(*c)) {
+                    return Err(GrammarError::BadPhrase {
+                        field: class.field,
+                        phrase: phrase.to_string(),
+                        reason: format!("character `{c}` cannot appear in a phrase"),
+                    });
+                }
+                alts.push(key.split(' ').map(str::to_string).collect());
+            }
+            // Longest first: more words, then more characters, then alphabetical for determinism.
+            alts.sort_by(|a, b| {
+                b.len()
+                    .cmp(&a.len())
+                    .then(b.join(" ").len().cmp(&a.join(" ").len()))
+                    .then(a.cmp(b))
+            });
+            alts.dedup();
+            let body = if alts.is_empty() {
+                // An empty class never matches.
+                "!ANY ~ ANY".to_string()
+            } else {
+                let choices: Vec<String> = alts
+                    .iter()
+                    .map(|words| {
+                        let lits: Vec<String> = words.iter().map(|w| format!("^\"{}\"", escape(w))).collect();
+                        format!("({})", lits.join(" ~ SEP ~ "))
+                    })
+                    .collect();
+                format!("({}) ~ !WCHAR", choices.join(" | "))
+            };
+            out.push_str(&format!("{} = @{{ {} }}\n", class.rule, body));
+        }
+        out.push_str("SEP = _{ (\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\")+ }\n");
+        out.push_str("WCHAR = _{ !(\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\" | \",\" | \";\") ~ ANY }\n");
+        Ok(out)
+    }
+}
+
+fn is_phrase_char(c: char) -> bool {
+    c.is_alphanumeric() || matches!(c, ' ' | '\'' | '.' | '&' | '#' | '/')
+}
+
+fn escape(w: &str) -> String {
+    w.replace('\\', "\\\\").replace('"', "\\\"")
+}

@@ -1,0 +1,104 @@
+//! `beliefnav bench`: ground a JSONL query set and report Top-1/Top-5 by number of steps.
+
+use std::collections::BTreeMap;
+use std::io::BufRead;
+use std::path::Path;
+
+use beliefnav_engine::result::Status;
+use beliefnav_engine::Engine;
+use miette::{miette, IntoDiagnostic, Result};
+use serde::Deserialize;
+use serde_json::json;
+
+use crate::Format;
+
+#[derive(Deserialize)]
+struct Query {
+    qid: serde_json::Value,
+    text: String,
+    #[serde(default)]
+    target: Option<String>,
+    #[serde(default)]
+    from: Option<String>,
+}
+
+#[derive(Default)]
+struct Tally {
+    n: usize,
+    top1: usize,
+    top5: usize,
+}
+
+pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
+    let file = std::fs::File::open(path).map_err(|e| miette!(help = "the last argument of `bench` is a JSONL query file", "cannot read `{}`: {e}", path.display()))?;
+    let lines: Vec<String> = std::io::BufReader::new(file).lines().collect::<std::io::Result<_>>().into_diagnostic()?;
+    let bar = indicatif::ProgressBar::new(lines.len() as u64);
+    bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    let started = std::time::Instant::now();
+    let mut by_steps: BTreeMap<usize, Tally> = BTreeMap::new();
+    let mut all = Tally::default();
+    let (mut ambiguous, mut no_match, mut errors) = (0, 0, 0);
+    for (no, line) in lines.iter().enumerate() {
+        if started.elapsed().as_secs_f64() < 1.0 {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        } else if bar.is_hidden() {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+        bar.inc(1);
+        if line.trim().is_empty() {
+            continue;
+        }
+        let q: Query = serde_json::from_str(line).map_err(|e| miette!(help = "each line must be {{\"qid\": ..., \"text\": ...}}", "{}:{}: {e}", path.display(), no + 1))?;
+        let (status, top, steps) = match engine.ground(&q.text) {
+            Ok(mut g) => {
+                if q.from.is_some() {
+                    g.plan = engine.plan(&g, q.from.as_deref(), Default::default()).ok().flatten();
+                }
+                (g.status, g.top, g.steps)
+            }
+            Err(_) => {
+                errors += 1;
+                (Status::NoMatch, Vec::new(), 0)
+            }
+        };
+        match status {
+            Status::Ambiguous => ambiguous += 1,
+            Status::NoMatch => no_match += 1,
+            Status::Ok => {}
+        }
+        let hit1 = q.target.as_ref().is_some_and(|t| top.first().is_some_and(|r| &r.id == t));
+        let hit5 = q.target.as_ref().is_some_and(|t| top.iter().take(5).any(|r| &r.id == t));
+        if q.target.is_some() {
+            for t in [by_steps.entry(steps).or_default(), &mut all] {
+                t.n += 1;
+                t.top1 += hit1 as usize;
+                t.top5 += hit5 as usize;
+            }
+        }
+        if format == Format::Json {
+            let status = serde_json::to_value(status).into_diagnostic()?;
+            let top: Vec<_> = top.iter().take(5).map(|r| json!({"id": r.id, "p": r.p})).collect();
+            println!("{}", json!({"qid": q.qid, "status": status, "top": top, "steps": steps}));
+        }
+    }
+    bar.finish_and_clear();
+    let pct = |a: usize, n: usize| if n == 0 { 0.0 } else { 100.0 * a as f64 / n as f64 };
+    match format {
+        Format::Json => {
+            let groups: BTreeMap<String, _> = by_steps.iter().map(|(k, t)| (k.to_string(), json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}))).collect();
+            println!(
+                "{}",
+                json!({"summary": {"queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
+            );
+        }
+        Format::Text => {
+            println!("{:<8} {:>9} {:>8} {:>8}", "# Steps", "# Queries", "Top1 %", "Top5 %");
+            println!("{:<8} {:>9} {:>8.2} {:>8.2}", "Any", all.n, pct(all.top1, all.n), pct(all.top5, all.n));
+            for (k, t) in &by_steps {
+                println!("{:<8} {:>9} {:>8.2} {:>8.2}", k, t.n, pct(t.top1, t.n), pct(t.top5, t.n));
+            }
+            println!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
+        }
+    }
+    Ok(())
+}
