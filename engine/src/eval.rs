@@ -10,7 +10,7 @@ use beliefnav_grammar::{Command, Constraint, Description, DirMode, DirWord, Noun
 
 use crate::belief::Belief;
 use crate::result::*;
-use crate::spatial::{projection, rank_by, Spatial};
+use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
 use crate::text::words;
 use crate::Engine;
 
@@ -40,7 +40,7 @@ impl<'a> Eval<'a> {
     }
 
     pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
-        self.description(&cmd.destination, None).map(|n| n.b)
+        self.description(&cmd.destination, None, false).0.map(|n| n.b)
     }
 
     fn spatial(&self) -> Spatial<'a> {
@@ -69,15 +69,35 @@ impl<'a> Eval<'a> {
         }
     }
 
-    fn description(&mut self, d: &Description, outer: Option<Node>) -> Option<Node> {
+    /// Evaluates a description. For a landmark (`nested`), constraints that follow a head which
+    /// is already unique on its own ("south of the main hallway between A and B": the hallway
+    /// needs no help) are not applied to it but handed back, to attach to the enclosing head.
+    fn description<'d>(&mut self, d: &'d Description, outer: Option<Node>, nested: bool) -> (Option<Node>, Vec<&'d Constraint>) {
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
+        let float = nested && !d.head.is_empty() && d.constraints.iter().any(|c| !matches!(c.relation, Relation::Region { .. })) && self.unique(&d.head);
+        let mut floated: Vec<&'d Constraint> = Vec::new();
+        let mut pending: Vec<(&'d Constraint, bool)> = Vec::new();
         for c in &d.constraints {
-            self.dummies(&c.dummies, "dummies");
             match &c.relation {
-                Relation::Region { direction } => regions.push((c, direction)),
-                _ => factors.extend(self.relation(c)),
+                Relation::Region { direction } => {
+                    self.dummies(&c.dummies, "dummies");
+                    regions.push((c, direction));
+                }
+                _ if float => floated.push(c),
+                _ => pending.push((c, false)),
             }
+        }
+        while let Some((c, moved)) = pending.pop() {
+            self.dummies(&c.dummies, "dummies");
+            let (node, up) = self.relation(c);
+            if moved {
+                if let Some(t) = self.trace.last_mut() {
+                    t.note.get_or_insert_with(|| "attached to this head: the landmark before it was already unique".into());
+                }
+            }
+            factors.extend(node);
+            pending.extend(up.into_iter().map(|c| (c, true)));
         }
         let prior = match factors.len() {
             0 => None,
@@ -93,31 +113,45 @@ impl<'a> Eval<'a> {
             }
         };
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        let mut node = if !d.head.is_empty() || !regions.is_empty() { self.precise(&d.head, &regions, prior) } else { prior };
+        let mut node = if !d.head.is_empty() || !regions.is_empty() { self.precise(&d.head, &regions, prior, true) } else { prior };
         for a in &d.appositions {
-            node = self.description(a, node.clone()).or(node);
+            let (n, up) = self.description(a, node.clone(), false);
+            debug_assert!(up.is_empty(), "top-level descriptions float nothing");
+            node = n.or(node);
         }
-        node
+        (node, floated)
     }
 
-    fn relation(&mut self, c: &Constraint) -> Option<Node> {
+    /// Whether a head alone already picks one area with confidence.
+    fn unique(&mut self, np: &NounPhrase) -> bool {
+        let threshold = self.e.rules.file.result.unique_landmark;
+        self.precise(np, &[], None, false).is_some_and(|n| n.b.max() >= threshold)
+    }
+
+    fn relation<'d>(&mut self, c: &'d Constraint) -> (Option<Node>, Vec<&'d Constraint>) {
         let sp = self.spatial();
-        let (kind, landmarks): (StepKind, Vec<&Description>) = match &c.relation {
+        let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
             Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
-            Relation::Region { .. } => return None,
+            Relation::Region { .. } => return (None, vec![]),
         };
-        let nodes: Vec<Option<Node>> = landmarks.iter().map(|l| self.description(l, None)).collect();
+        let mut floated = Vec::new();
+        let mut nodes: Vec<Option<Node>> = Vec::new();
+        for l in landmarks {
+            let (n, up) = self.description(l, None, true);
+            nodes.push(n);
+            floated.extend(up);
+        }
         let inputs: Vec<usize> = nodes.iter().flatten().map(|n| n.step).collect();
         let mut kind = kind;
         if nodes.iter().any(|n| n.as_ref().is_none_or(|n| !n.b.informative)) {
             let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
             let note = Some("its landmark matched nothing on the map: constraint ignored".to_string());
             self.push(chain, inputs, None, StepInfo { words: vec![], unmatched: vec![], note });
-            return None;
+            return (None, floated);
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let b = match &c.relation {
@@ -143,11 +177,11 @@ impl<'a> Eval<'a> {
         let note = b.is_none().then(|| "no area stands in this relation to its landmark: constraint ignored".to_string());
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo { words: vec![], unmatched: vec![], note });
-        b.map(|b| Node { b, step })
+        (b.map(|b| Node { b, step }), floated)
     }
 
     /// Paper Eq. 7: w(i) = gamma(i) * attention(i) * prior(i), normalised.
-    fn precise(&mut self, np: &NounPhrase, regions: &[(&Constraint, &DirWord)], prior: Option<Node>) -> Option<Node> {
+    fn precise(&mut self, np: &NounPhrase, regions: &[(&Constraint, &DirWord)], prior: Option<Node>, record: bool) -> Option<Node> {
         let e = self.e;
         let n = e.map.len();
         let m = &e.rules.file.matching;
@@ -209,13 +243,15 @@ impl<'a> Eval<'a> {
         let mut ranked = false;
         for d in dirs {
             let v = e.map.direction(d.angle);
-            rank_by(&mut w, |j| projection(&e.map, j, &v), u.beta, u.candidate_fraction);
+            rank_by(&mut w, |j| projection(&e.map, j, &v), u.beta, u.candidate_fraction, Some(&e.map));
             rules.push(format!("directions[{:?}]", d.token.text));
             ranked = true;
         }
         for s in &np.sizes {
+            // Sizes are already scale-free: rank by (size / best size)^size_beta among the
+            // candidates, so near-equal areas stay near-equal instead of being stretched to [0, 1].
             let sign = if s.order == SizeOrder::Larger { 1.0 } else { -1.0 };
-            rank_by(&mut w, |j| sign * e.map.areas[j].size.ln(), u.size_beta, u.candidate_fraction);
+            rank_by_ratio(&mut w, |j| sign * e.map.areas[j].size.ln(), u.size_beta, u.candidate_fraction);
             rules.push(format!("sizes[{:?}]", s.token.text));
             ranked = true;
         }
@@ -233,6 +269,9 @@ impl<'a> Eval<'a> {
             b.informative = informative;
             b
         });
+        if !record {
+            return b.filter(|b| b.informative).map(|b| Node { b, step: usize::MAX });
+        }
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
         let step = self.push(chain, inputs, b.as_ref(), info);
         match b {

@@ -62,6 +62,7 @@ pub struct UpdateParams {
 pub struct ResultParams {
     pub top_k: usize,
     pub ambiguity_ratio: f64,
+    pub unique_landmark: f64,
 }
 
 /// Map-building parameters that belong to the rules (they are the same for every map).
@@ -165,6 +166,7 @@ impl RuleFile {
             ("updates.support_cutoff", u.support_cutoff),
             ("updates.candidate_fraction", u.candidate_fraction),
             ("result.ambiguity_ratio", self.result.ambiguity_ratio),
+            ("result.unique_landmark", self.result.unique_landmark),
         ];
         for (name, value) in fractions {
             if !(value.is_finite() && (0.0..=1.0).contains(&value)) {

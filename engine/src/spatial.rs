@@ -52,7 +52,7 @@ impl Spatial<'_> {
         let mut out = vec![0.0; self.map.len()];
         for (i, li) in self.support(landmark) {
             let sigma = self.sigma(i, spread);
-            let radius = 3.0 * sigma;
+            let radius = 4.0 * sigma;
             for j in self.map.around(i, radius) {
                 if j == i {
                     continue;
@@ -84,7 +84,7 @@ impl Spatial<'_> {
         let mut out = vec![0.0; self.map.len()];
         for (i, li) in self.support(landmark) {
             let sigma = self.sigma(i, self.p.directional_spread);
-            let radius = 3.0 * sigma;
+            let radius = 4.0 * sigma;
             for j in self.map.around(i, radius) {
                 if j == i {
                     continue;
@@ -124,7 +124,7 @@ impl Spatial<'_> {
                 base[i] += li;
             }
         }
-        rank_by(&mut base, |j| self.map.areas[j].centroid.coords.dot(&e), self.p.inside_beta, 0.0);
+        rank_by(&mut base, |j| self.map.areas[j].centroid.coords.dot(&e), self.p.inside_beta, 0.0, None);
         Belief::from_weights(base)
     }
 
@@ -228,16 +228,12 @@ impl Spatial<'_> {
 /// gamma = exp(beta (t - 1)), with t the score normalised over the current candidates (areas
 /// within `fraction` of the best weight; 0 means every area with weight). Normalising over the
 /// candidates is what makes "the north exit" the northernmost *exit* whatever the map's size.
-pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction: f64) {
-    let top = w.iter().copied().fold(0.0, f64::max);
-    if top <= 0.0 {
-        return;
-    }
-    let cands: Vec<usize> = (0..w.len()).filter(|&j| w[j] > 0.0 && w[j] >= fraction * top).collect();
-    let scores: Vec<(usize, f64)> = cands.iter().map(|&j| (j, score(j))).collect();
-    let lo = scores.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
-    let hi = scores.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max);
-    let range = hi - lo;
+/// With `map`, the normalising range is at least the candidates' mean width, so two rooms of
+/// one row a few centimetres apart are not stretched into "north" and "south".
+pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction: f64, map: Option<&Map>) {
+    let Some((cands, lo, hi)) = candidates(w, &score, fraction) else { return };
+    let width = map.map(|m| cands.iter().map(|&j| m.areas[j].size.sqrt()).sum::<f64>() / cands.len() as f64).unwrap_or(0.0);
+    let range = (hi - lo).max(width);
     if !(range > 1e-9) {
         return;
     }
@@ -247,6 +243,29 @@ pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction:
             *x *= (beta * (t - 1.0)).exp();
         }
     }
+}
+
+/// Multiplies `w` by exp(beta (score - best score)) over the candidates: for log-sizes this is
+/// (size / best size)^beta.
+pub fn rank_by_ratio(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction: f64) {
+    let Some((_, _, hi)) = candidates(w, &score, fraction) else { return };
+    for (j, x) in w.iter_mut().enumerate() {
+        if *x > 0.0 {
+            *x *= (beta * (score(j) - hi).min(0.0)).exp();
+        }
+    }
+}
+
+/// The candidates (weight within `fraction` of the best) and the range of their scores.
+fn candidates(w: &[f64], score: &impl Fn(usize) -> f64, fraction: f64) -> Option<(Vec<usize>, f64, f64)> {
+    let top = w.iter().copied().fold(0.0, f64::max);
+    if top <= 0.0 {
+        return None;
+    }
+    let cands: Vec<usize> = (0..w.len()).filter(|&j| w[j] > 0.0 && w[j] >= fraction * top).collect();
+    let lo = cands.iter().map(|&j| score(j)).fold(f64::INFINITY, f64::min);
+    let hi = cands.iter().map(|&j| score(j)).fold(f64::NEG_INFINITY, f64::max);
+    Some((cands, lo, hi))
 }
 
 /// Centroid projection helper for adjective ranking.

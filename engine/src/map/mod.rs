@@ -5,7 +5,9 @@
 //! never recompute it and every format behaves the same afterwards.
 
 pub mod error;
+pub mod geojson;
 pub mod geometry;
+pub mod project;
 pub mod raw;
 
 use std::collections::HashMap;
@@ -331,6 +333,7 @@ pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     match ext.as_str() {
         "ron" => load_ron(path),
+        "geojson" | "json" => geojson::load_geojson(path),
         _ => Err(MapError::Format { path: path.display().to_string() }),
     }
 }
