@@ -42,6 +42,9 @@ enum Cmd {
         /// Map file: .ron, .geojson/.json, .osm, or an IMDF folder
         #[arg(long)]
         map: PathBuf,
+        /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME" (default: all levels)
+        #[arg(long)]
+        level: Option<String>,
         /// Area id to plan from (default: the map's start area)
         #[arg(long)]
         from: Option<String>,
@@ -66,6 +69,9 @@ enum Cmd {
         rules: PathBuf,
         #[arg(long)]
         map: PathBuf,
+        /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME"
+        #[arg(long)]
+        level: Option<String>,
         /// JSONL: {"qid": ..., "text": ..., "target": optional id, "from": optional id}
         queries: PathBuf,
         #[arg(long, value_enum, default_value = "text")]
@@ -73,17 +79,17 @@ enum Cmd {
     },
 }
 
-fn engine(rules: &PathBuf, map: &PathBuf) -> Result<Engine> {
+fn engine(rules: &PathBuf, map: &PathBuf, level: Option<&str>) -> Result<Engine> {
     let rules = Rules::load(rules)?;
-    let map = Map::load(map, &rules.file.map)?;
+    let map = Map::load_level(map, level, &rules.file.map)?;
     Ok(Engine::new(map, rules))
 }
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Cmd::Eval { rules, phrase, map, from, top, format, planner } => {
-            let mut engine = engine(&rules, &map)?;
+        Cmd::Eval { rules, phrase, map, level, from, top, format, planner } => {
+            let mut engine = engine(&rules, &map, level.as_deref())?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
@@ -106,8 +112,8 @@ fn main() -> Result<()> {
                 Format::Text => print!("{}", render::command(&cmd)),
             }
         }
-        Cmd::Bench { rules, map, queries, format } => {
-            let engine = engine(&rules, &map)?;
+        Cmd::Bench { rules, map, level, queries, format } => {
+            let engine = engine(&rules, &map, level.as_deref())?;
             bench::run(&engine, &queries, format)?;
         }
     }

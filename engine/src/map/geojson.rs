@@ -8,7 +8,7 @@
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-use miette::{NamedSource, SourceSpan};
+use miette::NamedSource;
 use serde::Deserialize;
 use serde_json::{Map as JsonMap, Value};
 
@@ -75,26 +75,19 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
         let props = match feature.get("properties") {
             None | Some(Value::Null) => &empty,
             Some(Value::Object(map)) => map,
-            Some(other) => return Err(MapError::invalid(
-                format!(
-                    "{what}: `properties` must be an object, found {}",
-                    found(other)
-                ),
-                Some(
-                    "write the area fields as `\"properties\": {\"id\": ..., \"category\": ...}`"
-                        .into(),
-                ),
-            )),
+            Some(other) => {
+                let found = found(other);
+                let help = "write `\"properties\": {\"id\": ..., \"category\": ...}`";
+                let message = format!("{what}: `properties` must be an object, found {found}");
+                return Err(MapError::invalid(message, Some(help.into())));
+            }
         };
         let id = match prop_string(props, "id", &what)? {
             Some(id) => id,
             None => feature.get("id").and_then(scalar_text).ok_or_else(|| {
                 MapError::invalid(
                     format!("{what} has no `id` property"),
-                    Some(
-                        "give every area feature a unique `properties.id`, e.g. its room number"
-                            .into(),
-                    ),
+                    Some("give every area a unique `properties.id`, e.g. its room number".into()),
                 )
             })?,
         };
@@ -108,10 +101,7 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
         let category = prop_string(props, "category", &what)?.ok_or_else(|| {
             MapError::invalid(
                 format!("{what} has no `category` property"),
-                Some(
-                    "set `properties.category` to room, area, corridor, exit, stairs, elevator..."
-                        .into(),
-                ),
+                Some("set `properties.category`: room, area, corridor, exit, stairs...".into()),
             )
         })?;
         let mut area = RawArea::new(id, category, Vec::new());
@@ -210,23 +200,26 @@ pub(crate) fn parse_json(text: &str, path: &str) -> Result<Value, MapError> {
         format: "GeoJSON",
         message: e.to_string(),
         src: NamedSource::new(path, text.to_string()),
-        span: line_col_offset(text, e.line(), e.column()).map(|at| SourceSpan::from((at, 0))),
+        span: line_col_offset(text, e.line(), e.column(), false).map(|at| (at, 0).into()),
         help: Some("fix the JSON syntax at the marked position".into()),
     })
 }
 
-/// Byte offset of a 1-based line and column, as serde_json and ron report them.
-pub(crate) fn line_col_offset(text: &str, line: usize, col: usize) -> Option<usize> {
-    let line_start: usize = text
-        .split_inclusive('\n')
-        .take(line.checked_sub(1)?)
-        .map(str::len)
-        .sum();
-    let mut at = (line_start + col.saturating_sub(1)).min(text.len());
-    while !text.is_char_boundary(at) {
+/// Byte offset of a 1-based line and column; serde_json counts columns in bytes (`chars` false),
+/// ron and roxmltree in characters.
+pub(crate) fn line_col_offset(text: &str, line: usize, col: usize, chars: bool) -> Option<usize> {
+    let lines = text.split_inclusive('\n').take(line.checked_sub(1)?);
+    let start: usize = lines.map(str::len).sum();
+    let rest = text.get(start..)?;
+    let skip = col.saturating_sub(1);
+    let mut at = match chars {
+        true => rest.char_indices().nth(skip).map_or(rest.len(), |(i, _)| i),
+        false => skip.min(rest.len()),
+    };
+    while !rest.is_char_boundary(at) {
         at -= 1;
     }
-    Some(at)
+    Some(start + at)
 }
 
 /// The features of a FeatureCollection (a lone Feature counts as a collection of one).
@@ -239,10 +232,7 @@ pub(crate) fn feature_list<'a>(doc: &'a Value, path: &str) -> Result<&'a [Value]
                 "`{path}` is not a GeoJSON FeatureCollection (its `type` is {})",
                 ty.map_or("missing".to_string(), |t| format!("`{t}`"))
             ),
-            Some(
-                "write `{\"type\": \"FeatureCollection\", \"features\": [...]}` at the top level"
-                    .into(),
-            ),
+            Some("write `{\"type\": \"FeatureCollection\", \"features\": [...]}`".into()),
         )),
     }
 }
@@ -592,5 +582,15 @@ mod tests {
             }
             other => panic!("expected a syntax error, got {other:?}"),
         }
+        assert_eq!(
+            line_col_offset("é\nxé!", 2, 3, true),
+            Some(6),
+            "ron counts characters"
+        );
+        assert_eq!(
+            line_col_offset("é\nxé!", 2, 4, false),
+            Some(6),
+            "serde_json counts bytes"
+        );
     }
 }

@@ -7,6 +7,8 @@
 pub mod error;
 pub mod geojson;
 pub mod geometry;
+pub mod imdf;
+pub mod osm;
 pub mod project;
 pub mod raw;
 
@@ -82,7 +84,12 @@ pub struct Map {
 impl Map {
     /// Reads a map by extension: `.ron`, `.geojson`/`.json`, `.osm`, or an IMDF folder.
     pub fn load(path: &Path, params: &MapParams) -> Result<Map, MapError> {
-        let raw = load_raw(path)?;
+        Map::load_level(path, None, params)
+    }
+
+    /// Like [`Map::load`]; `level` selects one level of an IMDF venue ("BUILDING:LEVEL").
+    pub fn load_level(path: &Path, level: Option<&str>, params: &MapParams) -> Result<Map, MapError> {
+        let raw = load_raw_level(path, level)?;
         Map::from_raw(raw, params)
     }
 
@@ -330,10 +337,20 @@ fn build_area(a: RawArea) -> Result<Area, MapError> {
 
 /// Reads any supported map file into its raw form.
 pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
+    load_raw_level(path, None)
+}
+
+/// Reads any supported map; `level` only applies to IMDF folders.
+pub fn load_raw_level(path: &Path, level: Option<&str>) -> Result<RawMap, MapError> {
+    if path.is_dir() {
+        let opts = imdf::ImdfOptions { level: level.map(str::to_string), ..Default::default() };
+        return imdf::load_imdf(path, &opts);
+    }
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     match ext.as_str() {
         "ron" => load_ron(path),
         "geojson" | "json" => geojson::load_geojson(path),
+        "osm" => osm::load_osm(path),
         _ => Err(MapError::Format { path: path.display().to_string() }),
     }
 }
