@@ -270,7 +270,8 @@ impl<'a> Builder<'a> {
             "between" => {
                 let key = phrase_key(parts[0].as_str());
                 let first = lm.next().expect("landmark");
-                let second = lm.next().expect("landmark");
+                // One plural landmark ("between the stairs"): pairs are drawn from it alone.
+                let second = lm.next().unwrap_or_else(|| first.clone());
                 (Relation::Between { first, second }, format!("between[{key:?}]"))
             }
             "prep_directional" => {

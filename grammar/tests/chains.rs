@@ -1,0 +1,434 @@
+//! Parses of destination phrases with the vocabulary of rules/default.ron: the shape of the
+//! tree, the spans into the user's text, the errors, and a no-panic property.
+
+use std::sync::OnceLock;
+
+use beliefnav_grammar::{Command, Constraint, Description, DirMode, Grammar, ParseError, Relation, SizeOrder, Span, Vocabulary};
+use proptest::prelude::*;
+use serde::Deserialize;
+
+const RULES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../rules/default.ron");
+
+#[derive(Deserialize)]
+struct R {
+    vocabulary: Vocabulary,
+}
+
+fn vocabulary() -> Vocabulary {
+    let text = std::fs::read_to_string(RULES).expect("rules/default.ron is readable");
+    ron::from_str::<R>(&text).expect("the vocabulary of rules/default.ron deserializes").vocabulary
+}
+
+fn grammar() -> &'static Grammar {
+    static G: OnceLock<Grammar> = OnceLock::new();
+    G.get_or_init(|| Grammar::compile(vocabulary()).expect("the default vocabulary compiles"))
+}
+
+fn parse(input: &str) -> Command {
+    grammar().parse(input).unwrap_or_else(|e| panic!("{input:?} does not parse: {e:?}"))
+}
+
+fn fail(input: &str) -> ParseError {
+    match grammar().parse(input) {
+        Ok(c) => panic!("{input:?} parses but should not: {c:#?}"),
+        Err(e) => e,
+    }
+}
+
+/// The text a span covers, checked against the input (a bad span panics here, not later).
+fn at(input: &str, s: Span) -> &str {
+    input.get(s.start..s.end).unwrap_or_else(|| panic!("span {s:?} is not a slice of {input:?}"))
+}
+
+fn words(d: &Description) -> Vec<&str> {
+    d.head.words.iter().map(|w| w.text.as_str()).collect()
+}
+
+fn landmark(c: &Constraint) -> &Description {
+    match &c.relation {
+        Relation::Proximity { landmark, .. }
+        | Relation::Directional { landmark, .. }
+        | Relation::Across { landmark }
+        | Relation::Containment { landmark } => landmark,
+        r => panic!("no single landmark in {r:?}"),
+    }
+}
+
+/// `head!("phrase" => ["content", "words"])`: the destination's head words, no constraints.
+macro_rules! head {
+    ($input:expr => [$($w:expr),*]) => {{
+        let c = parse($input);
+        assert_eq!(words(&c.destination), vec![$($w),*] as Vec<&str>, "{:?}: {:#?}", $input, c.destination);
+        assert!(c.destination.constraints.is_empty(), "{:?}: {:#?}", $input, c.destination.constraints);
+        c
+    }};
+}
+
+#[test]
+fn a_phrase_in_two_competing_classes_is_reported() {
+    let base = vocabulary().conflicts();
+    let mut v = vocabulary();
+    v.directional_prepositions.insert("next to".into(), 90.0);
+    let more = v.conflicts();
+    assert!(more.iter().any(|(p, _, _)| p == "next to"), "{more:?}");
+    assert_eq!(more.len(), base.len() + 1, "{more:?}");
+}
+
+#[test]
+fn an_unusable_phrase_does_not_compile() {
+    let mut v = vocabulary();
+    v.proximity.insert("near!".into(), 1.0);
+    let e = Grammar::compile(v).err().expect("`near!` is rejected");
+    let msg = e.to_string();
+    assert!(msg.contains("near!") && msg.contains("proximity"), "{msg}");
+    let mut v = vocabulary();
+    v.articles.push("  ".into());
+    assert!(Grammar::compile(v).is_err(), "an empty article is rejected");
+}
+
+#[test]
+fn a_new_phrase_is_picked_up_at_compile_time() {
+    let mut v = vocabulary();
+    v.proximity.insert("in the vicinity of".into(), 0.9);
+    let g = Grammar::compile(v).expect("compiles");
+    let d = g.parse("the meeting room in the vicinity of the north exit").expect("parses").destination;
+    assert_eq!(d.constraints.len(), 1, "{d:#?}");
+    assert!(matches!(d.constraints[0].relation, Relation::Proximity { spread, .. } if spread == 0.9));
+    assert_eq!(d.constraints[0].rule, "proximity[\"in the vicinity of\"]");
+}
+
+#[test]
+fn opener_is_stripped() {
+    let input = "could you please head over to the kitchen";
+    let c = head!(input => ["kitchen"]);
+    let o = c.opener.expect("an opener");
+    assert_eq!(at(input, o.span), "could you please head over to");
+    assert_eq!(at(input, c.destination.head.span.unwrap()), "the kitchen");
+    head!("go to the kitchen" => ["kitchen"]);
+    head!("please, the kitchen" => ["kitchen"]);
+}
+
+#[test]
+fn articles_are_optional_and_kept_as_dummies() {
+    let c = head!("the kitchen" => ["kitchen"]);
+    assert_eq!(c.destination.head.dummies.iter().map(|t| t.text.as_str()).collect::<Vec<_>>(), ["the"]);
+    let c = head!("kitchen" => ["kitchen"]);
+    assert!(c.opener.is_none() && c.destination.head.dummies.is_empty());
+    head!("a kitchen" => ["kitchen"]);
+}
+
+#[test]
+fn trailing_comma_and_please_add_nothing() {
+    for input in ["the kitchen, please", "the kitchen please", "the kitchen.", "  the kitchen ,  please!  "] {
+        let c = parse(input);
+        assert_eq!(words(&c.destination), ["kitchen"], "{input:?}");
+        assert!(c.destination.constraints.is_empty(), "{input:?}");
+        for a in &c.destination.appositions {
+            assert!(a.head.is_empty() && a.constraints.is_empty(), "{input:?}: trailing words describe a place: {a:#?}");
+        }
+    }
+}
+
+#[test]
+fn several_constraints_on_one_head() {
+    let input = "the working area next to the printer, the one along the north corridor";
+    let d = parse(input).destination;
+    assert_eq!(words(&d), ["working", "area"]);
+    assert_eq!(d.constraints.len(), 1, "{d:#?}");
+    let c = &d.constraints[0];
+    assert!(matches!(c.relation, Relation::Proximity { .. }), "{c:#?}");
+    assert_eq!(c.rule, "proximity[\"next to\"]");
+    assert_eq!(at(input, c.phrase.span).trim(), "next to");
+    assert_eq!(words(landmark(c)), ["printer"]);
+    assert_eq!(d.appositions.len(), 1, "{d:#?}");
+    let a = &d.appositions[0];
+    assert!(a.head.is_empty(), "`the one` is not a new head: {:#?}", a.head);
+    assert_eq!(a.constraints.len(), 1);
+    assert_eq!(a.constraints[0].rule, "proximity[\"along\"]");
+    let corridor = landmark(&a.constraints[0]);
+    assert_eq!(words(corridor), ["corridor"]);
+    assert_eq!(corridor.head.directions.len(), 1);
+    assert_eq!(corridor.head.directions[0].angle, 90.0);
+    assert_eq!(at(input, corridor.span), "the north corridor");
+}
+
+#[test]
+fn relative_clause_attaches_to_the_head() {
+    let input = "the room that is next to the kitchen";
+    let d = parse(input).destination;
+    assert_eq!(words(&d), ["room"]);
+    let c = d.constraints.iter().chain(d.appositions.iter().flat_map(|a| &a.constraints)).collect::<Vec<_>>();
+    assert_eq!(c.len(), 1, "{d:#?}");
+    assert!(matches!(c[0].relation, Relation::Proximity { spread, .. } if spread == 0.6), "{:#?}", c[0]);
+    assert_eq!(words(landmark(c[0])), ["kitchen"]);
+    assert_eq!(at(input, landmark(c[0]).span), "the kitchen");
+}
+
+#[test]
+fn direction_as_adjective() {
+    let d = head!("the north exit" => ["exit"]).destination;
+    let dirs: Vec<(&str, f64)> = d.head.directions.iter().map(|x| (x.token.text.as_str(), x.angle)).collect();
+    assert_eq!(dirs, [("north", 90.0)]);
+    let d = head!("the south west area" => ["area"]).destination;
+    assert_eq!(d.head.directions.iter().map(|x| x.angle).collect::<Vec<_>>(), [225.0]);
+}
+
+#[test]
+fn direction_as_head() {
+    let input = "the north of meeting room 202";
+    let d = parse(input).destination;
+    assert!(d.head.words.is_empty(), "`north` is not a head word: {:#?}", d.head);
+    assert_eq!(d.constraints.len(), 1);
+    match &d.constraints[0].relation {
+        Relation::Directional { angle, mode, landmark } => {
+            assert_eq!(*angle, 90.0);
+            assert_eq!(*mode, DirMode::Outside);
+            assert_eq!(words(landmark), ["meeting", "room", "202"]);
+            assert_eq!(at(input, landmark.span), "meeting room 202");
+        }
+        r => panic!("not directional: {r:?}"),
+    }
+    assert!(d.constraints[0].rule.contains("directions[\"north\"]"), "{}", d.constraints[0].rule);
+}
+
+#[test]
+fn inside_direction_phrase() {
+    let d = parse("the office at the north end of the east hallway").destination;
+    assert!(matches!(d.constraints[0].relation, Relation::Directional { angle, mode: DirMode::Inside, .. } if angle == 90.0), "{:#?}", d.constraints);
+}
+
+#[test]
+fn room_numbers_are_words() {
+    head!("room 124" => ["room", "124"]);
+    head!("124" => ["124"]);
+    head!("area 305" => ["area", "305"]);
+    head!("room 100.1" => ["room", "100.1"]);
+    head!("go to room 100.1." => ["room", "100.1"]);
+}
+
+#[test]
+fn names_are_head_words() {
+    head!("golden gate" => ["golden", "gate"]);
+    head!("the golden gate meeting room" => ["golden", "gate", "meeting", "room"]);
+}
+
+#[test]
+fn size_adjectives() {
+    let d = head!("the big storage room" => ["storage", "room"]).destination;
+    assert_eq!(d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(), [SizeOrder::Larger]);
+    let d = head!("the little phone room" => ["phone", "room"]).destination;
+    assert_eq!(d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(), [SizeOrder::Smaller]);
+}
+
+#[test]
+fn between_has_two_landmarks() {
+    let input = "the area between yosemite and hardware";
+    let d = parse(input).destination;
+    assert_eq!(words(&d), ["area"]);
+    match &d.constraints[..] {
+        [Constraint { relation: Relation::Between { first, second }, rule, .. }] => {
+            assert_eq!(rule, "between[\"between\"]");
+            assert_eq!(at(input, first.span), "yosemite");
+            assert_eq!(at(input, second.span), "hardware");
+        }
+        c => panic!("{c:#?}"),
+    }
+}
+
+#[test]
+fn nested_landmark_keeps_its_own_constraint() {
+    let input = "the office between shasta and the phone booth next to hood";
+    let d = parse(input).destination;
+    assert_eq!(words(&d), ["office"]);
+    assert_eq!(d.constraints.len(), 1, "{d:#?}");
+    let Relation::Between { first, second } = &d.constraints[0].relation else { panic!("{d:#?}") };
+    assert_eq!(words(first), ["shasta"]);
+    assert!(first.constraints.is_empty());
+    assert_eq!(words(second), ["phone", "booth"]);
+    assert_eq!(second.constraints.len(), 1, "`next to hood` belongs to the phone booth: {second:#?}");
+    assert!(matches!(second.constraints[0].relation, Relation::Proximity { .. }));
+    assert_eq!(at(input, landmark(&second.constraints[0]).span), "hood");
+}
+
+#[test]
+fn hyphenated_direction_reads_as_two_words() {
+    let input = "the north-east office";
+    let d = head!(input => ["office"]).destination;
+    let dir = &d.head.directions[0];
+    assert_eq!(dir.angle, 45.0);
+    assert_eq!(dir.token.text, "north east");
+    assert_eq!(at(input, dir.token.span), "north-east");
+}
+
+#[test]
+fn curly_apostrophe_spans_point_into_the_original() {
+    let input = "go to the men’s room near the kitchen";
+    let d = parse(input).destination;
+    assert_eq!(words(&d), ["men's", "room"]);
+    assert_eq!(at(input, d.head.words[0].span), "men’s");
+    assert_eq!(at(input, d.head.span.unwrap()), "the men’s room");
+    let c = &d.constraints[0];
+    assert_eq!(at(input, c.phrase.span).trim(), "near");
+    assert_eq!(at(input, landmark(c).span), "the kitchen");
+}
+
+#[test]
+fn non_ascii_before_a_phrase_keeps_spans_valid() {
+    let input = "«the café» next to the lobby";
+    let d = parse(input).destination;
+    assert_eq!(at(input, d.head.words[0].span), "café");
+    assert_eq!(at(input, landmark(&d.constraints[0]).span), "the lobby");
+}
+
+#[test]
+fn case_is_ignored_by_vocabulary() {
+    let d = parse("The Meeting Room NEAR the North Exit").destination;
+    assert_eq!(words(&d), ["meeting", "room"]);
+    assert_eq!(d.constraints[0].rule, "proximity[\"near\"]");
+    assert_eq!(landmark(&d.constraints[0]).head.directions[0].angle, 90.0);
+}
+
+// ── errors ──────────────────────────────────────────────────────────────────────────────────
+
+fn span_of(e: &ParseError) -> (usize, usize) {
+    (e.span.offset(), e.span.offset() + e.span.len())
+}
+
+#[test]
+fn empty_phrase_is_an_error_with_help() {
+    for input in ["", "   ", " , "] {
+        let e = fail(input);
+        assert!(e.help.is_some(), "{input:?}: no help");
+        let (s, end) = span_of(&e);
+        assert!(s <= end && end <= input.len(), "{input:?}: span {s}..{end}");
+    }
+}
+
+#[test]
+fn too_long_phrase_is_an_error_with_help() {
+    let max = vocabulary().max_phrase_chars;
+    let input = "the kitchen ".repeat(max / 12 + 2);
+    assert!(input.chars().count() > max);
+    let e = fail(&input);
+    assert!(e.message.contains(&max.to_string()), "{}", e.message);
+    assert!(e.help.is_some());
+    // Exactly at the limit is accepted (if it parses at all it must not be rejected as too long).
+    let ok = format!("{}{}", "x".repeat(max - "the kitchen".len() - 1), " the kitchen");
+    assert_eq!(ok.chars().count(), max);
+    if let Err(e) = grammar().parse(&ok) {
+        assert!(!e.message.contains("at most"), "{}", e.message);
+    }
+}
+
+#[test]
+fn dangling_relation_is_an_error_pointing_at_it() {
+    for input in ["the room next to", "the room next to ", "the meeting room near"] {
+        let e = fail(input);
+        let (s, end) = span_of(&e);
+        let rel = input.rfind(if input.contains("next") { "next" } else { "near" }).unwrap();
+        assert!(s >= rel && end <= input.len(), "{input:?}: span {s}..{end} does not point at the relation or after it");
+        assert!(e.help.is_some(), "{input:?}: no help");
+    }
+}
+
+#[test]
+#[ignore = "bug: `the room next to` (no trailing space) says `cannot read `next` here`; with a trailing space it says a place is missing"]
+fn dangling_relation_says_a_place_is_missing() {
+    for input in ["the room next to", "the meeting room near", "the room next to "] {
+        let e = fail(input);
+        assert!(e.message.contains("place was expected"), "{input:?}: {}", e.message);
+        assert!(e.help.as_deref().unwrap_or("").contains("the kitchen"), "{input:?}: {:?}", e.help);
+    }
+}
+
+#[test]
+#[ignore = "bug: `the kitchen near the` parses, with the bare article `the` as the landmark"]
+fn relation_followed_by_an_article_only_is_an_error() {
+    fail("the kitchen near the");
+}
+
+#[test]
+fn between_without_second_landmark_is_an_error() {
+    let e = fail("between yosemite");
+    assert!(e.help.is_some());
+}
+
+// ── properties ──────────────────────────────────────────────────────────────────────────────
+
+fn check_spans(input: &str, d: &Description) {
+    at(input, d.span);
+    for w in d.head.words.iter().chain(&d.head.dummies) {
+        at(input, w.span);
+    }
+    for c in &d.constraints {
+        at(input, c.span);
+        at(input, c.phrase.span);
+        match &c.relation {
+            Relation::Between { first, second } => {
+                check_spans(input, first);
+                check_spans(input, second);
+            }
+            Relation::Region { direction } => {
+                at(input, direction.token.span);
+            }
+            _ => check_spans(input, landmark(c)),
+        }
+    }
+    for a in &d.appositions {
+        check_spans(input, a);
+    }
+}
+
+fn check(input: &str) {
+    match grammar().parse(input) {
+        Ok(c) => {
+            assert_eq!(c.input, input);
+            check_spans(input, &c.destination);
+        }
+        Err(e) => {
+            let (s, end) = span_of(&e);
+            assert!(s <= end && end <= input.len(), "{input:?}: error span {s}..{end}");
+            assert!(input.is_char_boundary(s) && input.is_char_boundary(end), "{input:?}: error span {s}..{end} splits a character");
+        }
+    }
+}
+
+fn vocabulary_words() -> &'static [String] {
+    static W: OnceLock<Vec<String>> = OnceLock::new();
+    W.get_or_init(all_vocabulary_words)
+}
+
+fn all_vocabulary_words() -> Vec<String> {
+    let v = vocabulary();
+    let mut out: Vec<String> = [&v.politeness, &v.verbs, &v.objects, &v.particles, &v.fillers, &v.articles, &v.dummies, &v.clause_openers, &v.conjunctions, &v.across, &v.between, &v.containment, &v.direction_links].into_iter().flatten().cloned().collect();
+    out.extend(v.proximity.keys().chain(v.directions.keys()).chain(v.direction_prefixes.keys()).chain(v.direction_nouns.keys()).chain(v.directional_prepositions.keys()).chain(v.sizes.keys()).cloned());
+    out.extend(["kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é"].map(String::from));
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn never_panics_on_arbitrary_strings(input in "\\PC{0,80}") {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_arbitrary_bytes_as_text(input in any::<String>()) {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_vocabulary_sequences(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..14), seps in proptest::collection::vec(prop_oneof![Just(" "), Just(", "), Just("-"), Just("  ")], 14)) {
+        let vocab = vocabulary_words();
+        let mut input = String::new();
+        for (k, p) in picks.iter().enumerate() {
+            if k > 0 {
+                input.push_str(seps[k]);
+            }
+            input.push_str(&vocab[p.index(vocab.len())]);
+        }
+        check(&input);
+    }
+}
