@@ -142,8 +142,8 @@ impl Spatial<'_> {
 
     /// "Between X and Y": for each pair of support areas, a band along the segment joining
     /// their centres (areas the segment crosses, centres near it, strictly between the ends).
-    /// Each pair spreads one unit of mass over its band, so a tight pair ("the office between
-    /// 113 and 115") concentrates while a far pair spreads thin.
+    /// Each pair spreads its mass over its band, so a tight pair ("the office between 113 and
+    /// 115") concentrates while a far pair spreads thin; closer pairs also weigh more.
     pub fn between(&self, first: &Belief, second: &Belief) -> Option<Belief> {
         let mut out = vec![0.0; self.map.len()];
         let (s1, s2) = (self.support(first), self.support(second));
@@ -176,10 +176,13 @@ impl Spatial<'_> {
                     let d2 = d * d + self.p.centroid_weight * perp * perp;
                     band.push((j, (-d2 / (2.0 * sigma * sigma)).exp()));
                 }
+                // An ambiguous landmark ("between 108 and the stairs") means the pair that is
+                // closest together: weigh pairs by 1 / distance^2.
                 let total: f64 = band.iter().map(|x| x.1).sum();
+                let pair = li * lk / (len * len + self.p.between_sigma_min * self.p.between_sigma_min);
                 if total > 0.0 {
                     for (j, v) in band {
-                        out[j] += li * lk * v / total;
+                        out[j] += pair * v / total;
                     }
                 }
             }
