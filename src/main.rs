@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::rules::Rules;
-use beliefnav_engine::Engine;
-use clap::{Parser, Subcommand, ValueEnum};
-use miette::{IntoDiagnostic, Result};
+use beliefnav_engine::{Engine, MatcherChoice};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use miette::{IntoDiagnostic, Report, Result};
 
 #[derive(Parser)]
 #[command(name = "beliefnav", version, about = "Ground natural-language destinations on a map of named areas and plan a path there")]
@@ -29,6 +29,26 @@ pub enum Format {
 enum PlannerArg {
     Shortest,
     Dfs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum EmbedderArg {
+    /// Exact words, synonyms and typos (no files needed)
+    Lexical,
+    /// all-MiniLM-L6-v2 word embeddings (run scripts/fetch-model.sh once)
+    Minilm,
+}
+
+/// How query words are matched to area words.
+#[derive(Args)]
+struct MatcherArgs {
+    /// Word matcher [default: the rule file's `matching.default_matcher`]
+    #[arg(long, value_enum)]
+    embedder: Option<EmbedderArg>,
+    /// Folder of the minilm model [default: $BELIEFNAV_MODEL_DIR, else
+    /// ${XDG_CACHE_HOME:-~/.cache}/beliefnav/minilm]
+    #[arg(long, value_name = "DIR")]
+    model_dir: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -55,6 +75,8 @@ enum Cmd {
         format: Format,
         #[arg(long, value_enum, default_value = "shortest")]
         planner: PlannerArg,
+        #[command(flatten)]
+        matcher: MatcherArgs,
     },
     /// Parse a phrase into its modifier chain, without a map.
     Parse {
@@ -76,24 +98,45 @@ enum Cmd {
         queries: PathBuf,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+        #[command(flatten)]
+        matcher: MatcherArgs,
     },
 }
 
-fn engine(rules: &PathBuf, map: &PathBuf, level: Option<&str>) -> Result<Engine> {
+fn engine(rules: &PathBuf, map: &PathBuf, level: Option<&str>, m: MatcherArgs) -> Result<Engine> {
     let rules = Rules::load(rules)?;
     let map = Map::load_level(map, level, &rules.file.map)?;
-    Ok(Engine::new(map, rules))
+    let choice = match m.embedder {
+        Some(EmbedderArg::Lexical) => MatcherChoice::Lexical,
+        Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm { model_dir: None, cache_dir: None },
+        None => MatcherChoice::from_rules(&rules),
+    };
+    // --model-dir applies to whichever way minilm was chosen.
+    let choice = match choice {
+        MatcherChoice::MiniLm { cache_dir, .. } => MatcherChoice::MiniLm { model_dir: m.model_dir, cache_dir },
+        MatcherChoice::Lexical => MatcherChoice::Lexical,
+    };
+    Ok(Engine::build(map, rules, choice)?)
+}
+
+/// A failure the matcher met while grounding (its words were then matched lexically only).
+fn matcher_failure(engine: &Engine) -> Result<()> {
+    match engine.matcher.take_failure() {
+        Some(e) => Err(Report::new_boxed(e)),
+        None => Ok(()),
+    }
 }
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Cmd::Eval { rules, phrase, map, level, from, top, format, planner } => {
-            let mut engine = engine(&rules, &map, level.as_deref())?;
+        Cmd::Eval { rules, phrase, map, level, from, top, format, planner, matcher } => {
+            let mut engine = engine(&rules, &map, level.as_deref(), matcher)?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
             let mut g = engine.ground(&phrase)?;
+            matcher_failure(&engine)?;
             let planner = match planner {
                 PlannerArg::Shortest => Planner::Shortest,
                 PlannerArg::Dfs => Planner::Dfs,
@@ -112,9 +155,10 @@ fn main() -> Result<()> {
                 Format::Text => print!("{}", render::command(&cmd)),
             }
         }
-        Cmd::Bench { rules, map, level, queries, format } => {
-            let engine = engine(&rules, &map, level.as_deref())?;
+        Cmd::Bench { rules, map, level, queries, format, matcher } => {
+            let engine = engine(&rules, &map, level.as_deref(), matcher)?;
             bench::run(&engine, &queries, format)?;
+            matcher_failure(&engine)?;
         }
     }
     Ok(())

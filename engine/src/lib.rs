@@ -17,6 +17,7 @@
 
 pub mod belief;
 mod eval;
+pub mod gen;
 pub mod index;
 pub mod map;
 pub mod matcher;
@@ -25,6 +26,8 @@ pub mod result;
 pub mod rules;
 pub mod spatial;
 pub mod text;
+
+use std::path::PathBuf;
 
 use beliefnav_grammar::{Command, ParseError};
 
@@ -36,6 +39,52 @@ use plan::{DoorGraph, Planner};
 use result::*;
 use rules::Rules;
 use text::Concepts;
+
+/// Which [`Matcher`] [`Engine::build`] sets up.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MatcherChoice {
+    /// Exact words, synonyms and typos: no files needed.
+    Lexical,
+    /// all-MiniLM-L6-v2 word embeddings on top of the lexical matcher.
+    MiniLm {
+        /// The folder `scripts/fetch-model.sh` filled; default
+        /// `${BELIEFNAV_MODEL_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/beliefnav/minilm}`.
+        model_dir: Option<PathBuf>,
+        /// Where map embeddings are cached; default
+        /// `${XDG_CACHE_HOME:-$HOME/.cache}/beliefnav/embeddings`.
+        cache_dir: Option<PathBuf>,
+    },
+}
+
+impl MatcherChoice {
+    /// The choice named `name` (one of [`matcher::MATCHERS`]), with default folders.
+    pub fn named(name: &str) -> Option<MatcherChoice> {
+        match name {
+            "lexical" => Some(MatcherChoice::Lexical),
+            "minilm" => Some(MatcherChoice::MiniLm { model_dir: None, cache_dir: None }),
+            _ => None,
+        }
+    }
+
+    /// The rule file's `matching.default_matcher` (validated when the rules were loaded).
+    pub fn from_rules(rules: &Rules) -> MatcherChoice {
+        MatcherChoice::named(&rules.file.matching.default_matcher).unwrap_or(MatcherChoice::Lexical)
+    }
+}
+
+/// Why [`Engine::build`] failed.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum EngineError {
+    /// The embedding model could not be found, opened or run.
+    #[cfg(feature = "minilm")]
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Embed(#[from] beliefnav_embed::EmbedError),
+    /// The minilm matcher was asked for in a build without it.
+    #[error("the `minilm` matcher is not part of this build")]
+    #[diagnostic(code(beliefnav::matcher::disabled), help("build beliefnav-engine with its `minilm` feature (on by default), or use `--embedder lexical`"))]
+    MatcherDisabled,
+}
 
 /// A map and a rule set, ready to ground phrases. Build once, ground many.
 pub struct Engine {
@@ -57,6 +106,27 @@ impl Engine {
     pub fn with_matcher(map: Map, rules: Rules, matcher: Box<dyn Matcher>) -> Self {
         let concepts = Concepts::new(&rules.file.synonyms);
         let index = TermIndex::build(&map, &concepts);
+        Engine::assemble(map, rules, concepts, index, matcher)
+    }
+
+    /// An engine with the chosen matcher. The minilm matcher embeds the map's words here (or
+    /// finds them in its disk cache), so this fails when the model folder is missing.
+    pub fn build(map: Map, rules: Rules, choice: MatcherChoice) -> Result<Self, EngineError> {
+        let concepts = Concepts::new(&rules.file.synonyms);
+        let index = TermIndex::build(&map, &concepts);
+        let matcher: Box<dyn Matcher> = match choice {
+            MatcherChoice::Lexical => Box::new(Lexical::new(&rules.file.matching)),
+            #[cfg(feature = "minilm")]
+            MatcherChoice::MiniLm { model_dir, cache_dir } => {
+                Box::new(matcher::MiniLmMatcher::open(&rules.file.matching, &index, model_dir.as_deref(), cache_dir.as_deref())?)
+            }
+            #[cfg(not(feature = "minilm"))]
+            MatcherChoice::MiniLm { .. } => return Err(EngineError::MatcherDisabled),
+        };
+        Ok(Engine::assemble(map, rules, concepts, index, matcher))
+    }
+
+    fn assemble(map: Map, rules: Rules, concepts: Concepts, index: TermIndex, matcher: Box<dyn Matcher>) -> Self {
         let graph = DoorGraph::new(&map);
         Engine { map, rules, index, concepts, matcher, graph }
     }

@@ -110,6 +110,9 @@ pub enum RulesError {
     #[error("rule file `{path}`: parameter `{name}` = {value} {problem}")]
     #[diagnostic(code(beliefnav::rules::value), help("{help}"))]
     Value { path: String, name: String, value: f64, problem: String, help: String },
+    #[error("rule file `{path}`: `matching.default_matcher` = {value:?} is not a matcher")]
+    #[diagnostic(code(beliefnav::rules::matcher), help("{help}"))]
+    Matcher { path: String, value: String, help: String },
     #[error(transparent)]
     #[diagnostic(transparent)]
     Grammar(#[from] GrammarError),
@@ -134,6 +137,19 @@ impl Rules {
 
 impl RuleFile {
     fn validate(&self, path: &str) -> Result<(), RulesError> {
+        let name = self.matching.default_matcher.as_str();
+        if !crate::matcher::MATCHERS.contains(&name) {
+            let known = crate::matcher::MATCHERS.join(", ");
+            let best = crate::matcher::MATCHERS.iter().map(|c| (strsim::levenshtein(c, &name.to_lowercase()), *c)).min().filter(|(d, _)| *d <= 3);
+            return Err(RulesError::Matcher {
+                path: path.into(),
+                value: name.into(),
+                help: match best {
+                    Some((_, c)) => format!("did you mean `{c}`? the matchers are: {known}"),
+                    None => format!("the matchers are: {known}"),
+                },
+            });
+        }
         let u = &self.updates;
         let positive = [
             ("updates.rho", u.rho),

@@ -76,7 +76,7 @@ impl Grammar {
             Ok(p) => p,
             Err(e) => return Err(self.explain(input, &norm, e)),
         };
-        let b = Builder { vocab: &self.vocab, norm: &norm };
+        let b = Builder { vocab: &self.vocab, norm: &norm, input };
         let command = pairs.into_iter().next().ok_or_else(|| {
             err("the phrase could not be read".into(), (0, input.len()), "here", None)
         })?;
@@ -95,6 +95,13 @@ impl Grammar {
         let word: String = rest.trim_start().split([' ', ',', ';']).next().unwrap_or("").to_string();
         let before = norm.text[..pos.min(norm.text.len())].trim_end();
         let last_word = before.rsplit([' ', ',', ';']).next().unwrap_or("");
+        // If appending a place makes the phrase parse, a place is what is missing at the end
+        // ("the room next to"), whatever word the parser happened to stop at.
+        let missing_place = self.vm.parse("command", &format!("{} kitchen", norm.text.trim_end())).is_ok();
+        let (word, pos, before) = if missing_place { (String::new(), norm.text.len(), norm.text.trim_end()) } else { (word, pos, before) };
+        let last_word = if missing_place { before.rsplit([' ', ',', ';']).next().unwrap_or("") } else { last_word };
+        let at = if missing_place { input.trim_end().len() } else { at };
+        let rest = if missing_place { "" } else { rest };
         let (message, label, help) = if word.is_empty() {
             (
                 format!("the phrase ends after `{}` but a place was expected", last_word),
@@ -122,12 +129,17 @@ impl Grammar {
 struct Builder<'a> {
     vocab: &'a Vocabulary,
     norm: &'a Normalized,
+    input: &'a str,
 }
 
 impl<'a> Builder<'a> {
     fn span(&self, p: &P) -> Span {
         let s = p.as_span();
         Span::new(self.norm.original(s.start()), self.norm.original_end(s.end()))
+    }
+
+    fn input_text(&self, start: usize, end: usize) -> &str {
+        self.input.get(start..end).unwrap_or("")
     }
 
     fn token(&self, p: &P) -> Token {
@@ -251,7 +263,9 @@ impl<'a> Builder<'a> {
             .map(|c| c.as_str())
             .collect::<Vec<_>>()
             .join(" ");
-        let phrase = Token { text: phrase_key(&phrase_text), span: Span::new(phrase_start, phrase_end.max(phrase_start)) };
+        // The phrase ends where its landmark starts, less the space between them.
+        let phrase_end = phrase_start + self.input_text(phrase_start, phrase_end.max(phrase_start)).trim_end().len();
+        let phrase = Token { text: phrase_key(&phrase_text), span: Span::new(phrase_start, phrase_end) };
         let mut lm = landmarks.into_iter();
         let (relation, rule) = match kind {
             "proximity" => {

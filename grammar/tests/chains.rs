@@ -1,68 +1,11 @@
 //! Parses of destination phrases with the vocabulary of rules/default.ron: the shape of the
-//! tree, the spans into the user's text, the errors, and a no-panic property.
+//! tree and the spans into the user's text. Errors and properties are in errors.rs.
 
-use std::sync::OnceLock;
+#[macro_use]
+mod common;
 
-use beliefnav_grammar::{Command, Constraint, Description, DirMode, Grammar, ParseError, Relation, SizeOrder, Span, Vocabulary};
-use proptest::prelude::*;
-use serde::Deserialize;
-
-const RULES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../rules/default.ron");
-
-#[derive(Deserialize)]
-struct R {
-    vocabulary: Vocabulary,
-}
-
-fn vocabulary() -> Vocabulary {
-    let text = std::fs::read_to_string(RULES).expect("rules/default.ron is readable");
-    ron::from_str::<R>(&text).expect("the vocabulary of rules/default.ron deserializes").vocabulary
-}
-
-fn grammar() -> &'static Grammar {
-    static G: OnceLock<Grammar> = OnceLock::new();
-    G.get_or_init(|| Grammar::compile(vocabulary()).expect("the default vocabulary compiles"))
-}
-
-fn parse(input: &str) -> Command {
-    grammar().parse(input).unwrap_or_else(|e| panic!("{input:?} does not parse: {e:?}"))
-}
-
-fn fail(input: &str) -> ParseError {
-    match grammar().parse(input) {
-        Ok(c) => panic!("{input:?} parses but should not: {c:#?}"),
-        Err(e) => e,
-    }
-}
-
-/// The text a span covers, checked against the input (a bad span panics here, not later).
-fn at(input: &str, s: Span) -> &str {
-    input.get(s.start..s.end).unwrap_or_else(|| panic!("span {s:?} is not a slice of {input:?}"))
-}
-
-fn words(d: &Description) -> Vec<&str> {
-    d.head.words.iter().map(|w| w.text.as_str()).collect()
-}
-
-fn landmark(c: &Constraint) -> &Description {
-    match &c.relation {
-        Relation::Proximity { landmark, .. }
-        | Relation::Directional { landmark, .. }
-        | Relation::Across { landmark }
-        | Relation::Containment { landmark } => landmark,
-        r => panic!("no single landmark in {r:?}"),
-    }
-}
-
-/// `head!("phrase" => ["content", "words"])`: the destination's head words, no constraints.
-macro_rules! head {
-    ($input:expr => [$($w:expr),*]) => {{
-        let c = parse($input);
-        assert_eq!(words(&c.destination), vec![$($w),*] as Vec<&str>, "{:?}: {:#?}", $input, c.destination);
-        assert!(c.destination.constraints.is_empty(), "{:?}: {:#?}", $input, c.destination.constraints);
-        c
-    }};
-}
+use beliefnav_grammar::{Constraint, DirMode, Grammar, Relation, SizeOrder};
+use common::*;
 
 #[test]
 fn a_phrase_in_two_competing_classes_is_reported() {
@@ -198,16 +141,12 @@ fn inside_direction_phrase() {
 }
 
 #[test]
-fn room_numbers_are_words() {
+fn room_numbers_and_names_are_words() {
     head!("room 124" => ["room", "124"]);
     head!("124" => ["124"]);
     head!("area 305" => ["area", "305"]);
     head!("room 100.1" => ["room", "100.1"]);
     head!("go to room 100.1." => ["room", "100.1"]);
-}
-
-#[test]
-fn names_are_head_words() {
     head!("golden gate" => ["golden", "gate"]);
     head!("the golden gate meeting room" => ["golden", "gate", "meeting", "room"]);
 }
@@ -288,147 +227,13 @@ fn case_is_ignored_by_vocabulary() {
     assert_eq!(landmark(&d.constraints[0]).head.directions[0].angle, 90.0);
 }
 
-// ── errors ──────────────────────────────────────────────────────────────────────────────────
-
-fn span_of(e: &ParseError) -> (usize, usize) {
-    (e.span.offset(), e.span.offset() + e.span.len())
-}
-
 #[test]
-fn empty_phrase_is_an_error_with_help() {
-    for input in ["", "   ", " , "] {
-        let e = fail(input);
-        assert!(e.help.is_some(), "{input:?}: no help");
-        let (s, end) = span_of(&e);
-        assert!(s <= end && end <= input.len(), "{input:?}: span {s}..{end}");
-    }
-}
 
-#[test]
-fn too_long_phrase_is_an_error_with_help() {
-    let max = vocabulary().max_phrase_chars;
-    let input = "the kitchen ".repeat(max / 12 + 2);
-    assert!(input.chars().count() > max);
-    let e = fail(&input);
-    assert!(e.message.contains(&max.to_string()), "{}", e.message);
-    assert!(e.help.is_some());
-    // Exactly at the limit is accepted (if it parses at all it must not be rejected as too long).
-    let ok = format!("{}{}", "x".repeat(max - "the kitchen".len() - 1), " the kitchen");
-    assert_eq!(ok.chars().count(), max);
-    if let Err(e) = grammar().parse(&ok) {
-        assert!(!e.message.contains("at most"), "{}", e.message);
-    }
-}
-
-#[test]
-fn dangling_relation_is_an_error_pointing_at_it() {
-    for input in ["the room next to", "the room next to ", "the meeting room near"] {
-        let e = fail(input);
-        let (s, end) = span_of(&e);
-        let rel = input.rfind(if input.contains("next") { "next" } else { "near" }).unwrap();
-        assert!(s >= rel && end <= input.len(), "{input:?}: span {s}..{end} does not point at the relation or after it");
-        assert!(e.help.is_some(), "{input:?}: no help");
-    }
-}
-
-#[test]
-#[ignore = "bug: `the room next to` (no trailing space) says `cannot read `next` here`; with a trailing space it says a place is missing"]
-fn dangling_relation_says_a_place_is_missing() {
-    for input in ["the room next to", "the meeting room near", "the room next to "] {
-        let e = fail(input);
-        assert!(e.message.contains("place was expected"), "{input:?}: {}", e.message);
-        assert!(e.help.as_deref().unwrap_or("").contains("the kitchen"), "{input:?}: {:?}", e.help);
-    }
-}
-
-#[test]
-#[ignore = "bug: `the kitchen near the` parses, with the bare article `the` as the landmark"]
-fn relation_followed_by_an_article_only_is_an_error() {
-    fail("the kitchen near the");
-}
-
-#[test]
-fn between_without_second_landmark_is_an_error() {
-    let e = fail("between yosemite");
-    assert!(e.help.is_some());
-}
-
-// ── properties ──────────────────────────────────────────────────────────────────────────────
-
-fn check_spans(input: &str, d: &Description) {
-    at(input, d.span);
-    for w in d.head.words.iter().chain(&d.head.dummies) {
-        at(input, w.span);
-    }
-    for c in &d.constraints {
-        at(input, c.span);
-        at(input, c.phrase.span);
-        match &c.relation {
-            Relation::Between { first, second } => {
-                check_spans(input, first);
-                check_spans(input, second);
-            }
-            Relation::Region { direction } => {
-                at(input, direction.token.span);
-            }
-            _ => check_spans(input, landmark(c)),
+fn relation_phrase_span_has_no_surrounding_space() {
+    for input in ["the meeting room near the north exit", "the north of meeting room 202", "the area between yosemite and hardware"] {
+        for c in &parse(input).destination.constraints {
+            let text = at(input, c.phrase.span);
+            assert_eq!(text, text.trim(), "{input:?}: relation span {:?}", c.phrase.span);
         }
-    }
-    for a in &d.appositions {
-        check_spans(input, a);
-    }
-}
-
-fn check(input: &str) {
-    match grammar().parse(input) {
-        Ok(c) => {
-            assert_eq!(c.input, input);
-            check_spans(input, &c.destination);
-        }
-        Err(e) => {
-            let (s, end) = span_of(&e);
-            assert!(s <= end && end <= input.len(), "{input:?}: error span {s}..{end}");
-            assert!(input.is_char_boundary(s) && input.is_char_boundary(end), "{input:?}: error span {s}..{end} splits a character");
-        }
-    }
-}
-
-fn vocabulary_words() -> &'static [String] {
-    static W: OnceLock<Vec<String>> = OnceLock::new();
-    W.get_or_init(all_vocabulary_words)
-}
-
-fn all_vocabulary_words() -> Vec<String> {
-    let v = vocabulary();
-    let mut out: Vec<String> = [&v.politeness, &v.verbs, &v.objects, &v.particles, &v.fillers, &v.articles, &v.dummies, &v.clause_openers, &v.conjunctions, &v.across, &v.between, &v.containment, &v.direction_links].into_iter().flatten().cloned().collect();
-    out.extend(v.proximity.keys().chain(v.directions.keys()).chain(v.direction_prefixes.keys()).chain(v.direction_nouns.keys()).chain(v.directional_prepositions.keys()).chain(v.sizes.keys()).cloned());
-    out.extend(["kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é"].map(String::from));
-    out
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
-
-    #[test]
-    fn never_panics_on_arbitrary_strings(input in "\\PC{0,80}") {
-        check(&input);
-    }
-
-    #[test]
-    fn never_panics_on_arbitrary_bytes_as_text(input in any::<String>()) {
-        check(&input);
-    }
-
-    #[test]
-    fn never_panics_on_vocabulary_sequences(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..14), seps in proptest::collection::vec(prop_oneof![Just(" "), Just(", "), Just("-"), Just("  ")], 14)) {
-        let vocab = vocabulary_words();
-        let mut input = String::new();
-        for (k, p) in picks.iter().enumerate() {
-            if k > 0 {
-                input.push_str(seps[k]);
-            }
-            input.push_str(&vocab[p.index(vocab.len())]);
-        }
-        check(&input);
     }
 }

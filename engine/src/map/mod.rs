@@ -48,7 +48,8 @@ impl Area {
     pub fn label(&self) -> String {
         let kind = self.subcategory.as_deref().unwrap_or(&self.category);
         match &self.name {
-            Some(n) if !n.is_empty() => format!("{kind} {n} ({})", self.id),
+            Some(n) if !n.is_empty() && !n.eq_ignore_ascii_case(kind) && n != &self.id => format!("{kind} {n} ({})", self.id),
+            _ if kind.eq_ignore_ascii_case(&self.id) => kind.to_string(),
             _ => format!("{kind} {}", self.id),
         }
     }

@@ -1,13 +1,36 @@
 //! Word matchers: how similar a query word is to each term of the map.
 //!
 //! The lexical matcher needs no files: exact terms, synonyms (via concepts), and typo tolerance.
+//! The minilm matcher (feature `minilm`, on by default) adds word embeddings on top of it.
 //! Ids and numbers only ever match exactly, whatever the matcher: "270" is not "275".
 
 pub mod lexical;
+#[cfg(feature = "minilm")]
+pub mod minilm;
 
 pub use lexical::Lexical;
+#[cfg(feature = "minilm")]
+pub use minilm::MiniLmMatcher;
 
 use crate::index::TermIndex;
+
+/// The matcher names `matching.default_matcher` and `--embedder` accept.
+pub const MATCHERS: [&str; 2] = ["lexical", "minilm"];
+
+/// An error a matcher met after it was built (e.g. the model failed to load on the first
+/// word that needed it); the words concerned were matched lexically.
+pub type MatcherFailure = Box<dyn miette::Diagnostic + Send + Sync + 'static>;
+
+/// What an embedding matcher has sent to its model (all zero for the lexical matcher).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EmbedStats {
+    /// Map terms compared by embedding.
+    pub map_terms: usize,
+    /// Of those, how many were embedded when the matcher was built (0 on a disk-cache hit).
+    pub map_embedded: usize,
+    /// Query words embedded since (each distinct word once).
+    pub words_embedded: usize,
+}
 
 /// A matcher scores a normalised query word against the terms of one map.
 pub trait Matcher: Send + Sync {
@@ -15,6 +38,14 @@ pub trait Matcher: Send + Sync {
     fn name(&self) -> &'static str;
     /// `(term, similarity)` for every term the word matches, similarity in `(0, 1]`.
     fn similar(&self, word: &str, index: &TermIndex) -> Vec<(usize, f64)>;
+    /// Embedding counters, for tests and diagnostics.
+    fn embed_stats(&self) -> EmbedStats {
+        EmbedStats::default()
+    }
+    /// The first failure since the last call, if any.
+    fn take_failure(&self) -> Option<MatcherFailure> {
+        None
+    }
 }
 
 /// True for words that name ids or numbers, which only match exactly.

@@ -1,0 +1,152 @@
+//! Parse errors (span, message, help) and properties: the parser never panics and every span
+//! it returns is a slice of the input.
+
+#[macro_use]
+mod common;
+
+use std::sync::OnceLock;
+
+use beliefnav_grammar::{Description, Relation};
+use common::*;
+use proptest::prelude::*;
+
+#[test]
+fn empty_phrase_is_an_error_with_help() {
+    for input in ["", "   ", " , "] {
+        let e = fail(input);
+        assert!(e.help.is_some(), "{input:?}: no help");
+        let (s, end) = span_of(&e);
+        assert!(s <= end && end <= input.len(), "{input:?}: span {s}..{end}");
+    }
+}
+
+#[test]
+fn too_long_phrase_is_an_error_with_help() {
+    let max = vocabulary().max_phrase_chars;
+    let input = "the kitchen ".repeat(max / 12 + 2);
+    assert!(input.chars().count() > max);
+    let e = fail(&input);
+    assert!(e.message.contains(&max.to_string()), "{}", e.message);
+    assert!(e.help.is_some());
+    // Exactly at the limit is accepted (if it parses at all it must not be rejected as too long).
+    let ok = format!("{}{}", "x".repeat(max - "the kitchen".len() - 1), " the kitchen");
+    assert_eq!(ok.chars().count(), max);
+    if let Err(e) = grammar().parse(&ok) {
+        assert!(!e.message.contains("at most"), "{}", e.message);
+    }
+}
+
+#[test]
+fn dangling_relation_is_an_error_pointing_at_it() {
+    for input in ["the room next to", "the room next to ", "the meeting room near"] {
+        let e = fail(input);
+        let (s, end) = span_of(&e);
+        let rel = input.rfind(if input.contains("next") { "next" } else { "near" }).unwrap();
+        assert!(s >= rel && end <= input.len(), "{input:?}: span {s}..{end} does not point at the relation or after it");
+        assert!(e.help.is_some(), "{input:?}: no help");
+    }
+}
+
+#[test]
+
+fn dangling_relation_says_a_place_is_missing() {
+    for input in ["the room next to", "the meeting room near", "the room next to "] {
+        let e = fail(input);
+        assert!(e.message.contains("place was expected"), "{input:?}: {}", e.message);
+        assert!(e.help.as_deref().unwrap_or("").contains("the kitchen"), "{input:?}: {:?}", e.help);
+    }
+}
+
+#[test]
+
+fn relation_followed_by_an_article_only_is_an_error() {
+    fail("the kitchen near the");
+}
+
+#[test]
+fn between_with_a_dangling_and_is_an_error() {
+    let input = "the area between yosemite and";
+    let e = fail(input);
+    assert!(span_of(&e).0 >= input.find("and").unwrap(), "{:?}", span_of(&e));
+    assert!(e.help.is_some());
+}
+
+// ── properties ──────────────────────────────────────────────────────────────────────────────
+
+fn check_spans(input: &str, d: &Description) {
+    at(input, d.span);
+    for w in d.head.words.iter().chain(&d.head.dummies) {
+        at(input, w.span);
+    }
+    for c in &d.constraints {
+        at(input, c.span);
+        at(input, c.phrase.span);
+        match &c.relation {
+            Relation::Between { first, second } => {
+                check_spans(input, first);
+                check_spans(input, second);
+            }
+            Relation::Region { direction } => {
+                at(input, direction.token.span);
+            }
+            _ => check_spans(input, landmark(c)),
+        }
+    }
+    for a in &d.appositions {
+        check_spans(input, a);
+    }
+}
+
+fn check(input: &str) {
+    match grammar().parse(input) {
+        Ok(c) => {
+            assert_eq!(c.input, input);
+            check_spans(input, &c.destination);
+        }
+        Err(e) => {
+            let (s, end) = span_of(&e);
+            assert!(s <= end && end <= input.len(), "{input:?}: error span {s}..{end}");
+            assert!(input.is_char_boundary(s) && input.is_char_boundary(end), "{input:?}: error span {s}..{end} splits a character");
+        }
+    }
+}
+
+fn vocabulary_words() -> &'static [String] {
+    static W: OnceLock<Vec<String>> = OnceLock::new();
+    W.get_or_init(all_vocabulary_words)
+}
+
+fn all_vocabulary_words() -> Vec<String> {
+    let v = vocabulary();
+    let mut out: Vec<String> = [&v.politeness, &v.verbs, &v.objects, &v.particles, &v.fillers, &v.articles, &v.dummies, &v.clause_openers, &v.conjunctions, &v.across, &v.between, &v.containment, &v.direction_links].into_iter().flatten().cloned().collect();
+    out.extend(v.proximity.keys().chain(v.directions.keys()).chain(v.direction_prefixes.keys()).chain(v.direction_nouns.keys()).chain(v.directional_prepositions.keys()).chain(v.sizes.keys()).cloned());
+    out.extend(["kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é"].map(String::from));
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn never_panics_on_arbitrary_strings(input in "\\PC{0,80}") {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_arbitrary_bytes_as_text(input in any::<String>()) {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_vocabulary_sequences(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..14), seps in proptest::collection::vec(prop_oneof![Just(" "), Just(", "), Just("-"), Just("  ")], 14)) {
+        let vocab = vocabulary_words();
+        let mut input = String::new();
+        for (k, p) in picks.iter().enumerate() {
+            if k > 0 {
+                input.push_str(seps[k]);
+            }
+            input.push_str(&vocab[p.index(vocab.len())]);
+        }
+        check(&input);
+    }
+}

@@ -1,0 +1,60 @@
+//! Shared helpers of the CLI tests: the built `beliefnav` binary with a deterministic
+//! environment (no colours, fixed width, no forced graphics), run from the workspace root.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// `beliefnav` run from the workspace root, so `rules/default.ron` and `maps/office.ron` resolve.
+pub fn beliefnav() -> assert_cmd::Command {
+    beliefnav_in(Path::new(ROOT))
+}
+
+/// `beliefnav` run from `dir`, with a terminal-independent environment.
+pub fn beliefnav_in(dir: &Path) -> assert_cmd::Command {
+    let mut c = assert_cmd::cargo::cargo_bin_cmd!("beliefnav");
+    c.current_dir(dir)
+        .env("NO_COLOR", "1")
+        .env("COLUMNS", "100")
+        .env("TERM", "dumb")
+        .env_remove("FORCE_COLOR")
+        .env_remove("CLICOLOR_FORCE")
+        .env_remove("NO_GRAPHICS")
+        .env_remove("IGNORE_IS_TERMINAL")
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE");
+    c
+}
+
+/// Runs and returns (exit code, stdout, stderr).
+pub fn run(c: &mut assert_cmd::Command) -> (i32, String, String) {
+    let out = c.output().expect("beliefnav runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).expect("stdout is UTF-8"),
+        String::from_utf8(out.stderr).expect("stderr is UTF-8"),
+    )
+}
+
+/// Runs a command that must succeed and returns its stdout.
+pub fn ok(c: &mut assert_cmd::Command) -> String {
+    let (code, out, err) = run(c);
+    assert_eq!(code, 0, "exit {code}\nstdout:\n{out}\nstderr:\n{err}");
+    out
+}
+
+/// Runs a command that must fail and returns its stderr.
+pub fn fails(c: &mut assert_cmd::Command) -> String {
+    let (code, out, err) = run(c);
+    assert_ne!(code, 0, "succeeded but should not\nstdout:\n{out}");
+    assert!(!err.trim().is_empty(), "failed without a message");
+    err
+}
+
+/// The default rule file with `from` replaced by `to` (exactly once), for edited copies.
+pub fn default_rules_with(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(Path::new(ROOT).join("rules/default.ron")).expect("default rules");
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once in rules/default.ron");
+    text.replacen(from, to, 1)
+}
