@@ -78,7 +78,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
         if format == Format::Json {
             let status = serde_json::to_value(status).into_diagnostic()?;
             let top: Vec<_> = top.iter().take(5).map(|r| json!({"id": r.id, "p": r.p})).collect();
-            println!("{}", json!({"qid": q.qid, "status": status, "top": top, "steps": steps}));
+            outln!("{}", json!({"qid": q.qid, "status": status, "top": top, "steps": steps}));
         }
     }
     bar.finish_and_clear();
@@ -86,19 +86,50 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
     match format {
         Format::Json => {
             let groups: BTreeMap<String, _> = by_steps.iter().map(|(k, t)| (k.to_string(), json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}))).collect();
-            println!(
+            outln!(
                 "{}",
                 json!({"summary": {"queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
             );
         }
         Format::Text => {
-            println!("{:<8} {:>9} {:>8} {:>8}", "# Steps", "# Queries", "Top1 %", "Top5 %");
-            println!("{:<8} {:>9} {:>8.2} {:>8.2}", "Any", all.n, pct(all.top1, all.n), pct(all.top5, all.n));
+            outln!("{:<8} {:>9} {:>8} {:>8}", "# Steps", "# Queries", "Top1 %", "Top5 %");
+            outln!("{:<8} {:>9} {:>8.2} {:>8.2}", "Any", all.n, pct(all.top1, all.n), pct(all.top5, all.n));
             for (k, t) in &by_steps {
-                println!("{:<8} {:>9} {:>8.2} {:>8.2}", k, t.n, pct(t.top1, t.n), pct(t.top5, t.n));
+                outln!("{:<8} {:>9} {:>8.2} {:>8.2}", k, t.n, pct(t.top1, t.n), pct(t.top5, t.n));
             }
-            println!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
+            outln!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
         }
+    }
+    Ok(())
+}
+
+/// `beliefnav bench synth`: the paper's single-update set, next to the paper's figures.
+pub fn synth(engine: &Engine, k: usize, seed: u64, format: Format) -> Result<()> {
+    let report = beliefnav_engine::synth::run(engine, k, seed);
+    let total = report.total();
+    let pct = |a: usize, n: usize| if n == 0 { 0.0 } else { 100.0 * a as f64 / n as f64 };
+    if format == Format::Json {
+        outln!("{}", serde_json::to_string(&json!({"summary": {"samples": total.samples, "type_accuracy": pct(total.type_correct, total.samples), "direction_within_pi_8": pct(total.direction_within_pi_8, total.direction_samples), "precise_area_accuracy": pct(total.area_correct, total.area_samples), "skipped": report.skipped, "by_type": report.by_type, "failures": report.failures}})).into_diagnostic()?);
+        return Ok(());
+    }
+    outln!("{:<12} {:>8} {:>9} {:>12} {:>10}", "type", "samples", "type %", "dir<=pi/8 %", "area %");
+    for (t, s) in &report.by_type {
+        let dir = if s.direction_samples > 0 { format!("{:.2}", pct(s.direction_within_pi_8, s.direction_samples)) } else { "-".into() };
+        let area = if s.area_samples > 0 { format!("{:.2}", pct(s.area_correct, s.area_samples)) } else { "-".into() };
+        outln!("{:<12} {:>8} {:>9.2} {:>12} {:>10}", t, s.samples, pct(s.type_correct, s.samples), dir, area);
+    }
+    outln!(
+        "{:<12} {:>8} {:>9.2} {:>12.2} {:>10.2}",
+        "all",
+        total.samples,
+        pct(total.type_correct, total.samples),
+        pct(total.direction_within_pi_8, total.direction_samples),
+        pct(total.area_correct, total.area_samples)
+    );
+    outln!("precise samples skipped (no template singles out the top area): {}", report.skipped);
+    outln!("paper (learned, Sec. IV-B): precise-area accuracy about 90 %");
+    for f in report.failures.iter().take(10) {
+        outln!("  miss: {f}");
     }
     Ok(())
 }

@@ -1,5 +1,11 @@
 //! The `beliefnav` command line: one subcommand per stage (`parse`, `eval`, `bench`).
 
+/// `println!` that ends the process quietly when stdout is closed (`beliefnav bench ... | head`)
+/// instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::emit(&format!($($t)*)) };
+}
+
 mod bench;
 mod render;
 
@@ -86,20 +92,43 @@ enum Cmd {
         format: Format,
     },
     /// Ground every query of a JSONL file and report Top-1/Top-5 by number of steps.
+    #[command(args_conflicts_with_subcommands = true)]
     Bench {
-        #[arg(long)]
-        rules: PathBuf,
-        #[arg(long)]
-        map: PathBuf,
+        #[command(subcommand)]
+        synth: Option<BenchCmd>,
+        #[arg(long, required = true)]
+        rules: Option<PathBuf>,
+        #[arg(long, required = true)]
+        map: Option<PathBuf>,
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME"
         #[arg(long)]
         level: Option<String>,
         /// JSONL: {"qid": ..., "text": ..., "target": optional id, "from": optional id}
-        queries: PathBuf,
+        #[arg(required = true)]
+        queries: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
         #[command(flatten)]
         matcher: MatcherArgs,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCmd {
+    /// The paper's single-update benchmark (Sec. IV-A): update type, direction and precise-area accuracy.
+    Synth {
+        #[arg(long)]
+        map: PathBuf,
+        /// Rule file (default: the shipped rules/default.ron)
+        #[arg(long)]
+        rules: Option<PathBuf>,
+        /// Modifiers generated per key area and update type (the paper's K)
+        #[arg(long, default_value_t = 10)]
+        k: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
     },
 }
 
@@ -143,23 +172,52 @@ fn main() -> Result<()> {
             };
             g.plan = engine.plan(&g, from.as_deref(), planner)?;
             match format {
-                Format::Json => println!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
-                Format::Text => print!("{}", render::grounding(&g)),
+                Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
+                Format::Text => emit_raw(&render::grounding(&g)),
             }
         }
         Cmd::Parse { rules, phrase, format } => {
             let rules = Rules::load(&rules)?;
             let cmd = rules.grammar.parse(&phrase)?;
             match format {
-                Format::Json => println!("{}", serde_json::to_string_pretty(&cmd).into_diagnostic()?),
-                Format::Text => print!("{}", render::command(&cmd)),
+                Format::Json => outln!("{}", serde_json::to_string_pretty(&cmd).into_diagnostic()?),
+                Format::Text => emit_raw(&render::command(&cmd)),
             }
         }
-        Cmd::Bench { rules, map, level, queries, format, matcher } => {
+        Cmd::Bench { synth: Some(BenchCmd::Synth { map, rules, k, seed, format }), .. } => {
+            let rules = match rules {
+                Some(r) => Rules::load(&r)?,
+                None => Rules::builtin(),
+            };
+            let map = Map::load(&map, &rules.file.map)?;
+            bench::synth(&Engine::new(map, rules), k, seed, format)?;
+        }
+        Cmd::Bench { synth: None, rules, map, level, queries, format, matcher } => {
+            // clap enforces these three when no subcommand is given.
+            let (Some(rules), Some(map), Some(queries)) = (rules, map, queries) else {
+                return Err(miette::miette!(help = "beliefnav bench --rules RULES --map MAP QUERIES.jsonl", "bench needs --rules, --map and a query file"));
+            };
             let engine = engine(&rules, &map, level.as_deref(), matcher)?;
             bench::run(&engine, &queries, format)?;
             matcher_failure(&engine)?;
         }
     }
     Ok(())
+}
+
+/// Writes one line to stdout; a closed pipe ends the process with success.
+pub fn emit(line: &str) {
+    emit_raw(&format!("{line}\n"));
+}
+
+fn emit_raw(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("beliefnav: cannot write output: {e}");
+        std::process::exit(1);
+    }
 }

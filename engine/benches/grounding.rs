@@ -111,21 +111,23 @@ fn load(c: &mut Criterion) {
     let text = rules_text();
     let params = rules().file.map;
     let mut g = c.benchmark_group("load");
-    g.bench_function("office-map", |b| b.iter(|| Map::load(black_box(office_path().as_ref()), &params).expect("loads")));
-    // Rules are compiled in the untimed setup: Engine::new takes them by value.
-    let fresh = || Rules::from_str(&text, "rules/default.ron").expect("rules");
-    let raw = beliefnav_engine::map::load_raw(office_path().as_ref()).expect("office map");
-    g.bench_function("office-84", |b| {
-        b.iter_batched(|| (raw.clone(), fresh()), |(raw, rules)| Engine::new(Map::from_raw(raw, &params).expect("valid"), rules), BatchSize::PerIteration)
-    });
     g.bench_function("rules-compile", |b| b.iter(|| Rules::from_str(black_box(&text), "rules/default.ron").expect("rules")));
+    g.bench_function("office-map", |b| b.iter(|| Map::load(black_box(office_path().as_ref()), &params).expect("loads")));
     for n in [1000, 10_000] {
-        if n >= 10_000 {
-            g.sampling_mode(SamplingMode::Flat).sample_size(10).measurement_time(Duration::from_secs(6));
-        }
         g.bench_function(format!("gen-{n}"), |b| b.iter(|| gen::campus(black_box(n), 5, 1)));
-        let raw = gen::campus(n, 5, 1);
-        g.bench_function(format!("campus-{n}"), |b| {
+    }
+    // `*-map` is Map::from_raw alone; `*-engine` adds Engine::new. Rules are compiled in the
+    // untimed setup (Engine::new takes them by value), which costs ~0.1 s of wall time per
+    // iteration: hence the small sample counts.
+    let fresh = || Rules::from_str(&text, "rules/default.ron").expect("rules");
+    let office = beliefnav_engine::map::load_raw(office_path().as_ref()).expect("office map");
+    for (name, raw) in [("office-84".to_string(), office), ("campus-1000".into(), gen::campus(1000, 5, 1)), ("campus-10000".into(), gen::campus(10_000, 5, 1))] {
+        if raw.areas.len() >= 10_000 {
+            g.sampling_mode(SamplingMode::Flat).measurement_time(Duration::from_secs(4));
+        }
+        g.sample_size(if raw.areas.len() >= 10_000 { 10 } else { 20 });
+        g.bench_function(format!("{name}-map"), |b| b.iter_batched(|| raw.clone(), |raw| Map::from_raw(raw, &params).expect("valid"), BatchSize::LargeInput));
+        g.bench_function(format!("{name}-engine"), |b| {
             b.iter_batched(|| (raw.clone(), fresh()), |(raw, rules)| Engine::new(Map::from_raw(raw, &params).expect("valid"), rules), BatchSize::PerIteration)
         });
     }
@@ -136,6 +138,7 @@ fn campus(c: &mut Criterion) {
     for n in [1000, 10_000] {
         let engine = campus_engine(gen::campus(n, 5, 1));
         let mut g = c.benchmark_group(format!("campus-{n}"));
+        g.sample_size(30);
         for (kind, phrase) in campus_phrases(&engine.map) {
             g.bench_function(kind, |b| b.iter(|| engine.ground(black_box(&phrase)).expect("parses")));
         }

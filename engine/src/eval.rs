@@ -230,7 +230,13 @@ impl<'a> Eval<'a> {
             None => vec![1.0; n],
         };
         if matched_any {
-            let s: Vec<f64> = (0..n).map(|i| (req_score[i] + bonus * opt_score[i]) / denom).collect();
+            // Required words decide; optional ones (a direction word that also names areas, the
+            // "west" of "west wing") only boost areas the required words already cover.
+            let s: Vec<f64> = if req_weight > 0.0 {
+                (0..n).map(|i| req_score[i] / req_weight * (1.0 + bonus * opt_score[i] / opt_weight.max(1e-12))).collect()
+            } else {
+                (0..n).map(|i| opt_score[i] / denom).collect()
+            };
             let best = s.iter().copied().fold(0.0, f64::max);
             for (x, si) in w.iter_mut().zip(&s) {
                 *x *= if *si > 0.0 { ((si - best) / m.temperature).exp() } else { 0.0 };

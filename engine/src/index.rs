@@ -40,6 +40,10 @@ impl TermIndex {
             };
             // The whole id is one term: "c-n-1" must not make "1" match a corridor.
             add(normalize_word(&a.id), &mut mine);
+            // ...and its words, so "exit-n" can be said as written ("exit-n" reads "exit n").
+            for w in words(&a.id) {
+                add(w, &mut mine);
+            }
             let fields = std::iter::once(a.category.as_str())
                 .chain(a.subcategory.as_deref())
                 .chain(a.name.as_deref())

@@ -16,6 +16,7 @@
 //! ```
 
 pub mod belief;
+pub mod check;
 mod eval;
 pub mod gen;
 pub mod index;
@@ -25,6 +26,7 @@ pub mod plan;
 pub mod result;
 pub mod rules;
 pub mod spatial;
+pub mod synth;
 pub mod text;
 
 use std::path::PathBuf;
@@ -137,8 +139,18 @@ impl Engine {
         Ok(self.ground_command(&cmd))
     }
 
+    /// Like [`Engine::ground`], ranking the top `k` areas instead of `result.top_k`.
+    pub fn ground_top(&self, phrase: &str, k: usize) -> Result<Grounding, ParseError> {
+        let cmd = self.rules.grammar.parse(phrase)?;
+        Ok(self.ground_command_top(&cmd, k))
+    }
+
     /// Grounds an already parsed command.
     pub fn ground_command(&self, cmd: &Command) -> Grounding {
+        self.ground_command_top(cmd, self.rules.file.result.top_k)
+    }
+
+    fn ground_command_top(&self, cmd: &Command, k: usize) -> Grounding {
         let mut ev = eval::Eval::new(self, &cmd.input);
         let belief = ev.run(cmd).filter(|b| b.informative);
         let steps = ev.chain.iter().filter(|c| !matches!(c.kind, StepKind::Dummy | StepKind::Combine)).count();
@@ -155,7 +167,7 @@ impl Engine {
                 (Status::NoMatch, Vec::new(), Some(q))
             }
             Some(b) => {
-                let top = self.ranked(b, r.top_k);
+                let top = self.ranked(b, k.max(1));
                 let close: Vec<&Ranked> = top.iter().filter(|t| t.p >= r.ambiguity_ratio * top[0].p).take(4).collect();
                 if close.len() > 1 {
                     let names: Vec<String> = close.iter().map(|t| t.label.clone()).collect();

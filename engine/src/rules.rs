@@ -126,6 +126,11 @@ impl Rules {
         Rules::from_str(&text, &path.display().to_string())
     }
 
+    /// The rule file shipped with this build (`rules/default.ron`).
+    pub fn builtin() -> Rules {
+        Rules::from_str(include_str!("../../rules/default.ron"), "rules/default.ron").expect("the shipped rules/default.ron loads (tested)")
+    }
+
     /// Parses and compiles rule-file text; `name` is used in messages.
     pub fn from_str(text: &str, name: &str) -> Result<Rules, RulesError> {
         let file: RuleFile = ron::from_str(text).map_err(|e| syntax_error(text, name, e))?;

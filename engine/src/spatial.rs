@@ -240,9 +240,11 @@ pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction:
     if !(range > 1e-9) {
         return;
     }
+    // Measured down from the best candidate, so the best always has t = 1 (gamma = 1) even when
+    // the range is floored by the candidates' width.
     for (j, x) in w.iter_mut().enumerate() {
         if *x > 0.0 {
-            let t = ((score(j) - lo) / range).clamp(0.0, 1.0);
+            let t = (1.0 - (hi - score(j)) / range).clamp(0.0, 1.0);
             *x *= (beta * (t - 1.0)).exp();
         }
     }

@@ -20,6 +20,9 @@ impl Normalized {
             let prev = k.checked_sub(1).map(|p| chars[p].1);
             let next = chars.get(k + 1).map(|n| n.1);
             let out = match c {
+                // A hyphen inside a token with a digit ("c-n-1", "B3-2-117") is part of an id, not a
+                // word break like the one in "north-east": keep it as a non-breaking hyphen.
+                '-' if token_has_digit(&chars, k) => '\u{2011}',
                 '\u{2018}' | '\u{2019}' | '\u{02bc}' | '`' | '\u{00b4}' => '\'',
                 // A dot inside a number ("100.1") is part of the word; elsewhere it ends a sentence.
                 '.' if prev.is_some_and(|p| p.is_ascii_digit()) && next.is_some_and(|n| n.is_ascii_alphanumeric()) => '.',
@@ -52,4 +55,12 @@ impl Normalized {
         let next = self.origin[end..].iter().copied().find(|&o| o > last);
         next.unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
     }
+}
+
+/// Whether the whitespace-delimited token around `chars[k]` contains an ASCII digit.
+fn token_has_digit(chars: &[(usize, char)], k: usize) -> bool {
+    let breaks = |c: char| c.is_whitespace() || matches!(c, ',' | ';');
+    let left = chars[..k].iter().rev().take_while(|x| !breaks(x.1));
+    let right = chars[k + 1..].iter().take_while(|x| !breaks(x.1));
+    left.chain(right).any(|x| x.1.is_ascii_digit())
 }
