@@ -21,8 +21,10 @@
 //! assert!(!report.has_errors(), "{}", report.summary());
 //! ```
 
+mod links;
 mod locate;
 mod map;
+mod names;
 mod overlap;
 mod rules;
 
@@ -38,8 +40,22 @@ use crate::rules::RuleFile;
 
 /// Categories every map loader produces or documents; anything else is probably a typo.
 pub const KNOWN_CATEGORIES: &[&str] = &[
-    "room", "area", "corridor", "exit", "entrance", "stairs", "elevator", "escalator", "ramp",
-    "restroom", "kitchen", "lab", "office", "lobby", "storage", "structure",
+    "room",
+    "area",
+    "corridor",
+    "exit",
+    "entrance",
+    "stairs",
+    "elevator",
+    "escalator",
+    "ramp",
+    "restroom",
+    "kitchen",
+    "lab",
+    "office",
+    "lobby",
+    "storage",
+    "structure",
 ];
 
 /// Overlaps smaller than this many square metres are drawing noise, not a problem.
@@ -93,7 +109,16 @@ pub struct Finding {
 
 impl Finding {
     pub(crate) fn new(severity: Severity, code: &'static str, message: impl Into<String>) -> Self {
-        Finding { severity, code, message: message.into(), help: None, area: None, span: None, label: "here".into(), source: None }
+        Finding {
+            severity,
+            code,
+            message: message.into(),
+            help: None,
+            area: None,
+            span: None,
+            label: "here".into(),
+            source: None,
+        }
     }
 
     pub(crate) fn error(code: &'static str, message: impl Into<String>) -> Self {
@@ -163,7 +188,9 @@ impl Diagnostic for Finding {
     }
 
     fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        self.help.as_ref().map(|h| Box::new(h) as Box<dyn fmt::Display + 'a>)
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display + 'a>)
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {
@@ -174,7 +201,10 @@ impl Diagnostic for Finding {
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let span = self.span?;
         self.source.as_ref()?;
-        Some(Box::new(std::iter::once(LabeledSpan::new_with_span(Some(self.label.clone()), span))))
+        Some(Box::new(std::iter::once(LabeledSpan::new_with_span(
+            Some(self.label.clone()),
+            span,
+        ))))
     }
 }
 
@@ -189,7 +219,10 @@ pub struct Report {
 
 impl Report {
     pub(crate) fn new(source: Option<Arc<NamedSource<String>>>) -> Self {
-        Report { findings: Vec::new(), source }
+        Report {
+            findings: Vec::new(),
+            source,
+        }
     }
 
     /// Adds a finding; it points into the report's file unless it brought its own.
@@ -201,11 +234,15 @@ impl Report {
     }
 
     pub fn errors(&self) -> impl Iterator<Item = &Finding> {
-        self.findings.iter().filter(|f| f.severity == Severity::Error)
+        self.findings
+            .iter()
+            .filter(|f| f.severity == Severity::Error)
     }
 
     pub fn warnings(&self) -> impl Iterator<Item = &Finding> {
-        self.findings.iter().filter(|f| f.severity == Severity::Warning)
+        self.findings
+            .iter()
+            .filter(|f| f.severity == Severity::Warning)
     }
 
     pub fn has_errors(&self) -> bool {
@@ -215,16 +252,60 @@ impl Report {
     /// "2 errors, 1 warning".
     pub fn summary(&self) -> String {
         let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
-        format!("{}, {}", plural(self.errors().count(), "error"), plural(self.warnings().count(), "warning"))
+        format!(
+            "{}, {}",
+            plural(self.errors().count(), "error"),
+            plural(self.warnings().count(), "warning")
+        )
     }
 }
 
-/// "`a`, `b`, `c` and 4 more".
-pub(crate) fn id_list<'a>(ids: impl IntoIterator<Item = &'a str>, max: usize) -> String {
-    let ids: Vec<&str> = ids.into_iter().collect();
-    let mut out = ids.iter().take(max).map(|i| format!("`{i}`")).collect::<Vec<_>>().join(", ");
-    if ids.len() > max {
-        out.push_str(&format!(" and {} more", ids.len() - max));
+/// Lower-cases a capitalised word after `: ` ("invalid: Unexpected field" from ron), leaving
+/// acronyms ("RON") and quoted text alone.
+pub(crate) fn lowercase_clauses(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut quoted = false;
+    let mut chars = message.chars().peekable();
+    let mut after_colon = false;
+    while let Some(c) = chars.next() {
+        let next_lower = chars.peek().is_some_and(|n| n.is_lowercase());
+        if after_colon && !quoted && c.is_uppercase() && next_lower {
+            out.extend(c.to_lowercase());
+        } else {
+            out.push(c);
+        }
+        after_colon =
+            (!quoted && c == ':' && chars.peek() == Some(&' ')) || (after_colon && c == ' ');
+        if c == '`' {
+            quoted = !quoted;
+        }
     }
     out
+}
+
+/// "`a`, `b`, `c` and 4 more", from items already quoted.
+pub(crate) fn listed(items: Vec<String>, max: usize) -> String {
+    let mut out = items
+        .iter()
+        .take(max)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if items.len() > max {
+        out.push_str(&format!(" and {} more", items.len() - max));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn clauses_are_lowercased_but_not_acronyms_or_quotes() {
+        let m =
+            super::lowercase_clauses("map `A: Bc` is not valid RON: Unexpected field: Xy (at 1:2)");
+        assert_eq!(
+            m,
+            "map `A: Bc` is not valid RON: unexpected field: xy (at 1:2)"
+        );
+    }
 }

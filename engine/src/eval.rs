@@ -156,6 +156,10 @@ impl<'a> Eval<'a> {
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let b = match &c.relation {
             Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread),
+            Relation::Directional { angle, count: Some(n), mode: DirMode::Outside | DirMode::Auto, .. } => {
+                kind = StepKind::Directional;
+                sp.counted(l[0], *angle, *n)
+            }
             Relation::Directional { angle, mode, .. } => {
                 let inside = match mode {
                     DirMode::Inside => true,

@@ -336,9 +336,10 @@ mod tests {
 
     #[test]
     fn count_close_to_target() {
-        for (n, floors) in [(84, 1), (250, 2), (1000, 5), (3333, 4), (10_000, 5), (20_000, 8)] {
+        for (n, floors) in [(7, 1), (35, 5), (84, 1), (250, 2), (1000, 5), (3333, 4), (10_000, 5), (20_000, 8)] {
             let got = campus(n, floors, 3).areas.len();
             assert!((got as f64 - n as f64).abs() <= 0.02 * n as f64, "{n} areas on {floors} floors: got {got}");
+            assert_eq!(got, n, "exact for n >= 7 * floors");
         }
     }
 

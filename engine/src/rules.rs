@@ -55,6 +55,7 @@ pub struct UpdateParams {
     pub between_sigma_min: f64,
     pub across_sigma_min: f64,
     pub corridor_categories: Vec<String>,
+    pub uncounted_categories: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -106,6 +106,48 @@ impl Spatial<'_> {
         Belief::from_weights(out)
     }
 
+    /// "Two doors east of X": the areas in line with X in direction `angle` (their centres
+    /// within X's half-width of the line, `uncounted_categories` such as corridors and exits
+    /// excepted), ranked by distance; the `n`-th
+    /// gets the mass, its neighbours in the ranking a little.
+    pub fn counted(&self, landmark: &Belief, angle: f64, n: usize) -> Option<Belief> {
+        let e = self.map.direction(angle);
+        let u = Vector2::new(-e.y, e.x);
+        let mut out = vec![0.0; self.map.len()];
+        for (i, li) in self.support(landmark) {
+            let a = &self.map.areas[i];
+            let across = a.shapes.iter().flat_map(|s| s.outer.iter()).map(|p| (p - a.centroid).dot(&u).abs()).fold(0.0, f64::max);
+            let reach = 3.0 * self.sigma(i, self.p.directional_spread) * (n as f64 + 1.0);
+            let mut line: Vec<(f64, usize)> = self
+                .map
+                .around(i, reach)
+                .into_iter()
+                .filter(|&j| j != i && !self.in_list(j, &self.p.uncounted_categories))
+                .filter_map(|j| {
+                    let d = self.map.areas[j].centroid - a.centroid;
+                    let (ahead, side) = (d.dot(&e), d.dot(&u).abs());
+                    (ahead > 0.0 && side <= across).then_some((ahead, j))
+                })
+                .collect();
+            line.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            for (rank, (_, j)) in line.iter().enumerate() {
+                let off = rank as f64 + 1.0 - n as f64;
+                out[*j] += li * (-(off * off) / 0.5).exp();
+            }
+        }
+        Belief::from_weights(out)
+    }
+
+    fn is_corridor(&self, j: usize) -> bool {
+        self.in_list(j, &self.p.corridor_categories)
+    }
+
+    /// Whether area `j`'s category or subcategory is in `list`.
+    fn in_list(&self, j: usize, list: &[String]) -> bool {
+        let a = &self.map.areas[j];
+        list.iter().any(|c| c.eq_ignore_ascii_case(&a.category) || a.subcategory.as_deref().is_some_and(|s| c.eq_ignore_ascii_case(s)))
+    }
+
     /// "At the north end of X": the areas inside X (or, for a spread-out X such as "the south
     /// side", X's own areas), ranked by how far they lie in direction `angle`.
     pub fn inside(&self, landmark: &Belief, angle: f64) -> Option<Belief> {
@@ -194,12 +236,7 @@ impl Spatial<'_> {
     /// The wall X shares with the corridor fixes the corridor's local axis, which handles bends.
     pub fn across(&self, landmark: &Belief) -> Option<Belief> {
         let mut out = vec![0.0; self.map.len()];
-        let is_corridor = |j: usize| {
-            let a = &self.map.areas[j];
-            self.p.corridor_categories.iter().any(|c| {
-                c.eq_ignore_ascii_case(&a.category) || a.subcategory.as_deref().is_some_and(|s| c.eq_ignore_ascii_case(s))
-            })
-        };
+        let is_corridor = |j: usize| self.is_corridor(j);
         for (i, li) in self.support(landmark) {
             let ci = self.map.areas[i].centroid;
             let sigma = (self.map.areas[i].size.sqrt() / 2.0).max(self.p.across_sigma_min);

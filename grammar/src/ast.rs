@@ -94,7 +94,8 @@ pub enum Relation {
     /// "near X": a Gaussian around X (Eq. 12); `spread` scales its width (RON).
     Proximity { spread: f64, landmark: Box<Description> },
     /// "north of X": a Gaussian around X masked to a half-plane (Eq. 13), or inside X.
-    Directional { angle: f64, mode: DirMode, landmark: Box<Description> },
+    /// `count` is set for counted steps: "two doors east of X" is the second area east of X.
+    Directional { angle: f64, mode: DirMode, count: Option<usize>, landmark: Box<Description> },
     /// "between X and Y".
     Between { first: Box<Description>, second: Box<Description> },
     /// "across (the hall) from X": the other side of the corridor X opens on.

@@ -292,7 +292,7 @@ impl<'a> Builder<'a> {
                 let key = phrase_key(parts[0].as_str());
                 let angle = self.vocab.directional_prepositions.get(&key).copied().unwrap_or(0.0);
                 (
-                    Relation::Directional { angle, mode: DirMode::Outside, landmark: lm.next().expect("landmark") },
+                    Relation::Directional { angle, mode: DirMode::Outside, count: None, landmark: lm.next().expect("landmark") },
                     format!("directional_prepositions[{key:?}]"),
                 )
             }
@@ -300,9 +300,12 @@ impl<'a> Builder<'a> {
                 let dp = parts.iter().find(|c| c.as_rule() == "dir_phrase").cloned().expect("dir_phrase");
                 let (dir, mode, rule) = self.dir_phrase(dp);
                 let link = parts.iter().find(|c| c.as_rule() == "K_LINK").map(|c| phrase_key(c.as_str())).unwrap_or_default();
+                let count_key = parts.iter().find(|c| c.as_rule() == "K_COUNT").map(|c| phrase_key(c.as_str()));
+                let count = count_key.as_ref().and_then(|k| self.vocab.counts.get(k).copied());
+                let counted = count_key.map(|k| format!("counts[{k:?}] + ")).unwrap_or_default();
                 (
-                    Relation::Directional { angle: dir.angle, mode, landmark: lm.next().expect("landmark") },
-                    format!("{rule} + direction_links[{link:?}]"),
+                    Relation::Directional { angle: dir.angle, mode, count, landmark: lm.next().expect("landmark") },
+                    format!("{counted}{rule} + direction_links[{link:?}]"),
                 )
             }
             _ => {

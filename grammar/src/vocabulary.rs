@@ -48,6 +48,9 @@ pub struct Vocabulary {
     /// One-word directional prepositions with their angle: "above" 90, "below" 270.
     pub directional_prepositions: BTreeMap<String, f64>,
     pub sizes: BTreeMap<String, SizeOrder>,
+    /// Counted steps before a direction ("two doors east of X") and the rank they name.
+    #[serde(default)]
+    pub counts: BTreeMap<String, usize>,
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
@@ -103,6 +106,7 @@ impl Vocabulary {
             Class { rule: "K_LINK", field: "direction_links", phrases: v(&self.direction_links) },
             Class { rule: "K_DIRPREP", field: "directional_prepositions", phrases: k(&self.directional_prepositions) },
             Class { rule: "K_SIZE", field: "sizes", phrases: k(&self.sizes) },
+            Class { rule: "K_COUNT", field: "counts", phrases: k(&self.counts) },
         ]
     }
 

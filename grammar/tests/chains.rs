@@ -123,7 +123,7 @@ fn direction_as_head() {
     assert!(d.head.words.is_empty(), "`north` is not a head word: {:#?}", d.head);
     assert_eq!(d.constraints.len(), 1);
     match &d.constraints[0].relation {
-        Relation::Directional { angle, mode, landmark } => {
+        Relation::Directional { angle, mode, landmark, .. } => {
             assert_eq!(*angle, 90.0);
             assert_eq!(*mode, DirMode::Outside);
             assert_eq!(words(landmark), ["meeting", "room", "202"]);
@@ -236,4 +236,19 @@ fn relation_phrase_span_has_no_surrounding_space() {
             assert_eq!(text, text.trim(), "{input:?}: relation span {:?}", c.phrase.span);
         }
     }
+}
+
+#[test]
+fn counted_direction_keeps_its_count() {
+    let g = common::grammar();
+    let c = g.parse("the phone booth two doors east of the kitchen").unwrap();
+    let rel = &c.destination.constraints[0].relation;
+    match rel {
+        beliefnav_grammar::Relation::Directional { count, angle, .. } => {
+            assert_eq!(*count, Some(2));
+            assert_eq!(*angle, 0.0);
+        }
+        other => panic!("expected a counted directional, got {other:?}"),
+    }
+    assert_eq!(c.destination.head.words.iter().map(|w| w.text.as_str()).collect::<Vec<_>>(), ["phone", "booth"]);
 }

@@ -58,20 +58,40 @@ pub(crate) fn tokens(text: &str) -> Vec<Tok> {
             i = text[i + 2..].find("*/").map_or(b.len(), |n| i + 2 + n + 2);
         } else if c == b'"' {
             let (s, end) = string(text, i);
-            out.push(Tok { kind: Kind::Str(s), start: i, end });
+            out.push(Tok {
+                kind: Kind::Str(s),
+                start: i,
+                end,
+            });
             i = end;
         } else if c.is_ascii_alphabetic() || c == b'_' {
             let end = run(b, i, |c| c.is_ascii_alphanumeric() || c == b'_');
-            out.push(Tok { kind: Kind::Ident(text[i..end].to_string()), start: i, end });
+            out.push(Tok {
+                kind: Kind::Ident(text[i..end].to_string()),
+                start: i,
+                end,
+            });
             i = end;
-        } else if c.is_ascii_digit() || (matches!(c, b'-' | b'+') && next.is_some_and(|n| n.is_ascii_digit())) {
-            let end = run(b, i + 1, |c| c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_' | b'+' | b'-'));
-            out.push(Tok { kind: Kind::Num(text[i..end].to_string()), start: i, end });
+        } else if c.is_ascii_digit()
+            || (matches!(c, b'-' | b'+') && next.is_some_and(|n| n.is_ascii_digit()))
+        {
+            let end = run(b, i + 1, |c| {
+                c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_' | b'+' | b'-')
+            });
+            out.push(Tok {
+                kind: Kind::Num(text[i..end].to_string()),
+                start: i,
+                end,
+            });
             i = end;
         } else {
             let ch = text[i..].chars().next().unwrap_or('?');
             let end = i + ch.len_utf8();
-            out.push(Tok { kind: Kind::Punct(ch), start: i, end });
+            out.push(Tok {
+                kind: Kind::Punct(ch),
+                start: i,
+                end,
+            });
             i = end;
         }
     }
@@ -159,14 +179,24 @@ impl MapSpans {
         while i < toks.len() {
             match key_at(&toks, i) {
                 Some("id") => {
-                    if let Some(v) = toks.get(i + 2).filter(|t| !matches!(t.kind, Kind::Punct(_))) {
+                    if let Some(v) = toks
+                        .get(i + 2)
+                        .filter(|t| !matches!(t.kind, Kind::Punct(_)))
+                    {
                         let id = v.word().unwrap_or_default().to_string();
-                        spans.ids.entry(id.clone()).or_default().push(span(toks[i].start, v.end));
+                        spans
+                            .ids
+                            .entry(id.clone())
+                            .or_default()
+                            .push(span(toks[i].start, v.end));
                         owner = Some(id);
                     }
                 }
                 Some("start") => {
-                    let v = toks[i + 2..].iter().take(3).find(|t| matches!(t.kind, Kind::Str(_)));
+                    let v = toks[i + 2..]
+                        .iter()
+                        .take(3)
+                        .find(|t| matches!(t.kind, Kind::Str(_)));
                     spans.start = v.map(|t| span(t.start, t.end));
                 }
                 Some("doors") if toks.get(i + 2).is_some_and(|t| t.is('[')) => {
@@ -196,16 +226,22 @@ impl MapSpans {
                 }
                 Kind::Str(a) if i > 0 && toks[i - 1].is('(') => {
                     // RON: ("a", "b")
-                    if let (Some(Kind::Str(b)), Some(close)) = (toks.get(i + 2).map(|t| &t.kind), toks.get(i + 3)) {
+                    if let (Some(Kind::Str(b)), Some(close)) =
+                        (toks.get(i + 2).map(|t| &t.kind), toks.get(i + 3))
+                    {
                         if toks[i + 1].is(',') && close.is(')') {
-                            self.doors.entry((a.clone(), b.clone())).or_insert(span(toks[i - 1].start, close.end));
+                            self.doors
+                                .entry((a.clone(), b.clone()))
+                                .or_insert(span(toks[i - 1].start, close.end));
                         }
                     }
                 }
                 Kind::Str(b) if depth == 1 => {
                     // GeoJSON: "doors": ["b", ...] in the properties of `owner`.
                     if let Some(a) = owner {
-                        self.doors.entry((a.to_string(), b.clone())).or_insert(span(t.start, t.end));
+                        self.doors
+                            .entry((a.to_string(), b.clone()))
+                            .or_insert(span(t.start, t.end));
                     }
                 }
                 _ => {}
@@ -224,12 +260,64 @@ impl MapSpans {
     /// The door joining `a` and `b`, in either order.
     pub fn door(&self, a: &str, b: &str) -> Option<SourceSpan> {
         let key = |x: &str, y: &str| (x.to_string(), y.to_string());
-        self.doors.get(&key(a, b)).or_else(|| self.doors.get(&key(b, a))).copied()
+        self.doors
+            .get(&key(a, b))
+            .or_else(|| self.doors.get(&key(b, a)))
+            .copied()
     }
 
     pub fn start(&self) -> Option<SourceSpan> {
         self.start
     }
+}
+
+/// Whether the text has a line too long to show in a diagnostic (minified JSON).
+pub(crate) fn has_long_lines(text: &str) -> bool {
+    text.lines().any(|l| l.len() > 1000)
+}
+
+/// Re-indents minified JSON, keeping every token and its order, so that a diagnostic shows one
+/// feature's line instead of the whole file. Arrays of numbers stay on one line.
+pub(crate) fn reindent(text: &str) -> String {
+    let toks = tokens(text);
+    let mut out = String::with_capacity(text.len() + text.len() / 4);
+    // one entry per open bracket: does it break lines?
+    let mut open: Vec<bool> = Vec::new();
+    let newline = |out: &mut String, depth: usize| {
+        out.push('\n');
+        out.push_str(&"  ".repeat(depth));
+    };
+    for (i, t) in toks.iter().enumerate() {
+        let raw = &text[t.start..t.end];
+        match t.kind {
+            Kind::Punct('{' | '[') => {
+                let inline = t.is('[')
+                    && toks
+                        .get(i + 1)
+                        .is_some_and(|n| matches!(n.kind, Kind::Num(_) | Kind::Punct(']')));
+                out.push_str(raw);
+                open.push(!inline);
+                if !inline {
+                    newline(&mut out, open.len());
+                }
+            }
+            Kind::Punct('}' | ']') => {
+                if open.pop().unwrap_or(false) {
+                    newline(&mut out, open.len());
+                }
+                out.push_str(raw);
+            }
+            Kind::Punct(',') if open.last().copied().unwrap_or(false) => {
+                out.push(',');
+                newline(&mut out, open.len());
+            }
+            Kind::Punct(',') => out.push_str(", "),
+            Kind::Punct(':') => out.push_str(": "),
+            _ => out.push_str(raw),
+        }
+    }
+    out.push('\n');
+    out
 }
 
 /// A token of a RON file with the dotted path of keys it sits under (`updates.rho`).
@@ -247,24 +335,41 @@ pub(crate) fn outline(text: &str) -> Vec<Item> {
     let toks = tokens(text);
     let mut stack: Vec<Option<String>> = vec![None];
     let mut out = Vec::new();
-    let joined = |stack: &[Option<String>]| stack.iter().flatten().cloned().collect::<Vec<_>>().join(".");
+    let joined = |stack: &[Option<String>]| {
+        stack
+            .iter()
+            .flatten()
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(".")
+    };
     for (i, t) in toks.iter().enumerate() {
         match &t.kind {
             Kind::Punct('(' | '[' | '{') => stack.push(None),
-            Kind::Punct(')' | ']' | '}') => {
-                if stack.len() > 1 {
-                    stack.pop();
-                }
+            Kind::Punct(')' | ']' | '}') if stack.len() > 1 => {
+                stack.pop();
             }
             Kind::Ident(k) if key_at(&toks, i).is_some() => {
                 if let Some(last) = stack.last_mut() {
                     *last = Some(k.clone());
                 }
-                let value = toks.get(i + 2).filter(|v| !matches!(v.kind, Kind::Punct(_)));
+                let value = toks
+                    .get(i + 2)
+                    .filter(|v| !matches!(v.kind, Kind::Punct(_)));
                 let end = value.map_or(toks[i + 1].end, |v| v.end);
-                out.push(Item { path: joined(&stack), tok: t.clone(), key: true, end });
+                out.push(Item {
+                    path: joined(&stack),
+                    tok: t.clone(),
+                    key: true,
+                    end,
+                });
             }
-            Kind::Str(_) => out.push(Item { path: joined(&stack), tok: t.clone(), key: false, end: t.end }),
+            Kind::Str(_) => out.push(Item {
+                path: joined(&stack),
+                tok: t.clone(),
+                key: false,
+                end: t.end,
+            }),
             _ => {}
         }
     }
@@ -284,14 +389,16 @@ mod tests {
 
     #[test]
     fn tokens_skip_comments_and_unescape() {
-        let t = tokens("// c \"x\"\n(id: \"a\\\"b\", /* \"y\" */ n: -1.5e3, u: \"\\u00e9\\u{e9}\")");
+        let t =
+            tokens("// c \"x\"\n(id: \"a\\\"b\", /* \"y\" */ n: -1.5e3, u: \"\\u00e9\\u{e9}\")");
         let words: Vec<&str> = t.iter().filter_map(Tok::word).collect();
         assert_eq!(words, ["id", "a\"b", "n", "-1.5e3", "u", "éé"]);
     }
 
     #[test]
     fn finds_ids_doors_and_start_in_ron_and_json() {
-        let ron = r#"(start: Some("a"), areas: [(id: "a"), (id: "b"), (id: "a")], doors: [("a", "b")])"#;
+        let ron =
+            r#"(start: Some("a"), areas: [(id: "a"), (id: "b"), (id: "a")], doors: [("a", "b")])"#;
         let s = MapSpans::scan(ron);
         let at = |sp: SourceSpan| &ron[sp.offset()..sp.offset() + sp.len()];
         assert_eq!(at(s.id("a", 1).unwrap()), r#"id: "a""#);
@@ -306,9 +413,36 @@ mod tests {
     }
 
     #[test]
+    fn reindent_keeps_tokens_and_breaks_objects() {
+        let text = r#"{"a":[{"id":"x","c":[[1,2],[3,4]]},{"id":"y, z"}],"b":[]}"#;
+        let pretty = reindent(text);
+        assert!(
+            pretty.lines().any(|l| l.trim() == r#""id": "x","#),
+            "{pretty}"
+        );
+        assert!(
+            pretty.contains("[1, 2]") && pretty.contains(r#""y, z""#),
+            "{pretty}"
+        );
+        let words = |t: &str| tokens(t).into_iter().map(|t| t.kind).collect::<Vec<_>>();
+        assert_eq!(words(&pretty), words(text));
+        assert!(!has_long_lines(&pretty) && has_long_lines(&"x".repeat(2000)));
+    }
+
+    #[test]
     fn outline_gives_key_paths() {
         let items = outline("(updates: (rho: -1.0, cats: [\"a\"]), map: (rho: 2))");
         let keys: Vec<&str> = items.iter().map(|i| i.path.as_str()).collect();
-        assert_eq!(keys, ["updates", "updates.rho", "updates.cats", "updates.cats", "map", "map.rho"]);
+        assert_eq!(
+            keys,
+            [
+                "updates",
+                "updates.rho",
+                "updates.cats",
+                "updates.cats",
+                "map",
+                "map.rho"
+            ]
+        );
     }
 }

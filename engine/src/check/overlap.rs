@@ -24,8 +24,16 @@ pub(crate) fn overlap_area(a: &[Shape], b: &[Shape]) -> f64 {
 fn shape_overlap(a: &Shape, b: &Shape) -> Option<f64> {
     let (oa, ob) = (triangles(&a.outer)?, triangles(&b.outer)?);
     let mut total = tris_overlap(&oa, &ob);
-    let ha: Vec<Vec<Tri>> = a.holes.iter().map(|h| triangles(h)).collect::<Option<_>>()?;
-    let hb: Vec<Vec<Tri>> = b.holes.iter().map(|h| triangles(h)).collect::<Option<_>>()?;
+    let ha: Vec<Vec<Tri>> = a
+        .holes
+        .iter()
+        .map(|h| triangles(h))
+        .collect::<Option<_>>()?;
+    let hb: Vec<Vec<Tri>> = b
+        .holes
+        .iter()
+        .map(|h| triangles(h))
+        .collect::<Option<_>>()?;
     for h in &ha {
         total -= tris_overlap(h, &ob);
     }
@@ -42,8 +50,21 @@ fn shape_overlap(a: &Shape, b: &Shape) -> Option<f64> {
 
 /// Ear-clipped triangles of a ring, counter-clockwise; `None` when they do not cover it.
 fn triangles(ring: &[P2]) -> Option<Vec<Tri>> {
-    let shape = Shape { outer: ring.to_vec(), holes: Vec::new() };
-    let tris: Vec<Tri> = shape.triangles().into_iter().map(|[p, q, r]| if signed_area(&[p, q, r]) < 0.0 { [p, r, q] } else { [p, q, r] }).collect();
+    let shape = Shape {
+        outer: ring.to_vec(),
+        holes: Vec::new(),
+    };
+    let tris: Vec<Tri> = shape
+        .triangles()
+        .into_iter()
+        .map(|[p, q, r]| {
+            if signed_area(&[p, q, r]) < 0.0 {
+                [p, r, q]
+            } else {
+                [p, q, r]
+            }
+        })
+        .collect();
     let want = signed_area(ring).abs();
     let got: f64 = tris.iter().map(|t| signed_area(t)).sum();
     ((got - want).abs() <= 1e-6 * want.max(1.0)).then_some(tris)
@@ -115,7 +136,12 @@ mod tests {
     use super::*;
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<P2> {
-        vec![P2::new(x0, y0), P2::new(x1, y0), P2::new(x1, y1), P2::new(x0, y1)]
+        vec![
+            P2::new(x0, y0),
+            P2::new(x1, y0),
+            P2::new(x1, y1),
+            P2::new(x0, y1),
+        ]
     }
 
     fn shape(outer: Vec<P2>, holes: Vec<Vec<P2>>) -> Vec<Shape> {
@@ -130,7 +156,14 @@ mod tests {
         let touching = shape(rect(10.0, 0.0, 20.0, 10.0), vec![]);
         assert!(overlap_area(&a, &touching) < 1e-9);
         // An L (concave) over a square.
-        let l = vec![P2::new(0.0, 0.0), P2::new(4.0, 0.0), P2::new(4.0, 1.0), P2::new(1.0, 1.0), P2::new(1.0, 4.0), P2::new(0.0, 4.0)];
+        let l = vec![
+            P2::new(0.0, 0.0),
+            P2::new(4.0, 0.0),
+            P2::new(4.0, 1.0),
+            P2::new(1.0, 1.0),
+            P2::new(1.0, 4.0),
+            P2::new(0.0, 4.0),
+        ];
         let sq = shape(rect(0.0, 0.0, 2.0, 2.0), vec![]);
         assert!((overlap_area(&shape(l, vec![]), &sq) - 3.0).abs() < 1e-9);
         let ring = shape(rect(0.0, 0.0, 10.0, 10.0), vec![rect(2.0, 2.0, 8.0, 8.0)]);

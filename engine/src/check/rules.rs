@@ -21,7 +21,10 @@ pub fn check_rules_file(path: &Path) -> Report {
         Err(e) => {
             let mut report = Report::new(None);
             let message = format!("cannot read rule file `{name}`: {e}");
-            report.push(Finding::error("beliefnav::rules::io", message).help("check the path given to --rules"));
+            report.push(
+                Finding::error("beliefnav::rules::io", message)
+                    .help("check the path given to --rules"),
+            );
             return report;
         }
     };
@@ -44,30 +47,47 @@ fn item_span(i: &Item) -> SourceSpan {
 
 /// The key `path` (`updates.rho`), through the end of its value.
 fn key_span(items: &[Item], path: &str) -> Option<SourceSpan> {
-    items.iter().find(|i| i.key && i.path == path).map(item_span)
+    items
+        .iter()
+        .find(|i| i.key && i.path == path)
+        .map(item_span)
 }
 
 /// The string literal `text` under `path`.
 fn literal_span(items: &[Item], path: &str, text: &str) -> Option<SourceSpan> {
-    items.iter().find(|i| !i.key && i.path == path && i.tok.kind == Kind::Str(text.to_string())).map(item_span)
+    items
+        .iter()
+        .find(|i| !i.key && i.path == path && i.tok.kind == Kind::Str(text.to_string()))
+        .map(item_span)
 }
 
 fn load_error(e: RulesError, text: &str, items: &[Item]) -> Finding {
     let help = miette::Diagnostic::help(&e).map(|h| h.to_string());
-    let message = e.to_string();
+    let message = super::lowercase_clauses(&e.to_string());
     let (code, span) = match &e {
         RulesError::Io { .. } => ("beliefnav::rules::io", None),
-        RulesError::Syntax { span, .. } => ("beliefnav::rules::syntax", Some(token_at(text, span.offset()).unwrap_or(*span))),
+        RulesError::Syntax { span, .. } => (
+            "beliefnav::rules::syntax",
+            Some(token_at(text, span.offset()).unwrap_or(*span)),
+        ),
         RulesError::Value { name, .. } => {
             // `updates.rho`, or `vocabulary.proximity["near"]` for a map entry.
             let at = match name.split_once('[') {
-                Some((base, key)) => literal_span(items, base, key.trim_end_matches(']').trim_matches('"')),
+                Some((base, key)) => {
+                    literal_span(items, base, key.trim_end_matches(']').trim_matches('"'))
+                }
                 None => key_span(items, name),
             };
             ("beliefnav::rules::value", at)
         }
-        RulesError::Matcher { .. } => ("beliefnav::rules::matcher", key_span(items, "matching.default_matcher")),
-        RulesError::Grammar(GrammarError::BadPhrase { field, phrase, .. }) => ("beliefnav::rules::phrase", literal_span(items, &format!("vocabulary.{field}"), phrase)),
+        RulesError::Matcher { .. } => (
+            "beliefnav::rules::matcher",
+            key_span(items, "matching.default_matcher"),
+        ),
+        RulesError::Grammar(GrammarError::BadPhrase { field, phrase, .. }) => (
+            "beliefnav::rules::phrase",
+            literal_span(items, &format!("vocabulary.{field}"), phrase),
+        ),
         RulesError::Grammar(_) => ("beliefnav::grammar::compile", None),
     };
     Finding::error(code, message).maybe_help(help).at(span)
@@ -77,20 +97,43 @@ fn load_error(e: RulesError, text: &str, items: &[Item]) -> Finding {
 fn conflicts(rules: &Rules, items: &[Item], report: &mut Report) {
     for (phrase, a, b) in rules.file.vocabulary.conflicts() {
         let paths = [format!("vocabulary.{a}"), format!("vocabulary.{b}")];
-        let later = items.iter().filter(|i| !i.key && paths.contains(&i.path) && matches!(&i.tok.kind, Kind::Str(s) if phrase_key(s) == phrase)).max_by_key(|i| i.tok.start);
+        let later = items
+            .iter()
+            .filter(|i| {
+                !i.key
+                    && paths.contains(&i.path)
+                    && matches!(&i.tok.kind, Kind::Str(s) if phrase_key(s) == phrase)
+            })
+            .max_by_key(|i| i.tok.start);
         let message = format!("phrase `{phrase}` is in both `vocabulary.{a}` and `vocabulary.{b}`");
         let help = format!("both classes can stand in the same place of a phrase, so one of the two readings never happens: keep `{phrase}` in only one of `{a}` and `{b}`");
-        report.push(Finding::warning("beliefnav::check::phrase_conflict", message).help(help).at(later.map(item_span)).label(format!("also in `{a}`")));
+        report.push(
+            Finding::warning("beliefnav::check::phrase_conflict", message)
+                .help(help)
+                .at(later.map(item_span))
+                .label(format!("also in `{a}`")),
+        );
     }
 }
 
 /// Synonym phrases listed in two different groups: only the first group ever gets them.
 fn synonym_groups(rules: &Rules, items: &[Item], report: &mut Report) {
     let groups = &rules.file.synonyms;
-    let lits: Vec<&Item> = items.iter().filter(|i| !i.key && i.path == "synonyms").collect();
-    let flat: Vec<(usize, &String)> = groups.iter().enumerate().flat_map(|(g, ps)| ps.iter().map(move |p| (g, p))).collect();
+    let lits: Vec<&Item> = items
+        .iter()
+        .filter(|i| !i.key && i.path == "synonyms")
+        .collect();
+    let flat: Vec<(usize, &String)> = groups
+        .iter()
+        .enumerate()
+        .flat_map(|(g, ps)| ps.iter().map(move |p| (g, p)))
+        .collect();
     // Literals line up with the phrases when the file lists them plainly (it always does).
-    let aligned = lits.len() == flat.len() && lits.iter().zip(&flat).all(|(i, (_, p))| i.tok.kind == Kind::Str(p.to_string()));
+    let aligned = lits.len() == flat.len()
+        && lits
+            .iter()
+            .zip(&flat)
+            .all(|(i, (_, p))| i.tok.kind == Kind::Str(p.to_string()));
     let mut first: HashMap<String, usize> = HashMap::new();
     for (k, (g, phrase)) in flat.iter().enumerate() {
         let key = words(phrase).join(" ");
@@ -105,7 +148,19 @@ fn synonym_groups(rules: &Rules, items: &[Item], report: &mut Report) {
         let (mine, theirs) = (name(*g), name(owner));
         let message = format!("synonym `{phrase}` is in two groups, `{theirs}` and `{mine}`");
         let help = format!("a phrase names one kind of place: remove `{phrase}` from one group (as it is, it always means `{theirs}`)");
-        let at = if aligned { Some(item_span(lits[k])) } else { lits.iter().rev().find(|i| i.tok.kind == Kind::Str(phrase.to_string())).map(|i| item_span(i)) };
-        report.push(Finding::warning("beliefnav::check::synonym_twice", message).help(help).at(at).label(format!("also in the `{theirs}` group")));
+        let at = if aligned {
+            Some(item_span(lits[k]))
+        } else {
+            lits.iter()
+                .rev()
+                .find(|i| i.tok.kind == Kind::Str(phrase.to_string()))
+                .map(|i| item_span(i))
+        };
+        report.push(
+            Finding::warning("beliefnav::check::synonym_twice", message)
+                .help(help)
+                .at(at)
+                .label(format!("also in the `{theirs}` group")),
+        );
     }
 }

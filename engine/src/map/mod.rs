@@ -47,7 +47,11 @@ impl Area {
     /// "meeting room yosemite (124)": what a person would call it.
     pub fn label(&self) -> String {
         let kind = self.subcategory.as_deref().unwrap_or(&self.category);
+        // Machine ids (IMDF uuids) say nothing to a person: leave them out of the label.
+        let machine_id = self.id.len() > 16;
         match &self.name {
+            Some(n) if !n.is_empty() && machine_id && !n.eq_ignore_ascii_case(kind) => format!("{kind} {n}"),
+            _ if machine_id => kind.to_string(),
             Some(n) if !n.is_empty() && !n.eq_ignore_ascii_case(kind) && n != &self.id => format!("{kind} {n} ({})", self.id),
             _ if kind.eq_ignore_ascii_case(&self.id) => kind.to_string(),
             _ => format!("{kind} {}", self.id),

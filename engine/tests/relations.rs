@@ -1,0 +1,53 @@
+//! Relations beyond the paper: counted steps, ids written with hyphens, labels for people.
+
+use beliefnav_engine::{map::Map, result::Status, rules::Rules, Engine};
+
+fn office() -> Engine {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+fn top1(e: &Engine, phrase: &str) -> String {
+    e.ground(phrase).unwrap().goal.map(|g| g.id).unwrap_or_default()
+}
+
+#[test]
+fn counted_steps_pick_the_nth_area_in_line() {
+    let e = office();
+    // North row, west to east: ... wc-w, kitchen, (entrance hall c-nh), 124, 305, 128.
+    assert_eq!(top1(&e, "one door east of the kitchen"), "124");
+    assert_eq!(top1(&e, "the area two doors east of the kitchen"), "305");
+    assert_eq!(top1(&e, "three doors east of the kitchen"), "128");
+    let g = e.ground("two doors east of the kitchen").unwrap();
+    assert!(g.chain.iter().any(|c| c.rule.contains("counts[\"two doors\"]")), "{:?}", g.chain);
+}
+
+#[test]
+fn hyphenated_ids_with_digits_are_one_word() {
+    let e = office();
+    assert_eq!(top1(&e, "go to c-n-4"), "c-n-4");
+    let g = e.ground("the meeting room north of c-m-4").unwrap();
+    assert_eq!(g.trace[0].words[0].word, "c-m-4");
+    // Without digits a hyphen still splits words: "north-east" is a direction.
+    let g = e.ground("the north-east exit").unwrap();
+    assert!(g.chain.iter().any(|c| c.rule.contains("directions[\"north east\"]")), "{:?}", g.chain);
+}
+
+#[test]
+fn ids_without_digits_are_said_as_words() {
+    let e = office();
+    assert_eq!(top1(&e, "exit-w"), "exit-w");
+    assert_eq!(top1(&e, "wc-m please"), "wc-m");
+}
+
+#[test]
+fn ambiguous_question_names_places_readably() {
+    let e = office();
+    let g = e.ground("the phone room").unwrap();
+    assert_eq!(g.status, Status::Ambiguous);
+    let q = g.question.unwrap();
+    assert!(q.starts_with("did you mean ") && q.contains(" or "), "{q}");
+    assert!(q.contains("phone room"), "{q}");
+}
