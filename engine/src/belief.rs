@@ -55,8 +55,14 @@ impl Belief {
 
     /// Areas by decreasing weight (ties by index, for determinism).
     pub fn ranked(&self, k: usize) -> Vec<(usize, f64)> {
+        let order = |a: &(usize, f64), b: &(usize, f64)| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0));
         let mut r: Vec<(usize, f64)> = self.w.iter().copied().enumerate().filter(|&(_, x)| x > 0.0).collect();
-        r.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        // Select the top k first: sorting every area of a 10,000-area map for a top 3 dominated.
+        if k > 0 && r.len() > k {
+            r.select_nth_unstable_by(k - 1, order);
+            r.truncate(k);
+        }
+        r.sort_by(order);
         r.truncate(k);
         r
     }

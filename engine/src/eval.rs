@@ -206,17 +206,18 @@ impl<'a> Eval<'a> {
             }
             let (best_t, _) = matches.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1).then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))).unwrap_or(matches[0]);
             let weight = e.index.idf[best_t];
-            let mut best_area = vec![0.0f64; 0];
-            best_area.resize(n, 0.0);
+            // Only the areas in the matched terms' postings: the cost follows the matches.
+            let mut best_area: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
             for &(t, sim) in &matches {
                 for &a in &e.index.postings[t] {
-                    best_area[a] = best_area[a].max(sim);
+                    let b = best_area.entry(a).or_insert(0.0);
+                    *b = b.max(sim);
                 }
             }
             let (score, total) = if is_opt { (&mut opt_score, &mut opt_weight) } else { (&mut req_score, &mut req_weight) };
             *total += weight;
-            for (s, b) in score.iter_mut().zip(&best_area) {
-                *s += weight * b;
+            for (a, b) in best_area {
+                score[a] += weight * b;
             }
             let mut shown: Vec<(String, f64)> = matches.iter().map(|&(t, s)| (e.index.terms[t].clone(), round3(s))).collect();
             shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));

@@ -57,10 +57,7 @@ impl Spatial<'_> {
                 if j == i {
                     continue;
                 }
-                let g = self.map.gap(i, j);
-                if g > radius {
-                    continue;
-                }
+                let Some(g) = self.map.gap_within(i, j, radius) else { continue };
                 let (r, _) = self.reach(i, j);
                 let d2 = g * g + self.p.centroid_weight * r * r;
                 out[j] += li * (-d2 / (2.0 * sigma * sigma)).exp();
@@ -97,7 +94,7 @@ impl Spatial<'_> {
                 if cos <= 0.0 {
                     continue;
                 }
-                let g = self.map.gap(i, j);
+                let Some(g) = self.map.gap_within(i, j, radius) else { continue };
                 let d2 = g * g + self.p.centroid_weight * r * r;
                 out[j] += li * (-d2 / (2.0 * sigma * sigma)).exp() * cos.powf(self.p.directional_sharpness);
             }

@@ -55,7 +55,7 @@ fn one<'r>(report: &'r Report, code: &str, area: &str) -> &'r Finding {
 
 fn spanned(f: &Finding) -> &str {
     f.spanned_text()
-        .unwrap_or_else(|| panic!("no span for {f:?}"))
+        .unwrap_or_else(|| panic!("no span for `{}`", f.message))
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn broken_map_reports_every_problem_at_its_area() {
     );
     assert!(spanned(loby).contains("loby"));
 
-    let far = one(&report, "distant_door", "101");
+    let far = one(&report, "distant_door", "201");
     assert_eq!(far.severity, Severity::Warning);
     assert!(
         far.message.contains("m apart") && spanned(far).contains("201"),

@@ -91,7 +91,7 @@ pub(super) fn check_doors(
                 Finding::warning("beliefnav::check::distant_door", message)
                     .help(help)
                     .label(format!("{gap:.1} m apart")),
-                Some(ib),
+                Some(ia),
             ));
         }
     }

@@ -208,6 +208,12 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
     let clearance = |p: &P2| shapes.iter().map(|s| s.boundary_distance(p)).fold(f64::INFINITY, f64::min);
     let mut candidates: Vec<P2> = Vec::new();
     if inside(centroid) {
+        // A centroid well clear of the walls is as good as any probe, and most rooms have one:
+        // skipping the search keeps loading a 10,000-area campus fast.
+        let size: f64 = shapes.iter().map(Shape::area).sum();
+        if clearance(centroid) >= (0.2 * size.max(0.0).sqrt()).min(1.0) {
+            return Some(*centroid);
+        }
         candidates.push(*centroid);
     }
     for s in shapes {

@@ -241,6 +241,19 @@ impl Map {
         geometry::gap(&x.shapes, &y.shapes)
     }
 
+    /// The gap between two areas when it may be at most `limit`; `None` when their boxes are
+    /// already farther apart (the cheap test spares the polygon distance).
+    pub fn gap_within(&self, a: usize, b: usize, limit: f64) -> Option<f64> {
+        let (x, y) = (&self.areas[a], &self.areas[b]);
+        let dx = (x.lo.x - y.hi.x).max(y.lo.x - x.hi.x).max(0.0);
+        let dy = (x.lo.y - y.hi.y).max(y.lo.y - x.hi.y).max(0.0);
+        if dx * dx + dy * dy > limit * limit || !self.same_level(a, b) {
+            return None;
+        }
+        let g = self.gap(a, b);
+        (g <= limit).then_some(g)
+    }
+
     /// The point of area `i` closest to `p`.
     pub fn closest_point(&self, i: usize, p: &P2) -> P2 {
         let mut best = (f64::INFINITY, *p);
