@@ -11,6 +11,7 @@ mod render;
 
 use std::path::PathBuf;
 
+use beliefnav_engine::check;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::rules::Rules;
@@ -84,6 +85,22 @@ enum Cmd {
         #[command(flatten)]
         matcher: MatcherArgs,
     },
+    /// Validate a map (and optionally a rule file): errors and warnings pointing into the files.
+    Check {
+        /// Map file or IMDF folder
+        #[arg(long)]
+        map: Option<PathBuf>,
+        #[arg(long)]
+        level: Option<String>,
+        /// Rule file to check (its parameters also apply to the map check)
+        #[arg(long)]
+        rules: Option<PathBuf>,
+    },
+    /// Generate a map.
+    Gen {
+        #[command(subcommand)]
+        what: GenCmd,
+    },
     /// Parse a phrase into its modifier chain, without a map.
     Parse {
         rules: PathBuf,
@@ -110,6 +127,22 @@ enum Cmd {
         format: Format,
         #[command(flatten)]
         matcher: MatcherArgs,
+    },
+}
+
+#[derive(Subcommand)]
+enum GenCmd {
+    /// A synthetic multi-building, multi-floor campus for scaling benchmarks.
+    Campus {
+        #[arg(long, default_value_t = 10_000)]
+        areas: usize,
+        #[arg(long, default_value_t = 5)]
+        floors: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output `.ron` map (default: stdout)
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
 }
 
@@ -174,6 +207,44 @@ fn main() -> Result<()> {
             match format {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
                 Format::Text => emit_raw(&render::grounding(&g)),
+            }
+        }
+        Cmd::Check { map, level, rules } => {
+            if map.is_none() && rules.is_none() {
+                return Err(miette::miette!(help = "beliefnav check --map maps/office.ron [--rules rules/default.ron]", "nothing to check: give --map and/or --rules"));
+            }
+            let mut reports = Vec::new();
+            let loaded = match &rules {
+                Some(r) => {
+                    reports.push(check::check_rules_file(r));
+                    Rules::load(r).ok()
+                }
+                None => None,
+            };
+            if let Some(m) = &map {
+                let params = loaded.as_ref().map(|r| r.file.map.clone()).unwrap_or_default();
+                let known = check::known_categories(loaded.as_ref().map(|r| &r.file));
+                reports.push(check::check_map_file(m, level.as_deref(), &params, &known));
+            }
+            let (mut errors, mut warnings) = (0, 0);
+            for r in &reports {
+                for f in &r.findings {
+                    eprintln!("{:?}", miette::Report::new(f.clone()));
+                }
+                errors += r.errors().count();
+                warnings += r.warnings().count();
+            }
+            outln!("{errors} errors, {warnings} warnings");
+            if errors > 0 {
+                std::process::exit(1);
+            }
+        }
+        Cmd::Gen { what: GenCmd::Campus { areas, floors, seed, output } } => {
+            let raw = beliefnav_engine::gen::campus(areas, floors.max(1), seed);
+            let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default()).into_diagnostic()?;
+            match output {
+                Some(path) => std::fs::write(&path, text).map_err(|e| miette::miette!("cannot write `{}`: {e}", path.display()))?,
+                None => emit_raw(&text),
             }
         }
         Cmd::Parse { rules, phrase, format } => {

@@ -116,7 +116,9 @@ impl Vocabulary {
         // Classes whose members compete for the same slot of the grammar.
         const SLOTS: &[&[&str]] = &[
             &["K_ARTICLE", "K_FILLER", "K_SIZE", "K_DIR", "K_DUMMY", "K_AND", "K_CLAUSE"],
-            &["K_BETWEEN", "K_ACROSS", "K_PROX", "K_DIRPREP", "K_CONTAIN", "K_DIRPREFIX"],
+            // Direction prefixes are left out: "in" before a direction ("in the south part of")
+            // and "in" before a place ("in the west wing") are told apart by what follows.
+            &["K_BETWEEN", "K_ACROSS", "K_PROX", "K_DIRPREP", "K_CONTAIN"],
         ];
         let classes = self.classes();
         let mut out = Vec::new();
