@@ -29,7 +29,7 @@ struct Tally {
     top5: usize,
 }
 
-pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
+pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result<()> {
     let file = std::fs::File::open(path).map_err(|e| miette!(help = "the last argument of `bench` is a JSONL query file", "cannot read `{}`: {e}", path.display()))?;
     let lines: Vec<String> = std::io::BufReader::new(file).lines().collect::<std::io::Result<_>>().into_diagnostic()?;
     let bar = indicatif::ProgressBar::new(lines.len() as u64);
@@ -38,6 +38,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
     let mut by_steps: BTreeMap<usize, Tally> = BTreeMap::new();
     let mut all = Tally::default();
     let (mut ambiguous, mut no_match, mut errors) = (0, 0, 0);
+    let (mut cold, mut texts): (Vec<f64>, Vec<String>) = (Vec::new(), Vec::new());
     for (no, line) in lines.iter().enumerate() {
         if started.elapsed().as_secs_f64() < 1.0 {
             bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -49,7 +50,11 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
             continue;
         }
         let q: Query = serde_json::from_str(line).map_err(|e| miette!(help = "each line must be {{\"qid\": ..., \"text\": ...}}", "{}:{}: {e}", path.display(), no + 1))?;
-        let (status, top, steps) = match engine.ground(&q.text) {
+        let t0 = std::time::Instant::now();
+        let grounded = engine.ground(&q.text);
+        cold.push(t0.elapsed().as_secs_f64());
+        texts.push(q.text.clone());
+        let (status, top, steps) = match grounded {
             Ok(mut g) => {
                 if q.from.is_some() {
                     g.plan = engine.plan(&g, q.from.as_deref(), Default::default()).ok().flatten();
@@ -82,13 +87,29 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
         }
     }
     bar.finish_and_clear();
+    let timings = timing.then(|| {
+        // Warm: the same queries again, several rounds, after every cache has been filled.
+        let mut warm = Vec::new();
+        let round = std::time::Instant::now();
+        for _ in 0..20 {
+            for t in &texts {
+                let t0 = std::time::Instant::now();
+                let _ = engine.ground(t);
+                warm.push(t0.elapsed().as_secs_f64());
+            }
+            if round.elapsed().as_secs_f64() > 2.0 {
+                break;
+            }
+        }
+        (Latency::of(cold.clone()), Latency::of(warm))
+    });
     let pct = |a: usize, n: usize| if n == 0 { 0.0 } else { 100.0 * a as f64 / n as f64 };
     match format {
         Format::Json => {
             let groups: BTreeMap<String, _> = by_steps.iter().map(|(k, t)| (k.to_string(), json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}))).collect();
             outln!(
                 "{}",
-                json!({"summary": {"queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
+                json!({"summary": {"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
             );
         }
         Format::Text => {
@@ -98,6 +119,11 @@ pub fn run(engine: &Engine, path: &Path, format: Format) -> Result<()> {
                 outln!("{:<8} {:>9} {:>8.2} {:>8.2}", k, t.n, pct(t.top1, t.n), pct(t.top5, t.n));
             }
             outln!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
+            if let Some((c, w)) = &timings {
+                for (name, l) in [("cold", c), ("warm", w)] {
+                    outln!("{name}: p50 {:.3} ms   p99 {:.3} ms   {:.0} queries/s   ({} runs)", l.p50_ms, l.p99_ms, l.per_second, l.runs);
+                }
+            }
         }
     }
     Ok(())
@@ -132,4 +158,22 @@ pub fn synth(engine: &Engine, k: usize, seed: u64, format: Format) -> Result<()>
         outln!("  miss: {f}");
     }
     Ok(())
+}
+
+/// Per-query latency over a set of runs.
+#[derive(serde::Serialize)]
+struct Latency {
+    runs: usize,
+    p50_ms: f64,
+    p99_ms: f64,
+    per_second: f64,
+}
+
+impl Latency {
+    fn of(mut secs: Vec<f64>) -> Latency {
+        secs.sort_by(f64::total_cmp);
+        let at = |q: f64| secs.get(((secs.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(0.0) * 1e3;
+        let total: f64 = secs.iter().sum();
+        Latency { runs: secs.len(), p50_ms: at(0.5), p99_ms: at(0.99), per_second: if total > 0.0 { secs.len() as f64 / total } else { 0.0 } }
+    }
 }

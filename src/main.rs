@@ -123,6 +123,9 @@ enum Cmd {
         /// JSONL: {"qid": ..., "text": ..., "target": optional id, "from": optional id}
         #[arg(required = true)]
         queries: Option<PathBuf>,
+        /// Also report per-query latency (p50/p99) and queries/s, cold (first run) and warm
+        #[arg(long)]
+        timing: bool,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
         #[command(flatten)]
@@ -263,13 +266,13 @@ fn main() -> Result<()> {
             let map = Map::load(&map, &rules.file.map)?;
             bench::synth(&Engine::new(map, rules), k, seed, format)?;
         }
-        Cmd::Bench { synth: None, rules, map, level, queries, format, matcher } => {
+        Cmd::Bench { synth: None, rules, map, level, queries, format, matcher, timing } => {
             // clap enforces these three when no subcommand is given.
             let (Some(rules), Some(map), Some(queries)) = (rules, map, queries) else {
                 return Err(miette::miette!(help = "beliefnav bench --rules RULES --map MAP QUERIES.jsonl", "bench needs --rules, --map and a query file"));
             };
             let engine = engine(&rules, &map, level.as_deref(), matcher)?;
-            bench::run(&engine, &queries, format)?;
+            bench::run(&engine, &queries, format, timing)?;
             matcher_failure(&engine)?;
         }
     }

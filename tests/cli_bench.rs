@@ -37,3 +37,16 @@ fn closed_stdout_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(status.success(), "exit {status:?}: {err}");
 }
+
+#[test]
+fn bench_timing_reports_latency_cold_and_warm() {
+    let (code, out, err) = run(beliefnav().args(["bench", "--rules", "rules/default.ron", "--map", "../shared/bench/spine.geojson", "../shared/bench/spine.queries.jsonl", "--timing", "--format", "json"]));
+    assert_eq!(code, 0, "{err}");
+    let last: Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    for pass in ["cold", "warm"] {
+        let t = &last["summary"]["timing"][pass];
+        assert!(t["p50_ms"].as_f64().unwrap() > 0.0, "{t}");
+        assert!(t["p99_ms"].as_f64().unwrap() >= t["p50_ms"].as_f64().unwrap(), "{t}");
+        assert!(t["runs"].as_u64().unwrap() >= 50, "{t}");
+    }
+}
