@@ -30,8 +30,17 @@ struct Tally {
 }
 
 pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result<()> {
-    let file = std::fs::File::open(path).map_err(|e| miette!(help = "the last argument of `bench` is a JSONL query file", "cannot read `{}`: {e}", path.display()))?;
-    let lines: Vec<String> = std::io::BufReader::new(file).lines().collect::<std::io::Result<_>>().into_diagnostic()?;
+    let file = std::fs::File::open(path).map_err(|e| {
+        miette!(
+            help = "the last argument of `bench` is a JSONL query file",
+            "cannot read `{}`: {e}",
+            path.display()
+        )
+    })?;
+    let lines: Vec<String> = std::io::BufReader::new(file)
+        .lines()
+        .collect::<std::io::Result<_>>()
+        .into_diagnostic()?;
     let bar = indicatif::ProgressBar::new(lines.len() as u64);
     bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
     let started = std::time::Instant::now();
@@ -49,7 +58,14 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         if line.trim().is_empty() {
             continue;
         }
-        let q: Query = serde_json::from_str(line).map_err(|e| miette!(help = "each line must be {{\"qid\": ..., \"text\": ...}}", "{}:{}: {e}", path.display(), no + 1))?;
+        let q: Query = serde_json::from_str(line).map_err(|e| {
+            miette!(
+                help = "each line must be {{\"qid\": ..., \"text\": ...}}",
+                "{}:{}: {e}",
+                path.display(),
+                no + 1
+            )
+        })?;
         let t0 = std::time::Instant::now();
         let grounded = engine.ground(&q.text);
         cold.push(t0.elapsed().as_secs_f64());
@@ -57,7 +73,10 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         let (status, top, steps) = match grounded {
             Ok(mut g) => {
                 if q.from.is_some() {
-                    g.plan = engine.plan(&g, q.from.as_deref(), Default::default()).ok().flatten();
+                    g.plan = engine
+                        .plan(&g, q.from.as_deref(), Default::default())
+                        .ok()
+                        .flatten();
                 }
                 (g.status, g.top, g.steps)
             }
@@ -71,8 +90,14 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
             Status::NoMatch => no_match += 1,
             Status::Ok => {}
         }
-        let hit1 = q.target.as_ref().is_some_and(|t| top.first().is_some_and(|r| &r.id == t));
-        let hit5 = q.target.as_ref().is_some_and(|t| top.iter().take(5).any(|r| &r.id == t));
+        let hit1 = q
+            .target
+            .as_ref()
+            .is_some_and(|t| top.first().is_some_and(|r| &r.id == t));
+        let hit5 = q
+            .target
+            .as_ref()
+            .is_some_and(|t| top.iter().take(5).any(|r| &r.id == t));
         if q.target.is_some() {
             for t in [by_steps.entry(steps).or_default(), &mut all] {
                 t.n += 1;
@@ -82,8 +107,15 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         }
         if format == Format::Json {
             let status = serde_json::to_value(status).into_diagnostic()?;
-            let top: Vec<_> = top.iter().take(5).map(|r| json!({"id": r.id, "p": r.p})).collect();
-            outln!("{}", json!({"qid": q.qid, "status": status, "top": top, "steps": steps}));
+            let top: Vec<_> = top
+                .iter()
+                .take(5)
+                .map(|r| json!({"id": r.id, "p": r.p}))
+                .collect();
+            outln!(
+                "{}",
+                json!({"qid": q.qid, "status": status, "top": top, "steps": steps})
+            );
         }
     }
     bar.finish_and_clear();
@@ -103,25 +135,63 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         }
         (Latency::of(cold.clone()), Latency::of(warm))
     });
-    let pct = |a: usize, n: usize| if n == 0 { 0.0 } else { 100.0 * a as f64 / n as f64 };
+    let pct = |a: usize, n: usize| {
+        if n == 0 {
+            0.0
+        } else {
+            100.0 * a as f64 / n as f64
+        }
+    };
     match format {
         Format::Json => {
-            let groups: BTreeMap<String, _> = by_steps.iter().map(|(k, t)| (k.to_string(), json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}))).collect();
+            let groups: BTreeMap<String, _> = by_steps
+                .iter()
+                .map(|(k, t)| {
+                    (
+                        k.to_string(),
+                        json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}),
+                    )
+                })
+                .collect();
             outln!(
                 "{}",
                 json!({"summary": {"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
             );
         }
         Format::Text => {
-            outln!("{:<8} {:>9} {:>8} {:>8}", "# Steps", "# Queries", "Top1 %", "Top5 %");
-            outln!("{:<8} {:>9} {:>8.2} {:>8.2}", "Any", all.n, pct(all.top1, all.n), pct(all.top5, all.n));
+            outln!(
+                "{:<8} {:>9} {:>8} {:>8}",
+                "# Steps",
+                "# Queries",
+                "Top1 %",
+                "Top5 %"
+            );
+            outln!(
+                "{:<8} {:>9} {:>8.2} {:>8.2}",
+                "Any",
+                all.n,
+                pct(all.top1, all.n),
+                pct(all.top5, all.n)
+            );
             for (k, t) in &by_steps {
-                outln!("{:<8} {:>9} {:>8.2} {:>8.2}", k, t.n, pct(t.top1, t.n), pct(t.top5, t.n));
+                outln!(
+                    "{:<8} {:>9} {:>8.2} {:>8.2}",
+                    k,
+                    t.n,
+                    pct(t.top1, t.n),
+                    pct(t.top5, t.n)
+                );
             }
             outln!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
             if let Some((c, w)) = &timings {
                 for (name, l) in [("cold", c), ("warm", w)] {
-                    outln!("{name}: p50 {:.3} ms   p99 {:.3} ms   {:.0} queries/s   ({} runs)", l.p50_ms, l.p99_ms, l.per_second, l.runs);
+                    outln!(
+                        "{name}: p50 {:.3} ms   p99 {:.3} ms   {:.0} queries/s   ({} runs)",
+                        l.p50_ms,
+                        l.p99_ms,
+                        l.per_second,
+                        l.runs
+                    );
                 }
             }
         }
@@ -133,16 +203,44 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
 pub fn synth(engine: &Engine, k: usize, seed: u64, format: Format) -> Result<()> {
     let report = beliefnav_engine::synth::run(engine, k, seed);
     let total = report.total();
-    let pct = |a: usize, n: usize| if n == 0 { 0.0 } else { 100.0 * a as f64 / n as f64 };
+    let pct = |a: usize, n: usize| {
+        if n == 0 {
+            0.0
+        } else {
+            100.0 * a as f64 / n as f64
+        }
+    };
     if format == Format::Json {
         outln!("{}", serde_json::to_string(&json!({"summary": {"samples": total.samples, "type_accuracy": pct(total.type_correct, total.samples), "direction_within_pi_8": pct(total.direction_within_pi_8, total.direction_samples), "precise_area_accuracy": pct(total.area_correct, total.area_samples), "skipped": report.skipped, "by_type": report.by_type, "failures": report.failures}})).into_diagnostic()?);
         return Ok(());
     }
-    outln!("{:<12} {:>8} {:>9} {:>12} {:>10}", "type", "samples", "type %", "dir<=pi/8 %", "area %");
+    outln!(
+        "{:<12} {:>8} {:>9} {:>12} {:>10}",
+        "type",
+        "samples",
+        "type %",
+        "dir<=pi/8 %",
+        "area %"
+    );
     for (t, s) in &report.by_type {
-        let dir = if s.direction_samples > 0 { format!("{:.2}", pct(s.direction_within_pi_8, s.direction_samples)) } else { "-".into() };
-        let area = if s.area_samples > 0 { format!("{:.2}", pct(s.area_correct, s.area_samples)) } else { "-".into() };
-        outln!("{:<12} {:>8} {:>9.2} {:>12} {:>10}", t, s.samples, pct(s.type_correct, s.samples), dir, area);
+        let dir = if s.direction_samples > 0 {
+            format!("{:.2}", pct(s.direction_within_pi_8, s.direction_samples))
+        } else {
+            "-".into()
+        };
+        let area = if s.area_samples > 0 {
+            format!("{:.2}", pct(s.area_correct, s.area_samples))
+        } else {
+            "-".into()
+        };
+        outln!(
+            "{:<12} {:>8} {:>9.2} {:>12} {:>10}",
+            t,
+            s.samples,
+            pct(s.type_correct, s.samples),
+            dir,
+            area
+        );
     }
     outln!(
         "{:<12} {:>8} {:>9.2} {:>12.2} {:>10.2}",
@@ -152,7 +250,10 @@ pub fn synth(engine: &Engine, k: usize, seed: u64, format: Format) -> Result<()>
         pct(total.direction_within_pi_8, total.direction_samples),
         pct(total.area_correct, total.area_samples)
     );
-    outln!("precise samples skipped (no template singles out the top area): {}", report.skipped);
+    outln!(
+        "precise samples skipped (no template singles out the top area): {}",
+        report.skipped
+    );
     outln!("paper (learned, Sec. IV-B): precise-area accuracy about 90 %");
     for f in report.failures.iter().take(10) {
         outln!("  miss: {f}");
@@ -172,8 +273,22 @@ struct Latency {
 impl Latency {
     fn of(mut secs: Vec<f64>) -> Latency {
         secs.sort_by(f64::total_cmp);
-        let at = |q: f64| secs.get(((secs.len() as f64 - 1.0) * q).round() as usize).copied().unwrap_or(0.0) * 1e3;
+        let at = |q: f64| {
+            secs.get(((secs.len() as f64 - 1.0) * q).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+                * 1e3
+        };
         let total: f64 = secs.iter().sum();
-        Latency { runs: secs.len(), p50_ms: at(0.5), p99_ms: at(0.99), per_second: if total > 0.0 { secs.len() as f64 / total } else { 0.0 } }
+        Latency {
+            runs: secs.len(),
+            p50_ms: at(0.5),
+            p99_ms: at(0.99),
+            per_second: if total > 0.0 {
+                secs.len() as f64 / total
+            } else {
+                0.0
+            },
+        }
     }
 }

@@ -20,7 +20,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
 
 #[derive(Parser)]
-#[command(name = "beliefnav", version, about = "Ground natural-language destinations on a map of named areas and plan a path there")]
+#[command(
+    name = "beliefnav",
+    version,
+    about = "Ground natural-language destinations on a map of named areas and plan a path there"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
@@ -168,17 +172,28 @@ enum BenchCmd {
     },
 }
 
-fn engine(rules: &PathBuf, map: &PathBuf, level: Option<&str>, m: MatcherArgs) -> Result<Engine> {
+fn engine(
+    rules: &std::path::Path,
+    map: &std::path::Path,
+    level: Option<&str>,
+    m: MatcherArgs,
+) -> Result<Engine> {
     let rules = Rules::load(rules)?;
     let map = Map::load_level(map, level, &rules.file.map)?;
     let choice = match m.embedder {
         Some(EmbedderArg::Lexical) => MatcherChoice::Lexical,
-        Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm { model_dir: None, cache_dir: None },
+        Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm {
+            model_dir: None,
+            cache_dir: None,
+        },
         None => MatcherChoice::from_rules(&rules),
     };
     // --model-dir applies to whichever way minilm was chosen.
     let choice = match choice {
-        MatcherChoice::MiniLm { cache_dir, .. } => MatcherChoice::MiniLm { model_dir: m.model_dir, cache_dir },
+        MatcherChoice::MiniLm { cache_dir, .. } => MatcherChoice::MiniLm {
+            model_dir: m.model_dir,
+            cache_dir,
+        },
         MatcherChoice::Lexical => MatcherChoice::Lexical,
     };
     Ok(Engine::build(map, rules, choice)?)
@@ -195,7 +210,17 @@ fn matcher_failure(engine: &Engine) -> Result<()> {
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Cmd::Eval { rules, phrase, map, level, from, top, format, planner, matcher } => {
+        Cmd::Eval {
+            rules,
+            phrase,
+            map,
+            level,
+            from,
+            top,
+            format,
+            planner,
+            matcher,
+        } => {
             let mut engine = engine(&rules, &map, level.as_deref(), matcher)?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
@@ -214,7 +239,10 @@ fn main() -> Result<()> {
         }
         Cmd::Check { map, level, rules } => {
             if map.is_none() && rules.is_none() {
-                return Err(miette::miette!(help = "beliefnav check --map maps/office.ron [--rules rules/default.ron]", "nothing to check: give --map and/or --rules"));
+                return Err(miette::miette!(
+                    help = "beliefnav check --map maps/office.ron [--rules rules/default.ron]",
+                    "nothing to check: give --map and/or --rules"
+                ));
             }
             let mut reports = Vec::new();
             let loaded = match &rules {
@@ -225,7 +253,10 @@ fn main() -> Result<()> {
                 None => None,
             };
             if let Some(m) = &map {
-                let params = loaded.as_ref().map(|r| r.file.map.clone()).unwrap_or_default();
+                let params = loaded
+                    .as_ref()
+                    .map(|r| r.file.map.clone())
+                    .unwrap_or_default();
                 let known = check::known_categories(loaded.as_ref().map(|r| &r.file));
                 reports.push(check::check_map_file(m, level.as_deref(), &params, &known));
             }
@@ -242,15 +273,29 @@ fn main() -> Result<()> {
                 std::process::exit(1);
             }
         }
-        Cmd::Gen { what: GenCmd::Campus { areas, floors, seed, output } } => {
+        Cmd::Gen {
+            what:
+                GenCmd::Campus {
+                    areas,
+                    floors,
+                    seed,
+                    output,
+                },
+        } => {
             let raw = beliefnav_engine::gen::campus(areas, floors.max(1), seed);
-            let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default()).into_diagnostic()?;
+            let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default())
+                .into_diagnostic()?;
             match output {
-                Some(path) => std::fs::write(&path, text).map_err(|e| miette::miette!("cannot write `{}`: {e}", path.display()))?,
+                Some(path) => std::fs::write(&path, text)
+                    .map_err(|e| miette::miette!("cannot write `{}`: {e}", path.display()))?,
                 None => emit_raw(&text),
             }
         }
-        Cmd::Parse { rules, phrase, format } => {
+        Cmd::Parse {
+            rules,
+            phrase,
+            format,
+        } => {
             let rules = Rules::load(&rules)?;
             let cmd = rules.grammar.parse(&phrase)?;
             match format {
@@ -258,7 +303,17 @@ fn main() -> Result<()> {
                 Format::Text => emit_raw(&render::command(&cmd)),
             }
         }
-        Cmd::Bench { synth: Some(BenchCmd::Synth { map, rules, k, seed, format }), .. } => {
+        Cmd::Bench {
+            synth:
+                Some(BenchCmd::Synth {
+                    map,
+                    rules,
+                    k,
+                    seed,
+                    format,
+                }),
+            ..
+        } => {
             let rules = match rules {
                 Some(r) => Rules::load(&r)?,
                 None => Rules::builtin(),
@@ -266,10 +321,22 @@ fn main() -> Result<()> {
             let map = Map::load(&map, &rules.file.map)?;
             bench::synth(&Engine::new(map, rules), k, seed, format)?;
         }
-        Cmd::Bench { synth: None, rules, map, level, queries, format, matcher, timing } => {
+        Cmd::Bench {
+            synth: None,
+            rules,
+            map,
+            level,
+            queries,
+            format,
+            matcher,
+            timing,
+        } => {
             // clap enforces these three when no subcommand is given.
             let (Some(rules), Some(map), Some(queries)) = (rules, map, queries) else {
-                return Err(miette::miette!(help = "beliefnav bench --rules RULES --map MAP QUERIES.jsonl", "bench needs --rules, --map and a query file"));
+                return Err(miette::miette!(
+                    help = "beliefnav bench --rules RULES --map MAP QUERIES.jsonl",
+                    "bench needs --rules, --map and a query file"
+                ));
             };
             let engine = engine(&rules, &map, level.as_deref(), matcher)?;
             bench::run(&engine, &queries, format, timing)?;

@@ -20,7 +20,10 @@ fn kind(k: StepKind) -> &'static str {
 }
 
 fn tops(t: &[Ranked]) -> String {
-    t.iter().map(|r| format!("{} {:.3}", r.id, r.p)).collect::<Vec<_>>().join(", ")
+    t.iter()
+        .map(|r| format!("{} {:.3}", r.id, r.p))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The trace an auditor reads: each modifier, its span, type and rule, the top areas after it.
@@ -28,17 +31,50 @@ pub fn grounding(g: &Grounding) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "phrase: {:?}", g.input);
     let _ = writeln!(s, "matcher: {}   steps: {}", g.matcher, g.steps);
-    let dummies: Vec<&str> = g.chain.iter().filter(|c| c.kind == StepKind::Dummy).map(|c| c.text.as_str()).collect();
+    let dummies: Vec<&str> = g
+        .chain
+        .iter()
+        .filter(|c| c.kind == StepKind::Dummy)
+        .map(|c| c.text.as_str())
+        .collect();
     if !dummies.is_empty() {
         let _ = writeln!(s, "dummy (identity): {}", dummies.join(", "));
     }
     for t in &g.trace {
-        let inputs = if t.inputs.is_empty() { "b0".to_string() } else { t.inputs.iter().map(|i| format!("#{i}")).collect::<Vec<_>>().join(" x ") };
-        let _ = writeln!(s, "#{:<2} {:<11} {:?} [{}..{}] from {}", t.step, kind(t.chain.kind), t.chain.text, t.chain.span[0], t.chain.span[1], inputs);
+        let inputs = if t.inputs.is_empty() {
+            "b0".to_string()
+        } else {
+            t.inputs
+                .iter()
+                .map(|i| format!("#{i}"))
+                .collect::<Vec<_>>()
+                .join(" x ")
+        };
+        let _ = writeln!(
+            s,
+            "#{:<2} {:<11} {:?} [{}..{}] from {}",
+            t.step,
+            kind(t.chain.kind),
+            t.chain.text,
+            t.chain.span[0],
+            t.chain.span[1],
+            inputs
+        );
         let _ = writeln!(s, "    rule: {}", t.chain.rule);
         for w in &t.words {
-            let m: Vec<String> = w.matched.iter().map(|(a, sim)| format!("{a} ({sim})")).collect();
-            let _ = writeln!(s, "    word {:?}{} weight {} -> {}", w.word, if w.optional { " (optional)" } else { "" }, w.weight, m.join(", "));
+            let m: Vec<String> = w
+                .matched
+                .iter()
+                .map(|(a, sim)| format!("{a} ({sim})"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "    word {:?}{} weight {} -> {}",
+                w.word,
+                if w.optional { " (optional)" } else { "" },
+                w.weight,
+                m.join(", ")
+            );
         }
         if !t.unmatched.is_empty() {
             let _ = writeln!(s, "    no match: {}", t.unmatched.join(", "));
@@ -56,7 +92,11 @@ pub fn grounding(g: &Grounding) -> String {
     }
     match &g.goal {
         Some(goal) => {
-            let _ = writeln!(s, "goal: {} [{}] p={:.3} at ({:.2}, {:.2})", goal.label, goal.id, goal.p, goal.point[0], goal.point[1]);
+            let _ = writeln!(
+                s,
+                "goal: {} [{}] p={:.3} at ({:.2}, {:.2})",
+                goal.label, goal.id, goal.p, goal.point[0], goal.point[1]
+            );
         }
         None => {
             let _ = writeln!(s, "goal: none");
@@ -66,7 +106,14 @@ pub fn grounding(g: &Grounding) -> String {
         let _ = writeln!(s, "  {}. {} [{}] {:.3}", k + 1, r.label, r.id, r.p);
     }
     if let Some(p) = &g.plan {
-        let _ = writeln!(s, "plan ({} from {}, {:.1} m): {}", p.planner, p.from, p.length, p.areas.join(" -> "));
+        let _ = writeln!(
+            s,
+            "plan ({} from {}, {:.1} m): {}",
+            p.planner,
+            p.from,
+            p.length,
+            p.areas.join(" -> ")
+        );
     }
     s
 }
@@ -86,21 +133,47 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
     let h = &d.head;
     if !h.is_empty() {
         let words: Vec<&str> = h.words.iter().map(|w| w.text.as_str()).collect();
-        let dirs: Vec<String> = h.directions.iter().map(|d| format!("{}({})", d.token.text, d.angle)).collect();
-        let sizes: Vec<String> = h.sizes.iter().map(|z| format!("{}({:?})", z.token.text, z.order)).collect();
-        let span = h.span.map(|sp| format!("[{}..{}]", sp.start, sp.end)).unwrap_or_default();
-        let _ = writeln!(s, "{pad}precise {:?} {span} words={words:?} directions={dirs:?} sizes={sizes:?}", h.span.map(|sp| sp.text(input)).unwrap_or(""));
+        let dirs: Vec<String> = h
+            .directions
+            .iter()
+            .map(|d| format!("{}({})", d.token.text, d.angle))
+            .collect();
+        let sizes: Vec<String> = h
+            .sizes
+            .iter()
+            .map(|z| format!("{}({:?})", z.token.text, z.order))
+            .collect();
+        let span = h
+            .span
+            .map(|sp| format!("[{}..{}]", sp.start, sp.end))
+            .unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "{pad}precise {:?} {span} words={words:?} directions={dirs:?} sizes={sizes:?}",
+            h.span.map(|sp| sp.text(input)).unwrap_or("")
+        );
     }
     for c in &d.constraints {
         let (k, lms): (&str, Vec<&Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => ("proximity", vec![landmark]),
-            Relation::Directional { landmark, mode, .. } => (if matches!(mode, beliefnav_grammar::DirMode::Inside) { "inside" } else { "directional" }, vec![landmark]),
+            Relation::Directional { landmark, mode, .. } => (
+                if matches!(mode, beliefnav_grammar::DirMode::Inside) {
+                    "inside"
+                } else {
+                    "directional"
+                },
+                vec![landmark],
+            ),
             Relation::Between { first, second } => ("between", vec![first, second]),
             Relation::Across { landmark } => ("across", vec![landmark]),
             Relation::Containment { landmark } => ("containment", vec![landmark]),
             Relation::Region { .. } => ("region", vec![]),
         };
-        let _ = writeln!(s, "{pad}{k} {:?} [{}..{}] rule={}", c.phrase.text, c.phrase.span.start, c.phrase.span.end, c.rule);
+        let _ = writeln!(
+            s,
+            "{pad}{k} {:?} [{}..{}] rule={}",
+            c.phrase.text, c.phrase.span.start, c.phrase.span.end, c.rule
+        );
         for l in lms {
             describe(s, l, input, depth + 1);
         }

@@ -10,7 +10,14 @@ const PHRASE: &str = "the meeting room near the north exit";
 
 fn eval(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
     let mut c = beliefnav();
-    c.args(["eval", "rules/default.ron", phrase, "--map", "maps/office.ron"]).args(extra);
+    c.args([
+        "eval",
+        "rules/default.ron",
+        phrase,
+        "--map",
+        "maps/office.ron",
+    ])
+    .args(extra);
     c
 }
 
@@ -19,7 +26,9 @@ fn json(out: &str) -> Value {
 }
 
 fn keys(v: &Value, what: &str, expected: &[&str]) {
-    let o = v.as_object().unwrap_or_else(|| panic!("{what} is not an object: {v}"));
+    let o = v
+        .as_object()
+        .unwrap_or_else(|| panic!("{what} is not an object: {v}"));
     for k in expected {
         assert!(o.contains_key(*k), "{what} has no `{k}`: {v}");
     }
@@ -37,7 +46,22 @@ fn eval_text() {
 fn eval_json() {
     let out = ok(&mut eval(PHRASE, &["--format", "json"]));
     let v = json(&out);
-    keys(&v, "grounding", &["input", "goal", "top", "status", "chain", "trace", "plan", "margin", "steps", "unmatched"]);
+    keys(
+        &v,
+        "grounding",
+        &[
+            "input",
+            "goal",
+            "top",
+            "status",
+            "chain",
+            "trace",
+            "plan",
+            "margin",
+            "steps",
+            "unmatched",
+        ],
+    );
     keys(&v["goal"], "goal", &["id", "label", "p", "point"]);
     assert_eq!(v["goal"]["id"], "124");
     assert_eq!(v["status"], "ok");
@@ -55,21 +79,55 @@ fn eval_json() {
     for c in chain {
         keys(c, "chain step", &["text", "span", "type", "rule"]);
         let span = c["span"].as_array().unwrap();
-        let (s, e) = (span[0].as_u64().unwrap() as usize, span[1].as_u64().unwrap() as usize);
+        let (s, e) = (
+            span[0].as_u64().unwrap() as usize,
+            span[1].as_u64().unwrap() as usize,
+        );
         assert_eq!(PHRASE[s..e].trim(), c["text"].as_str().unwrap());
     }
-    let types: Vec<&str> = chain.iter().map(|c| c["type"].as_str().unwrap()).filter(|t| *t != "dummy").collect();
-    assert_eq!(types, ["precise", "proximity", "precise"], "landmark first, then the relation, then the head");
-    assert!(v["trace"].as_array().is_some_and(|t| t.len() == 3), "{}", v["trace"]);
-    keys(&v["plan"], "plan", &["areas", "waypoints", "planner", "from", "length"]);
-    assert_eq!(v["plan"]["areas"].as_array().unwrap().last().unwrap(), "124");
+    let types: Vec<&str> = chain
+        .iter()
+        .map(|c| c["type"].as_str().unwrap())
+        .filter(|t| *t != "dummy")
+        .collect();
+    assert_eq!(
+        types,
+        ["precise", "proximity", "precise"],
+        "landmark first, then the relation, then the head"
+    );
+    assert!(
+        v["trace"].as_array().is_some_and(|t| t.len() == 3),
+        "{}",
+        v["trace"]
+    );
+    keys(
+        &v["plan"],
+        "plan",
+        &["areas", "waypoints", "planner", "from", "length"],
+    );
+    assert_eq!(
+        v["plan"]["areas"].as_array().unwrap().last().unwrap(),
+        "124"
+    );
     assert_eq!(v["plan"]["from"], "lobby");
     insta::assert_snapshot!("eval_json", out);
 }
 
 #[test]
 fn eval_options() {
-    let v = json(&ok(&mut eval(PHRASE, &["--format", "json", "--top", "2", "--planner", "dfs", "--from", "kitchen"])));
+    let v = json(&ok(&mut eval(
+        PHRASE,
+        &[
+            "--format",
+            "json",
+            "--top",
+            "2",
+            "--planner",
+            "dfs",
+            "--from",
+            "kitchen",
+        ],
+    )));
     assert_eq!(v["top"].as_array().unwrap().len(), 2);
     assert_eq!(v["plan"]["planner"], "dfs");
     assert_eq!(v["plan"]["from"], "kitchen");
@@ -79,9 +137,15 @@ fn eval_options() {
 #[test]
 fn eval_ambiguous_and_no_match_in_text() {
     let out = ok(&mut eval("the meeting room", &[]));
-    assert!(out.contains("status: Ambiguous") && out.contains("question: did you mean"), "{out}");
+    assert!(
+        out.contains("status: Ambiguous") && out.contains("question: did you mean"),
+        "{out}"
+    );
     let out = ok(&mut eval("the flux capacitor", &[]));
-    assert!(out.contains("status: NoMatch") && out.contains("goal: none") && out.contains("`flux`"), "{out}");
+    assert!(
+        out.contains("status: NoMatch") && out.contains("goal: none") && out.contains("`flux`"),
+        "{out}"
+    );
     assert!(!out.contains("plan ("), "no goal, no plan: {out}");
 }
 
@@ -94,8 +158,14 @@ fn eval_from_unknown_area_fails_with_a_suggestion() {
 #[test]
 fn parse_text() {
     let out = ok(beliefnav().args(["parse", "rules/default.ron", "could you please head over to the office between shasta and the phone booth next to hood, please"]));
-    assert!(out.starts_with("opener: \"could you please head over to\""), "{out}");
-    assert!(out.contains("between") && out.contains("proximity \"next to\""), "{out}");
+    assert!(
+        out.starts_with("opener: \"could you please head over to\""),
+        "{out}"
+    );
+    assert!(
+        out.contains("between") && out.contains("proximity \"next to\""),
+        "{out}"
+    );
     insta::assert_snapshot!("parse_text", out);
 }
 
@@ -104,24 +174,55 @@ fn parse_json() {
     let out = ok(beliefnav().args(["parse", "rules/default.ron", PHRASE, "--format", "json"]));
     let v = json(&out);
     keys(&v, "command", &["input", "opener", "destination"]);
-    keys(&v["destination"], "destination", &["span", "head", "constraints", "appositions"]);
-    assert_eq!(v["destination"]["constraints"][0]["rule"], "proximity[\"near\"]");
+    keys(
+        &v["destination"],
+        "destination",
+        &["span", "head", "constraints", "appositions"],
+    );
+    assert_eq!(
+        v["destination"]["constraints"][0]["rule"],
+        "proximity[\"near\"]"
+    );
     insta::assert_snapshot!("parse_json", out);
 }
 
 #[test]
 fn bench_json_prints_one_line_per_query_and_a_summary() {
     let queries = "../shared/bench/spine.queries.jsonl";
-    let text = std::fs::read_to_string(std::path::Path::new(ROOT).join(queries)).expect("shared bench queries");
-    let qids: Vec<Value> = text.lines().filter(|l| !l.trim().is_empty()).map(|l| json(l)["qid"].clone()).collect();
+    let text = std::fs::read_to_string(std::path::Path::new(ROOT).join(queries))
+        .expect("shared bench queries");
+    let qids: Vec<Value> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| json(l)["qid"].clone())
+        .collect();
     assert!(!qids.is_empty());
-    let out = ok(beliefnav().args(["bench", "--rules", "rules/default.ron", "--map", "../shared/bench/spine.geojson", queries, "--format", "json"]));
+    let out = ok(beliefnav().args([
+        "bench",
+        "--rules",
+        "rules/default.ron",
+        "--map",
+        "../shared/bench/spine.geojson",
+        queries,
+        "--format",
+        "json",
+    ]));
     let lines: Vec<Value> = out.lines().map(json).collect();
-    assert_eq!(lines.len(), qids.len() + 1, "one line per query plus the summary");
+    assert_eq!(
+        lines.len(),
+        qids.len() + 1,
+        "one line per query plus the summary"
+    );
     for (line, qid) in lines.iter().zip(&qids) {
         keys(line, "query line", &["qid", "status", "top", "steps"]);
         assert_eq!(&line["qid"], qid, "lines follow the query order");
-        assert!(matches!(line["status"].as_str(), Some("ok" | "ambiguous" | "no_match")), "{line}");
+        assert!(
+            matches!(
+                line["status"].as_str(),
+                Some("ok" | "ambiguous" | "no_match")
+            ),
+            "{line}"
+        );
         let top = line["top"].as_array().expect("top");
         assert!(top.len() <= 5);
         for t in top {
@@ -129,19 +230,54 @@ fn bench_json_prints_one_line_per_query_and_a_summary() {
         }
     }
     let s = &lines.last().unwrap()["summary"];
-    keys(s, "summary", &["queries", "top1", "top5", "ambiguous", "no_match", "parse_errors", "by_steps", "matcher"]);
-    assert_eq!(s["queries"].as_u64(), Some(qids.len() as u64), "every query has a target");
+    keys(
+        s,
+        "summary",
+        &[
+            "queries",
+            "top1",
+            "top5",
+            "ambiguous",
+            "no_match",
+            "parse_errors",
+            "by_steps",
+            "matcher",
+        ],
+    );
+    assert_eq!(
+        s["queries"].as_u64(),
+        Some(qids.len() as u64),
+        "every query has a target"
+    );
     let (t1, t5) = (s["top1"].as_f64().unwrap(), s["top5"].as_f64().unwrap());
-    assert!((0.0..=100.0).contains(&t1) && t1 <= t5 && t5 <= 100.0, "{s}");
-    let by: u64 = s["by_steps"].as_object().unwrap().values().map(|g| g["queries"].as_u64().unwrap()).sum();
+    assert!(
+        (0.0..=100.0).contains(&t1) && t1 <= t5 && t5 <= 100.0,
+        "{s}"
+    );
+    let by: u64 = s["by_steps"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|g| g["queries"].as_u64().unwrap())
+        .sum();
     assert_eq!(by, qids.len() as u64, "by_steps partitions the queries");
 }
 
 #[test]
 fn bench_text_prints_a_table() {
-    let out = ok(beliefnav().args(["bench", "--rules", "rules/default.ron", "--map", "../shared/bench/spine.geojson", "../shared/bench/spine.queries.jsonl"]));
+    let out = ok(beliefnav().args([
+        "bench",
+        "--rules",
+        "rules/default.ron",
+        "--map",
+        "../shared/bench/spine.geojson",
+        "../shared/bench/spine.queries.jsonl",
+    ]));
     let first = out.lines().next().unwrap_or("");
-    assert!(first.contains("# Steps") && first.contains("Top1 %") && first.contains("Top5 %"), "{out}");
+    assert!(
+        first.contains("# Steps") && first.contains("Top1 %") && first.contains("Top5 %"),
+        "{out}"
+    );
     assert!(out.lines().nth(1).unwrap_or("").starts_with("Any"), "{out}");
     assert!(out.contains("matcher: lexical"), "{out}");
 }
@@ -149,9 +285,23 @@ fn bench_text_prints_a_table() {
 #[test]
 fn bench_bad_query_line_names_the_line() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("q.jsonl"), "{\"qid\": 1, \"text\": \"room 124\"}\nnot json\n").unwrap();
+    std::fs::write(
+        dir.path().join("q.jsonl"),
+        "{\"qid\": 1, \"text\": \"room 124\"}\nnot json\n",
+    )
+    .unwrap();
     let q = dir.path().join("q.jsonl");
-    let err = fails(beliefnav().args(["bench", "--rules", "rules/default.ron", "--map", "maps/office.ron"]).arg(&q));
+    let err = fails(
+        beliefnav()
+            .args([
+                "bench",
+                "--rules",
+                "rules/default.ron",
+                "--map",
+                "maps/office.ron",
+            ])
+            .arg(&q),
+    );
     assert!(err.contains(":2:"), "{err}");
 }
 
@@ -171,7 +321,10 @@ fn with_rules(text: &str, args: &[&str]) -> String {
 fn rules_with_a_misspelt_field() {
     let text = "(\n    result: (\n        top_k: 5,\n        ambiguity_ration: 0.6,\n    ),\n)\n";
     let err = with_rules(text, &["eval", "rules.ron", PHRASE]);
-    assert!(err.contains("rules.ron") && err.contains("ambiguity_ration") && err.contains("(at 4:"), "{err}");
+    assert!(
+        err.contains("rules.ron") && err.contains("ambiguity_ration") && err.contains("(at 4:"),
+        "{err}"
+    );
     assert!(err.contains("did you mean `ambiguity_ratio`"), "{err}");
     insta::assert_snapshot!("err_rules_field", err);
 }
@@ -193,7 +346,10 @@ fn rules_with_a_syntax_error() {
 fn rules_with_a_bad_value() {
     let text = default_rules_with("ambiguity_ratio: 0.6", "ambiguity_ratio: 1.5");
     let err = with_rules(&text, &["eval", "rules.ron", PHRASE]);
-    assert!(err.contains("result.ambiguity_ratio") && err.contains("1.5"), "{err}");
+    assert!(
+        err.contains("result.ambiguity_ratio") && err.contains("1.5"),
+        "{err}"
+    );
     insta::assert_snapshot!("err_rules_value", err);
 }
 
@@ -206,7 +362,10 @@ fn missing_rules_file() {
 #[test]
 fn bad_phrase_dangling_relation() {
     let err = fails(beliefnav().args(["parse", "rules/default.ron", "the room next to "]));
-    assert!(err.contains("the room next to"), "the phrase is shown: {err}");
+    assert!(
+        err.contains("the room next to"),
+        "the phrase is shown: {err}"
+    );
     insta::assert_snapshot!("err_phrase_dangling", err);
 }
 
@@ -220,9 +379,18 @@ fn bad_phrase_empty() {
 #[test]
 fn bad_map_file() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("map.ron"), "(name: \"x\", areas: [(id: \"a\" category: \"room\", polygon: [])])").unwrap();
+    std::fs::write(
+        dir.path().join("map.ron"),
+        "(name: \"x\", areas: [(id: \"a\" category: \"room\", polygon: [])])",
+    )
+    .unwrap();
     let rules = std::path::Path::new(ROOT).join("rules/default.ron");
-    let err = fails(beliefnav_in(dir.path()).arg("eval").arg(rules).args([PHRASE, "--map", "map.ron"]));
+    let err = fails(
+        beliefnav_in(dir.path())
+            .arg("eval")
+            .arg(rules)
+            .args([PHRASE, "--map", "map.ron"]),
+    );
     assert!(err.contains("map.ron") && err.contains("(at 1:"), "{err}");
     insta::assert_snapshot!("err_map_syntax", err);
 }

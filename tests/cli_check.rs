@@ -6,16 +6,26 @@ use common::{beliefnav, run};
 
 #[test]
 fn check_fails_on_a_broken_map_and_points_into_it() {
-    let (code, out, err) = run(beliefnav().args(["check", "--map", "tests/fixtures/check/broken.ron"]));
+    let (code, out, err) =
+        run(beliefnav().args(["check", "--map", "tests/fixtures/check/broken.ron"]));
     assert_eq!(code, 1, "errors give a non-zero exit\n{err}");
     assert!(out.contains("errors"), "{out}");
-    assert!(err.contains("broken.ron:"), "diagnostics name the file with line:col\n{err}");
+    assert!(
+        err.contains("broken.ron:"),
+        "diagnostics name the file with line:col\n{err}"
+    );
     assert!(err.contains("did you mean `room`?"), "{err}");
 }
 
 #[test]
 fn check_passes_the_shipped_map_and_rules() {
-    let (code, out, err) = run(beliefnav().args(["check", "--map", "maps/office.ron", "--rules", "rules/default.ron"]));
+    let (code, out, err) = run(beliefnav().args([
+        "check",
+        "--map",
+        "maps/office.ron",
+        "--rules",
+        "rules/default.ron",
+    ]));
     assert_eq!(code, 0, "{err}");
     assert_eq!(out.trim(), "0 errors, 0 warnings", "{err}");
 }
@@ -31,11 +41,22 @@ fn check_needs_something_to_check() {
 fn generated_campus_loads_and_grounds() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("campus.ron");
-    let (code, _, err) = run(beliefnav().args(["gen", "campus", "--areas", "300", "--floors", "2", "-o"]).arg(&path));
+    let (code, _, err) = run(beliefnav()
+        .args(["gen", "campus", "--areas", "300", "--floors", "2", "-o"])
+        .arg(&path));
     assert_eq!(code, 0, "{err}");
     let (code, out, err) = run(beliefnav().args(["check", "--map"]).arg(&path));
     assert_eq!(code, 0, "{out}{err}");
-    let (code, out, err) = run(beliefnav().args(["eval", "rules/default.ron", "the kitchen", "--format", "json", "--map"]).arg(&path));
+    let (code, out, err) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--format",
+            "json",
+            "--map",
+        ])
+        .arg(&path));
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_ne!(v["status"], "no_match", "{out}");

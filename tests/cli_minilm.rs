@@ -9,7 +9,11 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// The folder fetch-model.sh fills by default (the same rule as `ModelDir::default_path`).
 fn model_dir() -> PathBuf {
-    let var = |n: &str| std::env::var_os(n).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let var = |n: &str| {
+        std::env::var_os(n)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
     var("BELIEFNAV_MODEL_DIR")
         .or_else(|| var("XDG_CACHE_HOME").map(|c| c.join("beliefnav/minilm")))
         .or_else(|| var("HOME").map(|h| h.join(".cache/beliefnav/minilm")))
@@ -19,7 +23,9 @@ fn model_dir() -> PathBuf {
 fn beliefnav(cache_home: &std::path::Path) -> Command {
     let mut cmd = Command::cargo_bin("beliefnav").unwrap();
     // The map embeddings go to a fresh cache, not the user's.
-    cmd.current_dir(ROOT).env("XDG_CACHE_HOME", cache_home).env_remove("BELIEFNAV_MODEL_DIR");
+    cmd.current_dir(ROOT)
+        .env("XDG_CACHE_HOME", cache_home)
+        .env_remove("BELIEFNAV_MODEL_DIR");
     cmd
 }
 
@@ -27,7 +33,18 @@ fn beliefnav(cache_home: &std::path::Path) -> Command {
 fn eval_with_minilm_matches_by_meaning() {
     let cache = tempfile::tempdir().unwrap();
     let out = beliefnav(cache.path())
-        .args(["eval", "rules/default.ron", "the urinal", "--map", "maps/office.ron", "--embedder", "minilm", "--format", "json", "--model-dir"])
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the urinal",
+            "--map",
+            "maps/office.ron",
+            "--embedder",
+            "minilm",
+            "--format",
+            "json",
+            "--model-dir",
+        ])
         .arg(model_dir())
         .assert()
         .success()
@@ -38,10 +55,18 @@ fn eval_with_minilm_matches_by_meaning() {
     assert_eq!(g["matcher"], "minilm");
     let goal = g["goal"]["id"].as_str().unwrap_or_default();
     assert!(goal == "wc-m" || goal == "wc-w", "{g:#}");
-    let word = g["trace"].as_array().unwrap().iter().flat_map(|t| t["words"].as_array().cloned().unwrap_or_default()).find(|w| w["word"] == "urinal").expect("a word match for `urinal`");
+    let word = g["trace"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|t| t["words"].as_array().cloned().unwrap_or_default())
+        .find(|w| w["word"] == "urinal")
+        .expect("a word match for `urinal`");
     assert_eq!(word["matched"][0][0], "restroom", "{word}");
     // The map's embeddings were stored in the cache given through XDG_CACHE_HOME.
-    let stored = std::fs::read_dir(cache.path().join("beliefnav/embeddings")).unwrap().count();
+    let stored = std::fs::read_dir(cache.path().join("beliefnav/embeddings"))
+        .unwrap()
+        .count();
     assert_eq!(stored, 1);
 }
 
@@ -50,7 +75,16 @@ fn minilm_without_the_model_names_the_fetch_command() {
     let cache = tempfile::tempdir().unwrap();
     let missing = cache.path().join("nowhere");
     let out = beliefnav(cache.path())
-        .args(["eval", "rules/default.ron", "the kitchen", "--map", "maps/office.ron", "--embedder", "minilm", "--model-dir"])
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--map",
+            "maps/office.ron",
+            "--embedder",
+            "minilm",
+            "--model-dir",
+        ])
         .arg(&missing)
         .assert()
         .failure()

@@ -21,12 +21,25 @@ fn eval_default(phrase: &str) -> Value {
 }
 
 fn run_eval(rules: &str, phrase: &str) -> Value {
-    let out = ok(beliefnav().args(["eval", rules, phrase, "--map", "maps/office.ron", "--format", "json"]));
+    let out = ok(beliefnav().args([
+        "eval",
+        rules,
+        phrase,
+        "--map",
+        "maps/office.ron",
+        "--format",
+        "json",
+    ]));
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
 }
 
 fn steps<'a>(g: &'a Value, kind: &str) -> Vec<&'a Value> {
-    g["chain"].as_array().expect("chain").iter().filter(|c| c["type"] == kind).collect()
+    g["chain"]
+        .as_array()
+        .expect("chain")
+        .iter()
+        .filter(|c| c["type"] == kind)
+        .collect()
 }
 
 fn goal(g: &Value) -> &str {
@@ -34,14 +47,35 @@ fn goal(g: &Value) -> &str {
 }
 
 fn brief(g: &Value) -> String {
-    let chain: Vec<String> = g["chain"].as_array().unwrap().iter().filter(|c| c["type"] != "dummy").map(|c| format!("{}:{:?}", c["type"].as_str().unwrap(), c["text"].as_str().unwrap())).collect();
-    format!("status {}, goal {}, unmatched {}, chain [{}]", g["status"], goal(g), g["unmatched"], chain.join(", "))
+    let chain: Vec<String> = g["chain"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["type"] != "dummy")
+        .map(|c| {
+            format!(
+                "{}:{:?}",
+                c["type"].as_str().unwrap(),
+                c["text"].as_str().unwrap()
+            )
+        })
+        .collect();
+    format!(
+        "status {}, goal {}, unmatched {}, chain [{}]",
+        g["status"],
+        goal(g),
+        g["unmatched"],
+        chain.join(", ")
+    )
 }
 
 const VICINITY: &str = "the meeting room in the vicinity of the north exit";
 
 fn with_vicinity() -> String {
-    default_rules_with("proximity: {", "proximity: {\n            \"in the vicinity of\": 1.0,")
+    default_rules_with(
+        "proximity: {",
+        "proximity: {\n            \"in the vicinity of\": 1.0,",
+    )
 }
 
 #[test]
@@ -50,7 +84,14 @@ fn new_proximity_phrase_from_the_rule_file() {
     assert_eq!(goal(&g), "124", "{}", brief(&g));
     let prox = steps(&g, "proximity");
     assert_eq!(prox.len(), 1, "{}", brief(&g));
-    assert!(prox[0]["rule"].as_str().unwrap().contains("in the vicinity of"), "rule {}", prox[0]["rule"]);
+    assert!(
+        prox[0]["rule"]
+            .as_str()
+            .unwrap()
+            .contains("in the vicinity of"),
+        "rule {}",
+        prox[0]["rule"]
+    );
     assert_eq!(prox[0]["text"], "in the vicinity of");
     assert_eq!(g["status"], "ok", "{}", brief(&g));
 }
@@ -59,10 +100,23 @@ fn new_proximity_phrase_from_the_rule_file() {
 fn without_the_phrase_the_same_words_are_not_a_proximity_relation() {
     let g = eval_default(VICINITY);
     assert!(steps(&g, "proximity").is_empty(), "{}", brief(&g));
-    let rules: Vec<&str> = g["chain"].as_array().unwrap().iter().map(|c| c["rule"].as_str().unwrap()).collect();
+    let rules: Vec<&str> = g["chain"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["rule"].as_str().unwrap())
+        .collect();
     assert!(rules.iter().all(|r| !r.contains("vicinity")), "{rules:?}");
     // "vicinity" is left for the matcher, which finds no such area.
-    assert!(g["unmatched"].as_array().unwrap().iter().any(|w| w == "vicinity"), "{}", brief(&g));
+    assert!(
+        g["unmatched"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w == "vicinity"),
+        "{}",
+        brief(&g)
+    );
 }
 
 #[test]
@@ -82,13 +136,32 @@ fn new_direction_word() {
     assert_eq!(goal(&g), "exit-n", "{}", brief(&g));
     assert!(g["margin"].as_f64().unwrap() > 0.1, "{}", brief(&g));
     let precise = steps(&g, "precise");
-    assert!(precise.iter().any(|c| c["rule"].as_str().unwrap().contains("directions[\"boreal\"]")), "{}", brief(&g));
-    assert!(g["unmatched"].as_array().unwrap().is_empty(), "{}", brief(&g));
+    assert!(
+        precise.iter().any(|c| c["rule"]
+            .as_str()
+            .unwrap()
+            .contains("directions[\"boreal\"]")),
+        "{}",
+        brief(&g)
+    );
+    assert!(
+        g["unmatched"].as_array().unwrap().is_empty(),
+        "{}",
+        brief(&g)
+    );
     // With the original rules "boreal" is just an unknown word: every exit alike, no preference.
     let g = eval_default("the boreal exit");
     assert_ne!(g["status"], "ok", "{}", brief(&g));
     assert_eq!(g["margin"].as_f64(), Some(0.0), "{}", brief(&g));
-    assert!(g["unmatched"].as_array().unwrap().iter().any(|w| w == "boreal"), "{}", brief(&g));
+    assert!(
+        g["unmatched"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w == "boreal"),
+        "{}",
+        brief(&g)
+    );
 }
 
 #[test]
@@ -109,7 +182,12 @@ fn changed_spread_of_a_proximity_phrase_changes_the_belief() {
     let wide = eval_with(&text, phrase);
     let p = |g: &Value| g["goal"]["p"].as_f64().unwrap();
     assert_eq!(goal(&wide), "124", "{}", brief(&wide));
-    assert!(p(&wide) < p(&base), "a wider Gaussian should be less sure: {} vs {}", p(&wide), p(&base));
+    assert!(
+        p(&wide) < p(&base),
+        "a wider Gaussian should be less sure: {} vs {}",
+        p(&wide),
+        p(&base)
+    );
 }
 
 #[test]
@@ -119,7 +197,13 @@ fn ambiguity_ratio_changes_the_status() {
     let lax = default_rules_with("ambiguity_ratio: 0.6", "ambiguity_ratio: 1.0");
     let g = eval_with(&strict, phrase);
     assert_eq!(g["status"], "ambiguous", "{}", brief(&g));
-    assert!(g["question"].as_str().is_some_and(|q| q.contains("yosemite")), "{}", g["question"]);
+    assert!(
+        g["question"]
+            .as_str()
+            .is_some_and(|q| q.contains("yosemite")),
+        "{}",
+        g["question"]
+    );
     let g = eval_with(&lax, phrase);
     assert_eq!(g["status"], "ok", "{}", brief(&g));
     assert!(g.get("question").is_none(), "{}", g["question"]);
@@ -132,5 +216,13 @@ fn new_synonym_group_member() {
     let g = eval_with(&text, "the huddle room near the north exit");
     assert_eq!(goal(&g), "124", "{}", brief(&g));
     let g = eval_default("the huddle room near the north exit");
-    assert!(g["unmatched"].as_array().unwrap().iter().any(|w| w == "huddle"), "{}", brief(&g));
+    assert!(
+        g["unmatched"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w == "huddle"),
+        "{}",
+        brief(&g)
+    );
 }

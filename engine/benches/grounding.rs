@@ -22,10 +22,16 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 const OFFICE: &[(&str, &str)] = &[
     ("precise", "the golden gate meeting room"),
     ("proximity", "the meeting room near the north exit"),
-    ("directional", "the meeting room to the north of the entertainment area"),
+    (
+        "directional",
+        "the meeting room to the north of the entertainment area",
+    ),
     ("between", "the area between yosemite and hardware"),
     ("across", "the meeting room across from the game room"),
-    ("5-step", "the phone room near the kitchen and south of zion"),
+    (
+        "5-step",
+        "the phone room near the kitchen and south of zion",
+    ),
     ("typo", "the meeting room near the nort exit"),
 ];
 
@@ -55,13 +61,23 @@ fn campus_engine(raw: RawMap) -> Engine {
 
 /// Phrases whose words the generated campus has: its first named meeting room, kitchens, exits.
 fn campus_phrases(map: &Map) -> Vec<(&'static str, String)> {
-    let named = map.areas.iter().find(|a| a.name.is_some() && a.category == "room").expect("a named meeting room");
+    let named = map
+        .areas
+        .iter()
+        .find(|a| a.name.is_some() && a.category == "room")
+        .expect("a named meeting room");
     let name = named.name.clone().expect("named");
     vec![
         ("precise", format!("the {name} meeting room")),
         ("room-number", format!("go to room {}", named.aliases[0])),
-        ("proximity", format!("the kitchen near the {name} meeting room")),
-        ("5-step", format!("the phone room near the kitchen and south of {name}")),
+        (
+            "proximity",
+            format!("the kitchen near the {name} meeting room"),
+        ),
+        (
+            "5-step",
+            format!("the phone room near the kitchen and south of {name}"),
+        ),
         ("broad", "the meeting room near the west exit".to_string()),
     ]
 }
@@ -70,7 +86,9 @@ fn parse(c: &mut Criterion) {
     let rules = rules();
     let mut g = c.benchmark_group("parse");
     for &(kind, phrase) in [OFFICE[0], OFFICE[5]].iter() {
-        g.bench_function(kind, |b| b.iter(|| rules.grammar.parse(black_box(phrase)).expect("parses")));
+        g.bench_function(kind, |b| {
+            b.iter(|| rules.grammar.parse(black_box(phrase)).expect("parses"))
+        });
     }
     g.finish();
 }
@@ -79,7 +97,9 @@ fn office(c: &mut Criterion) {
     let engine = office_engine();
     let mut g = c.benchmark_group("office");
     for &(kind, phrase) in OFFICE {
-        g.bench_function(kind, |b| b.iter(|| engine.ground(black_box(phrase)).expect("parses")));
+        g.bench_function(kind, |b| {
+            b.iter(|| engine.ground(black_box(phrase)).expect("parses"))
+        });
     }
     g.finish();
     // The same phrases without the parse: the updates alone.
@@ -96,14 +116,37 @@ fn plan(c: &mut Criterion) {
     let engine = office_engine();
     let goal = engine.ground(OFFICE[5].1).expect("parses");
     for planner in [Planner::Shortest, Planner::Dfs] {
-        g.bench_function(format!("office-{}", planner.name()), |b| b.iter(|| engine.plan(black_box(&goal), Some("lobby"), planner).expect("ids exist")));
+        g.bench_function(format!("office-{}", planner.name()), |b| {
+            b.iter(|| {
+                engine
+                    .plan(black_box(&goal), Some("lobby"), planner)
+                    .expect("ids exist")
+            })
+        });
     }
     // Across the 10,000-area campus: from the first building's west exit to a room of the last.
     let engine = campus_engine(gen::campus(10_000, 5, 1));
-    let last = engine.map.areas.iter().rev().find(|a| a.category == "room").expect("a room");
-    let goal = engine.ground(&format!("go to room {}", last.aliases[0])).expect("parses");
-    assert_eq!(goal.goal.as_ref().map(|g| g.id.as_str()), Some(last.id.as_str()));
-    g.bench_function("campus-10000-shortest", |b| b.iter(|| engine.plan(black_box(&goal), None, Planner::Shortest).expect("ids exist")));
+    let last = engine
+        .map
+        .areas
+        .iter()
+        .rev()
+        .find(|a| a.category == "room")
+        .expect("a room");
+    let goal = engine
+        .ground(&format!("go to room {}", last.aliases[0]))
+        .expect("parses");
+    assert_eq!(
+        goal.goal.as_ref().map(|g| g.id.as_str()),
+        Some(last.id.as_str())
+    );
+    g.bench_function("campus-10000-shortest", |b| {
+        b.iter(|| {
+            engine
+                .plan(black_box(&goal), None, Planner::Shortest)
+                .expect("ids exist")
+        })
+    });
     g.finish();
 }
 
@@ -111,24 +154,45 @@ fn load(c: &mut Criterion) {
     let text = rules_text();
     let params = rules().file.map;
     let mut g = c.benchmark_group("load");
-    g.bench_function("rules-compile", |b| b.iter(|| Rules::from_str(black_box(&text), "rules/default.ron").expect("rules")));
-    g.bench_function("office-map", |b| b.iter(|| Map::load(black_box(office_path().as_ref()), &params).expect("loads")));
+    g.bench_function("rules-compile", |b| {
+        b.iter(|| Rules::from_str(black_box(&text), "rules/default.ron").expect("rules"))
+    });
+    g.bench_function("office-map", |b| {
+        b.iter(|| Map::load(black_box(office_path().as_ref()), &params).expect("loads"))
+    });
     for n in [1000, 10_000] {
-        g.bench_function(format!("gen-{n}"), |b| b.iter(|| gen::campus(black_box(n), 5, 1)));
+        g.bench_function(format!("gen-{n}"), |b| {
+            b.iter(|| gen::campus(black_box(n), 5, 1))
+        });
     }
     // `*-map` is Map::from_raw alone; `*-engine` adds Engine::new. Rules are compiled in the
     // untimed setup (Engine::new takes them by value), which costs ~0.1 s of wall time per
     // iteration: hence the small sample counts.
     let fresh = || Rules::from_str(&text, "rules/default.ron").expect("rules");
     let office = beliefnav_engine::map::load_raw(office_path().as_ref()).expect("office map");
-    for (name, raw) in [("office-84".to_string(), office), ("campus-1000".into(), gen::campus(1000, 5, 1)), ("campus-10000".into(), gen::campus(10_000, 5, 1))] {
+    for (name, raw) in [
+        ("office-84".to_string(), office),
+        ("campus-1000".into(), gen::campus(1000, 5, 1)),
+        ("campus-10000".into(), gen::campus(10_000, 5, 1)),
+    ] {
         if raw.areas.len() >= 10_000 {
-            g.sampling_mode(SamplingMode::Flat).measurement_time(Duration::from_secs(4));
+            g.sampling_mode(SamplingMode::Flat)
+                .measurement_time(Duration::from_secs(4));
         }
         g.sample_size(if raw.areas.len() >= 10_000 { 10 } else { 20 });
-        g.bench_function(format!("{name}-map"), |b| b.iter_batched(|| raw.clone(), |raw| Map::from_raw(raw, &params).expect("valid"), BatchSize::LargeInput));
+        g.bench_function(format!("{name}-map"), |b| {
+            b.iter_batched(
+                || raw.clone(),
+                |raw| Map::from_raw(raw, &params).expect("valid"),
+                BatchSize::LargeInput,
+            )
+        });
         g.bench_function(format!("{name}-engine"), |b| {
-            b.iter_batched(|| (raw.clone(), fresh()), |(raw, rules)| Engine::new(Map::from_raw(raw, &params).expect("valid"), rules), BatchSize::PerIteration)
+            b.iter_batched(
+                || (raw.clone(), fresh()),
+                |(raw, rules)| Engine::new(Map::from_raw(raw, &params).expect("valid"), rules),
+                BatchSize::PerIteration,
+            )
         });
     }
     g.finish();
@@ -140,14 +204,19 @@ fn campus(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("campus-{n}"));
         g.sample_size(30);
         for (kind, phrase) in campus_phrases(&engine.map) {
-            g.bench_function(kind, |b| b.iter(|| engine.ground(black_box(&phrase)).expect("parses")));
+            g.bench_function(kind, |b| {
+                b.iter(|| engine.ground(black_box(&phrase)).expect("parses"))
+            });
         }
         g.finish();
     }
 }
 
 fn config() -> Criterion {
-    Criterion::default().warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_millis(1500)).sample_size(50)
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_millis(1500))
+        .sample_size(50)
 }
 
 criterion_group! { name = benches; config = config(); targets = parse, office, plan, load, campus }

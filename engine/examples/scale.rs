@@ -11,7 +11,11 @@ use beliefnav_engine::{gen, map::Map, rules::Rules, Engine};
 
 fn arg(name: &str, default: usize) -> usize {
     let args: Vec<String> = std::env::args().collect();
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).map(|v| v.parse().expect("a number")).unwrap_or(default)
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .map(|v| v.parse().expect("a number"))
+        .unwrap_or(default)
 }
 
 fn ms(d: Duration) -> f64 {
@@ -20,7 +24,11 @@ fn ms(d: Duration) -> f64 {
 
 /// Phrases for a generated campus, built from names the campus really has.
 pub fn campus_phrases(map: &Map) -> Vec<(&'static str, String)> {
-    let named = map.areas.iter().find(|a| a.name.is_some() && a.category == "room").expect("a named meeting room");
+    let named = map
+        .areas
+        .iter()
+        .find(|a| a.name.is_some() && a.category == "room")
+        .expect("a named meeting room");
     let name = named.name.clone().unwrap();
     let (first, second) = name.split_once(' ').unwrap();
     let typo = format!("{first} {}", &second[..second.len() - 1]);
@@ -28,9 +36,15 @@ pub fn campus_phrases(map: &Map) -> Vec<(&'static str, String)> {
         ("precise", format!("the {name} meeting room")),
         ("room number", format!("go to room {}", named.aliases[0])),
         ("typo", format!("the {typo} meeting room")),
-        ("proximity", format!("the kitchen near the {name} meeting room")),
+        (
+            "proximity",
+            format!("the kitchen near the {name} meeting room"),
+        ),
         ("directional", format!("the office to the north of {name}")),
-        ("5-step", format!("the phone room near the kitchen and south of {name}")),
+        (
+            "5-step",
+            format!("the phone room near the kitchen and south of {name}"),
+        ),
         ("broad", "the meeting room near the west exit".to_string()),
     ]
 }
@@ -39,10 +53,16 @@ pub fn office_phrases() -> Vec<(&'static str, String)> {
     [
         ("precise", "the golden gate meeting room"),
         ("proximity", "the meeting room near the north exit"),
-        ("directional", "the meeting room to the north of the entertainment area"),
+        (
+            "directional",
+            "the meeting room to the north of the entertainment area",
+        ),
         ("between", "the area between yosemite and hardware"),
         ("across", "the meeting room across from the game room"),
-        ("5-step", "the phone room near the kitchen and south of zion"),
+        (
+            "5-step",
+            "the phone room near the kitchen and south of zion",
+        ),
         ("typo", "the meeting room near the nort exit"),
     ]
     .into_iter()
@@ -60,7 +80,8 @@ fn main() {
 
     let t = Instant::now();
     let raw = if areas == 0 {
-        beliefnav_engine::map::load_raw(format!("{root}/maps/office.ron").as_ref()).expect("office map")
+        beliefnav_engine::map::load_raw(format!("{root}/maps/office.ron").as_ref())
+            .expect("office map")
     } else {
         gen::campus(areas, floors, seed)
     };
@@ -83,11 +104,20 @@ fn main() {
         ms(t_engine)
     );
 
-    let phrases = if areas == 0 { office_phrases() } else { campus_phrases(&engine.map) };
+    let phrases = if areas == 0 {
+        office_phrases()
+    } else {
+        campus_phrases(&engine.map)
+    };
     // Warm-up pass, which also shows what each phrase grounds to.
     for (kind, p) in &phrases {
         let g = engine.ground(p).expect("parses");
-        println!("  {kind:<12} {p:?} -> {} ({:?}, {} steps)", g.goal.as_ref().map(|g| g.label.as_str()).unwrap_or("-"), g.status, g.steps);
+        println!(
+            "  {kind:<12} {p:?} -> {} ({:?}, {} steps)",
+            g.goal.as_ref().map(|g| g.label.as_str()).unwrap_or("-"),
+            g.status,
+            g.steps
+        );
     }
     let mut per: Vec<Vec<Duration>> = vec![Vec::new(); phrases.len()];
     let t_all = Instant::now();
@@ -103,17 +133,34 @@ fn main() {
         v.sort();
         v[((v.len() - 1) as f64 * p).round() as usize]
     };
-    println!("{:<12} {:>6} {:>9} {:>9} {:>9}", "query", "n", "p50 ms", "p90 ms", "max ms");
+    println!(
+        "{:<12} {:>6} {:>9} {:>9} {:>9}",
+        "query", "n", "p50 ms", "p90 ms", "max ms"
+    );
     let mut all: Vec<Duration> = per.iter().flatten().copied().collect();
     for ((kind, _), v) in phrases.iter().zip(per.iter_mut()) {
         if v.is_empty() {
             continue;
         }
         let (p50, p90, max) = (pct(v, 0.5), pct(v, 0.9), pct(v, 1.0));
-        println!("{kind:<12} {:>6} {:>9.3} {:>9.3} {:>9.3}", v.len(), ms(p50), ms(p90), ms(max));
+        println!(
+            "{kind:<12} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            v.len(),
+            ms(p50),
+            ms(p90),
+            ms(max)
+        );
     }
     let (p50, p90, max) = (pct(&mut all, 0.5), pct(&mut all, 0.9), pct(&mut all, 1.0));
-    println!("{:<12} {:>6} {:>9.3} {:>9.3} {:>9.3}   ({queries} queries in {:.1} ms)", "all", all.len(), ms(p50), ms(p90), ms(max), ms(wall));
+    println!(
+        "{:<12} {:>6} {:>9.3} {:>9.3} {:>9.3}   ({queries} queries in {:.1} ms)",
+        "all",
+        all.len(),
+        ms(p50),
+        ms(p90),
+        ms(max),
+        ms(wall)
+    );
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     if let Some(l) = status.lines().find(|l| l.starts_with("VmHWM")) {
         println!("peak RSS: {}", l.trim_start_matches("VmHWM:").trim());

@@ -17,7 +17,10 @@ pub struct Belief {
 impl Belief {
     /// The paper's dummy prior b0: every area equally likely.
     pub fn uniform(n: usize) -> Self {
-        Belief { w: vec![1.0 / n.max(1) as f64; n], informative: false }
+        Belief {
+            w: vec![1.0 / n.max(1) as f64; n],
+            informative: false,
+        }
     }
 
     /// Normalises raw non-negative weights; `None` when they sum to zero (or are not finite).
@@ -32,7 +35,10 @@ impl Belief {
             return None;
         }
         w.iter_mut().for_each(|x| *x /= sum);
-        Some(Belief { w, informative: true })
+        Some(Belief {
+            w,
+            informative: true,
+        })
     }
 
     pub fn max(&self) -> f64 {
@@ -43,7 +49,13 @@ impl Belief {
     /// renormalised. Spatial updates spread from these.
     pub fn support(&self, cutoff: f64, k: usize) -> Vec<(usize, f64)> {
         let top = self.max();
-        let mut s: Vec<(usize, f64)> = self.w.iter().copied().enumerate().filter(|&(_, x)| x > 0.0 && x >= cutoff * top).collect();
+        let mut s: Vec<(usize, f64)> = self
+            .w
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, x)| x > 0.0 && x >= cutoff * top)
+            .collect();
         s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
         s.truncate(k);
         let sum: f64 = s.iter().map(|x| x.1).sum();
@@ -56,7 +68,13 @@ impl Belief {
     /// Areas by decreasing weight (ties by index, for determinism).
     pub fn ranked(&self, k: usize) -> Vec<(usize, f64)> {
         let order = |a: &(usize, f64), b: &(usize, f64)| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0));
-        let mut r: Vec<(usize, f64)> = self.w.iter().copied().enumerate().filter(|&(_, x)| x > 0.0).collect();
+        let mut r: Vec<(usize, f64)> = self
+            .w
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, x)| x > 0.0)
+            .collect();
         // Select the top k first: sorting every area of a 10,000-area map for a top 3 dominated.
         if k > 0 && r.len() > k {
             r.select_nth_unstable_by(k - 1, order);

@@ -6,7 +6,10 @@
 //! precise update then picks areas whose words match, within that prior (paper Eq. 7), ranked
 //! by direction and size adjectives (Eq. 9); appositions refine the result further.
 
-use beliefnav_grammar::{Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, SizeOrder, Span, Token};
+use beliefnav_grammar::{
+    Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, SizeOrder, Span,
+    Token,
+};
 
 use crate::belief::Belief;
 use crate::result::*;
@@ -36,15 +39,26 @@ struct StepInfo {
 
 impl<'a> Eval<'a> {
     pub fn new(e: &'a Engine, input: &'a str) -> Self {
-        Eval { e, input, chain: Vec::new(), trace: Vec::new(), unmatched: Vec::new() }
+        Eval {
+            e,
+            input,
+            chain: Vec::new(),
+            trace: Vec::new(),
+            unmatched: Vec::new(),
+        }
     }
 
     pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
-        self.description(&cmd.destination, None, false).0.map(|n| n.b)
+        self.description(&cmd.destination, None, false)
+            .0
+            .map(|n| n.b)
     }
 
     fn spatial(&self) -> Spatial<'a> {
-        Spatial { map: &self.e.map, p: &self.e.rules.file.updates }
+        Spatial {
+            map: &self.e.map,
+            p: &self.e.rules.file.updates,
+        }
     }
 
     fn text(&self, span: Span) -> String {
@@ -52,30 +66,67 @@ impl<'a> Eval<'a> {
     }
 
     fn chain_step(&self, kind: StepKind, span: Span, rule: String) -> ChainStep {
-        ChainStep { text: self.text(span), span: [span.start, span.end], kind, rule }
+        ChainStep {
+            text: self.text(span),
+            span: [span.start, span.end],
+            kind,
+            rule,
+        }
     }
 
-    fn push(&mut self, chain: ChainStep, inputs: Vec<usize>, b: Option<&Belief>, info: StepInfo) -> usize {
+    fn push(
+        &mut self,
+        chain: ChainStep,
+        inputs: Vec<usize>,
+        b: Option<&Belief>,
+        info: StepInfo,
+    ) -> usize {
         self.chain.push(chain.clone());
-        let top = b.filter(|b| b.informative).map(|b| self.e.ranked(b, 3)).unwrap_or_default();
+        let top = b
+            .filter(|b| b.informative)
+            .map(|b| self.e.ranked(b, 3))
+            .unwrap_or_default();
         self.unmatched.extend(info.unmatched.iter().cloned());
-        self.trace.push(TraceStep { step: self.trace.len(), chain, inputs, words: info.words, unmatched: info.unmatched, note: info.note, top });
+        self.trace.push(TraceStep {
+            step: self.trace.len(),
+            chain,
+            inputs,
+            words: info.words,
+            unmatched: info.unmatched,
+            note: info.note,
+            top,
+        });
         self.trace.len() - 1
     }
 
     fn dummies(&mut self, tokens: &[Token], rule: &str) {
         for t in tokens {
-            self.chain.push(ChainStep { text: self.text(t.span), span: [t.span.start, t.span.end], kind: StepKind::Dummy, rule: format!("{rule}[{:?}]", t.text) });
+            self.chain.push(ChainStep {
+                text: self.text(t.span),
+                span: [t.span.start, t.span.end],
+                kind: StepKind::Dummy,
+                rule: format!("{rule}[{:?}]", t.text),
+            });
         }
     }
 
     /// Evaluates a description. For a landmark (`nested`), constraints that follow a head which
     /// is already unique on its own ("south of the main hallway between A and B": the hallway
     /// needs no help) are not applied to it but handed back, to attach to the enclosing head.
-    fn description<'d>(&mut self, d: &'d Description, outer: Option<Node>, nested: bool) -> (Option<Node>, Vec<&'d Constraint>) {
+    fn description<'d>(
+        &mut self,
+        d: &'d Description,
+        outer: Option<Node>,
+        nested: bool,
+    ) -> (Option<Node>, Vec<&'d Constraint>) {
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
-        let float = nested && !d.head.is_empty() && d.constraints.iter().any(|c| !matches!(c.relation, Relation::Region { .. })) && self.unique(&d.head);
+        let float = nested
+            && !d.head.is_empty()
+            && d.constraints
+                .iter()
+                .any(|c| !matches!(c.relation, Relation::Region { .. }))
+            && self.unique(&d.head);
         let mut floated: Vec<&'d Constraint> = Vec::new();
         let mut pending: Vec<(&'d Constraint, bool)> = Vec::new();
         for c in &d.constraints {
@@ -93,7 +144,9 @@ impl<'a> Eval<'a> {
             let (node, up) = self.relation(c);
             if moved {
                 if let Some(t) = self.trace.last_mut() {
-                    t.note.get_or_insert_with(|| "attached to this head: the landmark before it was already unique".into());
+                    t.note.get_or_insert_with(|| {
+                        "attached to this head: the landmark before it was already unique".into()
+                    });
                 }
             }
             factors.extend(node);
@@ -106,14 +159,23 @@ impl<'a> Eval<'a> {
                 let parts: Vec<Belief> = factors.iter().map(|n| n.b.clone()).collect();
                 let b = Belief::product(&parts, self.e.rules.file.updates.epsilon);
                 let inputs = factors.iter().map(|n| n.step).collect();
-                let chain = self.chain_step(StepKind::Combine, d.span, "product of constraints".into());
-                let info = StepInfo { words: vec![], unmatched: vec![], note: b.is_none().then(|| "constraints exclude each other".into()) };
+                let chain =
+                    self.chain_step(StepKind::Combine, d.span, "product of constraints".into());
+                let info = StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note: b.is_none().then(|| "constraints exclude each other".into()),
+                };
                 let step = self.push(chain, inputs, b.as_ref(), info);
                 b.map(|b| Node { b, step })
             }
         };
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        let mut node = if !d.head.is_empty() || !regions.is_empty() { self.precise(&d.head, &regions, prior, true) } else { prior };
+        let mut node = if !d.head.is_empty() || !regions.is_empty() {
+            self.precise(&d.head, &regions, prior, true)
+        } else {
+            prior
+        };
         for a in &d.appositions {
             let (n, up) = self.description(a, node.clone(), false);
             debug_assert!(up.is_empty(), "top-level descriptions float nothing");
@@ -125,7 +187,8 @@ impl<'a> Eval<'a> {
     /// Whether a head alone already picks one area with confidence.
     fn unique(&mut self, np: &NounPhrase) -> bool {
         let threshold = self.e.rules.file.result.unique_landmark;
-        self.precise(np, &[], None, false).is_some_and(|n| n.b.max() >= threshold)
+        self.precise(np, &[], None, false)
+            .is_some_and(|n| n.b.max() >= threshold)
     }
 
     fn relation<'d>(&mut self, c: &'d Constraint) -> (Option<Node>, Vec<&'d Constraint>) {
@@ -147,16 +210,34 @@ impl<'a> Eval<'a> {
         }
         let inputs: Vec<usize> = nodes.iter().flatten().map(|n| n.step).collect();
         let mut kind = kind;
-        if nodes.iter().any(|n| n.as_ref().is_none_or(|n| !n.b.informative)) {
+        if nodes
+            .iter()
+            .any(|n| n.as_ref().is_none_or(|n| !n.b.informative))
+        {
             let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
-            let note = Some("its landmark matched nothing on the map: constraint ignored".to_string());
-            self.push(chain, inputs, None, StepInfo { words: vec![], unmatched: vec![], note });
+            let note =
+                Some("its landmark matched nothing on the map: constraint ignored".to_string());
+            self.push(
+                chain,
+                inputs,
+                None,
+                StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note,
+                },
+            );
             return (None, floated);
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let b = match &c.relation {
             Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread),
-            Relation::Directional { angle, count: Some(n), mode: DirMode::Outside | DirMode::Auto, .. } => {
+            Relation::Directional {
+                angle,
+                count: Some(n),
+                mode: DirMode::Outside | DirMode::Auto,
+                ..
+            } => {
                 kind = StepKind::Directional;
                 sp.counted(l[0], *angle, *n)
             }
@@ -178,25 +259,50 @@ impl<'a> Eval<'a> {
             Relation::Between { .. } => sp.between(l[0], l[1]),
             Relation::Region { .. } => None,
         };
-        let note = b.is_none().then(|| "no area stands in this relation to its landmark: constraint ignored".to_string());
+        let note = b.is_none().then(|| {
+            "no area stands in this relation to its landmark: constraint ignored".to_string()
+        });
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
-        let step = self.push(chain, inputs, b.as_ref(), StepInfo { words: vec![], unmatched: vec![], note });
+        let step = self.push(
+            chain,
+            inputs,
+            b.as_ref(),
+            StepInfo {
+                words: vec![],
+                unmatched: vec![],
+                note,
+            },
+        );
         (b.map(|b| Node { b, step }), floated)
     }
 
     /// Paper Eq. 7: w(i) = gamma(i) * attention(i) * prior(i), normalised.
-    fn precise(&mut self, np: &NounPhrase, regions: &[(&Constraint, &DirWord)], prior: Option<Node>, record: bool) -> Option<Node> {
+    fn precise(
+        &mut self,
+        np: &NounPhrase,
+        regions: &[(&Constraint, &DirWord)],
+        prior: Option<Node>,
+        record: bool,
+    ) -> Option<Node> {
         let e = self.e;
         let n = e.map.len();
         let m = &e.rules.file.matching;
         let (required, optional) = self.e.terms(np);
-        let mut info = StepInfo { words: Vec::new(), unmatched: Vec::new(), note: None };
+        let mut info = StepInfo {
+            words: Vec::new(),
+            unmatched: Vec::new(),
+            note: None,
+        };
         // attention: weighted word coverage per area
         let mut req_score = vec![0.0; n];
         let mut opt_score = vec![0.0; n];
         let mut req_weight = 0.0;
         let mut opt_weight = 0.0;
-        for (term, is_opt) in required.iter().map(|t| (t, false)).chain(optional.iter().map(|t| (t, true))) {
+        for (term, is_opt) in required
+            .iter()
+            .map(|t| (t, false))
+            .chain(optional.iter().map(|t| (t, true)))
+        {
             let matches = e.similar(&term.text);
             if matches.is_empty() {
                 if !is_opt {
@@ -204,29 +310,58 @@ impl<'a> Eval<'a> {
                 }
                 continue;
             }
-            let (best_t, _) = matches.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1).then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))).unwrap_or(matches[0]);
+            let (best_t, _) = matches
+                .iter()
+                .copied()
+                .max_by(|a, b| {
+                    a.1.total_cmp(&b.1)
+                        .then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))
+                })
+                .unwrap_or(matches[0]);
             let weight = e.index.idf[best_t];
             // Only the areas in the matched terms' postings: the cost follows the matches.
-            let mut best_area: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
+            let mut best_area: std::collections::HashMap<usize, f64> =
+                std::collections::HashMap::new();
             for &(t, sim) in &matches {
                 for &a in &e.index.postings[t] {
                     let b = best_area.entry(a).or_insert(0.0);
                     *b = b.max(sim);
                 }
             }
-            let (score, total) = if is_opt { (&mut opt_score, &mut opt_weight) } else { (&mut req_score, &mut req_weight) };
+            let (score, total) = if is_opt {
+                (&mut opt_score, &mut opt_weight)
+            } else {
+                (&mut req_score, &mut req_weight)
+            };
             *total += weight;
             for (a, b) in best_area {
                 score[a] += weight * b;
             }
-            let mut shown: Vec<(String, f64)> = matches.iter().map(|&(t, s)| (e.index.terms[t].clone(), round3(s))).collect();
+            let mut shown: Vec<(String, f64)> = matches
+                .iter()
+                .map(|&(t, s)| (e.index.terms[t].clone(), round3(s)))
+                .collect();
             shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
             shown.truncate(4);
-            info.words.push(WordMatch { word: term.text.clone(), span: [term.span.start, term.span.end], weight: round3(weight), matched: shown, optional: is_opt });
+            info.words.push(WordMatch {
+                word: term.text.clone(),
+                span: [term.span.start, term.span.end],
+                weight: round3(weight),
+                matched: shown,
+                optional: is_opt,
+            });
         }
         let matched_any = req_weight > 0.0 || opt_weight > 0.0;
-        let denom = if req_weight > 0.0 { req_weight } else { opt_weight };
-        let bonus = if req_weight > 0.0 { m.adjective_word_bonus } else { 1.0 };
+        let denom = if req_weight > 0.0 {
+            req_weight
+        } else {
+            opt_weight
+        };
+        let bonus = if req_weight > 0.0 {
+            m.adjective_word_bonus
+        } else {
+            1.0
+        };
         let mut w: Vec<f64> = match &prior {
             Some(p) => {
                 let floor = e.rules.file.updates.epsilon * p.b.max();
@@ -238,13 +373,22 @@ impl<'a> Eval<'a> {
             // Required words decide; optional ones (a direction word that also names areas, the
             // "west" of "west wing") only boost areas the required words already cover.
             let s: Vec<f64> = if req_weight > 0.0 {
-                (0..n).map(|i| req_score[i] / req_weight * (1.0 + bonus * opt_score[i] / opt_weight.max(1e-12))).collect()
+                (0..n)
+                    .map(|i| {
+                        req_score[i] / req_weight
+                            * (1.0 + bonus * opt_score[i] / opt_weight.max(1e-12))
+                    })
+                    .collect()
             } else {
                 (0..n).map(|i| opt_score[i] / denom).collect()
             };
             let best = s.iter().copied().fold(0.0, f64::max);
             for (x, si) in w.iter_mut().zip(&s) {
-                *x *= if *si > 0.0 { ((si - best) / m.temperature).exp() } else { 0.0 };
+                *x *= if *si > 0.0 {
+                    ((si - best) / m.temperature).exp()
+                } else {
+                    0.0
+                };
             }
         }
         // Eq. 9: direction and size adjectives rank what is left.
@@ -254,34 +398,62 @@ impl<'a> Eval<'a> {
         let mut ranked = false;
         for d in dirs {
             let v = e.map.direction(d.angle);
-            rank_by(&mut w, |j| projection(&e.map, j, &v), u.beta, u.candidate_fraction, Some(&e.map));
+            rank_by(
+                &mut w,
+                |j| projection(&e.map, j, &v),
+                u.beta,
+                u.candidate_fraction,
+                Some(&e.map),
+            );
             rules.push(format!("directions[{:?}]", d.token.text));
             ranked = true;
         }
         for s in &np.sizes {
             // Sizes are already scale-free: rank by (size / best size)^size_beta among the
             // candidates, so near-equal areas stay near-equal instead of being stretched to [0, 1].
-            let sign = if s.order == SizeOrder::Larger { 1.0 } else { -1.0 };
-            rank_by_ratio(&mut w, |j| sign * e.map.areas[j].size.ln(), u.size_beta, u.candidate_fraction);
+            let sign = if s.order == SizeOrder::Larger {
+                1.0
+            } else {
+                -1.0
+            };
+            rank_by_ratio(
+                &mut w,
+                |j| sign * e.map.areas[j].size.ln(),
+                u.size_beta,
+                u.candidate_fraction,
+            );
             rules.push(format!("sizes[{:?}]", s.token.text));
             ranked = true;
         }
-        let span = np.span.into_iter().chain(regions.iter().map(|r| r.0.span)).reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end))).unwrap_or(Span::new(0, 0));
+        let span = np
+            .span
+            .into_iter()
+            .chain(regions.iter().map(|r| r.0.span))
+            .reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end)))
+            .unwrap_or(Span::new(0, 0));
         let inputs: Vec<usize> = prior.iter().map(|p| p.step).collect();
         let informative = matched_any || ranked || prior.as_ref().is_some_and(|p| p.b.informative);
-        let b = if matched_any || ranked { Belief::from_weights(w) } else { prior.as_ref().map(|p| p.b.clone()) };
+        let b = if matched_any || ranked {
+            Belief::from_weights(w)
+        } else {
+            prior.as_ref().map(|p| p.b.clone())
+        };
         if !matched_any && !np.words.is_empty() {
             info.note = Some("no word of this phrase matched the map: identity update".into());
         }
         if matched_any && b.is_none() {
-            info.note = Some("no area both matches these words and satisfies the constraints".into());
+            info.note =
+                Some("no area both matches these words and satisfies the constraints".into());
         }
         let b = b.map(|mut b| {
             b.informative = informative;
             b
         });
         if !record {
-            return b.filter(|b| b.informative).map(|b| Node { b, step: usize::MAX });
+            return b.filter(|b| b.informative).map(|b| Node {
+                b,
+                step: usize::MAX,
+            });
         }
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
         let step = self.push(chain, inputs, b.as_ref(), info);
@@ -313,12 +485,20 @@ impl Engine {
         let mut covered = vec![false; ws.len()];
         for hit in self.concepts.find(&plain) {
             let span = Span::new(ws[hit.start].1.start, ws[hit.start + hit.len - 1].1.end);
-            required.push(Term { text: hit.concept, span });
-            covered[hit.start..hit.start + hit.len].iter_mut().for_each(|c| *c = true);
+            required.push(Term {
+                text: hit.concept,
+                span,
+            });
+            covered[hit.start..hit.start + hit.len]
+                .iter_mut()
+                .for_each(|c| *c = true);
         }
         for (k, (w, span)) in ws.iter().enumerate() {
             if !covered[k] {
-                required.push(Term { text: w.clone(), span: *span });
+                required.push(Term {
+                    text: w.clone(),
+                    span: *span,
+                });
             }
         }
         required.sort_by_key(|t| t.span.start);

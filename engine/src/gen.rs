@@ -65,16 +65,16 @@ const WORKING_AREA: usize = 3;
 /// First and second words of meeting-room names: no word is in the grammar's vocabulary, a
 /// synonym, a plural, or one edit away from another word of the lists.
 const FIRST: &[&str] = &[
-    "amber", "azure", "coral", "crimson", "copper", "ivory", "jade", "indigo", "scarlet", "violet", "cobalt", "bronze",
-    "ruby", "onyx", "pearl", "sable", "umber", "olive", "maple", "cedar", "birch", "aspen", "willow", "juniper", "sage",
-    "saffron", "topaz", "opal", "garnet", "granite", "marble", "quartz", "silver", "golden", "russet", "hazel", "lilac",
-    "orchid", "cyan", "ochre",
+    "amber", "azure", "coral", "crimson", "copper", "ivory", "jade", "indigo", "scarlet", "violet",
+    "cobalt", "bronze", "ruby", "onyx", "pearl", "sable", "umber", "olive", "maple", "cedar",
+    "birch", "aspen", "willow", "juniper", "sage", "saffron", "topaz", "opal", "garnet", "granite",
+    "marble", "quartz", "silver", "golden", "russet", "hazel", "lilac", "orchid", "cyan", "ochre",
 ];
 const SECOND: &[&str] = &[
-    "falcon", "heron", "otter", "lynx", "badger", "raven", "bison", "marten", "osprey", "puma", "condor", "ibex",
-    "cougar", "jaguar", "pelican", "magpie", "gecko", "panda", "tapir", "beaver", "ferret", "finch", "kestrel", "moose",
-    "orca", "wombat", "koala", "lemur", "marmot", "egret", "stork", "viper", "cobra", "python", "coyote", "dingo",
-    "hyena", "okapi", "quokka", "toucan",
+    "falcon", "heron", "otter", "lynx", "badger", "raven", "bison", "marten", "osprey", "puma",
+    "condor", "ibex", "cougar", "jaguar", "pelican", "magpie", "gecko", "panda", "tapir", "beaver",
+    "ferret", "finch", "kestrel", "moose", "orca", "wombat", "koala", "lemur", "marmot", "egret",
+    "stork", "viper", "cobra", "python", "coyote", "dingo", "hyena", "okapi", "quokka", "toucan",
 ];
 
 /// SplitMix64: tiny, fast, and the same on every platform.
@@ -139,7 +139,9 @@ pub fn campus(areas: usize, floors: usize, seed: u64) -> RawMap {
     }
 
     // Meeting-room names, drawn without replacement from every pair of words.
-    let mut names: Vec<(usize, usize)> = (0..FIRST.len()).flat_map(|i| (0..SECOND.len()).map(move |j| (i, j))).collect();
+    let mut names: Vec<(usize, usize)> = (0..FIRST.len())
+        .flat_map(|i| (0..SECOND.len()).map(move |j| (i, j)))
+        .collect();
     for i in (1..names.len()).rev() {
         let j = rng.below(i as u64 + 1) as usize;
         names.swap(i, j);
@@ -148,16 +150,24 @@ pub fn campus(areas: usize, floors: usize, seed: u64) -> RawMap {
     let pitch_x = plans.iter().map(|p| p.width).fold(0.0, f64::max) + STREET;
     let pitch_y = plans.iter().map(|p| p.height).fold(0.0, f64::max) + STREET;
     let cols = (n_buildings as f64).sqrt().ceil() as usize;
-    let mut out = RawMap { name: format!("synthetic campus: {n_buildings} buildings x {floors} floors, seed {seed}"), north: 90.0, start: Some("B1-exit-w".into()), areas: Vec::with_capacity(areas), doors: Vec::new() };
+    let mut out = RawMap {
+        name: format!("synthetic campus: {n_buildings} buildings x {floors} floors, seed {seed}"),
+        north: 90.0,
+        start: Some("B1-exit-w".into()),
+        areas: Vec::with_capacity(areas),
+        doors: Vec::new(),
+    };
     for (b, plan) in plans.iter().enumerate() {
         let origin = ((b % cols) as f64 * pitch_x, (b / cols) as f64 * pitch_y);
         build(&mut out, plan, b + 1, origin, &mut names, &mut rng);
         // Campus paths: to the west neighbour, or for the first of a grid row, to the building south.
         let id = b + 1;
         if b % cols > 0 {
-            out.doors.push((format!("B{id}-exit-w"), format!("B{}-exit-e", id - 1)));
+            out.doors
+                .push((format!("B{id}-exit-w"), format!("B{}-exit-e", id - 1)));
         } else if b >= cols {
-            out.doors.push((format!("B{id}-exit-w"), format!("B{}-exit-w", id - cols)));
+            out.doors
+                .push((format!("B{id}-exit-w"), format!("B{}-exit-w", id - cols)));
         }
     }
     out
@@ -172,9 +182,16 @@ fn plan_building(targets: &[usize], rng: &mut Rng) -> BuildingPlan {
     let (m, rooms) = loop {
         let per_row = (avg - (k + 2) as f64) / (2 * k) as f64;
         let m = ((per_row / ROOMS_PER_SEGMENT as f64).ceil() as usize).max(1);
-        let rooms: Vec<usize> = targets.iter().enumerate().map(|(f, &t)| t.saturating_sub(fixed(k, m, f == 0))).collect();
+        let rooms: Vec<usize> = targets
+            .iter()
+            .enumerate()
+            .map(|(f, &t)| t.saturating_sub(fixed(k, m, f == 0)))
+            .collect();
         if k == 1 || rooms.iter().all(|&r| r >= 2 * k) {
-            break (m, rooms.into_iter().map(|r| r.max(2 * k)).collect::<Vec<_>>());
+            break (
+                m,
+                rooms.into_iter().map(|r| r.max(2 * k)).collect::<Vec<_>>(),
+            );
         }
         k -= 1;
     };
@@ -191,13 +208,26 @@ fn plan_building(targets: &[usize], rng: &mut Rng) -> BuildingPlan {
                     v
                 })
                 .collect();
-            FloorPlan { rows, exits: f == 0 }
+            FloorPlan {
+                rows,
+                exits: f == 0,
+            }
         })
         .collect();
-    let longest = floors.iter().flat_map(|f| f.rows.iter()).map(|row| row[..row.len() - 1].iter().map(|r| r.1).sum::<f64>()).fold(0.0, f64::max);
+    let longest = floors
+        .iter()
+        .flat_map(|f| f.rows.iter())
+        .map(|row| row[..row.len() - 1].iter().map(|r| r.1).sum::<f64>())
+        .fold(0.0, f64::max);
     let width = SPINE + longest + MIN_FILL;
     let height = 2.0 * k as f64 * DEPTH + k as f64 * CORRIDOR;
-    BuildingPlan { k, m, floors, width, height }
+    BuildingPlan {
+        k,
+        m,
+        floors,
+        width,
+        height,
+    }
 }
 
 fn draw_room(rng: &mut Rng) -> (usize, f64) {
@@ -227,7 +257,14 @@ fn area(id: String, category: &str, subcategory: &str, level: &str, polygon: Vec
 }
 
 /// Lays out one building at `origin` and appends its areas and doors.
-fn build(out: &mut RawMap, plan: &BuildingPlan, b: usize, (ox, oy): (f64, f64), names: &mut Vec<(usize, usize)>, rng: &mut Rng) {
+fn build(
+    out: &mut RawMap,
+    plan: &BuildingPlan,
+    b: usize,
+    (ox, oy): (f64, f64),
+    names: &mut Vec<(usize, usize)>,
+    rng: &mut Rng,
+) {
     let (k, m, w) = (plan.k, plan.m, plan.width);
     // y ranges of the rows and corridors, bottom to top.
     let mut rows_y = Vec::with_capacity(2 * k);
@@ -246,9 +283,16 @@ fn build(out: &mut RawMap, plan: &BuildingPlan, b: usize, (ox, oy): (f64, f64), 
         }
     }
     // Segment boundaries along x, on the half-metre grid.
-    let seg_x: Vec<f64> = (0..=m).map(|s| ox + (w * s as f64 / m as f64 * 2.0).round() / 2.0).collect();
+    let seg_x: Vec<f64> = (0..=m)
+        .map(|s| ox + (w * s as f64 / m as f64 * 2.0).round() / 2.0)
+        .collect();
     let segment_at = |x: f64| seg_x.windows(2).position(|p| x < p[1]).unwrap_or(m - 1);
-    let most_rooms = plan.floors.iter().map(|f| f.rows.iter().map(Vec::len).sum::<usize>() + 1).max().unwrap_or(1);
+    let most_rooms = plan
+        .floors
+        .iter()
+        .map(|f| f.rows.iter().map(Vec::len).sum::<usize>() + 1)
+        .max()
+        .unwrap_or(1);
     let digits = most_rooms.to_string().len().max(2);
 
     for (fi, floor) in plan.floors.iter().enumerate() {
@@ -258,7 +302,13 @@ fn build(out: &mut RawMap, plan: &BuildingPlan, b: usize, (ox, oy): (f64, f64), 
         let corr_id = |j: usize, s: usize| format!("{pre}-c{}-{}", j + 1, s + 1);
         for (j, &(y0, y1)) in corr_y.iter().enumerate() {
             for s in 0..m {
-                out.areas.push(area(corr_id(j, s), "corridor", "corridor", &level, rect(seg_x[s], y0, seg_x[s + 1], y1)));
+                out.areas.push(area(
+                    corr_id(j, s),
+                    "corridor",
+                    "corridor",
+                    &level,
+                    rect(seg_x[s], y0, seg_x[s + 1], y1),
+                ));
                 if s > 0 {
                     out.doors.push((corr_id(j, s - 1), corr_id(j, s)));
                 }
@@ -266,21 +316,45 @@ fn build(out: &mut RawMap, plan: &BuildingPlan, b: usize, (ox, oy): (f64, f64), 
         }
         for j in 0..k - 1 {
             let id = format!("{pre}-v{}", j + 1);
-            out.areas.push(area(id.clone(), "corridor", "corridor", &level, rect(ox, corr_y[j].1, ox + SPINE, corr_y[j + 1].0)));
+            out.areas.push(area(
+                id.clone(),
+                "corridor",
+                "corridor",
+                &level,
+                rect(ox, corr_y[j].1, ox + SPINE, corr_y[j + 1].0),
+            ));
             out.doors.push((id.clone(), corr_id(j, 0)));
             out.doors.push((id, corr_id(j + 1, 0)));
         }
         let stairs = format!("{pre}-stairs");
-        out.areas.push(area(stairs.clone(), "stairs", "stairs", &level, rect(ox, rows_y[0].0, ox + SPINE, rows_y[0].1)));
+        out.areas.push(area(
+            stairs.clone(),
+            "stairs",
+            "stairs",
+            &level,
+            rect(ox, rows_y[0].0, ox + SPINE, rows_y[0].1),
+        ));
         out.doors.push((stairs.clone(), corr_id(0, 0)));
         if f > 1 {
             out.doors.push((format!("B{b}-{}-stairs", f - 1), stairs));
         }
         if floor.exits {
             let (y0, y1) = corr_y[0];
-            let mut west = area(format!("B{b}-exit-w"), "exit", "exit", &level, rect(ox - 1.0, y0, ox, y1));
+            let mut west = area(
+                format!("B{b}-exit-w"),
+                "exit",
+                "exit",
+                &level,
+                rect(ox - 1.0, y0, ox, y1),
+            );
             west.name = Some("west exit".into());
-            let mut east = area(format!("B{b}-exit-e"), "exit", "exit", &level, rect(ox + w, y0, ox + w + 1.0, y1));
+            let mut east = area(
+                format!("B{b}-exit-e"),
+                "exit",
+                "exit",
+                &level,
+                rect(ox + w, y0, ox + w + 1.0, y1),
+            );
             east.name = Some("east exit".into());
             out.doors.push((west.id.clone(), corr_id(0, 0)));
             out.doors.push((east.id.clone(), corr_id(0, m - 1)));
@@ -311,7 +385,11 @@ fn build(out: &mut RawMap, plan: &BuildingPlan, b: usize, (ox, oy): (f64, f64), 
             let j = if r % 2 == 0 { r / 2 } else { (r - 1) / 2 };
             let mut x = ox + SPINE;
             for (n, &(kind, width)) in rooms.iter().enumerate() {
-                let x1 = if n + 1 == rooms.len() { ox + w } else { x + width };
+                let x1 = if n + 1 == rooms.len() {
+                    ox + w
+                } else {
+                    x + width
+                };
                 let corridor = corr_id(j, segment_at((x + x1) / 2.0));
                 room(kind, rect(x, y0, x1, y1), corridor, out);
                 x = x1;
@@ -336,9 +414,21 @@ mod tests {
 
     #[test]
     fn count_close_to_target() {
-        for (n, floors) in [(7, 1), (35, 5), (84, 1), (250, 2), (1000, 5), (3333, 4), (10_000, 5), (20_000, 8)] {
+        for (n, floors) in [
+            (7, 1),
+            (35, 5),
+            (84, 1),
+            (250, 2),
+            (1000, 5),
+            (3333, 4),
+            (10_000, 5),
+            (20_000, 8),
+        ] {
             let got = campus(n, floors, 3).areas.len();
-            assert!((got as f64 - n as f64).abs() <= 0.02 * n as f64, "{n} areas on {floors} floors: got {got}");
+            assert!(
+                (got as f64 - n as f64).abs() <= 0.02 * n as f64,
+                "{n} areas on {floors} floors: got {got}"
+            );
             assert_eq!(got, n, "exact for n >= 7 * floors");
         }
     }
@@ -352,7 +442,10 @@ mod tests {
         for (a, b) in &raw.doors {
             let (i, j) = (map.index_of(a).unwrap(), map.index_of(b).unwrap());
             if map.same_level(i, j) && !a.contains("exit") {
-                assert!(map.touching[i].iter().any(|t| t.0 == j && t.1 >= 0.5), "door {a} - {b} is not a shared wall");
+                assert!(
+                    map.touching[i].iter().any(|t| t.0 == j && t.1 >= 0.5),
+                    "door {a} - {b} is not a shared wall"
+                );
             }
         }
     }
@@ -364,29 +457,59 @@ mod tests {
         for a in raw.areas.iter().filter(|a| a.category != "exit") {
             let xs = a.polygon.iter().map(|p| p.0);
             let ys = a.polygon.iter().map(|p| p.1);
-            let r = (xs.clone().fold(f64::INFINITY, f64::min), ys.clone().fold(f64::INFINITY, f64::min), xs.fold(f64::NEG_INFINITY, f64::max), ys.fold(f64::NEG_INFINITY, f64::max));
-            by_level.entry(a.level.as_deref().unwrap()).or_default().push(r);
+            let r = (
+                xs.clone().fold(f64::INFINITY, f64::min),
+                ys.clone().fold(f64::INFINITY, f64::min),
+                xs.fold(f64::NEG_INFINITY, f64::max),
+                ys.fold(f64::NEG_INFINITY, f64::max),
+            );
+            by_level
+                .entry(a.level.as_deref().unwrap())
+                .or_default()
+                .push(r);
         }
-        assert_eq!(by_level.len(), raw.areas.iter().map(|a| a.level.clone()).collect::<HashSet<_>>().len());
+        assert_eq!(
+            by_level.len(),
+            raw.areas
+                .iter()
+                .map(|a| a.level.clone())
+                .collect::<HashSet<_>>()
+                .len()
+        );
         for (level, rects) in by_level {
             for (n, a) in rects.iter().enumerate() {
                 for b in &rects[n + 1..] {
-                    let overlap = (a.2.min(b.2) - a.0.max(b.0)).max(0.0) * (a.3.min(b.3) - a.1.max(b.1)).max(0.0);
+                    let overlap = (a.2.min(b.2) - a.0.max(b.0)).max(0.0)
+                        * (a.3.min(b.3) - a.1.max(b.1)).max(0.0);
                     assert_eq!(overlap, 0.0, "{level}: {a:?} overlaps {b:?}");
                 }
             }
             // No overlap and the surfaces add up to the bounding box: the floor is tiled.
-            let lo = rects.iter().fold((f64::INFINITY, f64::INFINITY), |l, r| (l.0.min(r.0), l.1.min(r.1)));
-            let hi = rects.iter().fold((f64::NEG_INFINITY, f64::NEG_INFINITY), |h, r| (h.0.max(r.2), h.1.max(r.3)));
+            let lo = rects.iter().fold((f64::INFINITY, f64::INFINITY), |l, r| {
+                (l.0.min(r.0), l.1.min(r.1))
+            });
+            let hi = rects
+                .iter()
+                .fold((f64::NEG_INFINITY, f64::NEG_INFINITY), |h, r| {
+                    (h.0.max(r.2), h.1.max(r.3))
+                });
             let sum: f64 = rects.iter().map(|r| (r.2 - r.0) * (r.3 - r.1)).sum();
-            assert!((sum - (hi.0 - lo.0) * (hi.1 - lo.1)).abs() < 1e-6, "{level}: gaps in the floor");
+            assert!(
+                (sum - (hi.0 - lo.0) * (hi.1 - lo.1)).abs() < 1e-6,
+                "{level}: gaps in the floor"
+            );
         }
     }
 
     #[test]
     fn every_area_reachable_through_doors() {
         let raw = campus(1000, 5, 1);
-        let index: HashMap<&str, usize> = raw.areas.iter().enumerate().map(|(i, a)| (a.id.as_str(), i)).collect();
+        let index: HashMap<&str, usize> = raw
+            .areas
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (a.id.as_str(), i))
+            .collect();
         let mut adj = vec![Vec::new(); raw.areas.len()];
         for (a, b) in &raw.doors {
             let (i, j) = (index[a.as_str()], index[b.as_str()]);
@@ -403,8 +526,19 @@ mod tests {
                 }
             }
         }
-        let lost: Vec<&str> = raw.areas.iter().zip(&seen).filter(|(_, s)| !**s).map(|(a, _)| a.id.as_str()).collect();
-        assert!(lost.is_empty(), "{} areas unreachable, e.g. {:?}", lost.len(), &lost[..lost.len().min(5)]);
+        let lost: Vec<&str> = raw
+            .areas
+            .iter()
+            .zip(&seen)
+            .filter(|(_, s)| !**s)
+            .map(|(a, _)| a.id.as_str())
+            .collect();
+        assert!(
+            lost.is_empty(),
+            "{} areas unreachable, e.g. {:?}",
+            lost.len(),
+            &lost[..lost.len().min(5)]
+        );
     }
 
     #[test]
@@ -414,28 +548,75 @@ mod tests {
         let mut aliases = HashSet::new();
         for a in &raw.areas {
             if let Some(n) = &a.name {
-                assert!(a.category == "exit" || names.insert(n.clone()), "name {n} twice");
+                assert!(
+                    a.category == "exit" || names.insert(n.clone()),
+                    "name {n} twice"
+                );
             }
             for al in &a.aliases {
                 assert!(aliases.insert(al.clone()), "alias {al} twice");
             }
         }
-        assert!(names.len() > 500, "only {} named meeting rooms", names.len());
-        for sub in ["meeting room", "phone room", "office", "kitchen", "restroom", "printer", "working area", "lab"] {
-            assert!(raw.areas.iter().any(|a| a.subcategory.as_deref() == Some(sub)), "no {sub}");
+        assert!(
+            names.len() > 500,
+            "only {} named meeting rooms",
+            names.len()
+        );
+        for sub in [
+            "meeting room",
+            "phone room",
+            "office",
+            "kitchen",
+            "restroom",
+            "printer",
+            "working area",
+            "lab",
+        ] {
+            assert!(
+                raw.areas
+                    .iter()
+                    .any(|a| a.subcategory.as_deref() == Some(sub)),
+                "no {sub}"
+            );
         }
     }
 
     #[test]
     fn named_meeting_room_grounds() {
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-        let rules = crate::rules::Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+        let rules =
+            crate::rules::Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
         let raw = campus(1000, 5, 1);
-        let (id, name) = raw.areas.iter().find_map(|a| a.name.clone().filter(|_| a.category == "room").map(|n| (a.id.clone(), n))).unwrap();
+        let (id, name) = raw
+            .areas
+            .iter()
+            .find_map(|a| {
+                a.name
+                    .clone()
+                    .filter(|_| a.category == "room")
+                    .map(|n| (a.id.clone(), n))
+            })
+            .unwrap();
         let alias = raw.areas.iter().find(|a| a.id == id).unwrap().aliases[0].clone();
         let map = Map::from_raw(raw, &rules.file.map).unwrap();
         let engine = crate::Engine::new(map, rules);
-        assert_eq!(engine.ground(&format!("the {name} meeting room")).unwrap().goal.unwrap().id, id);
-        assert_eq!(engine.ground(&format!("go to room {alias}")).unwrap().goal.unwrap().id, id);
+        assert_eq!(
+            engine
+                .ground(&format!("the {name} meeting room"))
+                .unwrap()
+                .goal
+                .unwrap()
+                .id,
+            id
+        );
+        assert_eq!(
+            engine
+                .ground(&format!("go to room {alias}"))
+                .unwrap()
+                .goal
+                .unwrap()
+                .id,
+            id
+        );
     }
 }

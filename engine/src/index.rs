@@ -66,8 +66,17 @@ impl TermIndex {
             }
         }
         let n = map.len() as f64;
-        let idf = postings.iter().map(|p| (1.0 + n / p.len().max(1) as f64).ln()).collect();
-        TermIndex { terms, idf, postings, area_terms, by_text }
+        let idf = postings
+            .iter()
+            .map(|p| (1.0 + n / p.len().max(1) as f64).ln())
+            .collect();
+        TermIndex {
+            terms,
+            idf,
+            postings,
+            area_terms,
+            by_text,
+        }
     }
 
     pub fn get(&self, term: &str) -> Option<usize> {

@@ -15,6 +15,10 @@
 //! assert_eq!(g.goal.unwrap().id, "124");
 //! ```
 
+// Errors carry the user's text so miette can point into it; they are built once per failed
+// load or parse, never on a hot path, so their size does not matter.
+#![allow(clippy::result_large_err)]
+
 pub mod belief;
 pub mod check;
 mod eval;
@@ -63,7 +67,10 @@ impl MatcherChoice {
     pub fn named(name: &str) -> Option<MatcherChoice> {
         match name {
             "lexical" => Some(MatcherChoice::Lexical),
-            "minilm" => Some(MatcherChoice::MiniLm { model_dir: None, cache_dir: None }),
+            "minilm" => Some(MatcherChoice::MiniLm {
+                model_dir: None,
+                cache_dir: None,
+            }),
             _ => None,
         }
     }
@@ -119,18 +126,37 @@ impl Engine {
         let matcher: Box<dyn Matcher> = match choice {
             MatcherChoice::Lexical => Box::new(Lexical::new(&rules.file.matching)),
             #[cfg(feature = "minilm")]
-            MatcherChoice::MiniLm { model_dir, cache_dir } => {
-                Box::new(matcher::MiniLmMatcher::open(&rules.file.matching, &index, model_dir.as_deref(), cache_dir.as_deref())?)
-            }
+            MatcherChoice::MiniLm {
+                model_dir,
+                cache_dir,
+            } => Box::new(matcher::MiniLmMatcher::open(
+                &rules.file.matching,
+                &index,
+                model_dir.as_deref(),
+                cache_dir.as_deref(),
+            )?),
             #[cfg(not(feature = "minilm"))]
             MatcherChoice::MiniLm { .. } => return Err(EngineError::MatcherDisabled),
         };
         Ok(Engine::assemble(map, rules, concepts, index, matcher))
     }
 
-    fn assemble(map: Map, rules: Rules, concepts: Concepts, index: TermIndex, matcher: Box<dyn Matcher>) -> Self {
+    fn assemble(
+        map: Map,
+        rules: Rules,
+        concepts: Concepts,
+        index: TermIndex,
+        matcher: Box<dyn Matcher>,
+    ) -> Self {
         let graph = DoorGraph::new(&map);
-        Engine { map, rules, index, concepts, matcher, graph }
+        Engine {
+            map,
+            rules,
+            index,
+            concepts,
+            matcher,
+            graph,
+        }
     }
 
     /// Parses and grounds a phrase.
@@ -153,7 +179,11 @@ impl Engine {
     fn ground_command_top(&self, cmd: &Command, k: usize) -> Grounding {
         let mut ev = eval::Eval::new(self, &cmd.input);
         let belief = ev.run(cmd).filter(|b| b.informative);
-        let steps = ev.chain.iter().filter(|c| !matches!(c.kind, StepKind::Dummy | StepKind::Combine)).count();
+        let steps = ev
+            .chain
+            .iter()
+            .filter(|c| !matches!(c.kind, StepKind::Dummy | StepKind::Combine))
+            .count();
         let mut unmatched = ev.unmatched.clone();
         unmatched.dedup();
         let r = &self.rules.file.result;
@@ -162,17 +192,32 @@ impl Engine {
                 let q = if unmatched.is_empty() {
                     "nothing in the phrase names a place on this map".to_string()
                 } else {
-                    format!("no area matches {}", unmatched.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", "))
+                    format!(
+                        "no area matches {}",
+                        unmatched
+                            .iter()
+                            .map(|w| format!("`{w}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
                 };
                 (Status::NoMatch, Vec::new(), Some(q))
             }
             Some(b) => {
                 let top = self.ranked(b, k.max(1));
-                let close: Vec<&Ranked> = top.iter().filter(|t| t.p >= r.ambiguity_ratio * top[0].p).take(4).collect();
+                let close: Vec<&Ranked> = top
+                    .iter()
+                    .filter(|t| t.p >= r.ambiguity_ratio * top[0].p)
+                    .take(4)
+                    .collect();
                 if close.len() > 1 {
                     let names: Vec<String> = close.iter().map(|t| t.label.clone()).collect();
                     let (last, rest) = names.split_last().expect("two or more");
-                    (Status::Ambiguous, top.clone(), Some(format!("did you mean {} or {last}?", rest.join(", "))))
+                    (
+                        Status::Ambiguous,
+                        top.clone(),
+                        Some(format!("did you mean {} or {last}?", rest.join(", "))),
+                    )
                 } else {
                     (Status::Ok, top, None)
                 }
@@ -180,7 +225,12 @@ impl Engine {
         };
         let goal = top.first().map(|t| {
             let a = &self.map.areas[self.map.index_of(&t.id).expect("ranked ids exist")];
-            Goal { id: t.id.clone(), label: t.label.clone(), p: t.p, point: [plan::round(a.goal.x), plan::round(a.goal.y)] }
+            Goal {
+                id: t.id.clone(),
+                label: t.label.clone(),
+                p: t.p,
+                point: [plan::round(a.goal.x), plan::round(a.goal.y)],
+            }
         });
         let margin = match top.as_slice() {
             [a, b, ..] => a.p - b.p,
@@ -204,7 +254,12 @@ impl Engine {
     }
 
     /// Plans from `from` (an area id; the map's start when `None`) to the grounding's goal.
-    pub fn plan(&self, g: &Grounding, from: Option<&str>, planner: Planner) -> Result<Option<Plan>, map::MapError> {
+    pub fn plan(
+        &self,
+        g: &Grounding,
+        from: Option<&str>,
+        planner: Planner,
+    ) -> Result<Option<Plan>, map::MapError> {
         let Some(goal) = &g.goal else { return Ok(None) };
         let from = match from {
             Some(id) => self.map.require(id, "--from")?,
@@ -219,7 +274,11 @@ impl Engine {
 
     pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {
         if word.starts_with('@') {
-            return self.index.get(word).map(|t| vec![(t, 1.0)]).unwrap_or_default();
+            return self
+                .index
+                .get(word)
+                .map(|t| vec![(t, 1.0)])
+                .unwrap_or_default();
         }
         self.matcher.similar(word, &self.index)
     }
@@ -227,7 +286,11 @@ impl Engine {
     pub(crate) fn ranked(&self, b: &Belief, k: usize) -> Vec<Ranked> {
         b.ranked(k)
             .into_iter()
-            .map(|(i, p)| Ranked { id: self.map.areas[i].id.clone(), label: self.map.areas[i].label(), p: round6(p) })
+            .map(|(i, p)| Ranked {
+                id: self.map.areas[i].id.clone(),
+                label: self.map.areas[i].label(),
+                p: round6(p),
+            })
             .collect()
     }
 }

@@ -47,7 +47,13 @@ impl DoorGraph {
     pub fn plan(&self, map: &Map, from: usize, to: usize, planner: Planner) -> Option<Plan> {
         let path: Vec<usize> = match planner {
             Planner::Shortest => {
-                let (_, nodes) = petgraph::algo::astar(&self.graph, NodeIndex::new(from), |n| n.index() == to, |e| e.weight().0, |_| 0.0)?;
+                let (_, nodes) = petgraph::algo::astar(
+                    &self.graph,
+                    NodeIndex::new(from),
+                    |n| n.index() == to,
+                    |e| e.weight().0,
+                    |_| 0.0,
+                )?;
                 nodes.into_iter().map(|n| n.index()).collect()
             }
             Planner::Dfs => self.dfs(map, from, to)?,
@@ -107,7 +113,11 @@ impl DoorGraph {
 
     /// Neighbours in reverse id order, so popping visits them in id order.
     fn neighbours(&self, map: &Map, n: usize) -> Vec<usize> {
-        let mut v: Vec<usize> = self.graph.neighbors(NodeIndex::new(n)).map(|x| x.index()).collect();
+        let mut v: Vec<usize> = self
+            .graph
+            .neighbors(NodeIndex::new(n))
+            .map(|x| x.index())
+            .collect();
         v.sort_by(|a, b| map.areas[*b].id.cmp(&map.areas[*a].id));
         v.dedup();
         v

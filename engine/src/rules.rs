@@ -76,7 +76,10 @@ pub struct MapParams {
 
 impl Default for MapParams {
     fn default() -> Self {
-        MapParams { adjacency_min_shared: 0.5, adjacency_tolerance: 0.05 }
+        MapParams {
+            adjacency_min_shared: 0.5,
+            adjacency_tolerance: 0.05,
+        }
     }
 }
 
@@ -90,7 +93,10 @@ pub struct Rules {
 #[derive(Debug, Error, Diagnostic)]
 pub enum RulesError {
     #[error("cannot read rule file `{path}`: {source}")]
-    #[diagnostic(code(beliefnav::rules::io), help("the first argument of `eval`/`parse` is the rule file, e.g. `rules/default.ron`"))]
+    #[diagnostic(
+        code(beliefnav::rules::io),
+        help("the first argument of `eval`/`parse` is the rule file, e.g. `rules/default.ron`")
+    )]
     Io {
         path: String,
         #[source]
@@ -110,10 +116,20 @@ pub enum RulesError {
     },
     #[error("rule file `{path}`: parameter `{name}` = {value} {problem}")]
     #[diagnostic(code(beliefnav::rules::value), help("{help}"))]
-    Value { path: String, name: String, value: f64, problem: String, help: String },
+    Value {
+        path: String,
+        name: String,
+        value: f64,
+        problem: String,
+        help: String,
+    },
     #[error("rule file `{path}`: `matching.default_matcher` = {value:?} is not a matcher")]
     #[diagnostic(code(beliefnav::rules::matcher), help("{help}"))]
-    Matcher { path: String, value: String, help: String },
+    Matcher {
+        path: String,
+        value: String,
+        help: String,
+    },
     #[error(transparent)]
     #[diagnostic(transparent)]
     Grammar(#[from] GrammarError),
@@ -122,14 +138,17 @@ pub enum RulesError {
 impl Rules {
     /// Reads and compiles a rule file.
     pub fn load(path: &Path) -> Result<Rules, RulesError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| RulesError::Io { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| RulesError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
         Rules::from_str(&text, &path.display().to_string())
     }
 
     /// The rule file shipped with this build (`rules/default.ron`).
     pub fn builtin() -> Rules {
-        Rules::from_str(include_str!("../../rules/default.ron"), "rules/default.ron").expect("the shipped rules/default.ron loads (tested)")
+        Rules::from_str(include_str!("../../rules/default.ron"), "rules/default.ron")
+            .expect("the shipped rules/default.ron loads (tested)")
     }
 
     /// Parses and compiles rule-file text; `name` is used in messages.
@@ -146,7 +165,11 @@ impl RuleFile {
         let name = self.matching.default_matcher.as_str();
         if !crate::matcher::MATCHERS.contains(&name) {
             let known = crate::matcher::MATCHERS.join(", ");
-            let best = crate::matcher::MATCHERS.iter().map(|c| (strsim::levenshtein(c, &name.to_lowercase()), *c)).min().filter(|(d, _)| *d <= 3);
+            let best = crate::matcher::MATCHERS
+                .iter()
+                .map(|c| (strsim::levenshtein(c, &name.to_lowercase()), *c))
+                .min()
+                .filter(|(d, _)| *d <= 3);
             return Err(RulesError::Matcher {
                 path: path.into(),
                 value: name.into(),
@@ -167,7 +190,10 @@ impl RuleFile {
             ("updates.between_sigma_min", u.between_sigma_min),
             ("updates.across_sigma_min", u.across_sigma_min),
             ("matching.temperature", self.matching.temperature),
-            ("matching.adjective_word_bonus", self.matching.adjective_word_bonus),
+            (
+                "matching.adjective_word_bonus",
+                self.matching.adjective_word_bonus,
+            ),
             ("map.adjacency_tolerance", self.map.adjacency_tolerance),
         ];
         for (name, value) in positive {
@@ -232,7 +258,11 @@ impl RuleFile {
         if u.max_support == 0 || self.result.top_k == 0 {
             return Err(RulesError::Value {
                 path: path.into(),
-                name: if u.max_support == 0 { "updates.max_support".into() } else { "result.top_k".into() },
+                name: if u.max_support == 0 {
+                    "updates.max_support".into()
+                } else {
+                    "result.top_k".into()
+                },
                 value: 0.0,
                 problem: "must be at least 1".into(),
                 help: "use a positive count".into(),
@@ -258,7 +288,9 @@ fn syntax_error(text: &str, name: &str, e: ron::error::SpannedError) -> RulesErr
     let offset = offset_of(text, e.span.start.line, e.span.start.col);
     let message = e.code.to_string();
     let help = match &e.code {
-        ron::Error::NoSuchStructField { expected, found, .. } => {
+        ron::Error::NoSuchStructField {
+            expected, found, ..
+        } => {
             let best = expected
                 .iter()
                 .map(|c| (strsim::levenshtein(c, found), *c))
@@ -266,11 +298,16 @@ fn syntax_error(text: &str, name: &str, e: ron::error::SpannedError) -> RulesErr
                 .filter(|(d, _)| *d <= 3)
                 .map(|(_, c)| c);
             Some(match best {
-                Some(c) => format!("did you mean `{c}`? expected one of: {}", expected.join(", ")),
+                Some(c) => format!(
+                    "did you mean `{c}`? expected one of: {}",
+                    expected.join(", ")
+                ),
                 None => format!("expected one of: {}", expected.join(", ")),
             })
         }
-        ron::Error::MissingStructField { field, .. } => Some(format!("add `{field}: ...` (see rules/default.ron for its meaning)")),
+        ron::Error::MissingStructField { field, .. } => Some(format!(
+            "add `{field}: ...` (see rules/default.ron for its meaning)"
+        )),
         _ => Some("compare with rules/default.ron, which documents every field".into()),
     };
     RulesError::Syntax {
@@ -287,7 +324,11 @@ pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
     let mut offset = 0;
     for (i, l) in text.split_inclusive('\n').enumerate() {
         if i + 1 == line {
-            let within: usize = l.chars().take(col.saturating_sub(1)).map(char::len_utf8).sum();
+            let within: usize = l
+                .chars()
+                .take(col.saturating_sub(1))
+                .map(char::len_utf8)
+                .sum();
             return (offset + within).min(text.len().saturating_sub(1));
         }
         offset += l.len();

@@ -23,7 +23,10 @@ pub struct Spatial<'a> {
 
 impl Spatial<'_> {
     fn sigma(&self, i: usize, spread: f64) -> f64 {
-        (self.p.rho * self.map.areas[i].size).sqrt().clamp(self.p.sigma_min, self.p.sigma_max) * spread
+        (self.p.rho * self.map.areas[i].size)
+            .sqrt()
+            .clamp(self.p.sigma_min, self.p.sigma_max)
+            * spread
     }
 
     fn support(&self, b: &Belief) -> Vec<(usize, f64)> {
@@ -57,7 +60,9 @@ impl Spatial<'_> {
                 if j == i {
                     continue;
                 }
-                let Some(g) = self.map.gap_within(i, j, radius) else { continue };
+                let Some(g) = self.map.gap_within(i, j, radius) else {
+                    continue;
+                };
                 let (r, _) = self.reach(i, j);
                 let d2 = g * g + self.p.centroid_weight * r * r;
                 out[j] += li * (-d2 / (2.0 * sigma * sigma)).exp();
@@ -69,7 +74,9 @@ impl Spatial<'_> {
 
     /// Whether "on the west side of X" means inside X: X (its top area) contains other areas.
     pub fn is_container(&self, landmark: &Belief) -> bool {
-        self.support(landmark).first().is_some_and(|&(i, _)| !self.map.inside(i).is_empty())
+        self.support(landmark)
+            .first()
+            .is_some_and(|&(i, _)| !self.map.inside(i).is_empty())
     }
 
     /// Eq. 13: the proximity Gaussian masked to the half-plane beyond the landmark in direction
@@ -94,9 +101,13 @@ impl Spatial<'_> {
                 if cos <= 0.0 {
                     continue;
                 }
-                let Some(g) = self.map.gap_within(i, j, radius) else { continue };
+                let Some(g) = self.map.gap_within(i, j, radius) else {
+                    continue;
+                };
                 let d2 = g * g + self.p.centroid_weight * r * r;
-                out[j] += li * (-d2 / (2.0 * sigma * sigma)).exp() * cos.powf(self.p.directional_sharpness);
+                out[j] += li
+                    * (-d2 / (2.0 * sigma * sigma)).exp()
+                    * cos.powf(self.p.directional_sharpness);
             }
         }
         self.exclude_support(&mut out, landmark);
@@ -113,7 +124,12 @@ impl Spatial<'_> {
         let mut out = vec![0.0; self.map.len()];
         for (i, li) in self.support(landmark) {
             let a = &self.map.areas[i];
-            let across = a.shapes.iter().flat_map(|s| s.outer.iter()).map(|p| (p - a.centroid).dot(&u).abs()).fold(0.0, f64::max);
+            let across = a
+                .shapes
+                .iter()
+                .flat_map(|s| s.outer.iter())
+                .map(|p| (p - a.centroid).dot(&u).abs())
+                .fold(0.0, f64::max);
             let reach = 3.0 * self.sigma(i, self.p.directional_spread) * (n as f64 + 1.0);
             let mut line: Vec<(f64, usize)> = self
                 .map
@@ -142,7 +158,12 @@ impl Spatial<'_> {
     /// Whether area `j`'s category or subcategory is in `list`.
     fn in_list(&self, j: usize, list: &[String]) -> bool {
         let a = &self.map.areas[j];
-        list.iter().any(|c| c.eq_ignore_ascii_case(&a.category) || a.subcategory.as_deref().is_some_and(|s| c.eq_ignore_ascii_case(s)))
+        list.iter().any(|c| {
+            c.eq_ignore_ascii_case(&a.category)
+                || a.subcategory
+                    .as_deref()
+                    .is_some_and(|s| c.eq_ignore_ascii_case(s))
+        })
     }
 
     /// "At the north end of X": the areas inside X (or, for a spread-out X such as "the south
@@ -163,7 +184,13 @@ impl Spatial<'_> {
                 base[i] += li;
             }
         }
-        rank_by(&mut base, |j| self.map.areas[j].centroid.coords.dot(&e), self.p.inside_beta, 0.0, None);
+        rank_by(
+            &mut base,
+            |j| self.map.areas[j].centroid.coords.dot(&e),
+            self.p.inside_beta,
+            0.0,
+            None,
+        );
         Belief::from_weights(base)
     }
 
@@ -218,7 +245,8 @@ impl Spatial<'_> {
                 // An ambiguous landmark ("between 108 and the stairs") means the pair that is
                 // closest together: weigh pairs by 1 / distance^2.
                 let total: f64 = band.iter().map(|x| x.1).sum();
-                let pair = li * lk / (len * len + self.p.between_sigma_min * self.p.between_sigma_min);
+                let pair =
+                    li * lk / (len * len + self.p.between_sigma_min * self.p.between_sigma_min);
                 if total > 0.0 {
                     for (j, v) in band {
                         out[j] += pair * v / total;
@@ -267,11 +295,21 @@ impl Spatial<'_> {
 /// candidates is what makes "the north exit" the northernmost *exit* whatever the map's size.
 /// With `map`, the normalising range is at least the candidates' mean width, so two rooms of
 /// one row a few centimetres apart are not stretched into "north" and "south".
-pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction: f64, map: Option<&Map>) {
-    let Some((cands, lo, hi)) = candidates(w, &score, fraction) else { return };
-    let width = map.map(|m| cands.iter().map(|&j| m.areas[j].size.sqrt()).sum::<f64>() / cands.len() as f64).unwrap_or(0.0);
+pub fn rank_by(
+    w: &mut [f64],
+    score: impl Fn(usize) -> f64,
+    beta: f64,
+    fraction: f64,
+    map: Option<&Map>,
+) {
+    let Some((cands, lo, hi)) = candidates(w, &score, fraction) else {
+        return;
+    };
+    let width = map
+        .map(|m| cands.iter().map(|&j| m.areas[j].size.sqrt()).sum::<f64>() / cands.len() as f64)
+        .unwrap_or(0.0);
     let range = (hi - lo).max(width);
-    if !(range > 1e-9) {
+    if range.is_nan() || range <= 1e-9 {
         return;
     }
     // Measured down from the best candidate, so the best always has t = 1 (gamma = 1) even when
@@ -287,7 +325,9 @@ pub fn rank_by(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction:
 /// Multiplies `w` by exp(beta (score - best score)) over the candidates: for log-sizes this is
 /// (size / best size)^beta.
 pub fn rank_by_ratio(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fraction: f64) {
-    let Some((_, _, hi)) = candidates(w, &score, fraction) else { return };
+    let Some((_, _, hi)) = candidates(w, &score, fraction) else {
+        return;
+    };
     for (j, x) in w.iter_mut().enumerate() {
         if *x > 0.0 {
             *x *= (beta * (score(j) - hi).min(0.0)).exp();
@@ -296,14 +336,26 @@ pub fn rank_by_ratio(w: &mut [f64], score: impl Fn(usize) -> f64, beta: f64, fra
 }
 
 /// The candidates (weight within `fraction` of the best) and the range of their scores.
-fn candidates(w: &[f64], score: &impl Fn(usize) -> f64, fraction: f64) -> Option<(Vec<usize>, f64, f64)> {
+fn candidates(
+    w: &[f64],
+    score: &impl Fn(usize) -> f64,
+    fraction: f64,
+) -> Option<(Vec<usize>, f64, f64)> {
     let top = w.iter().copied().fold(0.0, f64::max);
     if top <= 0.0 {
         return None;
     }
-    let cands: Vec<usize> = (0..w.len()).filter(|&j| w[j] > 0.0 && w[j] >= fraction * top).collect();
-    let lo = cands.iter().map(|&j| score(j)).fold(f64::INFINITY, f64::min);
-    let hi = cands.iter().map(|&j| score(j)).fold(f64::NEG_INFINITY, f64::max);
+    let cands: Vec<usize> = (0..w.len())
+        .filter(|&j| w[j] > 0.0 && w[j] >= fraction * top)
+        .collect();
+    let lo = cands
+        .iter()
+        .map(|&j| score(j))
+        .fold(f64::INFINITY, f64::min);
+    let hi = cands
+        .iter()
+        .map(|&j| score(j))
+        .fold(f64::NEG_INFINITY, f64::max);
     Some((cands, lo, hi))
 }
 

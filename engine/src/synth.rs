@@ -82,22 +82,40 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
     let voc = &engine.rules.file.vocabulary;
     let mut rng = Rng(seed);
     let mut report = SynthReport::default();
-    let dummies: Vec<&str> = voc.dummies.iter().map(String::as_str).filter(|d| !d.contains(' ')).collect();
+    let dummies: Vec<&str> = voc
+        .dummies
+        .iter()
+        .map(String::as_str)
+        .filter(|d| !d.contains(' '))
+        .collect();
     let proximity: Vec<&str> = voc.proximity.keys().map(String::as_str).collect();
     // The eight compass words the rule file spells as "north", "north east", ...: Table I's dictionary.
     let compass: Vec<(&str, f64)> = voc
         .directions
         .iter()
-        .filter(|(w, a)| (**a % 45.0).abs() < 1e-9 && ["north", "south", "east", "west"].iter().any(|c| w.starts_with(c)) && !w.ends_with("ern") && !w.ends_with("most"))
+        .filter(|(w, a)| {
+            (**a % 45.0).abs() < 1e-9
+                && ["north", "south", "east", "west"]
+                    .iter()
+                    .any(|c| w.starts_with(c))
+                && !w.ends_with("ern")
+                && !w.ends_with("most")
+        })
         .map(|(w, a)| (w.as_str(), *a))
         .collect();
     let nearest_word = |rng: &mut Rng, alpha: f64| -> (&str, f64) {
-        let best = compass.iter().map(|(_, a)| angle_diff(*a, alpha)).fold(f64::INFINITY, f64::min);
-        let ties: Vec<&(&str, f64)> = compass.iter().filter(|(_, a)| angle_diff(*a, alpha) <= best + 1e-9).collect();
+        let best = compass
+            .iter()
+            .map(|(_, a)| angle_diff(*a, alpha))
+            .fold(f64::INFINITY, f64::min);
+        let ties: Vec<&(&str, f64)> = compass
+            .iter()
+            .filter(|(_, a)| angle_diff(*a, alpha) <= best + 1e-9)
+            .collect();
         let (w, a) = **rng.pick(&ties);
         (w, a)
     };
-    let mut fail = |report: &mut SynthReport, msg: String| {
+    let fail = |report: &mut SynthReport, msg: String| {
         if report.failures.len() < 25 {
             report.failures.push(msg);
         }
@@ -111,7 +129,11 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                 let phrase = format!("{word} {key_id}");
                 let s = report.by_type.entry("dummy".into()).or_default();
                 s.samples += 1;
-                let ok = engine.ground(&phrase).is_ok_and(|g| g.chain.iter().any(|c| c.kind == StepKind::Dummy && c.text == word));
+                let ok = engine.ground(&phrase).is_ok_and(|g| {
+                    g.chain
+                        .iter()
+                        .any(|c| c.kind == StepKind::Dummy && c.text == word)
+                });
                 s.type_correct += ok as usize;
                 if !ok {
                     fail(&mut report, format!("dummy: {phrase:?}"));
@@ -122,7 +144,11 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
             let phrase = format!("{prox} {key_id}");
             let s = report.by_type.entry("proximity".into()).or_default();
             s.samples += 1;
-            let ok = engine.ground(&phrase).is_ok_and(|g| g.chain.iter().any(|c| c.kind == StepKind::Proximity && c.text == prox));
+            let ok = engine.ground(&phrase).is_ok_and(|g| {
+                g.chain
+                    .iter()
+                    .any(|c| c.kind == StepKind::Proximity && c.text == prox)
+            });
             s.type_correct += ok as usize;
             if !ok {
                 fail(&mut report, format!("proximity: {phrase:?}"));
@@ -136,13 +162,23 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
             s.samples += 1;
             s.direction_samples += 1;
             let g = engine.ground(&phrase).ok();
-            let typed = g.as_ref().is_some_and(|g| g.chain.iter().any(|c| c.kind == StepKind::Directional));
+            let typed = g
+                .as_ref()
+                .is_some_and(|g| g.chain.iter().any(|c| c.kind == StepKind::Directional));
             s.type_correct += typed as usize;
-            let parsed = engine.rules.grammar.parse(&phrase).ok().and_then(|c| first_direction(&c.destination));
+            let parsed = engine
+                .rules
+                .grammar
+                .parse(&phrase)
+                .ok()
+                .and_then(|c| first_direction(&c.destination));
             let within = parsed.is_some_and(|a| angle_diff(a, alpha) <= 22.5 + 1e-9);
             s.direction_within_pi_8 += within as usize;
             if !typed || !within {
-                fail(&mut report, format!("directional: {phrase:?} (alpha {alpha:.0})"));
+                fail(
+                    &mut report,
+                    format!("directional: {phrase:?} (alpha {alpha:.0})"),
+                );
             }
             // Precise (t = 3): a prior from a proximity or directional update of the key area,
             // then a Table III modifier that singles out the prior's top area.
@@ -153,20 +189,40 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                 let (w, _) = nearest_word(&mut rng, beta);
                 format!("{w} of {key_id}")
             };
-            let Ok(pg) = engine.ground_top(&prior, 50) else { continue };
+            let Ok(pg) = engine.ground_top(&prior, 50) else {
+                continue;
+            };
             let Some(top1) = pg.top.first() else { continue };
             // Table III compares a1 with a2; a modifier must single a1 out among every area the
             // prior keeps in play, so the comparison runs over the prior's top areas.
-            let rivals: Vec<usize> = pg.top.iter().filter(|t| t.p >= 0.1 * top1.p).filter_map(|t| engine.map.index_of(&t.id)).collect();
-            let Some((&i1, others)) = rivals.split_first() else { continue };
+            let rivals: Vec<usize> = pg
+                .top
+                .iter()
+                .filter(|t| t.p >= 0.1 * top1.p)
+                .filter_map(|t| engine.map.index_of(&t.id))
+                .collect();
+            let Some((&i1, others)) = rivals.split_first() else {
+                continue;
+            };
             if others.is_empty() {
                 continue;
             }
             let x1 = &engine.map.areas[i1];
             let sub_of = |i: usize| engine.map.areas[i].subcategory.clone();
-            let sub1 = x1.subcategory.clone().unwrap_or_else(|| x1.category.clone());
-            let same_cat: Vec<usize> = others.iter().copied().filter(|&j| engine.map.areas[j].category == x1.category).collect();
-            let same_sub: Vec<usize> = same_cat.iter().copied().filter(|&j| sub_of(j) == x1.subcategory).collect();
+            let sub1 = x1
+                .subcategory
+                .clone()
+                .unwrap_or_else(|| x1.category.clone());
+            let same_cat: Vec<usize> = others
+                .iter()
+                .copied()
+                .filter(|&j| engine.map.areas[j].category == x1.category)
+                .collect();
+            let same_sub: Vec<usize> = same_cat
+                .iter()
+                .copied()
+                .filter(|&j| sub_of(j) == x1.subcategory)
+                .collect();
             // Directions in which a1 lies beyond every rival of its kind by at least a metre.
             let extreme = |group: &[usize]| -> Vec<&str> {
                 compass
@@ -174,17 +230,30 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                     .filter(|(_, a)| {
                         let e = engine.map.direction(*a);
                         let p1 = x1.centroid.coords.dot(&e);
-                        group.iter().all(|&j| p1 >= engine.map.areas[j].centroid.coords.dot(&e) + 1.0)
+                        group
+                            .iter()
+                            .all(|&j| p1 >= engine.map.areas[j].centroid.coords.dot(&e) + 1.0)
                     })
                     .map(|(w, _)| *w)
                     .collect()
             };
             let with_sub = rng.below(2) == 0;
             let (modifier, uses_dir) = if same_cat.is_empty() {
-                (if with_sub { sub1.clone() } else { x1.category.clone() }, false)
+                (
+                    if with_sub {
+                        sub1.clone()
+                    } else {
+                        x1.category.clone()
+                    },
+                    false,
+                )
             } else if same_sub.is_empty() {
                 let dirs = extreme(&same_cat);
-                if with_sub || dirs.is_empty() { (sub1.clone(), false) } else { (format!("{} {sub1}", rng.pick(&dirs)), true) }
+                if with_sub || dirs.is_empty() {
+                    (sub1.clone(), false)
+                } else {
+                    (format!("{} {sub1}", rng.pick(&dirs)), true)
+                }
             } else {
                 // Said with the category only, every rival of the category competes.
                 let dirs = extreme(if with_sub { &same_sub } else { &same_cat });
@@ -192,7 +261,14 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                     report.skipped += 1;
                     continue;
                 }
-                (format!("{} {}", rng.pick(&dirs), if with_sub { &sub1 } else { &x1.category }), true)
+                (
+                    format!(
+                        "{} {}",
+                        rng.pick(&dirs),
+                        if with_sub { &sub1 } else { &x1.category }
+                    ),
+                    true,
+                )
             };
             let a1 = &x1.id;
             let phrase = format!("the {modifier} {prior}");
@@ -200,17 +276,27 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
             s.samples += 1;
             s.area_samples += 1;
             let g = engine.ground(&phrase).ok();
-            let typed = g.as_ref().is_some_and(|g| g.chain.last().is_some_and(|c| c.kind == StepKind::Precise));
+            let typed = g
+                .as_ref()
+                .is_some_and(|g| g.chain.last().is_some_and(|c| c.kind == StepKind::Precise));
             s.type_correct += typed as usize;
-            let hit = g.as_ref().is_some_and(|g| g.top.first().is_some_and(|t| &t.id == a1));
+            let hit = g
+                .as_ref()
+                .is_some_and(|g| g.top.first().is_some_and(|t| &t.id == a1));
             s.area_correct += hit as usize;
             if uses_dir {
                 s.direction_samples += 1;
                 s.direction_within_pi_8 += 1;
             }
             if !hit {
-                let got = g.as_ref().and_then(|g| g.top.first().map(|t| t.id.clone())).unwrap_or_default();
-                fail(&mut report, format!("precise: {phrase:?} -> {got}, expected {a1}"));
+                let got = g
+                    .as_ref()
+                    .and_then(|g| g.top.first().map(|t| t.id.clone()))
+                    .unwrap_or_default();
+                fail(
+                    &mut report,
+                    format!("precise: {phrase:?} -> {got}, expected {a1}"),
+                );
             }
         }
     }

@@ -15,7 +15,13 @@ pub fn normalize_word(w: &str) -> String {
         .map(|c| if c == '\u{2011}' { '-' } else { c })
         .collect();
     let has_digit = s.chars().any(|c| c.is_ascii_digit());
-    if !has_digit && s.chars().count() > 3 && s.ends_with('s') && !s.ends_with("ss") && !s.ends_with("us") && !s.ends_with("is") {
+    if !has_digit
+        && s.chars().count() > 3
+        && s.ends_with('s')
+        && !s.ends_with("ss")
+        && !s.ends_with("us")
+        && !s.ends_with("is")
+    {
         s.pop();
     }
     s
@@ -24,15 +30,19 @@ pub fn normalize_word(w: &str) -> String {
 /// Splits free text (a name, an alias, a subcategory) into normalised words.
 /// A hyphen splits words ("north-east") except inside ids with digits ("c-n-1", "B3-2-117").
 pub fn words(text: &str) -> Vec<String> {
-    text.split(|c: char| c.is_whitespace() || matches!(c, '/' | ',' | ';' | '(' | ')' | '"' | '_' | ':'))
-        .flat_map(|piece| {
-            let keep = piece.chars().any(|c| c.is_ascii_digit());
-            piece.split(move |c: char| !keep && c == '-').collect::<Vec<_>>()
-        })
-        .map(|w| w.trim_matches(|c: char| c == '.' || c == '\'' || c == '-'))
-        .filter(|w| !w.is_empty())
-        .map(normalize_word)
-        .collect()
+    text.split(|c: char| {
+        c.is_whitespace() || matches!(c, '/' | ',' | ';' | '(' | ')' | '"' | '_' | ':')
+    })
+    .flat_map(|piece| {
+        let keep = piece.chars().any(|c| c.is_ascii_digit());
+        piece
+            .split(move |c: char| !keep && c == '-')
+            .collect::<Vec<_>>()
+    })
+    .map(|w| w.trim_matches(|c: char| c == '.' || c == '\'' || c == '-'))
+    .filter(|w| !w.is_empty())
+    .map(normalize_word)
+    .collect()
 }
 
 /// The RON synonym groups, ready for longest-first phrase lookup.
@@ -59,7 +69,10 @@ impl Concepts {
             for phrase in group {
                 let w = words(phrase);
                 if let Some(head) = w.first() {
-                    by_first.entry(head.clone()).or_default().push((w.clone(), concept.clone()));
+                    by_first
+                        .entry(head.clone())
+                        .or_default()
+                        .push((w.clone(), concept.clone()));
                 }
             }
         }
@@ -76,11 +89,17 @@ impl Concepts {
         let mut i = 0;
         while i < ws.len() {
             let found = self.by_first.get(&ws[i]).and_then(|cands| {
-                cands.iter().find(|(p, _)| ws.len() >= i + p.len() && ws[i..i + p.len()] == p[..])
+                cands
+                    .iter()
+                    .find(|(p, _)| ws.len() >= i + p.len() && ws[i..i + p.len()] == p[..])
             });
             match found {
                 Some((p, c)) => {
-                    hits.push(ConceptHit { start: i, len: p.len(), concept: c.clone() });
+                    hits.push(ConceptHit {
+                        start: i,
+                        len: p.len(),
+                        concept: c.clone(),
+                    });
                     i += p.len();
                 }
                 None => i += 1,

@@ -15,14 +15,18 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 fn engine() -> &'static Engine {
     static E: OnceLock<Engine> = OnceLock::new();
     E.get_or_init(|| {
-        let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).expect("default rules load");
-        let map = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map).expect("office map loads");
+        let rules =
+            Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).expect("default rules load");
+        let map = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map)
+            .expect("office map loads");
         Engine::new(map, rules)
     })
 }
 
 fn ground(phrase: &str) -> Grounding {
-    engine().ground(phrase).unwrap_or_else(|e| panic!("{phrase:?} does not parse: {e:?}"))
+    engine()
+        .ground(phrase)
+        .unwrap_or_else(|e| panic!("{phrase:?} does not parse: {e:?}"))
 }
 
 fn top1(g: &Grounding) -> &str {
@@ -30,8 +34,17 @@ fn top1(g: &Grounding) -> &str {
 }
 
 fn summary(g: &Grounding) -> String {
-    let top: Vec<String> = g.top.iter().map(|r| format!("{} {:.3}", r.id, r.p)).collect();
-    format!("status {:?}, top [{}], unmatched {:?}", g.status, top.join(", "), g.unmatched)
+    let top: Vec<String> = g
+        .top
+        .iter()
+        .map(|r| format!("{} {:.3}", r.id, r.p))
+        .collect();
+    format!(
+        "status {:?}, top [{}], unmatched {:?}",
+        g.status,
+        top.join(", "),
+        g.unmatched
+    )
 }
 
 /// `ground!(test_name: "phrase" => "area id")`: the phrase's top-1 area is that id.
@@ -77,7 +90,11 @@ ground!(opener_and_trailing_please: "could you please head over to the kitchen, 
 
 #[test]
 fn precise_phrases_are_confident() {
-    for phrase in ["go to room 124", "go to area 305", "the meeting room near the north exit"] {
+    for phrase in [
+        "go to room 124",
+        "go to area 305",
+        "the meeting room near the north exit",
+    ] {
         let g = ground(phrase);
         assert_eq!(g.status, Status::Ok, "{phrase:?}: {}", summary(&g));
         assert!(g.question.is_none(), "{phrase:?} asks {:?}", g.question);
@@ -89,7 +106,13 @@ fn area_305_does_not_match_other_numbers() {
     let g = ground("area 305");
     assert_eq!(top1(&g), "305", "{}", summary(&g));
     for r in &g.top[1..] {
-        assert!(r.p < 0.01, "{} gets p={} from `area 305`: {}", r.id, r.p, summary(&g));
+        assert!(
+            r.p < 0.01,
+            "{} gets p={} from `area 305`: {}",
+            r.id,
+            r.p,
+            summary(&g)
+        );
     }
     let g = ground("area 304");
     assert_eq!(top1(&g), "304", "{}", summary(&g));
@@ -123,10 +146,17 @@ fn goal_point_lies_inside_the_goal_area() {
     let e = engine();
     for phrase in PHRASES {
         let g = ground(phrase);
-        let goal = g.goal.as_ref().unwrap_or_else(|| panic!("{phrase:?} has no goal"));
+        let goal = g
+            .goal
+            .as_ref()
+            .unwrap_or_else(|| panic!("{phrase:?} has no goal"));
         let i = e.map.index_of(&goal.id).expect("goal id is on the map");
         let p = P2::new(goal.point[0], goal.point[1]);
-        assert!(e.map.contains(i, &p), "{phrase:?}: goal point {p:?} is outside {}", goal.id);
+        assert!(
+            e.map.contains(i, &p),
+            "{phrase:?}: goal point {p:?} is outside {}",
+            goal.id
+        );
     }
 }
 
@@ -134,7 +164,12 @@ fn goal_point_lies_inside_the_goal_area() {
 fn every_area_goal_point_is_inside_its_area() {
     let m = &engine().map;
     for (i, a) in m.areas.iter().enumerate() {
-        assert!(m.contains(i, &a.goal), "area {} has its goal point {:?} outside", a.id, a.goal);
+        assert!(
+            m.contains(i, &a.goal),
+            "area {} has its goal point {:?} outside",
+            a.id,
+            a.goal
+        );
     }
 }
 
@@ -145,27 +180,55 @@ fn probabilities_are_finite_sorted_and_sum_to_at_most_one() {
         let sum: f64 = g.top.iter().map(|r| r.p).sum();
         assert!(sum <= 1.0 + 1e-6, "{phrase:?}: top sums to {sum}");
         for r in &g.top {
-            assert!(r.p.is_finite() && r.p >= 0.0, "{phrase:?}: {} has p={}", r.id, r.p);
+            assert!(
+                r.p.is_finite() && r.p >= 0.0,
+                "{phrase:?}: {} has p={}",
+                r.id,
+                r.p
+            );
         }
-        assert!(g.top.windows(2).all(|w| w[0].p >= w[1].p), "{phrase:?}: top not sorted: {}", summary(&g));
-        assert!(g.margin.is_finite() && g.margin >= 0.0, "{phrase:?}: margin {}", g.margin);
+        assert!(
+            g.top.windows(2).all(|w| w[0].p >= w[1].p),
+            "{phrase:?}: top not sorted: {}",
+            summary(&g)
+        );
+        assert!(
+            g.margin.is_finite() && g.margin >= 0.0,
+            "{phrase:?}: margin {}",
+            g.margin
+        );
         let goal = g.goal.as_ref().expect("goal");
         assert_eq!(goal.id, g.top[0].id);
         assert!((goal.p - g.top[0].p).abs() < 1e-9);
         for t in &g.trace {
             let s: f64 = t.top.iter().map(|r| r.p).sum();
-            assert!(s <= 1.0 + 1e-6 && t.top.iter().all(|r| r.p.is_finite()), "{phrase:?}: trace step {} sums to {s}", t.step);
+            assert!(
+                s <= 1.0 + 1e-6 && t.top.iter().all(|r| r.p.is_finite()),
+                "{phrase:?}: trace step {} sums to {s}",
+                t.step
+            );
         }
     }
 }
 
 #[test]
 fn near_a_landmark_never_returns_the_landmark() {
-    for (phrase, landmark) in [("near the kitchen", "kitchen"), ("the room next to the lobby", "lobby"), ("the area near the north exit", "exit-n")] {
+    for (phrase, landmark) in [
+        ("near the kitchen", "kitchen"),
+        ("the room next to the lobby", "lobby"),
+        ("the area near the north exit", "exit-n"),
+    ] {
         let g = ground(phrase);
         assert!(g.goal.is_some(), "{phrase:?}: {}", summary(&g));
-        assert!(g.top.iter().all(|r| r.id != landmark), "{phrase:?} returns its own landmark: {}", summary(&g));
-        assert!(g.chain.iter().any(|c| c.kind == StepKind::Proximity), "{phrase:?} has no proximity step");
+        assert!(
+            g.top.iter().all(|r| r.id != landmark),
+            "{phrase:?} returns its own landmark: {}",
+            summary(&g)
+        );
+        assert!(
+            g.chain.iter().any(|c| c.kind == StepKind::Proximity),
+            "{phrase:?} has no proximity step"
+        );
     }
 }
 
@@ -175,8 +238,16 @@ fn nothing_matchable_is_no_match_with_the_words_listed() {
     assert_eq!(g.status, Status::NoMatch, "{}", summary(&g));
     assert!(g.goal.is_none() && g.top.is_empty(), "{}", summary(&g));
     for w in ["flux", "capacitor"] {
-        assert!(g.unmatched.iter().any(|u| u == w), "`{w}` not listed as unmatched: {:?}", g.unmatched);
-        assert!(g.question.as_deref().unwrap_or("").contains(w), "question {:?} does not name `{w}`", g.question);
+        assert!(
+            g.unmatched.iter().any(|u| u == w),
+            "`{w}` not listed as unmatched: {:?}",
+            g.unmatched
+        );
+        assert!(
+            g.question.as_deref().unwrap_or("").contains(w),
+            "question {:?} does not name `{w}`",
+            g.question
+        );
     }
 }
 
@@ -191,8 +262,20 @@ fn constraints_combine_as_a_product() {
     assert_eq!(top1(&a), "210", "north of the library: {}", summary(&a));
     assert_eq!(top1(&b), "255", "east of the lobby: {}", summary(&b));
     assert_eq!(top1(&both), "252", "both: {}", summary(&both));
-    assert!(both.chain.iter().any(|c| c.kind == StepKind::Combine), "no product step in {:?}", both.chain);
-    assert_eq!(both.chain.iter().filter(|c| c.kind == StepKind::Directional).count(), 2, "{:?}", both.chain);
+    assert!(
+        both.chain.iter().any(|c| c.kind == StepKind::Combine),
+        "no product step in {:?}",
+        both.chain
+    );
+    assert_eq!(
+        both.chain
+            .iter()
+            .filter(|c| c.kind == StepKind::Directional)
+            .count(),
+        2,
+        "{:?}",
+        both.chain
+    );
 }
 
 #[test]
@@ -201,8 +284,17 @@ fn relative_clause_constrains_the_head() {
     let plain = ground("the meeting room");
     assert_eq!(top1(&g), "124", "{}", summary(&g));
     assert_eq!(g.status, Status::Ok, "{}", summary(&g));
-    assert_ne!(plain.status, Status::Ok, "without the clause: {}", summary(&plain));
-    let prox = g.chain.iter().find(|c| c.kind == StepKind::Proximity).expect("a proximity step");
+    assert_ne!(
+        plain.status,
+        Status::Ok,
+        "without the clause: {}",
+        summary(&plain)
+    );
+    let prox = g
+        .chain
+        .iter()
+        .find(|c| c.kind == StepKind::Proximity)
+        .expect("a proximity step");
     assert!(prox.rule.contains("next to"), "rule {:?}", prox.rule);
 }
 
@@ -211,11 +303,21 @@ fn size_adjectives_pick_opposite_ends() {
     for kind in ["office", "storage room"] {
         let big = ground(&format!("the big {kind}"));
         let little = ground(&format!("the little {kind}"));
-        assert_ne!(top1(&big), top1(&little), "{kind}: big {} / little {}", summary(&big), summary(&little));
+        assert_ne!(
+            top1(&big),
+            top1(&little),
+            "{kind}: big {} / little {}",
+            summary(&big),
+            summary(&little)
+        );
         let m = &engine().map;
         let size = |g: &Grounding| m.areas[m.index_of(top1(g)).unwrap()].size;
         assert!(size(&big) > size(&little), "{kind}: the big one is smaller");
-        assert!(big.chain.iter().any(|c| c.rule.contains("sizes[\"big\"]")), "{:?}", big.chain);
+        assert!(
+            big.chain.iter().any(|c| c.rule.contains("sizes[\"big\"]")),
+            "{:?}",
+            big.chain
+        );
     }
 }
 
@@ -223,8 +325,16 @@ fn size_adjectives_pick_opposite_ends() {
 fn direction_adjective_ranks_within_the_kind() {
     let m = &engine().map;
     let y = |g: &Grounding| m.areas[m.index_of(top1(g)).unwrap()].centroid.y;
-    let (n, s) = (ground("the northern phone room"), ground("the southern phone room"));
-    assert!(y(&n) > y(&s), "north {} / south {}", summary(&n), summary(&s));
+    let (n, s) = (
+        ground("the northern phone room"),
+        ground("the southern phone room"),
+    );
+    assert!(
+        y(&n) > y(&s),
+        "north {} / south {}",
+        summary(&n),
+        summary(&s)
+    );
     assert_eq!(top1(&ground("the north exit")), "exit-n");
     assert_eq!(top1(&ground("the east exit")), "exit-e");
 }
@@ -233,12 +343,23 @@ fn direction_adjective_ranks_within_the_kind() {
 fn ambiguous_answer_asks_naming_both_candidates() {
     let g = ground("the meeting room");
     assert_eq!(g.status, Status::Ambiguous, "{}", summary(&g));
-    let q = g.question.as_deref().expect("an ambiguous answer asks a question");
+    let q = g
+        .question
+        .as_deref()
+        .expect("an ambiguous answer asks a question");
     assert!(g.top.len() >= 2, "{}", summary(&g));
     for r in &g.top[..2] {
-        assert!(q.contains(&r.label), "question {q:?} does not name {}", r.label);
+        assert!(
+            q.contains(&r.label),
+            "question {q:?} does not name {}",
+            r.label
+        );
     }
-    assert!(g.top[0].p < 0.5, "one meeting room of many is confidently chosen: {}", summary(&g));
+    assert!(
+        g.top[0].p < 0.5,
+        "one meeting room of many is confidently chosen: {}",
+        summary(&g)
+    );
 }
 
 #[test]
@@ -246,8 +367,14 @@ fn chain_spans_point_into_the_input() {
     for phrase in PHRASES {
         let g = ground(phrase);
         for c in &g.chain {
-            let text = phrase.get(c.span[0]..c.span[1]).unwrap_or_else(|| panic!("{phrase:?}: span {:?} out of range", c.span));
-            assert_eq!(text.trim(), c.text, "{phrase:?}: chain step text and span disagree");
+            let text = phrase
+                .get(c.span[0]..c.span[1])
+                .unwrap_or_else(|| panic!("{phrase:?}: span {:?} out of range", c.span));
+            assert_eq!(
+                text.trim(),
+                c.text,
+                "{phrase:?}: chain step text and span disagree"
+            );
         }
     }
 }

@@ -28,14 +28,27 @@ fn two_routes() -> Map {
             rect("l-long", 0.0, 20.0, 12.0, 22.0),
             rect("island", 30.0, 30.0, 32.0, 32.0),
         ],
-        doors: [("s", "z-short"), ("z-short", "g"), ("s", "l-long"), ("l-long", "g")].iter().map(|(a, b)| (a.to_string(), b.to_string())).collect(),
+        doors: [
+            ("s", "z-short"),
+            ("z-short", "g"),
+            ("s", "l-long"),
+            ("l-long", "g"),
+        ]
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect(),
     };
     Map::from_raw(raw, &MapParams::default()).expect("two-routes map loads")
 }
 
 fn plan(m: &Map, from: &str, to: &str, planner: Planner) -> Option<Plan> {
     let g = DoorGraph::new(m);
-    g.plan(m, m.index_of(from).unwrap(), m.index_of(to).unwrap(), planner)
+    g.plan(
+        m,
+        m.index_of(from).unwrap(),
+        m.index_of(to).unwrap(),
+        planner,
+    )
 }
 
 fn round(x: f64) -> f64 {
@@ -51,12 +64,22 @@ fn goal_of(m: &Map, id: &str) -> [f64; 2] {
 fn assert_connected(m: &Map, p: &Plan) {
     for w in p.areas.windows(2) {
         let (a, b) = (m.index_of(&w[0]).unwrap(), m.index_of(&w[1]).unwrap());
-        assert!(m.doors.iter().any(|d| (d.a, d.b) == (a, b) || (d.a, d.b) == (b, a)), "no door between {} and {}", w[0], w[1]);
+        assert!(
+            m.doors
+                .iter()
+                .any(|d| (d.a, d.b) == (a, b) || (d.a, d.b) == (b, a)),
+            "no door between {} and {}",
+            w[0],
+            w[1]
+        );
     }
 }
 
 fn walked(p: &Plan) -> f64 {
-    p.waypoints.windows(2).map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt()).sum()
+    p.waypoints
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
+        .sum()
 }
 
 #[test]
@@ -82,7 +105,12 @@ fn dfs_finds_a_path() {
     // Neighbours in id order: `l-long` comes before `z-short`.
     assert_eq!(p.areas, ["s", "l-long", "g"]);
     let short = plan(&m, "s", "g", Planner::Shortest).unwrap();
-    assert!(p.length > short.length, "dfs {} vs shortest {}", p.length, short.length);
+    assert!(
+        p.length > short.length,
+        "dfs {} vs shortest {}",
+        p.length,
+        short.length
+    );
 }
 
 #[test]
@@ -102,8 +130,18 @@ fn waypoints_run_from_start_goal_point_to_goal_goal_point() {
         assert_eq!(p.waypoints.first(), Some(&goal_of(&m, "s")), "{planner:?}");
         assert_eq!(p.waypoints.last(), Some(&goal_of(&m, "g")), "{planner:?}");
         // start, one door per step, goal
-        assert_eq!(p.waypoints.len(), p.areas.len() + 1, "{planner:?}: {:?}", p.waypoints);
-        assert!((walked(&p) - p.length).abs() < 0.05, "{planner:?}: length {} vs walked {}", p.length, walked(&p));
+        assert_eq!(
+            p.waypoints.len(),
+            p.areas.len() + 1,
+            "{planner:?}: {:?}",
+            p.waypoints
+        );
+        assert!(
+            (walked(&p) - p.length).abs() < 0.05,
+            "{planner:?}: length {} vs walked {}",
+            p.length,
+            walked(&p)
+        );
     }
 }
 
@@ -123,13 +161,21 @@ fn inferred_doors_are_planned_through() {
         name: "row".into(),
         north: 90.0,
         start: None,
-        areas: vec![rect("a", 0.0, 0.0, 4.0, 4.0), rect("b", 4.0, 0.0, 8.0, 4.0), rect("c", 8.0, 0.0, 12.0, 4.0)],
+        areas: vec![
+            rect("a", 0.0, 0.0, 4.0, 4.0),
+            rect("b", 4.0, 0.0, 8.0, 4.0),
+            rect("c", 8.0, 0.0, 12.0, 4.0),
+        ],
         doors: vec![],
     };
     let m = Map::from_raw(raw, &MapParams::default()).unwrap();
     let p = plan(&m, "a", "c", Planner::Shortest).unwrap();
     assert_eq!(p.areas, ["a", "b", "c"]);
-    assert!(p.waypoints.contains(&[4.0, 2.0]) && p.waypoints.contains(&[8.0, 2.0]), "doors at the wall middles: {:?}", p.waypoints);
+    assert!(
+        p.waypoints.contains(&[4.0, 2.0]) && p.waypoints.contains(&[8.0, 2.0]),
+        "doors at the wall middles: {:?}",
+        p.waypoints
+    );
 }
 
 fn office() -> Engine {
@@ -143,16 +189,36 @@ fn office_plan_from_lobby_to_room_124() {
     let e = office();
     let g = e.ground("room 124").unwrap();
     for planner in [Planner::Shortest, Planner::Dfs] {
-        let p = e.plan(&g, Some("lobby"), planner).unwrap().expect("124 is reachable from the lobby");
-        assert_eq!(p.areas.first().map(String::as_str), Some("lobby"), "{planner:?}");
-        assert_eq!(p.areas.last().map(String::as_str), Some("124"), "{planner:?}");
+        let p = e
+            .plan(&g, Some("lobby"), planner)
+            .unwrap()
+            .expect("124 is reachable from the lobby");
+        assert_eq!(
+            p.areas.first().map(String::as_str),
+            Some("lobby"),
+            "{planner:?}"
+        );
+        assert_eq!(
+            p.areas.last().map(String::as_str),
+            Some("124"),
+            "{planner:?}"
+        );
         assert_connected(&e.map, &p);
         assert_eq!(p.waypoints.first(), Some(&goal_of(&e.map, "lobby")));
-        assert_eq!(p.waypoints.last().copied(), Some(g.goal.as_ref().unwrap().point), "{planner:?}");
+        assert_eq!(
+            p.waypoints.last().copied(),
+            Some(g.goal.as_ref().unwrap().point),
+            "{planner:?}"
+        );
         let mut seen = p.areas.clone();
         seen.sort();
         seen.dedup();
-        assert_eq!(seen.len(), p.areas.len(), "{planner:?} visits an area twice: {:?}", p.areas);
+        assert_eq!(
+            seen.len(),
+            p.areas.len(),
+            "{planner:?} visits an area twice: {:?}",
+            p.areas
+        );
     }
     // Without `from`, the map's start (the lobby) is used.
     let p = e.plan(&g, None, Planner::Shortest).unwrap().unwrap();
@@ -161,14 +227,21 @@ fn office_plan_from_lobby_to_room_124() {
     let n = p.areas.len();
     assert_eq!(p.areas[n - 2], "c-n-3", "{:?}", p.areas);
     let dfs = e.plan(&g, None, Planner::Dfs).unwrap().unwrap();
-    assert!(p.length <= dfs.length + 1e-9, "shortest {} > dfs {}", p.length, dfs.length);
+    assert!(
+        p.length <= dfs.length + 1e-9,
+        "shortest {} > dfs {}",
+        p.length,
+        dfs.length
+    );
 }
 
 #[test]
 fn office_plan_from_unknown_area_suggests_an_id() {
     let e = office();
     let g = e.ground("room 124").unwrap();
-    let err = e.plan(&g, Some("loby"), Planner::Shortest).err().expect("`loby` is not an area");
+    let err = e
+        .plan(&g, Some("loby"), Planner::Shortest)
+        .expect_err("`loby` is not an area");
     let shown = format!("{err} {err:?}");
     assert!(shown.contains("loby") && shown.contains("lobby"), "{shown}");
 }
@@ -177,5 +250,8 @@ fn office_plan_from_unknown_area_suggests_an_id() {
 fn no_goal_means_no_plan() {
     let e = office();
     let g = e.ground("the flux capacitor").unwrap();
-    assert!(e.plan(&g, Some("lobby"), Planner::Shortest).unwrap().is_none());
+    assert!(e
+        .plan(&g, Some("lobby"), Planner::Shortest)
+        .unwrap()
+        .is_none());
 }

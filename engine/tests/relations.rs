@@ -10,7 +10,11 @@ fn office() -> Engine {
 }
 
 fn top1(e: &Engine, phrase: &str) -> String {
-    e.ground(phrase).unwrap().goal.map(|g| g.id).unwrap_or_default()
+    e.ground(phrase)
+        .unwrap()
+        .goal
+        .map(|g| g.id)
+        .unwrap_or_default()
 }
 
 #[test]
@@ -21,7 +25,13 @@ fn counted_steps_pick_the_nth_area_in_line() {
     assert_eq!(top1(&e, "the area two doors east of the kitchen"), "305");
     assert_eq!(top1(&e, "three doors east of the kitchen"), "128");
     let g = e.ground("two doors east of the kitchen").unwrap();
-    assert!(g.chain.iter().any(|c| c.rule.contains("counts[\"two doors\"]")), "{:?}", g.chain);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("counts[\"two doors\"]")),
+        "{:?}",
+        g.chain
+    );
 }
 
 #[test]
@@ -32,7 +42,13 @@ fn hyphenated_ids_with_digits_are_one_word() {
     assert_eq!(g.trace[0].words[0].word, "c-m-4");
     // Without digits a hyphen still splits words: "north-east" is a direction.
     let g = e.ground("the north-east exit").unwrap();
-    assert!(g.chain.iter().any(|c| c.rule.contains("directions[\"north east\"]")), "{:?}", g.chain);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("directions[\"north east\"]")),
+        "{:?}",
+        g.chain
+    );
 }
 
 #[test]

@@ -20,7 +20,11 @@ fn every_modifier_gets_its_update_type() {
         assert_eq!(s.type_correct, s.samples, "{t}: {:?}", r.failures);
     }
     let d = &r.by_type["directional"];
-    assert_eq!(d.direction_within_pi_8, d.direction_samples, "{:?}", r.failures);
+    assert_eq!(
+        d.direction_within_pi_8, d.direction_samples,
+        "{:?}",
+        r.failures
+    );
     // One sample per key area for each of dummy, proximity and directional.
     assert_eq!(r.by_type["proximity"].samples, e.map.len());
 }
@@ -30,6 +34,9 @@ fn same_seed_same_set() {
     let e = office();
     let (a, b) = (synth::run(&e, 1, 3), synth::run(&e, 1, 3));
     assert_eq!(a.failures, b.failures);
-    assert_eq!(a.by_type["precise"].area_correct, b.by_type["precise"].area_correct);
+    assert_eq!(
+        a.by_type["precise"].area_correct,
+        b.by_type["precise"].area_correct
+    );
     assert_eq!(a.skipped, b.skipped);
 }

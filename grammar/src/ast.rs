@@ -92,12 +92,23 @@ impl NounPhrase {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum Relation {
     /// "near X": a Gaussian around X (Eq. 12); `spread` scales its width (RON).
-    Proximity { spread: f64, landmark: Box<Description> },
+    Proximity {
+        spread: f64,
+        landmark: Box<Description>,
+    },
     /// "north of X": a Gaussian around X masked to a half-plane (Eq. 13), or inside X.
     /// `count` is set for counted steps: "two doors east of X" is the second area east of X.
-    Directional { angle: f64, mode: DirMode, count: Option<usize>, landmark: Box<Description> },
+    Directional {
+        angle: f64,
+        mode: DirMode,
+        count: Option<usize>,
+        landmark: Box<Description>,
+    },
     /// "between X and Y".
-    Between { first: Box<Description>, second: Box<Description> },
+    Between {
+        first: Box<Description>,
+        second: Box<Description>,
+    },
     /// "across (the hall) from X": the other side of the corridor X opens on.
     Across { landmark: Box<Description> },
     /// "in X": areas inside X, or X itself.

@@ -11,7 +11,11 @@ pub enum GrammarError {
         code(beliefnav::rules::phrase),
         help("phrases are words separated by spaces: letters, digits, apostrophes and dots")
     )]
-    BadPhrase { field: &'static str, phrase: String, reason: String },
+    BadPhrase {
+        field: &'static str,
+        phrase: String,
+        reason: String,
+    },
 
     #[error("the composed grammar does not compile: {0}")]
     #[diagnostic(

@@ -5,6 +5,10 @@
 //! file and is compiled into the grammar at load time ([`Grammar::compile`]), so authoring a new
 //! phrase means editing RON, never recompiling. The result is a [`Command`] tree with byte spans.
 
+// Errors carry the user's text so miette can point into it; they are built once per failed
+// load or parse, never on a hot path, so their size does not matter.
+#![allow(clippy::result_large_err)]
+
 pub mod ast;
 pub mod error;
 mod normalize;

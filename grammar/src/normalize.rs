@@ -25,8 +25,13 @@ impl Normalized {
                 '-' if token_has_digit(&chars, k) => '\u{2011}',
                 '\u{2018}' | '\u{2019}' | '\u{02bc}' | '`' | '\u{00b4}' => '\'',
                 // A dot inside a number ("100.1") is part of the word; elsewhere it ends a sentence.
-                '.' if prev.is_some_and(|p| p.is_ascii_digit()) && next.is_some_and(|n| n.is_ascii_alphanumeric()) => '.',
-                '.' | '!' | '?' | ':' | '(' | ')' | '[' | ']' | '{' | '}' | '"' | '\u{201c}' | '\u{201d}' | '\u{ab}' | '\u{bb}' => ' ',
+                '.' if prev.is_some_and(|p| p.is_ascii_digit())
+                    && next.is_some_and(|n| n.is_ascii_alphanumeric()) =>
+                {
+                    '.'
+                }
+                '.' | '!' | '?' | ':' | '(' | ')' | '[' | ']' | '{' | '}' | '"' | '\u{201c}'
+                | '\u{201d}' | '\u{ab}' | '\u{bb}' => ' ',
                 c if c.is_whitespace() => ' ',
                 c => c,
             };
@@ -42,7 +47,10 @@ impl Normalized {
 
     /// Maps a byte offset of the normalised text back to the input.
     pub fn original(&self, offset: usize) -> usize {
-        self.origin.get(offset).copied().unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
+        self.origin
+            .get(offset)
+            .copied()
+            .unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
     }
 
     /// Maps the end of a span: the input offset just after the last byte of the span.

@@ -25,7 +25,10 @@ type P<'a> = Pair<'a, &'a str>;
 impl Grammar {
     /// Builds the grammar for `vocab`. Fails on unusable phrases.
     pub fn compile(vocab: Vocabulary) -> Result<Self, GrammarError> {
-        let source = format!("{STRUCTURE}\n// ─── generated from the RON vocabulary ───\n{}", vocab.terminal_rules()?);
+        let source = format!(
+            "{STRUCTURE}\n// ─── generated from the RON vocabulary ───\n{}",
+            vocab.terminal_rules()?
+        );
         let rules = match pest_meta::parse_and_optimize(&source) {
             Ok((_, rules)) => rules,
             Err(errors) => {
@@ -33,7 +36,11 @@ impl Grammar {
                 return Err(GrammarError::Compile(text.join("\n")));
             }
         };
-        Ok(Grammar { vm: Vm::new(rules), vocab, source })
+        Ok(Grammar {
+            vm: Vm::new(rules),
+            vocab,
+            source,
+        })
     }
 
     /// The full composed pest source (structure plus generated terminals).
@@ -47,13 +54,14 @@ impl Grammar {
 
     /// Parses a destination command.
     pub fn parse(&self, input: &str) -> Result<Command, ParseError> {
-        let err = |message: String, span: (usize, usize), label: &str, help: Option<String>| ParseError {
-            message,
-            src: NamedSource::new("phrase", input.to_string()),
-            span: span.into(),
-            label: label.to_string(),
-            help,
-        };
+        let err =
+            |message: String, span: (usize, usize), label: &str, help: Option<String>| ParseError {
+                message,
+                src: NamedSource::new("phrase", input.to_string()),
+                span: span.into(),
+                label: label.to_string(),
+                help,
+            };
         if input.trim().is_empty() {
             return Err(err(
                 "the destination phrase is empty".into(),
@@ -76,9 +84,18 @@ impl Grammar {
             Ok(p) => p,
             Err(e) => return Err(self.explain(input, &norm, e)),
         };
-        let b = Builder { vocab: &self.vocab, norm: &norm, input };
+        let b = Builder {
+            vocab: &self.vocab,
+            norm: &norm,
+            input,
+        };
         let command = pairs.into_iter().next().ok_or_else(|| {
-            err("the phrase could not be read".into(), (0, input.len()), "here", None)
+            err(
+                "the phrase could not be read".into(),
+                (0, input.len()),
+                "here",
+                None,
+            )
         })?;
         Ok(b.command(command, input))
     }
@@ -92,21 +109,47 @@ impl Grammar {
         // The word at the failure point and the vocabulary phrase just before it tell the user
         // the most: "`next to` needs a place after it".
         let rest = &norm.text[pos.min(norm.text.len())..];
-        let word: String = rest.trim_start().split([' ', ',', ';']).next().unwrap_or("").to_string();
+        let word: String = rest
+            .trim_start()
+            .split([' ', ',', ';'])
+            .next()
+            .unwrap_or("")
+            .to_string();
         let before = norm.text[..pos.min(norm.text.len())].trim_end();
         let last_word = before.rsplit([' ', ',', ';']).next().unwrap_or("");
         // If appending a place makes the phrase parse, a place is what is missing at the end
         // ("the room next to"), whatever word the parser happened to stop at.
-        let missing_place = self.vm.parse("command", &format!("{} kitchen", norm.text.trim_end())).is_ok();
-        let (word, pos, before) = if missing_place { (String::new(), norm.text.len(), norm.text.trim_end()) } else { (word, pos, before) };
-        let last_word = if missing_place { before.rsplit([' ', ',', ';']).next().unwrap_or("") } else { last_word };
-        let at = if missing_place { input.trim_end().len() } else { at };
+        let missing_place = self
+            .vm
+            .parse("command", &format!("{} kitchen", norm.text.trim_end()))
+            .is_ok();
+        let (word, pos, before) = if missing_place {
+            (String::new(), norm.text.len(), norm.text.trim_end())
+        } else {
+            (word, pos, before)
+        };
+        let last_word = if missing_place {
+            before.rsplit([' ', ',', ';']).next().unwrap_or("")
+        } else {
+            last_word
+        };
+        let at = if missing_place {
+            input.trim_end().len()
+        } else {
+            at
+        };
         let rest = if missing_place { "" } else { rest };
         let (message, label, help) = if word.is_empty() {
             (
-                format!("the phrase ends after `{}` but a place was expected", last_word),
+                format!(
+                    "the phrase ends after `{}` but a place was expected",
+                    last_word
+                ),
                 "a place is missing here".to_string(),
-                Some(format!("finish the description, e.g. `{} the kitchen`", before.rsplit(',').next().unwrap_or(before).trim())),
+                Some(format!(
+                    "finish the description, e.g. `{} the kitchen`",
+                    before.rsplit(',').next().unwrap_or(before).trim()
+                )),
             )
         } else {
             (
@@ -115,7 +158,11 @@ impl Grammar {
                 Some("a destination is a place (`the kitchen`), optionally followed by relations such as `near X`, `north of X`, `between X and Y`".into()),
             )
         };
-        let end = if word.is_empty() { input.len() } else { norm.original_end(pos + rest.len() - rest.trim_start().len() + word.len()) };
+        let end = if word.is_empty() {
+            input.len()
+        } else {
+            norm.original_end(pos + rest.len() - rest.trim_start().len() + word.len())
+        };
         ParseError {
             message,
             src: NamedSource::new("phrase", input.to_string()),
@@ -135,7 +182,10 @@ struct Builder<'a> {
 impl<'a> Builder<'a> {
     fn span(&self, p: &P) -> Span {
         let s = p.as_span();
-        Span::new(self.norm.original(s.start()), self.norm.original_end(s.end()))
+        Span::new(
+            self.norm.original(s.start()),
+            self.norm.original_end(s.end()),
+        )
     }
 
     fn input_text(&self, start: usize, end: usize) -> &str {
@@ -143,7 +193,10 @@ impl<'a> Builder<'a> {
     }
 
     fn token(&self, p: &P) -> Token {
-        Token { text: phrase_key(p.as_str()), span: self.span(p) }
+        Token {
+            text: phrase_key(p.as_str()),
+            span: self.span(p),
+        }
     }
 
     fn command(&self, p: P, input: &str) -> Command {
@@ -198,14 +251,25 @@ impl<'a> Builder<'a> {
                 _ => {}
             }
         }
-        Description { span, head, constraints, appositions: vec![] }
+        Description {
+            span,
+            head,
+            constraints,
+            appositions: vec![],
+        }
     }
 
     fn np(&self, p: P) -> NounPhrase {
-        let mut np = NounPhrase { span: Some(self.span(&p)), ..Default::default() };
+        let mut np = NounPhrase {
+            span: Some(self.span(&p)),
+            ..Default::default()
+        };
         for c in p.into_inner() {
             match c.as_rule() {
-                "head_word" => np.words.push(Token { text: c.as_str().to_lowercase(), span: self.span(&c) }),
+                "head_word" => np.words.push(Token {
+                    text: c.as_str().to_lowercase(),
+                    span: self.span(&c),
+                }),
                 "dir_adj" => {
                     if let Some(k) = c.into_inner().next() {
                         np.directions.push(self.dir_word(&k));
@@ -213,7 +277,12 @@ impl<'a> Builder<'a> {
                 }
                 "K_SIZE" => {
                     let token = self.token(&c);
-                    let order = self.vocab.sizes.get(&token.text).copied().unwrap_or(SizeOrder::Larger);
+                    let order = self
+                        .vocab
+                        .sizes
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(SizeOrder::Larger);
                     np.sizes.push(SizeWord { token, order });
                 }
                 _ => np.dummies.push(self.token(&c)),
@@ -224,12 +293,20 @@ impl<'a> Builder<'a> {
 
     fn dir_word(&self, k: &P) -> DirWord {
         let token = self.token(k);
-        let angle = self.vocab.directions.get(&token.text).copied().unwrap_or(0.0);
+        let angle = self
+            .vocab
+            .directions
+            .get(&token.text)
+            .copied()
+            .unwrap_or(0.0);
         DirWord { token, angle }
     }
 
     fn landmark(&self, p: P) -> Box<Description> {
-        let d = p.into_inner().next().expect("grammar: landmark holds a description");
+        let d = p
+            .into_inner()
+            .next()
+            .expect("grammar: landmark holds a description");
         Box::new(self.description(d))
     }
 
@@ -255,7 +332,10 @@ impl<'a> Builder<'a> {
             .collect();
         parts.retain(|c| c.as_rule() != "landmark");
         // The relation phrase: from the start of the relation to the start of its first landmark.
-        let phrase_end = landmarks.first().map(|l| l.span.start).unwrap_or_else(|| self.norm.original_end(rel_span.end()));
+        let phrase_end = landmarks
+            .first()
+            .map(|l| l.span.start)
+            .unwrap_or_else(|| self.norm.original_end(rel_span.end()));
         let phrase_start = self.norm.original(rel_span.start());
         let phrase_text = parts
             .iter()
@@ -264,47 +344,103 @@ impl<'a> Builder<'a> {
             .collect::<Vec<_>>()
             .join(" ");
         // The phrase ends where its landmark starts, less the space between them.
-        let phrase_end = phrase_start + self.input_text(phrase_start, phrase_end.max(phrase_start)).trim_end().len();
-        let phrase = Token { text: phrase_key(&phrase_text), span: Span::new(phrase_start, phrase_end) };
+        let phrase_end = phrase_start
+            + self
+                .input_text(phrase_start, phrase_end.max(phrase_start))
+                .trim_end()
+                .len();
+        let phrase = Token {
+            text: phrase_key(&phrase_text),
+            span: Span::new(phrase_start, phrase_end),
+        };
         let mut lm = landmarks.into_iter();
         let (relation, rule) = match kind {
             "proximity" => {
                 let key = phrase_key(parts[0].as_str());
                 let spread = self.vocab.proximity.get(&key).copied().unwrap_or(1.0);
-                (Relation::Proximity { spread, landmark: lm.next().expect("landmark") }, format!("proximity[{key:?}]"))
+                (
+                    Relation::Proximity {
+                        spread,
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("proximity[{key:?}]"),
+                )
             }
             "across" => {
                 let key = phrase_key(parts[0].as_str());
-                (Relation::Across { landmark: lm.next().expect("landmark") }, format!("across[{key:?}]"))
+                (
+                    Relation::Across {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("across[{key:?}]"),
+                )
             }
             "containment" => {
                 let key = phrase_key(parts[0].as_str());
-                (Relation::Containment { landmark: lm.next().expect("landmark") }, format!("containment[{key:?}]"))
+                (
+                    Relation::Containment {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("containment[{key:?}]"),
+                )
             }
             "between" => {
                 let key = phrase_key(parts[0].as_str());
                 let first = lm.next().expect("landmark");
                 // One plural landmark ("between the stairs"): pairs are drawn from it alone.
                 let second = lm.next().unwrap_or_else(|| first.clone());
-                (Relation::Between { first, second }, format!("between[{key:?}]"))
+                (
+                    Relation::Between { first, second },
+                    format!("between[{key:?}]"),
+                )
             }
             "prep_directional" => {
                 let key = phrase_key(parts[0].as_str());
-                let angle = self.vocab.directional_prepositions.get(&key).copied().unwrap_or(0.0);
+                let angle = self
+                    .vocab
+                    .directional_prepositions
+                    .get(&key)
+                    .copied()
+                    .unwrap_or(0.0);
                 (
-                    Relation::Directional { angle, mode: DirMode::Outside, count: None, landmark: lm.next().expect("landmark") },
+                    Relation::Directional {
+                        angle,
+                        mode: DirMode::Outside,
+                        count: None,
+                        landmark: lm.next().expect("landmark"),
+                    },
                     format!("directional_prepositions[{key:?}]"),
                 )
             }
             "directional" => {
-                let dp = parts.iter().find(|c| c.as_rule() == "dir_phrase").cloned().expect("dir_phrase");
+                let dp = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "dir_phrase")
+                    .cloned()
+                    .expect("dir_phrase");
                 let (dir, mode, rule) = self.dir_phrase(dp);
-                let link = parts.iter().find(|c| c.as_rule() == "K_LINK").map(|c| phrase_key(c.as_str())).unwrap_or_default();
-                let count_key = parts.iter().find(|c| c.as_rule() == "K_COUNT").map(|c| phrase_key(c.as_str()));
-                let count = count_key.as_ref().and_then(|k| self.vocab.counts.get(k).copied());
-                let counted = count_key.map(|k| format!("counts[{k:?}] + ")).unwrap_or_default();
+                let link = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_LINK")
+                    .map(|c| phrase_key(c.as_str()))
+                    .unwrap_or_default();
+                let count_key = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_COUNT")
+                    .map(|c| phrase_key(c.as_str()));
+                let count = count_key
+                    .as_ref()
+                    .and_then(|k| self.vocab.counts.get(k).copied());
+                let counted = count_key
+                    .map(|k| format!("counts[{k:?}] + "))
+                    .unwrap_or_default();
                 (
-                    Relation::Directional { angle: dir.angle, mode, count, landmark: lm.next().expect("landmark") },
+                    Relation::Directional {
+                        angle: dir.angle,
+                        mode,
+                        count,
+                        landmark: lm.next().expect("landmark"),
+                    },
                     format!("{counted}{rule} + direction_links[{link:?}]"),
                 )
             }
@@ -314,7 +450,13 @@ impl<'a> Builder<'a> {
                 (Relation::Region { direction: dir }, rule)
             }
         };
-        Constraint { span, phrase, rule, relation, dummies }
+        Constraint {
+            span,
+            phrase,
+            rule,
+            relation,
+            dummies,
+        }
     }
 
     fn dir_phrase(&self, p: P) -> (DirWord, DirMode, String) {
@@ -329,7 +471,12 @@ impl<'a> Builder<'a> {
             let key = phrase_key(c.as_str());
             match c.as_rule() {
                 "K_DIRPREFIX" => {
-                    mode = self.vocab.direction_prefixes.get(&key).copied().unwrap_or(DirMode::Outside);
+                    mode = self
+                        .vocab
+                        .direction_prefixes
+                        .get(&key)
+                        .copied()
+                        .unwrap_or(DirMode::Outside);
                     rule.push(format!("direction_prefixes[{key:?}]"));
                 }
                 "K_DIR" => {
@@ -338,7 +485,12 @@ impl<'a> Builder<'a> {
                 }
                 "K_DIRNOUN" => {
                     // A noun ("side", "end") says more about the relation than the preposition.
-                    mode = self.vocab.direction_nouns.get(&key).copied().unwrap_or(mode);
+                    mode = self
+                        .vocab
+                        .direction_nouns
+                        .get(&key)
+                        .copied()
+                        .unwrap_or(mode);
                     rule.push(format!("direction_nouns[{key:?}]"));
                 }
                 _ => {}

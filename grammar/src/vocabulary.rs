@@ -87,26 +87,106 @@ impl Vocabulary {
             x.keys().map(String::as_str).collect()
         }
         vec![
-            Class { rule: "K_POLITE", field: "politeness", phrases: v(&self.politeness) },
-            Class { rule: "K_VERB", field: "verbs", phrases: v(&self.verbs) },
-            Class { rule: "K_OBJECT", field: "objects", phrases: v(&self.objects) },
-            Class { rule: "K_PARTICLE", field: "particles", phrases: v(&self.particles) },
-            Class { rule: "K_FILLER", field: "fillers", phrases: v(&self.fillers) },
-            Class { rule: "K_ARTICLE", field: "articles", phrases: v(&self.articles) },
-            Class { rule: "K_DUMMY", field: "dummies", phrases: v(&self.dummies) },
-            Class { rule: "K_CLAUSE", field: "clause_openers", phrases: v(&self.clause_openers) },
-            Class { rule: "K_AND", field: "conjunctions", phrases: v(&self.conjunctions) },
-            Class { rule: "K_PROX", field: "proximity", phrases: k(&self.proximity) },
-            Class { rule: "K_ACROSS", field: "across", phrases: v(&self.across) },
-            Class { rule: "K_BETWEEN", field: "between", phrases: v(&self.between) },
-            Class { rule: "K_CONTAIN", field: "containment", phrases: v(&self.containment) },
-            Class { rule: "K_DIR", field: "directions", phrases: k(&self.directions) },
-            Class { rule: "K_DIRPREFIX", field: "direction_prefixes", phrases: k(&self.direction_prefixes) },
-            Class { rule: "K_DIRNOUN", field: "direction_nouns", phrases: k(&self.direction_nouns) },
-            Class { rule: "K_LINK", field: "direction_links", phrases: v(&self.direction_links) },
-            Class { rule: "K_DIRPREP", field: "directional_prepositions", phrases: k(&self.directional_prepositions) },
-            Class { rule: "K_SIZE", field: "sizes", phrases: k(&self.sizes) },
-            Class { rule: "K_COUNT", field: "counts", phrases: k(&self.counts) },
+            Class {
+                rule: "K_POLITE",
+                field: "politeness",
+                phrases: v(&self.politeness),
+            },
+            Class {
+                rule: "K_VERB",
+                field: "verbs",
+                phrases: v(&self.verbs),
+            },
+            Class {
+                rule: "K_OBJECT",
+                field: "objects",
+                phrases: v(&self.objects),
+            },
+            Class {
+                rule: "K_PARTICLE",
+                field: "particles",
+                phrases: v(&self.particles),
+            },
+            Class {
+                rule: "K_FILLER",
+                field: "fillers",
+                phrases: v(&self.fillers),
+            },
+            Class {
+                rule: "K_ARTICLE",
+                field: "articles",
+                phrases: v(&self.articles),
+            },
+            Class {
+                rule: "K_DUMMY",
+                field: "dummies",
+                phrases: v(&self.dummies),
+            },
+            Class {
+                rule: "K_CLAUSE",
+                field: "clause_openers",
+                phrases: v(&self.clause_openers),
+            },
+            Class {
+                rule: "K_AND",
+                field: "conjunctions",
+                phrases: v(&self.conjunctions),
+            },
+            Class {
+                rule: "K_PROX",
+                field: "proximity",
+                phrases: k(&self.proximity),
+            },
+            Class {
+                rule: "K_ACROSS",
+                field: "across",
+                phrases: v(&self.across),
+            },
+            Class {
+                rule: "K_BETWEEN",
+                field: "between",
+                phrases: v(&self.between),
+            },
+            Class {
+                rule: "K_CONTAIN",
+                field: "containment",
+                phrases: v(&self.containment),
+            },
+            Class {
+                rule: "K_DIR",
+                field: "directions",
+                phrases: k(&self.directions),
+            },
+            Class {
+                rule: "K_DIRPREFIX",
+                field: "direction_prefixes",
+                phrases: k(&self.direction_prefixes),
+            },
+            Class {
+                rule: "K_DIRNOUN",
+                field: "direction_nouns",
+                phrases: k(&self.direction_nouns),
+            },
+            Class {
+                rule: "K_LINK",
+                field: "direction_links",
+                phrases: v(&self.direction_links),
+            },
+            Class {
+                rule: "K_DIRPREP",
+                field: "directional_prepositions",
+                phrases: k(&self.directional_prepositions),
+            },
+            Class {
+                rule: "K_SIZE",
+                field: "sizes",
+                phrases: k(&self.sizes),
+            },
+            Class {
+                rule: "K_COUNT",
+                field: "counts",
+                phrases: k(&self.counts),
+            },
         ]
     }
 
@@ -115,7 +195,15 @@ impl Vocabulary {
     pub fn conflicts(&self) -> Vec<(String, &'static str, &'static str)> {
         // Classes whose members compete for the same slot of the grammar.
         const SLOTS: &[&[&str]] = &[
-            &["K_ARTICLE", "K_FILLER", "K_SIZE", "K_DIR", "K_DUMMY", "K_AND", "K_CLAUSE"],
+            &[
+                "K_ARTICLE",
+                "K_FILLER",
+                "K_SIZE",
+                "K_DIR",
+                "K_DUMMY",
+                "K_AND",
+                "K_CLAUSE",
+            ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.
             &["K_BETWEEN", "K_ACROSS", "K_PROX", "K_DIRPREP", "K_CONTAIN"],
@@ -176,7 +264,10 @@ impl Vocabulary {
                 let choices: Vec<String> = alts
                     .iter()
                     .map(|words| {
-                        let lits: Vec<String> = words.iter().map(|w| format!("^\"{}\"", escape(w))).collect();
+                        let lits: Vec<String> = words
+                            .iter()
+                            .map(|w| format!("^\"{}\"", escape(w)))
+                            .collect();
                         format!("({})", lits.join(" ~ SEP ~ "))
                     })
                     .collect();
@@ -185,7 +276,9 @@ impl Vocabulary {
             out.push_str(&format!("{} = @{{ {} }}\n", class.rule, body));
         }
         out.push_str("SEP = _{ (\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\")+ }\n");
-        out.push_str("WCHAR = _{ !(\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\" | \",\" | \";\") ~ ANY }\n");
+        out.push_str(
+            "WCHAR = _{ !(\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\" | \",\" | \";\") ~ ANY }\n",
+        );
         Ok(out)
     }
 }

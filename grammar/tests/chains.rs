@@ -34,9 +34,14 @@ fn a_new_phrase_is_picked_up_at_compile_time() {
     let mut v = vocabulary();
     v.proximity.insert("in the vicinity of".into(), 0.9);
     let g = Grammar::compile(v).expect("compiles");
-    let d = g.parse("the meeting room in the vicinity of the north exit").expect("parses").destination;
+    let d = g
+        .parse("the meeting room in the vicinity of the north exit")
+        .expect("parses")
+        .destination;
     assert_eq!(d.constraints.len(), 1, "{d:#?}");
-    assert!(matches!(d.constraints[0].relation, Relation::Proximity { spread, .. } if spread == 0.9));
+    assert!(
+        matches!(d.constraints[0].relation, Relation::Proximity { spread, .. } if spread == 0.9)
+    );
     assert_eq!(d.constraints[0].rule, "proximity[\"in the vicinity of\"]");
 }
 
@@ -54,7 +59,15 @@ fn opener_is_stripped() {
 #[test]
 fn articles_are_optional_and_kept_as_dummies() {
     let c = head!("the kitchen" => ["kitchen"]);
-    assert_eq!(c.destination.head.dummies.iter().map(|t| t.text.as_str()).collect::<Vec<_>>(), ["the"]);
+    assert_eq!(
+        c.destination
+            .head
+            .dummies
+            .iter()
+            .map(|t| t.text.as_str())
+            .collect::<Vec<_>>(),
+        ["the"]
+    );
     let c = head!("kitchen" => ["kitchen"]);
     assert!(c.opener.is_none() && c.destination.head.dummies.is_empty());
     head!("a kitchen" => ["kitchen"]);
@@ -62,12 +75,20 @@ fn articles_are_optional_and_kept_as_dummies() {
 
 #[test]
 fn trailing_comma_and_please_add_nothing() {
-    for input in ["the kitchen, please", "the kitchen please", "the kitchen.", "  the kitchen ,  please!  "] {
+    for input in [
+        "the kitchen, please",
+        "the kitchen please",
+        "the kitchen.",
+        "  the kitchen ,  please!  ",
+    ] {
         let c = parse(input);
         assert_eq!(words(&c.destination), ["kitchen"], "{input:?}");
         assert!(c.destination.constraints.is_empty(), "{input:?}");
         for a in &c.destination.appositions {
-            assert!(a.head.is_empty() && a.constraints.is_empty(), "{input:?}: trailing words describe a place: {a:#?}");
+            assert!(
+                a.head.is_empty() && a.constraints.is_empty(),
+                "{input:?}: trailing words describe a place: {a:#?}"
+            );
         }
     }
 }
@@ -85,7 +106,11 @@ fn several_constraints_on_one_head() {
     assert_eq!(words(landmark(c)), ["printer"]);
     assert_eq!(d.appositions.len(), 1, "{d:#?}");
     let a = &d.appositions[0];
-    assert!(a.head.is_empty(), "`the one` is not a new head: {:#?}", a.head);
+    assert!(
+        a.head.is_empty(),
+        "`the one` is not a new head: {:#?}",
+        a.head
+    );
     assert_eq!(a.constraints.len(), 1);
     assert_eq!(a.constraints[0].rule, "proximity[\"along\"]");
     let corridor = landmark(&a.constraints[0]);
@@ -100,9 +125,17 @@ fn relative_clause_attaches_to_the_head() {
     let input = "the room that is next to the kitchen";
     let d = parse(input).destination;
     assert_eq!(words(&d), ["room"]);
-    let c = d.constraints.iter().chain(d.appositions.iter().flat_map(|a| &a.constraints)).collect::<Vec<_>>();
+    let c = d
+        .constraints
+        .iter()
+        .chain(d.appositions.iter().flat_map(|a| &a.constraints))
+        .collect::<Vec<_>>();
     assert_eq!(c.len(), 1, "{d:#?}");
-    assert!(matches!(c[0].relation, Relation::Proximity { spread, .. } if spread == 0.6), "{:#?}", c[0]);
+    assert!(
+        matches!(c[0].relation, Relation::Proximity { spread, .. } if spread == 0.6),
+        "{:#?}",
+        c[0]
+    );
     assert_eq!(words(landmark(c[0])), ["kitchen"]);
     assert_eq!(at(input, landmark(c[0]).span), "the kitchen");
 }
@@ -110,20 +143,41 @@ fn relative_clause_attaches_to_the_head() {
 #[test]
 fn direction_as_adjective() {
     let d = head!("the north exit" => ["exit"]).destination;
-    let dirs: Vec<(&str, f64)> = d.head.directions.iter().map(|x| (x.token.text.as_str(), x.angle)).collect();
+    let dirs: Vec<(&str, f64)> = d
+        .head
+        .directions
+        .iter()
+        .map(|x| (x.token.text.as_str(), x.angle))
+        .collect();
     assert_eq!(dirs, [("north", 90.0)]);
     let d = head!("the south west area" => ["area"]).destination;
-    assert_eq!(d.head.directions.iter().map(|x| x.angle).collect::<Vec<_>>(), [225.0]);
+    assert_eq!(
+        d.head
+            .directions
+            .iter()
+            .map(|x| x.angle)
+            .collect::<Vec<_>>(),
+        [225.0]
+    );
 }
 
 #[test]
 fn direction_as_head() {
     let input = "the north of meeting room 202";
     let d = parse(input).destination;
-    assert!(d.head.words.is_empty(), "`north` is not a head word: {:#?}", d.head);
+    assert!(
+        d.head.words.is_empty(),
+        "`north` is not a head word: {:#?}",
+        d.head
+    );
     assert_eq!(d.constraints.len(), 1);
     match &d.constraints[0].relation {
-        Relation::Directional { angle, mode, landmark, .. } => {
+        Relation::Directional {
+            angle,
+            mode,
+            landmark,
+            ..
+        } => {
             assert_eq!(*angle, 90.0);
             assert_eq!(*mode, DirMode::Outside);
             assert_eq!(words(landmark), ["meeting", "room", "202"]);
@@ -131,13 +185,21 @@ fn direction_as_head() {
         }
         r => panic!("not directional: {r:?}"),
     }
-    assert!(d.constraints[0].rule.contains("directions[\"north\"]"), "{}", d.constraints[0].rule);
+    assert!(
+        d.constraints[0].rule.contains("directions[\"north\"]"),
+        "{}",
+        d.constraints[0].rule
+    );
 }
 
 #[test]
 fn inside_direction_phrase() {
     let d = parse("the office at the north end of the east hallway").destination;
-    assert!(matches!(d.constraints[0].relation, Relation::Directional { angle, mode: DirMode::Inside, .. } if angle == 90.0), "{:#?}", d.constraints);
+    assert!(
+        matches!(d.constraints[0].relation, Relation::Directional { angle, mode: DirMode::Inside, .. } if angle == 90.0),
+        "{:#?}",
+        d.constraints
+    );
 }
 
 #[test]
@@ -154,9 +216,15 @@ fn room_numbers_and_names_are_words() {
 #[test]
 fn size_adjectives() {
     let d = head!("the big storage room" => ["storage", "room"]).destination;
-    assert_eq!(d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(), [SizeOrder::Larger]);
+    assert_eq!(
+        d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(),
+        [SizeOrder::Larger]
+    );
     let d = head!("the little phone room" => ["phone", "room"]).destination;
-    assert_eq!(d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(), [SizeOrder::Smaller]);
+    assert_eq!(
+        d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(),
+        [SizeOrder::Smaller]
+    );
 }
 
 #[test]
@@ -165,7 +233,11 @@ fn between_has_two_landmarks() {
     let d = parse(input).destination;
     assert_eq!(words(&d), ["area"]);
     match &d.constraints[..] {
-        [Constraint { relation: Relation::Between { first, second }, rule, .. }] => {
+        [Constraint {
+            relation: Relation::Between { first, second },
+            rule,
+            ..
+        }] => {
             assert_eq!(rule, "between[\"between\"]");
             assert_eq!(at(input, first.span), "yosemite");
             assert_eq!(at(input, second.span), "hardware");
@@ -180,12 +252,21 @@ fn nested_landmark_keeps_its_own_constraint() {
     let d = parse(input).destination;
     assert_eq!(words(&d), ["office"]);
     assert_eq!(d.constraints.len(), 1, "{d:#?}");
-    let Relation::Between { first, second } = &d.constraints[0].relation else { panic!("{d:#?}") };
+    let Relation::Between { first, second } = &d.constraints[0].relation else {
+        panic!("{d:#?}")
+    };
     assert_eq!(words(first), ["shasta"]);
     assert!(first.constraints.is_empty());
     assert_eq!(words(second), ["phone", "booth"]);
-    assert_eq!(second.constraints.len(), 1, "`next to hood` belongs to the phone booth: {second:#?}");
-    assert!(matches!(second.constraints[0].relation, Relation::Proximity { .. }));
+    assert_eq!(
+        second.constraints.len(),
+        1,
+        "`next to hood` belongs to the phone booth: {second:#?}"
+    );
+    assert!(matches!(
+        second.constraints[0].relation,
+        Relation::Proximity { .. }
+    ));
     assert_eq!(at(input, landmark(&second.constraints[0]).span), "hood");
 }
 
@@ -230,10 +311,19 @@ fn case_is_ignored_by_vocabulary() {
 #[test]
 
 fn relation_phrase_span_has_no_surrounding_space() {
-    for input in ["the meeting room near the north exit", "the north of meeting room 202", "the area between yosemite and hardware"] {
+    for input in [
+        "the meeting room near the north exit",
+        "the north of meeting room 202",
+        "the area between yosemite and hardware",
+    ] {
         for c in &parse(input).destination.constraints {
             let text = at(input, c.phrase.span);
-            assert_eq!(text, text.trim(), "{input:?}: relation span {:?}", c.phrase.span);
+            assert_eq!(
+                text,
+                text.trim(),
+                "{input:?}: relation span {:?}",
+                c.phrase.span
+            );
         }
     }
 }
@@ -241,7 +331,9 @@ fn relation_phrase_span_has_no_surrounding_space() {
 #[test]
 fn counted_direction_keeps_its_count() {
     let g = common::grammar();
-    let c = g.parse("the phone booth two doors east of the kitchen").unwrap();
+    let c = g
+        .parse("the phone booth two doors east of the kitchen")
+        .unwrap();
     let rel = &c.destination.constraints[0].relation;
     match rel {
         beliefnav_grammar::Relation::Directional { count, angle, .. } => {
@@ -250,5 +342,13 @@ fn counted_direction_keeps_its_count() {
         }
         other => panic!("expected a counted directional, got {other:?}"),
     }
-    assert_eq!(c.destination.head.words.iter().map(|w| w.text.as_str()).collect::<Vec<_>>(), ["phone", "booth"]);
+    assert_eq!(
+        c.destination
+            .head
+            .words
+            .iter()
+            .map(|w| w.text.as_str())
+            .collect::<Vec<_>>(),
+        ["phone", "booth"]
+    );
 }

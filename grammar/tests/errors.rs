@@ -29,7 +29,11 @@ fn too_long_phrase_is_an_error_with_help() {
     assert!(e.message.contains(&max.to_string()), "{}", e.message);
     assert!(e.help.is_some());
     // Exactly at the limit is accepted (if it parses at all it must not be rejected as too long).
-    let ok = format!("{}{}", "x".repeat(max - "the kitchen".len() - 1), " the kitchen");
+    let ok = format!(
+        "{}{}",
+        "x".repeat(max - "the kitchen".len() - 1),
+        " the kitchen"
+    );
     assert_eq!(ok.chars().count(), max);
     if let Err(e) = grammar().parse(&ok) {
         assert!(!e.message.contains("at most"), "{}", e.message);
@@ -38,11 +42,24 @@ fn too_long_phrase_is_an_error_with_help() {
 
 #[test]
 fn dangling_relation_is_an_error_pointing_at_it() {
-    for input in ["the room next to", "the room next to ", "the meeting room near"] {
+    for input in [
+        "the room next to",
+        "the room next to ",
+        "the meeting room near",
+    ] {
         let e = fail(input);
         let (s, end) = span_of(&e);
-        let rel = input.rfind(if input.contains("next") { "next" } else { "near" }).unwrap();
-        assert!(s >= rel && end <= input.len(), "{input:?}: span {s}..{end} does not point at the relation or after it");
+        let rel = input
+            .rfind(if input.contains("next") {
+                "next"
+            } else {
+                "near"
+            })
+            .unwrap();
+        assert!(
+            s >= rel && end <= input.len(),
+            "{input:?}: span {s}..{end} does not point at the relation or after it"
+        );
         assert!(e.help.is_some(), "{input:?}: no help");
     }
 }
@@ -50,10 +67,22 @@ fn dangling_relation_is_an_error_pointing_at_it() {
 #[test]
 
 fn dangling_relation_says_a_place_is_missing() {
-    for input in ["the room next to", "the meeting room near", "the room next to "] {
+    for input in [
+        "the room next to",
+        "the meeting room near",
+        "the room next to ",
+    ] {
         let e = fail(input);
-        assert!(e.message.contains("place was expected"), "{input:?}: {}", e.message);
-        assert!(e.help.as_deref().unwrap_or("").contains("the kitchen"), "{input:?}: {:?}", e.help);
+        assert!(
+            e.message.contains("place was expected"),
+            "{input:?}: {}",
+            e.message
+        );
+        assert!(
+            e.help.as_deref().unwrap_or("").contains("the kitchen"),
+            "{input:?}: {:?}",
+            e.help
+        );
     }
 }
 
@@ -67,7 +96,11 @@ fn relation_followed_by_an_article_only_is_an_error() {
 fn between_with_a_dangling_and_is_an_error() {
     let input = "the area between yosemite and";
     let e = fail(input);
-    assert!(span_of(&e).0 >= input.find("and").unwrap(), "{:?}", span_of(&e));
+    assert!(
+        span_of(&e).0 >= input.find("and").unwrap(),
+        "{:?}",
+        span_of(&e)
+    );
     assert!(e.help.is_some());
 }
 
@@ -105,8 +138,14 @@ fn check(input: &str) {
         }
         Err(e) => {
             let (s, end) = span_of(&e);
-            assert!(s <= end && end <= input.len(), "{input:?}: error span {s}..{end}");
-            assert!(input.is_char_boundary(s) && input.is_char_boundary(end), "{input:?}: error span {s}..{end} splits a character");
+            assert!(
+                s <= end && end <= input.len(),
+                "{input:?}: error span {s}..{end}"
+            );
+            assert!(
+                input.is_char_boundary(s) && input.is_char_boundary(end),
+                "{input:?}: error span {s}..{end} splits a character"
+            );
         }
     }
 }
@@ -118,9 +157,41 @@ fn vocabulary_words() -> &'static [String] {
 
 fn all_vocabulary_words() -> Vec<String> {
     let v = vocabulary();
-    let mut out: Vec<String> = [&v.politeness, &v.verbs, &v.objects, &v.particles, &v.fillers, &v.articles, &v.dummies, &v.clause_openers, &v.conjunctions, &v.across, &v.between, &v.containment, &v.direction_links].into_iter().flatten().cloned().collect();
-    out.extend(v.proximity.keys().chain(v.directions.keys()).chain(v.direction_prefixes.keys()).chain(v.direction_nouns.keys()).chain(v.directional_prepositions.keys()).chain(v.sizes.keys()).cloned());
-    out.extend(["kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é"].map(String::from));
+    let mut out: Vec<String> = [
+        &v.politeness,
+        &v.verbs,
+        &v.objects,
+        &v.particles,
+        &v.fillers,
+        &v.articles,
+        &v.dummies,
+        &v.clause_openers,
+        &v.conjunctions,
+        &v.across,
+        &v.between,
+        &v.containment,
+        &v.direction_links,
+    ]
+    .into_iter()
+    .flatten()
+    .cloned()
+    .collect();
+    out.extend(
+        v.proximity
+            .keys()
+            .chain(v.directions.keys())
+            .chain(v.direction_prefixes.keys())
+            .chain(v.direction_nouns.keys())
+            .chain(v.directional_prepositions.keys())
+            .chain(v.sizes.keys())
+            .cloned(),
+    );
+    out.extend(
+        [
+            "kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é",
+        ]
+        .map(String::from),
+    );
     out
 }
 

@@ -54,7 +54,12 @@ pub fn fails(c: &mut assert_cmd::Command) -> String {
 
 /// The default rule file with `from` replaced by `to` (exactly once), for edited copies.
 pub fn default_rules_with(from: &str, to: &str) -> String {
-    let text = std::fs::read_to_string(Path::new(ROOT).join("rules/default.ron")).expect("default rules");
-    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once in rules/default.ron");
+    let text =
+        std::fs::read_to_string(Path::new(ROOT).join("rules/default.ron")).expect("default rules");
+    assert_eq!(
+        text.matches(from).count(),
+        1,
+        "`{from}` must occur once in rules/default.ron"
+    );
     text.replacen(from, to, 1)
 }

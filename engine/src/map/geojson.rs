@@ -3,7 +3,6 @@
 //!
 //! The JSON and geometry helpers here are shared with the IMDF loader, whose files are GeoJSON
 //! FeatureCollections too.
-#![allow(clippy::result_large_err)] // MapError carries the file text for miette (error.rs)
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;

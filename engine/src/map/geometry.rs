@@ -20,10 +20,13 @@ pub struct Shape {
 /// Signed area of a ring (positive when counter-clockwise).
 pub fn signed_area(ring: &[P2]) -> f64 {
     let n = ring.len();
-    (0..n).map(|i| {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        a.x * b.y - b.x * a.y
-    }).sum::<f64>() / 2.0
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        / 2.0
 }
 
 /// Area-weighted centroid of a ring and its signed area.
@@ -49,7 +52,8 @@ fn ring_moments(ring: &[P2]) -> (f64, Vector2<f64>) {
 
 impl Shape {
     pub fn area(&self) -> f64 {
-        signed_area(&self.outer).abs() - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
+        signed_area(&self.outer).abs()
+            - self.holes.iter().map(|h| signed_area(h).abs()).sum::<f64>()
     }
 
     /// Area-weighted centroid with holes subtracted; `None` for a degenerate shape.
@@ -71,14 +75,16 @@ impl Shape {
 
     /// All boundary segments, outer and holes.
     pub fn segments(&self) -> impl Iterator<Item = Segment> + '_ {
-        std::iter::once(&self.outer).chain(self.holes.iter()).flat_map(|r| {
-            (0..r.len()).map(move |i| Segment::new(r[i], r[(i + 1) % r.len()]))
-        })
+        std::iter::once(&self.outer)
+            .chain(self.holes.iter())
+            .flat_map(|r| (0..r.len()).map(move |i| Segment::new(r[i], r[(i + 1) % r.len()])))
     }
 
     /// Distance from `p` to the boundary.
     pub fn boundary_distance(&self, p: &P2) -> f64 {
-        self.segments().map(|s| s.distance_to_local_point(p, true)).fold(f64::INFINITY, f64::min)
+        self.segments()
+            .map(|s| s.distance_to_local_point(p, true))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Closest point of the shape (interior included) to `p`.
@@ -99,7 +105,9 @@ impl Shape {
 
     /// Triangles of the outer ring (ear clipping); holes are not cut out.
     pub fn triangles(&self) -> Vec<[P2; 3]> {
-        let Some(mesh) = TriMesh::from_polygon(self.outer.clone()) else { return Vec::new() };
+        let Some(mesh) = TriMesh::from_polygon(self.outer.clone()) else {
+            return Vec::new();
+        };
         mesh.triangles().map(|t| [t.a, t.b, t.c]).collect()
     }
 }
@@ -110,7 +118,9 @@ pub fn gap(a: &[Shape], b: &[Shape]) -> f64 {
     for sa in a {
         for sb in b {
             // Containment without boundary contact.
-            if sb.outer.first().is_some_and(|p| sa.contains(p)) || sa.outer.first().is_some_and(|p| sb.contains(p)) {
+            if sb.outer.first().is_some_and(|p| sa.contains(p))
+                || sa.outer.first().is_some_and(|p| sb.contains(p))
+            {
                 return 0.0;
             }
             for s in sa.segments() {
@@ -205,7 +215,12 @@ pub fn self_intersects(ring: &[P2]) -> bool {
 /// is inside and clear, else the best of the triangle centroids and a grid of probes.
 pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
     let inside = |p: &P2| shapes.iter().any(|s| s.contains(p));
-    let clearance = |p: &P2| shapes.iter().map(|s| s.boundary_distance(p)).fold(f64::INFINITY, f64::min);
+    let clearance = |p: &P2| {
+        shapes
+            .iter()
+            .map(|s| s.boundary_distance(p))
+            .fold(f64::INFINITY, f64::min)
+    };
     let mut candidates: Vec<P2> = Vec::new();
     if inside(centroid) {
         // A centroid well clear of the walls is as good as any probe, and most rooms have one:
@@ -223,7 +238,10 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
         let (lo, hi) = bounds(&s.outer);
         for i in 1..8 {
             for j in 1..8 {
-                candidates.push(P2::new(lo.x + (hi.x - lo.x) * i as f64 / 8.0, lo.y + (hi.y - lo.y) * j as f64 / 8.0));
+                candidates.push(P2::new(
+                    lo.x + (hi.x - lo.x) * i as f64 / 8.0,
+                    lo.y + (hi.y - lo.y) * j as f64 / 8.0,
+                ));
             }
         }
     }

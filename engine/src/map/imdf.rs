@@ -5,7 +5,6 @@
 //! become `name` and `aliases`, and IMDF categories are mapped through the RON table
 //! `rules/imdf.ron`. Openings become doors between the two units they separate. All levels share
 //! one projection origin, so a level loaded alone has the coordinates it has in a full load.
-#![allow(clippy::result_large_err)] // MapError carries the file text for miette (error.rs)
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::Path;

@@ -50,9 +50,13 @@ impl Area {
         // Machine ids (IMDF uuids) say nothing to a person: leave them out of the label.
         let machine_id = self.id.len() > 16;
         match &self.name {
-            Some(n) if !n.is_empty() && machine_id && !n.eq_ignore_ascii_case(kind) => format!("{kind} {n}"),
+            Some(n) if !n.is_empty() && machine_id && !n.eq_ignore_ascii_case(kind) => {
+                format!("{kind} {n}")
+            }
             _ if machine_id => kind.to_string(),
-            Some(n) if !n.is_empty() && !n.eq_ignore_ascii_case(kind) && n != &self.id => format!("{kind} {n} ({})", self.id),
+            Some(n) if !n.is_empty() && !n.eq_ignore_ascii_case(kind) && n != &self.id => {
+                format!("{kind} {n} ({})", self.id)
+            }
             _ if kind.eq_ignore_ascii_case(&self.id) => kind.to_string(),
             _ => format!("{kind} {}", self.id),
         }
@@ -93,7 +97,11 @@ impl Map {
     }
 
     /// Like [`Map::load`]; `level` selects one level of an IMDF venue ("BUILDING:LEVEL").
-    pub fn load_level(path: &Path, level: Option<&str>, params: &MapParams) -> Result<Map, MapError> {
+    pub fn load_level(
+        path: &Path,
+        level: Option<&str>,
+        params: &MapParams,
+    ) -> Result<Map, MapError> {
         let raw = load_raw_level(path, level)?;
         Map::from_raw(raw, params)
     }
@@ -101,19 +109,31 @@ impl Map {
     /// Validates a raw map and derives its geometry.
     pub fn from_raw(raw: RawMap, params: &MapParams) -> Result<Map, MapError> {
         if raw.areas.is_empty() {
-            return Err(MapError::invalid(format!("map `{}` has no areas", raw.name), Some("add at least one area with an id, a category and a polygon".into())));
+            return Err(MapError::invalid(
+                format!("map `{}` has no areas", raw.name),
+                Some("add at least one area with an id, a category and a polygon".into()),
+            ));
         }
         if !raw.north.is_finite() {
-            return Err(MapError::invalid("`north` is not a finite angle", Some("give north in degrees, e.g. 90.0 for +y".into())));
+            return Err(MapError::invalid(
+                "`north` is not a finite angle",
+                Some("give north in degrees, e.g. 90.0 for +y".into()),
+            ));
         }
         let mut by_id = HashMap::new();
         let mut areas = Vec::with_capacity(raw.areas.len());
         for (i, a) in raw.areas.into_iter().enumerate() {
             if a.id.trim().is_empty() {
-                return Err(MapError::invalid(format!("area #{i} has an empty id"), Some("give every area a unique id".into())));
+                return Err(MapError::invalid(
+                    format!("area #{i} has an empty id"),
+                    Some("give every area a unique id".into()),
+                ));
             }
             if by_id.insert(a.id.clone(), i).is_some() {
-                return Err(MapError::invalid(format!("duplicate area id `{}`", a.id), Some("area ids must be unique; rename one of them".into())));
+                return Err(MapError::invalid(
+                    format!("duplicate area id `{}`", a.id),
+                    Some("area ids must be unique; rename one of them".into()),
+                ));
             }
             areas.push(build_area(a)?);
         }
@@ -125,7 +145,11 @@ impl Map {
             hi = hi.sup(&a.hi);
         }
         let start = match raw.start {
-            Some(s) => Some(*by_id.get(&s).ok_or_else(|| unknown_id(&s, &by_id, "start"))?),
+            Some(s) => Some(
+                *by_id
+                    .get(&s)
+                    .ok_or_else(|| unknown_id(&s, &by_id, "start"))?,
+            ),
             None => None,
         };
         let rad = raw.north.to_radians();
@@ -147,21 +171,42 @@ impl Map {
             map.touching
                 .iter()
                 .enumerate()
-                .flat_map(|(a, t)| t.iter().filter(move |(b, len, _)| *b > a && *len >= params.adjacency_min_shared).map(move |(b, _, p)| Door { a, b: *b, point: *p }))
+                .flat_map(|(a, t)| {
+                    t.iter()
+                        .filter(move |(b, len, _)| *b > a && *len >= params.adjacency_min_shared)
+                        .map(move |(b, _, p)| Door {
+                            a,
+                            b: *b,
+                            point: *p,
+                        })
+                })
                 .collect()
         } else {
             let mut doors = Vec::new();
             for (x, y) in &raw.doors {
-                let a = *map.by_id.get(x).ok_or_else(|| unknown_id(x, &map.by_id, "door"))?;
-                let b = *map.by_id.get(y).ok_or_else(|| unknown_id(y, &map.by_id, "door"))?;
+                let a = *map
+                    .by_id
+                    .get(x)
+                    .ok_or_else(|| unknown_id(x, &map.by_id, "door"))?;
+                let b = *map
+                    .by_id
+                    .get(y)
+                    .ok_or_else(|| unknown_id(y, &map.by_id, "door"))?;
                 if a == b {
-                    return Err(MapError::invalid(format!("door (`{x}`, `{y}`) connects an area to itself"), Some("a door joins two different areas".into())));
+                    return Err(MapError::invalid(
+                        format!("door (`{x}`, `{y}`) connects an area to itself"),
+                        Some("a door joins two different areas".into()),
+                    ));
                 }
-                let point = map.touching[a].iter().find(|t| t.0 == b).map(|t| t.2).unwrap_or_else(|| {
-                    let pa = map.closest_point(a, &map.areas[b].centroid);
-                    let pb = map.closest_point(b, &map.areas[a].centroid);
-                    P2::from((pa.coords + pb.coords) / 2.0)
-                });
+                let point = map.touching[a]
+                    .iter()
+                    .find(|t| t.0 == b)
+                    .map(|t| t.2)
+                    .unwrap_or_else(|| {
+                        let pa = map.closest_point(a, &map.areas[b].centroid);
+                        let pb = map.closest_point(b, &map.areas[a].centroid);
+                        P2::from((pa.coords + pb.coords) / 2.0)
+                    });
                 doors.push(Door { a, b, point });
             }
             doors
@@ -201,7 +246,8 @@ impl Map {
 
     /// Like [`Map::index_of`] but with a "did you mean" error.
     pub fn require(&self, id: &str, what: &str) -> Result<usize, MapError> {
-        self.index_of(id).ok_or_else(|| unknown_id(id, &self.by_id, what))
+        self.index_of(id)
+            .ok_or_else(|| unknown_id(id, &self.by_id, what))
     }
 
     pub fn same_level(&self, a: usize, b: usize) -> bool {
@@ -218,7 +264,11 @@ impl Map {
     /// Areas on the same level as `i` whose boxes come within `radius` of its box.
     pub fn around(&self, i: usize, radius: f64) -> Vec<usize> {
         let a = &self.areas[i];
-        let mut v: Vec<usize> = self.within_box(a.lo, a.hi, radius).into_iter().filter(|&j| self.same_level(i, j)).collect();
+        let mut v: Vec<usize> = self
+            .within_box(a.lo, a.hi, radius)
+            .into_iter()
+            .filter(|&j| self.same_level(i, j))
+            .collect();
         v.sort_unstable();
         v
     }
@@ -277,7 +327,12 @@ impl Map {
         let a = &self.areas[i];
         self.within_box(a.lo, a.hi, 0.0)
             .into_iter()
-            .filter(|&j| j != i && self.same_level(i, j) && self.areas[j].size < a.size && self.contains(i, &self.areas[j].centroid))
+            .filter(|&j| {
+                j != i
+                    && self.same_level(i, j)
+                    && self.areas[j].size < a.size
+                    && self.contains(i, &self.areas[j].centroid)
+            })
             .collect()
     }
 
@@ -291,7 +346,12 @@ impl Map {
 }
 
 fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError {
-    let best = by_id.keys().map(|k| (strsim::levenshtein(k, id), k)).min().filter(|(d, _)| *d <= 3).map(|(_, k)| k.clone());
+    let best = by_id
+        .keys()
+        .map(|k| (strsim::levenshtein(k, id), k))
+        .min()
+        .filter(|(d, _)| *d <= 3)
+        .map(|(_, k)| k.clone());
     MapError::invalid(
         format!("{what} names unknown area `{id}`"),
         Some(match best {
@@ -304,7 +364,13 @@ fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError 
 fn to_ring(points: &[raw::Pt], id: &str, what: &str) -> Result<Vec<P2>, MapError> {
     let mut ring: Vec<P2> = points.iter().map(|&(x, y)| P2::new(x, y)).collect();
     if let Some(bad) = ring.iter().find(|p| !p.x.is_finite() || !p.y.is_finite()) {
-        return Err(MapError::invalid(format!("area `{id}`: {what} has a non-finite point ({}, {})", bad.x, bad.y), Some("coordinates must be numbers in metres".into())));
+        return Err(MapError::invalid(
+            format!(
+                "area `{id}`: {what} has a non-finite point ({}, {})",
+                bad.x, bad.y
+            ),
+            Some("coordinates must be numbers in metres".into()),
+        ));
     }
     // Tolerate a closed ring (first point repeated) and repeated consecutive points.
     ring.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
@@ -312,13 +378,22 @@ fn to_ring(points: &[raw::Pt], id: &str, what: &str) -> Result<Vec<P2>, MapError
         ring.pop();
     }
     if ring.len() < 3 {
-        return Err(MapError::invalid(format!("area `{id}`: {what} has {} distinct points", ring.len()), Some("a polygon needs at least 3 distinct corners".into())));
+        return Err(MapError::invalid(
+            format!("area `{id}`: {what} has {} distinct points", ring.len()),
+            Some("a polygon needs at least 3 distinct corners".into()),
+        ));
     }
     if geometry::signed_area(&ring).abs() < 1e-6 {
-        return Err(MapError::invalid(format!("area `{id}`: {what} has zero area"), Some("the corners are collinear or repeated; fix the polygon".into())));
+        return Err(MapError::invalid(
+            format!("area `{id}`: {what} has zero area"),
+            Some("the corners are collinear or repeated; fix the polygon".into()),
+        ));
     }
     if geometry::self_intersects(&ring) {
-        return Err(MapError::invalid(format!("area `{id}`: {what} crosses itself"), Some("list the corners in order around the polygon".into())));
+        return Err(MapError::invalid(
+            format!("area `{id}`: {what} crosses itself"),
+            Some("list the corners in order around the polygon".into()),
+        ));
     }
     if geometry::signed_area(&ring) < 0.0 {
         ring.reverse();
@@ -329,15 +404,31 @@ fn to_ring(points: &[raw::Pt], id: &str, what: &str) -> Result<Vec<P2>, MapError
 fn build_area(a: RawArea) -> Result<Area, MapError> {
     let mut shapes = vec![Shape {
         outer: to_ring(&a.polygon, &a.id, "polygon")?,
-        holes: a.holes.iter().enumerate().map(|(k, h)| to_ring(h, &a.id, &format!("hole #{k}"))).collect::<Result<_, _>>()?,
+        holes: a
+            .holes
+            .iter()
+            .enumerate()
+            .map(|(k, h)| to_ring(h, &a.id, &format!("hole #{k}")))
+            .collect::<Result<_, _>>()?,
     }];
     for (k, p) in a.parts.iter().enumerate() {
-        shapes.push(Shape { outer: to_ring(p, &a.id, &format!("part #{k}"))?, holes: vec![] });
+        shapes.push(Shape {
+            outer: to_ring(p, &a.id, &format!("part #{k}"))?,
+            holes: vec![],
+        });
     }
     let mut size = 0.0;
     let mut moment = nalgebra::Vector2::zeros();
     for s in &shapes {
-        let (area, c) = s.centroid().ok_or_else(|| MapError::invalid(format!("area `{}` has no surface left once its holes are cut out", a.id), Some("holes must be smaller than the polygon".into())))?;
+        let (area, c) = s.centroid().ok_or_else(|| {
+            MapError::invalid(
+                format!(
+                    "area `{}` has no surface left once its holes are cut out",
+                    a.id
+                ),
+                Some("holes must be smaller than the polygon".into()),
+            )
+        })?;
         size += area;
         moment += c.coords * area;
     }
@@ -348,9 +439,26 @@ fn build_area(a: RawArea) -> Result<Area, MapError> {
         lo = lo.inf(&l);
         hi = hi.sup(&h);
     }
-    let goal = geometry::interior_point(&shapes, &centroid)
-        .ok_or_else(|| MapError::invalid(format!("area `{}`: no interior point found", a.id), Some("check that the polygon is not a sliver".into())))?;
-    Ok(Area { id: a.id, category: a.category, subcategory: a.subcategory, name: a.name, aliases: a.aliases, level: a.level, shapes, centroid, size, lo, hi, goal })
+    let goal = geometry::interior_point(&shapes, &centroid).ok_or_else(|| {
+        MapError::invalid(
+            format!("area `{}`: no interior point found", a.id),
+            Some("check that the polygon is not a sliver".into()),
+        )
+    })?;
+    Ok(Area {
+        id: a.id,
+        category: a.category,
+        subcategory: a.subcategory,
+        name: a.name,
+        aliases: a.aliases,
+        level: a.level,
+        shapes,
+        centroid,
+        size,
+        lo,
+        hi,
+        goal,
+    })
 }
 
 /// Reads any supported map file into its raw form.
@@ -361,21 +469,33 @@ pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
 /// Reads any supported map; `level` only applies to IMDF folders.
 pub fn load_raw_level(path: &Path, level: Option<&str>) -> Result<RawMap, MapError> {
     if path.is_dir() {
-        let opts = imdf::ImdfOptions { level: level.map(str::to_string), ..Default::default() };
+        let opts = imdf::ImdfOptions {
+            level: level.map(str::to_string),
+            ..Default::default()
+        };
         return imdf::load_imdf(path, &opts);
     }
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     match ext.as_str() {
         "ron" => load_ron(path),
         "geojson" | "json" => geojson::load_geojson(path),
         "osm" => osm::load_osm(path),
-        _ => Err(MapError::Format { path: path.display().to_string() }),
+        _ => Err(MapError::Format {
+            path: path.display().to_string(),
+        }),
     }
 }
 
 /// Reads a native `.ron` map.
 pub fn load_ron(path: &Path) -> Result<RawMap, MapError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io { path: path.display().to_string(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| MapError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
     parse_ron(&text, &path.display().to_string())
 }
 

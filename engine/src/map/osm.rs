@@ -4,7 +4,6 @@
 //! Closed ways and multipolygon relations tagged `indoor=room|area|corridor` become areas; a
 //! `door=*` (or `entrance=*`) node shared by two such areas becomes a door between them.
 //! Coordinates are projected to local metres about the mean of the areas' nodes.
-#![allow(clippy::result_large_err)] // MapError carries the file text for miette (error.rs)
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;

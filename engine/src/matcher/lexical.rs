@@ -13,7 +13,11 @@ pub struct Lexical {
 
 impl Lexical {
     pub fn new(p: &MatchParams) -> Self {
-        Lexical { typo1: p.typo_similarity, typo2: p.typo2_similarity, min_len: p.typo_min_len.max(1) }
+        Lexical {
+            typo1: p.typo_similarity,
+            typo2: p.typo2_similarity,
+            min_len: p.typo_min_len.max(1),
+        }
     }
 
     /// Similarity of two normalised words by spelling alone.

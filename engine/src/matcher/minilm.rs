@@ -40,14 +40,23 @@ struct State {
 /// Whether a term or query word is compared by embedding: a single plain word, not an id or
 /// number ("124", "c-n-1"), not a concept ("@restroom"), not a whole id like "wc-m".
 pub fn embeddable(term: &str) -> bool {
-    !term.is_empty() && !is_numeric(term) && !term.starts_with('@') && words(term).len() == 1 && words(term)[0] == term
+    !term.is_empty()
+        && !is_numeric(term)
+        && !term.starts_with('@')
+        && words(term).len() == 1
+        && words(term)[0] == term
 }
 
 impl MiniLmMatcher {
     /// Opens the model folder (`model_dir`, or [`ModelDir::locate`]'s default) and embeds the
     /// words of `index`, through the disk cache in `cache_dir` (default
     /// [`DiskCache::default_dir`]; no disk cache when that cannot be derived).
-    pub fn open(p: &MatchParams, index: &TermIndex, model_dir: Option<&Path>, cache_dir: Option<&Path>) -> Result<Self, EmbedError> {
+    pub fn open(
+        p: &MatchParams,
+        index: &TermIndex,
+        model_dir: Option<&Path>,
+        cache_dir: Option<&Path>,
+    ) -> Result<Self, EmbedError> {
         let dir = match model_dir {
             Some(d) => ModelDir::open(d)?,
             None => ModelDir::locate()?,
@@ -64,10 +73,23 @@ impl MiniLmMatcher {
     }
 
     /// As [`MiniLmMatcher::open`], with an embedder set up by the caller.
-    pub fn with_embedder(p: &MatchParams, index: &TermIndex, mut embedder: CachedEmbedder) -> Result<Self, EmbedError> {
-        let texts: Vec<&str> = index.terms.iter().map(String::as_str).filter(|t| embeddable(t)).collect();
+    pub fn with_embedder(
+        p: &MatchParams,
+        index: &TermIndex,
+        mut embedder: CachedEmbedder,
+    ) -> Result<Self, EmbedError> {
+        let texts: Vec<&str> = index
+            .terms
+            .iter()
+            .map(String::as_str)
+            .filter(|t| embeddable(t))
+            .collect();
         let before = embedder.embedded_count();
-        let terms = if texts.is_empty() { HashMap::new() } else { embedder.embed_set(&texts)? };
+        let terms = if texts.is_empty() {
+            HashMap::new()
+        } else {
+            embedder.embed_set(&texts)?
+        };
         let sent_after_map = embedder.embedded_count();
         Ok(MiniLmMatcher {
             lexical: Lexical::new(p),
@@ -75,7 +97,10 @@ impl MiniLmMatcher {
             terms,
             map_embedded: sent_after_map - before,
             sent_after_map,
-            state: Mutex::new(State { embedder, failure: None }),
+            state: Mutex::new(State {
+                embedder,
+                failure: None,
+            }),
         })
     }
 

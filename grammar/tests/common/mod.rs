@@ -4,7 +4,9 @@
 
 use std::sync::OnceLock;
 
-use beliefnav_grammar::{Command, Constraint, Description, Grammar, ParseError, Relation, Span, Vocabulary};
+use beliefnav_grammar::{
+    Command, Constraint, Description, Grammar, ParseError, Relation, Span, Vocabulary,
+};
 use serde::Deserialize;
 
 const RULES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../rules/default.ron");
@@ -16,7 +18,9 @@ struct R {
 
 pub fn vocabulary() -> Vocabulary {
     let text = std::fs::read_to_string(RULES).expect("rules/default.ron is readable");
-    ron::from_str::<R>(&text).expect("the vocabulary of rules/default.ron deserializes").vocabulary
+    ron::from_str::<R>(&text)
+        .expect("the vocabulary of rules/default.ron deserializes")
+        .vocabulary
 }
 
 pub fn grammar() -> &'static Grammar {
@@ -25,7 +29,9 @@ pub fn grammar() -> &'static Grammar {
 }
 
 pub fn parse(input: &str) -> Command {
-    grammar().parse(input).unwrap_or_else(|e| panic!("{input:?} does not parse: {e:?}"))
+    grammar()
+        .parse(input)
+        .unwrap_or_else(|e| panic!("{input:?} does not parse: {e:?}"))
 }
 
 pub fn fail(input: &str) -> ParseError {
@@ -42,7 +48,9 @@ pub fn span_of(e: &ParseError) -> (usize, usize) {
 
 /// The text a span covers, checked against the input (a bad span panics here, not later).
 pub fn at(input: &str, s: Span) -> &str {
-    input.get(s.start..s.end).unwrap_or_else(|| panic!("span {s:?} is not a slice of {input:?}"))
+    input
+        .get(s.start..s.end)
+        .unwrap_or_else(|| panic!("span {s:?} is not a slice of {input:?}"))
 }
 
 pub fn words(d: &Description) -> Vec<&str> {
