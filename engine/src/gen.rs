@@ -31,6 +31,7 @@
 //! The total number of areas is `areas` exactly, for any `areas >= 7 * floors`.
 
 use crate::map::raw::{Pt, RawArea, RawMap};
+use crate::rng::Rng;
 
 /// Depth of a room row, metres.
 const DEPTH: f64 = 6.0;
@@ -76,34 +77,6 @@ const SECOND: &[&str] = &[
     "ferret", "finch", "kestrel", "moose", "orca", "wombat", "koala", "lemur", "marmot", "egret",
     "stork", "viper", "cobra", "python", "coyote", "dingo", "hyena", "okapi", "quokka", "toucan",
 ];
-
-/// SplitMix64: tiny, fast, and the same on every platform.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (the modulo bias is far below anything a layout could show).
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n.max(1)
-    }
-
-    fn chance(&mut self, p: f64) -> bool {
-        ((self.next() >> 11) as f64 / (1u64 << 53) as f64) < p
-    }
-
-    /// A multiple of 0.5 in `[lo, hi]`.
-    fn half_steps(&mut self, lo: f64, hi: f64) -> f64 {
-        let steps = ((hi - lo) * 2.0).round() as u64;
-        lo + self.below(steps + 1) as f64 / 2.0
-    }
-}
 
 /// One floor before placement: the rooms of each row as (kind, width); each row's last room is
 /// the working area that fills it, its width set once the building's width is known.

@@ -28,6 +28,7 @@ pub mod map;
 pub mod matcher;
 pub mod plan;
 pub mod result;
+pub mod rng;
 pub mod rules;
 pub mod spatial;
 pub mod synth;

@@ -13,6 +13,7 @@ use beliefnav_grammar::{Description, Relation};
 use serde::Serialize;
 
 use crate::result::StepKind;
+use crate::rng::Rng;
 use crate::Engine;
 
 /// Counts for one update type.
@@ -47,28 +48,6 @@ impl SynthReport {
             t.area_correct += s.area_correct;
         }
         t
-    }
-}
-
-/// SplitMix64: a tiny deterministic generator, so a seed always gives the same set.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
-        &v[self.below(v.len())]
     }
 }
 
