@@ -76,6 +76,9 @@ enum Cmd {
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME" (default: all levels)
         #[arg(long)]
         level: Option<String>,
+        /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
+        #[arg(long)]
+        lang: Option<String>,
         /// Area id to plan from (default: the map's start area)
         #[arg(long)]
         from: Option<String>,
@@ -124,6 +127,9 @@ enum Cmd {
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME"
         #[arg(long)]
         level: Option<String>,
+        /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
+        #[arg(long)]
+        lang: Option<String>,
         /// JSONL: {"qid": ..., "text": ..., "target": optional id, "from": optional id}
         #[arg(required = true)]
         queries: Option<PathBuf>,
@@ -176,10 +182,15 @@ fn engine(
     rules: &std::path::Path,
     map: &std::path::Path,
     level: Option<&str>,
+    lang: Option<&str>,
     m: MatcherArgs,
 ) -> Result<Engine> {
     let rules = Rules::load(rules)?;
-    let map = Map::load_level(map, level, &rules.file.map)?;
+    let opts = beliefnav_engine::map::LoadOptions {
+        level,
+        language: lang,
+    };
+    let map = Map::load_with(map, &opts, &rules.file.map)?;
     let choice = match m.embedder {
         Some(EmbedderArg::Lexical) => MatcherChoice::Lexical,
         Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm {
@@ -215,13 +226,14 @@ fn main() -> Result<()> {
             phrase,
             map,
             level,
+            lang,
             from,
             top,
             format,
             planner,
             matcher,
         } => {
-            let mut engine = engine(&rules, &map, level.as_deref(), matcher)?;
+            let mut engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
@@ -326,6 +338,7 @@ fn main() -> Result<()> {
             rules,
             map,
             level,
+            lang,
             queries,
             format,
             matcher,
@@ -338,7 +351,7 @@ fn main() -> Result<()> {
                     "bench needs --rules, --map and a query file"
                 ));
             };
-            let engine = engine(&rules, &map, level.as_deref(), matcher)?;
+            let engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
             bench::run(&engine, &queries, format, timing)?;
             matcher_failure(&engine)?;
         }

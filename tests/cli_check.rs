@@ -61,3 +61,28 @@ fn generated_campus_loads_and_grounds() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_ne!(v["status"], "no_match", "{out}");
 }
+
+#[test]
+fn imdf_labels_follow_the_chosen_language() {
+    let base = [
+        "eval",
+        "rules/default.ron",
+        "Leto",
+        "--map",
+        "../shared/maps/polymap-imdf",
+        "--level",
+        "Academic building №3:1",
+        "--format",
+        "json",
+    ];
+    let label = |extra: &[&str]| {
+        let (code, out, err) = run(beliefnav().args(base).args(extra));
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["goal"]["label"].as_str().unwrap().to_string()
+    };
+    let en = label(&[]);
+    let ru = label(&["--lang", "ru"]);
+    assert!(en.contains("Leto"), "{en}");
+    assert!(ru.contains("Лето"), "{ru}");
+}

@@ -102,8 +102,19 @@ impl Map {
         level: Option<&str>,
         params: &MapParams,
     ) -> Result<Map, MapError> {
-        let raw = load_raw_level(path, level)?;
-        Map::from_raw(raw, params)
+        Map::load_with(
+            path,
+            &LoadOptions {
+                level,
+                language: None,
+            },
+            params,
+        )
+    }
+
+    /// Like [`Map::load`] with format options (IMDF level and label language).
+    pub fn load_with(path: &Path, opts: &LoadOptions, params: &MapParams) -> Result<Map, MapError> {
+        Map::from_raw(load_raw_with(path, opts)?, params)
     }
 
     /// Validates a raw map and derives its geometry.
@@ -466,14 +477,37 @@ pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
     load_raw_level(path, None)
 }
 
+/// Options that only some formats read.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LoadOptions<'a> {
+    /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME".
+    pub level: Option<&'a str>,
+    /// Preferred language of IMDF labels (default "en").
+    pub language: Option<&'a str>,
+}
+
 /// Reads any supported map; `level` only applies to IMDF folders.
 pub fn load_raw_level(path: &Path, level: Option<&str>) -> Result<RawMap, MapError> {
+    load_raw_with(
+        path,
+        &LoadOptions {
+            level,
+            language: None,
+        },
+    )
+}
+
+/// Reads any supported map with format options.
+pub fn load_raw_with(path: &Path, opts: &LoadOptions) -> Result<RawMap, MapError> {
     if path.is_dir() {
-        let opts = imdf::ImdfOptions {
-            level: level.map(str::to_string),
+        let mut imdf_opts = imdf::ImdfOptions {
+            level: opts.level.map(str::to_string),
             ..Default::default()
         };
-        return imdf::load_imdf(path, &opts);
+        if let Some(lang) = opts.language {
+            imdf_opts.language = lang.to_string();
+        }
+        return imdf::load_imdf(path, &imdf_opts);
     }
     let ext = path
         .extension()
