@@ -1,0 +1,116 @@
+//! Whatever people type, grounding never panics and never returns NaN or an outside goal.
+
+use beliefnav_engine::{map::geometry::P2, map::Map, rules::Rules, Engine};
+use proptest::prelude::*;
+use std::sync::OnceLock;
+
+fn office() -> &'static Engine {
+    static E: OnceLock<Engine> = OnceLock::new();
+    E.get_or_init(|| {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+        let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+        let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
+        Engine::new(map, rules)
+    })
+}
+
+/// Words that exercise every class: relations, directions, counts, map names, ids, junk.
+const WORDS: &[&str] = &[
+    "the",
+    "a",
+    "go",
+    "to",
+    "please",
+    "near",
+    "next",
+    "between",
+    "and",
+    "across",
+    "from",
+    "north",
+    "south-west",
+    "of",
+    "side",
+    "end",
+    "in",
+    "at",
+    "that",
+    "is",
+    "two",
+    "doors",
+    "big",
+    "little",
+    "meeting",
+    "room",
+    "124",
+    "c-n-1",
+    "yosemite",
+    "golden",
+    "gate",
+    "printer",
+    "exit",
+    "kitchen",
+    ",",
+    "men's",
+    "’",
+    "100.1",
+    "xyzzy",
+    "nearest",
+    "opposite",
+    "above",
+    "the one",
+    "corner",
+    "west",
+    "east",
+    "area",
+    "305",
+    "-",
+    "??",
+    "№3",
+];
+
+fn check(phrase: &str) {
+    let e = office();
+    if let Ok(g) = e.ground(phrase) {
+        let mut sum = 0.0;
+        for t in &g.top {
+            assert!(
+                t.p.is_finite() && (0.0..=1.0 + 1e-9).contains(&t.p),
+                "{phrase:?}: p = {}",
+                t.p
+            );
+            sum += t.p;
+        }
+        // Each p is rounded to 6 decimals: five of them can overshoot 1 by 2.5e-6.
+        assert!(sum <= 1.0 + 1e-5, "{phrase:?}: top sums to {sum}");
+        assert!(g.margin.is_finite());
+        if let Some(goal) = &g.goal {
+            let i = e.map.index_of(&goal.id).unwrap();
+            assert!(
+                e.map.contains(i, &P2::new(goal.point[0], goal.point[1])),
+                "{phrase:?}: goal point outside {}",
+                goal.id
+            );
+        }
+        for s in &g.trace {
+            for t in &s.top {
+                assert!(t.p.is_finite(), "{phrase:?}: NaN in the trace");
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn word_salad_grounds_or_errs_cleanly(idx in proptest::collection::vec(0..WORDS.len(), 0..18)) {
+        let phrase = idx.iter().map(|&i| WORDS[i]).collect::<Vec<_>>().join(" ");
+        check(&phrase);
+    }
+
+    #[test]
+    fn arbitrary_text_grounds_or_errs_cleanly(s in "\\PC{0,80}") {
+        check(&s);
+    }
+}
