@@ -188,7 +188,25 @@ impl Engine {
         let mut unmatched = ev.unmatched.clone();
         unmatched.dedup();
         let r = &self.rules.file.result;
+        // The kind of place asked for is unknown on this map ("the stairs in the west wing" on a
+        // floor without stairs): grounding the constraints alone would be a confident wrong answer.
+        let (head_terms, _) = self.terms(&cmd.destination.head);
+        let head_unknown =
+            !head_terms.is_empty() && head_terms.iter().all(|t| self.similar(&t.text).is_empty());
         let (status, top, question) = match &belief {
+            Some(b) if head_unknown => {
+                let words: Vec<String> = head_terms
+                    .iter()
+                    .map(|t| format!("`{}`", t.span.text(&cmd.input)))
+                    .collect();
+                let near: Vec<String> = self.ranked(b, 3).into_iter().map(|t| t.label).collect();
+                let q = format!(
+                    "no area matches {}; the rest of the phrase points near {}",
+                    words.join(", "),
+                    near.join(", ")
+                );
+                (Status::NoMatch, self.ranked(b, k.max(1)), Some(q))
+            }
             None => {
                 let q = if unmatched.is_empty() {
                     "nothing in the phrase names a place on this map".to_string()
@@ -224,7 +242,7 @@ impl Engine {
                 }
             }
         };
-        let goal = top.first().map(|t| {
+        let goal = top.first().filter(|_| status != Status::NoMatch).map(|t| {
             let a = &self.map.areas[self.map.index_of(&t.id).expect("ranked ids exist")];
             Goal {
                 id: t.id.clone(),

@@ -67,3 +67,40 @@ fn ambiguous_question_names_places_readably() {
     assert!(q.starts_with("did you mean ") && q.contains(" or "), "{q}");
     assert!(q.contains("phone room"), "{q}");
 }
+
+#[test]
+fn an_unknown_kind_of_place_is_no_match_not_a_guess() {
+    let e = office();
+    // office.ron has no stairs: the constraints alone must not send the robot anywhere.
+    let g = e.ground("the stairs in the west wing").unwrap();
+    assert_eq!(g.status, Status::NoMatch);
+    assert!(g.goal.is_none());
+    assert!(
+        g.question.as_deref().unwrap().contains("`stairs`"),
+        "{:?}",
+        g.question
+    );
+    // A generic head is not an unknown kind.
+    let g = e.ground("the place next to the kitchen").unwrap();
+    assert_ne!(g.status, Status::NoMatch);
+}
+
+#[test]
+fn a_bare_direction_after_in_is_a_region_not_a_place() {
+    let e = office();
+    // "in the south" ranks storage rooms southwards; "in the game room" is containment.
+    assert_eq!(top1(&e, "the storage room in the south"), "402");
+    let g = e.ground("the phone room in the game room").unwrap();
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.kind == beliefnav_engine::result::StepKind::Containment),
+        "{:?}",
+        g.chain
+    );
+    assert!(
+        ["252", "255"].contains(&g.top[0].id.as_str()),
+        "{:?}",
+        g.top
+    );
+}

@@ -334,16 +334,35 @@ impl Map {
     }
 
     /// Areas (other than `i`) whose centroid lies inside area `i`: its rooms, if it is a wing.
+    /// When none does, areas in the notches of its outline count (the convex hull): rooms cut
+    /// out of a lounge or a wing drawn around its rooms are still "in" it.
     pub fn inside(&self, i: usize) -> Vec<usize> {
         let a = &self.areas[i];
-        self.within_box(a.lo, a.hi, 0.0)
+        let smaller: Vec<usize> = self
+            .within_box(a.lo, a.hi, 0.0)
             .into_iter()
-            .filter(|&j| {
-                j != i
-                    && self.same_level(i, j)
-                    && self.areas[j].size < a.size
-                    && self.contains(i, &self.areas[j].centroid)
-            })
+            .filter(|&j| j != i && self.same_level(i, j) && self.areas[j].size < a.size)
+            .collect();
+        let within: Vec<usize> = smaller
+            .iter()
+            .copied()
+            .filter(|&j| self.contains(i, &self.areas[j].centroid))
+            .collect();
+        if !within.is_empty() {
+            return within;
+        }
+        let points: Vec<P2> = a
+            .shapes
+            .iter()
+            .flat_map(|s| s.outer.iter().copied())
+            .collect();
+        let hull = parry2d_f64::transformation::convex_hull(&points);
+        if hull.len() < 3 {
+            return Vec::new();
+        }
+        smaller
+            .into_iter()
+            .filter(|&j| parry2d_f64::utils::point_in_poly2d(&self.areas[j].centroid, &hull))
             .collect()
     }
 
