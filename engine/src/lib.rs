@@ -190,7 +190,10 @@ impl Engine {
         let r = &self.rules.file.result;
         // The kind of place asked for is unknown on this map ("the stairs in the west wing" on a
         // floor without stairs): grounding the constraints alone would be a confident wrong answer.
-        let (head_terms, _) = self.terms(&cmd.destination.head);
+        // Appositions describe the same place ("west wing, the classroom ..."): one known head
+        // among them is enough.
+        let heads = std::iter::once(&cmd.destination).chain(&cmd.destination.appositions);
+        let head_terms: Vec<eval::Term> = heads.flat_map(|d| self.terms(&d.head).0).collect();
         let head_unknown =
             !head_terms.is_empty() && head_terms.iter().all(|t| self.similar(&t.text).is_empty());
         let (status, top, question) = match &belief {

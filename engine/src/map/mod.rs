@@ -334,8 +334,8 @@ impl Map {
     }
 
     /// Areas (other than `i`) whose centroid lies inside area `i`: its rooms, if it is a wing.
-    /// When none does, areas in the notches of its outline count (the convex hull): rooms cut
-    /// out of a lounge or a wing drawn around its rooms are still "in" it.
+    /// When none does and the outline is nearly convex, areas in its notches count (the convex
+    /// hull): rooms cut out of a lounge are still "in" it.
     pub fn inside(&self, i: usize) -> Vec<usize> {
         let a = &self.areas[i];
         let smaller: Vec<usize> = self
@@ -357,7 +357,9 @@ impl Map {
             .flat_map(|s| s.outer.iter().copied())
             .collect();
         let hull = parry2d_f64::transformation::convex_hull(&points);
-        if hull.len() < 3 {
+        // Only for nearly convex outlines: the hull of an L-shaped corridor would swallow the
+        // rooms along it.
+        if hull.len() < 3 || a.size < 0.75 * geometry::signed_area(&hull).abs() {
             return Vec::new();
         }
         smaller
