@@ -67,7 +67,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
             )
         })?;
         let t0 = std::time::Instant::now();
-        let grounded = engine.ground(&q.text);
+        let grounded = engine.ground_from(&q.text, q.from.as_deref());
         cold.push(t0.elapsed().as_secs_f64());
         texts.push(q.text.clone());
         let (status, top, steps) = match grounded {

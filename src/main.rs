@@ -237,7 +237,10 @@ fn main() -> Result<()> {
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
-            let mut g = engine.ground(&phrase)?;
+            if let Some(f) = &from {
+                engine.map.require(f, "--from")?;
+            }
+            let mut g = engine.ground_from(&phrase, from.as_deref())?;
             matcher_failure(&engine)?;
             let planner = match planner {
                 PlannerArg::Shortest => Planner::Shortest,

@@ -29,6 +29,8 @@ pub(crate) struct Eval<'a> {
     pub chain: Vec<ChainStep>,
     pub trace: Vec<TraceStep>,
     pub unmatched: Vec<String>,
+    /// Where the robot is: the origin of "the nearest ...".
+    from: Option<usize>,
 }
 
 struct StepInfo {
@@ -38,10 +40,11 @@ struct StepInfo {
 }
 
 impl<'a> Eval<'a> {
-    pub fn new(e: &'a Engine, input: &'a str) -> Self {
+    pub fn new(e: &'a Engine, input: &'a str, from: Option<usize>) -> Self {
         Eval {
             e,
             input,
+            from,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -424,6 +427,32 @@ impl<'a> Eval<'a> {
             );
             rules.push(format!("sizes[{:?}]", s.token.text));
             ranked = true;
+        }
+        if let Some(near) = &np.nearest {
+            match self.from {
+                Some(start) => {
+                    // Walking distance through doors; areas no door path reaches rank last.
+                    let d = e.graph.distances(&e.map, start);
+                    rank_by(
+                        &mut w,
+                        |j| if d[j].is_finite() { -d[j] } else { -1e9 },
+                        u.beta,
+                        u.candidate_fraction,
+                        Some(&e.map),
+                    );
+                    rules.push(format!(
+                        "nearest[{:?}] from {}",
+                        near.text, e.map.areas[start].id
+                    ));
+                    ranked = true;
+                }
+                None => {
+                    info.note = Some(format!(
+                        "`{}`: nearest to where? give --from (this map has no start area)",
+                        near.text
+                    ))
+                }
+            }
         }
         let span = np
             .span

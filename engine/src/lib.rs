@@ -103,7 +103,7 @@ pub struct Engine {
     pub index: TermIndex,
     pub concepts: Concepts,
     pub matcher: Box<dyn Matcher>,
-    graph: DoorGraph,
+    pub(crate) graph: DoorGraph,
 }
 
 impl Engine {
@@ -169,16 +169,24 @@ impl Engine {
     /// Like [`Engine::ground`], ranking the top `k` areas instead of `result.top_k`.
     pub fn ground_top(&self, phrase: &str, k: usize) -> Result<Grounding, ParseError> {
         let cmd = self.rules.grammar.parse(phrase)?;
-        Ok(self.ground_command_top(&cmd, k))
+        Ok(self.ground_command_top(&cmd, k, None))
+    }
+
+    /// Grounds a phrase for a robot standing in area `from` (an id; the map's start when
+    /// `None`): "the nearest restroom" is then nearest by walking distance from there.
+    pub fn ground_from(&self, phrase: &str, from: Option<&str>) -> Result<Grounding, ParseError> {
+        let cmd = self.rules.grammar.parse(phrase)?;
+        let from = from.and_then(|id| self.map.index_of(id));
+        Ok(self.ground_command_top(&cmd, self.rules.file.result.top_k, from))
     }
 
     /// Grounds an already parsed command.
     pub fn ground_command(&self, cmd: &Command) -> Grounding {
-        self.ground_command_top(cmd, self.rules.file.result.top_k)
+        self.ground_command_top(cmd, self.rules.file.result.top_k, None)
     }
 
-    fn ground_command_top(&self, cmd: &Command, k: usize) -> Grounding {
-        let mut ev = eval::Eval::new(self, &cmd.input);
+    fn ground_command_top(&self, cmd: &Command, k: usize, from: Option<usize>) -> Grounding {
+        let mut ev = eval::Eval::new(self, &cmd.input, from.or(self.map.start));
         let belief = ev.run(cmd).filter(|b| b.informative);
         let steps = ev
             .chain

@@ -43,6 +43,17 @@ impl DoorGraph {
         DoorGraph { graph }
     }
 
+    /// Walking distance from `from` to every area (infinite where no door path leads).
+    pub fn distances(&self, map: &Map, from: usize) -> Vec<f64> {
+        let mut d = vec![f64::INFINITY; map.len()];
+        for (n, x) in
+            petgraph::algo::dijkstra(&self.graph, NodeIndex::new(from), None, |e| e.weight().0)
+        {
+            d[n.index()] = x;
+        }
+        d
+    }
+
     /// Plans from area `from` to area `to`; `None` when no door path joins them.
     pub fn plan(&self, map: &Map, from: usize, to: usize, planner: Planner) -> Option<Plan> {
         let path: Vec<usize> = match planner {

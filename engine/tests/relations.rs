@@ -104,3 +104,27 @@ fn a_bare_direction_after_in_is_a_region_not_a_place() {
         g.top
     );
 }
+
+#[test]
+fn nearest_first_in_a_noun_phrase_means_nearest_to_the_robot() {
+    let e = office();
+    let from = |phrase: &str, at: &str| e.ground_from(phrase, Some(at)).unwrap().goal.unwrap().id;
+    // p-3 is by the south corridor near the lobby, p-2 up by 303 in the north-east.
+    assert_eq!(from("the nearest printer", "lobby"), "p-3");
+    assert_eq!(from("the nearest printer", "130"), "p-2");
+    let g = e.ground_from("the closest printer", Some("130")).unwrap();
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("nearest[\"closest\"] from 130")),
+        "{:?}",
+        g.chain
+    );
+    // Followed by a landmark, "nearest" still introduces it.
+    let g = e.ground("the printer nearest the game room").unwrap();
+    assert!(g
+        .chain
+        .iter()
+        .any(|c| c.kind == beliefnav_engine::result::StepKind::Proximity));
+    assert_eq!(g.goal.unwrap().id, "p-3");
+}

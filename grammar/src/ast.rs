@@ -79,12 +79,17 @@ pub struct NounPhrase {
     pub sizes: Vec<SizeWord>,
     /// Articles, fillers and dummy words: identity updates, shown in the trace.
     pub dummies: Vec<Token>,
+    /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
+    pub nearest: Option<Token>,
 }
 
 impl NounPhrase {
     /// True when nothing in it can restrict the belief.
     pub fn is_empty(&self) -> bool {
-        self.words.is_empty() && self.directions.is_empty() && self.sizes.is_empty()
+        self.words.is_empty()
+            && self.directions.is_empty()
+            && self.sizes.is_empty()
+            && self.nearest.is_none()
     }
 }
 

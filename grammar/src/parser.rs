@@ -285,6 +285,7 @@ impl<'a> Builder<'a> {
                         .unwrap_or(SizeOrder::Larger);
                     np.sizes.push(SizeWord { token, order });
                 }
+                "near_adj" => np.nearest = Some(self.token(&c)),
                 _ => np.dummies.push(self.token(&c)),
             }
         }

@@ -51,6 +51,9 @@ pub struct Vocabulary {
     /// Counted steps before a direction ("two doors east of X") and the rank they name.
     #[serde(default)]
     pub counts: BTreeMap<String, usize>,
+    /// Words that, first in a noun phrase, mean nearest to the robot ("the nearest restroom").
+    #[serde(default)]
+    pub nearest: Vec<String>,
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
@@ -186,6 +189,11 @@ impl Vocabulary {
                 rule: "K_COUNT",
                 field: "counts",
                 phrases: k(&self.counts),
+            },
+            Class {
+                rule: "K_NEAR",
+                field: "nearest",
+                phrases: v(&self.nearest),
             },
         ]
     }
