@@ -37,7 +37,7 @@ impl DoorGraph {
         }
         for (k, d) in map.doors.iter().enumerate() {
             let (a, b) = (&map.areas[d.a], &map.areas[d.b]);
-            let w = (a.goal - d.point).norm() + (d.point - b.goal).norm();
+            let w = (a.goal - d.point).norm() + (d.point - b.goal).norm() + d.cost;
             graph.add_edge(NodeIndex::new(d.a), NodeIndex::new(d.b), (w, k));
         }
         DoorGraph { graph }

@@ -72,6 +72,22 @@ pub struct ResultParams {
 pub struct MapParams {
     pub adjacency_min_shared: f64,
     pub adjacency_tolerance: f64,
+    /// Kinds of area that join levels where their footprints overlap (stairs, elevators).
+    #[serde(default = "default_vertical")]
+    pub vertical_categories: Vec<String>,
+    /// Extra walking metres the planner charges for changing level.
+    #[serde(default = "default_level_change")]
+    pub level_change_cost: f64,
+}
+
+fn default_vertical() -> Vec<String> {
+    ["stairs", "elevator", "escalator"]
+        .map(String::from)
+        .to_vec()
+}
+
+fn default_level_change() -> f64 {
+    10.0
 }
 
 impl Default for MapParams {
@@ -79,6 +95,8 @@ impl Default for MapParams {
         MapParams {
             adjacency_min_shared: 0.5,
             adjacency_tolerance: 0.05,
+            vertical_categories: default_vertical(),
+            level_change_cost: default_level_change(),
         }
     }
 }

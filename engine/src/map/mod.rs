@@ -70,6 +70,8 @@ pub struct Door {
     pub b: usize,
     /// Where to pass: the middle of the shared wall, or between the closest points.
     pub point: P2,
+    /// Extra metres for using it (changing level); 0 for a plain door.
+    pub cost: f64,
 }
 
 /// A validated map.
@@ -189,6 +191,7 @@ impl Map {
                             a,
                             b: *b,
                             point: *p,
+                            cost: 0.0,
                         })
                 })
                 .collect()
@@ -218,11 +221,54 @@ impl Map {
                         let pb = map.closest_point(b, &map.areas[a].centroid);
                         P2::from((pa.coords + pb.coords) / 2.0)
                     });
-                doors.push(Door { a, b, point });
+                doors.push(Door {
+                    a,
+                    b,
+                    point,
+                    cost: 0.0,
+                });
             }
             doors
         };
+        map.link_levels(params);
         Ok(map)
+    }
+
+    /// Joins stairs and elevators of different levels whose footprints overlap, so plans can
+    /// change floor; each such link costs `level_change_cost` extra metres.
+    fn link_levels(&mut self, params: &MapParams) {
+        let vertical = |a: &Area| {
+            params.vertical_categories.iter().any(|c| {
+                c.eq_ignore_ascii_case(&a.category)
+                    || a.subcategory
+                        .as_deref()
+                        .is_some_and(|s| c.eq_ignore_ascii_case(s))
+            })
+        };
+        let mut links = Vec::new();
+        for (i, a) in self.areas.iter().enumerate().filter(|(_, a)| vertical(a)) {
+            for j in self.within_box(a.lo, a.hi, 0.0) {
+                let b = &self.areas[j];
+                if j <= i || a.level == b.level || !vertical(b) {
+                    continue;
+                }
+                if self.contains(i, &b.centroid) || self.contains(j, &a.centroid) {
+                    let already = self
+                        .doors
+                        .iter()
+                        .any(|d| (d.a, d.b) == (i, j) || (d.a, d.b) == (j, i));
+                    if !already {
+                        links.push(Door {
+                            a: i,
+                            b: j,
+                            point: a.goal,
+                            cost: params.level_change_cost,
+                        });
+                    }
+                }
+            }
+        }
+        self.doors.extend(links);
     }
 
     fn compute_touching(&self, params: &MapParams) -> Vec<Vec<(usize, f64, P2)>> {
