@@ -128,3 +128,22 @@ fn nearest_first_in_a_noun_phrase_means_nearest_to_the_robot() {
         .any(|c| c.kind == beliefnav_engine::result::StepKind::Proximity));
     assert_eq!(g.goal.unwrap().id, "p-3");
 }
+
+#[test]
+fn nearest_before_an_id_or_article_names_a_landmark() {
+    let e = office();
+    for phrase in [
+        "nearest 124",
+        "nearest the kitchen",
+        "closest to the kitchen",
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert!(
+            g.chain
+                .iter()
+                .any(|c| c.kind == beliefnav_engine::result::StepKind::Proximity),
+            "{phrase}: {:?}",
+            g.chain
+        );
+    }
+}
