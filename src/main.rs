@@ -89,6 +89,9 @@ enum Cmd {
         format: Format,
         #[arg(long, value_enum, default_value = "shortest")]
         planner: PlannerArg,
+        /// Also write an SVG heatmap of the final belief with the goal and the plan
+        #[arg(long)]
+        svg: Option<PathBuf>,
         #[command(flatten)]
         matcher: MatcherArgs,
     },
@@ -231,6 +234,7 @@ fn main() -> Result<()> {
             top,
             format,
             planner,
+            svg,
             matcher,
         } => {
             let mut engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
@@ -247,6 +251,16 @@ fn main() -> Result<()> {
                 PlannerArg::Dfs => Planner::Dfs,
             };
             g.plan = engine.plan(&g, from.as_deref(), planner)?;
+            if let Some(path) = &svg {
+                let picture = beliefnav_engine::render::svg(&engine.map, Some(&g), 1200.0);
+                std::fs::write(path, picture).map_err(|e| {
+                    miette::miette!(
+                        help = "check the folder exists and is writable",
+                        "cannot write `{}`: {e}",
+                        path.display()
+                    )
+                })?;
+            }
             match format {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
                 Format::Text => emit_raw(&render::grounding(&g)),

@@ -86,3 +86,26 @@ fn imdf_labels_follow_the_chosen_language() {
     assert!(en.contains("Leto"), "{en}");
     assert!(ru.contains("Лето"), "{ru}");
 }
+
+#[test]
+fn eval_writes_an_svg_heatmap() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("goal.svg");
+    let (code, _, err) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--map",
+            "maps/office.ron",
+            "--svg",
+        ])
+        .arg(&path));
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        svg.contains("<title>the kitchen</title>") && svg.contains("<circle"),
+        "{}",
+        &svg[..200.min(svg.len())]
+    );
+}

@@ -27,6 +27,7 @@ pub mod index;
 pub mod map;
 pub mod matcher;
 pub mod plan;
+pub mod render;
 pub mod result;
 pub mod rng;
 pub mod rules;
@@ -280,6 +281,15 @@ impl Engine {
             chain: ev.chain,
             trace: ev.trace,
             plan: None,
+            belief: belief
+                .map(|b| {
+                    b.w.iter()
+                        .copied()
+                        .enumerate()
+                        .filter(|x| x.1 > 0.0)
+                        .collect()
+                })
+                .unwrap_or_default(),
         }
     }
 

@@ -118,4 +118,7 @@ pub struct Grounding {
     pub trace: Vec<TraceStep>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plan: Option<Plan>,
+    /// The final belief, `(area index, p)` for every area with mass: for heatmaps.
+    #[serde(skip)]
+    pub belief: Vec<(usize, f64)>,
 }
