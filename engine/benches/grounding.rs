@@ -18,22 +18,9 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, SamplingM
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
-/// One phrase per update type on the office map, and a five-step chain.
-const OFFICE: &[(&str, &str)] = &[
-    ("precise", "the golden gate meeting room"),
-    ("proximity", "the meeting room near the north exit"),
-    (
-        "directional",
-        "the meeting room to the north of the entertainment area",
-    ),
-    ("between", "the area between yosemite and hardware"),
-    ("across", "the meeting room across from the game room"),
-    (
-        "5-step",
-        "the phone room near the kitchen and south of zion",
-    ),
-    ("typo", "the meeting room near the nort exit"),
-];
+#[path = "shared/phrases.rs"]
+mod phrases;
+use phrases::OFFICE;
 
 fn rules_text() -> String {
     std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).expect("rules/default.ron")

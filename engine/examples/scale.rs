@@ -5,6 +5,9 @@
 //! Queries cycle through a fixed phrase set; each is timed alone after one warm-up pass.
 //! Peak RSS is read from /proc/self/status (VmHWM) at the end; `/usr/bin/time -v` agrees.
 
+#[path = "../benches/shared/phrases.rs"]
+mod phrases;
+
 use std::time::{Duration, Instant};
 
 use beliefnav_engine::{gen, map::Map, rules::Rules, Engine};
@@ -50,24 +53,10 @@ pub fn campus_phrases(map: &Map) -> Vec<(&'static str, String)> {
 }
 
 pub fn office_phrases() -> Vec<(&'static str, String)> {
-    [
-        ("precise", "the golden gate meeting room"),
-        ("proximity", "the meeting room near the north exit"),
-        (
-            "directional",
-            "the meeting room to the north of the entertainment area",
-        ),
-        ("between", "the area between yosemite and hardware"),
-        ("across", "the meeting room across from the game room"),
-        (
-            "5-step",
-            "the phone room near the kitchen and south of zion",
-        ),
-        ("typo", "the meeting room near the nort exit"),
-    ]
-    .into_iter()
-    .map(|(k, p)| (k, p.to_string()))
-    .collect()
+    phrases::OFFICE
+        .iter()
+        .map(|&(k, p)| (k, p.to_string()))
+        .collect()
 }
 
 fn main() {
