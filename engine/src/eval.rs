@@ -31,6 +31,8 @@ pub(crate) struct Eval<'a> {
     pub unmatched: Vec<String>,
     /// Where the robot is: the origin of "the nearest ...".
     from: Option<usize>,
+    /// The head's ordinal and which areas are like the head, while its constraints evaluate.
+    ordinal: Option<(usize, Vec<bool>)>,
 }
 
 struct StepInfo {
@@ -45,6 +47,7 @@ impl<'a> Eval<'a> {
             e,
             input,
             from,
+            ordinal: None,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -142,9 +145,33 @@ impl<'a> Eval<'a> {
                 _ => pending.push((c, false)),
             }
         }
+        // "the second office east of X": the ordinal counts, along the direction, only areas
+        // that match the head.
+        let ordinal = match &d.head.ordinal {
+            Some((_, n)) => {
+                let kind = NounPhrase {
+                    ordinal: None,
+                    ..d.head.clone()
+                };
+                self.precise(&kind, &[], None, false).map(|like| {
+                    let top = like.b.max();
+                    (
+                        *n,
+                        like.b
+                            .w
+                            .iter()
+                            .map(|&x| x >= 0.5 * top)
+                            .collect::<Vec<bool>>(),
+                    )
+                })
+            }
+            None => None,
+        };
         while let Some((c, moved)) = pending.pop() {
             self.dummies(&c.dummies, "dummies");
+            self.ordinal = ordinal.clone().filter(|_| !moved);
             let (node, up) = self.relation(c);
+            self.ordinal = None;
             if moved {
                 if let Some(t) = self.trace.last_mut() {
                     t.note.get_or_insert_with(|| {
@@ -242,7 +269,16 @@ impl<'a> Eval<'a> {
                 ..
             } => {
                 kind = StepKind::Directional;
-                sp.counted(l[0], *angle, *n)
+                sp.counted(l[0], *angle, *n, None)
+            }
+            Relation::Directional {
+                angle,
+                count: None,
+                mode: DirMode::Outside | DirMode::Auto,
+                ..
+            } if self.ordinal.is_some() && !sp.is_container(l[0]) => {
+                let (n, like) = self.ordinal.take().expect("checked");
+                sp.counted(l[0], *angle, n, Some(&like))
             }
             Relation::Directional { angle, mode, .. } => {
                 let inside = match mode {

@@ -118,7 +118,14 @@ impl Spatial<'_> {
     /// within X's half-width of the line, `uncounted_categories` such as corridors and exits
     /// excepted), ranked by distance; the `n`-th
     /// gets the mass, its neighbours in the ranking a little.
-    pub fn counted(&self, landmark: &Belief, angle: f64, n: usize) -> Option<Belief> {
+    /// With `like`, only areas it marks are counted ("the second *office* east of X").
+    pub fn counted(
+        &self,
+        landmark: &Belief,
+        angle: f64,
+        n: usize,
+        like: Option<&[bool]>,
+    ) -> Option<Belief> {
         let e = self.map.direction(angle);
         let u = Vector2::new(-e.y, e.x);
         let mut out = vec![0.0; self.map.len()];
@@ -135,7 +142,11 @@ impl Spatial<'_> {
                 .map
                 .around(i, reach)
                 .into_iter()
-                .filter(|&j| j != i && !self.in_list(j, &self.p.uncounted_categories))
+                .filter(|&j| {
+                    j != i
+                        && !self.in_list(j, &self.p.uncounted_categories)
+                        && like.is_none_or(|l| l[j])
+                })
                 .filter_map(|j| {
                     let d = self.map.areas[j].centroid - a.centroid;
                     let (ahead, side) = (d.dot(&e), d.dot(&u).abs());
@@ -143,6 +154,10 @@ impl Spatial<'_> {
                 })
                 .collect();
             line.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            if line.len() < n {
+                // No n-th area in line from this landmark: it says nothing here.
+                continue;
+            }
             for (rank, (_, j)) in line.iter().enumerate() {
                 let off = rank as f64 + 1.0 - n as f64;
                 out[*j] += li * (-(off * off) / 0.5).exp();

@@ -147,3 +147,23 @@ fn nearest_before_an_id_or_article_names_a_landmark() {
         );
     }
 }
+
+#[test]
+fn ordinals_count_only_areas_like_the_head() {
+    let e = office();
+    // South row east of the lobby: 404 (meeting room), 406 (office), 312 (working area), 408 (office).
+    assert_eq!(top1(&e, "the first office east of the lobby"), "406");
+    assert_eq!(top1(&e, "the second office east of the lobby"), "408");
+    // North row east of the kitchen, corridors skipped: 124 (room), 305 (area), 128 (room).
+    assert_eq!(top1(&e, "the second room east of the kitchen"), "128");
+    // There is no third meeting room in line west of 124: the count says nothing.
+    let g = e.ground("the third meeting room west of 124").unwrap();
+    assert!(
+        g.trace.iter().any(|t| t
+            .note
+            .as_deref()
+            .is_some_and(|n| n.contains("no area stands"))),
+        "{:?}",
+        g.trace
+    );
+}

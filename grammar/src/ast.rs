@@ -81,6 +81,8 @@ pub struct NounPhrase {
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
     pub nearest: Option<Token>,
+    /// "the second office east of the lobby": the rank, counted among areas like the head.
+    pub ordinal: Option<(Token, usize)>,
 }
 
 impl NounPhrase {

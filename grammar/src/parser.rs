@@ -286,6 +286,11 @@ impl<'a> Builder<'a> {
                     np.sizes.push(SizeWord { token, order });
                 }
                 "near_adj" => np.nearest = Some(self.token(&c)),
+                "K_ORDINAL" => {
+                    let token = self.token(&c);
+                    let rank = self.vocab.ordinals.get(&token.text).copied().unwrap_or(1);
+                    np.ordinal = Some((token, rank));
+                }
                 _ => np.dummies.push(self.token(&c)),
             }
         }

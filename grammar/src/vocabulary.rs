@@ -54,6 +54,9 @@ pub struct Vocabulary {
     /// Words that, first in a noun phrase, mean nearest to the robot ("the nearest restroom").
     #[serde(default)]
     pub nearest: Vec<String>,
+    /// Ordinals in a noun phrase ("the second office east of X") and the rank they name.
+    #[serde(default)]
+    pub ordinals: BTreeMap<String, usize>,
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
@@ -194,6 +197,11 @@ impl Vocabulary {
                 rule: "K_NEAR",
                 field: "nearest",
                 phrases: v(&self.nearest),
+            },
+            Class {
+                rule: "K_ORDINAL",
+                field: "ordinals",
+                phrases: k(&self.ordinals),
             },
         ]
     }
