@@ -261,7 +261,7 @@ impl<'a> Eval<'a> {
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let b = match &c.relation {
-            Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread),
+            Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread * c.tight),
             Relation::Directional {
                 angle,
                 count: Some(n),
@@ -290,7 +290,7 @@ impl<'a> Eval<'a> {
                     kind = StepKind::Inside;
                     sp.inside(l[0], *angle)
                 } else {
-                    sp.directional(l[0], *angle)
+                    sp.directional(l[0], *angle, c.tight)
                 }
             }
             Relation::Across { .. } => sp.across(l[0]),

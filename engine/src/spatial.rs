@@ -83,11 +83,11 @@ impl Spatial<'_> {
     /// `angle`. The half-plane starts at the landmark's boundary (the direction is taken from the
     /// closest point of the landmark), so "north of the hallway" covers the whole north row and
     /// not only the rooms north of the hallway's centroid; cos^sharpness softens the mask edge.
-    pub fn directional(&self, landmark: &Belief, angle: f64) -> Option<Belief> {
+    pub fn directional(&self, landmark: &Belief, angle: f64, tight: f64) -> Option<Belief> {
         let e = self.map.direction(angle);
         let mut out = vec![0.0; self.map.len()];
         for (i, li) in self.support(landmark) {
-            let sigma = self.sigma(i, self.p.directional_spread);
+            let sigma = self.sigma(i, self.p.directional_spread * tight);
             let radius = 4.0 * sigma;
             for j in self.map.around(i, radius) {
                 if j == i {

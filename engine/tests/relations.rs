@@ -167,3 +167,27 @@ fn ordinals_count_only_areas_like_the_head() {
         g.trace
     );
 }
+
+#[test]
+fn tighteners_narrow_the_relation_they_precede() {
+    let e = office();
+    let plain = e.ground("the room east of the kitchen").unwrap();
+    let tight = e.ground("the room just east of the kitchen").unwrap();
+    assert_eq!(plain.goal.as_ref().unwrap().id, "124");
+    assert_eq!(tight.goal.as_ref().unwrap().id, "124");
+    assert!(
+        tight.margin > plain.margin,
+        "just: {} vs {}",
+        tight.margin,
+        plain.margin
+    );
+    let near = e.ground("the office near wc-m").unwrap();
+    let right_near = e.ground("the office right near wc-m").unwrap();
+    assert!(right_near.margin > near.margin);
+    let c = e
+        .rules
+        .grammar
+        .parse("the office directly north of the lobby")
+        .unwrap();
+    assert_eq!(c.destination.constraints[0].tight, 0.5);
+}

@@ -133,8 +133,10 @@ pub struct Constraint {
     /// RON class and key that fired, e.g. `proximity["next to"]`.
     pub rule: String,
     pub relation: Relation,
-    /// Dummy words in front of the relation ("right", "just").
+    /// Dummy words in front of the relation.
     pub dummies: Vec<Token>,
+    /// Product of the tighteners in front of it ("just", "right", "directly"): scales the spread.
+    pub tight: f64,
 }
 
 /// A description of a place: head, constraints, appositions.

@@ -319,12 +319,17 @@ impl<'a> Builder<'a> {
     fn constraint(&self, p: P) -> Constraint {
         let span = self.span(&p);
         let mut dummies = Vec::new();
+        let mut tight = 1.0;
         let mut rel = None;
         for c in p.into_inner() {
-            if c.as_rule() == "K_DUMMY" {
-                dummies.push(self.token(&c));
-            } else {
-                rel = Some(c);
+            match c.as_rule() {
+                "K_DUMMY" => dummies.push(self.token(&c)),
+                "K_TIGHT" => {
+                    let t = self.token(&c);
+                    tight *= self.vocab.tighteners.get(&t.text).copied().unwrap_or(1.0);
+                    dummies.push(t);
+                }
+                _ => rel = Some(c),
             }
         }
         let rel = rel.expect("grammar: a constraint holds a relation");
@@ -462,6 +467,7 @@ impl<'a> Builder<'a> {
             rule,
             relation,
             dummies,
+            tight,
         }
     }
 

@@ -57,6 +57,9 @@ pub struct Vocabulary {
     /// Ordinals in a noun phrase ("the second office east of X") and the rank they name.
     #[serde(default)]
     pub ordinals: BTreeMap<String, usize>,
+    /// Words before a relation that tighten it ("just east of X"), with their spread factor.
+    #[serde(default)]
+    pub tighteners: BTreeMap<String, f64>,
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
@@ -202,6 +205,11 @@ impl Vocabulary {
                 rule: "K_ORDINAL",
                 field: "ordinals",
                 phrases: k(&self.ordinals),
+            },
+            Class {
+                rule: "K_TIGHT",
+                field: "tighteners",
+                phrases: k(&self.tighteners),
             },
         ]
     }
