@@ -212,16 +212,16 @@ fn ambiguity_ratio_changes_the_status() {
 
 #[test]
 fn new_synonym_group_member() {
-    let text = default_rules_with("\"boardroom\",", "\"boardroom\", \"huddle room\",");
-    let g = eval_with(&text, "the huddle room near the north exit");
+    let text = default_rules_with("\"boardroom\",", "\"boardroom\", \"war room\",");
+    let g = eval_with(&text, "the war room near the north exit");
     assert_eq!(goal(&g), "124", "{}", brief(&g));
-    let g = eval_default("the huddle room near the north exit");
+    let g = eval_default("the war room near the north exit");
     assert!(
         g["unmatched"]
             .as_array()
             .unwrap()
             .iter()
-            .any(|w| w == "huddle"),
+            .any(|w| w == "war"),
         "{}",
         brief(&g)
     );

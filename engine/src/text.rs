@@ -39,7 +39,7 @@ pub fn words(text: &str) -> Vec<String> {
             .split(move |c: char| !keep && c == '-')
             .collect::<Vec<_>>()
     })
-    .map(|w| w.trim_matches(|c: char| c == '.' || c == '\'' || c == '-'))
+    .map(|w| w.trim_matches(|c: char| matches!(c, '.' | '\'' | '-' | '#')))
     .filter(|w| !w.is_empty())
     .map(normalize_word)
     .collect()
