@@ -265,14 +265,7 @@ fn bench_json_prints_one_line_per_query_and_a_summary() {
 
 #[test]
 fn bench_text_prints_a_table() {
-    let out = ok(beliefnav().args([
-        "bench",
-        "--rules",
-        "rules/default.ron",
-        "--map",
-        "../shared/bench/spine.geojson",
-        "../shared/bench/spine.queries.jsonl",
-    ]));
+    let out = ok(beliefnav().args(common::SPINE_BENCH));
     let first = out.lines().next().unwrap_or("");
     assert!(
         first.contains("# Steps") && first.contains("Top1 %") && first.contains("Top5 %"),

@@ -64,17 +64,9 @@ fn closed_stdout_is_not_a_panic() {
 
 #[test]
 fn bench_timing_reports_latency_cold_and_warm() {
-    let (code, out, err) = run(beliefnav().args([
-        "bench",
-        "--rules",
-        "rules/default.ron",
-        "--map",
-        "../shared/bench/spine.geojson",
-        "../shared/bench/spine.queries.jsonl",
-        "--timing",
-        "--format",
-        "json",
-    ]));
+    let (code, out, err) = run(beliefnav()
+        .args(common::SPINE_BENCH)
+        .args(["--timing", "--format", "json"]));
     assert_eq!(code, 0, "{err}");
     let last: Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
     for pass in ["cold", "warm"] {

@@ -63,3 +63,13 @@ pub fn default_rules_with(from: &str, to: &str) -> String {
     );
     text.replacen(from, to, 1)
 }
+
+/// `beliefnav bench` on the shared spine dev set, with the shipped rules.
+pub const SPINE_BENCH: [&str; 6] = [
+    "bench",
+    "--rules",
+    "rules/default.ron",
+    "--map",
+    "../shared/bench/spine.geojson",
+    "../shared/bench/spine.queries.jsonl",
+];
