@@ -15,6 +15,7 @@ fn kind(k: StepKind) -> &'static str {
         StepKind::Between => "between",
         StepKind::Across => "across",
         StepKind::Containment => "containment",
+        StepKind::End => "end",
         StepKind::Combine => "combine",
     }
 }
@@ -167,6 +168,7 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Between { first, second } => ("between", vec![first, second]),
             Relation::Across { landmark } => ("across", vec![landmark]),
             Relation::Containment { landmark } => ("containment", vec![landmark]),
+            Relation::End { landmark, .. } => ("end", vec![landmark]),
             Relation::Region { .. } => ("region", vec![]),
         };
         let _ = writeln!(

@@ -228,6 +228,7 @@ impl<'a> Eval<'a> {
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
             Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
+            Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
             Relation::Region { .. } => return (None, vec![]),
         };
@@ -295,6 +296,13 @@ impl<'a> Eval<'a> {
             }
             Relation::Across { .. } => sp.across(l[0]),
             Relation::Containment { .. } => sp.containment(l[0]),
+            Relation::End { far, .. } => {
+                let from = self
+                    .from
+                    .filter(|_| *far)
+                    .map(|f| self.e.map.areas[f].centroid);
+                sp.end(l[0], from)
+            }
             Relation::Between { .. } => sp.between(l[0], l[1]),
             Relation::Region { .. } => None,
         };

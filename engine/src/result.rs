@@ -52,6 +52,7 @@ pub enum StepKind {
     Between,
     Across,
     Containment,
+    End,
     /// Several constraints on one head multiplied together.
     Combine,
 }

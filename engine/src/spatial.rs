@@ -209,6 +209,73 @@ impl Spatial<'_> {
         Belief::from_weights(base)
     }
 
+    /// "At the end of X": areas near the ends of X along its length (the principal axis of its
+    /// support's outline, so a corridor drawn as several segments has the ends of the whole).
+    /// With `away_from` ("the far end"), only the end farther from that point.
+    pub fn end(&self, landmark: &Belief, away_from: Option<P2>) -> Option<Belief> {
+        let support = self.support(landmark);
+        let pts: Vec<P2> = support
+            .iter()
+            .flat_map(|&(i, _)| {
+                self.map.areas[i]
+                    .shapes
+                    .iter()
+                    .flat_map(|s| s.outer.iter().copied())
+            })
+            .collect();
+        if pts.len() < 2 {
+            return None;
+        }
+        let mean = pts.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / pts.len() as f64;
+        let cov = pts.iter().fold(nalgebra::Matrix2::zeros(), |c, p| {
+            let d = p.coords - mean;
+            c + d * d.transpose()
+        });
+        let eig = cov.symmetric_eigen();
+        let k = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+            0
+        } else {
+            1
+        };
+        let axis: Vector2<f64> = eig.eigenvectors.column(k).into_owned();
+        let proj = |p: &P2| (p.coords - mean).dot(&axis);
+        let lo = pts
+            .iter()
+            .copied()
+            .min_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+        let hi = pts
+            .iter()
+            .copied()
+            .max_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+        // The end point is the middle of the outline's extreme edge, not one corner of it.
+        let width = (self.p.sigma_min).max(1.0);
+        let end_at = |extreme: P2| {
+            let near: Vec<&P2> = pts
+                .iter()
+                .filter(|p| (proj(p) - proj(&extreme)).abs() <= width)
+                .collect();
+            P2::from(near.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / near.len() as f64)
+        };
+        let mut ends = vec![end_at(lo), end_at(hi)];
+        if let Some(from) = away_from {
+            ends.sort_by(|a, b| (b - from).norm().total_cmp(&(a - from).norm()));
+            ends.truncate(1);
+        }
+        let sigma = self.p.sigma_min;
+        let mut out = vec![0.0; self.map.len()];
+        for e in &ends {
+            let level = self.map.areas[support[0].0].level.clone();
+            for j in self.map.within_box(*e, *e, 3.0 * sigma) {
+                if self.map.areas[j].level != level {
+                    continue;
+                }
+                let d = (self.map.closest_point(j, e) - e).norm();
+                out[j] += (-(d * d) / (2.0 * sigma * sigma)).exp();
+            }
+        }
+        Belief::from_weights(out)
+    }
+
     /// "In X": the areas inside X, and X itself.
     pub fn containment(&self, landmark: &Belief) -> Option<Belief> {
         let mut out = vec![0.0; self.map.len()];

@@ -191,3 +191,41 @@ fn tighteners_narrow_the_relation_they_precede() {
         .unwrap();
     assert_eq!(c.destination.constraints[0].tight, 0.5);
 }
+
+#[test]
+fn at_the_end_of_a_hallway_means_near_its_ends() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::load(
+        format!("{root}/../shared/bench/spine.geojson").as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    let e = Engine::new(map, rules);
+    // The main hallway runs east-west; the rooms at its two ends are the four corner rooms.
+    let g = e.ground("the room at the end of the hallway").unwrap();
+    let mut top4: Vec<&str> = g.top.iter().take(4).map(|t| t.id.as_str()).collect();
+    top4.sort();
+    assert_eq!(top4, ["101", "116", "201", "214"], "{:?}", g.top);
+    assert!(g
+        .chain
+        .iter()
+        .any(|c| c.kind == beliefnav_engine::result::StepKind::End));
+    // "the far end" from the west wing is the east end.
+    let far = e
+        .ground_from("the room at the far end of the hallway", Some("WW"))
+        .unwrap();
+    assert!(
+        ["116", "214"].contains(&far.top[0].id.as_str()),
+        "{:?}",
+        far.top
+    );
+    assert!(
+        far.top
+            .iter()
+            .take(2)
+            .all(|t| t.id == "116" || t.id == "214"),
+        "{:?}",
+        far.top
+    );
+}

@@ -120,6 +120,12 @@ pub enum Relation {
     Across { landmark: Box<Description> },
     /// "in X": areas inside X, or X itself.
     Containment { landmark: Box<Description> },
+    /// "at the end of X": near either end of X along its length; `far` ("the far end") picks
+    /// the end away from the robot.
+    End {
+        far: bool,
+        landmark: Box<Description>,
+    },
     /// "on the north side" with no landmark: ranks the head like a direction adjective.
     Region { direction: DirWord },
 }

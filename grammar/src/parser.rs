@@ -386,6 +386,17 @@ impl<'a> Builder<'a> {
                     format!("across[{key:?}]"),
                 )
             }
+            "end" => {
+                let key = phrase_key(parts[0].as_str());
+                let far = self.vocab.ends.get(&key).copied().unwrap_or(false);
+                (
+                    Relation::End {
+                        far,
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("ends[{key:?}]"),
+                )
+            }
             "containment" => {
                 let key = phrase_key(parts[0].as_str());
                 (

@@ -60,6 +60,9 @@ pub struct Vocabulary {
     /// Words before a relation that tighten it ("just east of X"), with their spread factor.
     #[serde(default)]
     pub tighteners: BTreeMap<String, f64>,
+    /// "at the end of X" phrases; `true` for the far end ("at the far end of").
+    #[serde(default)]
+    pub ends: BTreeMap<String, bool>,
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
@@ -211,6 +214,11 @@ impl Vocabulary {
                 field: "tighteners",
                 phrases: k(&self.tighteners),
             },
+            Class {
+                rule: "K_END",
+                field: "ends",
+                phrases: k(&self.ends),
+            },
         ]
     }
 
@@ -230,7 +238,14 @@ impl Vocabulary {
             ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.
-            &["K_BETWEEN", "K_ACROSS", "K_PROX", "K_DIRPREP", "K_CONTAIN"],
+            &[
+                "K_BETWEEN",
+                "K_ACROSS",
+                "K_END",
+                "K_PROX",
+                "K_DIRPREP",
+                "K_CONTAIN",
+            ],
         ];
         let classes = self.classes();
         let mut out = Vec::new();
