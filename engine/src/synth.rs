@@ -37,6 +37,12 @@ pub struct SynthReport {
 }
 
 impl SynthReport {
+    fn fail(&mut self, msg: String) {
+        if self.failures.len() < 25 {
+            self.failures.push(msg);
+        }
+    }
+
     pub fn total(&self) -> TypeStats {
         let mut t = TypeStats::default();
         for s in self.by_type.values() {
@@ -100,44 +106,24 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
         let (w, a) = **rng.pick(&ties);
         (w, a)
     };
-    let fail = |report: &mut SynthReport, msg: String| {
-        if report.failures.len() < 25 {
-            report.failures.push(msg);
-        }
-    };
     for key in 0..engine.map.len() {
         let key_id = engine.map.areas[key].id.clone();
         for _ in 0..k {
             // Dummy (t = 0): the modifier must be an identity update.
             if !dummies.is_empty() {
                 let word = *rng.pick(&dummies);
-                let phrase = format!("{word} {key_id}");
-                let s = report.by_type.entry("dummy".into()).or_default();
-                s.samples += 1;
-                let ok = engine.ground(&phrase).is_ok_and(|g| {
-                    g.chain
-                        .iter()
-                        .any(|c| c.kind == StepKind::Dummy && c.text == word)
-                });
-                s.type_correct += ok as usize;
-                if !ok {
-                    fail(&mut report, format!("dummy: {phrase:?}"));
-                }
+                typed_sample(engine, &mut report, "dummy", StepKind::Dummy, word, &key_id);
             }
             // Proximity (t = 1).
             let prox = *rng.pick(&proximity);
-            let phrase = format!("{prox} {key_id}");
-            let s = report.by_type.entry("proximity".into()).or_default();
-            s.samples += 1;
-            let ok = engine.ground(&phrase).is_ok_and(|g| {
-                g.chain
-                    .iter()
-                    .any(|c| c.kind == StepKind::Proximity && c.text == prox)
-            });
-            s.type_correct += ok as usize;
-            if !ok {
-                fail(&mut report, format!("proximity: {phrase:?}"));
-            }
+            typed_sample(
+                engine,
+                &mut report,
+                "proximity",
+                StepKind::Proximity,
+                prox,
+                &key_id,
+            );
             // Directional (t = 2): alpha ~ U[-pi, pi), the modifier named from alpha.
             let alpha = rng.unit() * 360.0 - 180.0;
             let (word, _) = nearest_word(&mut rng, alpha);
@@ -160,10 +146,7 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
             let within = parsed.is_some_and(|a| angle_diff(a, alpha) <= 22.5 + 1e-9);
             s.direction_within_pi_8 += within as usize;
             if !typed || !within {
-                fail(
-                    &mut report,
-                    format!("directional: {phrase:?} (alpha {alpha:.0})"),
-                );
+                report.fail(format!("directional: {phrase:?} (alpha {alpha:.0})"));
             }
             // Precise (t = 3): a prior from a proximity or directional update of the key area,
             // then a Table III modifier that singles out the prior's top area.
@@ -278,14 +261,33 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                     .as_ref()
                     .and_then(|g| g.top.first().map(|t| t.id.clone()))
                     .unwrap_or_default();
-                fail(
-                    &mut report,
-                    format!("precise: {phrase:?} -> {got}, expected {a1}"),
-                );
+                report.fail(format!("precise: {phrase:?} -> {got}, expected {a1}"));
             }
         }
     }
     report
+}
+
+/// One sample whose only question is the update type: "<modifier> <key id>" must show a
+/// `kind` step for the modifier text.
+fn typed_sample(
+    engine: &Engine,
+    report: &mut SynthReport,
+    name: &str,
+    kind: StepKind,
+    modifier: &str,
+    key_id: &str,
+) {
+    let phrase = format!("{modifier} {key_id}");
+    let ok = engine
+        .ground(&phrase)
+        .is_ok_and(|g| g.chain.iter().any(|c| c.kind == kind && c.text == modifier));
+    let s = report.by_type.entry(name.into()).or_default();
+    s.samples += 1;
+    s.type_correct += ok as usize;
+    if !ok {
+        report.fail(format!("{name}: {phrase:?}"));
+    }
 }
 
 /// The angle of the first directional relation in a description, if any.
