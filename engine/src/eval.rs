@@ -33,6 +33,17 @@ pub(crate) struct Eval<'a> {
     from: Option<usize>,
     /// The head's ordinal and which areas are like the head, while its constraints evaluate.
     ordinal: Option<(usize, Vec<bool>)>,
+    /// What the last recorded precise step's required words did: (any matched, those that did not).
+    last_words: (bool, Vec<Span>),
+    /// The same, gathered over the destination's own heads (not its landmarks').
+    pub heads: HeadWords,
+}
+
+/// Whether the heads of the destination and its appositions named anything on the map.
+#[derive(Default)]
+pub(crate) struct HeadWords {
+    pub matched: bool,
+    pub unmatched: Vec<Span>,
 }
 
 struct StepInfo {
@@ -48,6 +59,8 @@ impl<'a> Eval<'a> {
             input,
             from,
             ordinal: None,
+            last_words: (false, Vec::new()),
+            heads: HeadWords::default(),
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -202,7 +215,15 @@ impl<'a> Eval<'a> {
         };
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
         let mut node = if !d.head.is_empty() || !regions.is_empty() {
-            self.precise(&d.head, &regions, prior, true)
+            let node = self.precise(&d.head, &regions, prior, true);
+            if !nested {
+                // A head of the destination itself (or of an apposition): did its words name
+                // anything on the map?
+                let (matched, unmatched) = std::mem::take(&mut self.last_words);
+                self.heads.matched |= matched;
+                self.heads.unmatched.extend(unmatched);
+            }
+            node
         } else {
             prior
         };
@@ -344,6 +365,7 @@ impl<'a> Eval<'a> {
         let mut req_score = vec![0.0; n];
         let mut opt_score = vec![0.0; n];
         let mut req_weight = 0.0;
+        let mut unmatched_spans: Vec<Span> = Vec::new();
         let mut opt_weight = 0.0;
         for (term, is_opt) in required
             .iter()
@@ -354,6 +376,7 @@ impl<'a> Eval<'a> {
             if matches.is_empty() {
                 if !is_opt {
                     info.unmatched.push(term.text.clone());
+                    unmatched_spans.push(term.span);
                 }
                 continue;
             }
@@ -528,6 +551,7 @@ impl<'a> Eval<'a> {
                 step: usize::MAX,
             });
         }
+        self.last_words = (req_weight > 0.0, unmatched_spans);
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
         let step = self.push(chain, inputs, b.as_ref(), info);
         match b {

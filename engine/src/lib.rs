@@ -201,15 +201,15 @@ impl Engine {
         // floor without stairs): grounding the constraints alone would be a confident wrong answer.
         // Appositions describe the same place ("west wing, the classroom ..."): one known head
         // among them is enough.
-        let heads = std::iter::once(&cmd.destination).chain(&cmd.destination.appositions);
-        let head_terms: Vec<eval::Term> = heads.flat_map(|d| self.terms(&d.head).0).collect();
-        let head_unknown =
-            !head_terms.is_empty() && head_terms.iter().all(|t| self.similar(&t.text).is_empty());
+        // The precise steps of those heads already matched their words: reuse what they found.
+        let head_unknown = !ev.heads.matched && !ev.heads.unmatched.is_empty();
         let (status, top, question) = match &belief {
             Some(b) if head_unknown => {
-                let words: Vec<String> = head_terms
+                let words: Vec<String> = ev
+                    .heads
+                    .unmatched
                     .iter()
-                    .map(|t| format!("`{}`", t.span.text(&cmd.input)))
+                    .map(|span| format!("`{}`", span.text(&cmd.input)))
                     .collect();
                 let near: Vec<String> = self.ranked(b, 3).into_iter().map(|t| t.label).collect();
                 let q = format!(
