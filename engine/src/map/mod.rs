@@ -336,25 +336,22 @@ impl Map {
             return f64::INFINITY;
         }
         let (x, y) = (&self.areas[a], &self.areas[b]);
-        // Boxes apart by more than the gap found so far cannot be closer; cheap early answer.
+        // The polygon gap is never below the box gap; the max keeps rounding from saying less.
+        geometry::gap(&x.shapes, &y.shapes).max(self.box_gap(a, b))
+    }
+
+    /// Distance between the bounding boxes of two areas (0 when they overlap).
+    fn box_gap(&self, a: usize, b: usize) -> f64 {
+        let (x, y) = (&self.areas[a], &self.areas[b]);
         let dx = (x.lo.x - y.hi.x).max(y.lo.x - x.hi.x).max(0.0);
         let dy = (x.lo.y - y.hi.y).max(y.lo.y - x.hi.y).max(0.0);
-        if dx > 0.0 || dy > 0.0 {
-            // Boxes do not overlap: the polygon gap is at least the box gap.
-            let box_gap = (dx * dx + dy * dy).sqrt();
-            let g = geometry::gap(&x.shapes, &y.shapes);
-            return g.max(box_gap);
-        }
-        geometry::gap(&x.shapes, &y.shapes)
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// The gap between two areas when it may be at most `limit`; `None` when their boxes are
     /// already farther apart (the cheap test spares the polygon distance).
     pub fn gap_within(&self, a: usize, b: usize, limit: f64) -> Option<f64> {
-        let (x, y) = (&self.areas[a], &self.areas[b]);
-        let dx = (x.lo.x - y.hi.x).max(y.lo.x - x.hi.x).max(0.0);
-        let dy = (x.lo.y - y.hi.y).max(y.lo.y - x.hi.y).max(0.0);
-        if dx * dx + dy * dy > limit * limit || !self.same_level(a, b) {
+        if !self.same_level(a, b) || self.box_gap(a, b) > limit {
             return None;
         }
         let g = self.gap(a, b);
