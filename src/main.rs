@@ -74,7 +74,7 @@ enum Cmd {
         #[arg(long)]
         map: PathBuf,
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME" (default: all levels)
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
         /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
         #[arg(long)]
@@ -100,7 +100,7 @@ enum Cmd {
         /// Map file or IMDF folder
         #[arg(long)]
         map: Option<PathBuf>,
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
         /// Rule file to check (its parameters also apply to the map check)
         #[arg(long)]
@@ -128,7 +128,7 @@ enum Cmd {
         #[arg(long, required = true)]
         map: Option<PathBuf>,
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME"
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
         /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
         #[arg(long)]

@@ -188,7 +188,7 @@ fn parse_json() {
 
 #[test]
 fn bench_json_prints_one_line_per_query_and_a_summary() {
-    let queries = "../shared/bench/spine.queries.jsonl";
+    let queries = "bench/spine.queries.jsonl";
     let text = std::fs::read_to_string(std::path::Path::new(ROOT).join(queries))
         .expect("shared bench queries");
     let qids: Vec<Value> = text
@@ -202,7 +202,7 @@ fn bench_json_prints_one_line_per_query_and_a_summary() {
         "--rules",
         "rules/default.ron",
         "--map",
-        "../shared/bench/spine.geojson",
+        "maps/spine.geojson",
         queries,
         "--format",
         "json",

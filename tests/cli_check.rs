@@ -69,7 +69,7 @@ fn imdf_labels_follow_the_chosen_language() {
         "rules/default.ron",
         "Leto",
         "--map",
-        "../shared/maps/polymap-imdf",
+        "maps/polymap-imdf",
         "--level",
         "Academic building №3:1",
         "--format",
@@ -107,5 +107,75 @@ fn eval_writes_an_svg_heatmap() {
         svg.contains("<title>the kitchen</title>") && svg.contains("<circle"),
         "{}",
         &svg[..200.min(svg.len())]
+    );
+}
+
+/// Basements are `--level -1`: the value is taken as a level, never as a flag, in every form.
+#[test]
+fn negative_levels_are_accepted_by_every_subcommand() {
+    const MAP: &str = "tests/fixtures/basement.ron";
+    for level in [["--level", "-1"].as_slice(), ["--level=-1"].as_slice()] {
+        let (code, out, err) = run(beliefnav().args(["check", "--map", MAP]).args(level));
+        assert_eq!(code, 0, "{out}{err}");
+        let (code, out, err) = run(beliefnav()
+            .args([
+                "eval",
+                "rules/default.ron",
+                "the storage room",
+                "--format",
+                "json",
+            ])
+            .args(["--map", MAP])
+            .args(level));
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["goal"]["id"], "B01", "{out}");
+    }
+    let queries = tempfile::NamedTempFile::new().unwrap();
+    std::fs::write(
+        queries.path(),
+        "{\"qid\": \"1\", \"text\": \"the storage room\", \"target\": \"B01\"}\n",
+    )
+    .unwrap();
+    let (code, out, err) = run(beliefnav()
+        .args([
+            "bench",
+            "--rules",
+            "rules/default.ron",
+            "--map",
+            MAP,
+            "--level",
+            "-1",
+        ])
+        .arg(queries.path()));
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("100.0"),
+        "the one query is a Top-1 hit:\n{out}"
+    );
+}
+
+/// `--level` filters maps that are not IMDF too: the kitchen upstairs is not on the basement.
+#[test]
+fn a_level_filter_keeps_only_that_level_and_names_the_others() {
+    const MAP: &str = "tests/fixtures/basement.ron";
+    let (code, out, err) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--format",
+            "json",
+        ])
+        .args(["--map", MAP, "--level", "-1"]));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_ne!(v["goal"]["id"], "G01", "level 0 is filtered out: {out}");
+    let (code, _, err) = run(beliefnav().args(["check", "--map", MAP, "--level", "-2"]));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("unknown level `-2`"), "{err}");
+    assert!(
+        err.contains("`-1`") && err.contains("`0`"),
+        "lists the levels: {err}"
     );
 }

@@ -206,10 +206,7 @@ fn messages_are_lowercase() {
 
 #[test]
 fn shipped_maps_have_no_errors() {
-    for (rel, level) in [
-        ("maps/office.ron", None),
-        ("../shared/bench/spine.geojson", None),
-    ] {
+    for (rel, level) in [("maps/office.ron", None), ("maps/spine.geojson", None)] {
         let report = check_map(rel, level);
         assert!(!report.has_errors(), "{rel}:\n{}", dump(&report));
         eprintln!("{rel}: {}\n{}", report.summary(), dump(&report));
@@ -218,17 +215,10 @@ fn shipped_maps_have_no_errors() {
 
 #[test]
 fn polymap_imdf_level_checks() {
-    let dir = root("../shared/maps/polymap-imdf");
-    if !dir.is_dir() {
-        return;
-    }
-    let report = check_map(
-        "../shared/maps/polymap-imdf",
-        Some("Academic building №3:1"),
-    );
+    let report = check_map("maps/polymap-imdf", Some("Academic building №3:1"));
     eprintln!("imdf: {}\n{}", report.summary(), dump(&report));
     assert!(!report.has_errors(), "{}", dump(&report));
-    let bad_level = check_map("../shared/maps/polymap-imdf", Some("no such level"));
+    let bad_level = check_map("maps/polymap-imdf", Some("no such level"));
     assert!(
         bad_level.has_errors() && bad_level.findings.len() == 1,
         "{}",
@@ -477,7 +467,7 @@ fn truncated_and_garbage_files_never_panic() {
     let dir = tempfile::tempdir().unwrap();
     let inputs = [
         ("tests/fixtures/check/broken.ron", "ron"),
-        ("../shared/bench/spine.geojson", "geojson"),
+        ("maps/spine.geojson", "geojson"),
         ("rules/default.ron", "rules"),
     ];
     for (rel, kind) in inputs {

@@ -7,7 +7,7 @@ fn plans_cross_levels_through_stairs_on_the_real_imdf_venue() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
     let map = Map::load(
-        format!("{root}/../shared/maps/polymap-imdf").as_ref(),
+        format!("{root}/maps/polymap-imdf").as_ref(),
         &rules.file.map,
     )
     .unwrap();

@@ -374,7 +374,7 @@ fn listed_doors_replace_inferred_adjacency() {
 
 #[test]
 fn geojson_map_loads_through_the_extension_dispatch() {
-    let path = format!("{ROOT}/../shared/bench/spine.geojson");
+    let path = format!("{ROOT}/maps/spine.geojson");
     let m = Map::load(path.as_ref(), &MapParams::default()).expect("spine.geojson loads");
     assert_eq!(m.len(), 33);
     let mut ids: Vec<&str> = m.areas.iter().map(|a| a.id.as_str()).collect();

@@ -197,7 +197,7 @@ fn at_the_end_of_a_hallway_means_near_its_ends() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
     let map = Map::load(
-        format!("{root}/../shared/bench/spine.geojson").as_ref(),
+        format!("{root}/maps/spine.geojson").as_ref(),
         &rules.file.map,
     )
     .unwrap();

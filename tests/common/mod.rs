@@ -70,6 +70,6 @@ pub const SPINE_BENCH: [&str; 6] = [
     "--rules",
     "rules/default.ron",
     "--map",
-    "../shared/bench/spine.geojson",
-    "../shared/bench/spine.queries.jsonl",
+    "maps/spine.geojson",
+    "bench/spine.queries.jsonl",
 ];

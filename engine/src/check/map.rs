@@ -91,8 +91,12 @@ fn load(path: &Path, level: Option<&str>) -> Result<(RawMap, Vec<String>), MapEr
     {
         Some("geojson" | "json") => map::geojson::load_geojson_with_warnings(path),
         Some("osm") => map::osm::load_osm_with_warnings(path),
-        _ => map::load_raw_level(path, level).map(|m| (m, Vec::new())),
+        _ => map::load_raw(path).map(|m| (m, Vec::new())),
     }
+    .and_then(|(raw, warnings)| match level {
+        Some(level) => Ok((map::keep_level(raw, level, path)?, warnings)),
+        None => Ok((raw, warnings)),
+    })
 }
 
 /// A load error as one finding, keeping its span, or finding one from the id it names.

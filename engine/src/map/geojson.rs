@@ -464,10 +464,7 @@ pub(crate) fn did_you_mean<'a>(
 mod tests {
     use super::*;
 
-    const SPINE: &str = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/bench/spine.geojson"
-    );
+    const SPINE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/spine.geojson");
     const FIXTURE: &str = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../tests/fixtures/multipolygon.geojson"

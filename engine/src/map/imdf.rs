@@ -473,10 +473,7 @@ fn doors_from_openings(
 mod tests {
     use super::*;
 
-    const POLYMAP: &str = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/maps/polymap-imdf"
-    );
+    const POLYMAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/polymap-imdf");
 
     fn load(level: Option<&str>) -> Result<(RawMap, Vec<String>), MapError> {
         let level = level.map(str::to_string);

@@ -550,7 +550,7 @@ pub struct LoadOptions<'a> {
     pub language: Option<&'a str>,
 }
 
-/// Reads any supported map; `level` only applies to IMDF folders.
+/// Reads any supported map, keeping only `level` when it is given.
 pub fn load_raw_level(path: &Path, level: Option<&str>) -> Result<RawMap, MapError> {
     load_raw_with(
         path,
@@ -578,14 +578,67 @@ pub fn load_raw_with(path: &Path, opts: &LoadOptions) -> Result<RawMap, MapError
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    match ext.as_str() {
+    let raw = match ext.as_str() {
         "ron" => load_ron(path),
         "geojson" | "json" => geojson::load_geojson(path),
         "osm" => osm::load_osm(path),
         _ => Err(MapError::Format {
             path: path.display().to_string(),
         }),
+    }?;
+    match opts.level {
+        Some(level) => keep_level(raw, level, path),
+        None => Ok(raw),
     }
+}
+
+/// The areas on one level of a map whose areas carry level labels (RON, GeoJSON, OSM), with the
+/// doors between them. A label may list several levels (`"0;1"`, OSM's way of writing an area
+/// that spans floors); the area is kept when any of them is `level`.
+pub(crate) fn keep_level(mut raw: RawMap, level: &str, path: &Path) -> Result<RawMap, MapError> {
+    let wanted = level.trim();
+    let on_level = |a: &RawArea| {
+        a.level
+            .as_deref()
+            .is_some_and(|l| l.split(';').any(|one| one.trim() == wanted))
+    };
+    if !raw.areas.iter().any(on_level) {
+        let mut known: Vec<&str> = raw
+            .areas
+            .iter()
+            .filter_map(|a| a.level.as_deref())
+            .flat_map(|l| l.split(';').map(str::trim))
+            .collect();
+        known.sort_unstable();
+        known.dedup();
+        let help = if known.is_empty() {
+            "this map has no level labels: leave out --level".to_string()
+        } else {
+            let guess = geojson::did_you_mean(wanted, known.iter().copied());
+            let list = known.iter().map(|l| format!("`{l}`")).collect::<Vec<_>>();
+            format!(
+                "{}available levels: {}",
+                guess.map_or(String::new(), |g| g + " "),
+                list.join(", ")
+            )
+        };
+        return Err(MapError::invalid(
+            format!("unknown level `{level}` in map `{}`", path.display()),
+            Some(help),
+        ));
+    }
+    raw.areas.retain(on_level);
+    let kept: std::collections::HashSet<&str> = raw.areas.iter().map(|a| a.id.as_str()).collect();
+    let doors = std::mem::take(&mut raw.doors);
+    raw.doors = doors
+        .into_iter()
+        .filter(|(a, b)| kept.contains(a.as_str()) && kept.contains(b.as_str()))
+        .collect();
+    if raw.start.as_deref().is_some_and(|s| !kept.contains(s)) {
+        raw.start = None;
+    }
+    raw.name = format!("{} (level {wanted})", raw.name);
+    Ok(raw)
 }
 
 /// Reads a native `.ron` map.
