@@ -27,6 +27,46 @@ struct Tally {
     n: usize,
     top1: usize,
     top5: usize,
+    /// Answered `ok`, and of those, right at Top-1.
+    answered: usize,
+    answered_right: usize,
+}
+
+impl Tally {
+    /// The figures of one group, as percentages: coverage is the share answered `ok`,
+    /// `ok_accuracy` the share of those that are right, `confident_wrong` the share of all
+    /// queries answered `ok` and wrong: the figure that matters most for a robot.
+    fn json(&self) -> serde_json::Value {
+        json!({
+            "queries": self.n,
+            "top1": pct(self.top1, self.n),
+            "top5": pct(self.top5, self.n),
+            "coverage": pct(self.answered, self.n),
+            "ok_accuracy": pct(self.answered_right, self.answered),
+            "confident_wrong": pct(self.answered - self.answered_right, self.n),
+        })
+    }
+
+    fn row(&self, name: &str) -> String {
+        format!(
+            "{:<8} {:>9} {:>8.2} {:>8.2} {:>10.2} {:>8.2} {:>10.2}",
+            name,
+            self.n,
+            pct(self.top1, self.n),
+            pct(self.top5, self.n),
+            pct(self.answered, self.n),
+            pct(self.answered_right, self.answered),
+            pct(self.answered - self.answered_right, self.n)
+        )
+    }
+}
+
+fn pct(a: usize, n: usize) -> f64 {
+    if n == 0 {
+        0.0
+    } else {
+        100.0 * a as f64 / n as f64
+    }
 }
 
 pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result<()> {
@@ -46,7 +86,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
     let started = std::time::Instant::now();
     let mut by_steps: BTreeMap<usize, Tally> = BTreeMap::new();
     let mut all = Tally::default();
-    let (mut ambiguous, mut no_match, mut errors) = (0, 0, 0);
+    let (mut ambiguous, mut no_match, mut partial, mut errors) = (0, 0, 0, 0);
     let (mut cold, mut texts): (Vec<f64>, Vec<String>) = (Vec::new(), Vec::new());
     for (no, line) in lines.iter().enumerate() {
         if started.elapsed().as_secs_f64() < 1.0 {
@@ -88,6 +128,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         match status {
             Status::Ambiguous => ambiguous += 1,
             Status::NoMatch => no_match += 1,
+            Status::Partial => partial += 1,
             Status::Ok => {}
         }
         let hit1 = q
@@ -103,6 +144,10 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
                 t.n += 1;
                 t.top1 += hit1 as usize;
                 t.top5 += hit5 as usize;
+                if status == Status::Ok {
+                    t.answered += 1;
+                    t.answered_right += hit1 as usize;
+                }
             }
         }
         if format == Format::Json {
@@ -135,54 +180,35 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         }
         (Latency::of(cold.clone()), Latency::of(warm))
     });
-    let pct = |a: usize, n: usize| {
-        if n == 0 {
-            0.0
-        } else {
-            100.0 * a as f64 / n as f64
-        }
-    };
     match format {
         Format::Json => {
             let groups: BTreeMap<String, _> = by_steps
                 .iter()
-                .map(|(k, t)| {
-                    (
-                        k.to_string(),
-                        json!({"queries": t.n, "top1": pct(t.top1, t.n), "top5": pct(t.top5, t.n)}),
-                    )
-                })
+                .map(|(k, t)| (k.to_string(), t.json()))
                 .collect();
-            outln!(
-                "{}",
-                json!({"summary": {"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
-            );
+            let mut summary = all.json();
+            let extra = json!({"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "ambiguous": ambiguous, "no_match": no_match, "partial": partial, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()});
+            if let (Some(s), serde_json::Value::Object(e)) = (summary.as_object_mut(), extra) {
+                s.extend(e);
+            }
+            outln!("{}", json!({ "summary": summary }));
         }
         Format::Text => {
             outln!(
-                "{:<8} {:>9} {:>8} {:>8}",
+                "{:<8} {:>9} {:>8} {:>8} {:>10} {:>8} {:>10}",
                 "# Steps",
                 "# Queries",
                 "Top1 %",
-                "Top5 %"
+                "Top5 %",
+                "Coverage %",
+                "OkAcc %",
+                "ConfWrong %"
             );
-            outln!(
-                "{:<8} {:>9} {:>8.2} {:>8.2}",
-                "Any",
-                all.n,
-                pct(all.top1, all.n),
-                pct(all.top5, all.n)
-            );
+            outln!("{}", all.row("Any"));
             for (k, t) in &by_steps {
-                outln!(
-                    "{:<8} {:>9} {:>8.2} {:>8.2}",
-                    k,
-                    t.n,
-                    pct(t.top1, t.n),
-                    pct(t.top5, t.n)
-                );
+                outln!("{}", t.row(&k.to_string()));
             }
-            outln!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
+            outln!("ambiguous: {ambiguous}   partial: {partial}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
             if let Some((c, w)) = &timings {
                 for (name, l) in [("cold", c), ("warm", w)] {
                     outln!(
@@ -203,13 +229,6 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
 pub fn synth(engine: &Engine, k: usize, seed: u64, format: Format) -> Result<()> {
     let report = beliefnav_engine::synth::run(engine, k, seed);
     let total = report.total();
-    let pct = |a: usize, n: usize| {
-        if n == 0 {
-            0.0
-        } else {
-            100.0 * a as f64 / n as f64
-        }
-    };
     if format == Format::Json {
         outln!("{}", serde_json::to_string(&json!({"summary": {"samples": total.samples, "type_accuracy": pct(total.type_correct, total.samples), "direction_within_pi_8": pct(total.direction_within_pi_8, total.direction_samples), "precise_area_accuracy": pct(total.area_correct, total.area_samples), "skipped": report.skipped, "by_type": report.by_type, "failures": report.failures}})).into_diagnostic()?);
         return Ok(());

@@ -16,6 +16,12 @@ fn kind(k: StepKind) -> &'static str {
         StepKind::Across => "across",
         StepKind::Containment => "containment",
         StepKind::End => "end",
+        StepKind::Exclusion => "exclusion",
+        StepKind::Superlative => "superlative",
+        StepKind::Order => "order",
+        StepKind::Group => "group",
+        StepKind::Kind => "kind",
+        StepKind::Ignored => "ignored",
         StepKind::Combine => "combine",
     }
 }
@@ -170,6 +176,10 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Containment { landmark } => ("containment", vec![landmark]),
             Relation::End { landmark, .. } => ("end", vec![landmark]),
             Relation::Region { .. } => ("region", vec![]),
+            Relation::Exclusion { landmark } => ("exclusion", vec![landmark]),
+            Relation::Superlative { landmark, .. } => ("superlative", vec![landmark]),
+            Relation::Order { landmark } => ("order", vec![landmark]),
+            Relation::Unknown { landmark } => ("unknown", landmark.iter().map(|l| &**l).collect()),
         };
         let _ = writeln!(
             s,

@@ -12,6 +12,7 @@ use beliefnav_grammar::{
 };
 
 use crate::belief::Belief;
+use crate::relations::{self, Outcome, Selector};
 use crate::result::*;
 use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
 use crate::text::words;
@@ -37,6 +38,19 @@ pub(crate) struct Eval<'a> {
     last_words: (bool, Vec<Span>),
     /// The same, gathered over the destination's own heads (not its landmarks').
     pub heads: HeadWords,
+    /// Whether the head's ordinal was used by a counted directional ("the second office east of").
+    ordinal_used: bool,
+    /// The destination head's ordinal, for an order written in an apposition ("the third
+    /// door on the north side, counting from the west wing").
+    dest_ordinal: Option<i64>,
+    /// Whether the destination counts from a reference anywhere ("from", "counting from").
+    dest_has_order: bool,
+    /// Kind terms of the last recorded precise step: (term, similarity).
+    last_kind: Vec<(usize, f64)>,
+    /// The kind of place the destination's first head with a kind names.
+    pub kind: Option<(Vec<bool>, Span)>,
+    /// Parts of the phrase that changed nothing, and why.
+    pub ignored: Vec<Ignored>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -61,6 +75,12 @@ impl<'a> Eval<'a> {
             ordinal: None,
             last_words: (false, Vec::new()),
             heads: HeadWords::default(),
+            ordinal_used: false,
+            dest_ordinal: None,
+            dest_has_order: false,
+            last_kind: Vec::new(),
+            kind: None,
+            ignored: Vec::new(),
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -68,9 +88,114 @@ impl<'a> Eval<'a> {
     }
 
     pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
-        self.description(&cmd.destination, None, false)
-            .0
-            .map(|n| n.b)
+        let d = &cmd.destination;
+        self.dest_ordinal = d.head.ordinal.as_ref().map(|o| o.1);
+        self.dest_has_order = has_order(d);
+        let node = self.description(d, None, false).0;
+        let node = match (node, self.kind.take()) {
+            (Some(n), Some((mask, span))) => Some(self.apply_kind(n, &mask, span)),
+            (n, _) => n,
+        };
+        node.map(|n| n.b)
+    }
+
+    /// The head decides the kind: areas of another kind lose their mass.
+    fn apply_kind(&mut self, n: Node, mask: &[bool], span: Span) -> Node {
+        let w: Vec<f64> =
+            n.b.w
+                .iter()
+                .zip(mask)
+                .map(|(x, &k)| if k { *x } else { 0.0 })
+                .collect();
+        // Below 1 % outside the kind the answer cannot change: no step for the auditor to read.
+        let outside: f64 =
+            n.b.w
+                .iter()
+                .zip(mask)
+                .filter(|(_, &k)| !k)
+                .map(|(x, _)| x)
+                .sum();
+        if outside < 0.01 {
+            return n;
+        }
+        let chain = self.chain_step(StepKind::Kind, span, "kind of the head".into());
+        let kept = mask.iter().filter(|&&k| k).count();
+        match Belief::from_weights(w) {
+            Some(b) => {
+                let note = format!("kept the {kept} areas of the kind `{}`", self.text(span));
+                let info = StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note: Some(note),
+                };
+                let step = self.push(chain, vec![n.step], Some(&b), info);
+                Node { b, step }
+            }
+            None => {
+                let note = format!(
+                    "no area of the kind `{}` fits the rest of the phrase",
+                    self.text(span)
+                );
+                self.ignore(span, note.clone());
+                let info = StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note: Some(note),
+                };
+                self.push(chain, vec![n.step], Some(&n.b), info);
+                n
+            }
+        }
+    }
+
+    fn ignore(&mut self, span: Span, reason: String) {
+        self.ignored.push(Ignored {
+            text: self.text(span),
+            span: [span.start, span.end],
+            reason,
+        });
+    }
+
+    /// Runs a selector on `node` and records its step; an inapplicable one is reported.
+    fn select(
+        &mut self,
+        sel: &dyn Selector,
+        kind: StepKind,
+        c_span: Span,
+        rule: String,
+        node: Node,
+        landmark: Option<Node>,
+    ) -> Node {
+        let cx = relations::Context {
+            map: &self.e.map,
+            p: &self.e.rules.file.updates,
+        };
+        let outcome = sel.select(&cx, &node.b, landmark.as_ref().map(|l| &l.b));
+        let mut inputs = vec![node.step];
+        inputs.extend(landmark.map(|l| l.step));
+        inputs.retain(|&s| s != usize::MAX);
+        let chain = self.chain_step(kind, c_span, rule);
+        match outcome {
+            Outcome::Applied(b, note) => {
+                let info = StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note: Some(note),
+                };
+                let step = self.push(chain, inputs, Some(&b), info);
+                Node { b, step }
+            }
+            Outcome::Ignored(why) => {
+                self.ignore(c_span, format!("{}: {why}", sel.name()));
+                let info = StepInfo {
+                    words: vec![],
+                    unmatched: vec![],
+                    note: Some(format!("{why}: ignored")),
+                };
+                self.push(chain, inputs, None, info);
+                node
+            }
+        }
     }
 
     fn spatial(&self) -> Spatial<'a> {
@@ -148,20 +273,49 @@ impl<'a> Eval<'a> {
             && self.unique(&d.head);
         let mut floated: Vec<&'d Constraint> = Vec::new();
         let mut pending: Vec<(&'d Constraint, bool)> = Vec::new();
+        // Selectors pick among what the head and its constraints leave: applied after them.
+        let mut post: Vec<&'d Constraint> = Vec::new();
         for c in &d.constraints {
             match &c.relation {
                 Relation::Region { direction } => {
                     self.dummies(&c.dummies, "dummies");
                     regions.push((c, direction));
                 }
+                Relation::Unknown { .. } => {
+                    self.dummies(&c.dummies, "dummies");
+                    let reason = format!("no rule for the relation `{}`", c.phrase.text);
+                    self.ignore(c.span, reason.clone());
+                    let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
+                    let info = StepInfo {
+                        words: vec![],
+                        unmatched: vec![],
+                        note: Some(format!("{reason}: this part changed nothing")),
+                    };
+                    self.push(chain, vec![], None, info);
+                }
+                Relation::Exclusion { .. }
+                | Relation::Superlative { .. }
+                | Relation::Order { .. } => post.push(c),
                 _ if float => floated.push(c),
                 _ => pending.push((c, false)),
             }
         }
+        // A landmark that is only a region ("the east end") has no sides of its own: a second
+        // region after it ("from the east end on the north side") belongs to the head.
+        if nested && d.head.is_empty() && regions.len() > 1 {
+            let rest: Vec<(&Constraint, &DirWord)> = regions.drain(1..).collect();
+            floated.extend(rest.into_iter().map(|r| r.0));
+        }
+        let counts_from_reference = if nested {
+            post.iter()
+                .any(|c| matches!(c.relation, Relation::Order { .. }))
+        } else {
+            self.dest_has_order
+        };
         // "the second office east of X": the ordinal counts, along the direction, only areas
         // that match the head.
         let ordinal = match &d.head.ordinal {
-            Some((_, n)) => {
+            Some((_, n)) if *n > 0 && !counts_from_reference => {
                 let kind = NounPhrase {
                     ordinal: None,
                     ..d.head.clone()
@@ -169,7 +323,7 @@ impl<'a> Eval<'a> {
                 self.precise(&kind, &[], None, false).map(|like| {
                     let top = like.b.max();
                     (
-                        *n,
+                        *n as usize,
                         like.b
                             .w
                             .iter()
@@ -178,9 +332,14 @@ impl<'a> Eval<'a> {
                     )
                 })
             }
-            None => None,
+            _ => None,
         };
+        self.ordinal_used = false;
         while let Some((c, moved)) = pending.pop() {
+            if let Relation::Region { direction } = &c.relation {
+                regions.push((c, direction));
+                continue;
+            }
             self.dummies(&c.dummies, "dummies");
             self.ordinal = ordinal.clone().filter(|_| !moved);
             let (node, up) = self.relation(c);
@@ -220,6 +379,13 @@ impl<'a> Eval<'a> {
                 // A head of the destination itself (or of an apposition): did its words name
                 // anything on the map?
                 let (matched, unmatched) = std::mem::take(&mut self.last_words);
+                if matched {
+                    // Words of the destination's own head that name nothing were not used.
+                    for span in &unmatched {
+                        let reason = "matches nothing on the map".to_string();
+                        self.ignore(*span, reason);
+                    }
+                }
                 self.heads.matched |= matched;
                 self.heads.unmatched.extend(unmatched);
             }
@@ -227,12 +393,170 @@ impl<'a> Eval<'a> {
         } else {
             prior
         };
+        if !nested && self.kind.is_none() && !self.last_kind.is_empty() {
+            let mask = relations::kind_mask(&self.e.index, self.e.map.len(), &self.last_kind);
+            let span = d.head.span.unwrap_or(d.span);
+            self.kind = mask.map(|m| (m, span));
+        }
+        self.last_kind.clear();
+        let ordinal_used = std::mem::take(&mut self.ordinal_used);
+        node = self.selectors(d, &post, node, ordinal_used, counts_from_reference);
         for a in &d.appositions {
             let (n, up) = self.description(a, node.clone(), false);
             debug_assert!(up.is_empty(), "top-level descriptions float nothing");
             node = n.or(node);
         }
         (node, floated)
+    }
+
+    /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
+    fn nearest_place(&mut self, c: &Constraint, landmark: &Description) -> Option<Node> {
+        let l = self.description(landmark, None, true).0?;
+        let b = self.spatial().proximity(&l.b, c.tight)?;
+        let chain = self.chain_step(StepKind::Proximity, c.phrase.span, c.rule.clone());
+        let info = StepInfo {
+            words: vec![],
+            unmatched: vec![],
+            note: Some("nothing to rank: the place nearest the landmark".into()),
+        };
+        let step = self.push(chain, vec![l.step], Some(&b), info);
+        Some(Node { b, step })
+    }
+
+    /// Constraints a selector's landmark handed back, applied to the candidates: regions rank
+    /// them, other relations multiply in.
+    fn attach(&mut self, n: Node, up: &[&Constraint]) -> Node {
+        let regions: Vec<(&Constraint, &DirWord)> = up
+            .iter()
+            .filter_map(|c| match &c.relation {
+                Relation::Region { direction } => Some((*c, direction)),
+                _ => None,
+            })
+            .collect();
+        let mut n = n;
+        for c in up
+            .iter()
+            .filter(|c| !matches!(c.relation, Relation::Region { .. }))
+        {
+            if let (Some(f), _) = self.relation(c) {
+                let eps = self.e.rules.file.updates.epsilon;
+                if let Some(b) = Belief::product(&[n.b.clone(), f.b.clone()], eps) {
+                    let chain =
+                        self.chain_step(StepKind::Combine, c.span, "product of constraints".into());
+                    let info = StepInfo {
+                        words: vec![],
+                        unmatched: vec![],
+                        note: None,
+                    };
+                    let step = self.push(chain, vec![n.step, f.step], Some(&b), info);
+                    n = Node { b, step };
+                }
+            }
+        }
+        if regions.is_empty() {
+            return n;
+        }
+        let empty = NounPhrase::default();
+        let keep = n.clone();
+        self.precise(&empty, &regions, Some(n), true)
+            .unwrap_or(keep)
+    }
+
+    /// Superlatives, order, exclusion and group picks, on what the head and its constraints
+    /// leave in play.
+    fn selectors(
+        &mut self,
+        d: &Description,
+        post: &[&Constraint],
+        mut node: Option<Node>,
+        ordinal_used: bool,
+        counts_from_reference: bool,
+    ) -> Option<Node> {
+        for c in post {
+            self.dummies(&c.dummies, "dummies");
+            let Some(n) = node.clone() else {
+                // "closest to the kitchen" with no head: the place next to it (Eq. 12).
+                if let Relation::Superlative {
+                    extreme: beliefnav_grammar::Extreme::Nearest,
+                    landmark,
+                } = &c.relation
+                {
+                    node = self.nearest_place(c, landmark);
+                    continue;
+                }
+                let reason = "nothing to pick from: the rest of the phrase matched nothing";
+                self.ignore(c.span, reason.into());
+                continue;
+            };
+            node = Some(match &c.relation {
+                Relation::Superlative { extreme, landmark } => {
+                    let (l, up) = self.description(landmark, None, true);
+                    let n = self.attach(n, &up);
+                    let sel = relations::Superlative(*extreme);
+                    self.select(&sel, StepKind::Superlative, c.span, c.rule.clone(), n, l)
+                }
+                Relation::Order { landmark } => {
+                    let (l, up) = self.description(landmark, None, true);
+                    let n = self.attach(n, &up);
+                    let k = d
+                        .head
+                        .ordinal
+                        .as_ref()
+                        .map(|o| o.1)
+                        .or(self.dest_ordinal)
+                        .unwrap_or(1);
+                    let sel = relations::Order { n: k };
+                    self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
+                }
+                Relation::Exclusion { landmark } => {
+                    let l = self.description(landmark, Some(n.clone()), true).0;
+                    let l = l.filter(|l| l.b.informative);
+                    self.select(
+                        &relations::Exclusion,
+                        StepKind::Exclusion,
+                        c.span,
+                        c.rule.clone(),
+                        n,
+                        l,
+                    )
+                }
+                _ => n,
+            });
+        }
+        if let (Some((tok, k)), Some(n)) = (&d.head.ordinal, node.clone()) {
+            if !ordinal_used && !counts_from_reference {
+                let sel = relations::Group { n: *k };
+                let rule = format!("ordinals[{:?}]", tok.text);
+                node = Some(self.select(&sel, StepKind::Group, tok.span, rule, n, None));
+            }
+        }
+        if let (Some((tok, said)), Some(n)) = (&d.head.count, &node) {
+            let cx = relations::Context {
+                map: &self.e.map,
+                p: &self.e.rules.file.updates,
+            };
+            if let Some(note) = relations::group::check_count(&cx, &n.b, *said) {
+                if let Some(t) = self.trace.last_mut() {
+                    let text = format!("`{}`: {note}", tok.text);
+                    t.note = Some(
+                        t.note
+                            .take()
+                            .map_or(text.clone(), |o| format!("{o}; {text}")),
+                    );
+                }
+            }
+        }
+        node
+    }
+
+    fn is_generic(&self, word: &str) -> bool {
+        self.e
+            .rules
+            .file
+            .matching
+            .generic_heads
+            .iter()
+            .any(|g| crate::text::normalize_word(g) == word)
     }
 
     /// Whether a head alone already picks one area with confidence.
@@ -251,7 +575,11 @@ impl<'a> Eval<'a> {
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
-            Relation::Region { .. } => return (None, vec![]),
+            Relation::Region { .. }
+            | Relation::Exclusion { .. }
+            | Relation::Superlative { .. }
+            | Relation::Order { .. }
+            | Relation::Unknown { .. } => return (None, vec![]),
         };
         let mut floated = Vec::new();
         let mut nodes: Vec<Option<Node>> = Vec::new();
@@ -267,8 +595,9 @@ impl<'a> Eval<'a> {
             .any(|n| n.as_ref().is_none_or(|n| !n.b.informative))
         {
             let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
-            let note =
-                Some("its landmark matched nothing on the map: constraint ignored".to_string());
+            let reason = "its landmark matched nothing on the map".to_string();
+            self.ignore(c.span, reason.clone());
+            let note = Some(format!("{reason}: constraint ignored"));
             self.push(
                 chain,
                 inputs,
@@ -300,6 +629,7 @@ impl<'a> Eval<'a> {
                 ..
             } if self.ordinal.is_some() && !sp.is_container(l[0]) => {
                 let (n, like) = self.ordinal.take().expect("checked");
+                self.ordinal_used = true;
                 sp.counted(l[0], *angle, n, Some(&like))
             }
             Relation::Directional { angle, mode, .. } => {
@@ -325,8 +655,14 @@ impl<'a> Eval<'a> {
                 sp.end(l[0], from)
             }
             Relation::Between { .. } => sp.between(l[0], l[1]),
-            Relation::Region { .. } => None,
+            _ => None,
         };
+        if b.is_none() {
+            self.ignore(
+                c.span,
+                "no area stands in this relation to its landmark".into(),
+            );
+        }
         let note = b.is_none().then(|| {
             "no area stands in this relation to its landmark: constraint ignored".to_string()
         });
@@ -388,6 +724,18 @@ impl<'a> Eval<'a> {
                         .then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))
                 })
                 .unwrap_or(matches[0]);
+            // The head's kind is its first word (or concept) that names a kind on the map: a
+            // landmark's words that the grammar could not separate come after it.
+            if !is_opt
+                && record
+                && self.last_kind.is_empty()
+                && !self.is_generic(&term.text)
+                && matches
+                    .iter()
+                    .any(|&(t, _)| !e.index.kind_postings[t].is_empty())
+            {
+                self.last_kind.extend(matches.iter().copied());
+            }
             let weight = e.index.idf[best_t];
             // Only the areas in the matched terms' postings: the cost follows the matches.
             let mut best_area: std::collections::HashMap<usize, f64> =
@@ -559,6 +907,14 @@ impl<'a> Eval<'a> {
             _ => prior,
         }
     }
+}
+
+/// Whether a description counts from a reference anywhere ("from X", "counting from X").
+fn has_order(d: &Description) -> bool {
+    d.constraints
+        .iter()
+        .any(|c| matches!(c.relation, Relation::Order { .. }))
+        || d.appositions.iter().any(has_order)
 }
 
 /// A query term: a word, or a synonym concept covering several words.

@@ -18,6 +18,9 @@ pub struct TermIndex {
     pub postings: Vec<Vec<usize>>,
     /// area -> its terms
     pub area_terms: Vec<Vec<usize>>,
+    /// term -> areas whose *kind* (category or subcategory) has it: "phone room" names the
+    /// kind of 102, "whitney" only names 209.
+    pub kind_postings: Vec<Vec<usize>>,
     by_text: HashMap<String, usize>,
 }
 
@@ -26,9 +29,10 @@ impl TermIndex {
         let mut by_text: HashMap<String, usize> = HashMap::new();
         let mut terms: Vec<String> = Vec::new();
         let mut area_terms = Vec::with_capacity(map.len());
+        let mut area_kinds: Vec<Vec<usize>> = Vec::with_capacity(map.len());
         for a in &map.areas {
             let mut mine: Vec<usize> = Vec::new();
-            let mut add = |t: String, mine: &mut Vec<usize>| {
+            let mut add = |t: String, mine: &mut Vec<usize>| -> usize {
                 let n = terms.len();
                 let id = *by_text.entry(t.clone()).or_insert_with(|| {
                     terms.push(t);
@@ -37,6 +41,7 @@ impl TermIndex {
                 if !mine.contains(&id) {
                     mine.push(id);
                 }
+                id
             };
             // The whole id is one term: "c-n-1" must not make "1" match a corridor.
             add(normalize_word(&a.id), &mut mine);
@@ -44,25 +49,42 @@ impl TermIndex {
             for w in words(&a.id) {
                 add(w, &mut mine);
             }
+            let mut kinds: Vec<usize> = Vec::new();
             let fields = std::iter::once(a.category.as_str())
                 .chain(a.subcategory.as_deref())
                 .chain(a.name.as_deref())
                 .chain(a.aliases.iter().map(String::as_str));
-            for field in fields {
+            for (k, field) in fields.enumerate() {
                 let ws = words(field);
+                let is_kind = k < 1 + usize::from(a.subcategory.is_some());
                 for hit in concepts.find(&ws) {
-                    add(hit.concept, &mut mine);
+                    let t = add(hit.concept, &mut mine);
+                    if is_kind {
+                        kinds.push(t);
+                    }
                 }
                 for w in ws {
-                    add(w, &mut mine);
+                    let t = add(w, &mut mine);
+                    if is_kind {
+                        kinds.push(t);
+                    }
                 }
             }
             area_terms.push(mine);
+            area_kinds.push(kinds);
         }
         let mut postings = vec![Vec::new(); terms.len()];
         for (a, ts) in area_terms.iter().enumerate() {
             for &t in ts {
                 postings[t].push(a);
+            }
+        }
+        let mut kind_postings = vec![Vec::new(); terms.len()];
+        for (a, ts) in area_kinds.iter().enumerate() {
+            for &t in ts {
+                if kind_postings[t].last() != Some(&a) {
+                    kind_postings[t].push(a);
+                }
             }
         }
         let n = map.len() as f64;
@@ -75,6 +97,7 @@ impl TermIndex {
             idf,
             postings,
             area_terms,
+            kind_postings,
             by_text,
         }
     }

@@ -27,6 +27,7 @@ pub mod index;
 pub mod map;
 pub mod matcher;
 pub mod plan;
+mod relations;
 pub mod render;
 pub mod result;
 pub mod rng;
@@ -163,22 +164,29 @@ impl Engine {
 
     /// Parses and grounds a phrase.
     pub fn ground(&self, phrase: &str) -> Result<Grounding, ParseError> {
-        let cmd = self.rules.grammar.parse(phrase)?;
+        let cmd = self.parse(phrase)?;
         Ok(self.ground_command(&cmd))
     }
 
     /// Like [`Engine::ground`], ranking the top `k` areas instead of `result.top_k`.
     pub fn ground_top(&self, phrase: &str, k: usize) -> Result<Grounding, ParseError> {
-        let cmd = self.rules.grammar.parse(phrase)?;
+        let cmd = self.parse(phrase)?;
         Ok(self.ground_command_top(&cmd, k, None))
     }
 
     /// Grounds a phrase for a robot standing in area `from` (an id; the map's start when
     /// `None`): "the nearest restroom" is then nearest by walking distance from there.
     pub fn ground_from(&self, phrase: &str, from: Option<&str>) -> Result<Grounding, ParseError> {
-        let cmd = self.rules.grammar.parse(phrase)?;
+        let cmd = self.parse(phrase)?;
         let from = from.and_then(|id| self.map.index_of(id));
         Ok(self.ground_command_top(&cmd, self.rules.file.result.top_k, from))
+    }
+
+    /// Parses a phrase with this map's words protected from typo correction of relation
+    /// words ("hood" is a room here, not "hold").
+    pub fn parse(&self, phrase: &str) -> Result<Command, ParseError> {
+        let known = |w: &str| self.index.get(&text::normalize_word(w)).is_some();
+        self.rules.grammar.parse_with(phrase, &known)
     }
 
     /// Grounds an already parsed command.
@@ -192,7 +200,12 @@ impl Engine {
         let steps = ev
             .chain
             .iter()
-            .filter(|c| !matches!(c.kind, StepKind::Dummy | StepKind::Combine))
+            .filter(|c| {
+                !matches!(
+                    c.kind,
+                    StepKind::Dummy | StepKind::Combine | StepKind::Kind | StepKind::Ignored
+                )
+            })
             .count();
         let mut unmatched = ev.unmatched.clone();
         unmatched.dedup();
@@ -241,14 +254,27 @@ impl Engine {
                     .filter(|t| t.p >= r.ambiguity_ratio * top[0].p)
                     .take(4)
                     .collect();
+                let not_understood = if ev.ignored.is_empty() {
+                    String::new()
+                } else {
+                    let parts: Vec<String> =
+                        ev.ignored.iter().map(|i| format!("`{}`", i.text)).collect();
+                    format!("I did not understand {}; ", parts.join(", "))
+                };
                 if close.len() > 1 {
                     let names: Vec<String> = close.iter().map(|t| t.label.clone()).collect();
                     let (last, rest) = names.split_last().expect("two or more");
                     (
                         Status::Ambiguous,
                         top.clone(),
-                        Some(format!("did you mean {} or {last}?", rest.join(", "))),
+                        Some(format!(
+                            "{not_understood}did you mean {} or {last}?",
+                            rest.join(", ")
+                        )),
                     )
+                } else if !ev.ignored.is_empty() {
+                    let q = format!("{not_understood}is it {}?", top[0].label);
+                    (Status::Partial, top, Some(q))
                 } else {
                     (Status::Ok, top, None)
                 }
@@ -276,6 +302,16 @@ impl Engine {
             margin: round6(margin),
             question,
             unmatched,
+            ignored: ev.ignored,
+            typos: cmd
+                .corrections
+                .iter()
+                .map(|c| TypoFix {
+                    written: c.written.clone(),
+                    read_as: c.read_as.clone(),
+                    span: [c.span.start, c.span.end],
+                })
+                .collect(),
             steps,
             matcher: self.matcher.name().to_string(),
             chain: ev.chain,

@@ -12,6 +12,9 @@ pub enum Status {
     Ambiguous,
     /// Nothing in the phrase matched the map.
     NoMatch,
+    /// A best guess: part of the phrase was not understood (see `ignored`), so the goal may
+    /// not be what was meant. A robot should confirm before it drives.
+    Partial,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -53,8 +56,36 @@ pub enum StepKind {
     Across,
     Containment,
     End,
+    /// "not the one by the kitchen": the described place taken out of the candidates.
+    Exclusion,
+    /// "farthest from X": the candidates ranked by distance to X.
+    Superlative,
+    /// "the third room from X": the candidates counted from X.
+    Order,
+    /// "the middle one of the three": one picked out of the group of candidates.
+    Group,
+    /// The head's kind of place ("phone room") keeps only areas of that kind.
+    Kind,
+    /// A part of the phrase that was not understood; it changed nothing.
+    Ignored,
     /// Several constraints on one head multiplied together.
     Combine,
+}
+
+/// A part of the phrase the answer did not use, and why.
+#[derive(Debug, Clone, Serialize)]
+pub struct Ignored {
+    pub text: String,
+    pub span: [usize; 2],
+    pub reason: String,
+}
+
+/// A word read as the vocabulary word it is one edit away from.
+#[derive(Debug, Clone, Serialize)]
+pub struct TypoFix {
+    pub written: String,
+    pub read_as: String,
+    pub span: [usize; 2],
 }
 
 /// A query word and what it matched on the map.
@@ -112,6 +143,12 @@ pub struct Grounding {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub question: Option<String>,
     pub unmatched: Vec<String>,
+    /// Parts of the phrase that changed nothing: unknown relations, landmarks that matched
+    /// nothing, constraints no area satisfies. An answer that ignored any is not `ok`.
+    pub ignored: Vec<Ignored>,
+    /// Relation and filler words read through a typo ("betwen" as "between").
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub typos: Vec<TypoFix>,
     /// Number of non-dummy modifiers (the paper's "# steps").
     pub steps: usize,
     pub matcher: String,

@@ -33,6 +33,9 @@ pub struct MatchParams {
     pub typo_min_len: usize,
     pub temperature: f64,
     pub adjective_word_bonus: f64,
+    /// Head words that name no kind ("area", "place"): a head made of them keeps any kind.
+    #[serde(default)]
+    pub generic_heads: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

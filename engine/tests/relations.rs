@@ -120,12 +120,12 @@ fn nearest_first_in_a_noun_phrase_means_nearest_to_the_robot() {
         "{:?}",
         g.chain
     );
-    // Followed by a landmark, "nearest" still introduces it.
+    // Followed by a landmark, "nearest" introduces it: the printer nearest to the game room.
     let g = e.ground("the printer nearest the game room").unwrap();
     assert!(g
         .chain
         .iter()
-        .any(|c| c.kind == beliefnav_engine::result::StepKind::Proximity));
+        .any(|c| c.kind == beliefnav_engine::result::StepKind::Superlative));
     assert_eq!(g.goal.unwrap().id, "p-3");
 }
 

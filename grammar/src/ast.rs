@@ -54,6 +54,13 @@ pub enum SizeOrder {
     Smaller,
 }
 
+/// Which end of a distance ranking a superlative picks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Extreme {
+    Nearest,
+    Farthest,
+}
+
 /// A direction word used as an adjective or region ("the north exit", "on the west side").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirWord {
@@ -81,8 +88,11 @@ pub struct NounPhrase {
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
     pub nearest: Option<Token>,
-    /// "the second office east of the lobby": the rank, counted among areas like the head.
-    pub ordinal: Option<(Token, usize)>,
+    /// "the second office east of the lobby": the rank, counted among areas like the head
+    /// (negative: from the far end, -1 the last; 0: the middle one).
+    pub ordinal: Option<(Token, i64)>,
+    /// "the two labs": how many areas the group of candidates should hold.
+    pub count: Option<(Token, usize)>,
 }
 
 impl NounPhrase {
@@ -92,6 +102,7 @@ impl NounPhrase {
             && self.directions.is_empty()
             && self.sizes.is_empty()
             && self.nearest.is_none()
+            && self.ordinal.is_none()
     }
 }
 
@@ -128,6 +139,19 @@ pub enum Relation {
     },
     /// "on the north side" with no landmark: ranks the head like a direction adjective.
     Region { direction: DirWord },
+    /// "not the one by the kitchen", "except yosemite": the place described is excluded from
+    /// what the rest of the phrase keeps.
+    Exclusion { landmark: Box<Description> },
+    /// "the office farthest from the entrance": ranks the head's candidates by distance.
+    Superlative {
+        extreme: Extreme,
+        landmark: Box<Description>,
+    },
+    /// "the third room from the west exit": the head's ordinal counted from the reference.
+    Order { landmark: Box<Description> },
+    /// A relation the rules do not define ("with the microwaves", "before the lobby"): kept
+    /// out of the place words and reported as not understood.
+    Unknown { landmark: Option<Box<Description>> },
 }
 
 /// A relation with the phrase that introduced it.
@@ -156,10 +180,20 @@ pub struct Description {
     pub appositions: Vec<Description>,
 }
 
+/// A word read as a vocabulary word it is one edit away from ("betwen" as "between").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Correction {
+    pub span: Span,
+    pub written: String,
+    pub read_as: String,
+}
+
 /// A whole parsed command.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Command {
     pub input: String,
+    /// Relation and filler words read through a typo.
+    pub corrections: Vec<Correction>,
     /// The command opener that was stripped ("could you please head over to").
     pub opener: Option<Token>,
     pub destination: Description,

@@ -45,6 +45,17 @@ impl Normalized {
         Normalized { text, origin }
     }
 
+    /// Replaces the normalised bytes `start..end` (one word) by `word`, keeping the offset map:
+    /// the new word's bytes point into the old word's, so spans still cover what was typed.
+    pub fn replace(&mut self, start: usize, end: usize, word: &str) {
+        let old: Vec<usize> = self.origin[start..end].to_vec();
+        let mapped: Vec<usize> = (0..word.len())
+            .map(|k| old[k.min(old.len().saturating_sub(1))])
+            .collect();
+        self.text.replace_range(start..end, word);
+        self.origin.splice(start..end, mapped);
+    }
+
     /// Maps a byte offset of the normalised text back to the input.
     pub fn original(&self, offset: usize) -> usize {
         self.origin

@@ -54,6 +54,16 @@ impl Grammar {
 
     /// Parses a destination command.
     pub fn parse(&self, input: &str) -> Result<Command, ParseError> {
+        self.parse_with(input, &|_: &str| false)
+    }
+
+    /// Parses a destination command; `is_place_word` says which words name something on the
+    /// map, so they are never read as a typo of a relation word ("hood" stays "hood").
+    pub fn parse_with(
+        &self,
+        input: &str,
+        is_place_word: &dyn Fn(&str) -> bool,
+    ) -> Result<Command, ParseError> {
         let err =
             |message: String, span: (usize, usize), label: &str, help: Option<String>| ParseError {
                 message,
@@ -79,7 +89,8 @@ impl Grammar {
                 Some("describe only the destination, or raise `vocabulary.max_phrase_chars` in the rule file".into()),
             ));
         }
-        let norm = Normalized::new(input);
+        let mut norm = Normalized::new(input);
+        let corrections = self.correct_typos(&mut norm, input, is_place_word);
         let pairs = match self.vm.parse("command", &norm.text) {
             Ok(p) => p,
             Err(e) => return Err(self.explain(input, &norm, e)),
@@ -97,7 +108,69 @@ impl Grammar {
                 None,
             )
         })?;
-        Ok(b.command(command, input))
+        let mut command = b.command(command, input);
+        command.corrections = corrections;
+        Ok(command)
+    }
+
+    /// Reads a word one edit away from exactly one relation or filler word as that word
+    /// ("betwen", "accross", "nxt to"), by the edit-distance rule area words follow. Words the
+    /// vocabulary or the map already know are left alone.
+    fn correct_typos(
+        &self,
+        norm: &mut Normalized,
+        input: &str,
+        is_place_word: &dyn Fn(&str) -> bool,
+    ) -> Vec<Correction> {
+        let mut out = Vec::new();
+        let mut words: Vec<(usize, usize)> = Vec::new();
+        let mut start = None;
+        for (i, c) in norm
+            .text
+            .char_indices()
+            .chain(std::iter::once((norm.text.len(), ' ')))
+        {
+            let letter = c.is_alphabetic() || c == '\'';
+            match (letter, start) {
+                (true, None) => start = Some(i),
+                (false, Some(s)) => {
+                    words.push((s, i));
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        // Right to left, so earlier offsets stay valid while words change length.
+        for (s, e) in words.into_iter().rev() {
+            let written = norm.text[s..e].to_lowercase();
+            let len = written.chars().count();
+            if len < 3 || self.vocab.is_word(&written) || is_place_word(&written) {
+                continue;
+            }
+            let mut close = self
+                .vocab
+                .typo_targets()
+                .iter()
+                // A four-letter target only takes a dropped letter ("nxt" for "next"): "booth"
+                // must not read as "both", nor "rest" as "west".
+                .filter(|t| {
+                    let n = t.chars().count();
+                    n >= 5 || (n == 4 && len == 3)
+                })
+                .filter(|t| strsim::damerau_levenshtein(&written, t) == 1);
+            let (Some(target), None) = (close.next(), close.next()) else {
+                continue;
+            };
+            let span = Span::new(norm.original(s), norm.original_end(e));
+            out.push(Correction {
+                span,
+                written: span.text(input).to_string(),
+                read_as: target.clone(),
+            });
+            norm.replace(s, e, target);
+        }
+        out.reverse();
+        out
     }
 
     fn explain(&self, input: &str, norm: &Normalized, e: pest::error::Error<&str>) -> ParseError {
@@ -211,6 +284,7 @@ impl<'a> Builder<'a> {
         }
         Command {
             input: input.to_string(),
+            corrections: Vec::new(),
             opener,
             destination: destination.unwrap_or_else(|| Description {
                 span: Span::new(0, input.len()),
@@ -290,6 +364,16 @@ impl<'a> Builder<'a> {
                     let token = self.token(&c);
                     let rank = self.vocab.ordinals.get(&token.text).copied().unwrap_or(1);
                     np.ordinal = Some((token, rank));
+                }
+                "K_NUMBER" => {
+                    let token = self.token(&c);
+                    let n = self
+                        .vocab
+                        .group_counts
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(1);
+                    np.count = Some((token, n));
                 }
                 _ => np.dummies.push(self.token(&c)),
             }
@@ -464,6 +548,49 @@ impl<'a> Builder<'a> {
                         landmark: lm.next().expect("landmark"),
                     },
                     format!("{counted}{rule} + direction_links[{link:?}]"),
+                )
+            }
+            "exclusion" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Exclusion {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("negations[{key:?}]"),
+                )
+            }
+            "superlative" => {
+                let key = phrase_key(parts[0].as_str());
+                let extreme = self
+                    .vocab
+                    .superlatives
+                    .get(&key)
+                    .copied()
+                    .unwrap_or(Extreme::Nearest);
+                (
+                    Relation::Superlative {
+                        extreme,
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("superlatives[{key:?}]"),
+                )
+            }
+            "order" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Order {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("orders[{key:?}]"),
+                )
+            }
+            "unknown" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Unknown {
+                        landmark: lm.next(),
+                    },
+                    format!("unknown_relations[{key:?}]"),
                 )
             }
             _ => {

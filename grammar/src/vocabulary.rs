@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::ast::{DirMode, SizeOrder};
+use crate::ast::{DirMode, Extreme, SizeOrder};
 use crate::error::GrammarError;
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
@@ -54,9 +54,29 @@ pub struct Vocabulary {
     /// Words that, first in a noun phrase, mean nearest to the robot ("the nearest restroom").
     #[serde(default)]
     pub nearest: Vec<String>,
-    /// Ordinals in a noun phrase ("the second office east of X") and the rank they name.
+    /// Ordinals in a noun phrase ("the second office east of X") and the rank they name:
+    /// 1, 2, ... counted from the reference; -1 the last, -2 the one before it; 0 the middle one.
     #[serde(default)]
-    pub ordinals: BTreeMap<String, usize>,
+    pub ordinals: BTreeMap<String, i64>,
+    /// Numbers that size a group in a noun phrase ("the western of the two labs"): the group is
+    /// checked against them.
+    #[serde(default)]
+    pub group_counts: BTreeMap<String, usize>,
+    /// Exclusion: "not", "except", "other than": the place is not the one described after it.
+    #[serde(default)]
+    pub negations: Vec<String>,
+    /// Superlatives relative to a landmark ("farthest from X", "closest to X"): the candidate
+    /// with the least (`Nearest`) or greatest (`Farthest`) distance to it.
+    #[serde(default)]
+    pub superlatives: BTreeMap<String, Extreme>,
+    /// Order from a reference ("the third room from the west exit", "counting from X"): the
+    /// head's ordinal counts candidates by distance from the reference.
+    #[serde(default)]
+    pub orders: Vec<String>,
+    /// Prepositions that open a relation the rules do not define ("with", "before"): what they
+    /// introduce is reported as not understood, instead of being matched as place words.
+    #[serde(default)]
+    pub unknown_relations: Vec<String>,
     /// Words before a relation that tighten it ("just east of X"), with their spread factor.
     #[serde(default)]
     pub tighteners: BTreeMap<String, f64>,
@@ -66,6 +86,15 @@ pub struct Vocabulary {
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
+    #[serde(skip)]
+    cache: WordCache,
+}
+
+/// Word sets derived from the phrases once, on first use.
+#[derive(Debug, Clone, Default)]
+struct WordCache {
+    words: std::sync::OnceLock<std::collections::HashSet<String>>,
+    typo_targets: std::sync::OnceLock<Vec<String>>,
 }
 
 fn default_max_chars() -> usize {
@@ -219,6 +248,31 @@ impl Vocabulary {
                 field: "ends",
                 phrases: k(&self.ends),
             },
+            Class {
+                rule: "K_NUMBER",
+                field: "group_counts",
+                phrases: k(&self.group_counts),
+            },
+            Class {
+                rule: "K_NOT",
+                field: "negations",
+                phrases: v(&self.negations),
+            },
+            Class {
+                rule: "K_SUPER",
+                field: "superlatives",
+                phrases: k(&self.superlatives),
+            },
+            Class {
+                rule: "K_ORDER",
+                field: "orders",
+                phrases: v(&self.orders),
+            },
+            Class {
+                rule: "K_UNKNOWN",
+                field: "unknown_relations",
+                phrases: v(&self.unknown_relations),
+            },
         ]
     }
 
@@ -235,6 +289,8 @@ impl Vocabulary {
                 "K_DUMMY",
                 "K_AND",
                 "K_CLAUSE",
+                "K_NUMBER",
+                "K_ORDINAL",
             ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.
@@ -245,6 +301,10 @@ impl Vocabulary {
                 "K_PROX",
                 "K_DIRPREP",
                 "K_CONTAIN",
+                "K_NOT",
+                "K_SUPER",
+                "K_ORDER",
+                "K_UNKNOWN",
             ],
         ];
         let classes = self.classes();
@@ -263,6 +323,68 @@ impl Vocabulary {
             }
         }
         out
+    }
+
+    /// Whether `word` is a word of some vocabulary phrase.
+    pub fn is_word(&self, word: &str) -> bool {
+        self.words().contains(word)
+    }
+
+    fn words(&self) -> &std::collections::HashSet<String> {
+        self.cache.words.get_or_init(|| {
+            self.classes()
+                .iter()
+                .flat_map(|c| c.phrases.iter())
+                .flat_map(|p| {
+                    phrase_key(p)
+                        .split(' ')
+                        .map(str::to_string)
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        })
+    }
+
+    /// The single words of relation, direction and filler phrases that a typo may stand for.
+    pub(crate) fn typo_targets(&self) -> &[String] {
+        self.cache.typo_targets.get_or_init(|| {
+            const CLASSES: &[&str] = &[
+                "K_PROX",
+                "K_ACROSS",
+                "K_BETWEEN",
+                "K_CONTAIN",
+                "K_DIR",
+                "K_DIRNOUN",
+                "K_DIRPREP",
+                "K_NOT",
+                "K_SUPER",
+                "K_ORDER",
+                "K_END",
+                "K_TIGHT",
+                "K_CLAUSE",
+                "K_FILLER",
+                "K_DUMMY",
+                "K_NEAR",
+                "K_ORDINAL",
+                "K_NUMBER",
+            ];
+            let mut out: Vec<String> = self
+                .classes()
+                .iter()
+                .filter(|c| CLASSES.contains(&c.rule))
+                .flat_map(|c| c.phrases.iter())
+                .flat_map(|p| {
+                    phrase_key(p)
+                        .split(' ')
+                        .map(str::to_string)
+                        .collect::<Vec<_>>()
+                })
+                .filter(|w| w.chars().all(char::is_alphabetic))
+                .collect();
+            out.sort();
+            out.dedup();
+            out
+        })
     }
 
     /// The generated `K_*` rules, one per class, as pest source.

@@ -122,6 +122,7 @@ fn check_spans(input: &str, d: &Description) {
             Relation::Region { direction } => {
                 at(input, direction.token.span);
             }
+            Relation::Unknown { landmark: None } => {}
             _ => check_spans(input, landmark(c)),
         }
     }

@@ -62,7 +62,14 @@ pub fn landmark(c: &Constraint) -> &Description {
         Relation::Proximity { landmark, .. }
         | Relation::Directional { landmark, .. }
         | Relation::Across { landmark }
-        | Relation::Containment { landmark } => landmark,
+        | Relation::Containment { landmark }
+        | Relation::End { landmark, .. }
+        | Relation::Exclusion { landmark }
+        | Relation::Superlative { landmark, .. }
+        | Relation::Order { landmark }
+        | Relation::Unknown {
+            landmark: Some(landmark),
+        } => landmark,
         r => panic!("no single landmark in {r:?}"),
     }
 }

@@ -1,0 +1,66 @@
+//! "the third room from the west exit", "the second office from the east end", "counting from
+//! the west wing": the candidates (rooms only: `uncounted_categories` are passed over unless
+//! the head asks for them) sorted by distance from the reference; the n-th gets
+//! `exp(-(rank - n)^2 / 0.5)`. Negative ordinals count from the far end (-1 the last), 0 is
+//! the middle one.
+
+use super::{Context, Outcome, Selector};
+use crate::belief::Belief;
+
+pub(crate) struct Order {
+    /// The head's ordinal (1 when the phrase gave none: "the room from X" is the first).
+    pub n: i64,
+}
+
+/// The 0-based index an ordinal names among `len` ranked areas.
+pub(crate) fn target_index(n: i64, len: usize) -> Result<f64, String> {
+    let len_i = len as i64;
+    match n {
+        0 if len % 2 == 1 => Ok((len / 2) as f64),
+        0 => Err(format!("{len} candidates have no single middle one")),
+        n if n > 0 && n <= len_i => Ok((n - 1) as f64),
+        n if n < 0 && -n <= len_i => Ok((len_i + n) as f64),
+        n => Err(format!(
+            "the phrase counts to {} but only {len} candidates are in line",
+            n.abs()
+        )),
+    }
+}
+
+impl Selector for Order {
+    fn name(&self) -> &'static str {
+        "order"
+    }
+
+    fn select(&self, cx: &Context, candidates: &Belief, landmark: Option<&Belief>) -> Outcome {
+        let Some(l) = landmark else {
+            return Outcome::Ignored("counted from where? the reference matched nothing".into());
+        };
+        let all = cx.candidates(candidates);
+        let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
+        let mut line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
+            .into_iter()
+            .map(|j| (cx.distance(l, j), j))
+            .filter(|x| x.0.is_finite())
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
+        let target = match target_index(self.n, ranked.len()) {
+            Ok(t) => t,
+            Err(why) => return Outcome::Ignored(why),
+        };
+        let pick = ranked[target as usize];
+        match cx.reweight_ranked(candidates, &ranked, target) {
+            Some(b) => Outcome::Applied(
+                b,
+                format!(
+                    "counted {} candidates from the reference: number {} is {}",
+                    ranked.len(),
+                    target as usize + 1,
+                    cx.label(pick)
+                ),
+            ),
+            None => Outcome::Ignored("no candidate left to count".into()),
+        }
+    }
+}
