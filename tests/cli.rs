@@ -219,7 +219,7 @@ fn bench_json_prints_one_line_per_query_and_a_summary() {
         assert!(
             matches!(
                 line["status"].as_str(),
-                Some("ok" | "ambiguous" | "no_match")
+                Some("ok" | "ambiguous" | "no_match" | "partial")
             ),
             "{line}"
         );
@@ -239,11 +239,38 @@ fn bench_json_prints_one_line_per_query_and_a_summary() {
             "top5",
             "ambiguous",
             "no_match",
+            "partial",
             "parse_errors",
             "by_steps",
             "matcher",
+            "coverage",
+            "ok_accuracy",
+            "confident_wrong",
         ],
     );
+    // Coverage, accuracy on answered and confident-wrong agree with the per-query lines.
+    let answered = lines[..qids.len()]
+        .iter()
+        .filter(|l| l["status"] == "ok")
+        .count() as f64;
+    let n = qids.len() as f64;
+    let coverage = s["coverage"].as_f64().unwrap();
+    assert!((coverage - 100.0 * answered / n).abs() < 1e-9, "{s}");
+    let (acc, wrong) = (
+        s["ok_accuracy"].as_f64().unwrap(),
+        s["confident_wrong"].as_f64().unwrap(),
+    );
+    assert!(
+        (wrong - coverage * (100.0 - acc) / 100.0).abs() < 1e-6,
+        "{s}"
+    );
+    for g in s["by_steps"].as_object().unwrap().values() {
+        keys(
+            g,
+            "by_steps group",
+            &["coverage", "ok_accuracy", "confident_wrong"],
+        );
+    }
     assert_eq!(
         s["queries"].as_u64(),
         Some(qids.len() as u64),
@@ -268,7 +295,11 @@ fn bench_text_prints_a_table() {
     let out = ok(beliefnav().args(common::SPINE_BENCH));
     let first = out.lines().next().unwrap_or("");
     assert!(
-        first.contains("# Steps") && first.contains("Top1 %") && first.contains("Top5 %"),
+        first.contains("# Steps")
+            && first.contains("Top1 %")
+            && first.contains("Top5 %")
+            && first.contains("Coverage %")
+            && first.contains("ConfWrong %"),
         "{out}"
     );
     assert!(out.lines().nth(1).unwrap_or("").starts_with("Any"), "{out}");

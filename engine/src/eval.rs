@@ -265,18 +265,17 @@ impl<'a> Eval<'a> {
     ) -> (Option<Node>, Vec<&'d Constraint>) {
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
-        let float = nested
-            && !d.head.is_empty()
-            && d.constraints
-                .iter()
-                .any(|c| !matches!(c.relation, Relation::Region { .. }))
-            && self.unique(&d.head);
+        let float =
+            nested && !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head);
         let mut floated: Vec<&'d Constraint> = Vec::new();
         let mut pending: Vec<(&'d Constraint, bool)> = Vec::new();
         // Selectors pick among what the head and its constraints leave: applied after them.
         let mut post: Vec<&'d Constraint> = Vec::new();
         for c in &d.constraints {
             match &c.relation {
+                // "from the west wing on the north side": the wing is unique, so its side
+                // belongs to the head.
+                Relation::Region { .. } if float => floated.push(c),
                 Relation::Region { direction } => {
                     self.dummies(&c.dummies, "dummies");
                     regions.push((c, direction));

@@ -429,10 +429,13 @@ impl Vocabulary {
                             .iter()
                             .map(|w| format!("^\"{}\"", escape(w)))
                             .collect();
-                        format!("({})", lits.join(" ~ SEP ~ "))
+                        // The word boundary belongs to each alternative: PEG choice commits to
+                        // the first that matches, so "which is" must fail on "which isn't" for
+                        // "which" to be tried.
+                        format!("({} ~ !WCHAR)", lits.join(" ~ SEP ~ "))
                     })
                     .collect();
-                format!("({}) ~ !WCHAR", choices.join(" | "))
+                format!("({})", choices.join(" | "))
             };
             out.push_str(&format!("{} = @{{ {} }}\n", class.rule, body));
         }

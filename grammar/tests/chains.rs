@@ -352,3 +352,65 @@ fn counted_direction_keeps_its_count() {
         ["phone", "booth"]
     );
 }
+
+#[test]
+fn a_typo_in_a_relation_word_is_read_as_that_word() {
+    let c = parse("the room betwen the lobby and the kitchen");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Between { .. }
+    ));
+    assert_eq!(c.corrections.len(), 1);
+    let fix = &c.corrections[0];
+    assert_eq!(
+        (fix.written.as_str(), fix.read_as.as_str()),
+        ("betwen", "between")
+    );
+    assert_eq!(at(&c.input, fix.span), "betwen");
+    // A dropped letter in a short word, and a transposition.
+    let c = parse("the room nxt to the lobby");
+    assert_eq!(c.corrections[0].read_as, "next");
+    let c = parse("the room nroth of the lobby");
+    assert_eq!(c.corrections[0].read_as, "north");
+}
+
+#[test]
+fn real_words_are_not_typos_of_short_vocabulary_words() {
+    // "booth" is one edit from "both", "rest" from "west": neither is read as them.
+    for phrase in [
+        "the phone booth",
+        "the rest area",
+        "the room near the booth",
+    ] {
+        let c = parse(phrase);
+        assert!(c.corrections.is_empty(), "{phrase}: {:?}", c.corrections);
+    }
+}
+
+#[test]
+fn an_unknown_preposition_ends_the_head_and_is_kept_apart() {
+    let c = parse("the kitchen with the coffee machine");
+    assert_eq!(words(&c.destination), ["kitchen"]);
+    match &c.destination.constraints[0].relation {
+        Relation::Unknown { landmark: Some(l) } => assert_eq!(words(l), ["coffee", "machine"]),
+        r => panic!("{r:?}"),
+    }
+}
+
+#[test]
+fn group_picks_are_noun_phrases_not_directions() {
+    let c = parse("the western of the two labs");
+    assert!(
+        c.destination.constraints.is_empty(),
+        "{:?}",
+        c.destination.constraints
+    );
+    assert_eq!(c.destination.head.directions[0].angle, 180.0);
+    assert_eq!(c.destination.head.count.as_ref().map(|x| x.1), Some(2));
+    let c = parse("the last room from the lobby");
+    assert_eq!(c.destination.head.ordinal.as_ref().map(|x| x.1), Some(-1));
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Order { .. }
+    ));
+}

@@ -63,11 +63,14 @@ impl Context<'_> {
         c
     }
 
-    /// Distance of area `j` from a landmark: the gap to each support area plus a little of the
-    /// centroid distance (ties between touching areas), averaged with the landmark's weights.
+    /// Distance of area `j` from a landmark: the gap to each area of its strong support (at least
+    /// half the top weight) plus a little of the centroid distance (ties between touching
+    /// areas), averaged with the landmark's weights.
     /// Infinite for an area on another level than all of the support.
     pub fn distance(&self, landmark: &Belief, j: usize) -> f64 {
-        let support = landmark.support(self.p.support_cutoff, self.p.max_support);
+        // Only the landmark's strong support: a spread region ("the east end") must be measured
+        // from its end, not from every area it touches.
+        let support = landmark.support(0.5, self.p.max_support);
         let (mut sum, mut weight) = (0.0, 0.0);
         for (i, li) in support {
             let g = self.map.gap(i, j);

@@ -1,0 +1,172 @@
+//! Honesty and the spatial language beyond the paper, on the shipped maps: the head decides the
+//! kind, unknown relations are reported, and the selectors (superlative, order, group,
+//! exclusion) pick among the candidates the rest of the phrase leaves.
+//!
+//! `maps/spine.geojson`, north row west to east: 201 202 203(phone) 204 205 206 207 208(kitchen)
+//! 209(whitney) 210(phone) 211 212 213 214; south row: 101 102(phone) 103 104 105 106 LB 111(lab)
+//! 112(lab) 113(phone) 114 115 116; WW / EW the wings, X2 / X3 their exits, X1 the main entrance.
+
+use beliefnav_engine::result::{Grounding, Status, StepKind};
+use beliefnav_engine::{map::Map, rules::Rules, Engine};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn engine(map: &str) -> Engine {
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+fn ground(e: &Engine, phrase: &str) -> Grounding {
+    e.ground(phrase)
+        .unwrap_or_else(|err| panic!("{phrase}: {err}"))
+}
+
+/// `is!(engine, "phrase" => "id")`: grounded `ok` to that area, with a step of `kind`.
+macro_rules! is {
+    ($e:expr, $phrase:expr => $id:expr, $kind:expr) => {{
+        let g = ground(&$e, $phrase);
+        assert_eq!(
+            g.goal.as_ref().map(|g| g.id.as_str()),
+            Some($id),
+            "{}: {:?}",
+            $phrase,
+            g.top
+        );
+        assert_eq!(g.status, Status::Ok, "{}: {:?}", $phrase, g.question);
+        assert!(
+            g.chain.iter().any(|c| c.kind == $kind),
+            "{}: no {:?} step in {:?}",
+            $phrase,
+            $kind,
+            g.chain
+        );
+        g
+    }};
+}
+
+#[test]
+fn superlatives_rank_the_candidates_by_distance_to_the_landmark() {
+    let e = engine("maps/spine.geojson");
+    is!(e, "the exit closest to the east wing" => "X3", StepKind::Superlative);
+    is!(e, "the lab nearest the lobby" => "111", StepKind::Superlative);
+    is!(e, "the phone booth farthest from the west wing" => "113", StepKind::Superlative);
+}
+
+#[test]
+fn order_counts_the_candidates_from_the_reference() {
+    let e = engine("maps/spine.geojson");
+    is!(e, "the second office counting from the east wing" => "211", StepKind::Order);
+    // The wing is unique, so "on the north side" belongs to the rooms being counted.
+    is!(e, "the third room from the west wing on the north side" => "203", StepKind::Order);
+    // A region as the reference: counted from the east end, the side applies to the head.
+    is!(e, "the second room from the east end on the south side" => "115", StepKind::Order);
+}
+
+#[test]
+fn a_group_pick_ranks_inside_the_group() {
+    let e = engine("maps/spine.geojson");
+    // "the eastern of the two labs" is one of a group, not "east of the labs".
+    is!(e, "the eastern of the two labs" => "112", StepKind::Precise);
+    is!(e, "the middle office of the three on the south side" => "104", StepKind::Group);
+    // Four phone booths have no single middle one: say so instead of picking.
+    let g = ground(&e, "the middle one of the phone booths");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("no single middle")),
+        "{:?}",
+        g.ignored
+    );
+}
+
+#[test]
+fn exclusion_takes_the_described_place_out_of_the_candidates() {
+    let e = engine("maps/spine.geojson");
+    is!(e, "the phone booth on the north side that is not next to whitney" => "203", StepKind::Exclusion);
+    is!(e, "a lab, but not the electronics lab" => "111", StepKind::Exclusion);
+    is!(e, "any restroom except the men's room" => "207", StepKind::Exclusion);
+    is!(e, "the restroom which isn't next to the kitchen" => "206", StepKind::Exclusion);
+}
+
+#[test]
+fn the_head_decides_the_kind_of_place() {
+    let e = engine("maps/office.ron");
+    // "from" counts from the exit: the answer is a phone room, never the exit itself.
+    let g = ground(&e, "the second phone room from the north exit");
+    let goal = g.goal.expect("a goal");
+    assert!(goal.label.starts_with("phone room"), "{}", goal.label);
+    let g = ground(
+        &e,
+        "the meeting room between the kitchen and the lobby but not yosemite",
+    );
+    let goal = g.goal.expect("a goal");
+    assert!(goal.label.starts_with("meeting room"), "{}", goal.label);
+    assert_ne!(goal.id, "124", "yosemite is excluded");
+    // Words of a landmark written without a relation the grammar knows cannot win either.
+    let g = ground(&e, "the phone room the north exit");
+    assert!(g.top[0].label.starts_with("phone room"), "{:?}", g.top);
+}
+
+#[test]
+fn generic_heads_keep_any_kind() {
+    let e = engine("maps/office.ron");
+    // The paper's phrase: "area" names no kind, so the working area between them can win.
+    let g = ground(&e, "the area between yosemite and hardware");
+    assert!(g.goal.is_some(), "{:?}", g.question);
+    assert!(
+        !g.chain.iter().any(|c| c.kind == StepKind::Kind),
+        "{:?}",
+        g.chain
+    );
+}
+
+#[test]
+fn a_relation_without_a_rule_is_reported_and_the_answer_is_not_ok() {
+    let e = engine("maps/spine.geojson");
+    let g = ground(&e, "the kitchen with the coffee machine");
+    assert_eq!(g.status, Status::Partial, "{:?}", g.question);
+    assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some("208"));
+    assert_eq!(g.ignored.len(), 1, "{:?}", g.ignored);
+    assert_eq!(g.ignored[0].text, "with the coffee machine");
+    assert!(g.ignored[0].reason.contains("`with`"), "{:?}", g.ignored);
+    let q = g.question.unwrap();
+    assert!(
+        q.contains("`with the coffee machine`") && q.contains("208"),
+        "{q}"
+    );
+    assert!(g.chain.iter().any(|c| c.kind == StepKind::Ignored));
+}
+
+#[test]
+fn words_of_the_head_that_name_nothing_are_reported() {
+    let e = engine("maps/spine.geojson");
+    let g = ground(&e, "the purple kitchen");
+    assert_eq!(g.status, Status::Partial, "{:?}", g.question);
+    assert_eq!(g.ignored[0].text, "purple");
+}
+
+#[test]
+fn typos_in_relation_words_are_read_and_reported() {
+    let e = engine("maps/spine.geojson");
+    let g = ground(&e, "the phone booth betwen whitney and the office");
+    assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some("210"));
+    assert!(g.chain.iter().any(|c| c.kind == StepKind::Between));
+    assert_eq!(g.typos.len(), 1, "{:?}", g.typos);
+    assert_eq!(
+        (g.typos[0].written.as_str(), g.typos[0].read_as.as_str()),
+        ("betwen", "between")
+    );
+    assert_eq!(g.typos[0].span, [16, 22]);
+    let g = ground(&e, "the conference room accross the hallway from lassen");
+    assert!(
+        g.chain.iter().any(|c| c.kind == StepKind::Across),
+        "{:?}",
+        g.chain
+    );
+    // A map word is never read as a relation word, however close: "hood" stays a room.
+    let g = ground(&e, "conference room hood");
+    assert!(g.typos.is_empty(), "{:?}", g.typos);
+    assert_eq!(g.goal.unwrap().id, "202");
+}
