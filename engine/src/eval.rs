@@ -508,7 +508,11 @@ impl<'a> Eval<'a> {
                     self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
                 }
                 Relation::Exclusion { landmark } => {
-                    let l = self.description(landmark, Some(n.clone()), true).0;
+                    // A place named by its own words ("not the west wing") is found on the whole
+                    // map; one described only relative to the candidates ("not the big one",
+                    // "not the one by the kitchen") among the candidates.
+                    let within = landmark.head.words.is_empty().then(|| n.clone());
+                    let l = self.description(landmark, within, true).0;
                     let l = l.filter(|l| l.b.informative);
                     self.select(
                         &relations::Exclusion,

@@ -36,7 +36,13 @@ impl Selector for Order {
         let Some(l) = landmark else {
             return Outcome::Ignored("counted from where? the reference matched nothing".into());
         };
-        let all = cx.candidates(candidates);
+        // "from X" never counts X itself, when X is one place (not a spread region such as
+        // "the east end", whose areas may be the first counted).
+        let all: Vec<usize> = cx
+            .candidates(candidates)
+            .into_iter()
+            .filter(|&j| l.w[j] < 0.5)
+            .collect();
         let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
         let mut line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
             .into_iter()
