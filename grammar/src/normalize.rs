@@ -23,6 +23,14 @@ impl Normalized {
                 // A hyphen inside a token with a digit ("c-n-1", "B3-2-117") is part of an id, not a
                 // word break like the one in "north-east": keep it as a non-breaking hyphen.
                 '-' if token_has_digit(&chars, k) => '\u{2011}',
+                // A dash standing between words ("the west exit - the open area there") separates
+                // clauses like a comma does; a hyphen inside a word ("north-east") does not.
+                '-' if prev.is_some_and(char::is_whitespace)
+                    && next.is_some_and(char::is_whitespace) =>
+                {
+                    ','
+                }
+                '\u{2013}' | '\u{2014}' => ',',
                 '\u{2018}' | '\u{2019}' | '\u{02bc}' | '`' | '\u{00b4}' => '\'',
                 // A dot inside a number ("100.1") is part of the word; elsewhere it ends a sentence.
                 '.' if prev.is_some_and(|p| p.is_ascii_digit())

@@ -153,9 +153,10 @@ impl Grammar {
                 .iter()
                 // A four-letter target only takes a dropped letter ("nxt" for "next"): "booth"
                 // must not read as "both", nor "rest" as "west".
+                // Nor is a real four-letter word read as a longer one ("long" is not "along").
                 .filter(|t| {
                     let n = t.chars().count();
-                    n >= 5 || (n == 4 && len == 3)
+                    (n >= 5 && len >= 5) || (n == 4 && len == 3)
                 })
                 .filter(|t| strsim::damerau_levenshtein(&written, t) == 1);
             let (Some(target), None) = (close.next(), close.next()) else {
