@@ -533,22 +533,6 @@ impl<'a> Eval<'a> {
                 node = Some(self.select(&sel, StepKind::Group, tok.span, rule, n, None));
             }
         }
-        if let (Some((tok, said)), Some(n)) = (&d.head.count, &node) {
-            let cx = relations::Context {
-                map: &self.e.map,
-                p: &self.e.rules.file.updates,
-            };
-            if let Some(note) = relations::group::check_count(&cx, &n.b, *said) {
-                if let Some(t) = self.trace.last_mut() {
-                    let text = format!("`{}`: {note}", tok.text);
-                    t.note = Some(
-                        t.note
-                            .take()
-                            .map_or(text.clone(), |o| format!("{o}; {text}")),
-                    );
-                }
-            }
-        }
         node
     }
 
@@ -812,6 +796,19 @@ impl<'a> Eval<'a> {
                 };
             }
         }
+        // The group size said ("the western of the two labs") must fit the group the words
+        // and constraints leave, before the adjectives pick in it; otherwise the phrase was
+        // read differently from what was meant.
+        if let (Some((tok, said)), true) = (&np.count, record) {
+            let group = Belief::from_weights(w.clone());
+            let cx = relations::Context {
+                map: &e.map,
+                p: &e.rules.file.updates,
+            };
+            if let Some(note) = group.and_then(|g| relations::group::check_count(&cx, &g, *said)) {
+                self.ignore(tok.span, note);
+            }
+        }
         // Eq. 9: direction and size adjectives rank what is left.
         let u = &e.rules.file.updates;
         let mut rules: Vec<String> = vec![format!("precise[{}]", e.matcher.name())];
@@ -886,7 +883,12 @@ impl<'a> Eval<'a> {
             prior.as_ref().map(|p| p.b.clone())
         };
         if !matched_any && !np.words.is_empty() {
-            info.note = Some("no word of this phrase matched the map: identity update".into());
+            info.note = Some(if ranked {
+                // "the east wing" where no area is a wing: read as the east part of the map.
+                "no word of this phrase matched the map: only its adjectives rank".into()
+            } else {
+                "no word of this phrase matched the map: identity update".into()
+            });
         }
         if matched_any && b.is_none() {
             info.note =
