@@ -76,9 +76,12 @@ enum Cmd {
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME" (default: all levels)
         #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
-        /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
+        /// Preferred language of IMDF labels and OSM names, e.g. "en" (default), "de" or "ru"
         #[arg(long)]
         lang: Option<String>,
+        /// OSM tag table (RON) to use instead of the built-in rules/osm.ron
+        #[arg(long, value_name = "FILE")]
+        osm_tags: Option<PathBuf>,
         /// Area id to plan from (default: the map's start area)
         #[arg(long)]
         from: Option<String>,
@@ -102,6 +105,12 @@ enum Cmd {
         map: Option<PathBuf>,
         #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
+        /// Preferred language of IMDF labels and OSM names
+        #[arg(long)]
+        lang: Option<String>,
+        /// OSM tag table (RON) to use instead of the built-in rules/osm.ron
+        #[arg(long, value_name = "FILE")]
+        osm_tags: Option<PathBuf>,
         /// Rule file to check (its parameters also apply to the map check)
         #[arg(long)]
         rules: Option<PathBuf>,
@@ -130,9 +139,12 @@ enum Cmd {
         /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME"
         #[arg(long, allow_hyphen_values = true)]
         level: Option<String>,
-        /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
+        /// Preferred language of IMDF labels and OSM names, e.g. "en" (default), "de" or "ru"
         #[arg(long)]
         lang: Option<String>,
+        /// OSM tag table (RON) to use instead of the built-in rules/osm.ron
+        #[arg(long, value_name = "FILE")]
+        osm_tags: Option<PathBuf>,
         /// JSONL: {"qid": ..., "text": ..., "target": optional id, "from": optional id}
         #[arg(required = true)]
         queries: Option<PathBuf>,
@@ -181,17 +193,24 @@ enum BenchCmd {
     },
 }
 
+/// What `--level`, `--lang` and `--osm-tags` ask of the map loader.
+struct MapArgs<'a> {
+    level: Option<&'a str>,
+    lang: Option<&'a str>,
+    osm_tags: Option<&'a std::path::Path>,
+}
+
 fn engine(
     rules: &std::path::Path,
     map: &std::path::Path,
-    level: Option<&str>,
-    lang: Option<&str>,
+    args: MapArgs,
     m: MatcherArgs,
 ) -> Result<Engine> {
     let rules = Rules::load(rules)?;
     let opts = beliefnav_engine::map::LoadOptions {
-        level,
-        language: lang,
+        level: args.level,
+        language: args.lang,
+        osm_tags: args.osm_tags,
     };
     let map = Map::load_with(map, &opts, &rules.file.map)?;
     let choice = match m.embedder {
@@ -230,6 +249,7 @@ fn main() -> Result<()> {
             map,
             level,
             lang,
+            osm_tags,
             from,
             top,
             format,
@@ -237,7 +257,16 @@ fn main() -> Result<()> {
             svg,
             matcher,
         } => {
-            let mut engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
+            let mut engine = engine(
+                &rules,
+                &map,
+                MapArgs {
+                    level: level.as_deref(),
+                    lang: lang.as_deref(),
+                    osm_tags: osm_tags.as_deref(),
+                },
+                matcher,
+            )?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
@@ -266,7 +295,13 @@ fn main() -> Result<()> {
                 Format::Text => emit_raw(&render::grounding(&g)),
             }
         }
-        Cmd::Check { map, level, rules } => {
+        Cmd::Check {
+            map,
+            level,
+            lang,
+            osm_tags,
+            rules,
+        } => {
             if map.is_none() && rules.is_none() {
                 return Err(miette::miette!(
                     help = "beliefnav check --map maps/office.ron [--rules rules/default.ron]",
@@ -287,7 +322,12 @@ fn main() -> Result<()> {
                     .map(|r| r.file.map.clone())
                     .unwrap_or_default();
                 let known = check::known_categories(loaded.as_ref().map(|r| &r.file));
-                reports.push(check::check_map_file(m, level.as_deref(), &params, &known));
+                let opts = beliefnav_engine::map::LoadOptions {
+                    level: level.as_deref(),
+                    language: lang.as_deref(),
+                    osm_tags: osm_tags.as_deref(),
+                };
+                reports.push(check::check_map_file_with(m, &opts, &params, &known));
             }
             let (mut errors, mut warnings) = (0, 0);
             for r in &reports {
@@ -356,6 +396,7 @@ fn main() -> Result<()> {
             map,
             level,
             lang,
+            osm_tags,
             queries,
             format,
             matcher,
@@ -368,7 +409,16 @@ fn main() -> Result<()> {
                     "bench needs --rules, --map and a query file"
                 ));
             };
-            let engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
+            let engine = engine(
+                &rules,
+                &map,
+                MapArgs {
+                    level: level.as_deref(),
+                    lang: lang.as_deref(),
+                    osm_tags: osm_tags.as_deref(),
+                },
+                matcher,
+            )?;
             bench::run(&engine, &queries, format, timing)?;
             matcher_failure(&engine)?;
         }

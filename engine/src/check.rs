@@ -33,7 +33,7 @@ use std::sync::Arc;
 
 use miette::{Diagnostic, LabeledSpan, NamedSource, SourceCode, SourceSpan};
 
-pub use map::{check_map_file, check_raw_map};
+pub use map::{check_map_file, check_map_file_with, check_raw_map};
 pub use rules::check_rules_file;
 
 use crate::rules::RuleFile;
@@ -71,6 +71,8 @@ pub fn known_categories(rules: Option<&RuleFile>) -> Vec<String> {
     let mut out: Vec<String> = KNOWN_CATEGORIES.iter().map(|c| c.to_string()).collect();
     let imdf = crate::map::imdf::ImdfCategories::default();
     out.extend(imdf.units.values().map(|c| c.category.clone()));
+    let osm = crate::map::osm_tags::OsmTags::default();
+    out.extend(osm.categories().map(str::to_string));
     if let Some(r) = rules {
         out.extend(r.updates.corridor_categories.iter().cloned());
     }

@@ -25,6 +25,20 @@ pub fn check_map_file(
     params: &MapParams,
     known_categories: &[String],
 ) -> Report {
+    let opts = map::LoadOptions {
+        level,
+        ..Default::default()
+    };
+    check_map_file_with(path, &opts, params, known_categories)
+}
+
+/// [`check_map_file`] with every load option (IMDF level and language, OSM tag table).
+pub fn check_map_file_with(
+    path: &Path,
+    opts: &map::LoadOptions,
+    params: &MapParams,
+    known_categories: &[String],
+) -> Report {
     // An IMDF folder's areas are the features of its unit.geojson.
     let text_path = if path.is_dir() {
         path.join("unit.geojson")
@@ -45,7 +59,7 @@ pub fn check_map_file(
     let spans = text.as_deref().map(MapSpans::scan).unwrap_or_default();
     let source = text.map(|t| Arc::new(NamedSource::new(name, t)));
     let mut report = Report::new(source);
-    match load(path, level) {
+    match load(path, opts) {
         Ok((raw, warnings)) => {
             for w in warnings {
                 report.push(
@@ -75,13 +89,17 @@ pub fn check_raw_map(raw: &RawMap, params: &MapParams, known_categories: &[Strin
 }
 
 #[allow(clippy::result_large_err)] // MapError carries the file text for miette
-fn load(path: &Path, level: Option<&str>) -> Result<(RawMap, Vec<String>), MapError> {
+fn load(path: &Path, opts: &map::LoadOptions) -> Result<(RawMap, Vec<String>), MapError> {
+    let level = opts.level;
     if path.is_dir() {
-        let opts = map::imdf::ImdfOptions {
+        let mut imdf = map::imdf::ImdfOptions {
             level: level.map(str::to_string),
             ..Default::default()
         };
-        return map::imdf::load_imdf_with_warnings(path, &opts);
+        if let Some(lang) = opts.language {
+            imdf.language = lang.to_string();
+        }
+        return map::imdf::load_imdf_with_warnings(path, &imdf);
     }
     match path
         .extension()
@@ -90,7 +108,7 @@ fn load(path: &Path, level: Option<&str>) -> Result<(RawMap, Vec<String>), MapEr
         .as_deref()
     {
         Some("geojson" | "json") => map::geojson::load_geojson_with_warnings(path),
-        Some("osm") => map::osm::load_osm_with_warnings(path),
+        Some("osm") => map::osm::load_osm_with(path, &map::osm_options(opts)?),
         _ => map::load_raw(path).map(|m| (m, Vec::new())),
     }
     .and_then(|(raw, warnings)| match level {

@@ -9,6 +9,7 @@ pub mod geojson;
 pub mod geometry;
 pub mod imdf;
 pub mod osm;
+pub mod osm_tags;
 pub mod project;
 pub mod raw;
 
@@ -108,7 +109,7 @@ impl Map {
             path,
             &LoadOptions {
                 level,
-                language: None,
+                ..LoadOptions::default()
             },
             params,
         )
@@ -546,8 +547,10 @@ pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
 pub struct LoadOptions<'a> {
     /// One level of an IMDF venue, "BUILDING NAME:LEVEL SHORT NAME".
     pub level: Option<&'a str>,
-    /// Preferred language of IMDF labels (default "en").
+    /// Preferred language of IMDF labels and OSM names (default "en").
     pub language: Option<&'a str>,
+    /// An OSM tag table to use instead of the built-in `rules/osm.ron`.
+    pub osm_tags: Option<&'a Path>,
 }
 
 /// Reads any supported map, keeping only `level` when it is given.
@@ -556,7 +559,7 @@ pub fn load_raw_level(path: &Path, level: Option<&str>) -> Result<RawMap, MapErr
         path,
         &LoadOptions {
             level,
-            language: None,
+            ..LoadOptions::default()
         },
     )
 }
@@ -581,7 +584,7 @@ pub fn load_raw_with(path: &Path, opts: &LoadOptions) -> Result<RawMap, MapError
     let raw = match ext.as_str() {
         "ron" => load_ron(path),
         "geojson" | "json" => geojson::load_geojson(path),
-        "osm" => osm::load_osm(path),
+        "osm" => osm::load_osm_with(path, &osm_options(opts)?).map(|(map, _)| map),
         _ => Err(MapError::Format {
             path: path.display().to_string(),
         }),
@@ -590,6 +593,18 @@ pub fn load_raw_with(path: &Path, opts: &LoadOptions) -> Result<RawMap, MapError
         Some(level) => keep_level(raw, level, path),
         None => Ok(raw),
     }
+}
+
+/// The OSM reading options that `opts` asks for: its tag table (or the built-in one) and language.
+pub fn osm_options(opts: &LoadOptions) -> Result<osm::OsmOptions, MapError> {
+    let mut out = osm::OsmOptions::default();
+    if let Some(path) = opts.osm_tags {
+        out.tags = osm_tags::OsmTags::from_path(path)?;
+    }
+    if let Some(lang) = opts.language {
+        out.language = lang.to_string();
+    }
+    Ok(out)
 }
 
 /// The areas on one level of a map whose areas carry level labels (RON, GeoJSON, OSM), with the

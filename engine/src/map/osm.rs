@@ -1,9 +1,14 @@
-//! OpenStreetMap indoor maps (Simple Indoor Tagging) from `.osm` XML, as JOSM or the OSM API
-//! export them.
+//! OpenStreetMap indoor maps (Simple Indoor Tagging) from `.osm` XML, as JOSM, the OSM API or
+//! Overpass export them.
 //!
-//! Closed ways and multipolygon relations tagged `indoor=room|area|corridor` become areas; a
-//! `door=*` (or `entrance=*`) node shared by two such areas becomes a door between them.
-//! Coordinates are projected to local metres about the mean of the areas' nodes.
+//! Closed ways and multipolygon relations tagged `indoor=room|area|corridor` become areas, one per
+//! level they lie on (`level=0;1`, `-1-3`, `repeat_on`: ids get `@LEVEL`), described by the tag
+//! table `rules/osm.ron` (see [`super::osm_tags`]). A `door=*` or `entrance=*` node shared by two
+//! areas' outlines becomes a door between them; a named entrance or a main or emergency one
+//! becomes a small exit area, a landmark joined to the areas it opens into. Areas without any
+//! door node are joined to the areas they share a wall with, or else to the area they lie in:
+//! most real maps draw no doors for shops. Coordinates are projected to local metres about the
+//! mean of the areas' nodes.
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -14,10 +19,29 @@ use super::error::MapError;
 use super::geojson::{
     build_shape, file_stem, line_col_offset, read_text, unordered, LonLatPolygon,
 };
-use super::project::{check_lon_lat, Projector};
-use super::raw::{RawArea, RawMap};
+use super::osm_tags::{self, OsmTags, Tags};
+use super::project::{check_lon_lat, in_ring, Projector};
+use super::raw::{Pt, RawArea, RawMap};
 
-type Tags = HashMap<String, String>;
+/// Side of the square exit area drawn around an entrance node, in metres.
+const ENTRANCE_SIZE_M: f64 = 2.0;
+
+/// How to read an `.osm` file.
+#[derive(Debug, Clone)]
+pub struct OsmOptions {
+    pub tags: OsmTags,
+    /// Preferred language of names (`name:de`...); `name` when the element has none in it.
+    pub language: String,
+}
+
+impl Default for OsmOptions {
+    fn default() -> Self {
+        OsmOptions {
+            tags: OsmTags::default(),
+            language: "en".into(),
+        }
+    }
+}
 
 /// Loads an `.osm` XML file.
 pub fn load_osm(path: &Path) -> Result<RawMap, MapError> {
@@ -26,18 +50,32 @@ pub fn load_osm(path: &Path) -> Result<RawMap, MapError> {
 
 /// Loads an `.osm` XML file, also returning what was skipped (open ways, lone doors...).
 pub fn load_osm_with_warnings(path: &Path) -> Result<(RawMap, Vec<String>), MapError> {
+    load_osm_with(path, &OsmOptions::default())
+}
+
+/// [`load_osm_with_warnings`] with a tag table and a language.
+pub fn load_osm_with(path: &Path, opts: &OsmOptions) -> Result<(RawMap, Vec<String>), MapError> {
     let text = read_text(path)?;
-    parse(&text, &path.display().to_string(), &file_stem(path))
+    parse(&text, &path.display().to_string(), &file_stem(path), opts)
 }
 
 /// Parses OSM XML text; `name` is used in messages and as the map name when the file has none.
 pub fn parse_osm(text: &str, name: &str) -> Result<RawMap, MapError> {
-    parse(text, name, name).map(|(map, _)| map)
+    parse(text, name, name, &OsmOptions::default()).map(|(map, _)| map)
 }
 
 /// [`parse_osm`], also returning the warnings.
 pub fn parse_osm_with_warnings(text: &str, name: &str) -> Result<(RawMap, Vec<String>), MapError> {
-    parse(text, name, name)
+    parse(text, name, name, &OsmOptions::default())
+}
+
+/// [`parse_osm_with_warnings`] with a tag table and a language.
+pub fn parse_osm_with(
+    text: &str,
+    name: &str,
+    opts: &OsmOptions,
+) -> Result<(RawMap, Vec<String>), MapError> {
+    parse(text, name, name, opts)
 }
 
 /// Builds errors that point into the file.
@@ -91,7 +129,12 @@ struct Candidate<'a> {
     inners: Vec<&'a [i64]>,
 }
 
-fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<String>), MapError> {
+fn parse(
+    text: &str,
+    path: &str,
+    fallback_name: &str,
+    opts: &OsmOptions,
+) -> Result<(RawMap, Vec<String>), MapError> {
     let src = Source { path, text };
     let doc = roxmltree::Document::parse(text).map_err(|e| {
         let (row, col) = (e.pos().row as usize, e.pos().col as usize);
@@ -247,16 +290,34 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
     }
     let projector = Projector::from_points(polygons.iter().flatten().flatten().flatten().copied())?;
 
+    let mut ids = Ids::default();
     let mut areas: Vec<RawArea> = Vec::with_capacity(candidates.len());
-    let mut taken: HashSet<String> = HashSet::new();
+    // candidate -> its areas, one per level
+    let mut copies: Vec<Vec<usize>> = Vec::with_capacity(candidates.len());
     for (c, polys) in candidates.iter().zip(&polygons) {
         let shape = build_shape(polys, &projector, &c.element)?;
-        let mut area = area_from_tags(c, &mut warnings, &mut taken);
+        let fallback = indoor_kind(c.tags).unwrap_or("area");
+        let mut area = describe(c.tags, fallback, opts);
         area.polygon = shape.polygon;
         area.holes = shape.holes;
         area.parts = shape.parts;
-        areas.push(area);
+        let base = c
+            .tags
+            .get("ref")
+            .or(area.name.as_ref())
+            .filter(|s| !s.trim().is_empty())
+            .cloned()
+            .unwrap_or_else(|| c.fallback_id.clone());
+        let mut mine = Vec::new();
+        for (id, level) in ids.per_level(&base, &c.fallback_id, osm_tags::levels(c.tags)) {
+            let mut one = area.clone();
+            (one.id, one.level) = (id, level);
+            mine.push(areas.len());
+            areas.push(one);
+        }
+        copies.push(mine);
     }
+    let indoor_count = areas.len();
 
     let mut on_node: HashMap<i64, Vec<usize>> = HashMap::new();
     for (i, c) in candidates.iter().enumerate() {
@@ -267,7 +328,14 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             }
         }
     }
-    let (mut doors, mut seen, mut lone) = (Vec::new(), HashSet::new(), 0);
+    // The areas (all levels) whose outlines pass through a node, on the node's levels if it says.
+    let areas_on = |areas: &[RawArea], node: i64, levels: &[String]| -> Vec<usize> {
+        let on = on_node.get(&node).map_or(&[][..], Vec::as_slice);
+        let all = on.iter().flat_map(|&c| copies[c].iter().copied());
+        all.filter(|&i| on_levels(&areas[i], levels)).collect()
+    };
+    let mut doors = Doors::default();
+    let mut lone = 0;
     let mut door_nodes: Vec<i64> = node_tags
         .iter()
         .filter(|(_, t)| {
@@ -278,23 +346,19 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
         .map(|(id, _)| *id)
         .collect();
     door_nodes.sort_unstable();
-    for node in door_nodes {
-        let on = on_node.get(&node).map_or(&[][..], Vec::as_slice);
+    for &node in &door_nodes {
+        let on = areas_on(&areas, node, &osm_tags::levels(&node_tags[&node]));
         let mut paired = false;
         for (k, &a) in on.iter().enumerate() {
             for &b in &on[k + 1..] {
                 // A node reused by outlines on two levels is not a door between them.
-                let (la, lb) = (&areas[a].level, &areas[b].level);
-                if la.is_some() && lb.is_some() && la != lb {
-                    continue;
-                }
-                paired = true;
-                if seen.insert(unordered(&areas[a].id, &areas[b].id)) {
-                    doors.push((areas[a].id.clone(), areas[b].id.clone()));
+                if areas[a].level == areas[b].level && copy_of(&copies, a) != copy_of(&copies, b) {
+                    paired = true;
+                    doors.add(&areas[a].id, &areas[b].id);
                 }
             }
         }
-        if !paired {
+        if !paired && !is_landmark(&node_tags[&node]) {
             lone += 1;
         }
     }
@@ -303,6 +367,65 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             "{lone} door node(s) are not shared by two indoor areas and were skipped"
         ));
     }
+    let with_node_doors: HashSet<String> = doors.ids();
+
+    let entrances = door_nodes
+        .iter()
+        .filter(|n| is_landmark(&node_tags[n]) && coords.contains_key(n));
+    let mut unplaced = 0;
+    for &node in entrances {
+        let tags = &node_tags[&node];
+        let at = coords[&node];
+        let at = projector.project(at.0, at.1);
+        let mut levels = osm_tags::levels(tags);
+        let on = areas_on(&areas, node, &levels);
+        // Into the areas it is drawn on, or else the areas it stands in.
+        let into: Vec<usize> = if on.is_empty() {
+            (0..indoor_count)
+                .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
+                .collect()
+        } else {
+            on
+        };
+        if levels.is_empty() {
+            for l in into.iter().filter_map(|&i| areas[i].level.clone()) {
+                if !levels.contains(&l) {
+                    levels.push(l);
+                }
+            }
+        }
+        if levels.is_empty() && areas.iter().any(|a| a.level.is_some()) {
+            unplaced += 1;
+            continue;
+        }
+        let mut exit = describe(&entrance_tags(tags), "exit", opts);
+        exit.category = "exit".into();
+        let h = ENTRANCE_SIZE_M / 2.0;
+        let (x, y) = at;
+        exit.polygon = vec![
+            (x - h, y - h),
+            (x + h, y - h),
+            (x + h, y + h),
+            (x - h, y + h),
+        ];
+        let fallback = format!("entrance n{node}");
+        let base = exit.name.clone().unwrap_or_else(|| fallback.clone());
+        for (id, level) in ids.per_level(&base, &fallback, levels) {
+            let mut one = exit.clone();
+            (one.id, one.level) = (id, level);
+            for &i in into.iter().filter(|&&i| areas[i].level == one.level) {
+                doors.add(&one.id, &areas[i].id);
+            }
+            areas.push(one);
+        }
+    }
+    if unplaced > 0 {
+        warnings.push(format!(
+            "{unplaced} entrance node(s) have no `level` and are on no indoor area: skipped"
+        ));
+    }
+    let mut doors = doors.list;
+    doors.extend(inferred_doors(&areas, &doors, &with_node_doors));
 
     let name = ways
         .iter()
@@ -363,110 +486,172 @@ fn indoor_kind(tags: &Tags) -> Option<&'static str> {
     }
 }
 
-/// Category, labels and a unique id from the tags of one area.
-fn area_from_tags(
-    c: &Candidate,
-    warnings: &mut Vec<String>,
-    taken: &mut HashSet<String>,
-) -> RawArea {
-    let tag = |k: &str| c.tags.get(k).map(String::as_str).filter(|v| !v.is_empty());
-    let mut category = indoor_kind(c.tags).unwrap_or("area").to_string();
-    let mut subcategory = (category == "corridor").then(|| "corridor".to_string());
-    let mut aliases: Vec<String> = Vec::new();
-    if let Some(room) = tag("room") {
-        match room_kind(room) {
-            (Some(cat), sub) => {
-                category = cat.into();
-                subcategory = Some(sub);
-            }
-            (None, sub) => subcategory = Some(sub),
-        }
-        if subcategory.as_deref() != Some(&room.replace('_', " ")) {
-            aliases.push(room.replace('_', " "));
-        }
-    } else if tag("stairs") == Some("yes") {
-        (category, subcategory) = ("stairs".into(), Some("stairs".into()));
-    } else if tag("highway") == Some("elevator") || tag("elevator") == Some("yes") {
-        (category, subcategory) = ("elevator".into(), Some("elevator".into()));
-    } else if let Some(amenity) = tag("amenity") {
-        subcategory = Some(if amenity == "toilets" {
-            "restroom".into()
-        } else {
-            amenity.replace('_', " ")
-        });
-    }
-    // The same restroom qualifiers as rules/imdf.ron, so both formats match alike.
-    for (key, words) in [
-        ("female", &["women's", "female", "ladies"][..]),
-        ("male", &["men's", "male", "gents"][..]),
-        ("unisex", &["unisex", "all-gender"][..]),
-        ("wheelchair", &["accessible"][..]),
-    ] {
-        if tag(key) == Some("yes") {
-            aliases.extend(words.iter().map(|w| w.to_string()));
-        }
-    }
-    for key in ["alt_name", "short_name", "official_name", "loc_name"] {
-        aliases.extend(
-            tag(key)
-                .into_iter()
-                .flat_map(|v| v.split(';'))
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .map(str::to_string),
-        );
-    }
-    let name = tag("name").or_else(|| tag("name:en")).map(str::to_string);
-    let level = tag("level").map(str::to_string);
-    let fallback = c.fallback_id.clone();
-    let base = tag("ref")
-        .map(str::to_string)
-        .or_else(|| name.clone())
-        .unwrap_or_else(|| fallback.clone());
-    let id = if taken.contains(&base) {
-        let at_level = level
-            .as_ref()
-            .map(|l| format!("{base}@{l}"))
-            .filter(|i| !taken.contains(i));
-        let id = at_level.unwrap_or(fallback);
-        warnings.push(format!(
-            "{}: id `{base}` is already used by another area; using `{id}`",
-            c.element
-        ));
-        aliases.push(base);
-        id
-    } else {
-        base
-    };
-    taken.insert(id.clone());
-    let mut area = RawArea::new(id, category, Vec::new());
-    area.subcategory = subcategory;
-    area.name = name;
-    let mut seen: HashSet<String> = area.name.iter().map(|n| n.to_lowercase()).collect();
-    area.aliases = aliases
+/// Kind, name and aliases of an element (no id, level or polygon yet).
+fn describe(tags: &Tags, fallback: &str, opts: &OsmOptions) -> RawArea {
+    let kind = opts.tags.kind(tags, fallback);
+    let (name, names) = osm_tags::names(tags, &opts.language);
+    let mut area = RawArea::new(String::new(), kind.category, Vec::new());
+    area.subcategory = kind.subcategory;
+    let mut seen: HashSet<String> = name.iter().map(|n| n.to_lowercase()).collect();
+    seen.extend(area.subcategory.iter().map(|s| s.to_lowercase()));
+    area.aliases = names
         .into_iter()
+        .chain(kind.aliases)
         .filter(|a| seen.insert(a.to_lowercase()))
         .collect();
-    area.level = level;
+    area.name = name;
     area
 }
 
-/// `room=*` values: the category when it is not a plain room, and the subcategory.
-fn room_kind(value: &str) -> (Option<&'static str>, String) {
-    let sub = match value {
-        "stairs" => return (Some("stairs"), "stairs".into()),
-        "elevator" => return (Some("elevator"), "elevator".into()),
-        "toilets" | "toilet" | "restroom" | "wc" | "bathroom" => "restroom",
-        "conference" | "meeting" => "conference room",
-        "class" | "classroom" => "classroom",
-        "lecture" | "auditorium" => "auditorium",
-        "laboratory" | "lab" => "lab",
-        "storage" | "store" => "storage",
-        "technical" => "technical room",
-        "server" => "server room",
-        other => return (None, other.replace('_', " ")),
+/// An entrance node worth a landmark of its own: named, or a main or emergency entrance.
+fn is_landmark(tags: &Tags) -> bool {
+    let entrance = tags.get("entrance").map(String::as_str);
+    let named = tags.get("name").is_some_and(|n| !n.trim().is_empty());
+    (named && tags.contains_key("entrance")) || matches!(entrance, Some("main" | "emergency"))
+}
+
+/// The tags that describe an entrance: its kind and names, not the shop it may also be mapped as.
+fn entrance_tags(tags: &Tags) -> Tags {
+    let keep = |k: &str| k == "entrance" || k == "ref" || k == "door" || k.starts_with("name");
+    tags.iter()
+        .filter(|(k, _)| keep(k))
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect()
+}
+
+fn on_levels(area: &RawArea, levels: &[String]) -> bool {
+    levels.is_empty() || area.level.as_ref().is_some_and(|l| levels.contains(l))
+}
+
+fn copy_of(copies: &[Vec<usize>], area: usize) -> usize {
+    copies
+        .iter()
+        .position(|c| c.contains(&area))
+        .unwrap_or(usize::MAX)
+}
+
+fn inside(area: &RawArea, p: Pt) -> bool {
+    let in_hole = area.holes.iter().any(|h| in_ring(h, p));
+    (in_ring(&area.polygon, p) && !in_hole) || area.parts.iter().any(|r| in_ring(r, p))
+}
+
+/// Unique area ids: the wanted one, `id@level` for an element on several levels or a repeated
+/// name, the OSM element id as the last resort.
+#[derive(Default)]
+struct Ids {
+    taken: HashSet<String>,
+}
+
+impl Ids {
+    /// One `(id, level)` per level (one unlevelled pair when `levels` is empty).
+    fn per_level(
+        &mut self,
+        base: &str,
+        fallback: &str,
+        levels: Vec<String>,
+    ) -> Vec<(String, Option<String>)> {
+        let several = levels.len() > 1;
+        let levels: Vec<Option<String>> = if levels.is_empty() {
+            vec![None]
+        } else {
+            levels.into_iter().map(Some).collect()
+        };
+        levels
+            .into_iter()
+            .map(|level| {
+                let at = |b: &str| level.as_ref().map(|l| format!("{b}@{l}"));
+                let mut wanted: Vec<String> = Vec::new();
+                if !several {
+                    wanted.push(base.to_string());
+                }
+                wanted.extend(at(base));
+                wanted.extend(at(fallback));
+                wanted.push(fallback.to_string());
+                let mut k = 2;
+                let id = loop {
+                    if let Some(w) = wanted.iter().find(|w| !self.taken.contains(*w)) {
+                        break w.clone();
+                    }
+                    // The same element listed twice: number the repeats.
+                    wanted = vec![format!("{fallback}#{k}")];
+                    k += 1;
+                };
+                self.taken.insert(id.clone());
+                (id, level)
+            })
+            .collect()
+    }
+}
+
+/// Doors without repeats, in the order found.
+#[derive(Default)]
+struct Doors {
+    list: Vec<(String, String)>,
+    seen: HashSet<(String, String)>,
+}
+
+impl Doors {
+    fn add(&mut self, a: &str, b: &str) {
+        if a != b && self.seen.insert(unordered(a, b)) {
+            self.list.push((a.to_string(), b.to_string()));
+        }
+    }
+
+    fn ids(&self) -> HashSet<String> {
+        self.list
+            .iter()
+            .flat_map(|(a, b)| [a.clone(), b.clone()])
+            .collect()
+    }
+}
+
+/// Doors for the areas no door node opens: to the areas they share a wall with, or else to the
+/// smallest area they lie in (a shop drawn inside a concourse).
+fn inferred_doors(
+    areas: &[RawArea],
+    known: &[(String, String)],
+    with_node_doors: &HashSet<String>,
+) -> Vec<(String, String)> {
+    let params = crate::rules::MapParams::default();
+    let raw = RawMap {
+        name: String::new(),
+        north: 90.0,
+        start: None,
+        areas: areas.to_vec(),
+        doors: Vec::new(),
     };
-    (None, sub.into())
+    // Invalid outlines are reported by the real load; without geometry nothing is inferred.
+    let Ok(map) = super::Map::from_raw(raw, &params) else {
+        return Vec::new();
+    };
+    let mut doors = Doors::default();
+    for (a, b) in known {
+        doors.add(a, b);
+    }
+    let open = |i: usize| !with_node_doors.contains(&areas[i].id);
+    for (i, touching) in map.touching.iter().enumerate() {
+        for &(j, len, _) in touching {
+            if j > i && len >= params.adjacency_min_shared && (open(i) || open(j)) {
+                doors.add(&areas[i].id, &areas[j].id);
+            }
+        }
+    }
+    let joined = doors.ids();
+    for (j, a) in map.areas.iter().enumerate() {
+        if joined.contains(&a.id) {
+            continue;
+        }
+        let outer = map
+            .within_box(a.lo, a.hi, 0.0)
+            .into_iter()
+            .filter(|&i| i != j && map.same_level(i, j) && map.areas[i].size > a.size)
+            .filter(|&i| map.contains(i, &a.centroid))
+            .min_by(|&x, &y| map.areas[x].size.total_cmp(&map.areas[y].size));
+        if let Some(i) = outer {
+            doors.add(&map.areas[i].id, &a.id);
+        }
+    }
+    doors.list.split_off(known.len())
 }
 
 #[cfg(test)]
