@@ -3,7 +3,8 @@
 //!
 //! Units keep their IMDF feature ids; their localized names and `alt_name`s (room numbers)
 //! become `name` and `aliases`, and IMDF categories are mapped through the RON table
-//! `rules/imdf.ron`. Openings become doors between the two units they separate. All levels share
+//! `rules/imdf.ron`. Openings become doors between the two units they separate; occupants and
+//! amenities name their units or become small areas in them (see [`super::imdf_places`]). All levels share
 //! one projection origin, so a level loaded alone has the coordinates it has in a full load.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -52,6 +53,9 @@ impl Default for ImdfOptions {
 pub struct ImdfCategories {
     /// IMDF unit category -> our area kinds.
     pub units: BTreeMap<String, ImdfCategory>,
+    /// IMDF amenity and occupant categories not in `units` (those fall back to `units`).
+    #[serde(default)]
+    pub amenities: BTreeMap<String, ImdfCategory>,
 }
 
 /// What one IMDF unit category becomes.
@@ -97,13 +101,22 @@ impl ImdfCategories {
 
     /// The entry for an IMDF category, falling back to its dotted parents.
     pub fn lookup(&self, imdf: &str) -> Option<&ImdfCategory> {
-        let mut key = imdf;
-        loop {
-            if let Some(entry) = self.units.get(key) {
-                return Some(entry);
-            }
-            key = key.rsplit_once('.')?.0;
+        dotted(&self.units, imdf)
+    }
+
+    /// The entry for an amenity or occupant category: `amenities`, else `units`.
+    pub fn lookup_amenity(&self, imdf: &str) -> Option<&ImdfCategory> {
+        dotted(&self.amenities, imdf).or_else(|| self.lookup(imdf))
+    }
+}
+
+fn dotted<'a>(table: &'a BTreeMap<String, ImdfCategory>, imdf: &str) -> Option<&'a ImdfCategory> {
+    let mut key = imdf;
+    loop {
+        if let Some(entry) = table.get(key) {
+            return Some(entry);
         }
+        key = key.rsplit_once('.')?.0;
     }
 }
 
@@ -177,7 +190,7 @@ pub fn load_imdf_with_warnings(
         ));
     }
 
-    let doors = match read_collection(dir, "opening", false)? {
+    let mut doors = match read_collection(dir, "opening", false)? {
         Some(doc) => {
             let openings = features(&doc, dir, "opening")?;
             let level_of = |f: &Value| {
@@ -189,6 +202,13 @@ pub fn load_imdf_with_warnings(
         }
         None => Vec::new(),
     };
+    let places = super::imdf_places::Places {
+        dir,
+        table: &opts.categories,
+        lang,
+        projector: &projector,
+    };
+    places.add(&mut areas, &mut doors, &mut warnings)?;
     let venue = read_collection(dir, "venue", false)?.unwrap_or_default();
     let venue = localized(venue.pointer("/features/0/properties/name"), lang);
     let venue = venue.into_iter().next();
@@ -209,7 +229,7 @@ pub fn load_imdf_with_warnings(
 }
 
 /// Reads `<dir>/<name>.geojson`; a missing optional file is `None`.
-fn read_collection(dir: &Path, name: &str, required: bool) -> Result<Option<Value>, MapError> {
+pub(super) fn read_collection(dir: &Path, name: &str, required: bool) -> Result<Option<Value>, MapError> {
     let path = dir.join(format!("{name}.geojson"));
     if !path.is_file() {
         if !required {
@@ -223,12 +243,12 @@ fn read_collection(dir: &Path, name: &str, required: bool) -> Result<Option<Valu
     gj::parse_json(&gj::read_text(&path)?, &path.display().to_string()).map(Some)
 }
 
-fn features<'a>(doc: &'a Value, dir: &Path, name: &str) -> Result<&'a [Value], MapError> {
+pub(super) fn features<'a>(doc: &'a Value, dir: &Path, name: &str) -> Result<&'a [Value], MapError> {
     let path = dir.join(format!("{name}.geojson"));
     gj::feature_list(doc, &path.display().to_string())
 }
 
-fn id_of(feature: &Value) -> Option<String> {
+pub(super) fn id_of(feature: &Value) -> Option<String> {
     feature.get("id").and_then(gj::scalar_text)
 }
 
@@ -326,7 +346,7 @@ fn read_units(
 }
 
 /// Localized labels, the preferred language first; placeholders such as "Lab -" lose the dash.
-fn localized(value: Option<&Value>, lang: &str) -> Vec<String> {
+pub(super) fn localized(value: Option<&Value>, lang: &str) -> Vec<String> {
     let mut pairs: Vec<(bool, &str, &str)> = match value {
         Some(Value::String(s)) => vec![(true, "", s.as_str())],
         Some(Value::Object(map)) => map
@@ -348,7 +368,7 @@ fn localized(value: Option<&Value>, lang: &str) -> Vec<String> {
 }
 
 /// Drops repeats (ignoring case) and labels equal to `name`, keeping the first spelling.
-fn dedup_labels(labels: Vec<String>, name: Option<&str>) -> Vec<String> {
+pub(super) fn dedup_labels(labels: Vec<String>, name: Option<&str>) -> Vec<String> {
     let mut seen: HashSet<String> = name.map(str::to_lowercase).into_iter().collect();
     labels
         .into_iter()

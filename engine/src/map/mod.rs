@@ -8,6 +8,7 @@ pub mod error;
 pub mod geojson;
 pub mod geometry;
 pub mod imdf;
+mod imdf_places;
 pub mod osm;
 pub mod osm_tags;
 pub mod project;

@@ -312,6 +312,8 @@ fn parse(
         for (id, level) in ids.per_level(&base, &c.fallback_id, osm_tags::levels(c.tags)) {
             let mut one = area.clone();
             (one.id, one.level) = (id, level);
+            // A `ref` that became the id needs no alias; under `ref@level` it does.
+            one.aliases.retain(|a| a != &one.id);
             mine.push(areas.len());
             areas.push(one);
         }
@@ -722,7 +724,8 @@ mod tests {
         let mut want: Vec<(String, String)> = want.iter().map(|(a, b)| unordered(a, b)).collect();
         want.sort();
         assert_eq!(doors, want);
-        assert_eq!(warnings.len(), 3, "{warnings:?}");
+        // The second "Toilets" becomes "Toilets@1" without a warning: a repeated name is normal.
+        assert_eq!(warnings.len(), 2, "{warnings:?}");
         assert!(warnings
             .iter()
             .any(|w| w.contains("way 21") && w.contains("closed")));
