@@ -229,7 +229,11 @@ pub fn load_imdf_with_warnings(
 }
 
 /// Reads `<dir>/<name>.geojson`; a missing optional file is `None`.
-pub(super) fn read_collection(dir: &Path, name: &str, required: bool) -> Result<Option<Value>, MapError> {
+pub(super) fn read_collection(
+    dir: &Path,
+    name: &str,
+    required: bool,
+) -> Result<Option<Value>, MapError> {
     let path = dir.join(format!("{name}.geojson"));
     if !path.is_file() {
         if !required {
@@ -243,7 +247,11 @@ pub(super) fn read_collection(dir: &Path, name: &str, required: bool) -> Result<
     gj::parse_json(&gj::read_text(&path)?, &path.display().to_string()).map(Some)
 }
 
-pub(super) fn features<'a>(doc: &'a Value, dir: &Path, name: &str) -> Result<&'a [Value], MapError> {
+pub(super) fn features<'a>(
+    doc: &'a Value,
+    dir: &Path,
+    name: &str,
+) -> Result<&'a [Value], MapError> {
     let path = dir.join(format!("{name}.geojson"));
     gj::feature_list(doc, &path.display().to_string())
 }

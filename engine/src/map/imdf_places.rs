@@ -129,7 +129,12 @@ impl Places<'_> {
             let id = id_of(f).unwrap_or_else(|| format!("amenity{n}"));
             let h = AMENITY_SIZE_M / 2.0;
             let (x, y) = point;
-            let square = vec![(x - h, y - h), (x + h, y - h), (x + h, y + h), (x - h, y + h)];
+            let square = vec![
+                (x - h, y - h),
+                (x + h, y - h),
+                (x + h, y + h),
+                (x - h, y + h),
+            ];
             let mut area = RawArea::new(id, category, square);
             area.subcategory = sub;
             let mut names = names.into_iter();
