@@ -327,6 +327,43 @@ fn an_area_inside_another_is_nested_not_overlapping() {
     );
 }
 
+#[test]
+fn a_zone_holding_many_areas_is_one_finding() {
+    let rect = |x0: f64, y0: f64, x1: f64, y1: f64| vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
+    let mut areas = vec![RawArea::new(
+        "concourse",
+        "area",
+        rect(0.0, 0.0, 40.0, 10.0),
+    )];
+    for k in 0..3 {
+        let x = 2.0 + 10.0 * k as f64;
+        areas.push(RawArea::new(
+            format!("shop{k}"),
+            "room",
+            rect(x, 2.0, x + 4.0, 6.0),
+        ));
+    }
+    let raw = beliefnav_engine::map::RawMap {
+        name: "t".into(),
+        north: 90.0,
+        start: None,
+        areas,
+        doors: vec![],
+    };
+    let report = check_raw_map(&raw, &MapParams::default(), &known_categories(None));
+    let nested: Vec<_> = report
+        .findings
+        .iter()
+        .filter(|f| f.code.ends_with("::nested"))
+        .collect();
+    assert_eq!(nested.len(), 1, "{}", dump(&report));
+    let m = &nested[0].message;
+    assert!(
+        m.contains("3 areas") && m.contains("`shop2`") && m.contains("`concourse`"),
+        "{m}"
+    );
+}
+
 /// rules/default.ron with `edit` applied, written to a temporary file.
 fn edited_rules(edit: impl Fn(String) -> String) -> (tempfile::TempDir, PathBuf) {
     let text = std::fs::read_to_string(root("rules/default.ron")).unwrap();

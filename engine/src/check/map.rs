@@ -438,6 +438,8 @@ pub(super) fn near_pairs<'g>(
 }
 
 fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
+    // outer area -> (inner area, shared m²): one finding per outer area, however many it holds.
+    let mut nested: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
     for (i, j, gi, gj) in near_pairs(ctx, geo, 0.0) {
         let shared = overlap_area(&gi.shapes, &gj.shapes);
         let (small, large) = if gi.size <= gj.size {
@@ -449,19 +451,12 @@ fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
             continue;
         }
         let (a, b) = (ctx.who(i), ctx.who(j));
-        let (inner, outer, k) = if gi.size <= gj.size {
-            (&a, &b, i)
-        } else {
-            (&b, &a, j)
-        };
+        let inner = if gi.size <= gj.size { &a } else { &b };
         // Wholly inside a clearly larger area: a wing and its rooms (meant, `Map::inside` uses
         // it) or a corridor drawn under its rooms (not); the author has to say which.
         if shared >= 0.98 * small && small <= 0.8 * large {
-            let message = format!("area {inner} lies inside area {outer} ({shared:.1} m²)");
-            let help = "fine if the larger area is a wing or zone made of smaller ones; otherwise cut the smaller one out of it";
-            let label = format!("inside {outer}");
-            let f = Finding::warning("beliefnav::check::nested", message);
-            report.push(ctx.about(f.help(help).label(label), k));
+            let (k, outer) = if gi.size <= gj.size { (i, j) } else { (j, i) };
+            nested.entry(outer).or_default().push((k, shared));
             continue;
         }
         let message = format!(
@@ -471,5 +466,19 @@ fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
         let help = "move the shared wall so the polygons only touch; an area meant to lie inside another must be drawn wholly inside it";
         let f = Finding::warning("beliefnav::check::overlap", message);
         report.push(ctx.about(f.help(help).label(format!("overlaps {a}")), j));
+    }
+    let help = "fine if the larger area is a wing or zone made of smaller ones; otherwise cut the smaller one out of it";
+    for (outer, inner) in nested {
+        let o = ctx.who(outer);
+        let message = match inner.as_slice() {
+            [(k, shared)] => format!("area {} lies inside area {o} ({shared:.1} m²)", ctx.who(*k)),
+            more => format!(
+                "{} areas ({}) lie inside area {o}",
+                more.len(),
+                super::listed(more.iter().map(|(k, _)| ctx.who(*k)).collect(), 5)
+            ),
+        };
+        let f = Finding::warning("beliefnav::check::nested", message);
+        report.push(ctx.about(f.help(help).label(format!("inside {o}")), inner[0].0));
     }
 }
