@@ -226,3 +226,50 @@ fn new_synonym_group_member() {
         brief(&g)
     );
 }
+
+/// An edited OSM tag table (`--osm-tags`) names kinds the built-in one does not, same binary.
+#[test]
+fn an_edited_osm_tag_table_is_read_without_recompiling() {
+    let table = std::fs::read_to_string("rules/osm.ron").unwrap();
+    let edited = table.replace(
+        "\"optician\": (category: \"shop\", subcategory: \"optician\",",
+        "\"optician\": (category: \"shop\", subcategory: \"spectacles maker\",",
+    );
+    assert_ne!(edited, table, "the optician entry is in rules/osm.ron");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("osm.ron");
+    std::fs::write(&path, edited).unwrap();
+    let eval = |extra: &[&str]| -> Value {
+        let mut args = vec![
+            "eval",
+            "rules/default.ron",
+            "the spectacles maker",
+            "--map",
+            "maps/berlin-hbf.osm",
+            "--format",
+            "json",
+        ];
+        args.extend(extra);
+        serde_json::from_str(&ok(beliefnav().args(&args))).unwrap()
+    };
+    assert_eq!(
+        goal(&eval(&["--osm-tags", path.to_str().unwrap()])),
+        "KRASS Optik"
+    );
+    assert_ne!(
+        eval(&[])["status"],
+        "ok",
+        "the built-in table has no spectacles maker"
+    );
+    let bad = dir.path().join("bad.ron");
+    std::fs::write(&bad, "(order: [], tags: {}, colour: 1)").unwrap();
+    let (code, _, err) = run(beliefnav().args([
+        "check",
+        "--map",
+        "maps/berlin-hbf.osm",
+        "--osm-tags",
+        bad.to_str().unwrap(),
+    ]));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("OSM tag table"), "{err}");
+}
