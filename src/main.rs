@@ -200,6 +200,16 @@ struct MapArgs<'a> {
     osm_tags: Option<&'a std::path::Path>,
 }
 
+impl<'a> MapArgs<'a> {
+    fn new(level: &'a Option<String>, lang: &'a Option<String>, tags: &'a Option<PathBuf>) -> Self {
+        MapArgs {
+            level: level.as_deref(),
+            lang: lang.as_deref(),
+            osm_tags: tags.as_deref(),
+        }
+    }
+}
+
 fn engine(
     rules: &std::path::Path,
     map: &std::path::Path,
@@ -260,11 +270,7 @@ fn main() -> Result<()> {
             let mut engine = engine(
                 &rules,
                 &map,
-                MapArgs {
-                    level: level.as_deref(),
-                    lang: lang.as_deref(),
-                    osm_tags: osm_tags.as_deref(),
-                },
+                MapArgs::new(&level, &lang, &osm_tags),
                 matcher,
             )?;
             if let Some(k) = top {
@@ -412,11 +418,7 @@ fn main() -> Result<()> {
             let engine = engine(
                 &rules,
                 &map,
-                MapArgs {
-                    level: level.as_deref(),
-                    lang: lang.as_deref(),
-                    osm_tags: osm_tags.as_deref(),
-                },
+                MapArgs::new(&level, &lang, &osm_tags),
                 matcher,
             )?;
             bench::run(&engine, &queries, format, timing)?;

@@ -86,17 +86,8 @@ impl ImdfCategories {
 
     /// Parses a category table; `path` is used in messages.
     pub fn parse(text: &str, path: &str) -> Result<Self, MapError> {
-        ron::from_str(text).map_err(|e| MapError::Syntax {
-            path: path.to_string(),
-            format: "RON (IMDF category table)",
-            message: e.code.to_string(),
-            src: NamedSource::new(path, text.to_string()),
-            span: gj::line_col_offset(text, e.span.start.line, e.span.start.col, true)
-                .map(|at| SourceSpan::from((at, 0))),
-            help: Some(
-                "entries look like `\"walkway\": (category: \"corridor\", aliases: [])`".into(),
-            ),
-        })
+        let help = "entries look like `\"walkway\": (category: \"corridor\", aliases: [])`";
+        parse_table(text, path, "RON (IMDF category table)", help)
     }
 
     /// The entry for an IMDF category, falling back to its dotted parents.
@@ -108,6 +99,24 @@ impl ImdfCategories {
     pub fn lookup_amenity(&self, imdf: &str) -> Option<&ImdfCategory> {
         dotted(&self.amenities, imdf).or_else(|| self.lookup(imdf))
     }
+}
+
+/// Parses a RON kind table (IMDF categories, OSM tags) with an error that points into it.
+pub(crate) fn parse_table<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &str,
+    format: &'static str,
+    help: &str,
+) -> Result<T, MapError> {
+    ron::from_str(text).map_err(|e| MapError::Syntax {
+        path: path.to_string(),
+        format,
+        message: e.code.to_string(),
+        src: NamedSource::new(path, text.to_string()),
+        span: gj::line_col_offset(text, e.span.start.line, e.span.start.col, true)
+            .map(|at| SourceSpan::from((at, 0))),
+        help: Some(help.to_string()),
+    })
 }
 
 fn dotted<'a>(table: &'a BTreeMap<String, ImdfCategory>, imdf: &str) -> Option<&'a ImdfCategory> {

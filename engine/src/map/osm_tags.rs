@@ -5,7 +5,6 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
-use miette::{NamedSource, SourceSpan};
 use serde::Deserialize;
 
 use super::error::MapError;
@@ -55,18 +54,8 @@ impl OsmTags {
 
     /// Parses a tag table; `path` is used in messages.
     pub fn parse(text: &str, path: &str) -> Result<Self, MapError> {
-        ron::from_str(text).map_err(|e| MapError::Syntax {
-            path: path.to_string(),
-            format: "RON (OSM tag table)",
-            message: e.code.to_string(),
-            src: NamedSource::new(path, text.to_string()),
-            span: gj::line_col_offset(text, e.span.start.line, e.span.start.col, true)
-                .map(|at| SourceSpan::from((at, 0))),
-            help: Some(
-                "see rules/osm.ron: `(order: [...], tags: {\"shop\": {\"bakery\": (category: \"shop\", subcategory: \"bakery\", aliases: [])}})`"
-                    .into(),
-            ),
-        })
+        let help = "see rules/osm.ron: `(order: [...], tags: {\"shop\": {\"bakery\": (category: \"shop\", subcategory: \"bakery\", aliases: [])}})`";
+        super::imdf::parse_table(text, path, "RON (OSM tag table)", help)
     }
 
     /// Every category the table can give, for `beliefnav check`.
