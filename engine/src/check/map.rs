@@ -25,6 +25,20 @@ pub fn check_map_file(
     params: &MapParams,
     known_categories: &[String],
 ) -> Report {
+    let opts = map::LoadOptions {
+        level,
+        ..Default::default()
+    };
+    check_map_file_with(path, &opts, params, known_categories)
+}
+
+/// [`check_map_file`] with every load option (IMDF level and language, OSM tag table).
+pub fn check_map_file_with(
+    path: &Path,
+    opts: &map::LoadOptions,
+    params: &MapParams,
+    known_categories: &[String],
+) -> Report {
     // An IMDF folder's areas are the features of its unit.geojson.
     let text_path = if path.is_dir() {
         path.join("unit.geojson")
@@ -45,7 +59,7 @@ pub fn check_map_file(
     let spans = text.as_deref().map(MapSpans::scan).unwrap_or_default();
     let source = text.map(|t| Arc::new(NamedSource::new(name, t)));
     let mut report = Report::new(source);
-    match load(path, level) {
+    match load(path, opts) {
         Ok((raw, warnings)) => {
             for w in warnings {
                 report.push(
@@ -75,13 +89,17 @@ pub fn check_raw_map(raw: &RawMap, params: &MapParams, known_categories: &[Strin
 }
 
 #[allow(clippy::result_large_err)] // MapError carries the file text for miette
-fn load(path: &Path, level: Option<&str>) -> Result<(RawMap, Vec<String>), MapError> {
+fn load(path: &Path, opts: &map::LoadOptions) -> Result<(RawMap, Vec<String>), MapError> {
+    let level = opts.level;
     if path.is_dir() {
-        let opts = map::imdf::ImdfOptions {
+        let mut imdf = map::imdf::ImdfOptions {
             level: level.map(str::to_string),
             ..Default::default()
         };
-        return map::imdf::load_imdf_with_warnings(path, &opts);
+        if let Some(lang) = opts.language {
+            imdf.language = lang.to_string();
+        }
+        return map::imdf::load_imdf_with_warnings(path, &imdf);
     }
     match path
         .extension()
@@ -90,7 +108,7 @@ fn load(path: &Path, level: Option<&str>) -> Result<(RawMap, Vec<String>), MapEr
         .as_deref()
     {
         Some("geojson" | "json") => map::geojson::load_geojson_with_warnings(path),
-        Some("osm") => map::osm::load_osm_with_warnings(path),
+        Some("osm") => map::osm::load_osm_with(path, &map::osm_options(opts)?),
         _ => map::load_raw(path).map(|m| (m, Vec::new())),
     }
     .and_then(|(raw, warnings)| match level {
@@ -420,6 +438,8 @@ pub(super) fn near_pairs<'g>(
 }
 
 fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
+    // outer area -> (inner area, shared m²): one finding per outer area, however many it holds.
+    let mut nested: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
     for (i, j, gi, gj) in near_pairs(ctx, geo, 0.0) {
         let shared = overlap_area(&gi.shapes, &gj.shapes);
         let (small, large) = if gi.size <= gj.size {
@@ -431,19 +451,12 @@ fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
             continue;
         }
         let (a, b) = (ctx.who(i), ctx.who(j));
-        let (inner, outer, k) = if gi.size <= gj.size {
-            (&a, &b, i)
-        } else {
-            (&b, &a, j)
-        };
+        let inner = if gi.size <= gj.size { &a } else { &b };
         // Wholly inside a clearly larger area: a wing and its rooms (meant, `Map::inside` uses
         // it) or a corridor drawn under its rooms (not); the author has to say which.
         if shared >= 0.98 * small && small <= 0.8 * large {
-            let message = format!("area {inner} lies inside area {outer} ({shared:.1} m²)");
-            let help = "fine if the larger area is a wing or zone made of smaller ones; otherwise cut the smaller one out of it";
-            let label = format!("inside {outer}");
-            let f = Finding::warning("beliefnav::check::nested", message);
-            report.push(ctx.about(f.help(help).label(label), k));
+            let (k, outer) = if gi.size <= gj.size { (i, j) } else { (j, i) };
+            nested.entry(outer).or_default().push((k, shared));
             continue;
         }
         let message = format!(
@@ -453,5 +466,19 @@ fn check_overlaps(ctx: &Ctx, geo: &[Option<Geo>], report: &mut Report) {
         let help = "move the shared wall so the polygons only touch; an area meant to lie inside another must be drawn wholly inside it";
         let f = Finding::warning("beliefnav::check::overlap", message);
         report.push(ctx.about(f.help(help).label(format!("overlaps {a}")), j));
+    }
+    let help = "fine if the larger area is a wing or zone made of smaller ones; otherwise cut the smaller one out of it";
+    for (outer, inner) in nested {
+        let o = ctx.who(outer);
+        let message = match inner.as_slice() {
+            [(k, shared)] => format!("area {} lies inside area {o} ({shared:.1} m²)", ctx.who(*k)),
+            more => format!(
+                "{} areas ({}) lie inside area {o}",
+                more.len(),
+                super::listed(more.iter().map(|(k, _)| ctx.who(*k)).collect(), 5)
+            ),
+        };
+        let f = Finding::warning("beliefnav::check::nested", message);
+        report.push(ctx.about(f.help(help).label(format!("inside {o}")), inner[0].0));
     }
 }
