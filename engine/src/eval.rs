@@ -45,8 +45,8 @@ pub(crate) struct Eval<'a> {
     dest_ordinal: Option<i64>,
     /// Whether the destination counts from a reference anywhere ("from", "counting from").
     dest_has_order: bool,
-    /// Kind terms of the last recorded precise step: (term, similarity).
-    last_kind: Vec<(usize, f64)>,
+    /// Kind terms of the last recorded precise step, one list of (term, similarity) per word.
+    last_kind: Vec<Vec<(usize, f64)>>,
     /// The kind of place the destination's first head with a kind names.
     pub kind: Option<(Vec<bool>, Span)>,
     /// Parts of the phrase that changed nothing, and why.
@@ -667,6 +667,23 @@ impl<'a> Eval<'a> {
         (b.map(|b| Node { b, step }), floated)
     }
 
+    /// The group size said ("the western of the two labs") must fit the group the words
+    /// and constraints leave, before the adjectives pick in it; otherwise the phrase was
+    /// read differently from what was meant.
+    fn check_group(&mut self, np: &NounPhrase, record: bool, w: &[f64]) {
+        let e = self.e;
+        if let (Some((tok, said)), true) = (&np.count, record) {
+            let group = Belief::from_weights(w.to_vec());
+            let cx = relations::Context {
+                map: &e.map,
+                p: &e.rules.file.updates,
+            };
+            if let Some(note) = group.and_then(|g| relations::group::check_count(&cx, &g, *said)) {
+                self.ignore(tok.span, note);
+            }
+        }
+    }
+
     /// Paper Eq. 7: w(i) = gamma(i) * attention(i) * prior(i), normalised.
     fn precise(
         &mut self,
@@ -711,17 +728,14 @@ impl<'a> Eval<'a> {
                         .then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))
                 })
                 .unwrap_or(matches[0]);
-            // The head's kind is its first word (or concept) that names a kind on the map: a
-            // landmark's words that the grammar could not separate come after it.
             if !is_opt
                 && record
-                && self.last_kind.is_empty()
                 && !self.is_generic(&term.text)
                 && matches
                     .iter()
                     .any(|&(t, _)| !e.index.kind_postings[t].is_empty())
             {
-                self.last_kind.extend(matches.iter().copied());
+                self.last_kind.push(matches.clone());
             }
             let weight = e.index.idf[best_t];
             // Only the areas in the matched terms' postings: the cost follows the matches.
@@ -796,25 +810,18 @@ impl<'a> Eval<'a> {
                 };
             }
         }
-        // The group size said ("the western of the two labs") must fit the group the words
-        // and constraints leave, before the adjectives pick in it; otherwise the phrase was
-        // read differently from what was meant.
-        if let (Some((tok, said)), true) = (&np.count, record) {
-            let group = Belief::from_weights(w.clone());
-            let cx = relations::Context {
-                map: &e.map,
-                p: &e.rules.file.updates,
-            };
-            if let Some(note) = group.and_then(|g| relations::group::check_count(&cx, &g, *said)) {
-                self.ignore(tok.span, note);
-            }
-        }
         // Eq. 9: direction and size adjectives rank what is left.
         let u = &e.rules.file.updates;
         let mut rules: Vec<String> = vec![format!("precise[{}]", e.matcher.name())];
-        let dirs = np.directions.iter().chain(regions.iter().map(|r| r.1));
         let mut ranked = false;
-        for d in dirs {
+        let (region_dirs, dirs): (Vec<&DirWord>, Vec<&DirWord>) = (
+            regions.iter().map(|r| r.1).collect(),
+            np.directions.iter().collect(),
+        );
+        for (k, d) in region_dirs.iter().chain(&dirs).enumerate() {
+            if k == region_dirs.len() {
+                self.check_group(np, record, &w);
+            }
             let v = e.map.direction(d.angle);
             rank_by(
                 &mut w,
@@ -825,6 +832,9 @@ impl<'a> Eval<'a> {
             );
             rules.push(format!("directions[{:?}]", d.token.text));
             ranked = true;
+        }
+        if dirs.is_empty() {
+            self.check_group(np, record, &w);
         }
         for s in &np.sizes {
             // Sizes are already scale-free: rank by (size / best size)^size_beta among the
