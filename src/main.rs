@@ -1,4 +1,5 @@
-//! The `beliefnav` command line: one subcommand per stage (`parse`, `eval`, `bench`).
+//! The `beliefnav` command line: one subcommand per stage (`parse`, `eval`, `bench`), and
+//! `serve` for robots.
 
 /// `println!` that ends the process quietly when stdout is closed (`beliefnav bench ... | head`)
 /// instead of panicking.
@@ -8,6 +9,7 @@ macro_rules! outln {
 
 mod bench;
 mod render;
+mod serve;
 
 use std::path::PathBuf;
 
@@ -117,6 +119,13 @@ enum Cmd {
         phrase: String,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+    },
+    /// Serve grounding over HTTP: POST /v1/ground, /v1/plan; GET /v1/map, /v1/health, /metrics, /.
+    Serve {
+        #[command(flatten)]
+        args: serve::ServeArgs,
+        #[command(flatten)]
+        matcher: MatcherArgs,
     },
     /// Ground every query of a JSONL file and report Top-1/Top-5 by number of steps.
     #[command(args_conflicts_with_subcommands = true)]
@@ -331,6 +340,23 @@ fn main() -> Result<()> {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&cmd).into_diagnostic()?),
                 Format::Text => emit_raw(&render::command(&cmd)),
             }
+        }
+        Cmd::Serve { args, matcher } => {
+            let MatcherArgs {
+                embedder,
+                model_dir,
+            } = matcher;
+            // Called again on every reload, with the same matcher flags.
+            serve::run(
+                args,
+                Box::new(move |s: &serve::Source| {
+                    let m = MatcherArgs {
+                        embedder,
+                        model_dir: model_dir.clone(),
+                    };
+                    engine(&s.rules, &s.map, s.level.as_deref(), s.lang.as_deref(), m)
+                }),
+            )?;
         }
         Cmd::Bench {
             synth:

@@ -126,6 +126,7 @@ pub fn campus(areas: usize, floors: usize, seed: u64) -> RawMap {
     let mut out = RawMap {
         name: format!("synthetic campus: {n_buildings} buildings x {floors} floors, seed {seed}"),
         north: 90.0,
+        georef: None,
         start: Some("B1-exit-w".into()),
         areas: Vec::with_capacity(areas),
         doors: Vec::new(),

@@ -27,6 +27,7 @@ pub mod index;
 pub mod map;
 pub mod matcher;
 pub mod plan;
+pub mod pose;
 pub mod render;
 pub mod result;
 pub mod rng;
@@ -181,6 +182,18 @@ impl Engine {
         Ok(self.ground_command_top(&cmd, self.rules.file.result.top_k, from))
     }
 
+    /// [`Engine::ground_from`] ranking the top `k` areas instead of `result.top_k`.
+    pub fn ground_from_top(
+        &self,
+        phrase: &str,
+        from: Option<&str>,
+        k: usize,
+    ) -> Result<Grounding, ParseError> {
+        let cmd = self.rules.grammar.parse(phrase)?;
+        let from = from.and_then(|id| self.map.index_of(id));
+        Ok(self.ground_command_top(&cmd, k, from))
+    }
+
     /// Grounds an already parsed command.
     pub fn ground_command(&self, cmd: &Command) -> Grounding {
         self.ground_command_top(cmd, self.rules.file.result.top_k, None)
@@ -309,7 +322,12 @@ impl Engine {
             },
         };
         let to = self.map.require(&goal.id, "goal")?;
-        Ok(self.graph.plan(&self.map, from, to, planner))
+        Ok(self.plan_between(from, to, planner))
+    }
+
+    /// Plans between two area indices; `None` when no door path joins them.
+    pub fn plan_between(&self, from: usize, to: usize, planner: Planner) -> Option<Plan> {
+        self.graph.plan(&self.map, from, to, planner)
     }
 
     pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {

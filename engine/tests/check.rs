@@ -259,6 +259,7 @@ fn raw_maps_without_doors_use_shared_walls() {
     let mut raw = beliefnav_engine::map::RawMap {
         name: "t".into(),
         north: 90.0,
+        georef: None,
         start: None,
         areas: vec![],
         doors: vec![],
@@ -306,6 +307,7 @@ fn an_area_inside_another_is_nested_not_overlapping() {
     let raw = beliefnav_engine::map::RawMap {
         name: "t".into(),
         north: 90.0,
+        georef: None,
         start: None,
         areas: vec![wing, room],
         doors: vec![],

@@ -16,6 +16,7 @@ fn raw(areas: Vec<RawArea>, doors: &[(&str, &str)]) -> RawMap {
     RawMap {
         name: "test".into(),
         north: 90.0,
+        georef: None,
         start: None,
         areas,
         doors: doors

@@ -20,6 +20,7 @@ fn two_routes() -> Map {
     let raw = RawMap {
         name: "two routes".into(),
         north: 90.0,
+        georef: None,
         start: Some("s".into()),
         areas: vec![
             rect("s", 0.0, 0.0, 2.0, 2.0),
@@ -160,6 +161,7 @@ fn inferred_doors_are_planned_through() {
     let raw = RawMap {
         name: "row".into(),
         north: 90.0,
+        georef: None,
         start: None,
         areas: vec![
             rect("a", 0.0, 0.0, 4.0, 4.0),

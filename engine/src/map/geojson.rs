@@ -170,6 +170,7 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
     let map = RawMap {
         name: top("name").unwrap_or_else(|| fallback_name.to_string()),
         north: 90.0,
+        georef: Some(projector.origin()),
         start: top("start"),
         areas,
         doors,

@@ -201,6 +201,7 @@ pub fn load_imdf_with_warnings(
     let map = RawMap {
         name,
         north: 90.0,
+        georef: Some(projector.origin()),
         start: None,
         areas,
         doors,

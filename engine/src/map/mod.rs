@@ -82,6 +82,8 @@ pub struct Map {
     pub start: Option<usize>,
     pub areas: Vec<Area>,
     pub doors: Vec<Door>,
+    /// The WGS84 projection of the map's metres, when the map is georeferenced.
+    pub georef: Option<project::Projector>,
     /// True when `doors` were inferred from shared walls because the map listed none.
     pub doors_inferred: bool,
     /// Areas sharing a wall: `(other, shared length, wall midpoint)`.
@@ -166,12 +168,17 @@ impl Map {
             None => None,
         };
         let rad = raw.north.to_radians();
+        let georef = match raw.georef {
+            Some((lon, lat)) => Some(project::Projector::new(lon, lat)?),
+            None => None,
+        };
         let mut map = Map {
             name: raw.name,
             north: nalgebra::Vector2::new(rad.cos(), rad.sin()),
             start,
             areas,
             doors: Vec::new(),
+            georef,
             doors_inferred: raw.doors.is_empty(),
             touching: Vec::new(),
             lo,

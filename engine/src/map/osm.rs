@@ -315,6 +315,7 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
         RawMap {
             name,
             north: 90.0,
+            georef: Some(projector.origin()),
             start: None,
             areas,
             doors,

@@ -78,6 +78,14 @@ impl Projector {
         )
     }
 
+    /// The inverse of [`Projector::project`]: map metres back to `(lon, lat)` in degrees.
+    pub fn unproject(&self, x: f64, y: f64) -> (f64, f64) {
+        (
+            wrap_degrees(self.lon0 + x / self.mx),
+            self.lat0 + y / self.my,
+        )
+    }
+
     /// Checks then projects; `what` names the coordinate's owner in the error ("feature 3").
     pub fn try_project(&self, lon: f64, lat: f64, what: &str) -> Result<Pt, MapError> {
         check_lon_lat(lon, lat, what)?;
@@ -256,6 +264,21 @@ mod tests {
         let (x, _) = p.project(30.001, 60.0);
         // cos(60°) = 0.5: a degree of longitude is half as long as at the equator.
         assert!((x - 55.597).abs() < 0.01, "got {x}");
+    }
+
+    #[test]
+    fn unproject_inverts_project() {
+        let p = Projector::new(-122.4, 37.8).expect("valid origin");
+        let (x, y) = p.project(-122.4012, 37.8007);
+        let (lon, lat) = p.unproject(x, y);
+        assert!((lon + 122.4012).abs() < 1e-12 && (lat - 37.8007).abs() < 1e-12);
+        let q = Projector::new(179.9999, 0.0).expect("valid origin");
+        let (x, y) = q.project(-179.9999, 0.0);
+        let (lon, _) = q.unproject(x, y);
+        assert!(
+            (lon + 179.9999).abs() < 1e-9,
+            "wraps across the antimeridian: {lon}"
+        );
     }
 
     #[test]

@@ -17,6 +17,11 @@ pub struct RawMap {
     /// Angle of north in map coordinates, degrees counter-clockwise from +x. Default 90 (north = +y).
     #[serde(default = "default_north")]
     pub north: f64,
+    /// WGS84 `(longitude, latitude)` in degrees of the map's `(0, 0)`, x east and y north in
+    /// metres on the plane tangent there ([`super::project::Projector`]). The GeoJSON, IMDF and
+    /// OSM loaders set it; a hand-written map may, to get lon/lat in its goal poses.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub georef: Option<(f64, f64)>,
     /// Area id the robot starts from when `--from` is not given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<String>,

@@ -1,0 +1,567 @@
+//! The `/v1` endpoints, their request and response types, and the JSON errors.
+//!
+//! Every failure a client can cause is a 4xx (or a 503 for a limit) with a body
+//! `{code, message, help?, span?}`; request bodies are parsed here rather than by axum's `Json`
+//! so that a bad body gets the same error shape, with the place it went wrong.
+
+use std::sync::Arc;
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use beliefnav_engine::map::geometry::P2;
+use beliefnav_engine::plan::Planner;
+use beliefnav_engine::pose::{self, GoalPose};
+use beliefnav_engine::result::{Grounding, Plan};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+use tokio::sync::Semaphore;
+
+use super::geo::{self, Coords};
+use super::metrics::Metrics;
+use super::reload::{Engines, Loaded};
+use super::Limits;
+
+#[derive(Clone)]
+pub struct AppState {
+    pub engines: Arc<Engines>,
+    pub metrics: Metrics,
+    limits: Arc<Limits>,
+    /// Groundings and plans running now. A semaphore rather than tower's concurrency limit:
+    /// the permit moves into the blocking task, so a request that timed out keeps its slot until
+    /// its work really ends and timed-out work cannot pile up behind the limit.
+    work: Arc<Semaphore>,
+}
+
+impl AppState {
+    pub fn new(engines: Arc<Engines>, limits: Limits) -> Self {
+        AppState {
+            engines,
+            metrics: Metrics::default(),
+            work: Arc::new(Semaphore::new(limits.max_concurrent)),
+            limits: Arc::new(limits),
+        }
+    }
+}
+
+pub fn router(state: AppState) -> Router {
+    let body_limit = state.limits.max_body_bytes;
+    Router::new()
+        .route("/v1/ground", post(ground))
+        .route("/v1/plan", post(plan))
+        .route("/v1/svg", post(svg))
+        .route("/v1/map", get(map))
+        .route("/v1/health", get(health))
+        .route("/metrics", get(metrics))
+        .fallback(not_found)
+        .layer(DefaultBodyLimit::max(body_limit))
+        .with_state(state)
+}
+
+/// A failure answered as JSON.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    code: &'static str,
+    message: String,
+    help: Option<String>,
+    span: Option<[usize; 2]>,
+}
+
+impl ApiError {
+    fn new(status: StatusCode, code: &'static str, message: impl Into<String>) -> Self {
+        ApiError {
+            status,
+            code,
+            message: message.into(),
+            help: None,
+            span: None,
+        }
+    }
+
+    fn help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    fn span(mut self, span: [usize; 2]) -> Self {
+        self.span = Some(span);
+        self
+    }
+
+    fn unprocessable(code: &'static str, message: impl Into<String>) -> Self {
+        ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, code, message)
+    }
+
+    /// A map lookup that failed (unknown area id), with its did-you-mean.
+    fn from_map(e: beliefnav_engine::map::MapError) -> Self {
+        use miette::Diagnostic;
+        let help = e.help().map(|h| h.to_string());
+        let message = match e {
+            beliefnav_engine::map::MapError::Invalid { message, .. } => message,
+            other => other.to_string(),
+        };
+        let mut err = ApiError::unprocessable("unknown_area", message);
+        err.help = help;
+        err
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let mut body = json!({"code": self.code, "message": self.message});
+        if let Some(h) = self.help {
+            body["help"] = json!(h);
+        }
+        if let Some(s) = self.span {
+            body["span"] = json!(s);
+        }
+        let mut res = (self.status, Json(body)).into_response();
+        if self.status == StatusCode::SERVICE_UNAVAILABLE {
+            res.headers_mut()
+                .insert(header::RETRY_AFTER, header::HeaderValue::from_static("1"));
+        }
+        res
+    }
+}
+
+async fn not_found() -> ApiError {
+    ApiError::new(StatusCode::NOT_FOUND, "not_found", "no such endpoint").help(
+        "endpoints: POST /v1/ground, POST /v1/plan, POST /v1/svg, GET /v1/map, GET /v1/health, GET /metrics, GET /",
+    )
+}
+
+/// Parses a JSON body, mapping every failure to an [`ApiError`] pointing into the body.
+fn parse_body<T: serde::de::DeserializeOwned>(
+    body: Result<Bytes, BytesRejection>,
+    limits: &Limits,
+) -> Result<T, ApiError> {
+    let bytes = body.map_err(|r| {
+        if r.status() == StatusCode::PAYLOAD_TOO_LARGE {
+            ApiError::new(
+                StatusCode::PAYLOAD_TOO_LARGE,
+                "body_too_large",
+                format!("the request body is over {} bytes", limits.max_body_bytes),
+            )
+            .help("send a shorter phrase, or start the server with a larger --max-body-bytes")
+        } else {
+            ApiError::new(StatusCode::BAD_REQUEST, "bad_body", r.body_text())
+        }
+    })?;
+    serde_json::from_slice(&bytes).map_err(|e| {
+        let text = String::from_utf8_lossy(&bytes);
+        let at = offset_of(&text, e.line(), e.column());
+        ApiError::unprocessable("bad_json", format!("invalid request body: {e}"))
+            .help(r#"send a JSON object such as {"text": "the meeting room near the north exit"}"#)
+            .span([at, (at + 1).min(bytes.len())])
+    })
+}
+
+/// Byte offset of a 1-based line and column (serde_json's positions).
+fn offset_of(text: &str, line: usize, col: usize) -> usize {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (start + col.saturating_sub(1)).min(text.len())
+}
+
+/// Where the robot stands, in the pose frame (the robot's map frame).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct At {
+    pub x: f64,
+    pub y: f64,
+    /// Accepted and echoed: the engine does not use headings yet (egocentric phrases such as
+    /// "the room on your left" are being added to the evaluator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_deg: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum PlannerName {
+    #[default]
+    Shortest,
+    Dfs,
+}
+
+impl From<PlannerName> for Planner {
+    fn from(p: PlannerName) -> Planner {
+        match p {
+            PlannerName::Shortest => Planner::Shortest,
+            PlannerName::Dfs => Planner::Dfs,
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundRequest {
+    text: String,
+    /// Area id the robot is in; else the area containing `at`; else the map's start.
+    #[serde(default)]
+    from: Option<String>,
+    #[serde(default)]
+    at: Option<At>,
+    #[serde(default)]
+    top: Option<usize>,
+    #[serde(default)]
+    planner: PlannerName,
+}
+
+/// `eval --format json`'s grounding with what a robot and the page need on top.
+#[derive(Serialize)]
+struct GroundResponse {
+    #[serde(flatten)]
+    grounding: Grounding,
+    /// The goal pose in the robot frame (absent without a goal).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pose: Option<GoalPose>,
+    /// The final belief of every area with mass, for heatmaps.
+    belief: Vec<AreaMass>,
+    /// The request's `at`, echoed with the area it resolved to.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    at: Option<AtEcho>,
+}
+
+#[derive(Serialize)]
+struct AreaMass {
+    id: String,
+    p: f64,
+}
+
+#[derive(Serialize)]
+struct AtEcho {
+    #[serde(flatten)]
+    at: At,
+    area: String,
+}
+
+/// Runs `work` on the blocking pool under the concurrency and time limits.
+async fn bounded<T, F>(state: &AppState, work: F) -> Result<T, ApiError>
+where
+    T: Send + 'static,
+    F: FnOnce(&Loaded) -> Result<T, ApiError> + Send + 'static,
+{
+    let permit = state.work.clone().try_acquire_owned().map_err(|_| {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "overloaded",
+            format!(
+                "{} requests are already being answered",
+                state.limits.max_concurrent
+            ),
+        )
+        .help("retry shortly, or start the server with a larger --max-concurrent")
+    })?;
+    let loaded = state.engines.current();
+    let task = tokio::task::spawn_blocking(move || {
+        let out = work(&loaded);
+        drop(permit);
+        out
+    });
+    let timeout = state.limits.timeout;
+    match tokio::time::timeout(timeout, task).await {
+        Ok(Ok(out)) => out,
+        Ok(Err(join)) => {
+            tracing::error!(error = %join, "a request's work panicked");
+            Err(ApiError::new(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                "internal",
+                "the engine failed on this request",
+            )
+            .help("this is a bug: please report the request body"))
+        }
+        Err(_) => Err(ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "timeout",
+            format!("the request took longer than {} ms", timeout.as_millis()),
+        )
+        .help("shorten the phrase, or start the server with a larger --timeout-ms")),
+    }
+}
+
+fn check_text(text: &str, limits: &Limits) -> Result<(), ApiError> {
+    let n = text.chars().count();
+    if n > limits.max_phrase_chars {
+        return Err(ApiError::unprocessable(
+            "phrase_too_long",
+            format!(
+                "the phrase has {n} characters, over the limit of {}",
+                limits.max_phrase_chars
+            ),
+        )
+        .help("say the destination in fewer words, or start the server with a larger --max-phrase-chars")
+        .span([text.char_indices().nth(limits.max_phrase_chars).map_or(0, |c| c.0), text.len()]));
+    }
+    Ok(())
+}
+
+async fn ground(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: GroundRequest = parse_body(body, &state.limits)?;
+    check_text(&req.text, &state.limits)?;
+    let top = req.top.unwrap_or(0);
+    if top > state.limits.max_top {
+        return Err(ApiError::unprocessable(
+            "top_too_large",
+            format!("`top` is {top}, over the limit of {}", state.limits.max_top),
+        )
+        .help("ask for fewer ranked areas, or start the server with a larger --max-top"));
+    }
+    if let Some(at) = &req.at {
+        let fine = [Some(at.x), Some(at.y), at.heading_deg]
+            .into_iter()
+            .flatten()
+            .all(f64::is_finite);
+        if !fine {
+            return Err(ApiError::unprocessable(
+                "bad_at",
+                "`at` has a number that is not finite",
+            ));
+        }
+    }
+    let res = bounded(&state, move |loaded| {
+        let engine = &loaded.engine;
+        let mut at_echo = None;
+        let from = match (&req.from, &req.at) {
+            (Some(id), _) => {
+                engine.map.require(id, "`from`").map_err(ApiError::from_map)?;
+                Some(id.clone())
+            }
+            (None, Some(at)) => {
+                let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
+                let i = pose::area_at(&engine.map, p).ok_or_else(|| {
+                    ApiError::unprocessable(
+                        "at_outside_map",
+                        format!(
+                            "`at` ({}, {}) is in no area of the map (map metres ({:.2}, {:.2}))",
+                            at.x, at.y, p.x, p.y
+                        ),
+                    )
+                    .help("give `from` with the id of the area the robot is in, or check --robot-frame")
+                })?;
+                let id = engine.map.areas[i].id.clone();
+                at_echo = Some(AtEcho {
+                    at: *at,
+                    area: id.clone(),
+                });
+                Some(id)
+            }
+            (None, None) => None,
+        };
+        let k = if top == 0 {
+            engine.rules.file.result.top_k
+        } else {
+            top
+        };
+        let mut g = engine
+            .ground_from_top(&req.text, from.as_deref(), k)
+            .map_err(|e| {
+                let s = e.span;
+                ApiError::unprocessable("parse_error", e.message.clone())
+                    .help(e.help.clone().unwrap_or_else(|| e.label.clone()))
+                    .span([s.offset(), s.offset() + s.len()])
+            })?;
+        g.plan = engine
+            .plan(&g, from.as_deref(), req.planner.into())
+            .map_err(ApiError::from_map)?;
+        let pose = pose::goal_pose(&engine.map, &g, &loaded.frame);
+        let belief = g
+            .belief
+            .iter()
+            .map(|&(i, p)| AreaMass {
+                id: engine.map.areas[i].id.clone(),
+                p: (p * 1e6).round() / 1e6,
+            })
+            .collect();
+        Ok(GroundResponse {
+            grounding: g,
+            pose,
+            belief,
+            at: at_echo,
+        })
+    })
+    .await?;
+    Ok(Json(res).into_response())
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanRequest {
+    /// Start area id (default: the map's start).
+    #[serde(default)]
+    from: Option<String>,
+    to: String,
+    #[serde(default)]
+    planner: PlannerName,
+}
+
+#[derive(Serialize)]
+struct PlanResponse {
+    plan: Plan,
+    pose: GoalPose,
+}
+
+async fn plan(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: PlanRequest = parse_body(body, &state.limits)?;
+    let res = bounded(&state, move |loaded| {
+        let map = &loaded.engine.map;
+        let to = map.require(&req.to, "`to`").map_err(ApiError::from_map)?;
+        let from = match &req.from {
+            Some(id) => map.require(id, "`from`").map_err(ApiError::from_map)?,
+            None => map.start.ok_or_else(|| {
+                ApiError::unprocessable(
+                    "no_start",
+                    "the map has no start area and no `from` was given",
+                )
+                .help("give `from` with the id of the area the robot is in")
+            })?,
+        };
+        let plan = loaded
+            .engine
+            .plan_between(from, to, req.planner.into())
+            .ok_or_else(|| {
+                ApiError::unprocessable(
+                    "no_path",
+                    format!(
+                        "no door path joins `{}` and `{}`",
+                        map.areas[from].id, req.to
+                    ),
+                )
+                .help("check the map's doors with `beliefnav check --map ...`")
+            })?;
+        let pose = pose::area_pose(map, to, Some(&plan), &loaded.frame);
+        Ok(PlanResponse { plan, pose })
+    })
+    .await?;
+    Ok(Json(res).into_response())
+}
+
+/// The engine's SVG heatmap of a grounding (the same body as `/v1/ground`).
+async fn svg(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: GroundRequest = parse_body(body, &state.limits)?;
+    check_text(&req.text, &state.limits)?;
+    let picture = bounded(&state, move |loaded| {
+        let engine = &loaded.engine;
+        if let Some(id) = &req.from {
+            engine
+                .map
+                .require(id, "`from`")
+                .map_err(ApiError::from_map)?;
+        }
+        let mut g = engine
+            .ground_from(&req.text, req.from.as_deref())
+            .map_err(|e| {
+                let s = e.span;
+                ApiError::unprocessable("parse_error", e.message.clone())
+                    .span([s.offset(), s.offset() + s.len()])
+            })?;
+        g.plan = engine
+            .plan(&g, req.from.as_deref(), req.planner.into())
+            .map_err(ApiError::from_map)?;
+        Ok(beliefnav_engine::render::svg(&engine.map, Some(&g), 900.0))
+    })
+    .await?;
+    Ok(([(header::CONTENT_TYPE, "image/svg+xml")], picture).into_response())
+}
+
+#[derive(Deserialize)]
+struct MapQuery {
+    #[serde(default)]
+    frame: Option<String>,
+}
+
+async fn map(State(state): State<AppState>, q: Query<MapQuery>) -> Result<Response, ApiError> {
+    let coords = match q.frame.as_deref() {
+        None | Some("wgs84") => Coords::Wgs84,
+        Some("map") => Coords::Metres,
+        Some(other) => {
+            return Err(
+                ApiError::unprocessable("bad_frame", format!("unknown frame `{other}`"))
+                    .help("use `?frame=wgs84` (the default) or `?frame=map` for map metres"),
+            )
+        }
+    };
+    let loaded = state.engines.current();
+    Ok(Json(geo::feature_collection(&loaded.engine.map, coords)).into_response())
+}
+
+async fn health(State(state): State<AppState>) -> Response {
+    let loaded = state.engines.current();
+    let src = state.engines.source();
+    let since = |t: std::time::SystemTime| {
+        t.duration_since(std::time::SystemTime::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs())
+    };
+    let error = state.engines.last_error();
+    let map = &loaded.engine.map;
+    Json(json!({
+        "status": if error.is_some() { "degraded" } else { "ok" },
+        "generation": loaded.generation,
+        "loaded_at": since(loaded.loaded_at),
+        "rules": {"path": src.rules.display().to_string(), "sha256": loaded.rules_hash},
+        "map": {
+            "path": src.map.display().to_string(),
+            "sha256": loaded.map_hash,
+            "name": map.name,
+            "areas": map.len(),
+            "doors": map.doors.len(),
+            "georeferenced": map.georef.is_some(),
+            "level": src.level,
+        },
+        "matcher": loaded.engine.matcher.name(),
+        "frame_id": loaded.frame.frame_id,
+        "last_reload_error": error,
+    }))
+    .into_response()
+}
+
+async fn metrics(State(state): State<AppState>) -> Response {
+    let loaded = state.engines.current();
+    let errors = u8::from(state.engines.last_error().is_some());
+    let extra = format!(
+        "# HELP beliefnav_engine_generation Engines loaded so far (1 + successful reloads).\n\
+         # TYPE beliefnav_engine_generation gauge\n\
+         beliefnav_engine_generation {}\n\
+         # HELP beliefnav_reload_failing 1 while the last reload failed (the previous engine serves).\n\
+         # TYPE beliefnav_reload_failing gauge\n\
+         beliefnav_reload_failing {errors}\n\
+         # HELP beliefnav_work_available Free slots for groundings and plans.\n\
+         # TYPE beliefnav_work_available gauge\n\
+         beliefnav_work_available {}\n",
+        loaded.generation,
+        state.work.available_permits(),
+    );
+    (
+        [(header::CONTENT_TYPE, "text/plain; version=0.0.4")],
+        state.metrics.render(&extra),
+    )
+        .into_response()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_count_bytes_of_earlier_lines() {
+        assert_eq!(offset_of("{\n  \"x\": ]", 2, 8), 9);
+        assert_eq!(offset_of("abc", 1, 1), 0);
+        assert_eq!(offset_of("abc", 9, 9), 3);
+    }
+}

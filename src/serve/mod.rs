@@ -1,0 +1,248 @@
+//! `beliefnav serve`: a long-running HTTP service for navigation stacks. One engine is kept
+//! loaded (and reloaded when its files change, see [`reload`]); every request grounds or plans
+//! on it under the limits of [`Limits`]. Endpoints are in [`api`], metrics in [`metrics`], the
+//! page for people in [`page`].
+
+mod api;
+mod geo;
+mod metrics;
+mod page;
+mod reload;
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::http::{HeaderName, Request};
+use beliefnav_engine::pose::{Frame, Transform};
+use beliefnav_engine::Engine;
+use clap::{Args, ValueEnum};
+use miette::{IntoDiagnostic, Result};
+use tower_http::request_id::{
+    MakeRequestId, PropagateRequestIdLayer, RequestId, SetRequestIdLayer,
+};
+use tower_http::trace::{DefaultOnResponse, TraceLayer};
+use tower_http::LatencyUnit;
+
+pub use reload::Source;
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum LogFormat {
+    /// One human-readable line per event
+    Text,
+    /// One JSON object per event
+    Json,
+}
+
+/// Flags of `beliefnav serve`.
+#[derive(Args)]
+pub struct ServeArgs {
+    /// Rule file (RON), e.g. rules/default.ron; reloaded when it changes
+    #[arg(long)]
+    rules: PathBuf,
+    /// Map file: .ron, .geojson/.json, .osm, or an IMDF folder; reloaded when it changes
+    #[arg(long)]
+    map: PathBuf,
+    /// One level of the map, as for `eval --level`
+    #[arg(long, allow_hyphen_values = true)]
+    level: Option<String>,
+    /// Preferred language of IMDF labels, e.g. "en" (default) or "ru"
+    #[arg(long)]
+    lang: Option<String>,
+    /// Address to listen on; port 0 picks a free port (the bound address is printed)
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    addr: SocketAddr,
+    /// Map-to-robot frame: TX,TY[,ROTATION_DEG[,SCALE]] (robot = scale·R·map + T)
+    #[arg(long, value_name = "TX,TY[,ROT[,SCALE]]", allow_hyphen_values = true)]
+    robot_frame: Option<String>,
+    /// The same transform from a .ron or .json file: (translation: (x, y), rotation_deg, scale)
+    #[arg(long, value_name = "FILE", conflicts_with = "robot_frame")]
+    robot_frame_file: Option<PathBuf>,
+    /// frame_id of the poses returned (nav2's global frame)
+    #[arg(long, default_value = "map")]
+    frame_id: String,
+    /// Largest request body accepted, bytes
+    #[arg(long, default_value_t = 16 * 1024)]
+    max_body_bytes: usize,
+    /// Longest phrase accepted, characters
+    #[arg(long, default_value_t = 500)]
+    max_phrase_chars: usize,
+    /// Largest `top` a request may ask for
+    #[arg(long, default_value_t = 100)]
+    max_top: usize,
+    /// Time one grounding or plan may take before the request fails with 503, milliseconds
+    #[arg(long, default_value_t = 2000)]
+    timeout_ms: u64,
+    /// Groundings and plans running at once; requests beyond it get 503 at once
+    #[arg(long, default_value_t = 32)]
+    max_concurrent: usize,
+    /// How often the rule and map files are checked for changes, milliseconds (0: never)
+    #[arg(long, default_value_t = 250)]
+    reload_poll_ms: u64,
+    /// Log filter (tracing's EnvFilter syntax); RUST_LOG overrides it
+    #[arg(long, default_value = "info")]
+    log: String,
+    #[arg(long, value_enum, default_value = "text")]
+    log_format: LogFormat,
+}
+
+/// The request limits, all set by flags.
+#[derive(Debug, Clone)]
+pub struct Limits {
+    pub max_body_bytes: usize,
+    pub max_phrase_chars: usize,
+    pub max_top: usize,
+    pub timeout: Duration,
+    pub max_concurrent: usize,
+}
+
+/// Builds an engine from the served files; called at start and on every reload.
+pub type Builder = dyn Fn(&Source) -> Result<Engine> + Send + Sync;
+
+/// Runs the server until SIGTERM or Ctrl-C.
+pub fn run(args: ServeArgs, build: Box<Builder>) -> Result<()> {
+    init_logs(&args.log, args.log_format);
+    let transform = match (&args.robot_frame, &args.robot_frame_file) {
+        (Some(t), _) => Transform::parse(t)?,
+        (_, Some(f)) => Transform::load(f)?,
+        _ => Transform::default(),
+    };
+    let frame = Frame {
+        frame_id: args.frame_id.clone(),
+        transform,
+    };
+    let source = Source {
+        rules: args.rules.clone(),
+        map: args.map.clone(),
+        level: args.level.clone(),
+        lang: args.lang.clone(),
+    };
+    let limits = Limits {
+        max_body_bytes: args.max_body_bytes,
+        max_phrase_chars: args.max_phrase_chars,
+        max_top: args.max_top.max(1),
+        timeout: Duration::from_millis(args.timeout_ms),
+        max_concurrent: args.max_concurrent.max(1),
+    };
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        // Grounding runs on the blocking pool, bounded by --max-concurrent; a few spare threads
+        // keep file reads of the reloader from waiting behind it.
+        .max_blocking_threads(limits.max_concurrent + 4)
+        .build()
+        .into_diagnostic()?;
+    runtime.block_on(serve(source, build, frame, limits, args))
+}
+
+async fn serve(
+    source: Source,
+    build: Box<Builder>,
+    frame: Frame,
+    limits: Limits,
+    args: ServeArgs,
+) -> Result<()> {
+    let engines = Arc::new(reload::Engines::load(source, build.into(), frame)?);
+    let state = api::AppState::new(engines.clone(), limits);
+    if args.reload_poll_ms > 0 {
+        tokio::spawn(reload::watch(
+            engines.clone(),
+            Duration::from_millis(args.reload_poll_ms),
+        ));
+    }
+    let x_request_id = HeaderName::from_static("x-request-id");
+    let app = api::router(state.clone())
+        .merge(page::router())
+        .layer(axum::middleware::from_fn_with_state(
+            state.metrics.clone(),
+            metrics::record,
+        ))
+        .layer(PropagateRequestIdLayer::new(x_request_id.clone()))
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|req: &Request<_>| {
+                let id = req
+                    .extensions()
+                    .get::<RequestId>()
+                    .and_then(|id| id.header_value().to_str().ok())
+                    .unwrap_or("-");
+                tracing::info_span!("request", id, method = %req.method(), path = %req.uri().path())
+            })
+            .on_request(())
+            .on_response(DefaultOnResponse::new().level(tracing::Level::INFO).latency_unit(LatencyUnit::Micros)),
+        )
+        .layer(SetRequestIdLayer::new(x_request_id, Counter::default()));
+    let listener = tokio::net::TcpListener::bind(args.addr)
+        .await
+        .map_err(|e| {
+            miette::miette!(
+                help = "pick another port with --addr 127.0.0.1:PORT (0 picks a free one)",
+                "cannot listen on `{}`: {e}",
+                args.addr
+            )
+        })?;
+    let bound = listener.local_addr().into_diagnostic()?;
+    // Printed on stdout (not only logged) so scripts and tests can read the port chosen.
+    crate::emit(&format!("listening on http://{bound}"));
+    tracing::info!(%bound, "serving");
+    axum::serve(listener, app)
+        .with_graceful_shutdown(shutdown())
+        .await
+        .into_diagnostic()?;
+    tracing::info!("stopped");
+    Ok(())
+}
+
+/// Resolves on SIGTERM or Ctrl-C; requests in flight are then finished before exiting.
+async fn shutdown() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(e) => {
+                tracing::warn!(error = %e, "cannot listen for SIGTERM; Ctrl-C still stops");
+                std::future::pending::<()>().await
+            }
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+    tracing::info!("shutting down: finishing requests in flight");
+}
+
+fn init_logs(filter: &str, format: LogFormat) {
+    use tracing_subscriber::EnvFilter;
+    let filter = EnvFilter::try_from_default_env()
+        .or_else(|_| EnvFilter::try_new(filter))
+        .unwrap_or_else(|e| {
+            eprintln!("beliefnav: ignoring --log `{filter}`: {e}; logging at info");
+            EnvFilter::new("info")
+        });
+    let logs = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr);
+    let _ = match format {
+        LogFormat::Text => logs.with_ansi(false).try_init(),
+        LogFormat::Json => logs.json().try_init(),
+    };
+}
+
+/// Request ids `1`, `2`, ... unless the client sent its own `x-request-id`.
+#[derive(Clone, Default)]
+struct Counter(Arc<AtomicU64>);
+
+impl MakeRequestId for Counter {
+    fn make_request_id<B>(&mut self, _: &Request<B>) -> Option<RequestId> {
+        let n = self.0.fetch_add(1, Ordering::Relaxed) + 1;
+        Some(RequestId::new(n.to_string().parse().ok()?))
+    }
+}
