@@ -166,7 +166,7 @@ async fn serve(
                     .get::<RequestId>()
                     .and_then(|id| id.header_value().to_str().ok())
                     .unwrap_or("-");
-                tracing::info_span!("request", id, method = %req.method(), path = %req.uri().path())
+                tracing::info_span!("request", id = %id, method = %req.method(), path = %req.uri().path())
             })
             .on_request(())
             .on_response(DefaultOnResponse::new().level(tracing::Level::INFO).latency_unit(LatencyUnit::Micros)),
