@@ -16,6 +16,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use axum::http::{HeaderName, Request};
+use axum::serve::ListenerExt;
 use beliefnav_engine::pose::{Frame, Transform};
 use beliefnav_engine::Engine;
 use clap::{Args, ValueEnum};
@@ -185,6 +186,10 @@ async fn serve(
     // Printed on stdout (not only logged) so scripts and tests can read the port chosen.
     crate::emit(&format!("listening on http://{bound}"));
     tracing::info!(%bound, "serving");
+    // Answers are one small write: no reason to let Nagle hold them back.
+    let listener = listener.tap_io(|tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
     axum::serve(listener, app)
         .with_graceful_shutdown(shutdown())
         .await
