@@ -67,7 +67,10 @@ fn args() -> Result<Args, String> {
     }
     // Load is only ever sent to this machine.
     if !a.addr.ip().is_loopback() {
-        return Err(format!("`{}` is not a loopback address: use 127.0.0.1", a.addr));
+        return Err(format!(
+            "`{}` is not a loopback address: use 127.0.0.1",
+            a.addr
+        ));
     }
     if a.secs == 0 || a.secs > 120 || a.rates.iter().any(|&r| r == 0 || r > 20_000) {
         return Err("stages are 1..=120 s at 1..=20000 requests/s".into());
@@ -215,7 +218,8 @@ async fn main() {
         let elapsed = start.elapsed().as_secs_f64();
         latencies.sort();
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
-        let rss = |r: Option<u64>| r.map_or("?".into(), |r| format!("{:.1} MiB", r as f64 / 1024.0));
+        let rss =
+            |r: Option<u64>| r.map_or("?".into(), |r| format!("{:.1} MiB", r as f64 / 1024.0));
         println!(
             "| {rate} | {total} | {:.0} | {:.2} | {:.2} | {:.2} | {} | {} → {} |",
             latencies.len() as f64 / elapsed,

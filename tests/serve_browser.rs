@@ -1,0 +1,254 @@
+//! The page at `GET /` in a real headless Chromium, driven over WebDriver (chromedriver): type a
+//! phrase, wait for the answer, check the goal and the question shown, keep screenshots in
+//! `target/tmp/browser/`. Skipped, loudly, when Chromium or chromedriver is not installed
+//! (`scripts/browser-test.sh` installs them from Debian's packages and runs this test).
+
+#[path = "serve/server.rs"]
+mod server;
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use base64::Engine as _;
+use serde_json::{json, Value};
+use server::Server;
+
+const FLAGS: [&str; 8] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--window-size=1400,1100",
+];
+
+fn installed(names: &[&str]) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    names
+        .iter()
+        .flat_map(|n| std::env::split_paths(&path).map(move |d| d.join(n)))
+        .find(|p| p.is_file())
+}
+
+/// A chromedriver on a free loopback port, and one browser session in it.
+struct Browser {
+    driver: Child,
+    base: String,
+    session: String,
+}
+
+impl Browser {
+    fn start(driver: &Path, chromium: &Path) -> Browser {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .and_then(|l| l.local_addr())
+            .expect("a free port")
+            .port();
+        let driver = Command::new(driver)
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromedriver starts");
+        let base = format!("http://127.0.0.1:{port}");
+        let mut b = Browser {
+            driver,
+            base,
+            session: String::new(),
+        };
+        let start = Instant::now();
+        while call("GET", &format!("{}/status", b.base), None).is_none() {
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "chromedriver did not come up"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let caps = json!({"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {"binary": chromium, "args": FLAGS},
+        }}});
+        let v = b.post("/session", caps);
+        b.session = v["value"]["sessionId"]
+            .as_str()
+            .expect("a session id")
+            .to_string();
+        b
+    }
+
+    fn post(&self, path: &str, body: Value) -> Value {
+        let url = format!("{}{path}", self.base);
+        let v = call("POST", &url, Some(body)).expect("chromedriver answers");
+        assert!(v["value"].get("error").is_none(), "{path}: {v}");
+        v
+    }
+
+    fn cmd(&self, path: &str, body: Value) -> Value {
+        self.post(&format!("/session/{}{path}", self.session), body)["value"].clone()
+    }
+
+    fn js(&self, script: &str) -> Value {
+        self.cmd("/execute/sync", json!({"script": script, "args": []}))
+    }
+
+    fn element(&self, css: &str) -> String {
+        let v = self.cmd("/element", json!({"using": "css selector", "value": css}));
+        // The W3C element reference is the only value of the returned object.
+        let id = v
+            .as_object()
+            .and_then(|o| o.values().next())
+            .and_then(Value::as_str);
+        id.expect("an element reference").to_string()
+    }
+
+    fn wait_for(&self, what: &str, script: &str) {
+        let start = Instant::now();
+        while self.js(script) != json!(true) {
+            let err = self.js("return document.getElementById('error').textContent");
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "page never showed {what}; error box: {err}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Types `phrase` into the text box, submits, and waits for answer number `n`.
+    fn ask(&self, phrase: &str, n: usize) {
+        let input = self.element("#phrase");
+        self.cmd(&format!("/element/{input}/clear"), json!({}));
+        self.cmd(&format!("/element/{input}/value"), json!({"text": phrase}));
+        let go = self.element("#go");
+        self.cmd(&format!("/element/{go}/click"), json!({}));
+        self.wait_for(
+            "the answer",
+            &format!("return document.body.dataset.answered === '{n}'"),
+        );
+    }
+
+    fn text(&self, id: &str) -> String {
+        let v = self.js(&format!(
+            "return document.getElementById('{id}').textContent"
+        ));
+        v.as_str().unwrap_or_default().to_string()
+    }
+
+    fn screenshot(&self, name: &str) -> PathBuf {
+        let v = self.cmd_get("/screenshot");
+        let png = base64::engine::general_purpose::STANDARD
+            .decode(v.as_str().expect("base64 text"))
+            .expect("a PNG");
+        assert!(png.starts_with(b"\x89PNG"), "not a PNG");
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser");
+        std::fs::create_dir_all(&dir).expect("screenshot folder");
+        let path = dir.join(name);
+        std::fs::write(&path, png).expect("write screenshot");
+        path
+    }
+
+    fn cmd_get(&self, path: &str) -> Value {
+        let url = format!("{}/session/{}{path}", self.base, self.session);
+        call("GET", &url, None).expect("chromedriver answers")["value"].clone()
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        if !self.session.is_empty() {
+            let _ = call(
+                "DELETE",
+                &format!("{}/session/{}", self.base, self.session),
+                None,
+            );
+        }
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+fn call(method: &str, url: &str, body: Option<Value>) -> Option<Value> {
+    let agent: ureq::Agent = ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .timeout_global(Some(Duration::from_secs(60)))
+        .build()
+        .into();
+    let res = match (method, body) {
+        ("POST", Some(b)) => agent
+            .post(url)
+            .header("content-type", "application/json")
+            .send(b.to_string()),
+        ("DELETE", _) => agent.delete(url).call(),
+        _ => agent.get(url).call(),
+    };
+    let text = res
+        .ok()?
+        .body_mut()
+        .with_config()
+        .limit(64 << 20)
+        .read_to_string()
+        .ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+#[test]
+fn a_person_types_a_phrase_and_sees_the_goal() {
+    let (Some(chromium), Some(driver)) = (
+        installed(&["chromium", "chromium-browser", "google-chrome"]),
+        installed(&["chromedriver"]),
+    ) else {
+        eprintln!(
+            "\n*** SKIPPED the browser test: chromium and/or chromedriver are not installed.\n\
+             *** Run scripts/browser-test.sh (apt-get install chromium chromium-driver) to run it.\n"
+        );
+        return;
+    };
+    let s = Server::start(&["--rules", "rules/default.ron", "--map", "maps/office.ron"]);
+    let b = Browser::start(&driver, &chromium);
+    b.cmd("/url", json!({"url": s.base}));
+    b.wait_for("the map", "return document.body.dataset.ready === '1'");
+    let areas = b.js("return document.querySelectorAll('#map path').length");
+    assert_eq!(areas, json!(84), "every area of office.ron is drawn");
+
+    b.ask("the meeting room near the north exit", 1);
+    assert_eq!(b.text("status"), "ok");
+    assert_eq!(b.text("goal"), "meeting room yosemite (124)");
+    assert!(
+        b.text("pose").starts_with("map x=45 y=45 yaw="),
+        "{}",
+        b.text("pose")
+    );
+    assert!(b.text("plan").starts_with("lobby → "), "{}", b.text("plan"));
+    assert!(b.text("plan").contains("→ 124 ("), "{}", b.text("plan"));
+    let marked = b.js("return !!document.getElementById('goal-marker')");
+    assert_eq!(marked, json!(true), "the goal is marked on the map");
+    let steps = b.js("return document.querySelectorAll('#steps .step').length");
+    assert!(
+        steps.as_u64().unwrap_or(0) >= 2,
+        "one heatmap per step: {steps}"
+    );
+    let shot = b.screenshot("office-near-north-exit.png");
+    eprintln!("screenshot: {}", shot.display());
+
+    b.ask("the meeting room across from the game room", 2);
+    assert_eq!(b.text("status"), "ambiguous");
+    assert!(
+        b.text("question").starts_with("did you mean"),
+        "{}",
+        b.text("question")
+    );
+    let shown = b.js("return !document.getElementById('question').hidden");
+    assert_eq!(shown, json!(true));
+    eprintln!(
+        "screenshot: {}",
+        b.screenshot("office-ambiguous.png").display()
+    );
+
+    b.ask("the room near", 3);
+    assert!(
+        b.text("error").contains("a place was expected"),
+        "{}",
+        b.text("error")
+    );
+}
