@@ -1,0 +1,156 @@
+//! Goal poses (engine/src/pose.rs): heading from the plan's last door, the fallbacks without a
+//! plan or a door, the map-to-robot transform, and lon/lat on georeferenced maps.
+
+use beliefnav_engine::map::{Map, RawArea, RawMap};
+use beliefnav_engine::plan::Planner;
+use beliefnav_engine::pose::{self, Frame, Heading, Transform};
+use beliefnav_engine::rules::Rules;
+use beliefnav_engine::Engine;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn rect(id: &str, x0: f64, y0: f64, x1: f64, y1: f64) -> RawArea {
+    RawArea::new(id, "room", vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+}
+
+/// A corridor along y = 0..2 and a room north of its east end, joined by one door; a lone room
+/// far away with no door.
+fn map(georef: Option<(f64, f64)>) -> Map {
+    let raw = RawMap {
+        name: "t".into(),
+        north: 90.0,
+        georef,
+        start: Some("c".into()),
+        areas: vec![
+            rect("c", 0.0, 0.0, 20.0, 2.0),
+            rect("r", 14.0, 2.0, 20.0, 8.0),
+            rect("lone", 50.0, 50.0, 54.0, 54.0),
+        ],
+        doors: vec![("c".into(), "r".into())],
+    };
+    Map::from_raw(raw, &Rules::builtin().file.map).expect("valid map")
+}
+
+fn yaw(p: &pose::Pose) -> f64 {
+    2.0 * p.orientation.z.atan2(p.orientation.w)
+}
+
+#[test]
+fn faces_from_the_plan_door_to_the_goal() {
+    let m = map(None);
+    let engine = Engine::new(m, Rules::builtin());
+    let (c, r) = (
+        engine.map.index_of("c").unwrap(),
+        engine.map.index_of("r").unwrap(),
+    );
+    let plan = engine
+        .plan_between(c, r, Planner::Shortest)
+        .expect("a path");
+    let p = pose::area_pose(&engine.map, r, Some(&plan), &Frame::default());
+    assert_eq!(p.heading, Heading::PlanDoor);
+    let door = plan.waypoints[plan.waypoints.len() - 2];
+    let want = (p.map[1] - door[1]).atan2(p.map[0] - door[0]);
+    assert!(
+        (yaw(&p.pose) - want).abs() < 1e-6,
+        "{} vs {want}",
+        yaw(&p.pose)
+    );
+    assert!(
+        want > 0.0,
+        "the room is north of the corridor: the robot faces north-ish"
+    );
+    assert_eq!(p.waypoints.len(), plan.waypoints.len());
+    assert_eq!(
+        p.waypoints.last().unwrap().pose,
+        p.pose,
+        "the last waypoint is the goal"
+    );
+    assert!(p.wgs84.is_none());
+}
+
+#[test]
+fn without_a_plan_the_nearest_door_then_plus_x() {
+    let m = map(None);
+    let r = m.index_of("r").unwrap();
+    let p = pose::area_pose(&m, r, None, &Frame::default());
+    assert_eq!(p.heading, Heading::NearestDoor);
+    assert!(p.waypoints.is_empty());
+    let lone = m.index_of("lone").unwrap();
+    let frame = Frame {
+        frame_id: "odom".into(),
+        transform: Transform::parse("0,0,30").unwrap(),
+    };
+    let p = pose::area_pose(&m, lone, None, &frame);
+    assert_eq!(p.heading, Heading::None);
+    assert!(yaw(&p.pose).abs() < 1e-9, "faces the robot frame's +x");
+    assert_eq!(p.pose.frame_id, "odom");
+}
+
+#[test]
+fn transform_moves_position_and_turns_yaw() {
+    let m = map(None);
+    let r = m.index_of("r").unwrap();
+    let plain = pose::area_pose(&m, r, None, &Frame::default());
+    let t = Transform::parse("100,-50,90,2").unwrap();
+    let frame = Frame {
+        frame_id: "map".into(),
+        transform: t,
+    };
+    let moved = pose::area_pose(&m, r, None, &frame);
+    let (x, y) = (plain.map[0], plain.map[1]);
+    assert!((moved.pose.position.x - (100.0 - 2.0 * y)).abs() < 1e-3);
+    assert!((moved.pose.position.y - (-50.0 + 2.0 * x)).abs() < 1e-3);
+    let turned = yaw(&moved.pose) - yaw(&plain.pose);
+    let turned = turned.sin().atan2(turned.cos());
+    assert!(
+        (turned - std::f64::consts::FRAC_PI_2).abs() < 1e-6,
+        "{turned}"
+    );
+    assert!((moved.yaw_deg - yaw(&moved.pose).to_degrees()).abs() < 1e-2);
+}
+
+#[test]
+fn georeferenced_maps_give_lon_lat() {
+    let m = map(Some((-71.09, 42.36)));
+    let r = m.index_of("r").unwrap();
+    let p = pose::area_pose(&m, r, None, &Frame::default());
+    let [lon, lat] = p.wgs84.expect("lon/lat");
+    // ~17 m east and ~5 m north of the origin.
+    assert!(lon > -71.09 && lon < -71.0897, "{lon}");
+    assert!(lat > 42.36 && lat < 42.36006, "{lat}");
+    let spine = Map::load(
+        format!("{ROOT}/maps/spine.geojson").as_ref(),
+        &Rules::builtin().file.map,
+    )
+    .expect("spine loads");
+    let geo = spine.georef.expect("GeoJSON maps are georeferenced");
+    let (lon, lat) = geo.unproject(spine.areas[0].centroid.x, spine.areas[0].centroid.y);
+    assert!(
+        (lon + 71.09).abs() < 0.01 && (lat - 42.36).abs() < 0.01,
+        "{lon}, {lat}"
+    );
+}
+
+#[test]
+fn transform_files_load_and_point_at_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let ron = dir.path().join("t.ron");
+    std::fs::write(&ron, "(translation: (1.5, -2.0), rotation_deg: 90.0)").unwrap();
+    let t = Transform::load(&ron).expect("RON loads");
+    assert_eq!(
+        (t.translation, t.rotation_deg, t.scale),
+        ((1.5, -2.0), 90.0, 1.0)
+    );
+    let json = dir.path().join("t.json");
+    std::fs::write(&json, r#"{"translation": [3, 4], "scale": 0.5}"#).unwrap();
+    let t = Transform::load(&json).expect("JSON loads");
+    assert_eq!((t.translation, t.scale), ((3.0, 4.0), 0.5));
+    std::fs::write(&ron, "(translation: (1.5, -2.0),\n rotaton_deg: 90.0)").unwrap();
+    let e = format!("{:?}", Transform::load(&ron).expect_err("typo"));
+    assert!(e.contains("rotaton_deg") && e.contains("2:"), "{e}");
+    std::fs::write(&json, r#"{"scale": -1}"#).unwrap();
+    let e = Transform::load(&json)
+        .expect_err("negative scale")
+        .to_string();
+    assert!(e.contains("greater than 0"), "{e}");
+}
