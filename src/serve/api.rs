@@ -243,6 +243,18 @@ struct AtEcho {
     area: String,
 }
 
+/// A 200 answer with `value` as its JSON body.
+fn json_body<T: Serialize>(value: &T) -> Result<Response, ApiError> {
+    let bytes = serde_json::to_vec(value).map_err(|e| {
+        ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            format!("cannot write the answer as JSON: {e}"),
+        )
+    })?;
+    Ok(([(header::CONTENT_TYPE, "application/json")], bytes).into_response())
+}
+
 /// Runs `work` on the blocking pool under the concurrency and time limits.
 async fn bounded<T, F>(state: &AppState, work: F) -> Result<T, ApiError>
 where
@@ -383,7 +395,8 @@ async fn ground(
                 p: (p * 1e6).round() / 1e6,
             })
             .collect();
-        Ok(GroundResponse {
+        // Serialised here, on the grounding thread, to keep the HTTP thread free.
+        json_body(&GroundResponse {
             grounding: g,
             pose,
             belief,
@@ -391,7 +404,7 @@ async fn ground(
         })
     })
     .await?;
-    Ok(Json(res).into_response())
+    Ok(res)
 }
 
 #[derive(Debug, Deserialize)]
@@ -443,10 +456,10 @@ async fn plan(
                 .help("check the map's doors with `beliefnav check --map ...`")
             })?;
         let pose = pose::area_pose(map, to, Some(&plan), &loaded.frame);
-        Ok(PlanResponse { plan, pose })
+        json_body(&PlanResponse { plan, pose })
     })
     .await?;
-    Ok(Json(res).into_response())
+    Ok(res)
 }
 
 /// The engine's SVG heatmap of a grounding (the same body as `/v1/ground`).

@@ -82,6 +82,9 @@ pub struct ServeArgs {
     /// How often the rule and map files are checked for changes, milliseconds (0: never)
     #[arg(long, default_value_t = 250)]
     reload_poll_ms: u64,
+    /// Threads for HTTP (grounding runs on its own pool, up to --max-concurrent threads)
+    #[arg(long, default_value_t = 1)]
+    http_threads: usize,
     /// Log filter (tracing's EnvFilter syntax); RUST_LOG overrides it
     #[arg(long, default_value = "info")]
     log: String,
@@ -127,7 +130,10 @@ pub fn run(args: ServeArgs, build: Box<Builder>) -> Result<()> {
         timeout: Duration::from_millis(args.timeout_ms),
         max_concurrent: args.max_concurrent.max(1),
     };
+    // One HTTP thread by default: its work per request is small, and on a busy 2-core machine
+    // every extra thread waking to steal tasks costs a context switch per request.
     let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(args.http_threads.max(1))
         .enable_all()
         // Grounding runs on the blocking pool, bounded by --max-concurrent; a few spare threads
         // keep file reads of the reloader from waiting behind it.
