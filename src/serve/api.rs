@@ -315,17 +315,13 @@ fn check_text(text: &str, limits: &Limits) -> Result<(), ApiError> {
     Ok(())
 }
 
-async fn ground(
-    State(state): State<AppState>,
-    body: Result<Bytes, BytesRejection>,
-) -> Result<Response, ApiError> {
-    let req: GroundRequest = parse_body(body, &state.limits)?;
-    check_text(&req.text, &state.limits)?;
-    let top = req.top.unwrap_or(0);
-    if top > state.limits.max_top {
+/// Checks a ground request before any work is queued for it.
+fn check_ground(req: &GroundRequest, limits: &Limits) -> Result<(), ApiError> {
+    check_text(&req.text, limits)?;
+    if let Some(top) = req.top.filter(|&t| t > limits.max_top) {
         return Err(ApiError::unprocessable(
             "top_too_large",
-            format!("`top` is {top}, over the limit of {}", state.limits.max_top),
+            format!("`top` is {top}, over the limit of {}", limits.max_top),
         )
         .help("ask for fewer ranked areas, or start the server with a larger --max-top"));
     }
@@ -341,57 +337,78 @@ async fn ground(
             ));
         }
     }
-    let res = bounded(&state, move |loaded| {
-        let engine = &loaded.engine;
-        let mut at_echo = None;
-        let from = match (&req.from, &req.at) {
-            (Some(id), _) => {
-                engine.map.require(id, "`from`").map_err(ApiError::from_map)?;
-                Some(id.clone())
-            }
-            (None, Some(at)) => {
-                let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
-                let i = pose::area_at(&engine.map, p).ok_or_else(|| {
-                    ApiError::unprocessable(
-                        "at_outside_map",
-                        format!(
-                            "`at` ({}, {}) is in no area of the map (map metres ({:.2}, {:.2}))",
-                            at.x, at.y, p.x, p.y
-                        ),
-                    )
-                    .help("give `from` with the id of the area the robot is in, or check --robot-frame")
-                })?;
-                let id = engine.map.areas[i].id.clone();
-                at_echo = Some(AtEcho {
-                    at: *at,
-                    area: id.clone(),
-                });
-                Some(id)
-            }
-            (None, None) => None,
-        };
-        let k = if top == 0 {
-            engine.rules.file.result.top_k
-        } else {
-            top
-        };
-        let mut g = engine
-            .ground_from_top(&req.text, from.as_deref(), k)
-            .map_err(|e| {
-                let s = e.span;
-                ApiError::unprocessable("parse_error", e.message.clone())
-                    .help(e.help.clone().unwrap_or_else(|| e.label.clone()))
-                    .span([s.offset(), s.offset() + s.len()])
+    Ok(())
+}
+
+/// Grounds and plans one request: the start is `from`, else the area containing `at`, else
+/// the map's start. Also returns `at` echoed with its area.
+fn ground_in(
+    loaded: &Loaded,
+    req: &GroundRequest,
+) -> Result<(Grounding, Option<AtEcho>), ApiError> {
+    let engine = &loaded.engine;
+    let mut at_echo = None;
+    let from = match (&req.from, &req.at) {
+        (Some(id), _) => {
+            engine
+                .map
+                .require(id, "`from`")
+                .map_err(ApiError::from_map)?;
+            Some(id.clone())
+        }
+        (None, Some(at)) => {
+            let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
+            let i = pose::area_at(&engine.map, p).ok_or_else(|| {
+                ApiError::unprocessable(
+                    "at_outside_map",
+                    format!(
+                        "`at` ({}, {}) is in no area of the map (map metres ({:.2}, {:.2}))",
+                        at.x, at.y, p.x, p.y
+                    ),
+                )
+                .help("give `from` with the id of the area the robot is in, or check --robot-frame")
             })?;
-        g.plan = engine
-            .plan(&g, from.as_deref(), req.planner.into())
-            .map_err(ApiError::from_map)?;
-        let pose = pose::goal_pose(&engine.map, &g, &loaded.frame);
+            let id = engine.map.areas[i].id.clone();
+            at_echo = Some(AtEcho {
+                at: *at,
+                area: id.clone(),
+            });
+            Some(id)
+        }
+        (None, None) => None,
+    };
+    let k = match req.top {
+        Some(k) if k > 0 => k,
+        _ => engine.rules.file.result.top_k,
+    };
+    let mut g = engine
+        .ground_from_top(&req.text, from.as_deref(), k)
+        .map_err(|e| {
+            let s = e.span;
+            ApiError::unprocessable("parse_error", e.message.clone())
+                .help(e.help.clone().unwrap_or_else(|| e.label.clone()))
+                .span([s.offset(), s.offset() + s.len()])
+        })?;
+    g.plan = engine
+        .plan(&g, from.as_deref(), req.planner.into())
+        .map_err(ApiError::from_map)?;
+    Ok((g, at_echo))
+}
+
+async fn ground(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let req: GroundRequest = parse_body(body, &state.limits)?;
+    check_ground(&req, &state.limits)?;
+    bounded(&state, move |loaded| {
+        let (g, at) = ground_in(loaded, &req)?;
+        let pose = pose::goal_pose(&loaded.engine.map, &g, &loaded.frame);
         let belief = g
             .belief
             .iter()
             .map(|&(i, p)| AreaMass {
-                id: engine.map.areas[i].id.clone(),
+                id: loaded.engine.map.areas[i].id.clone(),
                 p: (p * 1e6).round() / 1e6,
             })
             .collect();
@@ -400,11 +417,10 @@ async fn ground(
             grounding: g,
             pose,
             belief,
-            at: at_echo,
+            at,
         })
     })
-    .await?;
-    Ok(res)
+    .await
 }
 
 #[derive(Debug, Deserialize)]
@@ -429,7 +445,7 @@ async fn plan(
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let req: PlanRequest = parse_body(body, &state.limits)?;
-    let res = bounded(&state, move |loaded| {
+    bounded(&state, move |loaded| {
         let map = &loaded.engine.map;
         let to = map.require(&req.to, "`to`").map_err(ApiError::from_map)?;
         let from = match &req.from {
@@ -458,8 +474,7 @@ async fn plan(
         let pose = pose::area_pose(map, to, Some(&plan), &loaded.frame);
         json_body(&PlanResponse { plan, pose })
     })
-    .await?;
-    Ok(res)
+    .await
 }
 
 /// The engine's SVG heatmap of a grounding (the same body as `/v1/ground`).
@@ -468,26 +483,14 @@ async fn svg(
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let req: GroundRequest = parse_body(body, &state.limits)?;
-    check_text(&req.text, &state.limits)?;
+    check_ground(&req, &state.limits)?;
     let picture = bounded(&state, move |loaded| {
-        let engine = &loaded.engine;
-        if let Some(id) = &req.from {
-            engine
-                .map
-                .require(id, "`from`")
-                .map_err(ApiError::from_map)?;
-        }
-        let mut g = engine
-            .ground_from(&req.text, req.from.as_deref())
-            .map_err(|e| {
-                let s = e.span;
-                ApiError::unprocessable("parse_error", e.message.clone())
-                    .span([s.offset(), s.offset() + s.len()])
-            })?;
-        g.plan = engine
-            .plan(&g, req.from.as_deref(), req.planner.into())
-            .map_err(ApiError::from_map)?;
-        Ok(beliefnav_engine::render::svg(&engine.map, Some(&g), 900.0))
+        let (g, _) = ground_in(loaded, &req)?;
+        Ok(beliefnav_engine::render::svg(
+            &loaded.engine.map,
+            Some(&g),
+            900.0,
+        ))
     })
     .await?;
     Ok(([(header::CONTENT_TYPE, "image/svg+xml")], picture).into_response())
