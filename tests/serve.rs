@@ -286,7 +286,8 @@ fn each_limit_is_enforced_with_its_own_error() {
 
 #[test]
 fn slow_work_times_out_and_keeps_its_slot_until_done() {
-    // One slot and 1 ms: the long phrase times out, and its grounding still holds the slot.
+    // One slot and 1 ms: the long phrase times out, and its grounding still holds the slot, so
+    // the next request waits its 1 ms for the slot in vain.
     let s = office(&[
         "--timeout-ms",
         "1",

@@ -261,25 +261,33 @@ where
     T: Send + 'static,
     F: FnOnce(&Loaded) -> Result<T, ApiError> + Send + 'static,
 {
-    let permit = state.work.clone().try_acquire_owned().map_err(|_| {
+    // The time limit covers waiting for a slot and the work: a burst queues briefly instead of
+    // failing, and a request that cannot start in time fails at once rather than late.
+    let timeout = state.limits.timeout;
+    let deadline = tokio::time::Instant::now() + timeout;
+    let overloaded = || {
         ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
             "overloaded",
             format!(
-                "{} requests are already being answered",
+                "no slot came free within {} ms: {} requests are being answered",
+                timeout.as_millis(),
                 state.limits.max_concurrent
             ),
         )
         .help("retry shortly, or start the server with a larger --max-concurrent")
-    })?;
+    };
+    let permit = match tokio::time::timeout_at(deadline, state.work.clone().acquire_owned()).await {
+        Ok(Ok(permit)) => permit,
+        _ => return Err(overloaded()),
+    };
     let loaded = state.engines.current();
     let task = tokio::task::spawn_blocking(move || {
         let out = work(&loaded);
         drop(permit);
         out
     });
-    let timeout = state.limits.timeout;
-    match tokio::time::timeout(timeout, task).await {
+    match tokio::time::timeout_at(deadline, task).await {
         Ok(Ok(out)) => out,
         Ok(Err(join)) => {
             tracing::error!(error = %join, "a request's work panicked");
@@ -518,13 +526,12 @@ async fn map(State(state): State<AppState>, q: Query<MapQuery>) -> Result<Respon
 }
 
 async fn health(State(state): State<AppState>) -> Response {
-    let loaded = state.engines.current();
+    let (loaded, error) = state.engines.snapshot();
     let src = state.engines.source();
     let since = |t: std::time::SystemTime| {
         t.duration_since(std::time::SystemTime::UNIX_EPOCH)
             .map_or(0, |d| d.as_secs())
     };
-    let error = state.engines.last_error();
     let map = &loaded.engine.map;
     Json(json!({
         "status": if error.is_some() { "degraded" } else { "ok" },
@@ -548,8 +555,8 @@ async fn health(State(state): State<AppState>) -> Response {
 }
 
 async fn metrics(State(state): State<AppState>) -> Response {
-    let loaded = state.engines.current();
-    let errors = u8::from(state.engines.last_error().is_some());
+    let (loaded, error) = state.engines.snapshot();
+    let errors = u8::from(error.is_some());
     let extra = format!(
         "# HELP beliefnav_engine_generation Engines loaded so far (1 + successful reloads).\n\
          # TYPE beliefnav_engine_generation gauge\n\

@@ -76,8 +76,8 @@ pub struct ServeArgs {
     /// Time one grounding or plan may take before the request fails with 503, milliseconds
     #[arg(long, default_value_t = 2000)]
     timeout_ms: u64,
-    /// Groundings and plans running at once; requests beyond it get 503 at once
-    #[arg(long, default_value_t = 32)]
+    /// Groundings and plans running at once; more wait for a slot within --timeout-ms, then 503
+    #[arg(long, default_value_t = 8)]
     max_concurrent: usize,
     /// How often the rule and map files are checked for changes, milliseconds (0: never)
     #[arg(long, default_value_t = 250)]

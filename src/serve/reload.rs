@@ -3,7 +3,9 @@
 //! The files are polled (size and modification time, then a SHA-256 of their bytes when those
 //! moved) rather than watched with inotify: a poll works the same on every file system,
 //! including the bind mounts and network shares robots' configs live on, and the cost is a
-//! few `stat` calls per interval. A change rebuilds the whole engine off the request path;
+//! few `stat` calls per interval. A change is acted on once two polls in a row see the same
+//! sizes and times, so a file caught half-written (an editor truncating then writing) is not
+//! built. It then rebuilds the whole engine off the request path;
 //! requests keep using the previous engine until the new one is ready, and a build that fails
 //! keeps it, with the diagnostic kept for `/v1/health` and logged.
 
@@ -50,9 +52,10 @@ pub struct ReloadError {
 pub struct Engines {
     source: Source,
     build: Arc<Builder>,
-    current: RwLock<Arc<Loaded>>,
-    last_error: RwLock<Option<ReloadError>>,
-    stamp: RwLock<Stamp>,
+    /// The engine and the last reload error under one lock, so health reads them together.
+    state: RwLock<(Arc<Loaded>, Option<ReloadError>)>,
+    /// What the current engine was built from, and a change seen once but not yet acted on.
+    stamps: std::sync::Mutex<(Stamp, Option<Stamp>)>,
 }
 
 impl Engines {
@@ -71,25 +74,27 @@ impl Engines {
         Ok(Engines {
             source,
             build,
-            current: RwLock::new(Arc::new(loaded)),
-            last_error: RwLock::new(None),
-            stamp: RwLock::new(stamp),
+            state: RwLock::new((Arc::new(loaded), None)),
+            stamps: std::sync::Mutex::new((stamp, None)),
         })
     }
 
     /// The engine to answer a request with.
     pub fn current(&self) -> Arc<Loaded> {
-        self.current
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .clone()
+        self.snapshot().0
     }
 
-    pub fn last_error(&self) -> Option<ReloadError> {
-        self.last_error
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .clone()
+    /// The engine and the last reload error, read together.
+    pub fn snapshot(&self) -> (Arc<Loaded>, Option<ReloadError>) {
+        self.state.read().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    fn set(&self, loaded: Option<Loaded>, error: Option<ReloadError>) {
+        let mut state = self.state.write().unwrap_or_else(|p| p.into_inner());
+        if let Some(l) = loaded {
+            state.0 = Arc::new(l);
+        }
+        state.1 = error;
     }
 
     pub fn source(&self) -> &Source {
@@ -101,17 +106,24 @@ impl Engines {
     pub fn reload_if_changed(&self) -> Option<bool> {
         let stamp = Stamp::of(&self.source);
         {
-            let mut last = self.stamp.write().unwrap_or_else(|p| p.into_inner());
-            if *last == stamp {
+            let mut stamps = self.stamps.lock().unwrap_or_else(|p| p.into_inner());
+            let (applied, pending) = &mut *stamps;
+            if *applied == stamp {
+                *pending = None;
                 return None;
             }
-            *last = stamp;
+            if pending.as_ref() != Some(&stamp) {
+                // Seen for the first time: wait one interval for the writes to settle.
+                *pending = Some(stamp);
+                return None;
+            }
+            *applied = pending.take().expect("just compared");
         }
-        let old = self.current();
+        let (old, old_error) = self.snapshot();
         let (rules_hash, map_hash) = (hash_path(&self.source.rules), hash_path(&self.source.map));
         // Touched but not changed (an editor saving the same text): nothing to rebuild, unless
         // the last attempt failed and the error must be re-checked.
-        if rules_hash == old.rules_hash && map_hash == old.map_hash && self.last_error().is_none() {
+        if rules_hash == old.rules_hash && map_hash == old.map_hash && old_error.is_none() {
             return None;
         }
         match (self.build)(&self.source) {
@@ -130,8 +142,7 @@ impl Engines {
                     map_hash = %loaded.map_hash,
                     "reloaded rules and map"
                 );
-                *self.current.write().unwrap_or_else(|p| p.into_inner()) = Arc::new(loaded);
-                *self.last_error.write().unwrap_or_else(|p| p.into_inner()) = None;
+                self.set(Some(loaded), None);
                 Some(true)
             }
             Err(report) => {
@@ -143,8 +154,7 @@ impl Engines {
                 let at = SystemTime::now()
                     .duration_since(SystemTime::UNIX_EPOCH)
                     .map_or(0, |d| d.as_secs());
-                *self.last_error.write().unwrap_or_else(|p| p.into_inner()) =
-                    Some(ReloadError { at, message });
+                self.set(None, Some(ReloadError { at, message }));
                 Some(false)
             }
         }
