@@ -36,6 +36,8 @@ struct Args {
     rates: Vec<u64>,
     secs: u64,
     connections: usize,
+    /// Where to write `stage, due (ms from the stage's start), latency (ms), ok` per request.
+    trace: Option<std::path::PathBuf>,
 }
 
 fn args() -> Result<Args, String> {
@@ -45,6 +47,7 @@ fn args() -> Result<Args, String> {
         rates: vec![500, 1000, 2000, 3000],
         secs: 15,
         connections: 32,
+        trace: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -62,6 +65,7 @@ fn args() -> Result<Args, String> {
             }
             "--secs" => a.secs = value.parse().map_err(|e| bad(&e))?,
             "--connections" => a.connections = value.parse().map_err(|e| bad(&e))?,
+            "--trace" => a.trace = Some(value.into()),
             _ => return Err(format!("unknown flag `{flag}`")),
         }
     }
@@ -79,8 +83,8 @@ fn args() -> Result<Args, String> {
     Ok(a)
 }
 
-/// One finished request: latency from when it was due, and whether it got a 200.
-type Outcome = (Duration, bool);
+/// One finished request: when it was due, its latency from then, and whether it got a 200.
+type Outcome = (Instant, Duration, bool);
 
 /// A keep-alive connection working through the requests given to it, in order.
 async fn connection(
@@ -101,7 +105,7 @@ async fn connection(
             // Reconnect on the next request rather than reuse a broken connection.
             sender = None;
         }
-        let _ = done.send((due.elapsed(), ok));
+        let _ = done.send((due, due.elapsed(), ok));
     }
 }
 
@@ -175,6 +179,7 @@ async fn main() {
     println!("| offered req/s | sent | answered req/s | p50 ms | p99 ms | max ms | errors | server RSS before → after |");
     println!("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |");
     let mut k = 0usize;
+    let mut trace = String::new();
     for &rate in &a.rates {
         let rss0 = rss_kib(a.pid);
         let total = rate * a.secs;
@@ -190,7 +195,8 @@ async fn main() {
             if due > now {
                 tokio::select! {
                     _ = tokio::time::sleep(due - now) => {}
-                    Some((d, ok)) = done_rx.recv() => {
+                    Some((t, d, ok)) = done_rx.recv() => {
+                        record(&mut trace, a.trace.is_some(), rate, t - start, d, ok);
                         if ok { latencies.push(d) } else { errors += 1 }
                         continue;
                     }
@@ -204,7 +210,8 @@ async fn main() {
         let deadline = start + Duration::from_secs(a.secs + 10);
         while (latencies.len() as u64 + errors) < total {
             match tokio::time::timeout_at(deadline.into(), done_rx.recv()).await {
-                Ok(Some((d, ok))) => {
+                Ok(Some((t, d, ok))) => {
+                    record(&mut trace, a.trace.is_some(), rate, t - start, d, ok);
                     if ok {
                         latencies.push(d)
                     } else {
@@ -229,6 +236,25 @@ async fn main() {
             errors + lost,
             rss(rss0),
             rss(rss_kib(a.pid)),
+        );
+    }
+    if let Some(path) = &a.trace {
+        if let Err(e) = std::fs::write(path, trace) {
+            eprintln!("loadgen: cannot write `{}`: {e}", path.display());
+        }
+    }
+}
+
+fn record(out: &mut String, on: bool, rate: u64, due: Duration, latency: Duration, ok: bool) {
+    if on {
+        use std::fmt::Write;
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        let _ = writeln!(
+            out,
+            "{rate} {:.3} {:.3} {}",
+            ms(due),
+            ms(latency),
+            u8::from(ok)
         );
     }
 }
