@@ -440,6 +440,7 @@ fn parse(
         RawMap {
             name,
             north: 90.0,
+            georef: Some(projector.origin()),
             start: None,
             areas,
             doors,
@@ -621,6 +622,7 @@ fn inferred_doors(
         start: None,
         areas: areas.to_vec(),
         doors: Vec::new(),
+        georef: None,
     };
     // Invalid outlines are reported by the real load; without geometry nothing is inferred.
     let Ok(map) = super::Map::from_raw(raw, &params) else {
