@@ -8,6 +8,7 @@ macro_rules! outln {
 }
 
 mod bench;
+mod interactive;
 mod render;
 mod serve;
 
@@ -97,6 +98,28 @@ enum Cmd {
         /// Also write an SVG heatmap of the final belief with the goal and the plan
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// When the answer is not `ok`, ask its question on stderr and go on with the reply
+        /// from stdin (an option number, an id, "yes", or more words)
+        #[arg(long)]
+        interactive: bool,
+        #[command(flatten)]
+        matcher: MatcherArgs,
+    },
+    /// Ground phrases typed one per line, asking back when unsure (a blank line ends).
+    Repl {
+        /// Rule file (RON) [default: the built-in rules]
+        #[arg(long)]
+        rules: Option<PathBuf>,
+        /// Map file: .ron, .geojson/.json, .osm, or an IMDF folder
+        #[arg(long)]
+        map: PathBuf,
+        #[arg(long, allow_hyphen_values = true)]
+        level: Option<String>,
+        #[arg(long)]
+        lang: Option<String>,
+        /// Area id the robot stands in
+        #[arg(long)]
+        from: Option<String>,
         #[command(flatten)]
         matcher: MatcherArgs,
     },
@@ -225,7 +248,15 @@ fn engine(
     args: MapArgs,
     m: MatcherArgs,
 ) -> Result<Engine> {
-    let rules = Rules::load(rules)?;
+    engine_with(Rules::load(rules)?, map, args, m)
+}
+
+fn engine_with(
+    rules: Rules,
+    map: &std::path::Path,
+    args: MapArgs,
+    m: MatcherArgs,
+) -> Result<Engine> {
     let opts = beliefnav_engine::map::LoadOptions {
         level: args.level,
         language: args.lang,
@@ -274,6 +305,7 @@ fn main() -> Result<()> {
             format,
             planner,
             svg,
+            interactive,
             matcher,
         } => {
             let mut engine = engine(
@@ -288,7 +320,14 @@ fn main() -> Result<()> {
             if let Some(f) = &from {
                 engine.map.require(f, "--from")?;
             }
-            let mut g = engine.ground_from(&phrase, from.as_deref())?;
+            let mut g = if interactive {
+                let stdin = std::io::stdin();
+                let mut input = stdin.lock();
+                let mut err = std::io::stderr();
+                interactive::ground(&engine, &phrase, from.as_deref(), &mut input, &mut err)?
+            } else {
+                engine.ground_from(&phrase, from.as_deref())?
+            };
             matcher_failure(&engine)?;
             let planner = match planner {
                 PlannerArg::Shortest => Planner::Shortest,
@@ -309,6 +348,27 @@ fn main() -> Result<()> {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
                 Format::Text => emit_raw(&render::grounding(&g)),
             }
+        }
+        Cmd::Repl {
+            rules,
+            map,
+            level,
+            lang,
+            from,
+            matcher,
+        } => {
+            let rules = match rules {
+                Some(r) => Rules::load(&r)?,
+                None => Rules::builtin(),
+            };
+            let engine = engine_with(rules, &map, MapArgs::new(&level, &lang, &None), matcher)?;
+            if let Some(f) = &from {
+                engine.map.require(f, "--from")?;
+            }
+            let stdin = std::io::stdin();
+            let mut input = stdin.lock();
+            let mut out = std::io::stdout();
+            interactive::repl(&engine, from.as_deref(), &mut input, &mut out)?;
         }
         Cmd::Check {
             map,

@@ -28,6 +28,7 @@ pub mod map;
 pub mod matcher;
 pub mod plan;
 pub mod pose;
+mod question;
 mod relations;
 pub mod render;
 pub mod result;
@@ -229,6 +230,7 @@ impl Engine {
         // among them is enough.
         // The precise steps of those heads already matched their words: reuse what they found.
         let head_unknown = !ev.heads.matched && !ev.heads.unmatched.is_empty();
+        let mut options: Vec<String> = Vec::new();
         let (status, top, question) = match &belief {
             Some(b) if head_unknown => {
                 let words: Vec<String> = ev
@@ -275,15 +277,25 @@ impl Engine {
                     format!("I did not understand {}; ", parts.join(", "))
                 };
                 if close.len() > 1 {
-                    let names: Vec<String> = close.iter().map(|t| t.label.clone()).collect();
-                    let (last, rest) = names.split_last().expect("two or more");
+                    let ids: Vec<usize> = close
+                        .iter()
+                        .filter_map(|t| self.map.index_of(&t.id))
+                        .collect();
+                    let corridors = &self.rules.file.updates.corridor_categories;
+                    let hints = question::hints(&self.map, &ids, corridors);
+                    let names: Vec<String> = close
+                        .iter()
+                        .zip(&hints)
+                        .map(|(t, h)| match h {
+                            Some(h) => format!("{}, {h}", t.label),
+                            None => t.label.clone(),
+                        })
+                        .collect();
+                    options = close.iter().map(|t| t.id.clone()).collect();
                     (
                         Status::Ambiguous,
                         top.clone(),
-                        Some(format!(
-                            "{not_understood}did you mean {} or {last}?",
-                            rest.join(", ")
-                        )),
+                        Some(format!("{not_understood}did you mean {}?", or_list(&names))),
                     )
                 } else if !ev.ignored.is_empty() {
                     let q = format!("{not_understood}is it {}?", top[0].label);
@@ -316,6 +328,7 @@ impl Engine {
             question,
             unmatched,
             ignored: ev.ignored,
+            options,
             typos: cmd
                 .corrections
                 .iter()
@@ -387,6 +400,22 @@ impl Engine {
             })
             .collect()
     }
+}
+
+/// "A or B", "A, by K, or B": a comma closes an option that carries a hint.
+fn or_list(names: &[String]) -> String {
+    let mut out = String::new();
+    for (k, n) in names.iter().enumerate() {
+        if k > 0 {
+            out.push_str(if names[k - 1].contains(", ") {
+                ", or "
+            } else {
+                " or "
+            });
+        }
+        out.push_str(n);
+    }
+    out
 }
 
 fn round6(x: f64) -> f64 {

@@ -142,6 +142,9 @@ pub struct Grounding {
     /// "did you mean A or B?" when ambiguous; what found nothing when no match.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub question: Option<String>,
+    /// The ids the question offers, in its order (when ambiguous): answer with one of them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub options: Vec<String>,
     pub unmatched: Vec<String>,
     /// Parts of the phrase that changed nothing: unknown relations, landmarks that matched
     /// nothing, constraints no area satisfies. An answer that ignored any is not `ok`.

@@ -1,0 +1,111 @@
+//! `eval --interactive` and `beliefnav repl`: when the answer is not `ok`, ask its question and
+//! go on with the reply: an option number, an area id, "yes" to a partial answer's guess, or
+//! more words, which describe the same place again ("..., the one by the kitchen") and so
+//! update the same belief.
+
+use std::io::{BufRead, Write};
+
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::Engine;
+use miette::{IntoDiagnostic, Result};
+
+/// At most this many questions per phrase: a user who keeps adding words gets the best answer.
+const MAX_ROUNDS: usize = 5;
+
+/// Grounds `phrase`, asking on `out` and reading replies from `input` until the answer is `ok`,
+/// the user stops (an empty line or end of input) or `MAX_ROUNDS` questions were asked.
+pub fn ground(
+    engine: &Engine,
+    phrase: &str,
+    from: Option<&str>,
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<Grounding> {
+    let mut text = phrase.to_string();
+    let mut g = engine.ground_from(&text, from)?;
+    for _ in 0..MAX_ROUNDS {
+        if matches!(g.status, Status::Ok) {
+            break;
+        }
+        let Some(q) = &g.question else { break };
+        writeln!(out, "{q}").into_diagnostic()?;
+        for (k, id) in g.options.iter().enumerate() {
+            let label = g
+                .top
+                .iter()
+                .find(|t| &t.id == id)
+                .map_or(id.as_str(), |t| &t.label);
+            writeln!(out, "  {}. {label}", k + 1).into_diagnostic()?;
+        }
+        write!(out, "> ").into_diagnostic()?;
+        out.flush().into_diagnostic()?;
+        let mut reply = String::new();
+        if input.read_line(&mut reply).into_diagnostic()? == 0 || reply.trim().is_empty() {
+            break;
+        }
+        let reply = reply.trim();
+        let picked = match reply.parse::<usize>() {
+            Ok(n) if (1..=g.options.len()).contains(&n) => Some(g.options[n - 1].clone()),
+            _ if engine.map.index_of(reply).is_some() => Some(reply.to_string()),
+            _ if matches!(
+                reply.to_lowercase().as_str(),
+                "yes" | "y" | "yes please" | "right"
+            ) =>
+            {
+                g.goal.as_ref().map(|goal| goal.id.clone())
+            }
+            _ => None,
+        };
+        match picked {
+            // The user named the area: ground its id, which picks exactly it.
+            Some(id) => {
+                g = engine.ground_from(&id, from)?;
+                g.input = format!("{text} -> {id}");
+                break;
+            }
+            None => {
+                text = format!("{text}, {reply}");
+                g = engine.ground_from(&text, from)?;
+            }
+        }
+    }
+    Ok(g)
+}
+
+/// `beliefnav repl`: one phrase per line, each grounded interactively; a blank line or end of
+/// input ends it.
+pub fn repl(
+    engine: &Engine,
+    from: Option<&str>,
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<()> {
+    loop {
+        write!(out, "where to? ").into_diagnostic()?;
+        out.flush().into_diagnostic()?;
+        let mut line = String::new();
+        if input.read_line(&mut line).into_diagnostic()? == 0 || line.trim().is_empty() {
+            return Ok(());
+        }
+        match ground(engine, line.trim(), from, input, out) {
+            Ok(g) => match &g.goal {
+                Some(goal) => writeln!(
+                    out,
+                    "goal: {} [{}] p={:.3} ({})",
+                    goal.label,
+                    goal.id,
+                    goal.p,
+                    serde_json::to_value(g.status)
+                        .ok()
+                        .and_then(|v| v.as_str().map(str::to_string))
+                        .unwrap_or_default()
+                )
+                .into_diagnostic()?,
+                None => writeln!(out, "no goal: {}", g.question.unwrap_or_default())
+                    .into_diagnostic()?,
+            },
+            // A phrase that does not parse is reported and the loop goes on.
+            Err(e) => writeln!(out, "{e:?}").into_diagnostic()?,
+        }
+    }
+}

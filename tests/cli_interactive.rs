@@ -1,0 +1,86 @@
+//! `eval --interactive` and `beliefnav repl`: the question is asked and the reply continues.
+
+mod common;
+
+use common::{beliefnav, ok};
+use serde_json::Value;
+
+fn eval_interactive(phrase: &str, reply: &str) -> (Value, String) {
+    let out = beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            phrase,
+            "--map",
+            "maps/spine.geojson",
+        ])
+        .args(["--format", "json", "--interactive"])
+        .write_stdin(reply)
+        .output()
+        .expect("runs");
+    let asked = String::from_utf8(out.stderr).unwrap();
+    let g = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    (g, asked)
+}
+
+#[test]
+fn an_ambiguous_answer_asks_with_what_tells_the_options_apart() {
+    let g: Value = serde_json::from_str(&ok(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        "the lab",
+        "--map",
+        "maps/spine.geojson",
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    assert_eq!(g["status"], "ambiguous");
+    assert_eq!(g["options"], serde_json::json!(["111", "112"]));
+    let q = g["question"].as_str().unwrap();
+    // 111 touches the lobby, 112 the phone booth 113: each is named by what only it touches.
+    assert!(
+        q.contains("(111), by lobby") && q.contains("(112), by the phone booth 113"),
+        "{q}"
+    );
+}
+
+#[test]
+fn an_option_number_picks_that_area() {
+    let (g, asked) = eval_interactive("the lab", "2\n");
+    assert!(asked.contains("  2. lab electronics lab (112)"), "{asked}");
+    assert_eq!(g["status"], "ok");
+    assert_eq!(g["goal"]["id"], "112");
+}
+
+#[test]
+fn more_words_update_the_same_belief() {
+    let (g, asked) = eval_interactive(
+        "the conference room on the north side",
+        "the one by the kitchen\n",
+    );
+    assert!(asked.contains("did you mean"), "{asked}");
+    assert_eq!(
+        g["goal"]["id"], "209",
+        "whitney is the conference room by the kitchen"
+    );
+    assert_eq!(g["status"], "ok");
+}
+
+#[test]
+fn an_empty_reply_keeps_the_question_open() {
+    let (g, _) = eval_interactive("the lab", "\n");
+    assert_eq!(g["status"], "ambiguous");
+}
+
+#[test]
+fn repl_grounds_one_phrase_per_line() {
+    let out = ok(beliefnav()
+        .args(["repl", "--map", "maps/spine.geojson"])
+        .write_stdin("the kitchen\nthe lab\n1\n\n"));
+    assert!(
+        out.contains("goal: kitchen break room (208) [208]"),
+        "{out}"
+    );
+    assert!(out.contains("goal: lab chemistry lab (111) [111]"), "{out}");
+}
