@@ -56,11 +56,12 @@ fn side(map: &Map, c: usize, candidates: &[usize]) -> Option<String> {
         let e = map.direction(angle);
         let score = |j: usize| map.areas[j].centroid.coords.dot(&e);
         let mine = score(c);
-        let others = candidates.iter().filter(|&&j| j != c).map(|&j| score(j));
+        let best_other = candidates
+            .iter()
+            .filter(|&&j| j != c)
+            .map(|&j| score(j))
+            .fold(f64::NEG_INFINITY, f64::max);
         // Clearly ahead of every other candidate (a metre at least), not a tie.
-        others
-            .fold(Some(f64::NEG_INFINITY), |m, s| m.map(|m: f64| m.max(s)))
-            .filter(|best| mine > best + 1.0)
-            .map(|_| format!("the {word} one"))
+        (mine > best_other + 1.0).then(|| format!("the {word} one"))
     })
 }
