@@ -22,6 +22,7 @@ fn kind(k: StepKind) -> &'static str {
         StepKind::Group => "group",
         StepKind::Kind => "kind",
         StepKind::Ignored => "ignored",
+        StepKind::Level => "level",
         StepKind::Combine => "combine",
     }
 }
@@ -179,6 +180,7 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Exclusion { landmark } => ("exclusion", vec![landmark]),
             Relation::Superlative { landmark, .. } => ("superlative", vec![landmark]),
             Relation::Order { landmark } => ("order", vec![landmark]),
+            Relation::Level { .. } => ("level", vec![]),
             Relation::Unknown { landmark } => ("unknown", landmark.iter().map(|l| &**l).collect()),
         };
         let _ = writeln!(

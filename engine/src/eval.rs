@@ -408,6 +408,61 @@ impl<'a> Eval<'a> {
         (node, floated)
     }
 
+    /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
+    fn level(&mut self, c: &Constraint, label: Option<&str>, step: Option<i64>) -> Option<Node> {
+        let map = &self.e.map;
+        let levels = crate::map::levels(map);
+        let target = match (label, step) {
+            (Some("top"), _) => levels.last().map(|l| l.1.clone()),
+            (Some("bottom"), _) => levels.first().map(|l| l.1.clone()),
+            (Some(l), _) => levels
+                .iter()
+                .find(|x| x.1 == l || crate::map::level_short(&x.1) == l)
+                .map(|x| x.1.clone()),
+            (None, Some(k)) => {
+                let here = self.from.and_then(|f| map.areas[f].level.clone());
+                let at = here.and_then(|h| levels.iter().position(|x| x.1 == h));
+                at.and_then(|i| usize::try_from(i as i64 + k).ok())
+                    .and_then(|i| levels.get(i))
+                    .map(|x| x.1.clone())
+            }
+            (None, None) => None,
+        };
+        let chain = self.chain_step(StepKind::Level, c.span, c.rule.clone());
+        let Some(target) = target else {
+            let known: Vec<String> = levels.iter().map(|l| format!("`{}`", l.1)).collect();
+            let why = if known.is_empty() {
+                "this map has no levels".to_string()
+            } else if step.is_some() && self.from.is_none() {
+                "which level is the robot on? give --from".to_string()
+            } else {
+                format!("no such level; the map has {}", known.join(", "))
+            };
+            self.ignore(c.span, why.clone());
+            let info = StepInfo {
+                words: vec![],
+                unmatched: vec![],
+                note: Some(format!("{why}: ignored")),
+            };
+            self.push(chain, vec![], None, info);
+            return None;
+        };
+        let w: Vec<f64> = map
+            .areas
+            .iter()
+            .map(|a| f64::from(u8::from(crate::map::on_level(a, &target))))
+            .collect();
+        let b = Belief::from_weights(w)?;
+        let n = b.w.iter().filter(|&&x| x > 0.0).count();
+        let info = StepInfo {
+            words: vec![],
+            unmatched: vec![],
+            note: Some(format!("the {n} areas on level `{target}`")),
+        };
+        let step = self.push(chain, vec![], Some(&b), info);
+        Some(Node { b, step })
+    }
+
     /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
     fn nearest_place(&mut self, c: &Constraint, landmark: &Description) -> Option<Node> {
         let l = self.description(landmark, None, true).0?;
@@ -554,6 +609,9 @@ impl<'a> Eval<'a> {
     }
 
     fn relation<'d>(&mut self, c: &'d Constraint) -> (Option<Node>, Vec<&'d Constraint>) {
+        if let Relation::Level { label, step } = &c.relation {
+            return (self.level(c, label.as_deref(), *step), vec![]);
+        }
         let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
@@ -563,6 +621,7 @@ impl<'a> Eval<'a> {
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
             Relation::Region { .. }
+            | Relation::Level { .. }
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }

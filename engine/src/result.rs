@@ -66,6 +66,8 @@ pub enum StepKind {
     Group,
     /// The head's kind of place ("phone room") keeps only areas of that kind.
     Kind,
+    /// "on level -1", "upstairs": only areas on that level.
+    Level,
     /// A part of the phrase that was not understood; it changed nothing.
     Ignored,
     /// Several constraints on one head multiplied together.

@@ -149,6 +149,12 @@ pub enum Relation {
     },
     /// "the third room from the west exit": the head's ordinal counted from the reference.
     Order { landmark: Box<Description> },
+    /// "on level -1", "on the ground floor" (`label`), "upstairs" (`step` levels up from the
+    /// robot's level): only areas on that level.
+    Level {
+        label: Option<String>,
+        step: Option<i64>,
+    },
     /// A relation the rules do not define ("with the microwaves", "before the lobby"): kept
     /// out of the place words and reported as not understood.
     Unknown { landmark: Option<Box<Description>> },

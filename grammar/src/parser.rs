@@ -585,6 +585,28 @@ impl<'a> Builder<'a> {
                     format!("orders[{key:?}]"),
                 )
             }
+            "floor" => {
+                let mut label = None;
+                let mut step = None;
+                let mut key = String::new();
+                for c in &parts {
+                    match c.as_rule() {
+                        "K_FLOOR" => {
+                            key = phrase_key(c.as_str());
+                            label = self.vocab.floors.get(&key).cloned();
+                        }
+                        "K_LEVELPREFIX" => key = phrase_key(c.as_str()),
+                        // A hyphen before a digit was kept as a non-breaking one: "-1" again.
+                        "level_label" => label = Some(c.as_str().replace('\u{2011}', "-")),
+                        "K_LEVELSTEP" => {
+                            key = phrase_key(c.as_str());
+                            step = self.vocab.level_steps.get(&key).copied();
+                        }
+                        _ => {}
+                    }
+                }
+                (Relation::Level { label, step }, format!("levels[{key:?}]"))
+            }
             "unknown" => {
                 let key = phrase_key(parts[0].as_str());
                 (

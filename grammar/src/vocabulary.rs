@@ -73,6 +73,15 @@ pub struct Vocabulary {
     /// head's ordinal counts candidates by distance from the reference.
     #[serde(default)]
     pub orders: Vec<String>,
+    /// Named floors ("the ground floor", "the basement") and the level label each stands for.
+    #[serde(default)]
+    pub floors: BTreeMap<String, String>,
+    /// Words before a level label: "on level -1" keeps the areas on level `-1`.
+    #[serde(default)]
+    pub level_prefixes: Vec<String>,
+    /// Floors relative to the robot's ("upstairs" 1, "downstairs" -1): levels up from it.
+    #[serde(default)]
+    pub level_steps: BTreeMap<String, i64>,
     /// Prepositions that open a relation the rules do not define ("with", "before"): what they
     /// introduce is reported as not understood, instead of being matched as place words.
     #[serde(default)]
@@ -269,6 +278,21 @@ impl Vocabulary {
                 phrases: v(&self.orders),
             },
             Class {
+                rule: "K_FLOOR",
+                field: "floors",
+                phrases: k(&self.floors),
+            },
+            Class {
+                rule: "K_LEVELPREFIX",
+                field: "level_prefixes",
+                phrases: v(&self.level_prefixes),
+            },
+            Class {
+                rule: "K_LEVELSTEP",
+                field: "level_steps",
+                phrases: k(&self.level_steps),
+            },
+            Class {
                 rule: "K_UNKNOWN",
                 field: "unknown_relations",
                 phrases: v(&self.unknown_relations),
@@ -305,6 +329,8 @@ impl Vocabulary {
                 "K_SUPER",
                 "K_ORDER",
                 "K_UNKNOWN",
+                "K_LEVELPREFIX",
+                "K_LEVELSTEP",
             ],
         ];
         let classes = self.classes();

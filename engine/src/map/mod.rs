@@ -545,6 +545,37 @@ fn build_area(a: RawArea) -> Result<Area, MapError> {
     })
 }
 
+/// The map's levels, lowest first: `(height, label)`, ordered by the number in the label (its
+/// part after the last `:` for IMDF's "BUILDING:LEVEL"), labels without one after, by name. An
+/// area labelled `"-1;0"` is on both levels.
+pub fn levels(map: &Map) -> Vec<(f64, String)> {
+    let mut out: Vec<(f64, String)> = map
+        .areas
+        .iter()
+        .filter_map(|a| a.level.as_deref())
+        .flat_map(|l| l.split(';').map(|x| x.trim().to_string()))
+        .map(|l| {
+            let h = level_short(&l).trim().parse::<f64>().unwrap_or(f64::INFINITY);
+            (h, l)
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    out.dedup_by(|a, b| a.1 == b.1);
+    out
+}
+
+/// Whether an area's level label puts it on `level` (one of its `;`-separated labels).
+pub fn on_level(area: &Area, level: &str) -> bool {
+    area.level
+        .as_deref()
+        .is_some_and(|l| l.split(';').any(|x| x.trim() == level))
+}
+
+/// The level's own name: "1" for IMDF's "Academic building №3:1".
+pub fn level_short(label: &str) -> &str {
+    label.rsplit(':').next().unwrap_or(label).trim()
+}
+
 /// Reads any supported map file into its raw form.
 pub fn load_raw(path: &Path) -> Result<RawMap, MapError> {
     load_raw_level(path, None)

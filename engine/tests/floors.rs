@@ -1,0 +1,56 @@
+//! Floors in phrases: "on level -1", "on the ground floor", "upstairs" keep the areas on that
+//! level; a level the map does not have is reported, never guessed.
+
+use beliefnav_engine::result::{Status, StepKind};
+use beliefnav_engine::{map::Map, rules::Rules, Engine};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn engine(map: &str) -> Engine {
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+#[test]
+fn a_level_label_keeps_the_areas_on_that_level() {
+    // Berlin Hbf (real OSM data): two shoe shops and two supermarkets on different levels.
+    let e = engine("maps/berlin-hbf.osm");
+    for (phrase, want) in [
+        ("the shoe shop on level -1", "Tamaris"),
+        ("the supermarket on level -1", "REWE City"),
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some(want), "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.question);
+        let step = g.trace.iter().find(|t| t.chain.kind == StepKind::Level).expect("a level step");
+        assert!(step.note.as_deref().unwrap_or("").contains("on level `-1`"), "{:?}", step.note);
+    }
+}
+
+#[test]
+fn named_and_relative_floors() {
+    let e = engine("tests/fixtures/basement.ron");
+    let goal = |phrase: &str, from: Option<&str>| {
+        let g = e.ground_from(phrase, from).unwrap();
+        (g.goal.map(|g| g.id), g.status)
+    };
+    assert_eq!(goal("the room in the basement", None).0.as_deref(), Some("B01"));
+    assert_eq!(goal("the room on the ground floor", None).0.as_deref(), Some("G01"));
+    assert_eq!(goal("the room downstairs", Some("G02")).0.as_deref(), Some("B01"));
+    assert_eq!(goal("the room upstairs", Some("B02")).0.as_deref(), Some("G01"));
+    // The stairs are on both levels ("-1;0"), so each level's filter keeps them.
+    assert_eq!(goal("the stairs on level -1", None), (Some("S1".into()), Status::Ok));
+}
+
+#[test]
+fn a_level_the_map_lacks_is_reported() {
+    let e = engine("tests/fixtures/basement.ron");
+    let g = e.ground("the kitchen on level 7").unwrap();
+    assert_eq!(g.status, Status::Partial);
+    assert_eq!(g.ignored[0].text, "on level 7");
+    assert!(g.ignored[0].reason.contains("`-1`, `0`"), "{:?}", g.ignored);
+    // "upstairs" needs to know where the robot is: the map has no start.
+    let g = e.ground("the kitchen upstairs").unwrap();
+    assert!(g.ignored[0].reason.contains("--from"), "{:?}", g.ignored);
+}
