@@ -368,7 +368,7 @@ fn rules_with_a_syntax_error() {
 
 #[test]
 fn rules_with_a_bad_value() {
-    let text = default_rules_with("ambiguity_ratio: 0.6", "ambiguity_ratio: 1.5");
+    let text = default_rules_with("ambiguity_ratio: 0.5", "ambiguity_ratio: 1.5");
     let err = with_rules(&text, &["eval", "rules.ron", PHRASE]);
     assert!(
         err.contains("result.ambiguity_ratio") && err.contains("1.5"),

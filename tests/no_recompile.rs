@@ -193,8 +193,8 @@ fn changed_spread_of_a_proximity_phrase_changes_the_belief() {
 #[test]
 fn ambiguity_ratio_changes_the_status() {
     let phrase = "the meeting room near the north exit";
-    let strict = default_rules_with("ambiguity_ratio: 0.6", "ambiguity_ratio: 0.0001");
-    let lax = default_rules_with("ambiguity_ratio: 0.6", "ambiguity_ratio: 1.0");
+    let strict = default_rules_with("ambiguity_ratio: 0.5", "ambiguity_ratio: 0.0001");
+    let lax = default_rules_with("ambiguity_ratio: 0.5", "ambiguity_ratio: 1.0");
     let g = eval_with(&strict, phrase);
     assert_eq!(g["status"], "ambiguous", "{}", brief(&g));
     assert!(

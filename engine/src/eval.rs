@@ -591,6 +591,21 @@ impl<'a> Eval<'a> {
         node
     }
 
+    /// Whether a landmark is mostly an exit or entrance (a threshold, not a container).
+    fn is_threshold(&self, l: &Belief) -> bool {
+        let list = &self.e.rules.file.updates.threshold_categories;
+        l.ranked(1).first().is_some_and(|&(i, p)| {
+            let a = &self.e.map.areas[i];
+            p >= 0.5
+                && list.iter().any(|c| {
+                    c.eq_ignore_ascii_case(&a.category)
+                        || a.subcategory
+                            .as_deref()
+                            .is_some_and(|s| c.eq_ignore_ascii_case(s))
+                })
+        })
+    }
+
     fn is_generic(&self, word: &str) -> bool {
         self.e
             .rules
@@ -692,6 +707,11 @@ impl<'a> Eval<'a> {
                 }
             }
             Relation::Across { .. } => sp.across(l[0]),
+            // "just inside the west exit": an exit contains nothing; the place is the one the
+            // exit opens into (RON `threshold_categories`).
+            Relation::Containment { .. } if self.is_threshold(l[0]) => {
+                sp.proximity(l[0], 0.5 * c.tight)
+            }
             Relation::Containment { .. } => sp.containment(l[0]),
             Relation::End { far, .. } => {
                 let from = self
@@ -910,6 +930,38 @@ impl<'a> Eval<'a> {
                 u.candidate_fraction,
             );
             rules.push(format!("sizes[{:?}]", s.token.text));
+            ranked = true;
+        }
+        // Shape and orientation from each area's principal axes: elongation
+        // `el = 1 - l2/l1` of its outline's second moments, alignment `|cos(axis - angle)|`.
+        for o in &np.orientations {
+            let v = e.map.direction(o.angle);
+            rank_by(
+                &mut w,
+                |j| {
+                    let (axis, el) = e.map.principal_axis(j);
+                    el * axis.dot(&v).abs()
+                },
+                u.beta,
+                u.candidate_fraction,
+                None,
+            );
+            rules.push(format!("orientations[{:?}]", o.token.text));
+            ranked = true;
+        }
+        for (t, order) in &np.shapes {
+            let sign = match order {
+                beliefnav_grammar::ShapeOrder::Elongated => 1.0,
+                beliefnav_grammar::ShapeOrder::Compact => -1.0,
+            };
+            rank_by(
+                &mut w,
+                |j| sign * e.map.principal_axis(j).1,
+                u.beta,
+                u.candidate_fraction,
+                None,
+            );
+            rules.push(format!("shapes[{:?}]", t.text));
             ranked = true;
         }
         if let Some(near) = &np.nearest {

@@ -59,6 +59,9 @@ pub struct UpdateParams {
     pub across_sigma_min: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
+    /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
+    #[serde(default)]
+    pub threshold_categories: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

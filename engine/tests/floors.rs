@@ -21,10 +21,23 @@ fn a_level_label_keeps_the_areas_on_that_level() {
         ("the supermarket on level -1", "REWE City"),
     ] {
         let g = e.ground(phrase).unwrap();
-        assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some(want), "{phrase}: {:?}", g.top);
+        assert_eq!(
+            g.goal.as_ref().map(|g| g.id.as_str()),
+            Some(want),
+            "{phrase}: {:?}",
+            g.top
+        );
         assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.question);
-        let step = g.trace.iter().find(|t| t.chain.kind == StepKind::Level).expect("a level step");
-        assert!(step.note.as_deref().unwrap_or("").contains("on level `-1`"), "{:?}", step.note);
+        let step = g
+            .trace
+            .iter()
+            .find(|t| t.chain.kind == StepKind::Level)
+            .expect("a level step");
+        assert!(
+            step.note.as_deref().unwrap_or("").contains("on level `-1`"),
+            "{:?}",
+            step.note
+        );
     }
 }
 
@@ -35,12 +48,27 @@ fn named_and_relative_floors() {
         let g = e.ground_from(phrase, from).unwrap();
         (g.goal.map(|g| g.id), g.status)
     };
-    assert_eq!(goal("the room in the basement", None).0.as_deref(), Some("B01"));
-    assert_eq!(goal("the room on the ground floor", None).0.as_deref(), Some("G01"));
-    assert_eq!(goal("the room downstairs", Some("G02")).0.as_deref(), Some("B01"));
-    assert_eq!(goal("the room upstairs", Some("B02")).0.as_deref(), Some("G01"));
+    assert_eq!(
+        goal("the room in the basement", None).0.as_deref(),
+        Some("B01")
+    );
+    assert_eq!(
+        goal("the room on the ground floor", None).0.as_deref(),
+        Some("G01")
+    );
+    assert_eq!(
+        goal("the room downstairs", Some("G02")).0.as_deref(),
+        Some("B01")
+    );
+    assert_eq!(
+        goal("the room upstairs", Some("B02")).0.as_deref(),
+        Some("G01")
+    );
     // The stairs are on both levels ("-1;0"), so each level's filter keeps them.
-    assert_eq!(goal("the stairs on level -1", None), (Some("S1".into()), Status::Ok));
+    assert_eq!(
+        goal("the stairs on level -1", None),
+        (Some("S1".into()), Status::Ok)
+    );
 }
 
 #[test]

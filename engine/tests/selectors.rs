@@ -170,3 +170,31 @@ fn typos_in_relation_words_are_read_and_reported() {
     assert!(g.typos.is_empty(), "{:?}", g.typos);
     assert_eq!(g.goal.unwrap().id, "202");
 }
+
+#[test]
+fn shape_and_orientation_come_from_the_principal_axes() {
+    let e = engine("maps/spine.geojson");
+    // The wings run north-south, the hallway east-west.
+    let g = is!(e, "the long east-west one" => "H1", StepKind::Precise);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("orientations[\"east west\"]")),
+        "{:?}",
+        g.chain
+    );
+    let g = ground(&e, "the north-south open workspace");
+    let mut top2: Vec<&str> = g.top.iter().take(2).map(|t| t.id.as_str()).collect();
+    top2.sort();
+    assert_eq!(top2, ["EW", "WW"], "{:?}", g.top);
+    let map = &e.map;
+    let (axis, el) = map.principal_axis(map.index_of("H1").unwrap());
+    assert!(el > 0.9 && axis.x.abs() > 0.99, "{axis:?} {el}");
+}
+
+#[test]
+fn inside_an_exit_is_the_area_it_opens_into() {
+    let e = engine("maps/spine.geojson");
+    is!(e, "the open workspace just inside the west exit" => "WW", StepKind::Containment);
+    is!(e, "the area just inside the main entrance" => "LB", StepKind::Containment);
+}

@@ -61,6 +61,15 @@ pub enum Extreme {
     Farthest,
 }
 
+/// Which shapes a shape adjective ranks first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum ShapeOrder {
+    /// "long", "narrow": long and thin areas first.
+    Elongated,
+    /// "square", "round": compact areas first.
+    Compact,
+}
+
 /// A direction word used as an adjective or region ("the north exit", "on the west side").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirWord {
@@ -84,6 +93,12 @@ pub struct NounPhrase {
     pub words: Vec<Token>,
     pub directions: Vec<DirWord>,
     pub sizes: Vec<SizeWord>,
+    /// "the east-west corridor": the axis the area runs along (an angle, as for directions).
+    #[serde(default)]
+    pub orientations: Vec<DirWord>,
+    /// "the long room": shape adjectives.
+    #[serde(default)]
+    pub shapes: Vec<(Token, ShapeOrder)>,
     /// Articles, fillers and dummy words: identity updates, shown in the trace.
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
@@ -101,6 +116,8 @@ impl NounPhrase {
         self.words.is_empty()
             && self.directions.is_empty()
             && self.sizes.is_empty()
+            && self.orientations.is_empty()
+            && self.shapes.is_empty()
             && self.nearest.is_none()
             && self.ordinal.is_none()
     }

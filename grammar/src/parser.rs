@@ -360,6 +360,26 @@ impl<'a> Builder<'a> {
                         .unwrap_or(SizeOrder::Larger);
                     np.sizes.push(SizeWord { token, order });
                 }
+                "K_ORIENT" => {
+                    let token = self.token(&c);
+                    let angle = self
+                        .vocab
+                        .orientations
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(0.0);
+                    np.orientations.push(DirWord { token, angle });
+                }
+                "K_SHAPE" => {
+                    let token = self.token(&c);
+                    let order = self
+                        .vocab
+                        .shapes
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(ShapeOrder::Elongated);
+                    np.shapes.push((token, order));
+                }
                 "near_adj" => np.nearest = Some(self.token(&c)),
                 "K_ORDINAL" => {
                     let token = self.token(&c);

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::ast::{DirMode, Extreme, SizeOrder};
+use crate::ast::{DirMode, Extreme, ShapeOrder, SizeOrder};
 use crate::error::GrammarError;
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
@@ -48,6 +48,13 @@ pub struct Vocabulary {
     /// One-word directional prepositions with their angle: "above" 90, "below" 270.
     pub directional_prepositions: BTreeMap<String, f64>,
     pub sizes: BTreeMap<String, SizeOrder>,
+    /// Orientation adjectives with the axis they name, degrees ("east west" 0, "north south" 90):
+    /// "the east-west corridor" ranks areas by how long they are along that axis.
+    #[serde(default)]
+    pub orientations: BTreeMap<String, f64>,
+    /// Shape adjectives: "long" ranks elongated areas first, "square" compact ones.
+    #[serde(default)]
+    pub shapes: BTreeMap<String, ShapeOrder>,
     /// Counted steps before a direction ("two doors east of X") and the rank they name.
     #[serde(default)]
     pub counts: BTreeMap<String, usize>,
@@ -233,6 +240,16 @@ impl Vocabulary {
                 phrases: k(&self.sizes),
             },
             Class {
+                rule: "K_ORIENT",
+                field: "orientations",
+                phrases: k(&self.orientations),
+            },
+            Class {
+                rule: "K_SHAPE",
+                field: "shapes",
+                phrases: k(&self.shapes),
+            },
+            Class {
                 rule: "K_COUNT",
                 field: "counts",
                 phrases: k(&self.counts),
@@ -315,6 +332,8 @@ impl Vocabulary {
                 "K_CLAUSE",
                 "K_NUMBER",
                 "K_ORDINAL",
+                "K_ORIENT",
+                "K_SHAPE",
             ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.

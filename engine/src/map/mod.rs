@@ -339,6 +339,38 @@ impl Map {
         v
     }
 
+    /// The long axis of area `i` (a unit vector) and its elongation `1 - l2/l1` (0 for a square
+    /// or a disc, towards 1 for a corridor), from the second moments of its outline's vertices.
+    pub fn principal_axis(&self, i: usize) -> (nalgebra::Vector2<f64>, f64) {
+        let a = &self.areas[i];
+        let pts: Vec<nalgebra::Vector2<f64>> = a
+            .shapes
+            .iter()
+            .flat_map(|s| s.outer.iter())
+            .map(|p| p - a.centroid)
+            .collect();
+        if pts.len() < 3 {
+            return (nalgebra::Vector2::x(), 0.0);
+        }
+        let cov = pts
+            .iter()
+            .map(|p| p * p.transpose())
+            .fold(nalgebra::Matrix2::zeros(), |m, x| m + x);
+        let eig = cov.symmetric_eigen();
+        let (big, small) = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
+        let l1 = eig.eigenvalues[big];
+        let el = if l1 > 0.0 {
+            (1.0 - eig.eigenvalues[small].max(0.0) / l1).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (eig.eigenvectors.column(big).into_owned(), el)
+    }
+
     /// Gap between two areas in metres (0 when touching); infinite across levels.
     pub fn gap(&self, a: usize, b: usize) -> f64 {
         if !self.same_level(a, b) {
@@ -555,7 +587,10 @@ pub fn levels(map: &Map) -> Vec<(f64, String)> {
         .filter_map(|a| a.level.as_deref())
         .flat_map(|l| l.split(';').map(|x| x.trim().to_string()))
         .map(|l| {
-            let h = level_short(&l).trim().parse::<f64>().unwrap_or(f64::INFINITY);
+            let h = level_short(&l)
+                .trim()
+                .parse::<f64>()
+                .unwrap_or(f64::INFINITY);
             (h, l)
         })
         .collect();
