@@ -1,10 +1,8 @@
 //! `beliefnav bench`: ground a JSONL query set and report Top-1/Top-5 by number of steps.
 
 use std::collections::BTreeMap;
-use std::io::BufRead;
 use std::path::Path;
 
-use beliefnav_engine::result::Status;
 use beliefnav_engine::Engine;
 use miette::{miette, IntoDiagnostic, Result};
 use serde::Deserialize;
@@ -29,24 +27,89 @@ struct Tally {
     top5: usize,
 }
 
-pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result<()> {
-    let file = std::fs::File::open(path).map_err(|e| {
+/// Bounds on the query file.
+pub struct Limits {
+    pub max_file_bytes: u64,
+    pub max_line_bytes: usize,
+}
+
+/// An error about line `no` (1-based) of the query file.
+fn at_line(path: &Path, no: usize, message: impl std::fmt::Display, help: &str) -> miette::Report {
+    miette!(help = help.to_string(), "{}:{no}: {message}", path.display())
+}
+
+/// The query file's lines: no directory, bounded size and line length, UTF-8 (a leading BOM
+/// is dropped), each error naming `file:line`.
+fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
+    if path.is_dir() {
+        return Err(miette!(
+            help = "the last argument of `bench` is a JSONL query file",
+            "`{}` is a folder, not a query file",
+            path.display()
+        ));
+    }
+    beliefnav_engine::limits::check_file(
+        path,
+        limits.max_file_bytes,
+        "query file",
+        "`--max-file-bytes`",
+    )?;
+    let bytes = std::fs::read(path).map_err(|e| {
         miette!(
             help = "the last argument of `bench` is a JSONL query file",
             "cannot read `{}`: {e}",
             path.display()
         )
     })?;
-    let lines: Vec<String> = std::io::BufReader::new(file)
-        .lines()
-        .collect::<std::io::Result<_>>()
-        .into_diagnostic()?;
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    let mut lines = Vec::new();
+    for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+        if raw.len() > limits.max_line_bytes {
+            let message = format!(
+                "the line is {} bytes long; at most {} are accepted",
+                raw.len(),
+                limits.max_line_bytes
+            );
+            return Err(at_line(path, k + 1, message, "one query per line; raise `--max-line-bytes` for longer lines"));
+        }
+        let line = std::str::from_utf8(raw).map_err(|e| {
+            let message = format!("not UTF-8 text (bad byte at column {})", e.valid_up_to() + 1);
+            at_line(path, k + 1, message, "save the query file as UTF-8")
+        })?;
+        lines.push(line.to_string());
+    }
+    Ok(lines)
+}
+
+/// Reads the query on line `no`, checking that its `target` and `from` are areas of the map.
+fn query(engine: &Engine, path: &Path, no: usize, line: &str) -> Result<Query> {
+    let q: Query = serde_json::from_str(line).map_err(|e| {
+        let help = r#"each line is {"qid": ..., "text": "...", "target": "optional area id", "from": "optional area id"}"#;
+        at_line(path, no, format_args!("column {}: {e}", e.column()), help)
+    })?;
+    for (field, id) in [("target", &q.target), ("from", &q.from)] {
+        if let Some(id) = id {
+            if let Err(e) = engine.map.require(id, field) {
+                let help = miette::Diagnostic::help(&e).map_or(String::new(), |h| h.to_string());
+                let message = format!("`{field}` names `{id}`, which is not an area of map `{}`", engine.map.name);
+                return Err(at_line(path, no, message, &help));
+            }
+        }
+    }
+    Ok(q)
+}
+
+pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool, limits: &Limits) -> Result<()> {
+    let lines = read_lines(path, limits)?;
     let bar = indicatif::ProgressBar::new(lines.len() as u64);
     bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
     let started = std::time::Instant::now();
     let mut by_steps: BTreeMap<usize, Tally> = BTreeMap::new();
     let mut all = Tally::default();
-    let (mut ambiguous, mut no_match, mut errors) = (0, 0, 0);
+    // Answers by status name ("ok", "ambiguous", "no_match", ...), and phrases that did not parse.
+    let mut statuses: BTreeMap<String, usize> = BTreeMap::new();
+    let mut errors = 0;
     let (mut cold, mut texts): (Vec<f64>, Vec<String>) = (Vec::new(), Vec::new());
     for (no, line) in lines.iter().enumerate() {
         if started.elapsed().as_secs_f64() < 1.0 {
@@ -58,19 +121,13 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
         if line.trim().is_empty() {
             continue;
         }
-        let q: Query = serde_json::from_str(line).map_err(|e| {
-            miette!(
-                help = "each line must be {{\"qid\": ..., \"text\": ...}}",
-                "{}:{}: {e}",
-                path.display(),
-                no + 1
-            )
-        })?;
+        let q = query(engine, path, no + 1, line)?;
         let t0 = std::time::Instant::now();
         let grounded = engine.ground_from(&q.text, q.from.as_deref());
         cold.push(t0.elapsed().as_secs_f64());
         texts.push(q.text.clone());
-        let (status, top, steps) = match grounded {
+        // `None`: the phrase did not parse (counted apart from the answers).
+        let (status, top, steps, error) = match grounded {
             Ok(mut g) => {
                 if q.from.is_some() {
                     g.plan = engine
@@ -78,18 +135,17 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
                         .ok()
                         .flatten();
                 }
-                (g.status, g.top, g.steps)
+                let name = serde_json::to_value(g.status).into_diagnostic()?;
+                let name = name.as_str().unwrap_or("unknown").to_string();
+                *statuses.entry(name.clone()).or_default() += 1;
+                (name, g.top, g.steps, None)
             }
-            Err(_) => {
+            Err(e) => {
                 errors += 1;
-                (Status::NoMatch, Vec::new(), 0)
+                let message = beliefnav_engine::limits::clip(&e.message, 200).into_owned();
+                ("parse_error".to_string(), Vec::new(), 0, Some(message))
             }
         };
-        match status {
-            Status::Ambiguous => ambiguous += 1,
-            Status::NoMatch => no_match += 1,
-            Status::Ok => {}
-        }
         let hit1 = q
             .target
             .as_ref()
@@ -106,18 +162,20 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
             }
         }
         if format == Format::Json {
-            let status = serde_json::to_value(status).into_diagnostic()?;
             let top: Vec<_> = top
                 .iter()
                 .take(5)
                 .map(|r| json!({"id": r.id, "p": r.p}))
                 .collect();
-            outln!(
-                "{}",
-                json!({"qid": q.qid, "status": status, "top": top, "steps": steps})
-            );
+            let mut line = json!({"qid": q.qid, "status": status, "top": top, "steps": steps});
+            if let Some(e) = error {
+                line["error"] = json!(e);
+            }
+            outln!("{line}");
         }
     }
+    let count = |name: &str| statuses.get(name).copied().unwrap_or(0);
+    let (ambiguous, no_match) = (count("ambiguous"), count("no_match"));
     bar.finish_and_clear();
     let timings = timing.then(|| {
         // Warm: the same queries again, several rounds, after every cache has been filled.
@@ -155,7 +213,7 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
                 .collect();
             outln!(
                 "{}",
-                json!({"summary": {"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
+                json!({"summary": {"timing": timings.as_ref().map(|(c, w)| json!({"cold": c, "warm": w})), "queries": all.n, "top1": pct(all.top1, all.n), "top5": pct(all.top5, all.n), "ambiguous": ambiguous, "no_match": no_match, "statuses": statuses, "parse_errors": errors, "by_steps": groups, "matcher": engine.matcher.name()}})
             );
         }
         Format::Text => {
@@ -182,7 +240,11 @@ pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool) -> Result
                     pct(t.top5, t.n)
                 );
             }
-            outln!("ambiguous: {ambiguous}   no match: {no_match}   parse errors: {errors}   matcher: {}", engine.matcher.name());
+            let partial = match count("partial") {
+                0 => String::new(),
+                n => format!("   partial: {n}"),
+            };
+            outln!("ambiguous: {ambiguous}   no match: {no_match}{partial}   parse errors: {errors}   matcher: {}", engine.matcher.name());
             if let Some((c, w)) = &timings {
                 for (name, l) in [("cold", c), ("warm", w)] {
                     outln!(

@@ -8,6 +8,7 @@ macro_rules! outln {
 
 mod bench;
 mod render;
+mod report;
 
 use std::path::PathBuf;
 
@@ -25,9 +26,39 @@ use miette::{IntoDiagnostic, Report, Result};
     version,
     about = "Ground natural-language destinations on a map of named areas and plan a path there"
 )]
+#[command(after_help = EXIT_CODES)]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
+    /// Largest input file read (rules, map, queries), in bytes [default: 268435456, 256 MiB;
+    /// for maps the rule file's `map.max_file_bytes`]
+    #[arg(long, global = true, value_name = "BYTES")]
+    max_file_bytes: Option<u64>,
+}
+
+/// The exit codes, as README documents them.
+const EXIT_CODES: &str = "Exit codes: 0 ok (or check/parse/bench/gen done), 1 input error, 2 usage error, \
+3 no_match, 4 ambiguous, 5 partial, 70 internal error";
+
+/// Process exit codes (README, "Exit codes").
+mod exit {
+    pub const INPUT: i32 = 1;
+    pub const NO_MATCH: i32 = 3;
+    pub const AMBIGUOUS: i32 = 4;
+    pub const PARTIAL: i32 = 5;
+    pub const INTERNAL: i32 = 70;
+}
+
+/// The exit code of an `eval` answer, by the status's JSON name (so a status added to the
+/// engine later needs only a line here).
+fn status_code(status: beliefnav_engine::result::Status) -> i32 {
+    match serde_json::to_value(status).ok().as_ref().and_then(|v| v.as_str()) {
+        Some("ok") => 0,
+        Some("no_match") => exit::NO_MATCH,
+        Some("ambiguous") => exit::AMBIGUOUS,
+        Some("partial") => exit::PARTIAL,
+        _ => exit::INTERNAL,
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -139,6 +170,9 @@ enum Cmd {
         /// Also report per-query latency (p50/p99) and queries/s, cold (first run) and warm
         #[arg(long)]
         timing: bool,
+        /// Longest line of the query file, in bytes
+        #[arg(long, default_value_t = 65_536, value_name = "BYTES")]
+        max_line_bytes: usize,
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
         #[command(flatten)]
@@ -150,10 +184,14 @@ enum Cmd {
 enum GenCmd {
     /// A synthetic multi-building, multi-floor campus for scaling benchmarks.
     Campus {
-        #[arg(long, default_value_t = 10_000)]
-        areas: usize,
-        #[arg(long, default_value_t = 5)]
-        floors: usize,
+        /// Number of areas (at most 2,000,000)
+        #[arg(long, default_value_t = 10_000,
+              value_parser = clap::value_parser!(u64).range(1..=beliefnav_engine::gen::MAX_AREAS as u64))]
+        areas: u64,
+        /// Floors per building (at most 200)
+        #[arg(long, default_value_t = 5,
+              value_parser = clap::value_parser!(u64).range(1..=beliefnav_engine::gen::MAX_FLOORS as u64))]
+        floors: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Output `.ron` map (default: stdout)
@@ -187,13 +225,14 @@ fn engine(
     level: Option<&str>,
     lang: Option<&str>,
     m: MatcherArgs,
+    max_bytes: Option<u64>,
 ) -> Result<Engine> {
-    let rules = Rules::load(rules)?;
+    let rules = load_rules(rules, max_bytes)?;
     let opts = beliefnav_engine::map::LoadOptions {
         level,
         language: lang,
     };
-    let map = Map::load_with(map, &opts, &rules.file.map)?;
+    let map = Map::load_with(map, &opts, &map_params(&rules, max_bytes))?;
     let choice = match m.embedder {
         Some(EmbedderArg::Lexical) => MatcherChoice::Lexical,
         Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm {
@@ -213,6 +252,20 @@ fn engine(
     Ok(Engine::build(map, rules, choice)?)
 }
 
+fn load_rules(path: &std::path::Path, max_bytes: Option<u64>) -> Result<Rules> {
+    let max = max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES);
+    Ok(Rules::load_limited(path, max)?)
+}
+
+/// The rule file's map parameters, with `--max-file-bytes` over `map.max_file_bytes`.
+fn map_params(rules: &Rules, max_bytes: Option<u64>) -> beliefnav_engine::rules::MapParams {
+    let mut p = rules.file.map.clone();
+    if let Some(m) = max_bytes {
+        p.max_file_bytes = m;
+    }
+    p
+}
+
 /// A failure the matcher met while grounding (its words were then matched lexically only).
 fn matcher_failure(engine: &Engine) -> Result<()> {
     match engine.matcher.take_failure() {
@@ -221,8 +274,36 @@ fn matcher_failure(engine: &Engine) -> Result<()> {
     }
 }
 
-fn main() -> Result<()> {
+fn main() {
+    report::install();
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!(
+            "Error: beliefnav::internal\n\n  × internal error: {info}\n  help: this is a bug in beliefnav; please report it with the command line and the input files"
+        );
+    }));
     let cli = Cli::parse();
+    let code = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli))) {
+        Ok(Ok(code)) => code,
+        Ok(Err(report)) => {
+            eprintln!("Error: {report:?}");
+            let internal = report
+                .code()
+                .is_some_and(|c| c.to_string() == "beliefnav::grammar::compile");
+            if internal {
+                exit::INTERNAL
+            } else {
+                exit::INPUT
+            }
+        }
+        Err(_) => exit::INTERNAL,
+    };
+    std::process::exit(code);
+}
+
+/// Runs one command; `Ok` holds the exit code of a command that ran to its end.
+fn run(cli: Cli) -> Result<i32> {
+    let max_bytes = cli.max_file_bytes;
+    let mut code = 0;
     match cli.command {
         Cmd::Eval {
             rules,
@@ -237,7 +318,14 @@ fn main() -> Result<()> {
             svg,
             matcher,
         } => {
-            let mut engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
+            let mut engine = engine(
+                &rules,
+                &map,
+                level.as_deref(),
+                lang.as_deref(),
+                matcher,
+                max_bytes,
+            )?;
             if let Some(k) = top {
                 engine.rules.file.result.top_k = k.max(1);
             }
@@ -265,6 +353,7 @@ fn main() -> Result<()> {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
                 Format::Text => emit_raw(&render::grounding(&g)),
             }
+            code = status_code(g.status);
         }
         Cmd::Check { map, level, rules } => {
             if map.is_none() && rules.is_none() {
@@ -276,16 +365,20 @@ fn main() -> Result<()> {
             let mut reports = Vec::new();
             let loaded = match &rules {
                 Some(r) => {
-                    reports.push(check::check_rules_file(r));
-                    Rules::load(r).ok()
+                    let max = max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES);
+                    reports.push(check::check_rules_file_with(r, max));
+                    Rules::load_limited(r, max).ok()
                 }
                 None => None,
             };
             if let Some(m) = &map {
-                let params = loaded
+                let mut params = loaded
                     .as_ref()
                     .map(|r| r.file.map.clone())
                     .unwrap_or_default();
+                if let Some(m) = max_bytes {
+                    params.max_file_bytes = m;
+                }
                 let known = check::known_categories(loaded.as_ref().map(|r| &r.file));
                 reports.push(check::check_map_file(m, level.as_deref(), &params, &known));
             }
@@ -299,7 +392,7 @@ fn main() -> Result<()> {
             }
             outln!("{errors} errors, {warnings} warnings");
             if errors > 0 {
-                std::process::exit(1);
+                code = exit::INPUT;
             }
         }
         Cmd::Gen {
@@ -311,7 +404,8 @@ fn main() -> Result<()> {
                     output,
                 },
         } => {
-            let raw = beliefnav_engine::gen::campus(areas, floors.max(1), seed);
+            // clap bounds both (gen::MAX_AREAS, gen::MAX_FLOORS), so they fit in usize.
+            let raw = beliefnav_engine::gen::campus(areas as usize, floors as usize, seed);
             let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default())
                 .into_diagnostic()?;
             match output {
@@ -325,7 +419,7 @@ fn main() -> Result<()> {
             phrase,
             format,
         } => {
-            let rules = Rules::load(&rules)?;
+            let rules = load_rules(&rules, max_bytes)?;
             let cmd = rules.grammar.parse(&phrase)?;
             match format {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&cmd).into_diagnostic()?),
@@ -344,10 +438,10 @@ fn main() -> Result<()> {
             ..
         } => {
             let rules = match rules {
-                Some(r) => Rules::load(&r)?,
+                Some(r) => load_rules(&r, max_bytes)?,
                 None => Rules::builtin(),
             };
-            let map = Map::load(&map, &rules.file.map)?;
+            let map = Map::load(&map, &map_params(&rules, max_bytes))?;
             bench::synth(&Engine::new(map, rules), k, seed, format)?;
         }
         Cmd::Bench {
@@ -360,6 +454,7 @@ fn main() -> Result<()> {
             format,
             matcher,
             timing,
+            max_line_bytes,
         } => {
             // clap enforces these three when no subcommand is given.
             let (Some(rules), Some(map), Some(queries)) = (rules, map, queries) else {
@@ -368,12 +463,24 @@ fn main() -> Result<()> {
                     "bench needs --rules, --map and a query file"
                 ));
             };
-            let engine = engine(&rules, &map, level.as_deref(), lang.as_deref(), matcher)?;
-            bench::run(&engine, &queries, format, timing)?;
+            let engine = engine(
+                &rules,
+                &map,
+                level.as_deref(),
+                lang.as_deref(),
+                matcher,
+                max_bytes,
+            )?;
+            let limits = bench::Limits {
+                max_file_bytes: max_bytes
+                    .unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES),
+                max_line_bytes,
+            };
+            bench::run(&engine, &queries, format, timing, &limits)?;
             matcher_failure(&engine)?;
         }
     }
-    Ok(())
+    Ok(code)
 }
 
 /// Writes one line to stdout; a closed pipe ends the process with success.
@@ -389,6 +496,6 @@ fn emit_raw(text: &str) {
             std::process::exit(0);
         }
         eprintln!("beliefnav: cannot write output: {e}");
-        std::process::exit(1);
+        std::process::exit(exit::INPUT);
     }
 }

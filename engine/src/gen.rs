@@ -94,6 +94,11 @@ struct BuildingPlan {
     height: f64,
 }
 
+/// Most areas [`campus`] is asked for by the CLI: about 1.3 GB of RON, minutes to load.
+pub const MAX_AREAS: usize = 2_000_000;
+/// Most floors per building the CLI asks [`campus`] for.
+pub const MAX_FLOORS: usize = 200;
+
 /// A deterministic synthetic campus of `areas` areas (exactly, when `areas >= 7 * floors`)
 /// on `floors` floors per building; buildings are added as needed for about
 /// 100 areas a floor.

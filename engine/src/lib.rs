@@ -24,6 +24,7 @@ pub mod check;
 mod eval;
 pub mod gen;
 pub mod index;
+pub mod limits;
 pub mod map;
 pub mod matcher;
 pub mod plan;

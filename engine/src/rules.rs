@@ -21,6 +21,32 @@ pub struct RuleFile {
     pub updates: UpdateParams,
     pub result: ResultParams,
     pub map: MapParams,
+    /// Bounds on the vocabulary (optional section; see [`Limits`]).
+    #[serde(default)]
+    pub limits: Limits,
+}
+
+/// Bounds on the rule file's vocabulary: every phrase becomes part of the grammar, and very
+/// large vocabularies make loading (and parsing) slow, so they are refused with a clear error.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Limits {
+    /// Phrases in all vocabulary classes together.
+    pub max_vocabulary_phrases: usize,
+    /// Phrases in any one class (`vocabulary.dummies`, ...).
+    pub max_class_phrases: usize,
+    /// Characters of one vocabulary phrase.
+    pub max_vocabulary_phrase_chars: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_vocabulary_phrases: 1500,
+            max_class_phrases: 300,
+            max_vocabulary_phrase_chars: 60,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -78,6 +104,27 @@ pub struct MapParams {
     /// Extra walking metres the planner charges for changing level.
     #[serde(default = "default_level_change")]
     pub level_change_cost: f64,
+    /// Most areas a map may have.
+    #[serde(default = "default_max_areas")]
+    pub max_areas: usize,
+    /// Most corners one area may have, all its rings together.
+    #[serde(default = "default_max_vertices")]
+    pub max_vertices: usize,
+    /// Largest map file (each file of an IMDF folder), in bytes.
+    #[serde(default = "default_max_file_bytes")]
+    pub max_file_bytes: u64,
+}
+
+fn default_max_areas() -> usize {
+    500_000
+}
+
+fn default_max_vertices() -> usize {
+    20_000
+}
+
+fn default_max_file_bytes() -> u64 {
+    crate::limits::DEFAULT_MAX_FILE_BYTES
 }
 
 fn default_vertical() -> Vec<String> {
@@ -97,6 +144,9 @@ impl Default for MapParams {
             adjacency_tolerance: 0.05,
             vertical_categories: default_vertical(),
             level_change_cost: default_level_change(),
+            max_areas: default_max_areas(),
+            max_vertices: default_max_vertices(),
+            max_file_bytes: default_max_file_bytes(),
         }
     }
 }
@@ -137,10 +187,18 @@ pub enum RulesError {
     Value {
         path: String,
         name: String,
-        value: f64,
+        value: String,
         problem: String,
         help: String,
+        #[source_code]
+        src: Option<NamedSource<String>>,
+        /// The key and its value in the file, when found.
+        #[label("out of range")]
+        span: Option<SourceSpan>,
     },
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Limit(#[from] crate::limits::LimitError),
     #[error("rule file `{path}`: `matching.default_matcher` = {value:?} is not a matcher")]
     #[diagnostic(code(beliefnav::rules::matcher), help("{help}"))]
     Matcher {
@@ -154,8 +212,14 @@ pub enum RulesError {
 }
 
 impl Rules {
-    /// Reads and compiles a rule file.
+    /// Reads and compiles a rule file (at most [`crate::limits::DEFAULT_MAX_FILE_BYTES`]).
     pub fn load(path: &Path) -> Result<Rules, RulesError> {
+        Rules::load_limited(path, crate::limits::DEFAULT_MAX_FILE_BYTES)
+    }
+
+    /// [`Rules::load`] for a file of at most `max_bytes`.
+    pub fn load_limited(path: &Path, max_bytes: u64) -> Result<Rules, RulesError> {
+        crate::limits::check_file(path, max_bytes, "rule file", "`--max-file-bytes`")?;
         let text = std::fs::read_to_string(path).map_err(|source| RulesError::Io {
             path: path.display().to_string(),
             source,
@@ -172,7 +236,7 @@ impl Rules {
     /// Parses and compiles rule-file text; `name` is used in messages.
     pub fn from_str(text: &str, name: &str) -> Result<Rules, RulesError> {
         let file: RuleFile = ron::from_str(text).map_err(|e| syntax_error(text, name, e))?;
-        file.validate(name)?;
+        file.validate(name).map_err(|e| locate_value(e, text, name))?;
         let grammar = Grammar::compile(file.vocabulary.clone())?;
         Ok(Rules { file, grammar })
     }
@@ -197,6 +261,17 @@ impl RuleFile {
                 },
             });
         }
+        let bad = |name: &str, value: &dyn std::fmt::Display, problem: &str, help: String| {
+            RulesError::Value {
+                path: path.into(),
+                name: name.into(),
+                value: crate::limits::clip(&value.to_string(), 80).into_owned(),
+                problem: problem.into(),
+                help,
+                src: None,
+                span: None,
+            }
+        };
         let u = &self.updates;
         let positive = [
             ("updates.rho", u.rho),
@@ -216,13 +291,8 @@ impl RuleFile {
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(RulesError::Value {
-                    path: path.into(),
-                    name: name.into(),
-                    value,
-                    problem: "must be a positive number".into(),
-                    help: format!("set `{name}` to a value above 0"),
-                });
+                let help = format!("set `{name}` to a value above 0");
+                return Err(bad(name, &value, "must be a positive number", help));
             }
         }
         let fractions = [
@@ -236,13 +306,8 @@ impl RuleFile {
         ];
         for (name, value) in fractions {
             if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
-                return Err(RulesError::Value {
-                    path: path.into(),
-                    name: name.into(),
-                    value,
-                    problem: "must be between 0 and 1".into(),
-                    help: format!("set `{name}` to a fraction such as 0.5"),
-                });
+                let help = format!("set `{name}` to a fraction such as 0.5");
+                return Err(bad(name, &value, "must be between 0 and 1", help));
             }
         }
         let non_negative = [
@@ -252,52 +317,205 @@ impl RuleFile {
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
             ("map.adjacency_min_shared", self.map.adjacency_min_shared),
+            // A negative cost makes every shortest path loop through the stairs forever.
+            ("map.level_change_cost", self.map.level_change_cost),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(RulesError::Value {
-                    path: path.into(),
-                    name: name.into(),
-                    value,
-                    problem: "must be zero or positive".into(),
-                    help: format!("set `{name}` to 0 or more"),
-                });
+                let help = format!("set `{name}` to 0 or more");
+                return Err(bad(name, &value, "must be zero or positive", help));
             }
         }
         if u.sigma_max < u.sigma_min {
-            return Err(RulesError::Value {
-                path: path.into(),
-                name: "updates.sigma_max".into(),
-                value: u.sigma_max,
-                problem: format!("is below `updates.sigma_min` ({})", u.sigma_min),
-                help: "make sigma_max at least sigma_min".into(),
-            });
+            let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);
+            let help = "make sigma_max at least sigma_min".to_string();
+            return Err(bad("updates.sigma_max", &u.sigma_max, &problem, help));
         }
-        if u.max_support == 0 || self.result.top_k == 0 {
-            return Err(RulesError::Value {
-                path: path.into(),
-                name: if u.max_support == 0 {
-                    "updates.max_support".into()
-                } else {
-                    "result.top_k".into()
-                },
-                value: 0.0,
-                problem: "must be at least 1".into(),
-                help: "use a positive count".into(),
-            });
+        let l = &self.limits;
+        let counts: [(&str, u64, u64, u64); 9] = [
+            ("updates.max_support", u.max_support as u64, 1, u64::MAX),
+            ("result.top_k", self.result.top_k as u64, 1, u64::MAX),
+            // A 1-letter word has no typo; 0 or 1 would let "k" match any short id.
+            ("matching.typo_min_len", self.matching.typo_min_len as u64, 2, 1000),
+            ("vocabulary.max_phrase_chars", self.vocabulary.max_phrase_chars as u64, 1, 10_000),
+            ("map.max_areas", self.map.max_areas as u64, 1, u64::MAX),
+            ("map.max_vertices", self.map.max_vertices as u64, 3, u64::MAX),
+            ("map.max_file_bytes", self.map.max_file_bytes, 1, u64::MAX),
+            ("limits.max_vocabulary_phrases", l.max_vocabulary_phrases as u64, 1, 100_000),
+            ("limits.max_vocabulary_phrase_chars", l.max_vocabulary_phrase_chars as u64, 1, 1000),
+        ];
+        for (name, value, lo, hi) in counts {
+            if !(lo..=hi).contains(&value) {
+                let (problem, help) = range_text(lo, hi);
+                return Err(bad(name, &value, &problem, help));
+            }
         }
         for (field, spread) in &self.vocabulary.proximity {
             if !(spread.is_finite() && *spread > 0.0) {
-                return Err(RulesError::Value {
-                    path: path.into(),
-                    name: format!("vocabulary.proximity[{field:?}]"),
-                    value: *spread,
-                    problem: "must be a positive spread factor".into(),
-                    help: "1.0 is the default width; smaller is tighter".into(),
-                });
+                let name = format!("vocabulary.proximity[{field:?}]");
+                let help = "1.0 is the default width; smaller is tighter".to_string();
+                return Err(bad(&name, spread, "must be a positive spread factor", help));
             }
         }
+        for (field, factor) in &self.vocabulary.tighteners {
+            if !(factor.is_finite() && *factor > 0.0 && *factor <= 1.0) {
+                let name = format!("vocabulary.tighteners[{field:?}]");
+                let help = "a tightener narrows the relation it precedes: use a factor above 0 and at most 1, e.g. 0.6".to_string();
+                return Err(bad(&name, factor, "must be above 0 and at most 1", help));
+            }
+        }
+        let angles = [
+            ("directions", &self.vocabulary.directions),
+            ("directional_prepositions", &self.vocabulary.directional_prepositions),
+        ];
+        for (class, map) in angles {
+            for (field, angle) in map {
+                if !angle.is_finite() {
+                    let name = format!("vocabulary.{class}[{field:?}]");
+                    let help = "give the angle in degrees counter-clockwise from east, e.g. 90.0 for north".to_string();
+                    return Err(bad(&name, angle, "is not a finite angle", help));
+                }
+            }
+        }
+        let ranks = [
+            ("ordinals", &self.vocabulary.ordinals),
+            ("counts", &self.vocabulary.counts),
+        ];
+        for (class, map) in ranks {
+            for (field, rank) in map {
+                if !(1..=MAX_RANK).contains(rank) {
+                    let name = format!("vocabulary.{class}[{field:?}]");
+                    let (problem, help) = range_text(1, MAX_RANK as u64);
+                    return Err(bad(&name, rank, &problem, help));
+                }
+            }
+        }
+        self.check_vocabulary_size(path)
+    }
+
+    /// Refuses vocabularies too large to compile quickly (see [`Limits`]).
+    fn check_vocabulary_size(&self, path: &str) -> Result<(), RulesError> {
+        let l = &self.limits;
+        let mut total = 0;
+        for (field, phrases) in vocabulary_classes(&self.vocabulary) {
+            total += phrases.len();
+            if phrases.len() > l.max_class_phrases {
+                return Err(crate::limits::LimitError {
+                    message: format!(
+                        "rule file `{path}`: `vocabulary.{field}` lists {} phrases; at most {} are accepted",
+                        phrases.len(),
+                        l.max_class_phrases
+                    ),
+                    help: Some("every phrase becomes part of the grammar: keep the list to the phrases people say, put place names on the map (names, aliases), or raise `limits.max_class_phrases`".into()),
+                }
+                .into());
+            }
+            if let Some(long) = phrases
+                .iter()
+                .find(|p| p.chars().count() > l.max_vocabulary_phrase_chars)
+            {
+                return Err(crate::limits::LimitError {
+                    message: format!(
+                        "rule file `{path}`: a phrase of `vocabulary.{field}` is {} characters long; at most {} are accepted: `{}`",
+                        long.chars().count(),
+                        l.max_vocabulary_phrase_chars,
+                        crate::limits::clip(long, 60)
+                    ),
+                    help: Some("vocabulary phrases are a few words (`next to`, `on the left of`); raise `limits.max_vocabulary_phrase_chars` if you need longer ones".into()),
+                }
+                .into());
+            }
+        }
+        if total > l.max_vocabulary_phrases {
+            return Err(crate::limits::LimitError {
+                message: format!(
+                    "rule file `{path}`: the vocabulary lists {total} phrases; at most {} are accepted",
+                    l.max_vocabulary_phrases
+                ),
+                help: Some("every phrase becomes part of the grammar and slows loading: trim the lists, or raise `limits.max_vocabulary_phrases`".into()),
+            }
+            .into());
+        }
         Ok(())
+    }
+}
+
+/// Every phrase list of the vocabulary with its field name.
+fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
+    fn l(x: &[String]) -> Vec<&str> {
+        x.iter().map(String::as_str).collect()
+    }
+    fn k<T>(x: &std::collections::BTreeMap<String, T>) -> Vec<&str> {
+        x.keys().map(String::as_str).collect()
+    }
+    vec![
+        ("politeness", l(&v.politeness)),
+        ("verbs", l(&v.verbs)),
+        ("objects", l(&v.objects)),
+        ("particles", l(&v.particles)),
+        ("fillers", l(&v.fillers)),
+        ("articles", l(&v.articles)),
+        ("dummies", l(&v.dummies)),
+        ("clause_openers", l(&v.clause_openers)),
+        ("conjunctions", l(&v.conjunctions)),
+        ("proximity", k(&v.proximity)),
+        ("across", l(&v.across)),
+        ("between", l(&v.between)),
+        ("containment", l(&v.containment)),
+        ("directions", k(&v.directions)),
+        ("direction_prefixes", k(&v.direction_prefixes)),
+        ("direction_nouns", k(&v.direction_nouns)),
+        ("direction_links", l(&v.direction_links)),
+        ("directional_prepositions", k(&v.directional_prepositions)),
+        ("sizes", k(&v.sizes)),
+        ("counts", k(&v.counts)),
+        ("nearest", l(&v.nearest)),
+        ("ordinals", k(&v.ordinals)),
+        ("tighteners", k(&v.tighteners)),
+        ("ends", k(&v.ends)),
+    ]
+}
+
+/// Largest ordinal or count a vocabulary word may name ("the 1000th office" is no description).
+pub const MAX_RANK: usize = 1000;
+
+fn range_text(lo: u64, hi: u64) -> (String, String) {
+    if hi == u64::MAX {
+        (
+            format!("must be at least {lo}"),
+            format!("use a whole number of {lo} or more"),
+        )
+    } else {
+        (
+            format!("must be between {lo} and {hi}"),
+            format!("use a whole number from {lo} to {hi}"),
+        )
+    }
+}
+
+/// Adds the position of the offending key to a [`RulesError::Value`].
+fn locate_value(e: RulesError, text: &str, name: &str) -> RulesError {
+    match e {
+        RulesError::Value {
+            path,
+            name: key,
+            value,
+            problem,
+            help,
+            ..
+        } => {
+            let span = crate::check::value_span(text, &key);
+            RulesError::Value {
+                path,
+                name: key,
+                value,
+                problem,
+                help,
+                src: span.map(|_| NamedSource::new(name, text.to_string())),
+                span,
+            }
+        }
+        other => other,
     }
 }
 

@@ -12,9 +12,8 @@ use super::locate::{has_long_lines, reindent, token_at, MapSpans};
 use super::overlap::overlap_area;
 use super::{links, names, Finding, Report, OVERLAP_MIN_FRACTION, OVERLAP_MIN_M2};
 use crate::map::geojson::did_you_mean;
-use crate::map::geometry::{self, Shape, P2};
-use crate::map::raw::Pt;
-use crate::map::{self, MapError, RawArea, RawMap};
+use crate::map::geometry::{Shape, P2};
+use crate::map::{self, validate, MapError, RawMap};
 use crate::rules::MapParams;
 
 /// Checks a map file (`.ron`, `.geojson`/`.json`, `.osm` or an IMDF folder, with `level` for
@@ -31,6 +30,11 @@ pub fn check_map_file(
     } else {
         path.to_path_buf()
     };
+    if let Err(e) = map::check_size(path, params) {
+        let mut report = Report::new(None);
+        report.push(load_error(e, &MapSpans::default()));
+        return report;
+    }
     let mut name = text_path.display().to_string();
     let mut text = std::fs::read_to_string(&text_path).ok();
     let json = matches!(
@@ -196,6 +200,18 @@ fn check_raw_into(
         );
         return;
     }
+    if raw.areas.len() > params.max_areas {
+        let message = format!(
+            "map `{}` has {} areas; at most {} are accepted",
+            raw.name,
+            raw.areas.len(),
+            params.max_areas
+        );
+        report.push(Finding::error("beliefnav::check::too_many_areas", message).help(
+            "split the map by building or level (`--level`), or raise `map.max_areas` in the rule file",
+        ));
+        return;
+    }
     if !raw.north.is_finite() {
         report.push(
             Finding::error("beliefnav::check::north", "`north` is not a finite angle")
@@ -252,11 +268,15 @@ fn check_raw_into(
                 ),
             );
         }
-        let g = area_geometry(a).map_err(|(code, message, help)| {
-            ctx.about(Finding::error(code, message).help(help), i)
-        });
+        let g = validate::area_geometry(a, params.max_vertices)
+            .map_err(|p| ctx.about(Finding::error(p.code, p.message).help(p.help), i));
         match g {
-            Ok(g) => geo.push(Some(g)),
+            Ok(g) => geo.push(Some(Geo {
+                shapes: g.shapes,
+                size: g.size,
+                lo: g.lo,
+                hi: g.hi,
+            })),
             Err(f) => {
                 report.push(f);
                 geo.push(None);
@@ -271,128 +291,6 @@ fn check_raw_into(
     names::check_categories(&ctx, known, report);
 }
 
-type Problem = (&'static str, String, &'static str);
-
-/// Validates and normalises one ring like `map::to_ring`.
-fn ring(points: &[Pt], id: &str, what: &str) -> Result<Vec<P2>, Problem> {
-    let mut ring: Vec<P2> = points.iter().map(|&(x, y)| P2::new(x, y)).collect();
-    if let Some(bad) = ring.iter().find(|p| !p.x.is_finite() || !p.y.is_finite()) {
-        let message = format!(
-            "area `{id}`: {what} has a non-finite point ({}, {})",
-            bad.x, bad.y
-        );
-        return Err((
-            "beliefnav::check::non_finite",
-            message,
-            "coordinates must be numbers in metres",
-        ));
-    }
-    ring.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
-    if ring.len() > 1 && (ring[0] - ring[ring.len() - 1]).norm() < 1e-9 {
-        ring.pop();
-    }
-    if ring.len() < 3 {
-        let message = format!("area `{id}`: {what} has {} distinct point(s)", ring.len());
-        return Err((
-            "beliefnav::check::degenerate",
-            message,
-            "a polygon needs at least 3 distinct corners",
-        ));
-    }
-    // Before the area test: a symmetric bow tie has zero signed area but is no sliver.
-    if !collinear(&ring) && geometry::self_intersects(&ring) {
-        let message = format!("area `{id}`: {what} crosses itself");
-        return Err((
-            "beliefnav::check::self_intersection",
-            message,
-            "list the corners in order around the polygon (a crossing makes a bow tie)",
-        ));
-    }
-    if geometry::signed_area(&ring).abs() < 1e-6 {
-        let message = format!("area `{id}`: {what} has zero area");
-        return Err((
-            "beliefnav::check::degenerate",
-            message,
-            "the corners are collinear or repeated; fix the polygon",
-        ));
-    }
-    if geometry::signed_area(&ring) < 0.0 {
-        ring.reverse();
-    }
-    Ok(ring)
-}
-
-/// Whether all points lie on one line (within a micrometre).
-fn collinear(ring: &[P2]) -> bool {
-    let o = ring[0];
-    let Some(far) = ring
-        .iter()
-        .max_by(|a, b| (*a - o).norm().total_cmp(&(*b - o).norm()))
-    else {
-        return true;
-    };
-    let d = far - o;
-    let len = d.norm();
-    len < 1e-9 || ring.iter().all(|p| d.perp(&(p - o)).abs() / len < 1e-6)
-}
-
-fn area_geometry(a: &RawArea) -> Result<Geo, Problem> {
-    let holes = a
-        .holes
-        .iter()
-        .enumerate()
-        .map(|(k, h)| ring(h, &a.id, &format!("hole #{k}")))
-        .collect::<Result<_, _>>()?;
-    let mut shapes = vec![Shape {
-        outer: ring(&a.polygon, &a.id, "polygon")?,
-        holes,
-    }];
-    for (k, p) in a.parts.iter().enumerate() {
-        shapes.push(Shape {
-            outer: ring(p, &a.id, &format!("part #{k}"))?,
-            holes: Vec::new(),
-        });
-    }
-    let mut size = 0.0;
-    let mut moment = nalgebra::Vector2::zeros();
-    for s in &shapes {
-        let Some((area, c)) = s.centroid() else {
-            let message = format!(
-                "area `{}` has no surface left once its holes are cut out",
-                a.id
-            );
-            return Err((
-                "beliefnav::check::degenerate",
-                message,
-                "holes must be smaller than the polygon",
-            ));
-        };
-        size += area;
-        moment += c.coords * area;
-    }
-    let centroid = P2::from(moment / size);
-    if geometry::interior_point(&shapes, &centroid).is_none() {
-        let message = format!("area `{}`: no interior point found", a.id);
-        return Err((
-            "beliefnav::check::degenerate",
-            message,
-            "check that the polygon is not a sliver",
-        ));
-    }
-    let (mut lo, mut hi) = geometry::bounds(&shapes[0].outer);
-    for s in &shapes[1..] {
-        let (l, h) = geometry::bounds(&s.outer);
-        lo = lo.inf(&l);
-        hi = hi.sup(&h);
-    }
-    Ok(Geo {
-        shapes,
-        size,
-        lo,
-        hi,
-    })
-}
-
 fn boxes_within(a: &Geo, b: &Geo, margin: f64) -> bool {
     a.lo.x <= b.hi.x + margin
         && b.lo.x <= a.hi.x + margin
@@ -400,17 +298,34 @@ fn boxes_within(a: &Geo, b: &Geo, margin: f64) -> bool {
         && b.lo.y <= a.hi.y + margin
 }
 
-/// Pairs of valid areas on the same level whose boxes come within `margin`.
+/// Pairs of valid areas on the same level whose boxes come within `margin`, found through a BVH
+/// of the boxes (all pairs would take minutes on a 100,000-area campus), in index order.
 pub(super) fn near_pairs<'g>(
     ctx: &Ctx,
     geo: &'g [Option<Geo>],
     margin: f64,
 ) -> Vec<(usize, usize, &'g Geo, &'g Geo)> {
+    use parry2d_f64::bounding_volume::Aabb;
+    use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+    let valid: Vec<(usize, &Geo)> = geo
+        .iter()
+        .enumerate()
+        .filter_map(|(i, g)| g.as_ref().map(|g| (i, g)))
+        .collect();
+    let boxes: Vec<Aabb> = valid.iter().map(|(_, g)| Aabb::new(g.lo, g.hi)).collect();
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+    let grow = nalgebra::Vector2::new(margin, margin);
     let mut out = Vec::new();
-    for (i, gi) in geo.iter().enumerate() {
-        let Some(gi) = gi else { continue };
-        for (j, gj) in geo.iter().enumerate().skip(i + 1) {
-            let Some(gj) = gj else { continue };
+    for &(i, gi) in &valid {
+        let query = Aabb::new(gi.lo - grow, gi.hi + grow);
+        let mut near: Vec<usize> = bvh
+            .intersect_aabb(&query)
+            .map(|k| valid[k as usize].0)
+            .filter(|&j| j > i)
+            .collect();
+        near.sort_unstable();
+        for j in near {
+            let gj = geo[j].as_ref().expect("only valid areas are indexed");
             if ctx.raw.areas[i].level == ctx.raw.areas[j].level && boxes_within(gi, gj, margin) {
                 out.push((i, j, gi, gj));
             }

@@ -15,7 +15,17 @@ use crate::text::words;
 
 /// Checks a rule file. Never fails: a file that does not load gives one error finding.
 pub fn check_rules_file(path: &Path) -> Report {
+    check_rules_file_with(path, crate::limits::DEFAULT_MAX_FILE_BYTES)
+}
+
+/// [`check_rules_file`] for a file of at most `max_bytes`.
+pub fn check_rules_file_with(path: &Path, max_bytes: u64) -> Report {
     let name = path.display().to_string();
+    if let Err(e) = crate::limits::check_file(path, max_bytes, "rule file", "`--max-file-bytes`") {
+        let mut report = Report::new(None);
+        report.push(Finding::error("beliefnav::limit", e.message).maybe_help(e.help));
+        return report;
+    }
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) => {
@@ -61,6 +71,19 @@ fn literal_span(items: &[Item], path: &str, text: &str) -> Option<SourceSpan> {
         .map(item_span)
 }
 
+/// Where the parameter `name` is set: `updates.rho`, or `vocabulary.proximity["near"]` for an
+/// entry of a map (its key literal).
+pub(crate) fn value_span(text: &str, name: &str) -> Option<SourceSpan> {
+    value_span_in(&outline(text), name)
+}
+
+fn value_span_in(items: &[Item], name: &str) -> Option<SourceSpan> {
+    match name.split_once('[') {
+        Some((base, key)) => literal_span(items, base, key.trim_end_matches(']').trim_matches('"')),
+        None => key_span(items, name),
+    }
+}
+
 fn load_error(e: RulesError, text: &str, items: &[Item]) -> Finding {
     let help = miette::Diagnostic::help(&e).map(|h| h.to_string());
     let message = super::lowercase_clauses(&e.to_string());
@@ -70,16 +93,8 @@ fn load_error(e: RulesError, text: &str, items: &[Item]) -> Finding {
             "beliefnav::rules::syntax",
             Some(token_at(text, span.offset()).unwrap_or(*span)),
         ),
-        RulesError::Value { name, .. } => {
-            // `updates.rho`, or `vocabulary.proximity["near"]` for a map entry.
-            let at = match name.split_once('[') {
-                Some((base, key)) => {
-                    literal_span(items, base, key.trim_end_matches(']').trim_matches('"'))
-                }
-                None => key_span(items, name),
-            };
-            ("beliefnav::rules::value", at)
-        }
+        RulesError::Value { name, .. } => ("beliefnav::rules::value", value_span_in(items, name)),
+        RulesError::Limit(_) => ("beliefnav::limit", None),
         RulesError::Matcher { .. } => (
             "beliefnav::rules::matcher",
             key_span(items, "matching.default_matcher"),

@@ -226,6 +226,13 @@ pub(crate) fn feature_list<'a>(doc: &'a Value, path: &str) -> Result<&'a [Value]
     match (doc.get("type").and_then(Value::as_str), doc.get("features")) {
         (Some("FeatureCollection"), Some(Value::Array(list))) => Ok(list),
         (Some("Feature"), _) => Ok(std::slice::from_ref(doc)),
+        (Some("FeatureCollection"), other) => Err(MapError::invalid(
+            format!(
+                "`{path}`: the `features` of a FeatureCollection must be a list, found {}",
+                other.map_or("nothing".to_string(), found)
+            ),
+            Some("write `\"features\": [{\"type\": \"Feature\", ...}, ...]`".into()),
+        )),
         (ty, _) => Err(MapError::invalid(
             format!(
                 "`{path}` is not a GeoJSON FeatureCollection (its `type` is {})",

@@ -191,28 +191,80 @@ pub fn shared_wall(a: &[Shape], b: &[Shape], tol: f64) -> (f64, Option<P2>) {
 }
 
 /// Whether a ring crosses itself (non-adjacent edges intersect).
+///
+/// Edges are tested only against the edges whose boxes meet theirs (a BVH), so a ring of a
+/// hundred thousand corners is checked in well under a second instead of the all-pairs minutes.
 pub fn self_intersects(ring: &[P2]) -> bool {
     let n = ring.len();
     if n < 4 {
         return false;
     }
-    for i in 0..n {
+    let index = SegmentIndex::new(ring);
+    (0..n).any(|i| {
         let (a, b) = (ring[i], ring[(i + 1) % n]);
-        for j in i + 1..n {
-            if j == i || (j + 1) % n == i || j == (i + 1) % n {
-                continue;
+        index.near(&a, &b).any(|j| {
+            if j <= i || (j + 1) % n == i || j == (i + 1) % n {
+                return false;
             }
             let (c, d) = (ring[j], ring[(j + 1) % n]);
-            if parry2d_f64::utils::segments_intersection2d(&a, &b, &c, &d, 1e-12).is_some() {
-                return true;
-            }
-        }
+            parry2d_f64::utils::segments_intersection2d(&a, &b, &c, &d, 1e-12).is_some()
+        })
+    })
+}
+
+/// Whether an edge of ring `a` meets an edge of ring `b`.
+pub fn rings_meet(a: &[P2], b: &[P2]) -> bool {
+    let index = SegmentIndex::new(b);
+    let n = a.len();
+    (0..n).any(|i| {
+        let (p, q) = (a[i], a[(i + 1) % n]);
+        index.near(&p, &q).any(|j| {
+            let (c, d) = (b[j], b[(j + 1) % b.len()]);
+            parry2d_f64::utils::segments_intersection2d(&p, &q, &c, &d, 1e-12).is_some()
+        })
+    })
+}
+
+/// The edges of a closed ring in a BVH of their bounding boxes.
+struct SegmentIndex {
+    bvh: parry2d_f64::partitioning::Bvh,
+}
+
+impl SegmentIndex {
+    fn new(ring: &[P2]) -> Self {
+        let n = ring.len();
+        let boxes: Vec<parry2d_f64::bounding_volume::Aabb> = (0..n)
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                parry2d_f64::bounding_volume::Aabb::new(a.inf(&b), a.sup(&b))
+            })
+            .collect();
+        let bvh = parry2d_f64::partitioning::Bvh::from_leaves(
+            parry2d_f64::partitioning::BvhBuildStrategy::Binned,
+            &boxes,
+        );
+        SegmentIndex { bvh }
     }
-    false
+
+    /// Edges whose boxes meet the box of segment `[a, b]` (grown by a hair for rounding).
+    fn near(&self, a: &P2, b: &P2) -> impl Iterator<Item = usize> + '_ {
+        let eps = Vector2::new(1e-9, 1e-9);
+        let aabb = parry2d_f64::bounding_volume::Aabb::new(a.inf(b) - eps, a.sup(b) + eps);
+        self.bvh
+            .intersect_aabb(&aabb)
+            .map(|j| j as usize)
+            .collect::<Vec<_>>()
+            .into_iter()
+    }
 }
 
 /// A point guaranteed inside the shapes, as far from walls as cheaply found: the centroid when it
-/// is inside and clear, else the best of the triangle centroids and a grid of probes.
+/// is inside and clear, else the best midpoint of the inside stretches of a few horizontal and
+/// vertical scan lines.
+///
+/// Scan lines always cross a polygon's interior (its projection on either axis is an interval),
+/// holes included, so a ring corridor around a courtyard gets a point in the middle of the
+/// corridor; the work is linear in the number of corners per candidate.
 pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
     let inside = |p: &P2| shapes.iter().any(|s| s.contains(p));
     let clearance = |p: &P2| {
@@ -232,18 +284,7 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
         candidates.push(*centroid);
     }
     for s in shapes {
-        for t in s.triangles() {
-            candidates.push(P2::from((t[0].coords + t[1].coords + t[2].coords) / 3.0));
-        }
-        let (lo, hi) = bounds(&s.outer);
-        for i in 1..8 {
-            for j in 1..8 {
-                candidates.push(P2::new(
-                    lo.x + (hi.x - lo.x) * i as f64 / 8.0,
-                    lo.y + (hi.y - lo.y) * j as f64 / 8.0,
-                ));
-            }
-        }
+        candidates.extend(s.scan_midpoints());
     }
     candidates
         .into_iter()
@@ -251,6 +292,51 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
         .map(|p| (clearance(&p), p))
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, p)| p)
+}
+
+impl Shape {
+    /// Midpoints of the widest inside stretches of `SCANS` horizontal and vertical lines.
+    fn scan_midpoints(&self) -> Vec<P2> {
+        const SCANS: usize = 15;
+        // An irrational offset keeps the lines off the round coordinates corners sit on.
+        const JITTER: f64 = 0.061_803_398_874_989_48;
+        let (lo, hi) = bounds(&self.outer);
+        let rings: Vec<&Vec<P2>> = std::iter::once(&self.outer).chain(&self.holes).collect();
+        let mut out = Vec::new();
+        for axis in [1usize, 0] {
+            let (from, to) = (lo[axis], hi[axis]);
+            for k in 0..SCANS {
+                let level = from + (to - from) * (k as f64 + 0.5 + JITTER) / (SCANS as f64 + 1.0);
+                let mut cuts: Vec<f64> = Vec::new();
+                for r in &rings {
+                    let n = r.len();
+                    for i in 0..n {
+                        let (p, q) = (r[i], r[(i + 1) % n]);
+                        if (p[axis] > level) != (q[axis] > level) {
+                            let t = (level - p[axis]) / (q[axis] - p[axis]);
+                            let o = 1 - axis;
+                            cuts.push(p[o] + t * (q[o] - p[o]));
+                        }
+                    }
+                }
+                cuts.sort_by(f64::total_cmp);
+                let mut stretches: Vec<(f64, f64)> = cuts
+                    .chunks_exact(2)
+                    .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
+                    .filter(|(w, _)| *w > 0.0)
+                    .collect();
+                stretches.sort_by(|a, b| b.0.total_cmp(&a.0));
+                for (_, mid) in stretches.into_iter().take(3) {
+                    out.push(if axis == 1 {
+                        P2::new(mid, level)
+                    } else {
+                        P2::new(level, mid)
+                    });
+                }
+            }
+        }
+        out
+    }
 }
 
 /// Axis-aligned bounds of a ring.

@@ -11,6 +11,7 @@ pub mod imdf;
 pub mod osm;
 pub mod project;
 pub mod raw;
+pub(crate) mod validate;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -116,6 +117,7 @@ impl Map {
 
     /// Like [`Map::load`] with format options (IMDF level and label language).
     pub fn load_with(path: &Path, opts: &LoadOptions, params: &MapParams) -> Result<Map, MapError> {
+        check_size(path, params)?;
         Map::from_raw(load_raw_with(path, opts)?, params)
     }
 
@@ -133,6 +135,17 @@ impl Map {
                 Some("give north in degrees, e.g. 90.0 for +y".into()),
             ));
         }
+        if raw.areas.len() > params.max_areas {
+            return Err(MapError::invalid(
+                format!(
+                    "map `{}` has {} areas; at most {} are accepted",
+                    raw.name,
+                    raw.areas.len(),
+                    params.max_areas
+                ),
+                Some("split the map by building or level (`--level`), or raise `map.max_areas` in the rule file".into()),
+            ));
+        }
         let mut by_id = HashMap::new();
         let mut areas = Vec::with_capacity(raw.areas.len());
         for (i, a) in raw.areas.into_iter().enumerate() {
@@ -148,7 +161,7 @@ impl Map {
                     Some("area ids must be unique; rename one of them".into()),
                 ));
             }
-            areas.push(build_area(a)?);
+            areas.push(build_area(a, params)?);
         }
         let aabbs: Vec<Aabb> = areas.iter().map(|a| Aabb::new(a.lo, a.hi)).collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
@@ -245,6 +258,14 @@ impl Map {
                         .is_some_and(|s| c.eq_ignore_ascii_case(s))
             })
         };
+        let listed: std::collections::HashSet<(usize, usize)> = self
+            .doors
+            .iter()
+            .map(|d| (d.a.min(d.b), d.a.max(d.b)))
+            .collect();
+        // A negative or NaN cost would make shortest paths loop; the rule check refuses them,
+        // and this keeps a hand-built MapParams from doing harm.
+        let cost = params.level_change_cost.max(0.0);
         let mut links = Vec::new();
         for (i, a) in self.areas.iter().enumerate().filter(|(_, a)| vertical(a)) {
             for j in self.within_box(a.lo, a.hi, 0.0) {
@@ -253,16 +274,12 @@ impl Map {
                     continue;
                 }
                 if self.contains(i, &b.centroid) || self.contains(j, &a.centroid) {
-                    let already = self
-                        .doors
-                        .iter()
-                        .any(|d| (d.a, d.b) == (i, j) || (d.a, d.b) == (j, i));
-                    if !already {
+                    if !listed.contains(&(i.min(j), i.max(j))) {
                         links.push(Door {
                             a: i,
                             b: j,
                             point: a.goal,
-                            cost: params.level_change_cost,
+                            cost,
                         });
                     }
                 }
@@ -436,90 +453,9 @@ fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError 
     )
 }
 
-fn to_ring(points: &[raw::Pt], id: &str, what: &str) -> Result<Vec<P2>, MapError> {
-    let mut ring: Vec<P2> = points.iter().map(|&(x, y)| P2::new(x, y)).collect();
-    if let Some(bad) = ring.iter().find(|p| !p.x.is_finite() || !p.y.is_finite()) {
-        return Err(MapError::invalid(
-            format!(
-                "area `{id}`: {what} has a non-finite point ({}, {})",
-                bad.x, bad.y
-            ),
-            Some("coordinates must be numbers in metres".into()),
-        ));
-    }
-    // Tolerate a closed ring (first point repeated) and repeated consecutive points.
-    ring.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
-    if ring.len() > 1 && (ring[0] - ring[ring.len() - 1]).norm() < 1e-9 {
-        ring.pop();
-    }
-    if ring.len() < 3 {
-        return Err(MapError::invalid(
-            format!("area `{id}`: {what} has {} distinct points", ring.len()),
-            Some("a polygon needs at least 3 distinct corners".into()),
-        ));
-    }
-    if geometry::signed_area(&ring).abs() < 1e-6 {
-        return Err(MapError::invalid(
-            format!("area `{id}`: {what} has zero area"),
-            Some("the corners are collinear or repeated; fix the polygon".into()),
-        ));
-    }
-    if geometry::self_intersects(&ring) {
-        return Err(MapError::invalid(
-            format!("area `{id}`: {what} crosses itself"),
-            Some("list the corners in order around the polygon".into()),
-        ));
-    }
-    if geometry::signed_area(&ring) < 0.0 {
-        ring.reverse();
-    }
-    Ok(ring)
-}
-
-fn build_area(a: RawArea) -> Result<Area, MapError> {
-    let mut shapes = vec![Shape {
-        outer: to_ring(&a.polygon, &a.id, "polygon")?,
-        holes: a
-            .holes
-            .iter()
-            .enumerate()
-            .map(|(k, h)| to_ring(h, &a.id, &format!("hole #{k}")))
-            .collect::<Result<_, _>>()?,
-    }];
-    for (k, p) in a.parts.iter().enumerate() {
-        shapes.push(Shape {
-            outer: to_ring(p, &a.id, &format!("part #{k}"))?,
-            holes: vec![],
-        });
-    }
-    let mut size = 0.0;
-    let mut moment = nalgebra::Vector2::zeros();
-    for s in &shapes {
-        let (area, c) = s.centroid().ok_or_else(|| {
-            MapError::invalid(
-                format!(
-                    "area `{}` has no surface left once its holes are cut out",
-                    a.id
-                ),
-                Some("holes must be smaller than the polygon".into()),
-            )
-        })?;
-        size += area;
-        moment += c.coords * area;
-    }
-    let centroid = P2::from(moment / size);
-    let (mut lo, mut hi) = geometry::bounds(&shapes[0].outer);
-    for s in &shapes[1..] {
-        let (l, h) = geometry::bounds(&s.outer);
-        lo = lo.inf(&l);
-        hi = hi.sup(&h);
-    }
-    let goal = geometry::interior_point(&shapes, &centroid).ok_or_else(|| {
-        MapError::invalid(
-            format!("area `{}`: no interior point found", a.id),
-            Some("check that the polygon is not a sliver".into()),
-        )
-    })?;
+fn build_area(a: RawArea, params: &MapParams) -> Result<Area, MapError> {
+    let g = validate::area_geometry(&a, params.max_vertices)
+        .map_err(|p| MapError::invalid(p.message, Some(p.help)))?;
     Ok(Area {
         id: a.id,
         category: a.category,
@@ -527,13 +463,32 @@ fn build_area(a: RawArea) -> Result<Area, MapError> {
         name: a.name,
         aliases: a.aliases,
         level: a.level,
-        shapes,
-        centroid,
-        size,
-        lo,
-        hi,
-        goal,
+        shapes: g.shapes,
+        centroid: g.centroid,
+        size: g.size,
+        lo: g.lo,
+        hi: g.hi,
+        goal: g.goal,
     })
+}
+
+/// Refuses a map file (or an IMDF folder's files) larger than `map.max_file_bytes`, before
+/// reading it, and anything that is neither a file nor a folder (a FIFO, `/dev/zero`).
+pub fn check_size(path: &Path, params: &MapParams) -> Result<(), MapError> {
+    let files: Vec<std::path::PathBuf> = if path.is_dir() {
+        ["unit", "level", "opening", "building", "venue"]
+            .iter()
+            .map(|n| path.join(format!("{n}.geojson")))
+            .filter(|p| p.exists())
+            .collect()
+    } else {
+        vec![path.to_path_buf()]
+    };
+    for f in files {
+        crate::limits::check_file(&f, params.max_file_bytes, "map", "`map.max_file_bytes`")
+            .map_err(|e| MapError::invalid(e.message, e.help))?;
+    }
+    Ok(())
 }
 
 /// Reads any supported map file into its raw form.
