@@ -35,7 +35,12 @@ pub struct Limits {
 
 /// An error about line `no` (1-based) of the query file.
 fn at_line(path: &Path, no: usize, message: impl std::fmt::Display, help: &str) -> miette::Report {
-    miette!(help = help.to_string(), "{}:{no}: {message}", path.display())
+    miette!(
+        code = "beliefnav::bench::query",
+        help = help.to_string(),
+        "{}:{no}: {message}",
+        path.display()
+    )
 }
 
 /// The query file's lines: no directory, bounded size and line length, UTF-8 (a leading BOM
@@ -43,6 +48,7 @@ fn at_line(path: &Path, no: usize, message: impl std::fmt::Display, help: &str) 
 fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
     if path.is_dir() {
         return Err(miette!(
+            code = "beliefnav::bench::io",
             help = "the last argument of `bench` is a JSONL query file",
             "`{}` is a folder, not a query file",
             path.display()
@@ -56,6 +62,7 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
     )?;
     let bytes = std::fs::read(path).map_err(|e| {
         miette!(
+            code = "beliefnav::bench::io",
             help = "the last argument of `bench` is a JSONL query file",
             "cannot read `{}`: {e}",
             path.display()
@@ -71,10 +78,18 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
                 raw.len(),
                 limits.max_line_bytes
             );
-            return Err(at_line(path, k + 1, message, "one query per line; raise `--max-line-bytes` for longer lines"));
+            return Err(at_line(
+                path,
+                k + 1,
+                message,
+                "one query per line; raise `--max-line-bytes` for longer lines",
+            ));
         }
         let line = std::str::from_utf8(raw).map_err(|e| {
-            let message = format!("not UTF-8 text (bad byte at column {})", e.valid_up_to() + 1);
+            let message = format!(
+                "not UTF-8 text (bad byte at column {})",
+                e.valid_up_to() + 1
+            );
             at_line(path, k + 1, message, "save the query file as UTF-8")
         })?;
         lines.push(line.to_string());
@@ -92,7 +107,10 @@ fn query(engine: &Engine, path: &Path, no: usize, line: &str) -> Result<Query> {
         if let Some(id) = id {
             if let Err(e) = engine.map.require(id, field) {
                 let help = miette::Diagnostic::help(&e).map_or(String::new(), |h| h.to_string());
-                let message = format!("`{field}` names `{id}`, which is not an area of map `{}`", engine.map.name);
+                let message = format!(
+                    "`{field}` names `{id}`, which is not an area of map `{}`",
+                    engine.map.name
+                );
                 return Err(at_line(path, no, message, &help));
             }
         }
@@ -100,7 +118,13 @@ fn query(engine: &Engine, path: &Path, no: usize, line: &str) -> Result<Query> {
     Ok(q)
 }
 
-pub fn run(engine: &Engine, path: &Path, format: Format, timing: bool, limits: &Limits) -> Result<()> {
+pub fn run(
+    engine: &Engine,
+    path: &Path,
+    format: Format,
+    timing: bool,
+    limits: &Limits,
+) -> Result<()> {
     let lines = read_lines(path, limits)?;
     let bar = indicatif::ProgressBar::new(lines.len() as u64);
     bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());

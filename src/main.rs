@@ -37,7 +37,8 @@ struct Cli {
 }
 
 /// The exit codes, as README documents them.
-const EXIT_CODES: &str = "Exit codes: 0 ok (or check/parse/bench/gen done), 1 input error, 2 usage error, \
+const EXIT_CODES: &str =
+    "Exit codes: 0 ok (or check/parse/bench/gen done), 1 input error, 2 usage error, \
 3 no_match, 4 ambiguous, 5 partial, 70 internal error";
 
 /// Process exit codes (README, "Exit codes").
@@ -52,7 +53,11 @@ mod exit {
 /// The exit code of an `eval` answer, by the status's JSON name (so a status added to the
 /// engine later needs only a line here).
 fn status_code(status: beliefnav_engine::result::Status) -> i32 {
-    match serde_json::to_value(status).ok().as_ref().and_then(|v| v.as_str()) {
+    match serde_json::to_value(status)
+        .ok()
+        .as_ref()
+        .and_then(|v| v.as_str())
+    {
         Some("ok") => 0,
         Some("no_match") => exit::NO_MATCH,
         Some("ambiguous") => exit::AMBIGUOUS,
@@ -343,6 +348,7 @@ fn run(cli: Cli) -> Result<i32> {
                 let picture = beliefnav_engine::render::svg(&engine.map, Some(&g), 1200.0);
                 std::fs::write(path, picture).map_err(|e| {
                     miette::miette!(
+                        code = "beliefnav::io",
                         help = "check the folder exists and is writable",
                         "cannot write `{}`: {e}",
                         path.display()
@@ -358,6 +364,7 @@ fn run(cli: Cli) -> Result<i32> {
         Cmd::Check { map, level, rules } => {
             if map.is_none() && rules.is_none() {
                 return Err(miette::miette!(
+                    code = "beliefnav::usage",
                     help = "beliefnav check --map maps/office.ron [--rules rules/default.ron]",
                     "nothing to check: give --map and/or --rules"
                 ));
@@ -409,8 +416,14 @@ fn run(cli: Cli) -> Result<i32> {
             let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default())
                 .into_diagnostic()?;
             match output {
-                Some(path) => std::fs::write(&path, text)
-                    .map_err(|e| miette::miette!("cannot write `{}`: {e}", path.display()))?,
+                Some(path) => std::fs::write(&path, text).map_err(|e| {
+                    miette::miette!(
+                        code = "beliefnav::io",
+                        help = "check the folder exists and is writable",
+                        "cannot write `{}`: {e}",
+                        path.display()
+                    )
+                })?,
                 None => emit_raw(&text),
             }
         }

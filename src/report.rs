@@ -55,7 +55,9 @@ struct Clipped<'a> {
 impl<'a> Clipped<'a> {
     fn new(inner: &'a dyn Diagnostic) -> Self {
         let message = clip(&inner.to_string(), MAX_TEXT).into_owned();
-        let help = inner.help().map(|h| clip(&h.to_string(), MAX_TEXT).into_owned());
+        let help = inner
+            .help()
+            .map(|h| clip(&h.to_string(), MAX_TEXT).into_owned());
         let source = inner.source_code().map(|s| Window { inner: s });
         let labels = inner.labels().map(|ls| {
             ls.map(|l| {
@@ -195,7 +197,11 @@ impl SourceCode for Window<'_> {
             .nth(AFTER.max(span.len().min(AFTER)))
             .map_or(line_end, |(i, _)| at + i);
         // A label at the end of the line sits on its newline: keep it.
-        let to = if to == line_end && to < text.len() { to + 1 } else { to };
+        let to = if to == line_end && to < text.len() {
+            to + 1
+        } else {
+            to
+        };
         let line = whole.line() + text[..from].matches('\n').count();
         let column = if line == whole.line() {
             whole.column() + text[..from].chars().count()

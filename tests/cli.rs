@@ -136,12 +136,15 @@ fn eval_options() {
 
 #[test]
 fn eval_ambiguous_and_no_match_in_text() {
-    let out = ok(&mut eval("the meeting room", &[]));
+    // Both still print their answer; the exit code tells them apart (README, "Exit codes").
+    let (code, out, _) = run(&mut eval("the meeting room", &[]));
+    assert_eq!(code, 4, "{out}");
     assert!(
         out.contains("status: Ambiguous") && out.contains("question: did you mean"),
         "{out}"
     );
-    let out = ok(&mut eval("the flux capacitor", &[]));
+    let (code, out, _) = run(&mut eval("the flux capacitor", &[]));
+    assert_eq!(code, 3, "{out}");
     assert!(
         out.contains("status: NoMatch") && out.contains("goal: none") && out.contains("`flux`"),
         "{out}"
@@ -343,7 +346,7 @@ fn rules_with_a_bad_value() {
         err.contains("result.ambiguity_ratio") && err.contains("1.5"),
         "{err}"
     );
-    insta::assert_snapshot!("err_rules_value", err);
+    insta::assert_snapshot!("err_rules_value", mask_line_numbers(&err));
 }
 
 #[test]

@@ -34,8 +34,8 @@ use std::sync::Arc;
 use miette::{Diagnostic, LabeledSpan, NamedSource, SourceCode, SourceSpan};
 
 pub use map::{check_map_file, check_raw_map};
-pub use rules::{check_rules_file, check_rules_file_with};
 pub(crate) use rules::value_span;
+pub use rules::{check_rules_file, check_rules_file_with};
 
 use crate::rules::RuleFile;
 

@@ -34,7 +34,9 @@ pub fn check_file(path: &Path, max: u64, what: &str, knob: &str) -> Result<(), L
                 path.display(),
                 meta.len()
             ),
-            help: Some(format!("raise {knob} if the file is meant to be this large")),
+            help: Some(format!(
+                "raise {knob} if the file is meant to be this large"
+            )),
         });
     }
     if !meta.is_file() && !meta.is_dir() {

@@ -236,7 +236,8 @@ impl Rules {
     /// Parses and compiles rule-file text; `name` is used in messages.
     pub fn from_str(text: &str, name: &str) -> Result<Rules, RulesError> {
         let file: RuleFile = ron::from_str(text).map_err(|e| syntax_error(text, name, e))?;
-        file.validate(name).map_err(|e| locate_value(e, text, name))?;
+        file.validate(name)
+            .map_err(|e| locate_value(e, text, name))?;
         let grammar = Grammar::compile(file.vocabulary.clone())?;
         Ok(Rules { file, grammar })
     }
@@ -336,13 +337,38 @@ impl RuleFile {
             ("updates.max_support", u.max_support as u64, 1, u64::MAX),
             ("result.top_k", self.result.top_k as u64, 1, u64::MAX),
             // A 1-letter word has no typo; 0 or 1 would let "k" match any short id.
-            ("matching.typo_min_len", self.matching.typo_min_len as u64, 2, 1000),
-            ("vocabulary.max_phrase_chars", self.vocabulary.max_phrase_chars as u64, 1, 10_000),
+            (
+                "matching.typo_min_len",
+                self.matching.typo_min_len as u64,
+                2,
+                1000,
+            ),
+            (
+                "vocabulary.max_phrase_chars",
+                self.vocabulary.max_phrase_chars as u64,
+                1,
+                10_000,
+            ),
             ("map.max_areas", self.map.max_areas as u64, 1, u64::MAX),
-            ("map.max_vertices", self.map.max_vertices as u64, 3, u64::MAX),
+            (
+                "map.max_vertices",
+                self.map.max_vertices as u64,
+                3,
+                u64::MAX,
+            ),
             ("map.max_file_bytes", self.map.max_file_bytes, 1, u64::MAX),
-            ("limits.max_vocabulary_phrases", l.max_vocabulary_phrases as u64, 1, 100_000),
-            ("limits.max_vocabulary_phrase_chars", l.max_vocabulary_phrase_chars as u64, 1, 1000),
+            (
+                "limits.max_vocabulary_phrases",
+                l.max_vocabulary_phrases as u64,
+                1,
+                100_000,
+            ),
+            (
+                "limits.max_vocabulary_phrase_chars",
+                l.max_vocabulary_phrase_chars as u64,
+                1,
+                1000,
+            ),
         ];
         for (name, value, lo, hi) in counts {
             if !(lo..=hi).contains(&value) {
@@ -366,7 +392,10 @@ impl RuleFile {
         }
         let angles = [
             ("directions", &self.vocabulary.directions),
-            ("directional_prepositions", &self.vocabulary.directional_prepositions),
+            (
+                "directional_prepositions",
+                &self.vocabulary.directional_prepositions,
+            ),
         ];
         for (class, map) in angles {
             for (field, angle) in map {

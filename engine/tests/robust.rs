@@ -1,4 +1,5 @@
-//! Whatever people type, grounding never panics and never returns NaN or an outside goal.
+//! Whatever people type, grounding never panics and never returns NaN or an outside goal; the
+//! final belief is a distribution and the JSON output holds numbers where its schema says so.
 
 use beliefnav_engine::{map::geometry::P2, map::Map, rules::Rules, Engine};
 use proptest::prelude::*;
@@ -97,6 +98,47 @@ fn check(phrase: &str) {
                 assert!(t.p.is_finite(), "{phrase:?}: NaN in the trace");
             }
         }
+        // The final belief: finite, non-negative, a distribution.
+        if !g.belief.is_empty() {
+            assert!(
+                g.belief.iter().all(|(_, p)| p.is_finite() && *p >= 0.0),
+                "{phrase:?}: {:?}",
+                g.belief
+            );
+            let total: f64 = g.belief.iter().map(|(_, p)| p).sum();
+            assert!(
+                (total - 1.0).abs() < 1e-6,
+                "{phrase:?}: belief sums to {total}"
+            );
+        }
+        let json = serde_json::to_value(&g).expect("serialises");
+        numbers_are_numbers(&json, "", phrase);
+    }
+}
+
+/// Where the JSON schema has a number (probabilities, margins, weights, lengths, points,
+/// spans, similarities), the value is one: serde writes NaN and infinities as `null`.
+fn numbers_are_numbers(v: &serde_json::Value, key: &str, phrase: &str) {
+    use serde_json::Value;
+    let number = |x: &Value, what: &str| {
+        assert!(x.is_number(), "{phrase:?}: `{what}` is {x}, not a number");
+    };
+    match (key, v) {
+        ("p" | "margin" | "weight" | "length", x) => number(x, key),
+        ("point" | "span", Value::Array(xs)) => xs.iter().for_each(|x| number(x, key)),
+        ("waypoints", Value::Array(ps)) => ps
+            .iter()
+            .flat_map(|p| p.as_array().into_iter().flatten())
+            .for_each(|x| number(x, key)),
+        ("matched", Value::Array(pairs)) => pairs
+            .iter()
+            .filter_map(|p| p.get(1))
+            .for_each(|x| number(x, "matched similarity")),
+        (_, Value::Array(xs)) => xs.iter().for_each(|x| numbers_are_numbers(x, key, phrase)),
+        (_, Value::Object(o)) => o
+            .iter()
+            .for_each(|(k, x)| numbers_are_numbers(x, k, phrase)),
+        _ => {}
     }
 }
 

@@ -73,3 +73,34 @@ pub const SPINE_BENCH: [&str; 6] = [
     "maps/spine.geojson",
     "bench/spine.queries.jsonl",
 ];
+
+/// `err` with the line numbers of its snippets masked (`N`), for snapshots of errors in edited
+/// copies of rules/default.ron, whose line numbers change whenever that file does.
+pub fn mask_line_numbers(err: &str) -> String {
+    err.lines()
+        .map(|l| {
+            // "rules.ron:187:9]" -> "rules.ron:N:N]"
+            let l = match l.find(".ron:") {
+                Some(at) => {
+                    let (head, tail) = l.split_at(at + 5);
+                    let rest = tail.trim_start_matches(|c: char| c.is_ascii_digit() || c == ':');
+                    format!("{head}N:N{rest}")
+                }
+                None => l.to_string(),
+            };
+            // " 187 │ text" -> "   N │ text"
+            let digits = l
+                .trim_start()
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .count();
+            let lead = l.len() - l.trim_start().len();
+            if digits > 0 && l[lead + digits..].starts_with(" │") {
+                format!("{}N{}", " ".repeat(lead + digits - 1), &l[lead + digits..])
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}

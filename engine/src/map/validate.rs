@@ -133,8 +133,9 @@ fn hole_problem(outer: &[P2], hole: &[P2], id: &str, k: usize) -> Option<Problem
 /// Checks an area's rings and derives its geometry. `max_vertices` bounds the corners of all its
 /// rings together, so that no single area can make loading slow.
 pub(crate) fn area_geometry(a: &RawArea, max_vertices: usize) -> Result<AreaGeometry, Problem> {
-    let corners =
-        a.polygon.len() + a.holes.iter().map(Vec::len).sum::<usize>() + a.parts.iter().map(Vec::len).sum::<usize>();
+    let corners = a.polygon.len()
+        + a.holes.iter().map(Vec::len).sum::<usize>()
+        + a.parts.iter().map(Vec::len).sum::<usize>();
     if corners > max_vertices {
         let message = format!(
             "area `{}` has {corners} corners; at most {max_vertices} are accepted",
