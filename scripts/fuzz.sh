@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Runs the cargo-fuzz targets of fuzz/ one after the other, MINUTES each (default 5), niced, one
+# job each, and prints a line per target: executions, coverage, findings.
+#
+#   bash scripts/fuzz.sh            # every target, 5 minutes each
+#   bash scripts/fuzz.sh 30 ground  # one target for 30 minutes
+#
+# Needs the nightly toolchain and cargo-fuzz (`rustup toolchain install nightly`,
+# `cargo install cargo-fuzz`). Seeds are fuzz/corpus/<target>/seed-*; what libFuzzer adds there
+# is ignored by git. A crash or timeout lands in fuzz/artifacts/<target>/: replay it with
+# `cargo +nightly fuzz run <target> <file>`, fix it, and add the input to a regular test.
+set -euo pipefail
+cd "$(dirname "$0")/../fuzz"
+
+minutes=${1:-5}
+shift || true
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+    targets=(grammar ground rules ron_map geojson imdf osm)
+fi
+
+# Rule files and maps are larger than phrases.
+max_len() {
+    case $1 in
+        grammar|ground) echo 1024 ;;
+        rules) echo 32768 ;;
+        *) echo 8192 ;;
+    esac
+}
+
+nice -n 15 cargo +nightly fuzz build -O
+mkdir -p logs
+printf '%-8s %12s %8s %8s %s\n' target execs cov ft findings
+for t in "${targets[@]}"; do
+    mkdir -p "corpus/$t"
+    log="logs/$t.log"
+    nice -n 15 cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
+        -max_total_time=$((minutes * 60)) -timeout=10 -rss_limit_mb=2048 \
+        -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1 || true
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
+    last=$(grep -E '^#[0-9]+' "$log" | tail -1)
+    cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
+    ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
+    found=$(ls "artifacts/$t" 2>/dev/null | wc -l)
+    printf '%-8s %12s %8s %8s %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$found in artifacts/$t (log: fuzz/$log)"
+done
