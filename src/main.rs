@@ -189,7 +189,7 @@ enum Cmd {
 enum GenCmd {
     /// A synthetic multi-building, multi-floor campus for scaling benchmarks.
     Campus {
-        /// Number of areas (at most 2,000,000)
+        /// Number of areas (at most 500,000)
         #[arg(long, default_value_t = 10_000,
               value_parser = clap::value_parser!(u64).range(1..=beliefnav_engine::gen::MAX_AREAS as u64))]
         areas: u64,

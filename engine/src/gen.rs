@@ -94,8 +94,9 @@ struct BuildingPlan {
     height: f64,
 }
 
-/// Most areas [`campus`] is asked for by the CLI: about 1.3 GB of RON, minutes to load.
-pub const MAX_AREAS: usize = 2_000_000;
+/// Most areas the CLI asks [`campus`] for: the default `map.max_areas`, so that what `gen`
+/// writes (about 210 MB of RON) loads.
+pub const MAX_AREAS: usize = 500_000;
 /// Most floors per building the CLI asks [`campus`] for.
 pub const MAX_FLOORS: usize = 200;
 

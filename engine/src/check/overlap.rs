@@ -5,12 +5,26 @@ use crate::map::geometry::{bounds, signed_area, Shape, P2};
 
 type Tri = [P2; 3];
 
+/// Rings with more corners than this are not triangulated (ear clipping is quadratic): their
+/// overlap is sampled instead, which is plenty for a warning threshold.
+const MAX_EXACT_CORNERS: usize = 2000;
+
 /// Square metres shared by two sets of shapes (valid, counter-clockwise rings).
 pub(crate) fn overlap_area(a: &[Shape], b: &[Shape]) -> f64 {
+    let corners = |s: &Shape| s.outer.len() + s.holes.iter().map(Vec::len).sum::<usize>();
     let mut total = 0.0;
     for sa in a {
         for sb in b {
-            total += match shape_overlap(sa, sb) {
+            let ((la, ha), (lb, hb)) = (bounds(&sa.outer), bounds(&sb.outer));
+            let (lo, hi) = (la.sup(&lb), ha.inf(&hb));
+            // Boxes that only touch (rooms sharing a wall) share no surface.
+            if lo.x >= hi.x || lo.y >= hi.y {
+                continue;
+            }
+            let exact = (corners(sa).max(corners(sb)) <= MAX_EXACT_CORNERS)
+                .then(|| shape_overlap(sa, sb))
+                .flatten();
+            total += match exact {
                 Some(x) => x,
                 None => sampled(sa, sb),
             };
@@ -110,25 +124,28 @@ fn clipped_area(a: &Tri, b: &Tri) -> f64 {
     signed_area(&poly).max(0.0)
 }
 
-/// Fallback: a grid of probes over the common bounding box.
+/// Fallback: the shared length of `N` horizontal scan lines across the common bounding box,
+/// integrated (midpoint rule); linear in the corners per line, so huge rings stay cheap.
 fn sampled(a: &Shape, b: &Shape) -> f64 {
-    const N: usize = 64;
+    const N: usize = 128;
     let ((la, ha), (lb, hb)) = (bounds(&a.outer), bounds(&b.outer));
     let (lo, hi) = (la.sup(&lb), ha.inf(&hb));
     if lo.x >= hi.x || lo.y >= hi.y {
         return 0.0;
     }
-    let (dx, dy) = ((hi.x - lo.x) / N as f64, (hi.y - lo.y) / N as f64);
-    let mut hits = 0usize;
-    for i in 0..N {
-        for j in 0..N {
-            let p = P2::new(lo.x + dx * (i as f64 + 0.5), lo.y + dy * (j as f64 + 0.5));
-            if a.contains(&p) && b.contains(&p) {
-                hits += 1;
+    let dy = (hi.y - lo.y) / N as f64;
+    let mut total = 0.0;
+    for j in 0..N {
+        let y = lo.y + dy * (j as f64 + 0.5);
+        let (ca, cb) = (a.crossings(1, y), b.crossings(1, y));
+        for x in ca.chunks_exact(2) {
+            for z in cb.chunks_exact(2) {
+                let shared = x[1].min(z[1]) - x[0].max(z[0]);
+                total += shared.max(0.0) * dy;
             }
         }
     }
-    hits as f64 * dx * dy
+    total
 }
 
 #[cfg(test)]

@@ -295,31 +295,37 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
 }
 
 impl Shape {
+    /// Where the line `p[axis] = level` crosses the rings, sorted along the line: the inside
+    /// stretches are between the 1st and 2nd, 3rd and 4th... (even-odd rule, holes included).
+    pub fn crossings(&self, axis: usize, level: f64) -> Vec<f64> {
+        let other = 1 - axis;
+        let mut cuts: Vec<f64> = Vec::new();
+        for r in std::iter::once(&self.outer).chain(&self.holes) {
+            let n = r.len();
+            for i in 0..n {
+                let (p, q) = (r[i], r[(i + 1) % n]);
+                if (p[axis] > level) != (q[axis] > level) {
+                    let t = (level - p[axis]) / (q[axis] - p[axis]);
+                    cuts.push(p[other] + t * (q[other] - p[other]));
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts
+    }
+
     /// Midpoints of the widest inside stretches of `SCANS` horizontal and vertical lines.
     fn scan_midpoints(&self) -> Vec<P2> {
         const SCANS: usize = 15;
         // An irrational offset keeps the lines off the round coordinates corners sit on.
         const JITTER: f64 = 0.061_803_398_874_989_48;
         let (lo, hi) = bounds(&self.outer);
-        let rings: Vec<&Vec<P2>> = std::iter::once(&self.outer).chain(&self.holes).collect();
         let mut out = Vec::new();
         for axis in [1usize, 0] {
             let (from, to) = (lo[axis], hi[axis]);
             for k in 0..SCANS {
                 let level = from + (to - from) * (k as f64 + 0.5 + JITTER) / (SCANS as f64 + 1.0);
-                let mut cuts: Vec<f64> = Vec::new();
-                for r in &rings {
-                    let n = r.len();
-                    for i in 0..n {
-                        let (p, q) = (r[i], r[(i + 1) % n]);
-                        if (p[axis] > level) != (q[axis] > level) {
-                            let t = (level - p[axis]) / (q[axis] - p[axis]);
-                            let o = 1 - axis;
-                            cuts.push(p[o] + t * (q[o] - p[o]));
-                        }
-                    }
-                }
-                cuts.sort_by(f64::total_cmp);
+                let cuts = self.crossings(axis, level);
                 let mut stretches: Vec<(f64, f64)> = cuts
                     .chunks_exact(2)
                     .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
