@@ -407,8 +407,7 @@ fn features_that_are_not_a_list_say_so() {
         r#"{"type": "FeatureCollection", "features": {}}"#,
         "t.geojson",
     )
-    .err()
-    .expect("refused");
+    .expect_err("refused");
     let text = e.to_string();
     assert!(
         text.contains("the `features` of a FeatureCollection must be a list, found an object"),

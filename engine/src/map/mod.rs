@@ -273,15 +273,14 @@ impl Map {
                 if j <= i || a.level == b.level || !vertical(b) {
                     continue;
                 }
-                if self.contains(i, &b.centroid) || self.contains(j, &a.centroid) {
-                    if !listed.contains(&(i.min(j), i.max(j))) {
-                        links.push(Door {
-                            a: i,
-                            b: j,
-                            point: a.goal,
-                            cost,
-                        });
-                    }
+                let overlap = self.contains(i, &b.centroid) || self.contains(j, &a.centroid);
+                if overlap && !listed.contains(&(i.min(j), i.max(j))) {
+                    links.push(Door {
+                        a: i,
+                        b: j,
+                        point: a.goal,
+                        cost,
+                    });
                 }
             }
         }
