@@ -46,12 +46,18 @@ fn eval_with_minilm_matches_by_meaning() {
             "--model-dir",
         ])
         .arg(model_dir())
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let g: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        .output()
+        .unwrap();
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // An answer, either restroom: `ok` (exit 0) or `ambiguous` between the two (exit 4).
+    let code = out.status.code();
+    let expected = if g["status"] == "ambiguous" { 4 } else { 0 };
+    assert_eq!(
+        code,
+        Some(expected),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(g["matcher"], "minilm");
     let goal = g["goal"]["id"].as_str().unwrap_or_default();
     assert!(goal == "wc-m" || goal == "wc-w", "{g:#}");

@@ -104,3 +104,28 @@ pub fn mask_line_numbers(err: &str) -> String {
         .collect::<Vec<_>>()
         .join("\n")
 }
+
+/// The exit code `eval` gives an answer with this JSON `status` (README, "Exit codes").
+pub fn status_exit(status: &serde_json::Value) -> i32 {
+    match status.as_str() {
+        Some("ok") => 0,
+        Some("no_match") => 3,
+        Some("ambiguous") => 4,
+        Some("partial") => 5,
+        other => panic!("not a status: {other:?}"),
+    }
+}
+
+/// Runs an `eval --format json`: its answer, after checking the exit code matches its status.
+pub fn answered(c: &mut assert_cmd::Command) -> serde_json::Value {
+    let (code, out, err) = run(c);
+    let v: serde_json::Value = serde_json::from_str(&out)
+        .unwrap_or_else(|e| panic!("not JSON ({e}), exit {code}:\n{out}\n{err}"));
+    assert_eq!(
+        code,
+        status_exit(&v["status"]),
+        "exit code of {}: {err}",
+        v["status"]
+    );
+    v
+}
