@@ -37,6 +37,19 @@ fn check_needs_something_to_check() {
     assert!(err.contains("nothing to check"), "{err}");
 }
 
+/// `eval "the kitchen" --format json` with the shipped rules; the map comes after.
+fn kitchen() -> assert_cmd::Command {
+    let mut c = beliefnav();
+    c.args([
+        "eval",
+        "rules/default.ron",
+        "the kitchen",
+        "--format",
+        "json",
+    ]);
+    c
+}
+
 #[test]
 fn generated_campus_loads_and_grounds() {
     let dir = tempfile::tempdir().unwrap();
@@ -47,18 +60,7 @@ fn generated_campus_loads_and_grounds() {
     assert_eq!(code, 0, "{err}");
     let (code, out, err) = run(beliefnav().args(["check", "--map"]).arg(&path));
     assert_eq!(code, 0, "{out}{err}");
-    let v = answered(
-        beliefnav()
-            .args([
-                "eval",
-                "rules/default.ron",
-                "the kitchen",
-                "--format",
-                "json",
-                "--map",
-            ])
-            .arg(&path),
-    );
+    let v = answered(kitchen().arg("--map").arg(&path));
     assert_ne!(v["status"], "no_match", "{v}");
 }
 
@@ -159,17 +161,7 @@ fn negative_levels_are_accepted_by_every_subcommand() {
 #[test]
 fn a_level_filter_keeps_only_that_level_and_names_the_others() {
     const MAP: &str = "tests/fixtures/basement.ron";
-    let v = answered(
-        beliefnav()
-            .args([
-                "eval",
-                "rules/default.ron",
-                "the kitchen",
-                "--format",
-                "json",
-            ])
-            .args(["--map", MAP, "--level", "-1"]),
-    );
+    let v = answered(kitchen().args(["--map", MAP, "--level", "-1"]));
     assert_ne!(v["goal"]["id"], "G01", "level 0 is filtered out: {v}");
     let (code, _, err) = run(beliefnav().args(["check", "--map", MAP, "--level", "-2"]));
     assert_eq!(code, 1, "{err}");

@@ -7,18 +7,7 @@ use common::*;
 
 const PHRASE: &str = "the meeting room near the north exit";
 
-fn eval(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
-    let mut c = beliefnav();
-    c.args([
-        "eval",
-        "rules/default.ron",
-        phrase,
-        "--map",
-        "maps/office.ron",
-    ])
-    .args(extra);
-    c
-}
+use common::eval_office as eval;
 
 /// The rows of README's exit-code table: (code, meaning).
 fn readme_codes() -> Vec<(i32, String)> {

@@ -523,29 +523,18 @@ fn range_text(lo: u64, hi: u64) -> (String, String) {
 }
 
 /// Adds the position of the offending key to a [`RulesError::Value`].
-fn locate_value(e: RulesError, text: &str, name: &str) -> RulesError {
-    match e {
-        RulesError::Value {
-            path,
-            name: key,
-            value,
-            problem,
-            help,
-            ..
-        } => {
-            let span = crate::check::value_span(text, &key);
-            RulesError::Value {
-                path,
-                name: key,
-                value,
-                problem,
-                help,
-                src: span.map(|_| NamedSource::new(name, text.to_string())),
-                span,
-            }
-        }
-        other => other,
+fn locate_value(mut e: RulesError, text: &str, name: &str) -> RulesError {
+    if let RulesError::Value {
+        name: key,
+        src,
+        span,
+        ..
+    } = &mut e
+    {
+        *span = crate::check::value_span(text, key);
+        *src = span.map(|_| NamedSource::new(name, text.to_string()));
     }
+    e
 }
 
 /// Turns a RON error into a diagnostic with a span and, for unknown fields, a suggestion.
