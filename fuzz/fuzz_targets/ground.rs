@@ -37,6 +37,12 @@ fuzz_target!(|phrase: &str| {
         let i = e.map.index_of(&goal.id).expect("goal is an area");
         assert!(e.map.contains(i, &P2::new(goal.point[0], goal.point[1])));
     }
-    let json = serde_json::to_string(&g).expect("serialises");
-    assert!(!json.contains("NaN") && !json.contains("inf"));
+    // Every number the JSON output carries is finite (serde would write NaN as `null`).
+    let finite = |x: f64| assert!(x.is_finite(), "a non-finite number in the answer");
+    g.trace.iter().flat_map(|s| &s.top).for_each(|t| finite(t.p));
+    for w in g.trace.iter().flat_map(|s| &s.words) {
+        finite(w.weight);
+        w.matched.iter().for_each(|(_, sim)| finite(*sim));
+    }
+    g.goal.iter().flat_map(|x| x.point).for_each(finite);
 });
