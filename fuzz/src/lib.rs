@@ -2,7 +2,6 @@
 //! `check` agrees with the loader, and a loaded map's derived geometry is sound.
 
 use beliefnav_engine::check::{check_raw_map, known_categories};
-use beliefnav_engine::map::geometry::P2;
 use beliefnav_engine::map::{Map, RawMap};
 use beliefnav_engine::rules::MapParams;
 
@@ -34,7 +33,6 @@ pub fn check_map(raw: RawMap) {
         assert!(d.point.x.is_finite() && d.point.y.is_finite());
         assert!(d.cost.is_finite() && d.cost >= 0.0);
     }
-    let _ = P2::origin();
 }
 
 /// GeoJSON-like inputs for the structure-aware targets: small integer offsets around a fixed
