@@ -94,6 +94,12 @@ struct BuildingPlan {
     height: f64,
 }
 
+/// Most areas the CLI asks [`campus`] for: the default `map.max_areas`, so that what `gen`
+/// writes (about 210 MB of RON) loads.
+pub const MAX_AREAS: usize = 500_000;
+/// Most floors per building the CLI asks [`campus`] for.
+pub const MAX_FLOORS: usize = 200;
+
 /// A deterministic synthetic campus of `areas` areas (exactly, when `areas >= 7 * floors`)
 /// on `floors` floors per building; buildings are added as needed for about
 /// 100 areas a floor.

@@ -73,3 +73,73 @@ pub const SPINE_BENCH: [&str; 6] = [
     "maps/spine.geojson",
     "bench/spine.queries.jsonl",
 ];
+
+/// `err` with the line numbers of its snippets masked (`N`), for snapshots of errors in edited
+/// copies of rules/default.ron, whose line numbers change whenever that file does.
+pub fn mask_line_numbers(err: &str) -> String {
+    err.lines()
+        .map(|l| {
+            // "rules.ron:187:9]" -> "rules.ron:N:N]"
+            let l = match l.find(".ron:") {
+                Some(at) => {
+                    let (head, tail) = l.split_at(at + 5);
+                    let rest = tail.trim_start_matches(|c: char| c.is_ascii_digit() || c == ':');
+                    format!("{head}N:N{rest}")
+                }
+                None => l.to_string(),
+            };
+            // " 187 │ text" -> "   N │ text"
+            let digits = l
+                .trim_start()
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .count();
+            let lead = l.len() - l.trim_start().len();
+            if digits > 0 && l[lead + digits..].starts_with(" │") {
+                format!("{}N{}", " ".repeat(lead + digits - 1), &l[lead + digits..])
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The exit code `eval` gives an answer with this JSON `status` (README, "Exit codes").
+pub fn status_exit(status: &serde_json::Value) -> i32 {
+    match status.as_str() {
+        Some("ok") => 0,
+        Some("no_match") => 3,
+        Some("ambiguous") => 4,
+        Some("partial") => 5,
+        other => panic!("not a status: {other:?}"),
+    }
+}
+
+/// Runs an `eval --format json`: its answer, after checking the exit code matches its status.
+pub fn answered(c: &mut assert_cmd::Command) -> serde_json::Value {
+    let (code, out, err) = run(c);
+    let v: serde_json::Value = serde_json::from_str(&out)
+        .unwrap_or_else(|e| panic!("not JSON ({e}), exit {code}:\n{out}\n{err}"));
+    assert_eq!(
+        code,
+        status_exit(&v["status"]),
+        "exit code of {}: {err}",
+        v["status"]
+    );
+    v
+}
+
+/// `beliefnav eval rules/default.ron PHRASE --map maps/office.ron EXTRA...`.
+pub fn eval_office(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
+    let mut c = beliefnav();
+    c.args([
+        "eval",
+        "rules/default.ron",
+        phrase,
+        "--map",
+        "maps/office.ron",
+    ])
+    .args(extra);
+    c
+}
