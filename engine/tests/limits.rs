@@ -199,6 +199,7 @@ fn raw(areas: Vec<RawArea>) -> RawMap {
         start: None,
         areas,
         doors: Vec::new(),
+        georef: None,
     }
 }
 
