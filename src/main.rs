@@ -16,10 +16,48 @@ use std::path::PathBuf;
 use beliefnav_engine::check;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
+use beliefnav_engine::result::{Grounding, Status};
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::{Engine, MatcherChoice};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
+use serde::Serialize;
+
+/// The version of `schema/grounding.v1.json` that `eval --format json` and `POST /v1/ground`
+/// follow. Bump it (and add `schema/grounding.vN.json`) when a field changes meaning or goes away.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A grounding as `eval --format json` prints it: `schema_version` first, then its fields,
+/// then the `--explain` text when asked for.
+#[derive(Serialize)]
+pub struct Versioned<'a> {
+    schema_version: u32,
+    #[serde(flatten)]
+    grounding: &'a Grounding,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    explanation: Option<&'a str>,
+}
+
+impl<'a> Versioned<'a> {
+    pub fn new(grounding: &'a Grounding, explanation: Option<&'a str>) -> Self {
+        Versioned {
+            schema_version: SCHEMA_VERSION,
+            grounding,
+            explanation,
+        }
+    }
+}
+
+/// `eval`'s exit code for each status, so a script can branch without parsing: 0 ok,
+/// 3 no match, 4 ambiguous, 5 partial (1 is a bad input file or phrase, 2 a usage error).
+fn exit_code(status: Status) -> i32 {
+    match status {
+        Status::Ok => 0,
+        Status::NoMatch => 3,
+        Status::Ambiguous => 4,
+        Status::Partial => 5,
+    }
+}
 
 #[derive(Parser)]
 #[command(
@@ -94,9 +132,14 @@ enum Cmd {
         format: Format,
         #[arg(long, value_enum, default_value = "shortest")]
         planner: PlannerArg,
-        /// Also write an SVG heatmap of the final belief with the goal and the plan
-        #[arg(long)]
+        /// Also write an SVG: one panel per belief update (the belief before and after it),
+        /// then the final belief with the goal and the plan
+        #[arg(long, value_name = "OUT.svg")]
         svg: Option<PathBuf>,
+        /// Also say in plain words why the goal won (after the text; in `explanation` with
+        /// `--format json`)
+        #[arg(long)]
+        explain: bool,
         #[command(flatten)]
         matcher: MatcherArgs,
     },
@@ -274,6 +317,7 @@ fn main() -> Result<()> {
             format,
             planner,
             svg,
+            explain,
             matcher,
         } => {
             let mut engine = engine(
@@ -288,7 +332,12 @@ fn main() -> Result<()> {
             if let Some(f) = &from {
                 engine.map.require(f, "--from")?;
             }
-            let mut g = engine.ground_from(&phrase, from.as_deref())?;
+            // Each step's full belief is kept only for the SVG's panels and the explanation.
+            let (mut g, steps) = if svg.is_some() || explain {
+                engine.ground_traced(&phrase, from.as_deref())?
+            } else {
+                (engine.ground_from(&phrase, from.as_deref())?, Vec::new())
+            };
             matcher_failure(&engine)?;
             let planner = match planner {
                 PlannerArg::Shortest => Planner::Shortest,
@@ -296,7 +345,7 @@ fn main() -> Result<()> {
             };
             g.plan = engine.plan(&g, from.as_deref(), planner)?;
             if let Some(path) = &svg {
-                let picture = beliefnav_engine::render::svg(&engine.map, Some(&g), 1200.0);
+                let picture = beliefnav_engine::render::svg_steps(&engine.map, &g, &steps, 1200.0);
                 std::fs::write(path, picture).map_err(|e| {
                     miette::miette!(
                         help = "check the folder exists and is writable",
@@ -305,9 +354,22 @@ fn main() -> Result<()> {
                     )
                 })?;
             }
+            let why = explain.then(|| beliefnav_engine::explain::explain(&engine.map, &g, &steps));
             match format {
-                Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
-                Format::Text => emit_raw(&render::grounding(&g)),
+                Format::Json => {
+                    let out = Versioned::new(&g, why.as_deref());
+                    outln!("{}", serde_json::to_string_pretty(&out).into_diagnostic()?);
+                }
+                Format::Text => {
+                    emit_raw(&render::grounding(&g));
+                    if let Some(why) = &why {
+                        emit_raw(&format!("why:\n{why}"));
+                    }
+                }
+            }
+            let code = exit_code(g.status);
+            if code != 0 {
+                std::process::exit(code);
             }
         }
         Cmd::Check {

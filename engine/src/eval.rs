@@ -51,6 +51,8 @@ pub(crate) struct Eval<'a> {
     pub kind: Option<(Vec<bool>, Span)>,
     /// Parts of the phrase that changed nothing, and why.
     pub ignored: Vec<Ignored>,
+    /// Each trace step's full belief, kept only when `Some` (for the SVG's step panels).
+    pub step_beliefs: Option<Vec<Option<Belief>>>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -81,6 +83,7 @@ impl<'a> Eval<'a> {
             last_kind: Vec::new(),
             kind: None,
             ignored: Vec::new(),
+            step_beliefs: None,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -231,6 +234,9 @@ impl<'a> Eval<'a> {
             .map(|b| self.e.ranked(b, 3))
             .unwrap_or_default();
         self.unmatched.extend(info.unmatched.iter().cloned());
+        if let Some(kept) = &mut self.step_beliefs {
+            kept.push(b.cloned())
+        }
         self.trace.push(TraceStep {
             step: self.trace.len(),
             chain,

@@ -22,6 +22,7 @@
 pub mod belief;
 pub mod check;
 mod eval;
+pub mod explain;
 pub mod gen;
 pub mod index;
 pub mod map;
@@ -84,6 +85,10 @@ impl MatcherChoice {
         MatcherChoice::named(&rules.file.matching.default_matcher).unwrap_or(MatcherChoice::Lexical)
     }
 }
+
+/// One trace step's full belief, `(area index, p)` for every area with mass, or `None` for a
+/// step that produced no belief (an ignored part). Indexed like [`Grounding::trace`].
+pub type StepBelief = Option<Vec<(usize, f64)>>;
 
 /// Why [`Engine::build`] failed.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -195,6 +200,18 @@ impl Engine {
         Ok(self.ground_command_top(&cmd, k, from))
     }
 
+    /// [`Engine::ground_from`] that also keeps each trace step's full belief (the trace itself
+    /// keeps only the top 3), for pictures of every update such as [`render::svg_steps`].
+    pub fn ground_traced(
+        &self,
+        phrase: &str,
+        from: Option<&str>,
+    ) -> Result<(Grounding, Vec<StepBelief>), ParseError> {
+        let cmd = self.parse(phrase)?;
+        let from = from.and_then(|id| self.map.index_of(id));
+        Ok(self.ground_inner(&cmd, self.rules.file.result.top_k, from, true))
+    }
+
     /// Parses a phrase with this map's words protected from typo correction of relation
     /// words ("hood" is a room here, not "hold").
     pub fn parse(&self, phrase: &str) -> Result<Command, ParseError> {
@@ -208,8 +225,26 @@ impl Engine {
     }
 
     fn ground_command_top(&self, cmd: &Command, k: usize, from: Option<usize>) -> Grounding {
+        self.ground_inner(cmd, k, from, false).0
+    }
+
+    fn ground_inner(
+        &self,
+        cmd: &Command,
+        k: usize,
+        from: Option<usize>,
+        keep_steps: bool,
+    ) -> (Grounding, Vec<StepBelief>) {
         let mut ev = eval::Eval::new(self, &cmd.input, from.or(self.map.start));
+        ev.step_beliefs = keep_steps.then(Vec::new);
         let belief = ev.run(cmd).filter(|b| b.informative);
+        let step_beliefs: Vec<StepBelief> = ev
+            .step_beliefs
+            .take()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|b| b.map(|b| with_mass(&b)))
+            .collect();
         let steps = ev
             .chain
             .iter()
@@ -307,7 +342,7 @@ impl Engine {
             [a] => a.p,
             [] => 0.0,
         };
-        Grounding {
+        let g = Grounding {
             input: cmd.input.clone(),
             status,
             goal,
@@ -330,16 +365,9 @@ impl Engine {
             chain: ev.chain,
             trace: ev.trace,
             plan: None,
-            belief: belief
-                .map(|b| {
-                    b.w.iter()
-                        .copied()
-                        .enumerate()
-                        .filter(|x| x.1 > 0.0)
-                        .collect()
-                })
-                .unwrap_or_default(),
-        }
+            belief: belief.map(|b| with_mass(&b)).unwrap_or_default(),
+        };
+        (g, step_beliefs)
     }
 
     /// Plans from `from` (an area id; the map's start when `None`) to the grounding's goal.
@@ -387,6 +415,15 @@ impl Engine {
             })
             .collect()
     }
+}
+
+/// `(area index, p)` of every area with mass.
+fn with_mass(b: &Belief) -> Vec<(usize, f64)> {
+    b.w.iter()
+        .copied()
+        .enumerate()
+        .filter(|x| x.1 > 0.0)
+        .collect()
 }
 
 fn round6(x: f64) -> f64 {

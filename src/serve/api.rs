@@ -218,6 +218,8 @@ pub struct GroundRequest {
 /// `eval --format json`'s grounding with what a robot and the page need on top.
 #[derive(Serialize)]
 struct GroundResponse {
+    /// The version of `schema/grounding.v1.json` this body follows.
+    schema_version: u32,
     #[serde(flatten)]
     grounding: Grounding,
     /// The goal pose in the robot frame (absent without a goal).
@@ -422,6 +424,7 @@ async fn ground(
             .collect();
         // Serialised here, on the grounding thread, to keep the HTTP thread free.
         json_body(&GroundResponse {
+            schema_version: crate::SCHEMA_VERSION,
             grounding: g,
             pose,
             belief,
