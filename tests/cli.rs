@@ -136,12 +136,12 @@ fn eval_options() {
 
 #[test]
 fn eval_ambiguous_and_no_match_in_text() {
-    let out = ok(&mut eval("the meeting room", &[]));
+    let out = exits_with(&mut eval("the meeting room", &[]), 4);
     assert!(
         out.contains("status: Ambiguous") && out.contains("question: did you mean"),
         "{out}"
     );
-    let out = ok(&mut eval("the flux capacitor", &[]));
+    let out = exits_with(&mut eval("the flux capacitor", &[]), 3);
     assert!(
         out.contains("status: NoMatch") && out.contains("goal: none") && out.contains("`flux`"),
         "{out}"

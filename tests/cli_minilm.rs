@@ -46,13 +46,17 @@ fn eval_with_minilm_matches_by_meaning() {
             "--model-dir",
         ])
         .arg(model_dir())
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let g: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        .output()
+        .unwrap();
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(g["matcher"], "minilm");
+    // Two restrooms match `urinal`: ok (exit 0) or ambiguous (exit 4), nothing else.
+    let code = match g["status"].as_str() {
+        Some("ok") => 0,
+        Some("ambiguous") => 4,
+        other => panic!("status {other:?}: {g:#}"),
+    };
+    assert_eq!(out.status.code(), Some(code), "{g:#}");
     let goal = g["goal"]["id"].as_str().unwrap_or_default();
     assert!(goal == "wc-m" || goal == "wc-w", "{g:#}");
     let word = g["trace"]

@@ -21,7 +21,7 @@ fn eval_default(phrase: &str) -> Value {
 }
 
 fn run_eval(rules: &str, phrase: &str) -> Value {
-    let out = ok(beliefnav().args([
+    eval_json_checked(beliefnav().args([
         "eval",
         rules,
         phrase,
@@ -29,8 +29,7 @@ fn run_eval(rules: &str, phrase: &str) -> Value {
         "maps/office.ron",
         "--format",
         "json",
-    ]));
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
+    ]))
 }
 
 fn steps<'a>(g: &'a Value, kind: &str) -> Vec<&'a Value> {
@@ -250,7 +249,7 @@ fn an_edited_osm_tag_table_is_read_without_recompiling() {
             "json",
         ];
         args.extend(extra);
-        serde_json::from_str(&ok(beliefnav().args(&args))).unwrap()
+        eval_json_checked(beliefnav().args(&args))
     };
     assert_eq!(
         goal(&eval(&["--osm-tags", path.to_str().unwrap()])),

@@ -52,48 +52,58 @@ pub fn explain(map: &Map, g: &Grounding, steps: &[StepBelief]) -> String {
     s
 }
 
-/// "'the meeting room' kept 11 areas of the belief around exit-n, of which 124 holds 99 %".
+/// "'the meeting room' matched `meeting room` in 11 areas of what 'near' left; meeting room
+/// yosemite (124) holds 99 %".
 fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> String {
     let Some(best) = t.top.first() else {
         return format!("'{}' matched nothing on the map", t.chain.text);
+    };
+    // The words as written: a concept (`@kitchen`) stands for what the user said ("break room").
+    let written = |w: &crate::result::WordMatch| {
+        g.input
+            .get(w.span[0]..w.span[1])
+            .unwrap_or(w.word.trim_start_matches('@'))
+            .to_string()
     };
     let words: Vec<String> = t
         .words
         .iter()
         .filter(|w| !w.matched.is_empty())
-        .map(|w| format!("`{}`", w.word.trim_start_matches('@')))
+        .map(|w| format!("`{}`", written(w)))
         .collect();
-    let by = if words.is_empty() {
-        String::new()
-    } else {
-        format!(" by {}", words.join(", "))
-    };
-    let ranked: Vec<&str> = t
+    let ranked: Vec<String> = t
         .words
         .iter()
         .filter(|w| w.optional && !w.matched.is_empty())
-        .map(|w| w.word.as_str())
+        .map(|w| format!("`{}`", written(w)))
         .collect();
     let ranked = if ranked.is_empty() {
         String::new()
     } else {
-        format!(", ranked by `{}`", ranked.join("`, `"))
+        format!(", ranked by {}", ranked.join(", "))
     };
-    let holds = format!("{} holds {}", label(map, best), pct(best.p));
-    if t.inputs.is_empty() {
-        let n = kept.map(|n| format!(" {}", areas(n))).unwrap_or_default();
-        return format!("'{}' matched{n}{by}{ranked}; {holds}", t.chain.text);
-    }
-    let within: Vec<String> = t.inputs.iter().map(|&i| left_by(g, i)).collect();
-    let within = within.join(" and ");
-    match kept {
-        Some(n) => format!(
-            "'{}' kept {} of {within}{by}{ranked}, of which {holds}",
-            t.chain.text,
-            areas(n)
-        ),
-        None => format!("'{}' narrowed {within}{by}{ranked}; {holds}", t.chain.text),
-    }
+    let matched = if words.is_empty() {
+        "matched".to_string()
+    } else {
+        format!("matched {}", words.join(", "))
+    };
+    let within = if t.inputs.is_empty() {
+        String::new()
+    } else {
+        let of: Vec<String> = t.inputs.iter().map(|&i| left_by(g, i)).collect();
+        format!(" of {}", of.join(" and "))
+    };
+    let count = match kept {
+        Some(n) => format!(" in {}{within}", areas(n)),
+        None if within.is_empty() => String::new(),
+        None => format!(" within{}", within.trim_start_matches(" of")),
+    };
+    format!(
+        "'{}' {matched}{count}{ranked}; {} holds {}",
+        t.chain.text,
+        label(map, best),
+        pct(best.p)
+    )
 }
 
 /// "'near' spread the belief around exit-n: c-nh 34 %, 124 32 %, kitchen 31 %".

@@ -31,3 +31,63 @@ fn svg_shows_every_area_the_goal_and_the_plan() {
     assert_eq!(bare.matches("<polyline ").count(), 0);
     assert!(!bare.contains("<circle"));
 }
+
+/// The per-step picture: a panel for every trace step with a belief, captions with each step's
+/// number, type and text, the final panel with the goal, and well-formed XML.
+#[test]
+fn step_panels_show_every_update() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
+    let engine = Engine::new(map, rules);
+    for phrase in [
+        "the meeting room near the north exit",
+        "the meeting room between the kitchen and the lobby but not yosemite",
+        "room 124 toward the lobby",
+    ] {
+        let (mut g, steps) = engine.ground_traced(phrase, None).unwrap();
+        assert_eq!(steps.len(), g.trace.len(), "one kept belief per trace step");
+        g.plan = engine.plan(&g, None, Planner::Shortest).unwrap();
+        let svg = render::svg_steps(&engine.map, &g, &steps, 1000.0);
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{phrase}: {e}"));
+        let panels: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("panel step"))
+            .collect();
+        let with_belief = steps.iter().filter(|b| b.is_some()).count();
+        assert!(with_belief > 0, "{phrase}");
+        assert_eq!(panels.len(), with_belief, "{phrase}");
+        for p in &panels {
+            let step: usize = p.attribute("data-step").unwrap().parse().unwrap();
+            let t = &g.trace[step];
+            let caption = p
+                .descendants()
+                .find(|n| n.attribute("class") == Some("caption"))
+                .and_then(|n| n.text())
+                .unwrap_or_default();
+            assert!(
+                caption.starts_with(&format!("#{step} ")) && caption.contains(&t.chain.text),
+                "{phrase}: caption {caption:?} for {:?}",
+                t.chain.text
+            );
+            // Before and after: two drawings of the map's areas.
+            let shapes = p.descendants().filter(|n| n.has_tag_name("path")).count();
+            assert_eq!(shapes, 2 * engine.map.len(), "{phrase}: step {step}");
+        }
+        let last = doc
+            .descendants()
+            .find(|n| n.attribute("class") == Some("panel final"))
+            .expect("a final panel");
+        let goal = g.goal.as_ref().expect("a goal");
+        assert!(last.descendants().any(|n| n.has_tag_name("circle")
+            && n.children()
+                .any(|c| c.text() == Some(&format!("goal {}", goal.label)))));
+        assert_eq!(
+            last.descendants()
+                .filter(|n| n.has_tag_name("polyline"))
+                .count(),
+            1,
+            "{phrase}: the plan"
+        );
+    }
+}

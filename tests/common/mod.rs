@@ -44,6 +44,34 @@ pub fn ok(c: &mut assert_cmd::Command) -> String {
     out
 }
 
+/// Runs a command that must end with exit code `code` and returns its stdout.
+pub fn exits_with(c: &mut assert_cmd::Command, code: i32) -> String {
+    let (got, out, err) = run(c);
+    assert_eq!(got, code, "exit {got}\nstdout:\n{out}\nstderr:\n{err}");
+    out
+}
+
+/// `eval`'s exit code for a status, as README.md's table has it.
+pub fn status_code(status: &str) -> i32 {
+    match status {
+        "ok" => 0,
+        "no_match" => 3,
+        "ambiguous" => 4,
+        "partial" => 5,
+        other => panic!("unknown status `{other}`"),
+    }
+}
+
+/// Runs `eval --format json` and returns its JSON, checking the exit code says its status.
+pub fn eval_json_checked(c: &mut assert_cmd::Command) -> serde_json::Value {
+    let (code, out, err) = run(c);
+    let v: serde_json::Value = serde_json::from_str(&out)
+        .unwrap_or_else(|e| panic!("not JSON ({e}), exit {code}:\n{out}\nstderr:\n{err}"));
+    let status = v["status"].as_str().expect("a status");
+    assert_eq!(code, status_code(status), "status {status}\nstderr:\n{err}");
+    v
+}
+
 /// Runs a command that must fail and returns its stderr.
 pub fn fails(c: &mut assert_cmd::Command) -> String {
     let (code, out, err) = run(c);
