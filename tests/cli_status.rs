@@ -42,7 +42,7 @@ fn each_status_has_its_exit_code_after_the_full_answer() {
 
 #[test]
 fn bad_input_is_1_and_bad_usage_is_2() {
-    let (code, _, err) = run(&mut beliefnav().args([
+    let (code, _, err) = run(beliefnav().args([
         "eval",
         "rules/default.ron",
         "the kitchen",

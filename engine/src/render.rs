@@ -78,7 +78,7 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
     let rows = panels.len().div_ceil(COLS);
     let final_frame = Frame::fit(map, &all, 0.0, 0.0, width - 2.0 * GAP, 1.0);
     let final_top = GAP + rows as f64 * (cell_h + GAP);
-    let height = final_top + CAPTION + final_frame.height() + GAP;
+    let height = final_top + CAPTION + 6.0 + final_frame.height() + GAP;
     let mut s = String::new();
     open_svg(&mut s, width, height);
     let _ = writeln!(s, "<title>{}</title>", escape(&g.input));
@@ -172,7 +172,14 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         .copied()
         .filter(|&i| map.areas[i].level == level)
         .collect();
-    let frame = Frame::fit(map, &all, GAP, final_top + CAPTION, width - 2.0 * GAP, 1.0);
+    let frame = Frame::fit(
+        map,
+        &all,
+        GAP,
+        final_top + CAPTION + 6.0,
+        width - 2.0 * GAP,
+        1.0,
+    );
     let _ = writeln!(s, r#"<g class="panel final">"#);
     let _ = writeln!(
         s,
@@ -195,6 +202,20 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         final_top + 32.0,
         escape(&clip(&sub, 160))
     );
+    // Steps that changed nothing have no panel: say here what was not understood.
+    if !g.ignored.is_empty() {
+        let parts: Vec<String> = g
+            .ignored
+            .iter()
+            .map(|i| format!("\u{2018}{}\u{2019} ({})", i.text, i.reason))
+            .collect();
+        let _ = writeln!(
+            s,
+            r##"<text x="{GAP:.1}" y="{:.1}" font-size="12" fill="#a00">{}</text>"##,
+            final_top + 46.0,
+            escape(&clip(&format!("not understood: {}", parts.join("; ")), 160))
+        );
+    }
     let look = Look {
         goal,
         labels: Labels::All,

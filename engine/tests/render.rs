@@ -40,12 +40,17 @@ fn step_panels_show_every_update() {
     let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
     let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     let engine = Engine::new(map, rules);
-    for phrase in [
-        "the meeting room near the north exit",
-        "the meeting room between the kitchen and the lobby but not yosemite",
-        "room 124 toward the lobby",
+    // (phrase, whether part of it is not understood)
+    for (phrase, ignores) in [
+        ("the meeting room near the north exit", false),
+        (
+            "the meeting room between the kitchen and the lobby but not yosemite",
+            false,
+        ),
+        ("room 124 toward the lobby", true),
     ] {
         let (mut g, steps) = engine.ground_traced(phrase, None).unwrap();
+        assert_eq!(!g.ignored.is_empty(), ignores, "{phrase}: {:?}", g.ignored);
         assert_eq!(steps.len(), g.trace.len(), "one kept belief per trace step");
         g.plan = engine.plan(&g, None, Planner::Shortest).unwrap();
         let svg = render::svg_steps(&engine.map, &g, &steps, 1000.0);
@@ -82,6 +87,15 @@ fn step_panels_show_every_update() {
         assert!(last.descendants().any(|n| n.has_tag_name("circle")
             && n.children()
                 .any(|c| c.text() == Some(&format!("goal {}", goal.label)))));
+        // A part that changed nothing has no panel, so the result says it was not understood.
+        for i in &g.ignored {
+            let said = format!("\u{2018}{}\u{2019} ({})", i.text, i.reason);
+            assert!(
+                last.descendants()
+                    .any(|n| n.text().is_some_and(|t| t.contains(&said))),
+                "{phrase}: no {said:?}"
+            );
+        }
         assert_eq!(
             last.descendants()
                 .filter(|n| n.has_tag_name("polyline"))
