@@ -8,19 +8,6 @@ use serde_json::Value;
 
 const PHRASE: &str = "the meeting room near the north exit";
 
-fn eval(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
-    let mut c = beliefnav();
-    c.args([
-        "eval",
-        "rules/default.ron",
-        phrase,
-        "--map",
-        "maps/office.ron",
-    ])
-    .args(extra);
-    c
-}
-
 fn json(out: &str) -> Value {
     serde_json::from_str(out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
 }

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{beliefnav, run};
+use common::{beliefnav, eval_json_checked, run};
 
 #[test]
 fn check_fails_on_a_broken_map_and_points_into_it() {
@@ -47,19 +47,19 @@ fn generated_campus_loads_and_grounds() {
     assert_eq!(code, 0, "{err}");
     let (code, out, err) = run(beliefnav().args(["check", "--map"]).arg(&path));
     assert_eq!(code, 0, "{out}{err}");
-    let (code, out, err) = run(beliefnav()
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the kitchen",
-            "--format",
-            "json",
-            "--map",
-        ])
-        .arg(&path));
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_ne!(v["status"], "no_match", "{out}");
+    let v = eval_json_checked(
+        beliefnav()
+            .args([
+                "eval",
+                "rules/default.ron",
+                "the kitchen",
+                "--format",
+                "json",
+                "--map",
+            ])
+            .arg(&path),
+    );
+    assert_ne!(v["status"], "no_match", "{v}");
 }
 
 #[test]
@@ -159,18 +159,18 @@ fn negative_levels_are_accepted_by_every_subcommand() {
 #[test]
 fn a_level_filter_keeps_only_that_level_and_names_the_others() {
     const MAP: &str = "tests/fixtures/basement.ron";
-    let (code, out, err) = run(beliefnav()
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the kitchen",
-            "--format",
-            "json",
-        ])
-        .args(["--map", MAP, "--level", "-1"]));
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_ne!(v["goal"]["id"], "G01", "level 0 is filtered out: {out}");
+    let v = eval_json_checked(
+        beliefnav()
+            .args([
+                "eval",
+                "rules/default.ron",
+                "the kitchen",
+                "--format",
+                "json",
+            ])
+            .args(["--map", MAP, "--level", "-1"]),
+    );
+    assert_ne!(v["goal"]["id"], "G01", "level 0 is filtered out: {v}");
     let (code, _, err) = run(beliefnav().args(["check", "--map", MAP, "--level", "-2"]));
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("unknown level `-2`"), "{err}");

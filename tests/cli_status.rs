@@ -6,19 +6,6 @@ mod common;
 
 use common::*;
 
-fn eval(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
-    let mut c = beliefnav();
-    c.args([
-        "eval",
-        "rules/default.ron",
-        phrase,
-        "--map",
-        "maps/office.ron",
-    ])
-    .args(extra);
-    c
-}
-
 const BY_STATUS: [(&str, &str, i32); 4] = [
     ("the meeting room near the north exit", "ok", 0),
     ("the zorblax", "no_match", 3),

@@ -40,23 +40,9 @@ fn check(v: &jsonschema::ValidatorMap, pointer: &str, doc: &Value, what: &str) {
     );
 }
 
-/// `eval --format json` of `phrase` on the office map, with its exit code.
-fn eval_json(phrase: &str, extra: &[&str]) -> (i32, Value) {
-    let mut c = beliefnav();
-    c.args([
-        "eval",
-        "rules/default.ron",
-        phrase,
-        "--map",
-        "maps/office.ron",
-        "--format",
-        "json",
-    ])
-    .args(extra);
-    let (code, out, err) = run(&mut c);
-    let v = serde_json::from_str(&out)
-        .unwrap_or_else(|e| panic!("not JSON ({e}), exit {code}:\n{out}\n{err}"));
-    (code, v)
+/// `eval --format json` of `phrase` on the office map (its exit code checked against its status).
+fn eval_json(phrase: &str, extra: &[&str]) -> Value {
+    eval_json_checked(eval(phrase, &["--format", "json"]).args(extra))
 }
 
 /// One phrase per status, plus typos, an ignored part and the explanation.
@@ -81,7 +67,7 @@ fn eval_json_follows_the_schema_for_every_status() {
     let v = validators();
     let mut seen = std::collections::BTreeSet::new();
     for (phrase, status, extra) in CASES {
-        let (_, g) = eval_json(phrase, extra);
+        let g = eval_json(phrase, extra);
         assert_eq!(g["status"], status, "{phrase}: {g:#}");
         assert_eq!(g["schema_version"], 1);
         check(&v, "#", &g, phrase);
@@ -103,7 +89,7 @@ fn eval_json_follows_the_schema_for_every_status() {
 #[test]
 fn the_schema_rejects_fields_it_does_not_list() {
     let v = validators();
-    let (_, g) = eval_json("the meeting room near the north exit", &[]);
+    let g = eval_json("the meeting room near the north exit", &[]);
     check(&v, "#", &g, "the unchanged output");
     let mut top = g.clone();
     top["confidence"] = json!(0.9);

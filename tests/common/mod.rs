@@ -27,6 +27,20 @@ pub fn beliefnav_in(dir: &Path) -> assert_cmd::Command {
     c
 }
 
+/// `beliefnav eval rules/default.ron PHRASE --map maps/office.ron EXTRA...`.
+pub fn eval(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
+    let mut c = beliefnav();
+    c.args([
+        "eval",
+        "rules/default.ron",
+        phrase,
+        "--map",
+        "maps/office.ron",
+    ])
+    .args(extra);
+    c
+}
+
 /// Runs and returns (exit code, stdout, stderr).
 pub fn run(c: &mut assert_cmd::Command) -> (i32, String, String) {
     let out = c.output().expect("beliefnav runs");
