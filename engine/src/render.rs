@@ -69,8 +69,14 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
             .and_then(|b| b.as_ref())
             .map(|b| dense(map, b))
     };
-    // Every panel shares one scale so areas line up from panel to panel.
-    let all: Vec<usize> = (0..map.len()).collect();
+    // One floor for every panel, the result's, at one scale, so areas line up from panel to
+    // panel; a landmark on another floor shows as a panel without mass.
+    let final_mass = dense(map, &g.belief);
+    let level = level_of(map, &final_mass, goal);
+    let all: Vec<usize> = (0..map.len())
+        .filter(|&i| map.areas[i].level == level)
+        .collect();
+    let on_level = &all;
     let cell_w = (width - GAP) / COLS as f64 - GAP;
     let map_w = (cell_w - GAP) / 2.0;
     let probe = Frame::fit(map, &all, 0.0, 0.0, map_w, 0.5);
@@ -96,12 +102,6 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
             let names: Vec<String> = t.inputs.iter().map(|i| format!("#{i}")).collect();
             (sum, names.join(" + "))
         };
-        let level = level_of(map, after, goal);
-        let on_level: Vec<usize> = all
-            .iter()
-            .copied()
-            .filter(|&i| map.areas[i].level == level)
-            .collect();
         let _ = writeln!(
             s,
             r##"<g class="panel step" data-step="{}"><rect x="{x0:.1}" y="{y0:.1}" width="{cell_w:.1}" height="{cell_h:.1}" fill="none" stroke="#bbb"/>"##,
@@ -123,7 +123,7 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         let tops: Vec<String> = t
             .top
             .iter()
-            .map(|r| format!("{} {}", r.id, pct(r.p)))
+            .map(|r| format!("{} {}", short(&r.id), pct(r.p)))
             .collect();
         let summary = if tops.is_empty() {
             "changed nothing".to_string()
@@ -154,7 +154,7 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
                 labels: Labels::Top(4),
                 uniform: j == 0 && t.inputs.is_empty(),
             };
-            heatmap(&mut s, map, &on_level, &frame, mass, &look);
+            heatmap(&mut s, map, on_level, &frame, mass, &look);
             let _ = writeln!(
                 s,
                 r##"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="#333">{}</text>"##,
@@ -165,13 +165,6 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         }
         s.push_str("</g>\n");
     }
-    let final_mass = dense(map, &g.belief);
-    let level = level_of(map, &final_mass, goal);
-    let on_level: Vec<usize> = all
-        .iter()
-        .copied()
-        .filter(|&i| map.areas[i].level == level)
-        .collect();
     let frame = Frame::fit(
         map,
         &all,
@@ -221,7 +214,7 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         labels: Labels::All,
         uniform: false,
     };
-    heatmap(&mut s, map, &on_level, &frame, &final_mass, &look);
+    heatmap(&mut s, map, on_level, &frame, &final_mass, &look);
     plan_and_goal(&mut s, &frame, g);
     s.push_str("</g>\n</svg>\n");
     s
@@ -363,7 +356,7 @@ fn heatmap(s: &mut String, map: &Map, on_level: &[usize], f: &Frame, mass: &[f64
     let mut placed: Vec<(f64, f64, f64)> = Vec::new();
     for i in labelled {
         let (x, y) = f.px(&map.areas[i].centroid);
-        let half = 0.3 * size as f64 * map.areas[i].id.chars().count() as f64;
+        let half = 0.3 * size as f64 * short(&map.areas[i].id).chars().count() as f64;
         let clash = placed
             .iter()
             .any(|&(px, py, ph)| (px - x).abs() < half + ph && (py - y).abs() < size as f64);
@@ -374,8 +367,17 @@ fn heatmap(s: &mut String, map: &Map, on_level: &[usize], f: &Frame, mass: &[f64
         let _ = writeln!(
             s,
             r##"<text x="{x:.1}" y="{y:.1}" font-size="{size}" text-anchor="middle" fill="#222">{}</text>"##,
-            escape(&map.areas[i].id)
+            escape(&short(&map.areas[i].id))
         );
+    }
+}
+
+/// An id short enough to label an area: machine ids (IMDF uuids) cut to their first 8 characters.
+fn short(id: &str) -> String {
+    if id.chars().count() > 12 {
+        clip(id, 9)
+    } else {
+        id.to_string()
     }
 }
 
