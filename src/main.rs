@@ -10,18 +10,45 @@ macro_rules! outln {
 mod bench;
 mod interactive;
 mod render;
-mod serve;
 mod report;
+mod serve;
 
 use std::path::PathBuf;
 
 use beliefnav_engine::check;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
+use beliefnav_engine::result::Grounding;
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::{Engine, MatcherChoice};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
+use serde::Serialize;
+
+/// The version of `schema/grounding.v1.json` that `eval --format json` and `POST /v1/ground`
+/// follow. Bump it (and add `schema/grounding.vN.json`) when a field changes meaning or goes away.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A grounding as `eval --format json` prints it: `schema_version` first, then its fields,
+/// then the `--explain` text when asked for.
+#[derive(Serialize)]
+pub struct Versioned<'a> {
+    schema_version: u32,
+    #[serde(flatten)]
+    grounding: &'a Grounding,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    explanation: Option<&'a str>,
+}
+
+impl<'a> Versioned<'a> {
+    pub fn new(grounding: &'a Grounding, explanation: Option<&'a str>) -> Self {
+        Versioned {
+            schema_version: SCHEMA_VERSION,
+            grounding,
+            explanation,
+        }
+    }
+}
 
 #[derive(Parser)]
 #[command(
@@ -56,16 +83,12 @@ mod exit {
 /// The exit code of an `eval` answer, by the status's JSON name (so a status added to the
 /// engine later needs only a line here).
 fn status_code(status: beliefnav_engine::result::Status) -> i32 {
-    match serde_json::to_value(status)
-        .ok()
-        .as_ref()
-        .and_then(|v| v.as_str())
-    {
-        Some("ok") => 0,
-        Some("no_match") => exit::NO_MATCH,
-        Some("ambiguous") => exit::AMBIGUOUS,
-        Some("partial") => exit::PARTIAL,
-        _ => exit::INTERNAL,
+    use beliefnav_engine::result::Status;
+    match status {
+        Status::Ok => 0,
+        Status::NoMatch => exit::NO_MATCH,
+        Status::Ambiguous => exit::AMBIGUOUS,
+        Status::Partial => exit::PARTIAL,
     }
 }
 
@@ -131,9 +154,14 @@ enum Cmd {
         format: Format,
         #[arg(long, value_enum, default_value = "shortest")]
         planner: PlannerArg,
-        /// Also write an SVG heatmap of the final belief with the goal and the plan
-        #[arg(long)]
+        /// Also write an SVG: one panel per belief update (the belief before and after it),
+        /// then the final belief with the goal and the plan
+        #[arg(long, value_name = "OUT.svg")]
         svg: Option<PathBuf>,
+        /// Also say in plain words why the goal won (after the text; in `explanation` with
+        /// `--format json`)
+        #[arg(long)]
+        explain: bool,
         /// When the answer is not `ok`, ask its question on stderr and go on with the reply
         /// from stdin (an option number, an id, "yes", or more words)
         #[arg(long)]
@@ -393,6 +421,7 @@ fn run(cli: Cli) -> Result<i32> {
             planner,
             svg,
             interactive,
+            explain,
             matcher,
         } => {
             let mut engine = engine(
@@ -408,13 +437,18 @@ fn run(cli: Cli) -> Result<i32> {
             if let Some(f) = &from {
                 engine.map.require(f, "--from")?;
             }
-            let mut g = if interactive {
+            // Each step's full belief is kept only for the SVG's panels and the explanation.
+            let (mut g, steps) = if interactive {
                 let stdin = std::io::stdin();
                 let mut input = stdin.lock();
                 let mut err = std::io::stderr();
-                interactive::ground(&engine, &phrase, from.as_deref(), &mut input, &mut err)?
+                let g =
+                    interactive::ground(&engine, &phrase, from.as_deref(), &mut input, &mut err)?;
+                (g, Vec::new())
+            } else if svg.is_some() || explain {
+                engine.ground_traced(&phrase, from.as_deref())?
             } else {
-                engine.ground_from(&phrase, from.as_deref())?
+                (engine.ground_from(&phrase, from.as_deref())?, Vec::new())
             };
             matcher_failure(&engine)?;
             let planner = match planner {
@@ -423,7 +457,7 @@ fn run(cli: Cli) -> Result<i32> {
             };
             g.plan = engine.plan(&g, from.as_deref(), planner)?;
             if let Some(path) = &svg {
-                let picture = beliefnav_engine::render::svg(&engine.map, Some(&g), 1200.0);
+                let picture = beliefnav_engine::render::svg_steps(&engine.map, &g, &steps, 1200.0);
                 std::fs::write(path, picture).map_err(|e| {
                     miette::miette!(
                         code = "beliefnav::io",
@@ -433,9 +467,18 @@ fn run(cli: Cli) -> Result<i32> {
                     )
                 })?;
             }
+            let why = explain.then(|| beliefnav_engine::explain::explain(&engine.map, &g, &steps));
             match format {
-                Format::Json => outln!("{}", serde_json::to_string_pretty(&g).into_diagnostic()?),
-                Format::Text => emit_raw(&render::grounding(&g)),
+                Format::Json => {
+                    let out = Versioned::new(&g, why.as_deref());
+                    outln!("{}", serde_json::to_string_pretty(&out).into_diagnostic()?);
+                }
+                Format::Text => {
+                    emit_raw(&render::grounding(&g));
+                    if let Some(why) = &why {
+                        emit_raw(&format!("why:\n{why}"));
+                    }
+                }
             }
             code = status_code(g.status);
         }

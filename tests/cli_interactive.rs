@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{beliefnav, ok};
+use common::{beliefnav, ok, run};
 use serde_json::Value;
 
 fn eval_interactive(phrase: &str, reply: &str) -> (Value, String) {
@@ -25,7 +25,7 @@ fn eval_interactive(phrase: &str, reply: &str) -> (Value, String) {
 
 #[test]
 fn an_ambiguous_answer_asks_with_what_tells_the_options_apart() {
-    let g: Value = serde_json::from_str(&ok(beliefnav().args([
+    let (code, out, _) = run(beliefnav().args([
         "eval",
         "rules/default.ron",
         "the lab",
@@ -33,8 +33,9 @@ fn an_ambiguous_answer_asks_with_what_tells_the_options_apart() {
         "maps/spine.geojson",
         "--format",
         "json",
-    ])))
-    .unwrap();
+    ]));
+    assert_eq!(code, 4, "ambiguous exits 4: {out}");
+    let g: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(g["status"], "ambiguous");
     assert_eq!(g["options"], serde_json::json!(["111", "112"]));
     let q = g["question"].as_str().unwrap();

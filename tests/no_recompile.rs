@@ -249,7 +249,7 @@ fn an_edited_osm_tag_table_is_read_without_recompiling() {
             "json",
         ];
         args.extend(extra);
-        serde_json::from_str(&ok(beliefnav().args(&args))).unwrap()
+        eval_json_checked(beliefnav().args(&args))
     };
     assert_eq!(
         goal(&eval(&["--osm-tags", path.to_str().unwrap()])),

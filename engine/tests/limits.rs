@@ -123,12 +123,12 @@ fn vocabulary_numbers_are_range_checked_at_their_place() {
         ),
         (
             "\"first\": 1",
-            "\"first\": 0",
+            "\"first\": 1001",
             "vocabulary.ordinals[\"first\"]",
         ),
         (
             "\"first\": 1",
-            "\"first\": 18446744073709551615",
+            "\"first\": -1001",
             "vocabulary.ordinals[\"first\"]",
         ),
         (

@@ -553,10 +553,10 @@ pub fn check_size(path: &Path, params: &MapParams) -> Result<(), MapError> {
         [
             "unit", "level", "opening", "building", "venue", "occupant", "anchor", "amenity",
         ]
-            .iter()
-            .map(|n| path.join(format!("{n}.geojson")))
-            .filter(|p| p.exists())
-            .collect()
+        .iter()
+        .map(|n| path.join(format!("{n}.geojson")))
+        .filter(|p| p.exists())
+        .collect()
     } else {
         vec![path.to_path_buf()]
     };
