@@ -384,8 +384,9 @@ impl<'a> Eval<'a> {
                 // A head of the destination itself (or of an apposition): did its words name
                 // anything on the map?
                 let (matched, unmatched) = std::mem::take(&mut self.last_words);
-                if matched {
-                    // Words of the destination's own head that name nothing were not used.
+                {
+                    // Words of the destination's own heads that name nothing were not used
+                    // (when no head names anything, the answer is `no_match` instead).
                     for span in &unmatched {
                         let reason = "matches nothing on the map".to_string();
                         self.ignore(*span, reason);
