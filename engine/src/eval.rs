@@ -51,6 +51,8 @@ pub(crate) struct Eval<'a> {
     pub kind: Option<(Vec<bool>, Span)>,
     /// Parts of the phrase that changed nothing, and why.
     pub ignored: Vec<Ignored>,
+    /// Unknown relations of the description whose head is evaluated next (kinds.rs).
+    relation_words: Vec<Span>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -81,6 +83,7 @@ impl<'a> Eval<'a> {
             last_kind: Vec::new(),
             kind: None,
             ignored: Vec::new(),
+            relation_words: Vec::new(),
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -372,26 +375,29 @@ impl<'a> Eval<'a> {
             }
         };
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        let mut node = if !d.head.is_empty() || !regions.is_empty() {
-            let node = self.precise(&d.head, &regions, prior, true);
-            if !nested {
-                // A head of the destination itself (or of an apposition): did its words name
-                // anything on the map?
-                let (matched, unmatched) = std::mem::take(&mut self.last_words);
-                if matched {
-                    // Words of the destination's own head that name nothing were not used.
-                    for span in &unmatched {
-                        let reason = "matches nothing on the map".to_string();
-                        self.ignore(*span, reason);
+        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
+        self.relation_words = self.e.phrase_relations(d);
+        let mut node =
+            if !d.head.is_empty() || !regions.is_empty() || !self.relation_words.is_empty() {
+                let node = self.precise(&d.head, &regions, prior, true);
+                if !nested {
+                    // A head of the destination itself (or of an apposition): did its words name
+                    // anything on the map?
+                    let (matched, unmatched) = std::mem::take(&mut self.last_words);
+                    if matched {
+                        // Words of the destination's own head that name nothing were not used.
+                        for span in &unmatched {
+                            let reason = "matches nothing on the map".to_string();
+                            self.ignore(*span, reason);
+                        }
                     }
+                    self.heads.matched |= matched;
+                    self.heads.unmatched.extend(unmatched);
                 }
-                self.heads.matched |= matched;
-                self.heads.unmatched.extend(unmatched);
-            }
-            node
-        } else {
-            prior
-        };
+                node
+            } else {
+                prior
+            };
         if !nested && self.kind.is_none() && !self.last_kind.is_empty() {
             let mask = relations::kind_mask(&self.e.index, self.e.map.len(), &self.last_kind);
             let span = d.head.span.unwrap_or(d.span);
@@ -769,6 +775,31 @@ impl<'a> Eval<'a> {
                 matched: shown,
                 optional: is_opt,
             });
+        }
+        // Phrase-level kind matching (engine/src/kinds.rs): head words that match nothing are
+        // read, with the description's unknown relations, as one phrase against the map's
+        // described kinds; a decided kind is one more required term and covers those words.
+        let relations = std::mem::take(&mut self.relation_words);
+        if let Some(fill) = e.phrase_fill(
+            self.input,
+            np,
+            &relations,
+            &info.unmatched,
+            &unmatched_spans,
+        ) {
+            req_weight += fill.weight;
+            for &(a, s) in &fill.areas {
+                req_score[a] += fill.weight * s;
+            }
+            if fill.decided {
+                info.unmatched.clear();
+                unmatched_spans.clear();
+                if record {
+                    fill.forgive(&mut self.ignored, &mut self.trace);
+                }
+            }
+            info.note = Some(fill.note.clone());
+            info.words.push(fill.word);
         }
         let matched_any = req_weight > 0.0 || opt_weight > 0.0;
         let denom = if req_weight > 0.0 {

@@ -24,6 +24,7 @@ pub mod check;
 mod eval;
 pub mod gen;
 pub mod index;
+pub mod kinds;
 pub mod map;
 pub mod matcher;
 pub mod plan;
@@ -106,6 +107,8 @@ pub struct Engine {
     pub index: TermIndex,
     pub concepts: Concepts,
     pub matcher: Box<dyn Matcher>,
+    /// The map's kinds of place, described for phrase-level matching.
+    pub kinds: kinds::MapKinds,
     pub(crate) graph: DoorGraph,
 }
 
@@ -153,12 +156,15 @@ impl Engine {
         matcher: Box<dyn Matcher>,
     ) -> Self {
         let graph = DoorGraph::new(&map);
+        let kinds =
+            kinds::MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
         Engine {
             map,
             rules,
             index,
             concepts,
             matcher,
+            kinds,
             graph,
         }
     }

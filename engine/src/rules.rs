@@ -21,6 +21,10 @@ pub struct RuleFile {
     pub updates: UpdateParams,
     pub result: ResultParams,
     pub map: MapParams,
+    /// Descriptions of kinds of place for phrase-level matching (`kinds:`; optional, so rule
+    /// files written before it still load).
+    #[serde(default)]
+    pub kinds: crate::kinds::KindParams,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -216,6 +220,7 @@ impl RuleFile {
                 self.matching.adjective_word_bonus,
             ),
             ("map.adjacency_tolerance", self.map.adjacency_tolerance),
+            ("kinds.temperature", self.kinds.temperature),
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -236,6 +241,8 @@ impl RuleFile {
             ("updates.candidate_fraction", u.candidate_fraction),
             ("result.ambiguity_ratio", self.result.ambiguity_ratio),
             ("result.unique_landmark", self.result.unique_landmark),
+            ("kinds.min_probability", self.kinds.min_probability),
+            ("kinds.min_margin", self.kinds.min_margin),
         ];
         for (name, value) in fractions {
             if !(value.is_finite() && (0.0..=1.0).contains(&value)) {

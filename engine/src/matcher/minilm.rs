@@ -162,6 +162,36 @@ impl Matcher for MiniLmMatcher {
         let mut state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
         state.failure.take().map(|e| Box::new(e) as MatcherFailure)
     }
+
+    fn embeds_phrases(&self) -> bool {
+        true
+    }
+
+    fn embed_phrases(&self, texts: &[&str], set: bool) -> Option<Vec<Vec<f32>>> {
+        let mut state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
+        let got = if set {
+            state.embedder.embed_set(texts).and_then(|all| {
+                texts
+                    .iter()
+                    .map(|t| {
+                        all.get(*t).cloned().ok_or_else(|| EmbedError::Model {
+                            action: "embedding",
+                            message: format!("no vector was produced for {t:?}"),
+                        })
+                    })
+                    .collect()
+            })
+        } else {
+            state.embedder.embed(texts)
+        };
+        match got {
+            Ok(v) => Some(v),
+            Err(e) => {
+                state.failure.get_or_insert(e);
+                None
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -46,6 +46,18 @@ pub trait Matcher: Send + Sync {
     fn take_failure(&self) -> Option<MatcherFailure> {
         None
     }
+    /// Unit vectors of whole phrases, in order, for phrase-level kind matching
+    /// ([`crate::kinds`]); `None` for a matcher without a model or when embedding failed (see
+    /// [`Matcher::take_failure`]). A `set` (e.g. the kind descriptions of a map) goes through
+    /// the disk cache as a whole; other texts are kept in memory only.
+    fn embed_phrases(&self, texts: &[&str], set: bool) -> Option<Vec<Vec<f32>>> {
+        let _ = (texts, set);
+        None
+    }
+    /// Whether [`Matcher::embed_phrases`] can return vectors at all.
+    fn embeds_phrases(&self) -> bool {
+        false
+    }
 }
 
 /// True for words that name ids or numbers, which only match exactly.
