@@ -1,0 +1,289 @@
+//! Phrase-level kind matching (engine/src/kinds.rs) with the real all-MiniLM-L6-v2 model (no
+//! mock): run `scripts/fetch-model.sh` once before these tests. The phrases are our own, not
+//! those of the bench sets.
+#![cfg(feature = "minilm")]
+
+use std::path::Path;
+
+use beliefnav_engine::kinds::KindParams;
+use beliefnav_engine::map::Map;
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::rules::Rules;
+use beliefnav_engine::{Engine, MatcherChoice};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn rule_text() -> String {
+    std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap()
+}
+
+fn spine(rules: Rules, cache: &Path) -> Engine {
+    let map = Map::load(
+        format!("{ROOT}/maps/spine.geojson").as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    let choice = MatcherChoice::MiniLm {
+        model_dir: None,
+        cache_dir: Some(cache.to_path_buf()),
+    };
+    Engine::build(map, rules, choice)
+        .unwrap_or_else(|e| panic!("{e}: run scripts/fetch-model.sh first ({e:?})"))
+}
+
+fn default_spine(cache: &Path) -> Engine {
+    spine(Rules::from_str(&rule_text(), "default.ron").unwrap(), cache)
+}
+
+/// The label of the kind of area `id` on the engine's map.
+fn kind_of(e: &Engine, id: &str) -> String {
+    let a = &e.map.areas[e.map.index_of(id).unwrap()];
+    a.subcategory.clone().unwrap_or_else(|| a.category.clone())
+}
+
+fn phrase_note(g: &Grounding) -> Option<&str> {
+    g.trace
+        .iter()
+        .filter_map(|t| t.note.as_deref())
+        .find(|n| n.starts_with("phrase `"))
+}
+
+#[test]
+fn own_paraphrases_find_their_kind_on_the_spine_map() {
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let lexical = {
+        let rules = Rules::from_str(&rule_text(), "default.ron").unwrap();
+        let map = Map::load(
+            format!("{ROOT}/maps/spine.geojson").as_ref(),
+            &rules.file.map,
+        )
+        .unwrap();
+        Engine::new(map, rules)
+    };
+    for (phrase, kind) in [
+        ("the photocopier", "print station"),
+        ("the cupboard for spare supplies", "storage"),
+        ("the machine room with the network switches", "server room"),
+        ("a place to heat up my lunch", "kitchen"),
+    ] {
+        // Without the phrase match no word of these names a kind of the map.
+        let before = lexical.ground(phrase).unwrap();
+        assert_ne!(before.status, Status::Ok, "{phrase}: {before:?}");
+        let g = e.ground(phrase).unwrap();
+        let goal = g.goal.as_ref().unwrap_or_else(|| panic!("{phrase}: {g:?}"));
+        assert_eq!(kind_of(&e, &goal.id), kind, "{phrase}: {:?}", g.trace);
+        // The words the phrase explained are used: nothing is reported as not understood.
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.ignored);
+        assert!(g.ignored.is_empty() && g.unmatched.is_empty(), "{phrase}");
+    }
+}
+
+#[test]
+fn the_trace_names_the_kind_with_its_similarity_and_margin() {
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let g = e
+        .ground("the machine room with the network switches")
+        .unwrap();
+    let note = phrase_note(&g).unwrap_or_else(|| panic!("{:?}", g.trace));
+    assert!(
+        note.contains("read as the kind `server room`")
+            && note.contains("cosine 0.")
+            && note.contains("margin 0."),
+        "{note}"
+    );
+    // The phrase is one entry of the precise step's words, its best kinds with their cosines.
+    let w = g
+        .trace
+        .iter()
+        .flat_map(|t| &t.words)
+        .find(|w| w.word == "machine room with the network switches")
+        .unwrap_or_else(|| panic!("{:?}", g.trace));
+    assert_eq!(w.matched[0].0, "server room");
+    assert!(
+        w.matched[0].1 > w.matched[1].1 && w.matched[0].1 < 1.0,
+        "{w:?}"
+    );
+    assert!(w.weight > 0.0);
+    // The unknown relation "with ..." was read into the phrase: its step says so.
+    let with = g
+        .trace
+        .iter()
+        .find(|t| t.chain.text == "with the network switches")
+        .unwrap_or_else(|| panic!("{:?}", g.trace));
+    assert!(
+        with.note.as_deref().unwrap_or("").contains("one phrase"),
+        "{with:?}"
+    );
+}
+
+#[test]
+fn an_unclear_phrase_keeps_its_words_unmatched_and_names_the_nearest_kinds() {
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let g = e.ground("the purple quantum banana").unwrap();
+    assert_eq!(g.status, Status::NoMatch, "{g:?}");
+    assert!(!g.unmatched.is_empty());
+    let w = g
+        .trace
+        .iter()
+        .flat_map(|t| &t.words)
+        .find(|w| w.word == "purple quantum banana")
+        .unwrap_or_else(|| panic!("{:?}", g.trace));
+    assert_eq!(w.weight, 0.0, "an undecided phrase weighs nothing");
+    assert_eq!(w.matched.len(), 4, "the nearest kinds are named: {w:?}");
+}
+
+#[test]
+fn the_decision_is_a_softmax_ranking_with_a_margin() {
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let all: Vec<usize> = (0..e.kinds.kinds.len()).collect();
+    let p = KindParams {
+        glosses: Default::default(),
+        ..e.rules.file.kinds.clone()
+    };
+    let m = e
+        .kinds
+        .rank(
+            "the photocopier",
+            &all,
+            e.matcher.as_ref(),
+            &e.rules.file.kinds,
+        )
+        .unwrap();
+    let total: f64 = m.ranked.iter().map(|r| r.2).sum();
+    assert!((total - 1.0).abs() < 1e-9, "{m:?}");
+    assert!(m.ranked.windows(2).all(|w| w[0].2 >= w[1].2), "{m:?}");
+    assert_eq!(e.kinds.kinds[m.ranked[0].0].label, "print station");
+    assert!((m.margin - (m.ranked[0].2 - m.ranked[1].2)).abs() < 1e-12);
+    assert!(m.decided, "{m:?}");
+    // The same cosines, judged with a margin above the one found: not decided.
+    let strict = KindParams {
+        min_margin: (m.margin + 0.01).min(1.0),
+        ..p.clone()
+    };
+    let m2 = e
+        .kinds
+        .rank("the photocopier", &all, e.matcher.as_ref(), &strict)
+        .unwrap();
+    assert_eq!(m2.ranked[0].1, m.ranked[0].1);
+    assert!(!m2.decided, "{m2:?}");
+    // A higher temperature flattens the softmax: the first kind's probability drops.
+    let warm = KindParams {
+        temperature: p.temperature * 4.0,
+        ..p
+    };
+    let m3 = e
+        .kinds
+        .rank("the photocopier", &all, e.matcher.as_ref(), &warm)
+        .unwrap();
+    assert!(m3.ranked[0].2 < m.ranked[0].2, "{m3:?} vs {m:?}");
+    // Ranking only among some kinds renormalises over those.
+    let two: Vec<usize> = m.ranked.iter().skip(1).take(2).map(|r| r.0).collect();
+    let m4 = e
+        .kinds
+        .rank(
+            "the photocopier",
+            &two,
+            e.matcher.as_ref(),
+            &e.rules.file.kinds,
+        )
+        .unwrap();
+    assert_eq!(m4.ranked.len(), 2);
+    assert!(m4.ranked.iter().all(|r| two.contains(&r.0)));
+}
+
+#[test]
+fn glosses_edited_in_a_rule_file_change_the_answer_without_recompiling() {
+    let text = rule_text();
+    let printer = r#""printer": "a shared printer and photocopier for printing, copying and scanning documents","#;
+    let storage =
+        r#""storage": "a room for keeping supplies, boxes, spare equipment and material","#;
+    assert!(
+        text.contains(printer) && text.contains(storage),
+        "glosses moved"
+    );
+    // The photocopier now lives in the storage room, by the rule author's word.
+    let edited = text
+        .replace(printer, r#""printer": "a toner cartridge","#)
+        .replace(
+            storage,
+            r#""storage": "the room with the photocopier and the copying machines","#,
+        );
+    let cache = tempfile::tempdir().unwrap();
+    let before = default_spine(cache.path())
+        .ground("the photocopier")
+        .unwrap();
+    let after = spine(
+        Rules::from_str(&edited, "edited.ron").unwrap(),
+        cache.path(),
+    )
+    .ground("the photocopier")
+    .unwrap();
+    assert_eq!(before.goal.unwrap().id, "213", "print station");
+    assert_eq!(
+        after.goal.as_ref().map(|g| g.id.as_str()),
+        Some("106"),
+        "{after:?}"
+    );
+    // The description says where the gloss went.
+    let e = spine(
+        Rules::from_str(&edited, "edited.ron").unwrap(),
+        cache.path(),
+    );
+    let storage = e.kinds.kinds.iter().find(|k| k.label == "storage").unwrap();
+    assert!(
+        storage.description.starts_with("storage (")
+            && storage
+                .description
+                .ends_with(": the room with the photocopier and the copying machines"),
+        "{}",
+        storage.description
+    );
+}
+
+#[test]
+fn a_rule_file_without_kinds_loads_and_bad_values_point_at_the_field() {
+    let text = rule_text();
+    let start = text.find("    // ── kinds:").expect("kinds section");
+    let end = start + text[start..].find("\n    ),\n").unwrap() + "\n    ),\n".len();
+    let older = format!("{}{}", &text[..start], &text[end..]);
+    let rules = Rules::from_str(&older, "older.ron").unwrap();
+    assert!(rules.file.kinds.glosses.is_empty());
+    let bad = text.replacen("        temperature: 0.05,", "        temperature: 0.0,", 1);
+    assert_ne!(bad, text);
+    let err = Rules::from_str(&bad, "bad.ron").err().unwrap();
+    assert!(err.to_string().contains("kinds.temperature"), "{err}");
+}
+
+#[test]
+fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
+    let cache = tempfile::tempdir().unwrap();
+    let files = || std::fs::read_dir(cache.path()).unwrap().count();
+    let first = default_spine(cache.path());
+    let map_files = files();
+    // An exact kind word needs no phrase: nothing more is embedded, the kinds stay unread.
+    first.ground("the kitchen").unwrap();
+    assert_eq!(first.matcher.embed_stats().words_embedded, 0);
+    assert_eq!(files(), map_files);
+    first.ground("the cupboard for spare supplies").unwrap();
+    let kinds = first.kinds.kinds.len();
+    let sent_first = first.matcher.embed_stats().words_embedded;
+    assert_eq!(
+        files(),
+        map_files + 1,
+        "one cache file for the kind descriptions"
+    );
+    // A second engine on the same map and rules finds them on disk: only the query is embedded.
+    let second = default_spine(cache.path());
+    second.ground("the cupboard for spare supplies").unwrap();
+    let sent_second = second.matcher.embed_stats().words_embedded;
+    assert_eq!(
+        sent_first - sent_second,
+        kinds,
+        "{sent_first} vs {sent_second}"
+    );
+    assert_eq!(files(), map_files + 1);
+}
