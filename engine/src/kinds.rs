@@ -14,8 +14,8 @@
 //! kind is decided when `p_1 >= kinds.min_probability`, `p_1 - p_2 >= kinds.min_margin` and
 //! `c_1 >= kinds.min_similarity` (a floor against phrases unrelated to any place). A decided
 //! kind covers the head's unmatched words and the words of its unknown relations: they are
-//! used, no longer ignored. Otherwise the kinds within the margin of the first share the
-//! phrase's weight, and the words stay reported as not understood, with the nearest kinds named in the trace.
+//! used, no longer ignored. An undecided phrase adds nothing: its words stay reported as not
+//! understood (`partial` or `no_match`), with the nearest kinds named in the trace.
 //! Words that are ids, numbers or synonym concepts never go to the phrase match: an unknown
 //! number is unknown, and "the lift" on a map without elevators names a kind the map lacks.
 
@@ -287,7 +287,7 @@ impl Engine {
 pub(crate) struct Fill {
     /// The term's weight in the coverage sum (an IDF over the areas it covers).
     pub weight: f64,
-    /// `(area, similarity)`: 1 for the decided kind, `p_k / p_1` for each close kind otherwise.
+    /// `(area, similarity)`: 1 for each area of the decided kind; none when undecided.
     pub areas: Vec<(usize, f64)>,
     /// The trace entry: the phrase and its best kinds with their cosines.
     pub word: WordMatch,
