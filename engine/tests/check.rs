@@ -351,6 +351,7 @@ fn a_zone_holding_many_areas_is_one_finding() {
         start: None,
         areas,
         doors: vec![],
+        georef: None,
     };
     let report = check_raw_map(&raw, &MapParams::default(), &known_categories(None));
     let nested: Vec<_> = report
