@@ -144,15 +144,12 @@ fn the_decision_is_a_softmax_ranking_with_a_margin() {
         glosses: Default::default(),
         ..e.rules.file.kinds.clone()
     };
-    let m = e
-        .kinds
-        .rank(
-            "the photocopier",
-            &all,
-            e.matcher.as_ref(),
-            &e.rules.file.kinds,
-        )
-        .unwrap();
+    let rank = |among: &[usize], params: &KindParams| {
+        e.kinds
+            .rank("the photocopier", among, e.matcher.as_ref(), params)
+            .unwrap()
+    };
+    let m = rank(&all, &e.rules.file.kinds);
     let total: f64 = m.ranked.iter().map(|r| r.2).sum();
     assert!((total - 1.0).abs() < 1e-9, "{m:?}");
     assert!(m.ranked.windows(2).all(|w| w[0].2 >= w[1].2), "{m:?}");
@@ -164,10 +161,7 @@ fn the_decision_is_a_softmax_ranking_with_a_margin() {
         min_margin: (m.margin + 0.01).min(1.0),
         ..p.clone()
     };
-    let m2 = e
-        .kinds
-        .rank("the photocopier", &all, e.matcher.as_ref(), &strict)
-        .unwrap();
+    let m2 = rank(&all, &strict);
     assert_eq!(m2.ranked[0].1, m.ranked[0].1);
     assert!(!m2.decided, "{m2:?}");
     // A higher temperature flattens the softmax: the first kind's probability drops.
@@ -175,22 +169,11 @@ fn the_decision_is_a_softmax_ranking_with_a_margin() {
         temperature: p.temperature * 4.0,
         ..p
     };
-    let m3 = e
-        .kinds
-        .rank("the photocopier", &all, e.matcher.as_ref(), &warm)
-        .unwrap();
+    let m3 = rank(&all, &warm);
     assert!(m3.ranked[0].2 < m.ranked[0].2, "{m3:?} vs {m:?}");
     // Ranking only among some kinds renormalises over those.
     let two: Vec<usize> = m.ranked.iter().skip(1).take(2).map(|r| r.0).collect();
-    let m4 = e
-        .kinds
-        .rank(
-            "the photocopier",
-            &two,
-            e.matcher.as_ref(),
-            &e.rules.file.kinds,
-        )
-        .unwrap();
+    let m4 = rank(&two, &e.rules.file.kinds);
     assert_eq!(m4.ranked.len(), 2);
     assert!(m4.ranked.iter().all(|r| two.contains(&r.0)));
 }
