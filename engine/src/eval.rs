@@ -377,27 +377,27 @@ impl<'a> Eval<'a> {
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
         // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
         self.relation_words = self.e.phrase_relations(d);
-        let mut node =
-            if !d.head.is_empty() || !regions.is_empty() || !self.relation_words.is_empty() {
-                let node = self.precise(&d.head, &regions, prior, true);
-                if !nested {
-                    // A head of the destination itself (or of an apposition): did its words name
-                    // anything on the map?
-                    let (matched, unmatched) = std::mem::take(&mut self.last_words);
-                    if matched {
-                        // Words of the destination's own head that name nothing were not used.
-                        for span in &unmatched {
-                            let reason = "matches nothing on the map".to_string();
-                            self.ignore(*span, reason);
-                        }
+        let phrase = !self.relation_words.is_empty();
+        let mut node = if !d.head.is_empty() || !regions.is_empty() || phrase {
+            let node = self.precise(&d.head, &regions, prior, true);
+            if !nested {
+                // A head of the destination itself (or of an apposition): did its words name
+                // anything on the map?
+                let (matched, unmatched) = std::mem::take(&mut self.last_words);
+                if matched {
+                    // Words of the destination's own head that name nothing were not used.
+                    for span in &unmatched {
+                        let reason = "matches nothing on the map".to_string();
+                        self.ignore(*span, reason);
                     }
-                    self.heads.matched |= matched;
-                    self.heads.unmatched.extend(unmatched);
                 }
-                node
-            } else {
-                prior
-            };
+                self.heads.matched |= matched;
+                self.heads.unmatched.extend(unmatched);
+            }
+            node
+        } else {
+            prior
+        };
         if !nested && self.kind.is_none() && !self.last_kind.is_empty() {
             let mask = relations::kind_mask(&self.e.index, self.e.map.len(), &self.last_kind);
             let span = d.head.span.unwrap_or(d.span);
@@ -780,13 +780,8 @@ impl<'a> Eval<'a> {
         // read, with the description's unknown relations, as one phrase against the map's
         // described kinds; a decided kind is one more required term and covers those words.
         let relations = std::mem::take(&mut self.relation_words);
-        if let Some(fill) = e.phrase_fill(
-            self.input,
-            np,
-            &relations,
-            &info.unmatched,
-            &unmatched_spans,
-        ) {
+        let (words, spans) = (&info.unmatched, &unmatched_spans);
+        if let Some(fill) = e.phrase_fill(self.input, np, &relations, words, spans) {
             req_weight += fill.weight;
             for &(a, s) in &fill.areas {
                 req_score[a] += fill.weight * s;
