@@ -312,8 +312,8 @@ impl Engine {
         spans: &[Span],
     ) -> Option<Fill> {
         // A head with no words ("the one with the pool table") is read from its relations.
-        let nothing = spans.is_empty() && !(np.words.is_empty() && !relations.is_empty());
-        if nothing
+        let reads = !spans.is_empty() || (np.words.is_empty() && !relations.is_empty());
+        if !reads
             || unmatched
                 .iter()
                 .any(|w| w.starts_with('@') || is_numeric(w))
