@@ -53,6 +53,8 @@ pub(crate) struct Eval<'a> {
     pub ignored: Vec<Ignored>,
     /// Each trace step's full belief, kept only when `Some` (for the SVG's step panels).
     pub step_beliefs: Option<Vec<Option<Belief>>>,
+    /// Unknown relations of the description whose head is evaluated next (kinds.rs).
+    relation_words: Vec<Span>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -84,6 +86,7 @@ impl<'a> Eval<'a> {
             kind: None,
             ignored: Vec::new(),
             step_beliefs: None,
+            relation_words: Vec::new(),
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -378,7 +381,10 @@ impl<'a> Eval<'a> {
             }
         };
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        let mut node = if !d.head.is_empty() || !regions.is_empty() {
+        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
+        self.relation_words = self.e.phrase_relations(d);
+        let phrase = !self.relation_words.is_empty();
+        let mut node = if !d.head.is_empty() || !regions.is_empty() || phrase {
             let node = self.precise(&d.head, &regions, prior, true);
             if !nested {
                 // A head of the destination itself (or of an apposition): did its words name
@@ -855,6 +861,26 @@ impl<'a> Eval<'a> {
                 matched: shown,
                 optional: is_opt,
             });
+        }
+        // Phrase-level kind matching (engine/src/kinds.rs): head words that match nothing are
+        // read, with the description's unknown relations, as one phrase against the map's
+        // described kinds; a decided kind is one more required term and covers those words.
+        let relations = std::mem::take(&mut self.relation_words);
+        let (words, spans) = (&info.unmatched, &unmatched_spans);
+        if let Some(fill) = e.phrase_fill(self.input, np, &relations, words, spans) {
+            req_weight += fill.weight;
+            for &(a, s) in &fill.areas {
+                req_score[a] += fill.weight * s;
+            }
+            if fill.decided {
+                info.unmatched.clear();
+                unmatched_spans.clear();
+                if record {
+                    fill.forgive(&mut self.ignored, &mut self.trace);
+                }
+            }
+            info.note = Some(fill.note.clone());
+            info.words.push(fill.word);
         }
         let matched_any = req_weight > 0.0 || opt_weight > 0.0;
         let denom = if req_weight > 0.0 {

@@ -25,6 +25,7 @@ mod eval;
 pub mod explain;
 pub mod gen;
 pub mod index;
+pub mod kinds;
 pub mod limits;
 pub mod map;
 pub mod matcher;
@@ -113,6 +114,8 @@ pub struct Engine {
     pub index: TermIndex,
     pub concepts: Concepts,
     pub matcher: Box<dyn Matcher>,
+    /// The map's kinds of place, described for phrase-level matching.
+    pub kinds: kinds::MapKinds,
     pub(crate) graph: DoorGraph,
 }
 
@@ -160,12 +163,15 @@ impl Engine {
         matcher: Box<dyn Matcher>,
     ) -> Self {
         let graph = DoorGraph::new(&map);
+        let kinds =
+            kinds::MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
         Engine {
             map,
             rules,
             index,
             concepts,
             matcher,
+            kinds,
             graph,
         }
     }
