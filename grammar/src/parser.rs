@@ -91,6 +91,22 @@ impl Grammar {
         }
         let mut norm = Normalized::new(input);
         let corrections = self.correct_typos(&mut norm, input, is_place_word);
+        let relations = norm
+            .text
+            .split([' ', ',', ';', '-'])
+            .filter(|w| self.vocab.relation_starts().contains(&w.to_lowercase()))
+            .count();
+        if relations > self.vocab.max_relations {
+            return Err(err(
+                format!(
+                    "the phrase holds {relations} relation words; at most {} are accepted",
+                    self.vocab.max_relations
+                ),
+                (0, input.len()),
+                "too many relations",
+                Some("describe the destination with fewer relations, or raise `vocabulary.max_relations` in the rule file".into()),
+            ));
+        }
         let pairs = match self.vm.parse("command", &norm.text) {
             Ok(p) => p,
             Err(e) => return Err(self.explain(input, &norm, e)),

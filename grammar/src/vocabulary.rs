@@ -102,8 +102,16 @@ pub struct Vocabulary {
     /// Longest phrase accepted, in characters.
     #[serde(default = "default_max_chars")]
     pub max_phrase_chars: usize,
+    /// Most relation words one phrase may hold: nested relations cost the parser more than
+    /// linear time, and no destination needs dozens.
+    #[serde(default = "default_max_relations")]
+    pub max_relations: usize,
     #[serde(skip)]
     cache: WordCache,
+}
+
+fn default_max_relations() -> usize {
+    12
 }
 
 /// Word sets derived from the phrases once, on first use.
@@ -111,6 +119,7 @@ pub struct Vocabulary {
 struct WordCache {
     words: std::sync::OnceLock<std::collections::HashSet<String>>,
     typo_targets: std::sync::OnceLock<Vec<String>>,
+    relation_starts: std::sync::OnceLock<std::collections::HashSet<String>>,
 }
 
 fn default_max_chars() -> usize {
@@ -386,6 +395,31 @@ impl Vocabulary {
                         .map(str::to_string)
                         .collect::<Vec<_>>()
                 })
+                .collect()
+        })
+    }
+
+    /// The first words of relation phrases ("between", "next", "across"...).
+    pub(crate) fn relation_starts(&self) -> &std::collections::HashSet<String> {
+        self.cache.relation_starts.get_or_init(|| {
+            const CLASSES: &[&str] = &[
+                "K_PROX",
+                "K_ACROSS",
+                "K_BETWEEN",
+                "K_END",
+                "K_NOT",
+                "K_SUPER",
+                "K_ORDER",
+                "K_DIRPREP",
+                "K_UNKNOWN",
+            ];
+            self.classes()
+                .iter()
+                .filter(|c| CLASSES.contains(&c.rule))
+                .flat_map(|c| c.phrases.iter())
+                .filter_map(|p| phrase_key(p).split(' ').next().map(str::to_string))
+                // "the end of" starts with an article, which is no relation on its own.
+                .filter(|w| !self.articles.iter().chain(&self.dummies).any(|a| a == w))
                 .collect()
         })
     }

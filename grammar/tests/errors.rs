@@ -222,3 +222,20 @@ proptest! {
         check(&input);
     }
 }
+
+#[test]
+fn too_many_relations_is_an_error_not_a_slow_parse() {
+    // Nested relations cost the PEG parser more than linear time: refused with a clear limit.
+    let phrase = format!("{}the kitchen", "between ".repeat(40));
+    let e = grammar().parse(&phrase).unwrap_err();
+    assert!(e.message.contains("40 relation words"), "{}", e.message);
+    assert!(e
+        .help
+        .as_deref()
+        .unwrap_or("")
+        .contains("vocabulary.max_relations"));
+    // A long but ordinary phrase is within the limit.
+    let ok = "the meeting room next to the kitchen, south of the lobby, between the lab and the \
+              library, across the hall from 124, not the one by the stairs";
+    assert!(grammar().parse(ok).is_ok());
+}
