@@ -360,6 +360,14 @@ fn load_rules(path: &std::path::Path, max_bytes: Option<u64>) -> Result<Rules> {
     Ok(Rules::load_limited(path, max)?)
 }
 
+/// The rule file given, or the built-in rules when none is.
+fn rules_or_builtin(path: Option<&std::path::Path>, max_bytes: Option<u64>) -> Result<Rules> {
+    match path {
+        Some(r) => load_rules(r, max_bytes),
+        None => Ok(Rules::builtin()),
+    }
+}
+
 /// The rule file's map parameters, with `--max-file-bytes` over `map.max_file_bytes`.
 fn map_params(rules: &Rules, max_bytes: Option<u64>) -> beliefnav_engine::rules::MapParams {
     let mut p = rules.file.map.clone();
@@ -490,10 +498,7 @@ fn run(cli: Cli) -> Result<i32> {
             from,
             matcher,
         } => {
-            let rules = match rules {
-                Some(r) => load_rules(&r, max_bytes)?,
-                None => Rules::builtin(),
-            };
+            let rules = rules_or_builtin(rules.as_deref(), max_bytes)?;
             let args = MapArgs::new(&level, &lang, &None);
             let engine = engine_with(rules, &map, args, matcher, max_bytes)?;
             if let Some(f) = &from {
@@ -626,10 +631,7 @@ fn run(cli: Cli) -> Result<i32> {
                 }),
             ..
         } => {
-            let rules = match rules {
-                Some(r) => load_rules(&r, max_bytes)?,
-                None => Rules::builtin(),
-            };
+            let rules = rules_or_builtin(rules.as_deref(), max_bytes)?;
             let map = Map::load(&map, &map_params(&rules, max_bytes))?;
             bench::synth(&Engine::new(map, rules), k, seed, format)?;
         }
