@@ -166,6 +166,10 @@ enum Cmd {
         /// from stdin (an option number, an id, "yes", or more words)
         #[arg(long)]
         interactive: bool,
+        /// The robot's pose, `X,Y,HEADING` in map metres and degrees counter-clockwise from the
+        /// map's +x axis: the frame of "on your left", "in front of you"
+        #[arg(long, value_name = "X,Y,HEADING", allow_hyphen_values = true, value_parser = parse_pose)]
+        at: Option<beliefnav_engine::Pose>,
         #[command(flatten)]
         matcher: MatcherArgs,
     },
@@ -360,6 +364,25 @@ fn load_rules(path: &std::path::Path, max_bytes: Option<u64>) -> Result<Rules> {
     Ok(Rules::load_limited(path, max)?)
 }
 
+/// `--at X,Y,HEADING`: three finite numbers.
+fn parse_pose(text: &str) -> std::result::Result<beliefnav_engine::Pose, String> {
+    let parts: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| format!("`{text}`: {e}; give X,Y,HEADING, e.g. 12.5,-3,90"))?;
+    match parts.as_slice() {
+        [x, y, h] if parts.iter().all(|v| v.is_finite()) => Ok(beliefnav_engine::Pose {
+            x: *x,
+            y: *y,
+            heading_deg: *h,
+        }),
+        _ => Err(format!(
+            "`{text}`: give three finite numbers X,Y,HEADING, e.g. 12.5,-3,90"
+        )),
+    }
+}
+
 /// The rule file given, or the built-in rules when none is.
 fn rules_or_builtin(path: Option<&std::path::Path>, max_bytes: Option<u64>) -> Result<Rules> {
     match path {
@@ -430,6 +453,7 @@ fn run(cli: Cli) -> Result<i32> {
             svg,
             interactive,
             explain,
+            at,
             matcher,
         } => {
             let mut engine = engine(
@@ -456,7 +480,7 @@ fn run(cli: Cli) -> Result<i32> {
             } else if svg.is_some() || explain {
                 engine.ground_traced(&phrase, from.as_deref())?
             } else {
-                (engine.ground_from(&phrase, from.as_deref())?, Vec::new())
+                (engine.ground_at(&phrase, from.as_deref(), at)?, Vec::new())
             };
             matcher_failure(&engine)?;
             let planner = match planner {

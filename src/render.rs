@@ -181,6 +181,7 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Superlative { landmark, .. } => ("superlative", vec![landmark]),
             Relation::Order { landmark } => ("order", vec![landmark]),
             Relation::Level { .. } => ("level", vec![]),
+            Relation::Egocentric { .. } => ("egocentric", vec![]),
             Relation::Unknown { landmark } => ("unknown", landmark.iter().map(|l| &**l).collect()),
         };
         let _ = writeln!(

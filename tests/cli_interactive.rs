@@ -85,3 +85,37 @@ fn repl_grounds_one_phrase_per_line() {
     );
     assert!(out.contains("goal: lab chemistry lab (111) [111]"), "{out}");
 }
+
+#[test]
+fn at_takes_the_robot_pose() {
+    let (code, out, _) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the conference room on your left",
+        ])
+        .args([
+            "--map",
+            "maps/spine.geojson",
+            "--format",
+            "json",
+            "--at",
+            "8,1.5,-180",
+        ]));
+    let g: Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        g["goal"]["id"].as_str().unwrap().starts_with('1'),
+        "facing west: {out} ({code})"
+    );
+    let (code, _, err) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--map",
+            "maps/spine.geojson",
+        ])
+        .args(["--at", "8,1.5"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("X,Y,HEADING"), "{err}");
+}

@@ -51,6 +51,9 @@ pub(crate) struct Eval<'a> {
     pub kind: Option<(Vec<bool>, Span)>,
     /// Parts of the phrase that changed nothing, and why.
     pub ignored: Vec<Ignored>,
+    /// The robot's pose (map metres, heading in degrees counter-clockwise from the map's +x):
+    /// the frame of "on your left".
+    pub pose: Option<crate::Pose>,
     /// Each trace step's full belief, kept only when `Some` (for the SVG's step panels).
     pub step_beliefs: Option<Vec<Option<Belief>>>,
     /// Unknown relations of the description whose head is evaluated next (kinds.rs).
@@ -75,6 +78,7 @@ impl<'a> Eval<'a> {
         Eval {
             e,
             input,
+            pose: None,
             from,
             ordinal: None,
             last_words: (false, Vec::new()),
@@ -421,6 +425,46 @@ impl<'a> Eval<'a> {
         (node, floated)
     }
 
+    /// "on your left": Eq. 13 from the area the robot stands in, towards its heading turned by
+    /// `angle`; the frame is the robot's, so the trace says so.
+    fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
+        let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
+        let here = self.pose.and_then(|p| self.e.map.area_at(&p.point()));
+        let (Some(pose), Some(here)) = (self.pose, here) else {
+            let why = match self.pose {
+                None => "where is the robot facing? give its pose (--at X,Y,HEADING)",
+                Some(_) => "the robot's position is outside every area of the map",
+            };
+            self.ignore(c.span, why.to_string());
+            let info = StepInfo {
+                words: vec![],
+                unmatched: vec![],
+                note: Some(format!("frame: robot; {why}: ignored")),
+            };
+            self.push(chain, vec![], None, info);
+            return None;
+        };
+        // Map-frame angle of the direction, as a compass angle for `Map::direction`.
+        let north = self.e.map.north.y.atan2(self.e.map.north.x).to_degrees();
+        let compass = pose.heading_deg + angle + 90.0 - north;
+        let mut w = vec![0.0; self.e.map.len()];
+        w[here] = 1.0;
+        let robot = Belief::from_weights(w)?;
+        let b = self.spatial().directional(&robot, compass, c.tight)?;
+        let info = StepInfo {
+            words: vec![],
+            unmatched: vec![],
+            note: Some(format!(
+                "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
+                self.e.map.areas[here].id,
+                pose.heading_deg,
+                (pose.heading_deg + angle).rem_euclid(360.0)
+            )),
+        };
+        let step = self.push(chain, vec![], Some(&b), info);
+        Some(Node { b, step })
+    }
+
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
     fn level(&mut self, c: &Constraint, label: Option<&str>, step: Option<i64>) -> Option<Node> {
         let map = &self.e.map;
@@ -640,6 +684,9 @@ impl<'a> Eval<'a> {
         if let Relation::Level { label, step } = &c.relation {
             return (self.level(c, label.as_deref(), *step), vec![]);
         }
+        if let Relation::Egocentric { angle } = &c.relation {
+            return (self.egocentric(c, *angle), vec![]);
+        }
         let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
@@ -650,6 +697,7 @@ impl<'a> Eval<'a> {
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
             Relation::Region { .. }
             | Relation::Level { .. }
+            | Relation::Egocentric { .. }
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }

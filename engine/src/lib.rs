@@ -54,6 +54,21 @@ use result::*;
 use rules::Rules;
 use text::Concepts;
 
+/// Where the robot is and where it faces, in map metres and degrees counter-clockwise from the
+/// map's +x axis: the frame of "on your left" and "in front of you".
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub heading_deg: f64,
+}
+
+impl Pose {
+    pub fn point(&self) -> map::geometry::P2 {
+        map::geometry::P2::new(self.x, self.y)
+    }
+}
+
 /// Which [`Matcher`] [`Engine::build`] sets up.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum MatcherChoice {
@@ -236,6 +251,21 @@ impl Engine {
         self.ground_inner(cmd, k, from, false).0
     }
 
+    /// Grounds a phrase for a robot at `pose` (its area is where "the nearest" and "upstairs"
+    /// count from, unless `from` names one): "the room on your left" is then on its left.
+    pub fn ground_at(
+        &self,
+        phrase: &str,
+        from: Option<&str>,
+        pose: Option<Pose>,
+    ) -> Result<Grounding, ParseError> {
+        let cmd = self.parse(phrase)?;
+        let here = pose.and_then(|p| self.map.area_at(&p.point()));
+        let from = from.and_then(|id| self.map.index_of(id)).or(here);
+        let k = self.rules.file.result.top_k;
+        Ok(self.ground_inner_at(&cmd, k, from, false, pose).0)
+    }
+
     fn ground_inner(
         &self,
         cmd: &Command,
@@ -243,7 +273,19 @@ impl Engine {
         from: Option<usize>,
         keep_steps: bool,
     ) -> (Grounding, Vec<StepBelief>) {
+        self.ground_inner_at(cmd, k, from, keep_steps, None)
+    }
+
+    fn ground_inner_at(
+        &self,
+        cmd: &Command,
+        k: usize,
+        from: Option<usize>,
+        keep_steps: bool,
+        pose: Option<Pose>,
+    ) -> (Grounding, Vec<StepBelief>) {
         let mut ev = eval::Eval::new(self, &cmd.input, from.or(self.map.start));
+        ev.pose = pose;
         ev.step_beliefs = keep_steps.then(Vec::new);
         let belief = ev.run(cmd).filter(|b| b.informative);
         let step_beliefs: Vec<StepBelief> = ev

@@ -82,3 +82,54 @@ fn a_level_the_map_lacks_is_reported() {
     let g = e.ground("the kitchen upstairs").unwrap();
     assert!(g.ignored[0].reason.contains("--from"), "{:?}", g.ignored);
 }
+
+#[test]
+fn egocentric_directions_turn_with_the_robot() {
+    use beliefnav_engine::Pose;
+    let e = engine("maps/spine.geojson");
+    // In the main hallway (H1, running east-west): facing east, the left is the north row.
+    let at = |heading_deg| {
+        Some(Pose {
+            x: 8.0,
+            y: 1.5,
+            heading_deg,
+        })
+    };
+    let side = |heading| {
+        let g = e
+            .ground_at("the conference room on your left", None, at(heading))
+            .unwrap();
+        let step = g
+            .trace
+            .iter()
+            .find(|t| t.chain.rule.starts_with("egocentric"))
+            .unwrap();
+        assert!(
+            step.note
+                .as_deref()
+                .unwrap()
+                .starts_with("frame: robot, in H1"),
+            "{:?}",
+            step.note
+        );
+        g.goal.unwrap().id
+    };
+    assert!(
+        side(0.0).starts_with('2'),
+        "facing east, left is north: {}",
+        side(0.0)
+    );
+    assert!(
+        side(180.0).starts_with('1'),
+        "facing west, left is south: {}",
+        side(180.0)
+    );
+    // Without a pose the frame is unknown: reported, not guessed.
+    let g = e.ground("the conference room on your left").unwrap();
+    assert_ne!(g.status, Status::Ok);
+    assert!(
+        g.ignored.iter().any(|i| i.reason.contains("--at")),
+        "{:?}",
+        g.ignored
+    );
+}

@@ -172,6 +172,9 @@ pub enum Relation {
         label: Option<String>,
         step: Option<i64>,
     },
+    /// "on your left", "in front of you": a direction in the robot's frame, `angle` degrees
+    /// counter-clockwise from its heading.
+    Egocentric { angle: f64 },
     /// A relation the rules do not define ("with the microwaves", "before the lobby"): kept
     /// out of the place words and reported as not understood.
     Unknown { landmark: Option<Box<Description>> },

@@ -621,6 +621,14 @@ impl<'a> Builder<'a> {
                     format!("orders[{key:?}]"),
                 )
             }
+            "egocentric" => {
+                let key = phrase_key(parts[0].as_str());
+                let angle = self.vocab.egocentric.get(&key).copied().unwrap_or(0.0);
+                (
+                    Relation::Egocentric { angle },
+                    format!("egocentric[{key:?}]"),
+                )
+            }
             "floor" => {
                 let mut label = None;
                 let mut step = None;

@@ -80,6 +80,10 @@ pub struct Vocabulary {
     /// head's ordinal counts candidates by distance from the reference.
     #[serde(default)]
     pub orders: Vec<String>,
+    /// Directions relative to the robot's heading, degrees counter-clockwise from straight
+    /// ahead ("on your left" 90, "behind you" 180): they need the robot's pose (`--at`).
+    #[serde(default)]
+    pub egocentric: BTreeMap<String, f64>,
     /// Named floors ("the ground floor", "the basement") and the level label each stands for.
     #[serde(default)]
     pub floors: BTreeMap<String, String>,
@@ -304,6 +308,11 @@ impl Vocabulary {
                 phrases: v(&self.orders),
             },
             Class {
+                rule: "K_EGO",
+                field: "egocentric",
+                phrases: k(&self.egocentric),
+            },
+            Class {
                 rule: "K_FLOOR",
                 field: "floors",
                 phrases: k(&self.floors),
@@ -359,6 +368,7 @@ impl Vocabulary {
                 "K_UNKNOWN",
                 "K_LEVELPREFIX",
                 "K_LEVELSTEP",
+                "K_EGO",
             ],
         ];
         let classes = self.classes();
