@@ -260,7 +260,7 @@ impl Engine {
         pose: Option<Pose>,
     ) -> Result<Grounding, ParseError> {
         let cmd = self.parse(phrase)?;
-        let here = pose.and_then(|p| self.map.area_at(&p.point()));
+        let here = pose.and_then(|p| pose::area_at(&self.map, p.point()));
         let from = from.and_then(|id| self.map.index_of(id)).or(here);
         let k = self.rules.file.result.top_k;
         Ok(self.ground_inner_at(&cmd, k, from, false, pose).0)

@@ -355,20 +355,6 @@ impl Map {
         v
     }
 
-    /// The area containing `p` (the smallest, when areas nest), if any.
-    pub fn area_at(&self, p: &P2) -> Option<usize> {
-        (0..self.areas.len())
-            .filter(|&i| {
-                let a = &self.areas[i];
-                p.x >= a.lo.x
-                    && p.x <= a.hi.x
-                    && p.y >= a.lo.y
-                    && p.y <= a.hi.y
-                    && self.contains(i, p)
-            })
-            .min_by(|&a, &b| self.areas[a].size.total_cmp(&self.areas[b].size))
-    }
-
     /// The long axis of area `i` (a unit vector) and its elongation `1 - l2/l1` (0 for a square
     /// or a disc, towards 1 for a corridor), from the second moments of its outline's vertices.
     pub fn principal_axis(&self, i: usize) -> (nalgebra::Vector2<f64>, f64) {
