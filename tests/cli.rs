@@ -8,8 +8,6 @@ use serde_json::Value;
 
 const PHRASE: &str = "the meeting room near the north exit";
 
-use common::eval_office as eval;
-
 fn json(out: &str) -> Value {
     serde_json::from_str(out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
 }

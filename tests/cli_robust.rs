@@ -7,8 +7,6 @@ use common::*;
 
 const PHRASE: &str = "the meeting room near the north exit";
 
-use common::eval_office as eval;
-
 /// The rows of README's exit-code table: (code, meaning).
 fn readme_codes() -> Vec<(i32, String)> {
     let readme = std::fs::read_to_string(std::path::Path::new(ROOT).join("README.md")).unwrap();

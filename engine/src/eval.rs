@@ -429,7 +429,9 @@ impl<'a> Eval<'a> {
     /// `angle`; the frame is the robot's, so the trace says so.
     fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
         let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
-        let here = self.pose.and_then(|p| crate::pose::area_at(&self.e.map, p.point()));
+        let here = self
+            .pose
+            .and_then(|p| crate::pose::area_at(&self.e.map, p.point()));
         let (Some(pose), Some(here)) = (self.pose, here) else {
             let why = match self.pose {
                 None => "where is the robot facing? give its pose (--at X,Y,HEADING)",

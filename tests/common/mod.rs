@@ -171,17 +171,3 @@ pub fn answered(c: &mut assert_cmd::Command) -> serde_json::Value {
     );
     v
 }
-
-/// `beliefnav eval rules/default.ron PHRASE --map maps/office.ron EXTRA...`.
-pub fn eval_office(phrase: &str, extra: &[&str]) -> assert_cmd::Command {
-    let mut c = beliefnav();
-    c.args([
-        "eval",
-        "rules/default.ron",
-        phrase,
-        "--map",
-        "maps/office.ron",
-    ])
-    .args(extra);
-    c
-}
