@@ -126,6 +126,24 @@ fn robot_frame_moves_the_pose_and_at_picks_the_start() {
     assert_eq!(g["at"]["area"], "124", "{}", g["at"]);
     assert_eq!(g["at"]["heading_deg"], 30.0);
     assert_eq!(g["plan"]["from"], "124");
+    // The heading is the robot frame's too: 90° there is 0° (east) on the map, rotated by 90°.
+    let (status, g) = s.post(
+        "/v1/ground",
+        &json!({"text": "the room on your left", "at": {"x": -35.0, "y": 50.0, "heading_deg": 90.0}}),
+    );
+    assert_eq!(status, 200, "{g}");
+    let notes: Vec<&str> = g["trace"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|t| t["note"].as_str())
+        .collect();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.starts_with("frame: robot, in 124 facing 0 deg")),
+        "{notes:?}"
+    );
     let (status, e) = s.post(
         "/v1/ground",
         &json!({"text": "the kitchen", "at": {"x": 5000.0, "y": 0.0}}),

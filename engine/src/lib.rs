@@ -259,10 +259,20 @@ impl Engine {
         from: Option<&str>,
         pose: Option<Pose>,
     ) -> Result<Grounding, ParseError> {
+        self.ground_at_top(phrase, from, pose, self.rules.file.result.top_k)
+    }
+
+    /// [`Engine::ground_at`] ranking the top `k` areas instead of `result.top_k`.
+    pub fn ground_at_top(
+        &self,
+        phrase: &str,
+        from: Option<&str>,
+        pose: Option<Pose>,
+        k: usize,
+    ) -> Result<Grounding, ParseError> {
         let cmd = self.parse(phrase)?;
         let here = pose.and_then(|p| pose::area_at(&self.map, p.point()));
         let from = from.and_then(|id| self.map.index_of(id)).or(here);
-        let k = self.rules.file.result.top_k;
         Ok(self.ground_inner_at(&cmd, k, from, false, pose).0)
     }
 

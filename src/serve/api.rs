@@ -177,8 +177,8 @@ fn offset_of(text: &str, line: usize, col: usize) -> usize {
 pub struct At {
     pub x: f64,
     pub y: f64,
-    /// Accepted and echoed: the engine does not use headings yet (egocentric phrases such as
-    /// "the room on your left" are being added to the evaluator).
+    /// The robot's heading in its own frame, degrees counter-clockwise from its +x: the frame
+    /// of "the room on your left" (without it such phrases are `partial`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading_deg: Option<f64>,
 }
@@ -391,8 +391,18 @@ fn ground_in(
         Some(k) if k > 0 => k,
         _ => engine.rules.file.result.top_k,
     };
+    // With a heading, `at` is also the frame of "on your left": in map metres and degrees.
+    let robot = req.at.as_ref().and_then(|at| {
+        let h = at.heading_deg?;
+        let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
+        Some(beliefnav_engine::Pose {
+            x: p.x,
+            y: p.y,
+            heading_deg: h - loaded.frame.transform.rotation_deg,
+        })
+    });
     let mut g = engine
-        .ground_from_top(&req.text, from.as_deref(), k)
+        .ground_at_top(&req.text, from.as_deref(), robot, k)
         .map_err(|e| {
             let s = e.span;
             ApiError::unprocessable("parse_error", e.message.clone())
