@@ -51,6 +51,8 @@ pub(crate) struct Eval<'a> {
     pub kind: Option<(Vec<bool>, Span)>,
     /// Parts of the phrase that changed nothing, and why.
     pub ignored: Vec<Ignored>,
+    /// The kinds an unclear phrase came closest to (phrase-level matching), for the question.
+    pub nearest_kinds: Vec<String>,
     /// The robot's pose (map metres, heading in degrees counter-clockwise from the map's +x):
     /// the frame of "on your left".
     pub pose: Option<crate::Pose>,
@@ -79,6 +81,7 @@ impl<'a> Eval<'a> {
             e,
             input,
             pose: None,
+            nearest_kinds: Vec::new(),
             from,
             ordinal: None,
             last_words: (false, Vec::new()),
@@ -928,6 +931,17 @@ impl<'a> Eval<'a> {
                 if record {
                     fill.forgive(&mut self.ignored, &mut self.trace);
                 }
+            }
+            if !fill.decided && record {
+                // An unclear phrase: the question names the kinds it comes closest to.
+                let near: Vec<String> = fill
+                    .word
+                    .matched
+                    .iter()
+                    .take(3)
+                    .map(|m| m.0.clone())
+                    .collect();
+                self.nearest_kinds = near;
             }
             info.note = Some(fill.note.clone());
             info.words.push(fill.word);

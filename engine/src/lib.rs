@@ -399,6 +399,17 @@ impl Engine {
                 }
             }
         };
+        // A phrase that named no kind clearly: say which kinds it came closest to.
+        let question = match (question, ev.nearest_kinds.is_empty()) {
+            (Some(q), false) if status != Status::Ok => {
+                let near: Vec<String> = ev.nearest_kinds.iter().map(|k| format!("`{k}`")).collect();
+                Some(format!(
+                    "{q} (closest kinds of place here: {})",
+                    near.join(", ")
+                ))
+            }
+            (q, _) => q,
+        };
         let goal = top.first().filter(|_| status != Status::NoMatch).map(|t| {
             let a = &self.map.areas[self.map.index_of(&t.id).expect("ranked ids exist")];
             Goal {

@@ -133,6 +133,21 @@ fn an_unclear_phrase_keeps_its_words_unmatched_and_names_the_nearest_kinds() {
         .unwrap_or_else(|| panic!("{:?}", g.trace));
     assert_eq!(w.weight, 0.0, "an undecided phrase weighs nothing");
     assert_eq!(w.matched.len(), 4, "the nearest kinds are named: {w:?}");
+    // ...and the question names the three closest, so the user can pick one.
+    let q = g.question.as_deref().unwrap_or("");
+    let closest: Vec<String> = w
+        .matched
+        .iter()
+        .take(3)
+        .map(|m| format!("`{}`", m.0))
+        .collect();
+    assert!(
+        q.contains(&format!(
+            "closest kinds of place here: {}",
+            closest.join(", ")
+        )),
+        "{q}"
+    );
 }
 
 #[test]
