@@ -146,3 +146,27 @@ fn apb_plans_between_floors() {
         .collect();
     assert!(levels.len() >= 2, "{:?}", plan.areas);
 }
+
+/// Entrance squares sit just outside the outline they open into: `check` finds no overlap
+/// between an exit and its room on either real map.
+#[test]
+fn entrance_areas_do_not_overlap_what_they_open_into() {
+    use beliefnav_engine::check::{check_map_file, known_categories};
+    use beliefnav_engine::rules::MapParams;
+    for map in ["maps/berlin-hbf.osm", "maps/tud-apb.osm"] {
+        let report = check_map_file(
+            format!("{ROOT}/{map}").as_ref(),
+            None,
+            &MapParams::default(),
+            &known_categories(None),
+        );
+        let overlaps: Vec<&str> = report
+            .findings
+            .iter()
+            .filter(|f| f.code.ends_with("overlap"))
+            .map(|f| f.message.as_str())
+            .collect();
+        assert!(overlaps.is_empty(), "{map}: {overlaps:?}");
+        assert!(!report.has_errors(), "{map}");
+    }
+}

@@ -403,7 +403,16 @@ fn parse(
         let mut exit = describe(&entrance_tags(tags), "exit", opts);
         exit.category = "exit".into();
         let h = ENTRANCE_SIZE_M / 2.0;
-        let (x, y) = at;
+        // A node on an outline gets its square just outside the area it opens into, along the
+        // outward normal of the nearest edge, so the exit does not overlap it (the door joins
+        // them); a node inside an area stays put.
+        let (x, y) = match into.first().and_then(|&i| outward_normal(&areas[i], at)) {
+            Some((nx, ny)) => {
+                let push = h * std::f64::consts::SQRT_2 * 1.05;
+                (at.0 + nx * push, at.1 + ny * push)
+            }
+            None => at,
+        };
         exit.polygon = vec![
             (x - h, y - h),
             (x + h, y - h),
@@ -411,7 +420,12 @@ fn parse(
             (x - h, y + h),
         ];
         let fallback = format!("entrance n{node}");
-        let base = exit.name.clone().unwrap_or_else(|| fallback.clone());
+        // An empty `name` tag is no name: the node id names the exit instead.
+        let base = exit
+            .name
+            .clone()
+            .filter(|n| !n.trim().is_empty())
+            .unwrap_or_else(|| fallback.clone());
         for (id, level) in ids.per_level(&base, &fallback, levels) {
             let mut one = exit.clone();
             (one.id, one.level) = (id, level);
@@ -504,6 +518,38 @@ fn describe(tags: &Tags, fallback: &str, opts: &OsmOptions) -> RawArea {
         .collect();
     area.name = name;
     area
+}
+
+/// The unit normal of the edge of `a` nearest to `p`, pointing out of `a`, when `p` lies on
+/// that edge (within 0.5 m); `None` for a point well inside or outside.
+fn outward_normal(a: &RawArea, p: (f64, f64)) -> Option<(f64, f64)> {
+    let ring = &a.polygon;
+    let mut best: Option<(f64, (f64, f64))> = None;
+    for k in 0..ring.len() {
+        let (a0, a1) = (ring[k], ring[(k + 1) % ring.len()]);
+        let (vx, vy) = (a1.0 - a0.0, a1.1 - a0.1);
+        let l2 = vx * vx + vy * vy;
+        if l2 <= 0.0 {
+            continue;
+        }
+        let t = (((p.0 - a0.0) * vx + (p.1 - a0.1) * vy) / l2).clamp(0.0, 1.0);
+        let d = (p.0 - a0.0 - t * vx).hypot(p.1 - a0.1 - t * vy);
+        if best.is_none_or(|b| d < b.0) {
+            let l = l2.sqrt();
+            best = Some((d, (-vy / l, vx / l)));
+        }
+    }
+    let (d, (nx, ny)) = best?;
+    if d >= 0.5 {
+        return None;
+    }
+    // Pointing out: a step along it leaves the area.
+    let probe = (p.0 + 0.25 * nx, p.1 + 0.25 * ny);
+    Some(if inside(a, probe) {
+        (-nx, -ny)
+    } else {
+        (nx, ny)
+    })
 }
 
 /// An entrance node worth a landmark of its own: named, or a main or emergency entrance.
