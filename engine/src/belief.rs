@@ -65,9 +65,20 @@ impl Belief {
         s
     }
 
-    /// Areas by decreasing weight (ties by index, for determinism).
+    /// Areas by decreasing weight (ties by index, for determinism). Weights equal to 1e-9 of the
+    /// top are ties: rounding must not decide between two equally likely areas (the same map
+    /// turned a quarter would otherwise answer with the other one).
     pub fn ranked(&self, k: usize) -> Vec<(usize, f64)> {
-        let order = |a: &(usize, f64), b: &(usize, f64)| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0));
+        let quantum = self.max() * 1e-9;
+        let key = |x: f64| {
+            if quantum > 0.0 {
+                (x / quantum).round()
+            } else {
+                x
+            }
+        };
+        let order =
+            |a: &(usize, f64), b: &(usize, f64)| key(b.1).total_cmp(&key(a.1)).then(a.0.cmp(&b.0));
         let mut r: Vec<(usize, f64)> = self
             .w
             .iter()

@@ -125,7 +125,15 @@ proptest! {
 /// The office map turned by `deg` degrees about `(cx, cy)`, its north turned with it.
 fn rotated(deg: f64, cx: f64, cy: f64) -> RawMap {
     let mut raw = office_raw();
-    let (s, c) = deg.to_radians().sin_cos();
+    // Quarter turns are exact (sin 180° is 0, not 1.2e-16): the noise of the test's own
+    // arithmetic must not be what moves an answer.
+    let (s, c) = match deg.rem_euclid(360.0) {
+        d if d == 0.0 => (0.0, 1.0),
+        d if d == 90.0 => (1.0, 0.0),
+        d if d == 180.0 => (0.0, -1.0),
+        d if d == 270.0 => (-1.0, 0.0),
+        _ => deg.to_radians().sin_cos(),
+    };
     let turn = |(x, y): (f64, f64)| {
         let (dx, dy) = (x - cx, y - cy);
         (cx + c * dx - s * dy, cy + s * dx + c * dy)
@@ -248,4 +256,22 @@ fn an_area_id_alone_grounds_to_that_area() {
         }
     }
     assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+/// A north written as a negative angle (-270) is the same north as 90: found by the rotation
+/// property above, whose negative quarter turns gave "north of the kitchen" another answer.
+#[test]
+fn a_negative_north_is_the_same_north() {
+    let mut raw = office_raw();
+    raw.north = -270.0;
+    let turned = engine_of(raw);
+    for p in [
+        "the meeting room north of the kitchen",
+        "north of the kitchen",
+        "the north exit",
+    ] {
+        let a = office().ground(p).unwrap();
+        let b = turned.ground(p).unwrap();
+        assert_eq!(answer(&a), answer(&b), "{p}");
+    }
 }

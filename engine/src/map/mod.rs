@@ -182,7 +182,8 @@ impl Map {
             ),
             None => None,
         };
-        let rad = raw.north.to_radians();
+        // -270 and 90 are the same north: normalise first so every later angle agrees.
+        let rad = raw.north.rem_euclid(360.0).to_radians();
         let georef = match raw.georef {
             Some((lon, lat)) => Some(project::Projector::new(lon, lat)?),
             None => None,
