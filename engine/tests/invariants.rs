@@ -127,13 +127,16 @@ fn rotated(deg: f64, cx: f64, cy: f64) -> RawMap {
     let mut raw = office_raw();
     // Quarter turns are exact (sin 180° is 0, not 1.2e-16): the noise of the test's own
     // arithmetic must not be what moves an answer.
-    let (s, c) = match deg.rem_euclid(360.0) {
-        d if d == 0.0 => (0.0, 1.0),
-        d if d == 90.0 => (1.0, 0.0),
-        d if d == 180.0 => (0.0, -1.0),
-        d if d == 270.0 => (-1.0, 0.0),
-        _ => deg.to_radians().sin_cos(),
-    };
+    let exact = [
+        (0.0, (0.0, 1.0)),
+        (90.0, (1.0, 0.0)),
+        (180.0, (0.0, -1.0)),
+        (270.0, (-1.0, 0.0)),
+    ];
+    let (s, c) = exact
+        .iter()
+        .find(|q| q.0 == deg.rem_euclid(360.0))
+        .map_or_else(|| deg.to_radians().sin_cos(), |q| q.1);
     let turn = |(x, y): (f64, f64)| {
         let (dx, dy) = (x - cx, y - cy);
         (cx + c * dx - s * dy, cy + s * dx + c * dy)
