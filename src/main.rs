@@ -38,6 +38,9 @@ pub struct Versioned<'a> {
     grounding: &'a Grounding,
     #[serde(skip_serializing_if = "Option::is_none")]
     explanation: Option<&'a str>,
+    /// The goal as a nav2 pose in the map frame, facing in from the door the plan enters by.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pose: Option<beliefnav_engine::pose::GoalPose>,
 }
 
 impl<'a> Versioned<'a> {
@@ -46,6 +49,7 @@ impl<'a> Versioned<'a> {
             schema_version: SCHEMA_VERSION,
             grounding,
             explanation,
+            pose: None,
         }
     }
 }
@@ -502,7 +506,9 @@ fn run(cli: Cli) -> Result<i32> {
             let why = explain.then(|| beliefnav_engine::explain::explain(&engine.map, &g, &steps));
             match format {
                 Format::Json => {
-                    let out = Versioned::new(&g, why.as_deref());
+                    let mut out = Versioned::new(&g, why.as_deref());
+                    let frame = beliefnav_engine::pose::Frame::default();
+                    out.pose = beliefnav_engine::pose::goal_pose(&engine.map, &g, &frame);
                     outln!("{}", serde_json::to_string_pretty(&out).into_diagnostic()?);
                 }
                 Format::Text => {

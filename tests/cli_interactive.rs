@@ -119,3 +119,40 @@ fn at_takes_the_robot_pose() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("X,Y,HEADING"), "{err}");
 }
+
+#[test]
+fn eval_json_carries_the_goal_as_a_nav2_pose() {
+    let (code, out, err) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "room 124",
+            "--map",
+            "maps/office.ron",
+        ])
+        .args(["--format", "json"]));
+    assert_eq!(code, 0, "{err}");
+    let g: Value = serde_json::from_str(&out).unwrap();
+    let p = &g["pose"]["pose"];
+    assert_eq!(p["frame_id"], "map");
+    assert_eq!(p["position"]["x"], g["goal"]["point"][0]);
+    assert_eq!(p["position"]["y"], g["goal"]["point"][1]);
+    let q = &p["orientation"];
+    let norm: f64 = ["x", "y", "z", "w"]
+        .iter()
+        .map(|k| q[k].as_f64().unwrap().powi(2))
+        .sum();
+    assert!((norm - 1.0).abs() < 1e-6, "a unit quaternion: {q}");
+    // No goal, no pose.
+    let (_, out, _) = run(beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the flux capacitor",
+            "--map",
+            "maps/office.ron",
+        ])
+        .args(["--format", "json"]));
+    let g: Value = serde_json::from_str(&out).unwrap();
+    assert!(g.get("pose").is_none(), "{g}");
+}
