@@ -48,7 +48,11 @@ fn ground_returns_eval_json_plus_pose_and_belief() {
     let o = got.as_object_mut().expect("an object");
     let pose = o.remove("pose").expect("a pose");
     // eval prints the same pose (both in the map frame here).
-    let eval_pose = want.as_object_mut().unwrap().remove("pose").expect("eval's pose");
+    let eval_pose = want
+        .as_object_mut()
+        .unwrap()
+        .remove("pose")
+        .expect("eval's pose");
     assert_eq!(pose, eval_pose, "the API's pose is eval's");
     let belief = o.remove("belief").expect("a belief");
     assert_eq!(
