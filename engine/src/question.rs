@@ -24,13 +24,7 @@ pub(crate) fn hints(map: &Map, candidates: &[usize], corridors: &[String]) -> Ve
 }
 
 fn is_corridor(map: &Map, j: usize, corridors: &[String]) -> bool {
-    let a = &map.areas[j];
-    corridors.iter().any(|k| {
-        k.eq_ignore_ascii_case(&a.category)
-            || a.subcategory
-                .as_deref()
-                .is_some_and(|s| k.eq_ignore_ascii_case(s))
-    })
+    map.areas[j].is_any_of(corridors)
 }
 
 fn neighbour(map: &Map, c: usize, candidates: &[usize], corridors: &[String]) -> Option<String> {

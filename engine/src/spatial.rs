@@ -172,13 +172,7 @@ impl Spatial<'_> {
 
     /// Whether area `j`'s category or subcategory is in `list`.
     fn in_list(&self, j: usize, list: &[String]) -> bool {
-        let a = &self.map.areas[j];
-        list.iter().any(|c| {
-            c.eq_ignore_ascii_case(&a.category)
-                || a.subcategory
-                    .as_deref()
-                    .is_some_and(|s| c.eq_ignore_ascii_case(s))
-        })
+        self.map.areas[j].is_any_of(list)
     }
 
     /// "At the north end of X": the areas inside X (or, for a spread-out X such as "the south

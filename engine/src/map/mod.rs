@@ -47,6 +47,17 @@ pub struct Area {
 }
 
 impl Area {
+    /// Whether its category or subcategory is one of `kinds` (case-insensitive).
+    pub fn is_any_of(&self, kinds: &[String]) -> bool {
+        kinds.iter().any(|c| {
+            c.eq_ignore_ascii_case(&self.category)
+                || self
+                    .subcategory
+                    .as_deref()
+                    .is_some_and(|s| c.eq_ignore_ascii_case(s))
+        })
+    }
+
     /// "meeting room yosemite (124)": what a person would call it.
     pub fn label(&self) -> String {
         let kind = self.subcategory.as_deref().unwrap_or(&self.category);
@@ -260,14 +271,7 @@ impl Map {
     /// Joins stairs and elevators of different levels whose footprints overlap, so plans can
     /// change floor; each such link costs `level_change_cost` extra metres.
     fn link_levels(&mut self, params: &MapParams) {
-        let vertical = |a: &Area| {
-            params.vertical_categories.iter().any(|c| {
-                c.eq_ignore_ascii_case(&a.category)
-                    || a.subcategory
-                        .as_deref()
-                        .is_some_and(|s| c.eq_ignore_ascii_case(s))
-            })
-        };
+        let vertical = |a: &Area| a.is_any_of(&params.vertical_categories);
         let listed: std::collections::HashSet<(usize, usize)> = self
             .doors
             .iter()

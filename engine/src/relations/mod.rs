@@ -90,13 +90,7 @@ impl Context<'_> {
 
     /// Whether `j` is of a kind that is passed over when counting rooms (corridors, exits).
     pub fn uncounted(&self, j: usize) -> bool {
-        let a = &self.map.areas[j];
-        self.p.uncounted_categories.iter().any(|c| {
-            c.eq_ignore_ascii_case(&a.category)
-                || a.subcategory
-                    .as_deref()
-                    .is_some_and(|s| c.eq_ignore_ascii_case(s))
-        })
+        self.map.areas[j].is_any_of(&self.p.uncounted_categories)
     }
 
     /// Multiplies the candidates' weights by `factor(rank)` for a ranking of them, and every
