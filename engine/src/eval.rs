@@ -75,6 +75,17 @@ struct StepInfo {
     note: Option<String>,
 }
 
+impl StepInfo {
+    /// A step that matched no words, with what the trace says about it.
+    fn note(note: Option<String>) -> Self {
+        StepInfo {
+            words: vec![],
+            unmatched: vec![],
+            note,
+        }
+    }
+}
+
 impl<'a> Eval<'a> {
     pub fn new(e: &'a Engine, input: &'a str, from: Option<usize>) -> Self {
         Eval {
@@ -136,11 +147,7 @@ impl<'a> Eval<'a> {
         match Belief::from_weights(w) {
             Some(b) => {
                 let note = format!("kept the {kept} areas of the kind `{}`", self.text(span));
-                let info = StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note: Some(note),
-                };
+                let info = StepInfo::note(Some(note));
                 let step = self.push(chain, vec![n.step], Some(&b), info);
                 Node { b, step }
             }
@@ -150,11 +157,7 @@ impl<'a> Eval<'a> {
                     self.text(span)
                 );
                 self.ignore(span, note.clone());
-                let info = StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note: Some(note),
-                };
+                let info = StepInfo::note(Some(note));
                 self.push(chain, vec![n.step], Some(&n.b), info);
                 n
             }
@@ -190,21 +193,13 @@ impl<'a> Eval<'a> {
         let chain = self.chain_step(kind, c_span, rule);
         match outcome {
             Outcome::Applied(b, note) => {
-                let info = StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note: Some(note),
-                };
+                let info = StepInfo::note(Some(note));
                 let step = self.push(chain, inputs, Some(&b), info);
                 Node { b, step }
             }
             Outcome::Ignored(why) => {
                 self.ignore(c_span, format!("{}: {why}", sel.name()));
-                let info = StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note: Some(format!("{why}: ignored")),
-                };
+                let info = StepInfo::note(Some(format!("{why}: ignored")));
                 self.push(chain, inputs, None, info);
                 node
             }
@@ -301,11 +296,7 @@ impl<'a> Eval<'a> {
                     let reason = format!("no rule for the relation `{}`", c.phrase.text);
                     self.ignore(c.span, reason.clone());
                     let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
-                    let info = StepInfo {
-                        words: vec![],
-                        unmatched: vec![],
-                        note: Some(format!("{reason}: this part changed nothing")),
-                    };
+                    let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
                     self.push(chain, vec![], None, info);
                 }
                 Relation::Exclusion { .. }
@@ -378,11 +369,8 @@ impl<'a> Eval<'a> {
                 let inputs = factors.iter().map(|n| n.step).collect();
                 let chain =
                     self.chain_step(StepKind::Combine, d.span, "product of constraints".into());
-                let info = StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note: b.is_none().then(|| "constraints exclude each other".into()),
-                };
+                let info =
+                    StepInfo::note(b.is_none().then(|| "constraints exclude each other".into()));
                 let step = self.push(chain, inputs, b.as_ref(), info);
                 b.map(|b| Node { b, step })
             }
@@ -441,11 +429,7 @@ impl<'a> Eval<'a> {
                 Some(_) => "the robot's position is outside every area of the map",
             };
             self.ignore(c.span, why.to_string());
-            let info = StepInfo {
-                words: vec![],
-                unmatched: vec![],
-                note: Some(format!("frame: robot; {why}: ignored")),
-            };
+            let info = StepInfo::note(Some(format!("frame: robot; {why}: ignored")));
             self.push(chain, vec![], None, info);
             return None;
         };
@@ -456,16 +440,12 @@ impl<'a> Eval<'a> {
         w[here] = 1.0;
         let robot = Belief::from_weights(w)?;
         let b = self.spatial().directional(&robot, compass, c.tight)?;
-        let info = StepInfo {
-            words: vec![],
-            unmatched: vec![],
-            note: Some(format!(
-                "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
-                self.e.map.areas[here].id,
-                pose.heading_deg,
-                (pose.heading_deg + angle).rem_euclid(360.0)
-            )),
-        };
+        let info = StepInfo::note(Some(format!(
+            "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
+            self.e.map.areas[here].id,
+            pose.heading_deg,
+            (pose.heading_deg + angle).rem_euclid(360.0)
+        )));
         let step = self.push(chain, vec![], Some(&b), info);
         Some(Node { b, step })
     }
@@ -501,11 +481,7 @@ impl<'a> Eval<'a> {
                 format!("no such level; the map has {}", known.join(", "))
             };
             self.ignore(c.span, why.clone());
-            let info = StepInfo {
-                words: vec![],
-                unmatched: vec![],
-                note: Some(format!("{why}: ignored")),
-            };
+            let info = StepInfo::note(Some(format!("{why}: ignored")));
             self.push(chain, vec![], None, info);
             return None;
         };
@@ -516,11 +492,7 @@ impl<'a> Eval<'a> {
             .collect();
         let b = Belief::from_weights(w)?;
         let n = b.w.iter().filter(|&&x| x > 0.0).count();
-        let info = StepInfo {
-            words: vec![],
-            unmatched: vec![],
-            note: Some(format!("the {n} areas on level `{target}`")),
-        };
+        let info = StepInfo::note(Some(format!("the {n} areas on level `{target}`")));
         let step = self.push(chain, vec![], Some(&b), info);
         Some(Node { b, step })
     }
@@ -530,11 +502,9 @@ impl<'a> Eval<'a> {
         let l = self.description(landmark, None, true).0?;
         let b = self.spatial().proximity(&l.b, c.tight)?;
         let chain = self.chain_step(StepKind::Proximity, c.phrase.span, c.rule.clone());
-        let info = StepInfo {
-            words: vec![],
-            unmatched: vec![],
-            note: Some("nothing to rank: the place nearest the landmark".into()),
-        };
+        let info = StepInfo::note(Some(
+            "nothing to rank: the place nearest the landmark".into(),
+        ));
         let step = self.push(chain, vec![l.step], Some(&b), info);
         Some(Node { b, step })
     }
@@ -559,11 +529,7 @@ impl<'a> Eval<'a> {
                 if let Some(b) = Belief::product(&[n.b.clone(), f.b.clone()], eps) {
                     let chain =
                         self.chain_step(StepKind::Combine, c.span, "product of constraints".into());
-                    let info = StepInfo {
-                        words: vec![],
-                        unmatched: vec![],
-                        note: None,
-                    };
+                    let info = StepInfo::note(None);
                     let step = self.push(chain, vec![n.step, f.step], Some(&b), info);
                     n = Node { b, step };
                 }
@@ -656,16 +622,9 @@ impl<'a> Eval<'a> {
     /// Whether a landmark is mostly an exit or entrance (a threshold, not a container).
     fn is_threshold(&self, l: &Belief) -> bool {
         let list = &self.e.rules.file.updates.threshold_categories;
-        l.ranked(1).first().is_some_and(|&(i, p)| {
-            let a = &self.e.map.areas[i];
-            p >= 0.5
-                && list.iter().any(|c| {
-                    c.eq_ignore_ascii_case(&a.category)
-                        || a.subcategory
-                            .as_deref()
-                            .is_some_and(|s| c.eq_ignore_ascii_case(s))
-                })
-        })
+        l.ranked(1)
+            .first()
+            .is_some_and(|&(i, p)| p >= 0.5 && self.e.map.areas[i].is_any_of(list))
     }
 
     fn is_generic(&self, word: &str) -> bool {
@@ -725,16 +684,7 @@ impl<'a> Eval<'a> {
             let reason = "its landmark matched nothing on the map".to_string();
             self.ignore(c.span, reason.clone());
             let note = Some(format!("{reason}: constraint ignored"));
-            self.push(
-                chain,
-                inputs,
-                None,
-                StepInfo {
-                    words: vec![],
-                    unmatched: vec![],
-                    note,
-                },
-            );
+            self.push(chain, inputs, None, StepInfo::note(note));
             return (None, floated);
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
@@ -799,16 +749,7 @@ impl<'a> Eval<'a> {
             "no area stands in this relation to its landmark: constraint ignored".to_string()
         });
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
-        let step = self.push(
-            chain,
-            inputs,
-            b.as_ref(),
-            StepInfo {
-                words: vec![],
-                unmatched: vec![],
-                note,
-            },
-        );
+        let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
         (b.map(|b| Node { b, step }), floated)
     }
 
