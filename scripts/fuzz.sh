@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs the cargo-fuzz targets of fuzz/ one after the other, MINUTES each (default 5), niced, one
-# job each, and prints a line per target: executions, coverage, findings.
+# Runs the cargo-fuzz targets of fuzz/ one after the other, MINUTES each (default 5) or until
+# RUNS executions (default 10 million, env RUNS), whichever comes first, niced, one job each, and
+# prints a line per target: executions, coverage, findings.
 #
 #   bash scripts/fuzz.sh            # every target, 5 minutes each
 #   bash scripts/fuzz.sh 30 ground  # one target for 30 minutes
@@ -35,7 +36,7 @@ for t in "${targets[@]}"; do
     mkdir -p "corpus/$t"
     log="logs/$t.log"
     nice -n 15 cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
-        -max_total_time=$((minutes * 60)) -timeout=10 -rss_limit_mb=2048 \
+        -max_total_time=$((minutes * 60)) -runs="${RUNS:-10000000}" -timeout=10 -rss_limit_mb=2048 \
         -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1 || true
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
     last=$(grep -E '^#[0-9]+' "$log" | tail -1)
