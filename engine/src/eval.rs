@@ -60,6 +60,8 @@ pub(crate) struct Eval<'a> {
     pub step_beliefs: Option<Vec<Option<Belief>>>,
     /// Unknown relations of the description whose head is evaluated next (kinds.rs).
     relation_words: Vec<Span>,
+    /// Constraints no area the head names satisfies, with the head's text (also in `ignored`).
+    pub contradicted: Vec<(Span, String)>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -105,6 +107,7 @@ impl<'a> Eval<'a> {
             ignored: Vec::new(),
             step_beliefs: None,
             relation_words: Vec::new(),
+            contradicted: Vec::new(),
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -341,6 +344,11 @@ impl<'a> Eval<'a> {
             _ => None,
         };
         self.ordinal_used = false;
+        // Constraints with a hard edge (a side of a landmark, the far side of a corridor): one
+        // can exclude every area the head names, and that is reported (see `contradiction`).
+        // "between" and "at the end of" are left out: their bands are narrower than people
+        // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
+        let mut hard: Vec<(Belief, Span)> = Vec::new();
         while let Some((c, moved)) = pending.pop() {
             if let Relation::Region { direction } = &c.relation {
                 regions.push((c, direction));
@@ -355,6 +363,14 @@ impl<'a> Eval<'a> {
                     t.note.get_or_insert_with(|| {
                         "attached to this head: the landmark before it was already unique".into()
                     });
+                }
+            }
+            if let Some(n) = &node {
+                if matches!(
+                    c.relation,
+                    Relation::Directional { .. } | Relation::Across { .. }
+                ) {
+                    hard.push((n.b.clone(), c.span));
                 }
             }
             factors.extend(node);
@@ -381,6 +397,11 @@ impl<'a> Eval<'a> {
         let phrase = !self.relation_words.is_empty();
         let mut node = if !d.head.is_empty() || !regions.is_empty() || phrase {
             let node = self.precise(&d.head, &regions, prior, true);
+            if d.head.ordinal.is_none() && d.head.count.is_none() {
+                for (b, span) in &hard {
+                    self.contradiction(&d.head, b, *span);
+                }
+            }
             if !nested {
                 // A head of the destination itself (or of an apposition): did its words name
                 // anything on the map?
@@ -414,6 +435,49 @@ impl<'a> Eval<'a> {
             node = n.or(node);
         }
         (node, floated)
+    }
+
+    /// A constraint with a hard edge that no area the head names satisfies ("the lab west of the
+    /// lobby" where every lab is east of it) is reported, not silently outvoted by the head's
+    /// words: the areas the head's words name (adjectives aside) hold less than
+    /// `result.contradiction` of the weight the constraint gives its best area.
+    fn contradiction(&mut self, head: &NounPhrase, constraint: &Belief, said: Span) {
+        let bare = NounPhrase {
+            span: head.span,
+            words: head.words.clone(),
+            ..NounPhrase::default()
+        };
+        if bare.words.is_empty() {
+            return;
+        }
+        let Some(named) = self.precise(&bare, &[], None, false) else {
+            return;
+        };
+        let (top, named_top) = (constraint.max(), named.b.max());
+        if top <= 0.0 || named_top <= 0.0 {
+            return;
+        }
+        let fit = (0..constraint.w.len())
+            // Every area the words name at all: a weaker match is still one ("open area" for
+            // the lobby as well as for the open workspaces).
+            .filter(|&j| named.b.w[j] > 0.0)
+            .map(|j| constraint.w[j] / top)
+            .fold(0.0, f64::max);
+        if fit < self.e.rules.file.result.contradiction {
+            let what = bare
+                .words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let reason = format!(
+                "contradicted: no `{}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
+                what.trim(),
+                fit * 100.0
+            );
+            self.ignore(said, reason);
+            self.contradicted.push((said, what.trim().to_string()));
+        }
     }
 
     /// "on your left": Eq. 13 from the area the robot stands in, towards its heading turned by
@@ -961,13 +1025,22 @@ impl<'a> Eval<'a> {
             } else {
                 -1.0
             };
-            rank_by_ratio(
-                &mut w,
-                |j| sign * e.map.areas[j].size.ln(),
-                u.size_beta,
-                u.candidate_fraction,
-            );
-            rules.push(format!("sizes[{:?}]", s.token.text));
+            let score = |j: usize| sign * e.map.areas[j].size.ln();
+            let word = s.token.text.to_lowercase();
+            let comparative = e.rules.file.vocabulary.comparatives.contains(&word)
+                && crate::relations::comparative::rank_pair(
+                    &mut w,
+                    score,
+                    u.size_beta,
+                    u.candidate_fraction,
+                )
+                .is_some();
+            if comparative {
+                rules.push(format!("comparatives[{:?}] of the best two", s.token.text));
+            } else {
+                rank_by_ratio(&mut w, score, u.size_beta, u.candidate_fraction);
+                rules.push(format!("sizes[{:?}]", s.token.text));
+            }
             ranked = true;
         }
         // Shape and orientation from each area's principal axes: elongation

@@ -42,7 +42,10 @@ pub fn explain(map: &Map, g: &Grounding, steps: &[StepBelief]) -> String {
         let _ = writeln!(s, "{line}{note}.");
     }
     for i in &g.ignored {
-        let _ = writeln!(s, "did not understand '{}': {}.", i.text, i.reason);
+        let _ = match i.reason.strip_prefix("contradicted: ") {
+            Some(why) => writeln!(s, "'{}' is contradicted: {why}.", i.text),
+            None => writeln!(s, "did not understand '{}': {}.", i.text, i.reason),
+        };
     }
     if !g.unmatched.is_empty() {
         let words: Vec<String> = g.unmatched.iter().map(|w| format!("`{w}`")).collect();

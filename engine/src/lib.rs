@@ -363,13 +363,26 @@ impl Engine {
                     .filter(|t| t.p >= r.ambiguity_ratio * top[0].p)
                     .take(4)
                     .collect();
-                let not_understood = if ev.ignored.is_empty() {
-                    String::new()
-                } else {
-                    let parts: Vec<String> =
-                        ev.ignored.iter().map(|i| format!("`{}`", i.text)).collect();
-                    format!("I did not understand {}; ", parts.join(", "))
+                let contradicted = |i: &Ignored| {
+                    ev.contradicted
+                        .iter()
+                        .find(|(s, _)| [s.start, s.end] == i.span)
                 };
+                let parts: Vec<String> = ev
+                    .ignored
+                    .iter()
+                    .filter(|i| contradicted(i).is_none())
+                    .map(|i| format!("`{}`", i.text))
+                    .collect();
+                let mut not_understood = String::new();
+                if !parts.is_empty() {
+                    not_understood = format!("I did not understand {}; ", parts.join(", "));
+                }
+                for i in &ev.ignored {
+                    if let Some((_, head)) = contradicted(i) {
+                        not_understood += &format!("no `{head}` is `{}`; ", i.text);
+                    }
+                }
                 if close.len() > 1 {
                     let ids: Vec<usize> = close
                         .iter()

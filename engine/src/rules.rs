@@ -100,6 +100,14 @@ pub struct ResultParams {
     pub top_k: usize,
     pub ambiguity_ratio: f64,
     pub unique_landmark: f64,
+    /// A constraint that the best area the head names fits with less than this fraction of the
+    /// weight it gives its own best area is reported as contradicted (see `Eval::contradiction`).
+    #[serde(default = "default_contradiction")]
+    pub contradiction: f64,
+}
+
+fn default_contradiction() -> f64 {
+    0.05
 }
 
 /// Map-building parameters that belong to the rules (they are the same for every map).
@@ -315,6 +323,7 @@ impl RuleFile {
             ("updates.candidate_fraction", u.candidate_fraction),
             ("result.ambiguity_ratio", self.result.ambiguity_ratio),
             ("result.unique_landmark", self.result.unique_landmark),
+            ("result.contradiction", self.result.contradiction),
             ("kinds.min_probability", self.kinds.min_probability),
             ("kinds.min_margin", self.kinds.min_margin),
         ];
@@ -339,6 +348,20 @@ impl RuleFile {
                 let help = format!("set `{name}` to 0 or more");
                 return Err(bad(name, &value, "must be zero or positive", help));
             }
+        }
+        if let Some(c) = self
+            .vocabulary
+            .comparatives
+            .iter()
+            .find(|c| !self.vocabulary.sizes.contains_key(c.as_str()))
+        {
+            let help = format!("add `{c}` to `vocabulary.sizes` too, or remove it here");
+            return Err(bad(
+                "vocabulary.comparatives",
+                &format!("`{c}`"),
+                "names a word that is not a size word",
+                help,
+            ));
         }
         if u.sigma_max < u.sigma_min {
             let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);

@@ -170,9 +170,11 @@ impl Grammar {
                 // A four-letter target only takes a dropped letter ("nxt" for "next"): "booth"
                 // must not read as "both", nor "rest" as "west".
                 // Nor is a real four-letter word read as a longer one ("long" is not "along").
+                // Nor a three-letter word that is the target less its last letter: that is
+                // usually a real word ("sit" for "sits"), not a slip of the hand.
                 .filter(|t| {
                     let n = t.chars().count();
-                    (n >= 5 && len >= 5) || (n == 4 && len == 3)
+                    (n >= 5 && len >= 5) || (n == 4 && len == 3 && !t.starts_with(&written))
                 })
                 .filter(|t| strsim::damerau_levenshtein(&written, t) == 1);
             let (Some(target), None) = (close.next(), close.next()) else {

@@ -48,6 +48,11 @@ pub struct Vocabulary {
     /// One-word directional prepositions with their angle: "above" 90, "below" 270.
     pub directional_prepositions: BTreeMap<String, f64>,
     pub sizes: BTreeMap<String, SizeOrder>,
+    /// Size words that compare two ("the smaller auditorium east of X"): they pick between the
+    /// two best candidates, not over every area the rest of the phrase lets in. Each must also
+    /// be in `sizes`.
+    #[serde(default)]
+    pub comparatives: Vec<String>,
     /// Orientation adjectives with the axis they name, degrees ("east west" 0, "north south" 90):
     /// "the east-west corridor" ranks areas by how long they are along that axis.
     #[serde(default)]
@@ -84,6 +89,13 @@ pub struct Vocabulary {
     /// ahead ("on your left" 90, "behind you" 180): they need the robot's pose (`--at`).
     #[serde(default)]
     pub egocentric: BTreeMap<String, f64>,
+    /// Verbs that carry something somewhere ("take", "bring"): in "take the spare cables to the
+    /// team room" the words up to a `carry_particles` word are the thing carried, not a place.
+    #[serde(default)]
+    pub carry_verbs: Vec<String>,
+    /// What ends the thing carried and opens the destination ("to", "into", "over to").
+    #[serde(default)]
+    pub carry_particles: Vec<String>,
     /// Named floors ("the ground floor", "the basement") and the level label each stands for.
     #[serde(default)]
     pub floors: BTreeMap<String, String>,
@@ -306,6 +318,16 @@ impl Vocabulary {
                 rule: "K_ORDER",
                 field: "orders",
                 phrases: v(&self.orders),
+            },
+            Class {
+                rule: "K_CARRY",
+                field: "carry_verbs",
+                phrases: v(&self.carry_verbs),
+            },
+            Class {
+                rule: "K_CARRYTO",
+                field: "carry_particles",
+                phrases: v(&self.carry_particles),
             },
             Class {
                 rule: "K_EGO",

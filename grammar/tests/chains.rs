@@ -57,6 +57,32 @@ fn opener_is_stripped() {
 }
 
 #[test]
+fn what_a_carry_verb_carries_is_part_of_the_opener() {
+    let input = "take the spare cables to the team room beside the rack room";
+    let c = parse(input);
+    assert_eq!(words(&c.destination), ["team", "room"]);
+    assert_eq!(
+        at(input, c.opener.unwrap().span),
+        "take the spare cables to"
+    );
+    head!("bring the box on the cart into the kitchen" => ["kitchen"]);
+    // A relation word in the object gives the carry reading up: the object list reads "the box".
+    let input = "take the box next to the printer to the kitchen";
+    let c = parse(input);
+    assert_eq!(at(input, c.opener.unwrap().span), "take the box");
+    // Without a carry particle there is nothing carried: "the spare cables" is the place.
+    head!("take the spare cables" => ["spare", "cables"]);
+    // Only the RON lists decide: without carry verbs the cargo is read as the destination.
+    let mut v = vocabulary();
+    v.carry_verbs.clear();
+    let g = Grammar::compile(v).expect("compiles");
+    let c = g
+        .parse("take the spare cables to the team room")
+        .expect("parses");
+    assert_ne!(words(&c.destination), ["team", "room"]);
+}
+
+#[test]
 fn articles_are_optional_and_kept_as_dummies() {
     let c = head!("the kitchen" => ["kitchen"]);
     assert_eq!(
@@ -381,6 +407,8 @@ fn real_words_are_not_typos_of_short_vocabulary_words() {
         "the phone booth",
         "the rest area",
         "the room near the booth",
+        // "sit" is "sits" less its last letter: a real word, not a slip.
+        "the sit down room",
     ] {
         let c = parse(phrase);
         assert!(c.corrections.is_empty(), "{phrase}: {:?}", c.corrections);

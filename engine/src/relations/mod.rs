@@ -8,12 +8,14 @@
 //! | group | "the middle one of the three offices" | `group.rs` |
 //! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
+//! | comparative | "the smaller auditorium east of 109" | `comparative.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
 //! `candidate_fraction` of the best weight) and, when it needs one, a landmark belief grounded
 //! from the uniform prior. A selector that cannot apply returns [`Outcome::Ignored`] with the
 //! reason, and the evaluator reports that part of the phrase as not understood.
 
+pub(crate) mod comparative;
 mod exclusion;
 pub(crate) mod group;
 mod kind;

@@ -1,0 +1,78 @@
+//! Comparatives compare two: "the smaller X east of Y" is the smaller of the two areas that fit
+//! "east of Y" best, while "the smallest X east of Y" ranks every area east of Y. On the real
+//! PolyMap IMDF level (maps/polymap-imdf, Apache-2.0).
+
+use beliefnav_engine::map::{LoadOptions, Map};
+use beliefnav_engine::result::Status;
+use beliefnav_engine::{rules::Rules, Engine};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn polymap() -> Engine {
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let opts = LoadOptions {
+        level: Some("Academic building №3:1"),
+        ..LoadOptions::default()
+    };
+    let path = format!("{ROOT}/maps/polymap-imdf");
+    let map = Map::load_with(path.as_ref(), &opts, &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+fn size(e: &Engine, id: &str) -> f64 {
+    e.map.areas[e.map.index_of(id).unwrap()].size
+}
+
+#[test]
+fn a_comparative_picks_between_the_two_best_fits_a_superlative_over_all() {
+    let e = polymap();
+    let east = e.ground_top("the auditorium just east of 109", 10).unwrap();
+    let (a, b) = (&east.top[0].id, &east.top[1].id);
+    let smaller = if size(&e, a) < size(&e, b) { a } else { b };
+    let g = e.ground("the smaller auditorium just east of 109").unwrap();
+    assert_eq!(&g.goal.as_ref().unwrap().id, smaller, "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("comparatives[\"smaller\"]")),
+        "{:?}",
+        g.chain
+    );
+    // The superlative ranks every auditorium east of 109: a smaller one further off wins.
+    let s = e
+        .ground("the smallest auditorium just east of 109")
+        .unwrap();
+    let best = &s.goal.as_ref().unwrap().id;
+    assert_ne!(best, smaller);
+    assert!(size(&e, best) < size(&e, smaller));
+    assert!(east.top.iter().take(2).all(|t| &t.id != best));
+    assert_ne!(g.status, Status::NoMatch);
+}
+
+#[test]
+fn a_comparative_that_is_not_a_size_word_is_refused_with_its_position() {
+    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+    let bad = text.replacen(
+        "comparatives: [\"bigger\"",
+        "comparatives: [\"taller\", \"bigger\"",
+        1,
+    );
+    assert_ne!(bad, text);
+    let dir = std::env::temp_dir().join(format!("bn-comparative-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rules.ron");
+    std::fs::write(&path, bad).unwrap();
+    let err = Rules::load(&path).err().expect("refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("taller") && msg.contains("comparatives"),
+        "{msg}"
+    );
+    use miette::Diagnostic;
+    let label = err.labels().and_then(|mut l| l.next()).expect("a position");
+    let line_start = text[..label.offset()].rfind('\n').map_or(0, |i| i + 1);
+    assert!(
+        text[line_start..].starts_with("        comparatives:"),
+        "{label:?}"
+    );
+}

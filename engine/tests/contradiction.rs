@@ -1,0 +1,71 @@
+//! A side that no area the head names is on ("the lab west of the lobby", every lab being east
+//! of it) is reported as contradicted, never answered `ok`. On `maps/spine.geojson`: the labs
+//! 111 and 112 and the kitchen 208 are east and north of the lobby LB.
+
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::{map::Map, rules::Rules, Engine};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn engine_with(rules_text: &str) -> Engine {
+    let dir = std::env::temp_dir().join(format!("bn-contra-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("r{}.ron", rules_text.len()));
+    std::fs::write(&path, rules_text).unwrap();
+    let rules = Rules::load(&path).unwrap();
+    let map = Map::load(
+        format!("{ROOT}/maps/spine.geojson").as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    Engine::new(map, rules)
+}
+
+fn default_rules() -> String {
+    std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap()
+}
+
+fn contradicted(g: &Grounding) -> Vec<&str> {
+    g.ignored
+        .iter()
+        .filter(|i| i.reason.starts_with("contradicted"))
+        .map(|i| i.text.as_str())
+        .collect()
+}
+
+#[test]
+fn a_side_no_named_area_is_on_is_reported_and_not_ok() {
+    let e = engine_with(&default_rules());
+    let g = e.ground("the kitchen south of the lobby").unwrap();
+    assert_eq!(contradicted(&g), ["south of the lobby"], "{:?}", g.ignored);
+    assert_eq!(g.status, Status::Partial);
+    let q = g.question.as_deref().unwrap();
+    assert!(q.contains("no `kitchen` is `south of the lobby`"), "{q}");
+    assert!(!q.contains("did not understand"), "{q}");
+
+    let g = e.ground("the lab west of the lobby").unwrap();
+    assert_eq!(contradicted(&g), ["west of the lobby"]);
+    assert_ne!(g.status, Status::Ok);
+}
+
+#[test]
+fn a_side_some_named_area_is_on_is_not_contradicted() {
+    let e = engine_with(&default_rules());
+    for phrase in [
+        "the lab east of the lobby",
+        "the kitchen north of the lobby",
+        "the phone booth west of the lobby",
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert!(contradicted(&g).is_empty(), "{phrase}: {:?}", g.ignored);
+    }
+}
+
+#[test]
+fn the_threshold_comes_from_the_rule_file() {
+    let text = default_rules().replacen("contradiction: 0.05", "contradiction: 0.0", 1);
+    let e = engine_with(&text);
+    let g = e.ground("the kitchen south of the lobby").unwrap();
+    assert!(contradicted(&g).is_empty());
+    assert_eq!(g.status, Status::Ok);
+}
