@@ -163,6 +163,66 @@ fn robot_frame_moves_the_pose_and_at_picks_the_start() {
 }
 
 #[test]
+fn the_map_file_can_carry_the_robot_frame_and_the_flag_overrides_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let office = std::fs::read_to_string(format!("{ROOT}/maps/office.ron")).expect("map");
+    let with_frame = office.replacen(
+        "(\n    name:",
+        "(\n    robot_frame: Some((translation: (10.0, 5.0), rotation_deg: 90.0)),\n    name:",
+        1,
+    );
+    assert_ne!(with_frame, office);
+    std::fs::write(dir.path().join("office.ron"), &with_frame).expect("write map");
+    std::fs::copy(
+        format!("{ROOT}/rules/default.ron"),
+        dir.path().join("rules.ron"),
+    )
+    .expect("copy rules");
+    let args = ["--rules", "rules.ron", "--map", "office.ron"];
+    let pose_of = |s: &Server| {
+        let (status, g) = s.post("/v1/ground", &json!({"text": "room 124"}));
+        assert_eq!(status, 200, "{g}");
+        let m = (
+            g["goal"]["point"][0].as_f64().unwrap(),
+            g["goal"]["point"][1].as_f64().unwrap(),
+        );
+        let p = &g["pose"]["pose"]["position"];
+        (m, (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap()))
+    };
+    // robot = R(90°)·map + (10, 5), from the map file alone.
+    let s = Server::start_in(dir.path(), &args);
+    let ((mx, my), (rx, ry)) = pose_of(&s);
+    assert!((rx - (10.0 - my)).abs() < 1e-3 && (ry - (5.0 + mx)).abs() < 1e-3);
+    drop(s);
+    // The flag wins over the map.
+    let mut flagged = args.to_vec();
+    flagged.extend(["--robot-frame", "0,0,0,2"]);
+    let s = Server::start_in(dir.path(), &flagged);
+    let ((mx, my), (rx, ry)) = pose_of(&s);
+    assert!((rx - 2.0 * mx).abs() < 1e-3 && (ry - 2.0 * my).abs() < 1e-3);
+    drop(s);
+    // A bad transform in the map is a load error that names it.
+    let bad = office.replacen(
+        "(\n    name:",
+        "(\n    robot_frame: Some((scale: 0.0)),\n    name:",
+        1,
+    );
+    std::fs::write(dir.path().join("bad.ron"), bad).expect("write map");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_beliefnav"))
+        .args(["eval", "rules/default.ron", "the kitchen", "--map"])
+        .arg(dir.path().join("bad.ron"))
+        .current_dir(ROOT)
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("robot_frame") && err.contains("scale"),
+        "{err}"
+    );
+}
+
+#[test]
 fn plan_map_health_and_metrics() {
     let s = office(&[]);
     let (status, p) = s.post("/v1/plan", &json!({"from": "lobby", "to": "252"}));

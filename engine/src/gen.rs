@@ -130,6 +130,7 @@ pub fn campus(areas: usize, floors: usize, seed: u64) -> RawMap {
     let pitch_y = plans.iter().map(|p| p.height).fold(0.0, f64::max) + STREET;
     let cols = (n_buildings as f64).sqrt().ceil() as usize;
     let mut out = RawMap {
+        robot_frame: None,
         name: format!("synthetic campus: {n_buildings} buildings x {floors} floors, seed {seed}"),
         north: 90.0,
         georef: None,

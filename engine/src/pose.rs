@@ -134,7 +134,8 @@ impl Transform {
         t.checked(&name)
     }
 
-    fn checked(self, given: &str) -> Result<Transform, PoseError> {
+    /// The transform, when its numbers are finite and its scale positive.
+    pub fn checked(self, given: &str) -> Result<Transform, PoseError> {
         let (tx, ty) = self.translation;
         let problem = if ![tx, ty, self.rotation_deg, self.scale]
             .iter()

@@ -257,6 +257,7 @@ fn load_errors_become_one_finding_with_a_span() {
 fn raw_maps_without_doors_use_shared_walls() {
     let rect = |x0: f64, x1: f64| vec![(x0, 0.0), (x1, 0.0), (x1, 4.0), (x0, 4.0)];
     let mut raw = beliefnav_engine::map::RawMap {
+        robot_frame: None,
         name: "t".into(),
         north: 90.0,
         georef: None,
@@ -305,6 +306,7 @@ fn an_area_inside_another_is_nested_not_overlapping() {
     wing.name = Some("east wing".into());
     let room = RawArea::new("7", "room", rect(2.0, 2.0, 6.0, 6.0));
     let raw = beliefnav_engine::map::RawMap {
+        robot_frame: None,
         name: "t".into(),
         north: 90.0,
         georef: None,
@@ -346,6 +348,7 @@ fn a_zone_holding_many_areas_is_one_finding() {
         ));
     }
     let raw = beliefnav_engine::map::RawMap {
+        robot_frame: None,
         name: "t".into(),
         north: 90.0,
         start: None,

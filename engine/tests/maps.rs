@@ -14,6 +14,7 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<(f64, f64)> {
 
 fn raw(areas: Vec<RawArea>, doors: &[(&str, &str)]) -> RawMap {
     RawMap {
+        robot_frame: None,
         name: "test".into(),
         north: 90.0,
         georef: None,

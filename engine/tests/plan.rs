@@ -18,6 +18,7 @@ fn rect(id: &str, x0: f64, y0: f64, x1: f64, y1: f64) -> RawArea {
 /// no door at all.
 fn two_routes() -> Map {
     let raw = RawMap {
+        robot_frame: None,
         name: "two routes".into(),
         north: 90.0,
         georef: None,
@@ -159,6 +160,7 @@ fn plan_to_the_start_itself_is_one_area() {
 fn inferred_doors_are_planned_through() {
     // No doors listed: adjacency from shared walls. a | b | c in a row.
     let raw = RawMap {
+        robot_frame: None,
         name: "row".into(),
         north: 90.0,
         georef: None,

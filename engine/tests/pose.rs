@@ -17,6 +17,7 @@ fn rect(id: &str, x0: f64, y0: f64, x1: f64, y1: f64) -> RawArea {
 /// far away with no door.
 fn map(georef: Option<(f64, f64)>) -> Map {
     let raw = RawMap {
+        robot_frame: None,
         name: "t".into(),
         north: 90.0,
         georef,
@@ -153,4 +154,31 @@ fn transform_files_load_and_point_at_errors() {
         .expect_err("negative scale")
         .to_string();
     assert!(e.contains("greater than 0"), "{e}");
+}
+
+#[test]
+fn a_geojson_map_carries_its_robot_frame_as_a_foreign_member() {
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let text = std::fs::read_to_string(format!("{ROOT}/maps/spine.geojson")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("spine.geojson");
+    doc["robot_frame"] = serde_json::json!({"translation": [3.0, -2.0], "rotation_deg": 180.0});
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let map = Map::load(&path, &rules.file.map).unwrap();
+    let t = map.robot_frame.expect("a robot frame");
+    assert_eq!(
+        (t.translation, t.rotation_deg, t.scale),
+        ((3.0, -2.0), 180.0, 1.0)
+    );
+    doc["robot_frame"] = serde_json::json!({"translation": [3.0, -2.0], "rotate": 1.0});
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let err = Map::load(&path, &rules.file.map)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("robot_frame") && err.contains("rotate"),
+        "{err}"
+    );
 }

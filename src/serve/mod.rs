@@ -150,7 +150,13 @@ async fn serve(
     limits: Limits,
     args: ServeArgs,
 ) -> Result<()> {
-    let engines = Arc::new(reload::Engines::load(source, build.into(), frame)?);
+    let from_flag = args.robot_frame.is_some() || args.robot_frame_file.is_some();
+    let engines = Arc::new(reload::Engines::load(
+        source,
+        build.into(),
+        frame,
+        from_flag,
+    )?);
     let state = api::AppState::new(engines.clone(), limits);
     if args.reload_poll_ms > 0 {
         tokio::spawn(reload::watch(

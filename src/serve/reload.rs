@@ -52,6 +52,10 @@ pub struct ReloadError {
 pub struct Engines {
     source: Source,
     build: Arc<Builder>,
+    /// The poses' frame as the flags gave it; without `--robot-frame`, each engine's map
+    /// supplies the transform (its `robot_frame`), so an edited map moves the poses too.
+    frame: Frame,
+    frame_from_flag: bool,
     /// The engine and the last reload error under one lock, so health reads them together.
     state: RwLock<(Arc<Loaded>, Option<ReloadError>)>,
     /// What the current engine was built from, and a change seen once but not yet acted on.
@@ -60,12 +64,17 @@ pub struct Engines {
 
 impl Engines {
     /// Builds the first engine; a failure here stops the server from starting.
-    pub fn load(source: Source, build: Arc<Builder>, frame: Frame) -> miette::Result<Engines> {
+    pub fn load(
+        source: Source,
+        build: Arc<Builder>,
+        frame: Frame,
+        frame_from_flag: bool,
+    ) -> miette::Result<Engines> {
         let stamp = Stamp::of(&source);
         let engine = build(&source)?;
         let loaded = Loaded {
+            frame: frame_of(&frame, frame_from_flag, &engine),
             engine,
-            frame,
             rules_hash: hash_path(&source.rules),
             map_hash: hash_path(&source.map),
             loaded_at: SystemTime::now(),
@@ -74,6 +83,8 @@ impl Engines {
         Ok(Engines {
             source,
             build,
+            frame,
+            frame_from_flag,
             state: RwLock::new((Arc::new(loaded), None)),
             stamps: std::sync::Mutex::new((stamp, None)),
         })
@@ -129,8 +140,8 @@ impl Engines {
         match (self.build)(&self.source) {
             Ok(engine) => {
                 let loaded = Loaded {
+                    frame: frame_of(&self.frame, self.frame_from_flag, &engine),
                     engine,
-                    frame: old.frame.clone(),
                     rules_hash,
                     map_hash,
                     loaded_at: SystemTime::now(),
@@ -158,6 +169,17 @@ impl Engines {
                 Some(false)
             }
         }
+    }
+}
+
+/// The flag's frame, or the map's `robot_frame` when no flag gave one.
+fn frame_of(flag: &Frame, from_flag: bool, engine: &Engine) -> Frame {
+    match engine.map.robot_frame {
+        Some(t) if !from_flag => Frame {
+            frame_id: flag.frame_id.clone(),
+            transform: t,
+        },
+        _ => flag.clone(),
     }
 }
 

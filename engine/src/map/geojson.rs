@@ -167,7 +167,27 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             .and_then(Value::as_str)
             .map(str::to_string)
     };
+    // A foreign member of the FeatureCollection (RFC 7946 sec. 6.1), like `name` and `start`.
+    let robot_frame = match doc
+        .get("robot_frame")
+        .or_else(|| doc.get("properties").and_then(|p| p.get("robot_frame")))
+    {
+        None => None,
+        Some(v) => Some(
+            serde_json::from_value::<crate::pose::Transform>(v.clone()).map_err(|e| {
+                MapError::invalid(
+                    format!("`robot_frame`: {e}"),
+                    Some(
+                        "give {\"translation\": [TX, TY], \"rotation_deg\": R, \"scale\": S} \
+                         (map metres to the robot's map frame)"
+                            .into(),
+                    ),
+                )
+            })?,
+        ),
+    };
     let map = RawMap {
+        robot_frame,
         name: top("name").unwrap_or_else(|| fallback_name.to_string()),
         north: 90.0,
         georef: Some(projector.origin()),

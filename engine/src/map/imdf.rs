@@ -228,6 +228,7 @@ pub fn load_imdf_with_warnings(
     };
     let areas = areas.into_iter().map(|(_, a)| a).collect();
     let map = RawMap {
+        robot_frame: None,
         name,
         north: 90.0,
         georef: Some(projector.origin()),

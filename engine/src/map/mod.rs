@@ -98,6 +98,8 @@ pub struct Map {
     pub doors: Vec<Door>,
     /// The WGS84 projection of the map's metres, when the map is georeferenced.
     pub georef: Option<project::Projector>,
+    /// Map metres to the robot's own map frame, when the map file gives one.
+    pub robot_frame: Option<crate::pose::Transform>,
     /// True when `doors` were inferred from shared walls because the map listed none.
     pub doors_inferred: bool,
     /// Areas sharing a wall: `(other, shared length, wall midpoint)`.
@@ -199,7 +201,17 @@ impl Map {
             Some((lon, lat)) => Some(project::Projector::new(lon, lat)?),
             None => None,
         };
+        let robot_frame = match raw.robot_frame {
+            Some(t) => Some(t.checked("the map's `robot_frame`").map_err(|e| {
+                MapError::invalid(
+                    e.to_string(),
+                    Some("fix `robot_frame` in the map file".into()),
+                )
+            })?),
+            None => None,
+        };
         let mut map = Map {
+            robot_frame,
             name: raw.name,
             north: nalgebra::Vector2::new(rad.cos(), rad.sin()),
             start,

@@ -452,6 +452,7 @@ fn parse(
         .unwrap_or_else(|| fallback_name.to_string());
     Ok((
         RawMap {
+            robot_frame: None,
             name,
             north: 90.0,
             georef: Some(projector.origin()),
@@ -663,6 +664,7 @@ fn inferred_doors(
 ) -> Vec<(String, String)> {
     let params = crate::rules::MapParams::default();
     let raw = RawMap {
+        robot_frame: None,
         name: String::new(),
         north: 90.0,
         start: None,

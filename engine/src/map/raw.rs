@@ -22,6 +22,10 @@ pub struct RawMap {
     /// OSM loaders set it; a hand-written map may, to get lon/lat in its goal poses.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub georef: Option<(f64, f64)>,
+    /// Map metres to the robot's own (SLAM) map frame, for the poses `serve` returns; the
+    /// `--robot-frame` flag overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot_frame: Option<crate::pose::Transform>,
     /// Area id the robot starts from when `--from` is not given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<String>,
