@@ -469,48 +469,55 @@ impl RuleFile {
         self.check_vocabulary_size(path)
     }
 
-    /// Refuses vocabularies too large to compile quickly (see [`Limits`]).
+    /// Refuses vocabularies too large to compile quickly (see [`Limits`]), pointing at the list
+    /// or the phrase in the file.
     fn check_vocabulary_size(&self, path: &str) -> Result<(), RulesError> {
         let l = &self.limits;
+        let refuse = |name: String, value: String, problem: String, help: &str| RulesError::Value {
+            path: path.into(),
+            name,
+            value,
+            problem,
+            help: help.into(),
+            src: None,
+            span: None,
+        };
         let mut total = 0;
         for (field, phrases) in vocabulary_classes(&self.vocabulary) {
             total += phrases.len();
             if phrases.len() > l.max_class_phrases {
-                return Err(crate::limits::LimitError {
-                    message: format!(
-                        "rule file `{path}`: `vocabulary.{field}` lists {} phrases; at most {} are accepted",
-                        phrases.len(),
-                        l.max_class_phrases
-                    ),
-                    help: Some("every phrase becomes part of the grammar: keep the list to the phrases people say, put place names on the map (names, aliases), or raise `limits.max_class_phrases`".into()),
-                }
-                .into());
+                return Err(refuse(
+                    format!("vocabulary.{field}"),
+                    format!("[{} phrases]", phrases.len()),
+                    format!("is too long: at most {} phrases are accepted", l.max_class_phrases),
+                    "every phrase becomes part of the grammar: keep the list to the phrases people say, put place names on the map (names, aliases), or raise `limits.max_class_phrases`",
+                ));
             }
             if let Some(long) = phrases
                 .iter()
                 .find(|p| p.chars().count() > l.max_vocabulary_phrase_chars)
             {
-                return Err(crate::limits::LimitError {
-                    message: format!(
-                        "rule file `{path}`: a phrase of `vocabulary.{field}` is {} characters long; at most {} are accepted: `{}`",
-                        long.chars().count(),
-                        l.max_vocabulary_phrase_chars,
-                        crate::limits::clip(long, 60)
+                return Err(refuse(
+                    format!("vocabulary.{field}[{long:?}]"),
+                    format!("({} characters)", long.chars().count()),
+                    format!(
+                        "is too long: at most {} characters are accepted",
+                        l.max_vocabulary_phrase_chars
                     ),
-                    help: Some("vocabulary phrases are a few words (`next to`, `on the left of`); raise `limits.max_vocabulary_phrase_chars` if you need longer ones".into()),
-                }
-                .into());
+                    "vocabulary phrases are a few words (`next to`, `on the left of`); raise `limits.max_vocabulary_phrase_chars` if you need longer ones",
+                ));
             }
         }
         if total > l.max_vocabulary_phrases {
-            return Err(crate::limits::LimitError {
-                message: format!(
-                    "rule file `{path}`: the vocabulary lists {total} phrases; at most {} are accepted",
+            return Err(refuse(
+                "vocabulary".into(),
+                format!("[{total} phrases in all]"),
+                format!(
+                    "is too large: at most {} phrases are accepted",
                     l.max_vocabulary_phrases
                 ),
-                help: Some("every phrase becomes part of the grammar and slows loading: trim the lists, or raise `limits.max_vocabulary_phrases`".into()),
-            }
-            .into());
+                "every phrase becomes part of the grammar and slows loading: trim the lists, or raise `limits.max_vocabulary_phrases`",
+            ));
         }
         Ok(())
     }

@@ -167,9 +167,33 @@ fn huge_vocabularies_are_refused_before_the_grammar_is_built() {
     let err = Rules::from_str(&text, "rules.ron").err().expect("refused");
     let text = format!("{err} | {}", help(&err));
     let n = 500 + Rules::builtin().file.vocabulary.dummies.len();
-    let says = format!("`vocabulary.dummies` lists {n} phrases; at most 300 are accepted");
+    let says = format!("`vocabulary.dummies` = [{n} phrases] is too long: at most 300");
     assert!(text.contains(&says), "{text}");
     assert!(text.contains("limits.max_class_phrases"), "{text}");
+    // The error points at the list in the file.
+    use miette::Diagnostic;
+    let at = err.labels().and_then(|mut l| l.next()).expect("a position");
+    let full = rules_with(
+        "dummies: [\"right\",",
+        &format!("dummies: [{}, \"right\",", many.join(", ")),
+    );
+    assert!(full[at.offset()..].starts_with("dummies"), "{at:?}");
+    // A phrase over the length limit is pointed at itself.
+    let long = "x".repeat(70);
+    let text = rules_with(
+        "dummies: [\"right\",",
+        &format!("dummies: [\"{long}\", \"right\","),
+    );
+    let err = Rules::from_str(&text, "rules.ron").err().expect("refused");
+    assert!(
+        err.to_string().contains("(70 characters) is too long"),
+        "{err}"
+    );
+    let at = err.labels().and_then(|mut l| l.next()).expect("a position");
+    assert!(
+        text[at.offset()..].starts_with(&format!("\"{long}\"")),
+        "{at:?}"
+    );
     // ... and the limit is a setting.
     let raised = rules_with(
         "dummies: [\"right\",",
@@ -183,7 +207,7 @@ fn huge_vocabularies_are_refused_before_the_grammar_is_built() {
         1,
     );
     let err = Rules::from_str(&tight, "rules.ron").err().expect("refused");
-    assert!(err.to_string().contains("at most 10"), "{err}");
+    assert!(err.to_string().contains("at most 10 phrases"), "{err}");
 }
 
 // ── maps ───────────────────────────────────────────────────────────────────────────────────
