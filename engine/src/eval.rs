@@ -675,12 +675,38 @@ impl<'a> Eval<'a> {
         }
         if let (Some((tok, k)), Some(n)) = (&d.head.ordinal, node.clone()) {
             if !ordinal_used && !counts_from_reference {
-                let sel = relations::Group { n: *k };
+                let sel = relations::Group {
+                    n: *k,
+                    end: self.counting_end(d),
+                };
                 let rule = format!("ordinals[{:?}]", tok.text);
                 node = Some(self.select(&sel, StepKind::Group, tok.span, rule, n, None));
             }
         }
         node
+    }
+
+    /// The direction of an end the description names ("at the east end", "at the north end of
+    /// the hallway"): where an ordinal with no reference counts from. An end is a region whose
+    /// direction noun is one of RON `vocabulary.end_nouns`.
+    fn counting_end(&self, d: &Description) -> Option<f64> {
+        let nouns = &self.e.rules.file.vocabulary.end_nouns;
+        d.constraints.iter().find_map(|c| {
+            let angle = match &c.relation {
+                Relation::Region { direction } => direction.angle,
+                Relation::Directional {
+                    angle,
+                    mode: DirMode::Inside,
+                    count: None,
+                    ..
+                } => *angle,
+                _ => return None,
+            };
+            let text = self.text(c.phrase.span).to_lowercase();
+            text.split_whitespace()
+                .any(|w| nouns.iter().any(|n| n == w))
+                .then_some(angle)
+        })
     }
 
     /// Whether a landmark is mostly an exit or entrance (a threshold, not a container).

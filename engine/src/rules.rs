@@ -363,6 +363,20 @@ impl RuleFile {
                 help,
             ));
         }
+        if let Some(n) = self
+            .vocabulary
+            .end_nouns
+            .iter()
+            .find(|n| !self.vocabulary.direction_nouns.contains_key(n.as_str()))
+        {
+            let help = format!("add `{n}` to `vocabulary.direction_nouns` too, or remove it here");
+            return Err(bad(
+                "vocabulary.end_nouns",
+                &format!("`{n}`"),
+                "names a word that is not a direction noun",
+                help,
+            ));
+        }
         if u.sigma_max < u.sigma_min {
             let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);
             let help = "make sigma_max at least sigma_min".to_string();

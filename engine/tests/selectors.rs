@@ -198,3 +198,34 @@ fn inside_an_exit_is_the_area_it_opens_into() {
     is!(e, "the open workspace just inside the west exit" => "WW", StepKind::Containment);
     is!(e, "the area just inside the main entrance" => "LB", StepKind::Containment);
 }
+
+#[test]
+fn first_and_last_count_from_the_end_the_phrase_names() {
+    let e = engine("maps/spine.geojson");
+    let offices: Vec<usize> = (0..e.map.len())
+        .filter(|&j| {
+            let a = &e.map.areas[j];
+            a.category == "office" || a.subcategory.as_deref() == Some("office")
+        })
+        .collect();
+    let extreme = |sign: f64| {
+        let j = offices
+            .iter()
+            .copied()
+            .max_by(|&a, &b| {
+                (sign * e.map.areas[a].centroid.x).total_cmp(&(sign * e.map.areas[b].centroid.x))
+            })
+            .unwrap();
+        e.map.areas[j].id.as_str()
+    };
+    is!(e, "the last office at the east end" => extreme(1.0), StepKind::Group);
+    is!(e, "the first office at the west end" => extreme(-1.0), StepKind::Group);
+    // No end and no reference: still reported, not guessed.
+    let g = ground(&e, "the last office");
+    assert_ne!(g.status, Status::Ok);
+    assert!(
+        g.ignored.iter().any(|i| i.text == "last"),
+        "{:?}",
+        g.ignored
+    );
+}

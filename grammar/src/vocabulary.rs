@@ -89,6 +89,10 @@ pub struct Vocabulary {
     /// ahead ("on your left" 90, "behind you" 180): they need the robot's pose (`--at`).
     #[serde(default)]
     pub egocentric: BTreeMap<String, f64>,
+    /// Direction nouns that name an end to count from: "the last room at the east end".
+    /// Each must also be in `direction_nouns`.
+    #[serde(default)]
+    pub end_nouns: Vec<String>,
     /// Verbs that carry something somewhere ("take", "bring"): in "take the spare cables to the
     /// team room" the words up to a `carry_particles` word are the thing carried, not a place.
     #[serde(default)]

@@ -1,9 +1,11 @@
 //! "the middle one of the three conference rooms on the south side": with no reference to count
 //! from, an ordinal picks within the group of candidates along the group's own long axis (the
 //! principal axis of their centres). Only the middle one is defined that way; "the first" or
-//! "the last" of a group need a reference or a direction, so they are reported as not
-//! understood. A group size written in the phrase ("the two labs") is checked against the
-//! candidates.
+//! "the last" of a group need a reference or an end to count from: "the last room at the east
+//! end" counts from the east end (the candidates by their centres' projection on east, the
+//! farthest first; `|n|` picks, so "first" and "last" both name the one at the end, and "the
+//! next-to-last" the one before it). Without either they are reported as not understood. A
+//! group size written in the phrase ("the two labs") is checked against the candidates.
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -13,6 +15,8 @@ use crate::belief::Belief;
 
 pub(crate) struct Group {
     pub n: i64,
+    /// The direction of the end the phrase counts from ("at the east end"), degrees.
+    pub end: Option<f64>,
 }
 
 impl Selector for Group {
@@ -21,12 +25,16 @@ impl Selector for Group {
     }
 
     fn select(&self, cx: &Context, candidates: &Belief, _: Option<&Belief>) -> Outcome {
-        if self.n != 0 {
-            return Outcome::Ignored(
-                "counted from where? say from which place or in which direction".into(),
-            );
-        }
         let cands = cx.candidates(candidates);
+        match (self.n, self.end) {
+            (0, _) => {}
+            (n, Some(angle)) => return self.from_end(cx, candidates, &cands, n, angle),
+            (_, None) => {
+                return Outcome::Ignored(
+                    "counted from where? say from which place or in which direction".into(),
+                )
+            }
+        }
         if cands.len() < 3 {
             return Outcome::Ignored(format!(
                 "the middle one of {} candidate(s) is not defined",
@@ -67,6 +75,43 @@ impl Selector for Group {
                     "the middle of {} candidates in a row: {}",
                     ranked.len(),
                     cx.label(ranked[target as usize])
+                ),
+            ),
+            None => Outcome::Ignored("no candidate left".into()),
+        }
+    }
+}
+
+impl Group {
+    fn from_end(
+        &self,
+        cx: &Context,
+        candidates: &Belief,
+        cands: &[usize],
+        n: i64,
+        angle: f64,
+    ) -> Outcome {
+        let v = cx.map.direction(angle);
+        let mut line: Vec<(f64, usize)> = cands
+            .iter()
+            .map(|&j| (-cx.map.areas[j].centroid.coords.dot(&v), j))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
+        let k = n.unsigned_abs() as usize;
+        if k > ranked.len() {
+            return Outcome::Ignored(format!(
+                "counted from the end, there are only {} candidate(s)",
+                ranked.len()
+            ));
+        }
+        match cx.reweight_ranked(candidates, &ranked, (k - 1) as f64) {
+            Some(b) => Outcome::Applied(
+                b,
+                format!(
+                    "number {k} of {} candidates counted from that end: {}",
+                    ranked.len(),
+                    cx.label(ranked[k - 1])
                 ),
             ),
             None => Outcome::Ignored("no candidate left".into()),
