@@ -28,7 +28,7 @@ impl Selector for Group {
         let cands = cx.candidates(candidates);
         match (self.n, self.end) {
             (0, _) => {}
-            (n, Some(angle)) => return self.from_end(cx, candidates, &cands, n, angle),
+            (n, Some(angle)) => return self.counted_from_end(cx, candidates, &cands, n, angle),
             (_, None) => {
                 return Outcome::Ignored(
                     "counted from where? say from which place or in which direction".into(),
@@ -83,7 +83,7 @@ impl Selector for Group {
 }
 
 impl Group {
-    fn from_end(
+    fn counted_from_end(
         &self,
         cx: &Context,
         candidates: &Belief,
