@@ -229,3 +229,27 @@ fn first_and_last_count_from_the_end_the_phrase_names() {
         g.ignored
     );
 }
+
+#[test]
+fn a_side_named_by_a_place_is_the_candidate_closest_to_it() {
+    let e = engine("maps/office.ron");
+    for (side, closest) in [
+        (
+            "the working area on the kitchen side",
+            "the working area closest to the kitchen",
+        ),
+        (
+            "the office on the lobby side",
+            "the office closest to the lobby",
+        ),
+    ] {
+        let a = ground(&e, side);
+        let b = ground(&e, closest);
+        assert_eq!(
+            a.top[0].id, b.top[0].id,
+            "{side}: {:?} vs {:?}",
+            a.top, b.top
+        );
+        assert!(a.chain.iter().any(|c| c.kind == StepKind::Superlative));
+    }
+}

@@ -339,7 +339,7 @@ impl<'a> Builder<'a> {
         let mut constraints = Vec::new();
         for c in p.into_inner() {
             match c.as_rule() {
-                "np" => head = self.np(c),
+                "np" | "side_np" => head = self.np(c),
                 "constraint" => constraints.push(self.constraint(c)),
                 _ => {}
             }
@@ -459,12 +459,13 @@ impl<'a> Builder<'a> {
         let kind = rel.as_rule();
         let rel_span = rel.as_span();
         let mut parts: Vec<P> = rel.into_inner().collect();
+        let is_landmark = |c: &P| matches!(c.as_rule(), "landmark" | "side_landmark");
         let landmarks: Vec<Box<Description>> = parts
             .iter()
-            .filter(|c| c.as_rule() == "landmark")
+            .filter(|c| is_landmark(c))
             .map(|c| self.landmark(c.clone()))
             .collect();
-        parts.retain(|c| c.as_rule() != "landmark");
+        parts.retain(|c| !is_landmark(c));
         // The relation phrase: from the start of the relation to the start of its first landmark.
         let phrase_end = landmarks
             .first()
@@ -612,6 +613,20 @@ impl<'a> Builder<'a> {
                         landmark: lm.next().expect("landmark"),
                     },
                     format!("superlatives[{key:?}]"),
+                )
+            }
+            "place_side" => {
+                let key = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_PLACESIDE")
+                    .map(|c| phrase_key(c.as_str()))
+                    .unwrap_or_default();
+                (
+                    Relation::Superlative {
+                        extreme: Extreme::Nearest,
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("place_sides[{key:?}]"),
                 )
             }
             "order" => {

@@ -93,6 +93,10 @@ pub struct Vocabulary {
     /// Each must also be in `direction_nouns`.
     #[serde(default)]
     pub end_nouns: Vec<String>,
+    /// Nouns of a side named by a place: "on the hallway side" keeps the candidates closest to
+    /// the hallway.
+    #[serde(default)]
+    pub place_sides: Vec<String>,
     /// Verbs that carry something somewhere ("take", "bring"): in "take the spare cables to the
     /// team room" the words up to a `carry_particles` word are the thing carried, not a place.
     #[serde(default)]
@@ -322,6 +326,11 @@ impl Vocabulary {
                 rule: "K_ORDER",
                 field: "orders",
                 phrases: v(&self.orders),
+            },
+            Class {
+                rule: "K_PLACESIDE",
+                field: "place_sides",
+                phrases: v(&self.place_sides),
             },
             Class {
                 rule: "K_CARRY",

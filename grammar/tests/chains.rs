@@ -83,6 +83,22 @@ fn what_a_carry_verb_carries_is_part_of_the_opener() {
 }
 
 #[test]
+fn a_side_named_by_a_place_ranks_by_closeness_and_a_direction_stays_a_region() {
+    let c = parse("the desk area on the hallway side");
+    assert_eq!(words(&c.destination), ["desk", "area"]);
+    match &c.destination.constraints[0].relation {
+        Relation::Superlative { landmark, .. } => assert_eq!(words(landmark), ["hallway"]),
+        r => panic!("{r:?}"),
+    }
+    assert_eq!(c.destination.constraints[0].rule, "place_sides[\"side\"]");
+    let c = parse("the desk area on the north side");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Region { .. }
+    ));
+}
+
+#[test]
 fn articles_are_optional_and_kept_as_dummies() {
     let c = head!("the kitchen" => ["kitchen"]);
     assert_eq!(
