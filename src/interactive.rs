@@ -1,7 +1,7 @@
 //! `eval --interactive` and `beliefnav repl`: when the answer is not `ok`, ask its question and
 //! go on with the reply: an option number, an area id, "yes" to a partial answer's guess, or
 //! more words, which describe the same place again ("..., the one by the kitchen") and so
-//! update the same belief.
+//! update the same belief. In the repl the last goal stays in play: "the other one" is not it.
 
 use std::io::{BufRead, Write};
 
@@ -21,8 +21,20 @@ pub fn ground(
     input: &mut dyn BufRead,
     out: &mut dyn Write,
 ) -> Result<Grounding> {
+    ground_after(engine, phrase, from, None, input, out)
+}
+
+/// [`ground`] with the area `previous` in play (the last answer of the repl).
+fn ground_after(
+    engine: &Engine,
+    phrase: &str,
+    from: Option<&str>,
+    previous: Option<&str>,
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<Grounding> {
     let mut text = phrase.to_string();
-    let mut g = engine.ground_from(&text, from)?;
+    let mut g = engine.ground_after(&text, from, previous)?;
     for _ in 0..MAX_ROUNDS {
         if matches!(g.status, Status::Ok) {
             break;
@@ -65,7 +77,7 @@ pub fn ground(
             }
             None => {
                 text = format!("{text}, {reply}");
-                g = engine.ground_from(&text, from)?;
+                g = engine.ground_after(&text, from, previous)?;
             }
         }
     }
@@ -80,6 +92,7 @@ pub fn repl(
     input: &mut dyn BufRead,
     out: &mut dyn Write,
 ) -> Result<()> {
+    let mut previous: Option<String> = None;
     loop {
         write!(out, "where to? ").into_diagnostic()?;
         out.flush().into_diagnostic()?;
@@ -87,7 +100,14 @@ pub fn repl(
         if input.read_line(&mut line).into_diagnostic()? == 0 || line.trim().is_empty() {
             return Ok(());
         }
-        match ground(engine, line.trim(), from, input, out) {
+        let answer = ground_after(engine, line.trim(), from, previous.as_deref(), input, out);
+        if let Ok(Grounding {
+            goal: Some(goal), ..
+        }) = &answer
+        {
+            previous = Some(goal.id.clone());
+        }
+        match answer {
             Ok(g) => match &g.goal {
                 Some(goal) => writeln!(
                     out,

@@ -87,6 +87,18 @@ fn repl_grounds_one_phrase_per_line() {
 }
 
 #[test]
+fn repl_keeps_the_last_answer_in_play_for_the_other_one() {
+    let out = ok(beliefnav()
+        .args(["repl", "--map", "maps/spine.geojson"])
+        .write_stdin("the chemistry lab\nthe other lab\n\n"));
+    let first = out.find("goal: lab chemistry lab (111) [111]").expect(&out);
+    let second = out
+        .find("goal: lab electronics lab (112) [112] p=")
+        .expect(&out);
+    assert!(first < second, "{out}");
+}
+
+#[test]
 fn at_takes_the_robot_pose() {
     let (code, out, _) = run(beliefnav()
         .args([

@@ -62,6 +62,10 @@ pub(crate) struct Eval<'a> {
     relation_words: Vec<Span>,
     /// Constraints no area the head names satisfies, with the head's text (also in `ignored`).
     pub contradicted: Vec<(Span, String)>,
+    /// The area already in play (the last answer of a dialogue): what "the other" excludes.
+    pub in_play: Option<usize>,
+    /// Whether the destination excludes a place somewhere ("not the one by lassen").
+    dest_excludes: bool,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -108,6 +112,8 @@ impl<'a> Eval<'a> {
             step_beliefs: None,
             relation_words: Vec::new(),
             contradicted: Vec::new(),
+            in_play: None,
+            dest_excludes: false,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -118,6 +124,7 @@ impl<'a> Eval<'a> {
         let d = &cmd.destination;
         self.dest_ordinal = d.head.ordinal.as_ref().map(|o| o.1);
         self.dest_has_order = has_order(d);
+        self.dest_excludes = excludes(d);
         let node = self.description(d, None, false).0;
         let node = match (node, self.kind.take()) {
             (Some(n), Some((mask, span))) => Some(self.apply_kind(n, &mask, span)),
@@ -673,6 +680,9 @@ impl<'a> Eval<'a> {
                 _ => n,
             });
         }
+        if let (Some(tok), Some(n)) = (&d.head.other, node.clone()) {
+            node = Some(self.other(tok, n));
+        }
         if let (Some((tok, k)), Some(n)) = (&d.head.ordinal, node.clone()) {
             if !ordinal_used && !counts_from_reference {
                 let sel = relations::Group {
@@ -684,6 +694,55 @@ impl<'a> Eval<'a> {
             }
         }
         node
+    }
+
+    /// "the other phone room": the area in play (the last answer, else the robot's area) is
+    /// excluded when it is one of the candidates; with none among them, "other" is reported.
+    fn other(&mut self, tok: &Token, n: Node) -> Node {
+        let rule = format!("others[{:?}]", tok.text);
+        let cx = relations::Context {
+            map: &self.e.map,
+            p: &self.e.rules.file.updates,
+        };
+        let cands = cx.candidates(&n.b);
+        let played = [self.in_play, self.from]
+            .into_iter()
+            .flatten()
+            .find(|a| cands.contains(a));
+        if played.is_none() && self.dest_excludes {
+            // "the other phone booth, not the one by whitney": the phrase says which one is
+            // the first; its exclusion does the work.
+            let chain = self.chain_step(StepKind::Dummy, tok.span, rule);
+            let note = "the one it is other than is excluded elsewhere in the phrase".to_string();
+            self.push(chain, vec![n.step], Some(&n.b), StepInfo::note(Some(note)));
+            return n;
+        }
+        let Some(a) = played else {
+            let reason = "other than which? no candidate is in play (the last answer or the robot's area): name the one meant";
+            self.ignore(tok.span, reason.into());
+            let chain = self.chain_step(StepKind::Exclusion, tok.span, rule);
+            self.push(
+                chain,
+                vec![n.step],
+                None,
+                StepInfo::note(Some(format!("{reason}: ignored"))),
+            );
+            return n;
+        };
+        let mut w = vec![0.0; self.e.map.len()];
+        w[a] = 1.0;
+        let l = Belief::from_weights(w).map(|b| Node {
+            b,
+            step: usize::MAX,
+        });
+        self.select(
+            &relations::Exclusion,
+            StepKind::Exclusion,
+            tok.span,
+            rule,
+            n,
+            l,
+        )
     }
 
     /// The direction of an end the description names ("at the east end", "at the north end of
@@ -1173,6 +1232,14 @@ impl<'a> Eval<'a> {
 }
 
 /// Whether a description counts from a reference anywhere ("from X", "counting from X").
+/// Whether the destination or an apposition excludes a place ("not the one by lassen").
+fn excludes(d: &Description) -> bool {
+    d.constraints
+        .iter()
+        .any(|c| matches!(c.relation, Relation::Exclusion { .. }))
+        || d.appositions.iter().any(excludes)
+}
+
 fn has_order(d: &Description) -> bool {
     d.constraints
         .iter()

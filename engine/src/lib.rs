@@ -273,7 +273,7 @@ impl Engine {
         let cmd = self.parse(phrase)?;
         let here = pose.and_then(|p| pose::area_at(&self.map, p.point()));
         let from = from.and_then(|id| self.map.index_of(id)).or(here);
-        Ok(self.ground_inner_at(&cmd, k, from, false, pose).0)
+        Ok(self.ground_inner_at(&cmd, k, from, false, pose, None).0)
     }
 
     fn ground_inner(
@@ -283,7 +283,22 @@ impl Engine {
         from: Option<usize>,
         keep_steps: bool,
     ) -> (Grounding, Vec<StepBelief>) {
-        self.ground_inner_at(cmd, k, from, keep_steps, None)
+        self.ground_inner_at(cmd, k, from, keep_steps, None, None)
+    }
+
+    /// Grounds the next phrase of a dialogue: `previous` (an area id, the last answer) is the
+    /// place in play, so "the other phone room" is not it.
+    pub fn ground_after(
+        &self,
+        phrase: &str,
+        from: Option<&str>,
+        previous: Option<&str>,
+    ) -> Result<Grounding, ParseError> {
+        let cmd = self.parse(phrase)?;
+        let from = from.and_then(|id| self.map.index_of(id));
+        let previous = previous.and_then(|id| self.map.index_of(id));
+        let k = self.rules.file.result.top_k;
+        Ok(self.ground_inner_at(&cmd, k, from, false, None, previous).0)
     }
 
     fn ground_inner_at(
@@ -293,9 +308,11 @@ impl Engine {
         from: Option<usize>,
         keep_steps: bool,
         pose: Option<Pose>,
+        in_play: Option<usize>,
     ) -> (Grounding, Vec<StepBelief>) {
         let mut ev = eval::Eval::new(self, &cmd.input, from.or(self.map.start));
         ev.pose = pose;
+        ev.in_play = in_play;
         ev.step_beliefs = keep_steps.then(Vec::new);
         let belief = ev.run(cmd).filter(|b| b.informative);
         let step_beliefs: Vec<StepBelief> = ev

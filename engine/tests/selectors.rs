@@ -253,3 +253,38 @@ fn a_side_named_by_a_place_is_the_candidate_closest_to_it() {
         assert!(a.chain.iter().any(|c| c.kind == StepKind::Superlative));
     }
 }
+
+#[test]
+fn the_other_one_is_not_the_one_in_play() {
+    let e = engine("maps/spine.geojson");
+    // After an answer (a dialogue), and where the robot stands.
+    let g = e.ground_after("the other lab", None, Some("111")).unwrap();
+    assert_eq!(
+        (g.status, g.goal.as_ref().unwrap().id.as_str()),
+        (Status::Ok, "112")
+    );
+    assert!(g
+        .chain
+        .iter()
+        .any(|c| c.kind == StepKind::Exclusion && c.rule == "others[\"other\"]"));
+    let g = e.ground_after("the other lab", Some("112"), None).unwrap();
+    assert_eq!(
+        (g.status, g.goal.as_ref().unwrap().id.as_str()),
+        (Status::Ok, "111")
+    );
+    // Nothing of the kind in play: "other" is reported, not guessed.
+    let g = e.ground_after("the other lab", Some("LB"), None).unwrap();
+    assert_ne!(g.status, Status::Ok);
+    assert!(
+        g.ignored.iter().any(|i| i.text == "other"),
+        "{:?}",
+        g.ignored
+    );
+    // The phrase itself says which one it is other than.
+    let g = ground(&e, "the other lab, not the chemistry lab");
+    assert_eq!(g.goal.as_ref().unwrap().id, "112");
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+    // "other than" stays a negation.
+    let g = ground(&e, "the lab other than 111");
+    assert_eq!(g.goal.as_ref().unwrap().id, "112");
+}

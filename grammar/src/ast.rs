@@ -108,6 +108,9 @@ pub struct NounPhrase {
     pub ordinal: Option<(Token, i64)>,
     /// "the two labs": how many areas the group of candidates should hold.
     pub count: Option<(Token, usize)>,
+    /// "the other phone room": not the one already in play.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other: Option<Token>,
 }
 
 impl NounPhrase {

@@ -399,6 +399,7 @@ impl<'a> Builder<'a> {
                     np.shapes.push((token, order));
                 }
                 "near_adj" => np.nearest = Some(self.token(&c)),
+                "K_OTHER" => np.other = Some(self.token(&c)),
                 "K_ORDINAL" => {
                     let token = self.token(&c);
                     let rank = self.vocab.ordinals.get(&token.text).copied().unwrap_or(1);

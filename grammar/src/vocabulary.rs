@@ -93,6 +93,10 @@ pub struct Vocabulary {
     /// Each must also be in `direction_nouns`.
     #[serde(default)]
     pub end_nouns: Vec<String>,
+    /// "the other phone room": the one of the kind that is not the place already in play (the
+    /// last answer in a dialogue, else the robot's own area).
+    #[serde(default)]
+    pub others: Vec<String>,
     /// Nouns of a side named by a place: "on the hallway side" keeps the candidates closest to
     /// the hallway.
     #[serde(default)]
@@ -328,6 +332,11 @@ impl Vocabulary {
                 phrases: v(&self.orders),
             },
             Class {
+                rule: "K_OTHER",
+                field: "others",
+                phrases: v(&self.others),
+            },
+            Class {
                 rule: "K_PLACESIDE",
                 field: "place_sides",
                 phrases: v(&self.place_sides),
@@ -377,6 +386,7 @@ impl Vocabulary {
         const SLOTS: &[&[&str]] = &[
             &[
                 "K_ARTICLE",
+                "K_OTHER",
                 "K_FILLER",
                 "K_SIZE",
                 "K_DIR",
