@@ -29,6 +29,16 @@ max_len() {
     esac
 }
 
+# Seconds one input may take before it counts as a hang. A rule file compiles a whole grammar:
+# tens of milliseconds in a release build, but seconds under the fuzzer's instrumentation on a
+# busy machine, so its bound is wider.
+timeout_of() {
+    case $1 in
+        rules) echo 60 ;;
+        *) echo 10 ;;
+    esac
+}
+
 nice -n 15 cargo +nightly fuzz build -O
 mkdir -p logs
 printf '%-8s %12s %8s %8s %s\n' target execs cov ft findings
@@ -36,10 +46,11 @@ for t in "${targets[@]}"; do
     mkdir -p "corpus/$t"
     log="logs/$t.log"
     nice -n 15 cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
-        -max_total_time=$((minutes * 60)) -runs="${RUNS:-10000000}" -timeout=10 -rss_limit_mb=2048 \
+        -max_total_time=$((minutes * 60)) -runs="${RUNS:-10000000}" -timeout="$(timeout_of "$t")" -rss_limit_mb=2048 \
         -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1 || true
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
-    last=$(grep -E '^#[0-9]+' "$log" | tail -1)
+    # A target that stopped at its first input has no status line: that must not end the script.
+    last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
     cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
     ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
     found=$(ls "artifacts/$t" 2>/dev/null | wc -l)
