@@ -66,6 +66,8 @@ pub(crate) struct Eval<'a> {
     pub in_play: Option<usize>,
     /// Whether the destination excludes a place somewhere ("not the one by lassen").
     dest_excludes: bool,
+    /// Whether the head whose constraint is being evaluated has an ordinal.
+    ordinal_head: bool,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -114,6 +116,7 @@ impl<'a> Eval<'a> {
             contradicted: Vec::new(),
             in_play: None,
             dest_excludes: false,
+            ordinal_head: false,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -284,6 +287,9 @@ impl<'a> Eval<'a> {
         outer: Option<Node>,
         nested: bool,
     ) -> (Option<Node>, Vec<&'d Constraint>) {
+        // "the third room on the north side of the hallway from the west exit": a count from a
+        // reference after a landmark with no ordinal of its own counts the enclosing head's.
+        let counts_for_head = nested && self.ordinal_head && d.head.ordinal.is_none();
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
         let float =
@@ -309,6 +315,7 @@ impl<'a> Eval<'a> {
                     let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
                     self.push(chain, vec![], None, info);
                 }
+                Relation::Order { .. } if counts_for_head => floated.push(c),
                 Relation::Exclusion { .. }
                 | Relation::Superlative { .. }
                 | Relation::Order { .. } => post.push(c),
@@ -361,10 +368,16 @@ impl<'a> Eval<'a> {
                 regions.push((c, direction));
                 continue;
             }
+            if matches!(c.relation, Relation::Order { .. }) {
+                post.push(c);
+                continue;
+            }
             self.dummies(&c.dummies, "dummies");
             self.ordinal = ordinal.clone().filter(|_| !moved);
+            self.ordinal_head = d.head.ordinal.is_some();
             let (node, up) = self.relation(c);
             self.ordinal = None;
+            self.ordinal_head = false;
             if moved {
                 if let Some(t) = self.trace.last_mut() {
                     t.note.get_or_insert_with(|| {
@@ -1241,10 +1254,34 @@ fn excludes(d: &Description) -> bool {
 }
 
 fn has_order(d: &Description) -> bool {
-    d.constraints
-        .iter()
-        .any(|c| matches!(c.relation, Relation::Order { .. }))
-        || d.appositions.iter().any(has_order)
+    let own = |d: &Description| {
+        d.constraints
+            .iter()
+            .any(|c| matches!(c.relation, Relation::Order { .. }))
+    };
+    // A count after a landmark with no ordinal counts the head's (see `counts_for_head`).
+    let floated = |d: &Description| {
+        d.head.ordinal.is_some()
+            && d.constraints.iter().any(|c| {
+                spatial_landmarks(&c.relation)
+                    .into_iter()
+                    .any(|l| l.head.ordinal.is_none() && own(l))
+            })
+    };
+    own(d) || floated(d) || d.appositions.iter().any(has_order)
+}
+
+/// The landmarks of a spatial relation (those a count from a reference can follow).
+fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
+    match r {
+        Relation::Proximity { landmark, .. }
+        | Relation::Directional { landmark, .. }
+        | Relation::Across { landmark }
+        | Relation::Containment { landmark }
+        | Relation::End { landmark, .. } => vec![landmark],
+        Relation::Between { first, second } => vec![first, second],
+        _ => vec![],
+    }
 }
 
 /// A query term: a word, or a synonym concept covering several words.

@@ -288,3 +288,20 @@ fn the_other_one_is_not_the_one_in_play() {
     let g = ground(&e, "the lab other than 111");
     assert_eq!(g.goal.as_ref().unwrap().id, "112");
 }
+
+#[test]
+fn a_count_after_a_landmark_counts_the_head() {
+    let e = engine("maps/spine.geojson");
+    // North row west to east: 201 202 203; the count follows "the hall", which has no ordinal.
+    let g = is!(e, "the third room on the north side of the hall from the west wing" => "203", StepKind::Order);
+    let h = ground(
+        &e,
+        "the third room on the north side of the hall, counting from the west wing",
+    );
+    assert_eq!(g.top[0].id, h.top[0].id);
+    // The count is used once: the side does not count outwards from the hall as well.
+    assert_eq!(
+        g.chain.iter().filter(|c| c.kind == StepKind::Order).count(),
+        1
+    );
+}
