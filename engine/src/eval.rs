@@ -416,38 +416,55 @@ impl<'a> Eval<'a> {
         (node, floated)
     }
 
-    /// "on your left": Eq. 13 from the area the robot stands in, towards its heading turned by
-    /// `angle`; the frame is the robot's, so the trace says so.
+    /// "on your left": from the robot's point and heading (relations/egocentric.rs); the frame
+    /// is the robot's, so the trace says so.
     fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
-        let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
-        let here = self
-            .pose
-            .and_then(|p| crate::pose::area_at(&self.e.map, p.point()));
-        let (Some(pose), Some(here)) = (self.pose, here) else {
-            let why = match self.pose {
-                None => "where is the robot facing? give its pose (--at X,Y,HEADING)",
-                Some(_) => "the robot's position is outside every area of the map",
-            };
+        let Some(pose) = self.pose else {
+            let why = "where is the robot facing? give its pose (--at X,Y,HEADING)";
             self.ignore(c.span, why.to_string());
+            let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
             let info = StepInfo::note(Some(format!("frame: robot; {why}: ignored")));
             self.push(chain, vec![], None, info);
             return None;
         };
-        // Map-frame angle of the direction, as a compass angle for `Map::direction`.
-        let north = self.e.map.north.y.atan2(self.e.map.north.x).to_degrees();
-        let compass = pose.heading_deg + angle + 90.0 - north;
-        let mut w = vec![0.0; self.e.map.len()];
-        w[here] = 1.0;
-        let robot = Belief::from_weights(w)?;
-        let b = self.spatial().directional(&robot, compass, c.tight)?;
-        let info = StepInfo::note(Some(format!(
-            "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
-            self.e.map.areas[here].id,
-            pose.heading_deg,
-            (pose.heading_deg + angle).rem_euclid(360.0)
-        )));
-        let step = self.push(chain, vec![], Some(&b), info);
-        Some(Node { b, step })
+        let ego = relations::Egocentric {
+            pose,
+            angle,
+            tight: c.tight,
+        };
+        self.place(&ego, StepKind::Directional, c, c.span, vec![])
+    }
+
+    /// Runs a placing relation on its grounded landmarks and records its step; one that cannot
+    /// apply is reported and changes nothing.
+    fn place(
+        &mut self,
+        rel: &dyn relations::Placer,
+        kind: StepKind,
+        c: &Constraint,
+        span: Span,
+        landmarks: Vec<Node>,
+    ) -> Option<Node> {
+        let cx = relations::Context {
+            map: &self.e.map,
+            p: &self.e.rules.file.updates,
+        };
+        let ls: Vec<&Belief> = landmarks.iter().map(|l| &l.b).collect();
+        let outcome = rel.place(&cx, &ls);
+        let inputs: Vec<usize> = landmarks.iter().map(|l| l.step).collect();
+        let chain = self.chain_step(kind, span, c.rule.clone());
+        match outcome {
+            Outcome::Applied(b, note) => {
+                let step = self.push(chain, inputs, Some(&b), StepInfo::note(Some(note)));
+                Some(Node { b, step })
+            }
+            Outcome::Ignored(why) => {
+                self.ignore(c.span, format!("{}: {why}", rel.name()));
+                let info = StepInfo::note(Some(format!("{why}: ignored")));
+                self.push(chain, inputs, None, info);
+                None
+            }
+        }
     }
 
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.

@@ -87,6 +87,15 @@ pub struct UpdateParams {
     pub between_width: f64,
     pub between_sigma_min: f64,
     pub across_sigma_min: f64,
+    /// Frames and floors (engine/src/relations/): the robot's frame, measured from its point.
+    #[serde(default = "default_egocentric_sigma")]
+    pub egocentric_sigma: f64,
+    #[serde(default = "default_two")]
+    pub egocentric_sharpness: f64,
+    #[serde(default = "default_egocentric_far_sigma")]
+    pub egocentric_far_sigma: f64,
+    #[serde(default = "default_egocentric_far_weight")]
+    pub egocentric_far_weight: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -123,6 +132,22 @@ pub struct MapParams {
     /// Largest map file (each file of an IMDF folder), in bytes.
     #[serde(default = "default_max_file_bytes")]
     pub max_file_bytes: u64,
+}
+
+fn default_egocentric_sigma() -> f64 {
+    4.0
+}
+
+fn default_egocentric_far_sigma() -> f64 {
+    20.0
+}
+
+fn default_egocentric_far_weight() -> f64 {
+    0.05
+}
+
+fn default_two() -> f64 {
+    2.0
 }
 
 fn default_max_areas() -> usize {
@@ -293,6 +318,8 @@ impl RuleFile {
             ("updates.between_width", u.between_width),
             ("updates.between_sigma_min", u.between_sigma_min),
             ("updates.across_sigma_min", u.across_sigma_min),
+            ("updates.egocentric_sigma", u.egocentric_sigma),
+            ("updates.egocentric_far_sigma", u.egocentric_far_sigma),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -330,6 +357,8 @@ impl RuleFile {
             ("updates.inside_beta", u.inside_beta),
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
+            ("updates.egocentric_sharpness", u.egocentric_sharpness),
+            ("updates.egocentric_far_weight", u.egocentric_far_weight),
             ("map.adjacency_min_shared", self.map.adjacency_min_shared),
             // A negative cost makes every shortest path loop through the stairs forever.
             ("map.level_change_cost", self.map.level_change_cost),

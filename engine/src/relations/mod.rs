@@ -8,22 +8,27 @@
 //! | group | "the middle one of the three offices" | `group.rs` |
 //! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
+//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
 //! `candidate_fraction` of the best weight) and, when it needs one, a landmark belief grounded
 //! from the uniform prior. A selector that cannot apply returns [`Outcome::Ignored`] with the
 //! reason, and the evaluator reports that part of the phrase as not understood.
 
+mod egocentric;
 mod exclusion;
 pub(crate) mod group;
 mod kind;
 mod order;
+mod place;
 mod superlative;
 
+pub(crate) use egocentric::Egocentric;
 pub(crate) use exclusion::Exclusion;
 pub(crate) use group::Group;
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
+pub(crate) use place::Placer;
 pub(crate) use superlative::Superlative;
 
 use crate::belief::Belief;
