@@ -182,6 +182,7 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Order { landmark } => ("order", vec![landmark]),
             Relation::Level { .. } => ("level", vec![]),
             Relation::Egocentric { .. } => ("egocentric", vec![]),
+            Relation::Place { landmarks, .. } => ("place", landmarks.iter().collect()),
             Relation::Unknown { landmark } => ("unknown", landmark.iter().map(|l| &**l).collect()),
         };
         let _ = writeln!(

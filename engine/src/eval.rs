@@ -18,6 +18,8 @@ use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
 use crate::text::words;
 use crate::Engine;
 
+mod place;
+
 #[derive(Clone)]
 struct Node {
     b: Belief,
@@ -435,38 +437,6 @@ impl<'a> Eval<'a> {
         self.place(&ego, StepKind::Directional, c, c.span, vec![])
     }
 
-    /// Runs a placing relation on its grounded landmarks and records its step; one that cannot
-    /// apply is reported and changes nothing.
-    fn place(
-        &mut self,
-        rel: &dyn relations::Placer,
-        kind: StepKind,
-        c: &Constraint,
-        span: Span,
-        landmarks: Vec<Node>,
-    ) -> Option<Node> {
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
-        let ls: Vec<&Belief> = landmarks.iter().map(|l| &l.b).collect();
-        let outcome = rel.place(&cx, &ls);
-        let inputs: Vec<usize> = landmarks.iter().map(|l| l.step).collect();
-        let chain = self.chain_step(kind, span, c.rule.clone());
-        match outcome {
-            Outcome::Applied(b, note) => {
-                let step = self.push(chain, inputs, Some(&b), StepInfo::note(Some(note)));
-                Some(Node { b, step })
-            }
-            Outcome::Ignored(why) => {
-                self.ignore(c.span, format!("{}: {why}", rel.name()));
-                let info = StepInfo::note(Some(format!("{why}: ignored")));
-                self.push(chain, inputs, None, info);
-                None
-            }
-        }
-    }
-
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
     fn level(&mut self, c: &Constraint, label: Option<&str>, step: Option<i64>) -> Option<Node> {
         let map = &self.e.map;
@@ -668,6 +638,13 @@ impl<'a> Eval<'a> {
         if let Relation::Egocentric { angle } = &c.relation {
             return (self.egocentric(c, *angle), vec![]);
         }
+        if let Relation::Place {
+            relation,
+            landmarks,
+        } = &c.relation
+        {
+            return self.placed(c, relation, landmarks);
+        }
         let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
@@ -682,6 +659,7 @@ impl<'a> Eval<'a> {
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }
+            | Relation::Place { .. }
             | Relation::Unknown { .. } => return (None, vec![]),
         };
         let mut floated = Vec::new();
@@ -762,9 +740,16 @@ impl<'a> Eval<'a> {
                 "no area stands in this relation to its landmark".into(),
             );
         }
-        let note = b.is_none().then(|| {
-            "no area stands in this relation to its landmark: constraint ignored".to_string()
-        });
+        let note = match b {
+            None => Some(
+                "no area stands in this relation to its landmark: constraint ignored".to_string(),
+            ),
+            // Compass directions are the map's own: the trace names the frame of every side.
+            Some(_) if matches!(c.relation, Relation::Directional { .. }) => {
+                Some("frame: map".to_string())
+            }
+            Some(_) => None,
+        };
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
         (b.map(|b| Node { b, step }), floated)

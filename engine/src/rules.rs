@@ -96,6 +96,9 @@ pub struct UpdateParams {
     pub egocentric_far_sigma: f64,
     #[serde(default = "default_egocentric_far_weight")]
     pub egocentric_far_weight: f64,
+    /// "left of X as you face it": the directional Gaussian's width, times this.
+    #[serde(default = "default_landmark_frame_spread")]
+    pub landmark_frame_spread: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -144,6 +147,10 @@ fn default_egocentric_far_sigma() -> f64 {
 
 fn default_egocentric_far_weight() -> f64 {
     0.05
+}
+
+fn default_landmark_frame_spread() -> f64 {
+    0.5
 }
 
 fn default_two() -> f64 {
@@ -320,6 +327,7 @@ impl RuleFile {
             ("updates.across_sigma_min", u.across_sigma_min),
             ("updates.egocentric_sigma", u.egocentric_sigma),
             ("updates.egocentric_far_sigma", u.egocentric_far_sigma),
+            ("updates.landmark_frame_spread", u.landmark_frame_spread),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -438,6 +446,7 @@ impl RuleFile {
                 "directional_prepositions",
                 &self.vocabulary.directional_prepositions,
             ),
+            ("landmark_frame", &self.vocabulary.landmark_frame),
         ];
         for (class, map) in angles {
             for (field, angle) in map {
@@ -555,6 +564,8 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("ordinals", k(&v.ordinals)),
         ("tighteners", k(&v.tighteners)),
         ("ends", k(&v.ends)),
+        ("landmark_frame", k(&v.landmark_frame)),
+        ("facing_hints", l(&v.facing_hints)),
     ]
 }
 

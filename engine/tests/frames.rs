@@ -98,3 +98,106 @@ fn behind_you_and_in_front_of_you_follow_the_heading() {
     );
     let _ = StepKind::Directional;
 }
+
+#[test]
+fn left_and_right_of_a_landmark_are_as_you_face_its_door() {
+    // Spine's print station 213 opens south onto the main hallway: facing it you look north, so
+    // its left is the room west of it (212) and its right the room east of it (214).
+    let e = engine("maps/spine.geojson");
+    for (phrase, want) in [
+        ("the room left of the printer as you face it", "212"),
+        ("the room to the left of the print station", "212"),
+        ("the room to the right of the print station", "214"),
+        // Lab 112 is in the south row and opens north: facing it you look south.
+        ("the room left of 112 as you face it", "113"),
+        ("the room on the right side of 112", "111"),
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        let n = note(&g, "landmark_frame");
+        assert!(n.starts_with("frame: landmark"), "{phrase}: {n}");
+        assert!(n.contains("opens onto hallway main hallway (H1)"), "{n}");
+    }
+    // The facing hint is read as part of the relation, not as a relation of its own.
+    let g = e
+        .ground("the room left of the printer as you face it")
+        .unwrap();
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+    let rule = &g
+        .trace
+        .iter()
+        .find(|t| t.chain.rule.starts_with("landmark_frame"))
+        .unwrap()
+        .chain
+        .rule;
+    assert!(rule.contains("facing_hints[\"as you face it\"]"), "{rule}");
+}
+
+#[test]
+fn every_directional_step_names_its_frame() {
+    let e = engine("maps/spine.geojson");
+    let g = e.ground("the lab east of the lobby").unwrap();
+    let step = g
+        .trace
+        .iter()
+        .find(|t| t.chain.kind == StepKind::Directional)
+        .unwrap();
+    assert_eq!(step.note.as_deref(), Some("frame: map"), "{:?}", step);
+}
+
+/// A hall with a free-standing kiosk (no door, no shared wall) and a bench on each side of it.
+fn kiosk_hall() -> Engine {
+    use beliefnav_engine::map::{RawArea, RawMap};
+    let rect = |id: &str, sub: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
+        let mut a = RawArea::new(id, "room", vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)]);
+        a.subcategory = Some(sub.into());
+        a
+    };
+    let raw = RawMap {
+        name: "hall".into(),
+        north: 90.0,
+        georef: None,
+        start: None,
+        areas: vec![
+            rect("hall", "hall", 0.0, 0.0, 20.0, 20.0),
+            rect("kiosk", "kiosk", 9.0, 9.0, 11.0, 11.0),
+            rect("bench-w", "bench", 5.0, 9.0, 6.0, 11.0),
+            rect("bench-e", "bench", 14.0, 9.0, 15.0, 11.0),
+        ],
+        doors: vec![],
+    };
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let map = Map::from_raw(raw, &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+#[test]
+fn a_landmark_without_a_door_is_seen_from_the_robot_or_reported() {
+    let e = kiosk_hall();
+    let phrase = "the bench left of the kiosk";
+    // No door and no pose: the frame is unknown, and the answer says so.
+    let g = e.ground(phrase).unwrap();
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("frame: unknown") && i.reason.contains("--at")),
+        "{:?}",
+        g.ignored
+    );
+    assert_ne!(g.status, beliefnav_engine::result::Status::Ok);
+    // Seen from the robot: from the south its left is west, from the north east.
+    for (y, heading, want) in [(2.0, 90.0, "bench-w"), (18.0, 270.0, "bench-e")] {
+        let at = Some(Pose {
+            x: 10.0,
+            y,
+            heading_deg: heading,
+        });
+        let g = e.ground_at(phrase, None, at).unwrap();
+        assert_eq!(goal(&g), want, "from y {y}: {:?}", g.top);
+        assert!(
+            note(&g, "landmark_frame").starts_with("frame: robot"),
+            "{:?}",
+            g.trace
+        );
+    }
+}

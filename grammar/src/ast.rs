@@ -175,9 +175,23 @@ pub enum Relation {
     /// "on your left", "in front of you": a direction in the robot's frame, `angle` degrees
     /// counter-clockwise from its heading.
     Egocentric { angle: f64 },
+    /// A relation evaluated by one file of `engine/src/relations/` that turns its landmarks
+    /// (in the order written) into a belief over the map.
+    Place {
+        relation: PlaceRelation,
+        landmarks: Vec<Description>,
+    },
     /// A relation the rules do not define ("with the microwaves", "before the lobby"): kept
     /// out of the place words and reported as not understood.
     Unknown { landmark: Option<Box<Description>> },
+}
+
+/// The relations of [`Relation::Place`], each with what its RON phrase says.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum PlaceRelation {
+    /// "left of the printer (as you face it)", "in front of X", "behind X": `angle` degrees
+    /// counter-clockwise from the side X opens onto, as seen by someone facing it.
+    LandmarkFrame { angle: f64 },
 }
 
 /// A relation with the phrase that introduced it.

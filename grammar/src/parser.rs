@@ -457,12 +457,13 @@ impl<'a> Builder<'a> {
         let kind = rel.as_rule();
         let rel_span = rel.as_span();
         let mut parts: Vec<P> = rel.into_inner().collect();
+        let is_landmark = |c: &P| matches!(c.as_rule(), "landmark" | "framed_landmark");
         let landmarks: Vec<Box<Description>> = parts
             .iter()
-            .filter(|c| c.as_rule() == "landmark")
+            .filter(|c| is_landmark(c))
             .map(|c| self.landmark(c.clone()))
             .collect();
-        parts.retain(|c| c.as_rule() != "landmark");
+        parts.retain(|c| !is_landmark(c));
         // The relation phrase: from the start of the relation to the start of its first landmark.
         let phrase_end = landmarks
             .first()
@@ -650,6 +651,22 @@ impl<'a> Builder<'a> {
                     }
                 }
                 (Relation::Level { label, step }, format!("levels[{key:?}]"))
+            }
+            "landmark_frame" => {
+                let key = phrase_key(parts[0].as_str());
+                let angle = self.vocab.landmark_frame.get(&key).copied().unwrap_or(0.0);
+                let hint = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_FACING")
+                    .map(|c| format!(" + facing_hints[{:?}]", phrase_key(c.as_str())))
+                    .unwrap_or_default();
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::LandmarkFrame { angle },
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("landmark_frame[{key:?}]{hint}"),
+                )
             }
             "unknown" => {
                 let key = phrase_key(parts[0].as_str());

@@ -84,6 +84,14 @@ pub struct Vocabulary {
     /// ahead ("on your left" 90, "behind you" 180): they need the robot's pose (`--at`).
     #[serde(default)]
     pub egocentric: BTreeMap<String, f64>,
+    /// Directions in a landmark's own frame ("left of the printer", "in front of X", "behind X"),
+    /// degrees counter-clockwise from the side the landmark opens onto, as seen by someone
+    /// facing it: "in front of" 0, "right of" 90, "behind" 180, "left of" 270.
+    #[serde(default)]
+    pub landmark_frame: BTreeMap<String, f64>,
+    /// Hints after such a landmark that name its frame ("as you face it"): read, and shown.
+    #[serde(default)]
+    pub facing_hints: Vec<String>,
     /// Named floors ("the ground floor", "the basement") and the level label each stands for.
     #[serde(default)]
     pub floors: BTreeMap<String, String>,
@@ -313,6 +321,16 @@ impl Vocabulary {
                 phrases: k(&self.egocentric),
             },
             Class {
+                rule: "K_LMFRAME",
+                field: "landmark_frame",
+                phrases: k(&self.landmark_frame),
+            },
+            Class {
+                rule: "K_FACING",
+                field: "facing_hints",
+                phrases: v(&self.facing_hints),
+            },
+            Class {
                 rule: "K_FLOOR",
                 field: "floors",
                 phrases: k(&self.floors),
@@ -369,6 +387,7 @@ impl Vocabulary {
                 "K_LEVELPREFIX",
                 "K_LEVELSTEP",
                 "K_EGO",
+                "K_LMFRAME",
             ],
         ];
         let classes = self.classes();
@@ -422,6 +441,7 @@ impl Vocabulary {
                 "K_ORDER",
                 "K_DIRPREP",
                 "K_UNKNOWN",
+                "K_LMFRAME",
             ];
             self.classes()
                 .iter()
@@ -456,6 +476,7 @@ impl Vocabulary {
                 "K_NEAR",
                 "K_ORDINAL",
                 "K_NUMBER",
+                "K_LMFRAME",
             ];
             let mut out: Vec<String> = self
                 .classes()

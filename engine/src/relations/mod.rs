@@ -8,6 +8,7 @@
 //! | group | "the middle one of the three offices" | `group.rs` |
 //! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
+//! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
 //! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
@@ -17,6 +18,7 @@
 
 mod egocentric;
 mod exclusion;
+mod facing;
 pub(crate) mod group;
 mod kind;
 mod order;
@@ -25,6 +27,7 @@ mod superlative;
 
 pub(crate) use egocentric::Egocentric;
 pub(crate) use exclusion::Exclusion;
+pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;

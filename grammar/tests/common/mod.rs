@@ -70,6 +70,7 @@ pub fn landmark(c: &Constraint) -> &Description {
         | Relation::Unknown {
             landmark: Some(landmark),
         } => landmark,
+        Relation::Place { landmarks, .. } if landmarks.len() == 1 => &landmarks[0],
         r => panic!("no single landmark in {r:?}"),
     }
 }

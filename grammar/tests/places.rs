@@ -1,0 +1,66 @@
+//! The relations of `Relation::Place` (engine/src/relations/): each phrase of the RON class
+//! becomes its relation with its landmarks, and the words around it keep their old readings.
+
+mod common;
+use beliefnav_grammar::{PlaceRelation, Relation};
+use common::*;
+
+fn place(input: &str) -> (PlaceRelation, Vec<Vec<String>>, String) {
+    let c = parse(input);
+    let k = &c.destination.constraints[0];
+    match &k.relation {
+        Relation::Place {
+            relation,
+            landmarks,
+        } => (
+            *relation,
+            landmarks
+                .iter()
+                .map(|l| words(l).iter().map(|w| w.to_string()).collect())
+                .collect(),
+            k.rule.clone(),
+        ),
+        r => panic!("{input:?}: not a place relation: {r:?}"),
+    }
+}
+
+#[test]
+fn landmark_frame_phrases_take_the_facing_hint_with_them() {
+    let (rel, lms, rule) = place("the room left of the printer as you face it");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 270.0 });
+    assert_eq!(lms, vec![vec!["printer".to_string()]]);
+    assert_eq!(
+        rule,
+        "landmark_frame[\"left of\"] + facing_hints[\"as you face it\"]"
+    );
+    // "right" is a tightener elsewhere ("right next to"), and a side here.
+    let (rel, _, _) = place("the office right of the kitchen");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 90.0 });
+    let (rel, _, _) = place("the desk in front of the lobby");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 0.0 });
+    let c = parse("the room right next to the kitchen");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Proximity { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    // The robot's own frame is still read first.
+    let c = parse("the door in front of you");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Egocentric { angle } if angle == 0.0
+    ));
+    // A hint with no landmark frame before it stays a relation the rules do not know.
+    let c = parse("the room on the north side as you face it");
+    assert!(
+        c.destination
+            .constraints
+            .iter()
+            .any(|k| matches!(k.relation, Relation::Unknown { .. })),
+        "{:#?}",
+        c.destination.constraints
+    );
+}
