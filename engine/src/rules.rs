@@ -99,6 +99,14 @@ pub struct UpdateParams {
     /// "left of X as you face it": the directional Gaussian's width, times this.
     #[serde(default = "default_landmark_frame_spread")]
     pub landmark_frame_spread: f64,
+    /// "the restroom above the lobby": footprint overlap on the next level, a Gaussian of this
+    /// sigma (metres) on the plan gap weighted `vertical_near_weight`, and the whole level.
+    #[serde(default = "default_vertical_sigma")]
+    pub vertical_sigma: f64,
+    #[serde(default = "default_vertical_near_weight")]
+    pub vertical_near_weight: f64,
+    #[serde(default = "default_vertical_level_weight")]
+    pub vertical_level_weight: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -151,6 +159,18 @@ fn default_egocentric_far_weight() -> f64 {
 
 fn default_landmark_frame_spread() -> f64 {
     0.5
+}
+
+fn default_vertical_sigma() -> f64 {
+    3.0
+}
+
+fn default_vertical_near_weight() -> f64 {
+    0.3
+}
+
+fn default_vertical_level_weight() -> f64 {
+    0.02
 }
 
 fn default_two() -> f64 {
@@ -328,6 +348,7 @@ impl RuleFile {
             ("updates.egocentric_sigma", u.egocentric_sigma),
             ("updates.egocentric_far_sigma", u.egocentric_far_sigma),
             ("updates.landmark_frame_spread", u.landmark_frame_spread),
+            ("updates.vertical_sigma", u.vertical_sigma),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -367,6 +388,8 @@ impl RuleFile {
             ("updates.directional_sharpness", u.directional_sharpness),
             ("updates.egocentric_sharpness", u.egocentric_sharpness),
             ("updates.egocentric_far_weight", u.egocentric_far_weight),
+            ("updates.vertical_near_weight", u.vertical_near_weight),
+            ("updates.vertical_level_weight", u.vertical_level_weight),
             ("map.adjacency_min_shared", self.map.adjacency_min_shared),
             // A negative cost makes every shortest path loop through the stairs forever.
             ("map.level_change_cost", self.map.level_change_cost),
@@ -468,6 +491,18 @@ impl RuleFile {
                     let (problem, help) = range_text(1, MAX_RANK as u64);
                     return Err(bad(&name, rank, &problem, help));
                 }
+            }
+        }
+        // "above" reads as a floor only where the grammar reads it at all.
+        for (field, step) in &self.vocabulary.vertical_prepositions {
+            let name = format!("vocabulary.vertical_prepositions[{field:?}]");
+            if !self.vocabulary.directional_prepositions.contains_key(field) {
+                let help = format!("add `{field:?}` to `vocabulary.directional_prepositions` with its plan direction, or remove it here");
+                return Err(bad(&name, step, "is not a directional preposition", help));
+            }
+            if *step == 0 || step.unsigned_abs() > MAX_RANK as u64 {
+                let help = "give the levels up (1) or down (-1) it names".to_string();
+                return Err(bad(&name, step, "is out of range", help));
             }
         }
         // Ordinals count from the reference (1, 2...), from the far end (-1 the last) or name

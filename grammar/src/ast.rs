@@ -192,6 +192,9 @@ pub enum PlaceRelation {
     /// "left of the printer (as you face it)", "in front of X", "behind X": `angle` degrees
     /// counter-clockwise from the side X opens onto, as seen by someone facing it.
     LandmarkFrame { angle: f64 },
+    /// "the restroom above the lobby": `step` levels up (negative: down) over the landmark's
+    /// footprint; on a map with no level there, the plan direction `angle` of the same word.
+    Vertical { step: i64, angle: f64 },
 }
 
 /// A relation with the phrase that introduced it.

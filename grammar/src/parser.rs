@@ -546,15 +546,25 @@ impl<'a> Builder<'a> {
                     .get(&key)
                     .copied()
                     .unwrap_or(0.0);
-                (
-                    Relation::Directional {
-                        angle,
-                        mode: DirMode::Outside,
-                        count: None,
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("directional_prepositions[{key:?}]"),
-                )
+                let landmark = lm.next().expect("landmark");
+                match self.vocab.vertical_prepositions.get(&key) {
+                    Some(&step) if step != 0 => (
+                        Relation::Place {
+                            relation: PlaceRelation::Vertical { step, angle },
+                            landmarks: vec![*landmark],
+                        },
+                        format!("vertical_prepositions[{key:?}]"),
+                    ),
+                    _ => (
+                        Relation::Directional {
+                            angle,
+                            mode: DirMode::Outside,
+                            count: None,
+                            landmark,
+                        },
+                        format!("directional_prepositions[{key:?}]"),
+                    ),
+                }
             }
             "directional" => {
                 let dp = parts

@@ -47,6 +47,10 @@ pub struct Vocabulary {
     pub direction_links: Vec<String>,
     /// One-word directional prepositions with their angle: "above" 90, "below" 270.
     pub directional_prepositions: BTreeMap<String, f64>,
+    /// Those of `directional_prepositions` that, on a map with levels, mean the floor `n` levels
+    /// up (negative: down) over the landmark's footprint: "above" 1, "below" -1.
+    #[serde(default)]
+    pub vertical_prepositions: BTreeMap<String, i64>,
     pub sizes: BTreeMap<String, SizeOrder>,
     /// Orientation adjectives with the axis they name, degrees ("east west" 0, "north south" 90):
     /// "the east-west corridor" ranks areas by how long they are along that axis.

@@ -64,3 +64,25 @@ fn landmark_frame_phrases_take_the_facing_hint_with_them() {
         c.destination.constraints
     );
 }
+
+#[test]
+fn above_and_below_carry_their_floor_step_and_plan_direction() {
+    let (rel, lms, rule) = place("the restroom above the lobby");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: 1,
+            angle: 90.0
+        }
+    );
+    assert_eq!(lms, vec![vec!["lobby".to_string()]]);
+    assert_eq!(rule, "vertical_prepositions[\"above\"]");
+    let (rel, _, _) = place("the room directly below the kitchen");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: -1,
+            angle: 270.0
+        }
+    );
+}

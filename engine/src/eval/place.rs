@@ -45,6 +45,14 @@ impl Eval<'_> {
                 }),
                 StepKind::Directional,
             ),
+            PlaceRelation::Vertical { step, angle } => (
+                Box::new(relations::Vertical {
+                    step,
+                    angle,
+                    tight: c.tight,
+                }),
+                StepKind::Directional,
+            ),
         };
         (
             self.place(rel.as_ref(), kind, c, c.phrase.span, nodes),

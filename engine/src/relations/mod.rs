@@ -9,6 +9,7 @@
 //! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
 //! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
+//! | vertical | "the restroom above the lobby", "below X" | `vertical.rs` |
 //! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
@@ -24,6 +25,7 @@ mod kind;
 mod order;
 mod place;
 mod superlative;
+mod vertical;
 
 pub(crate) use egocentric::Egocentric;
 pub(crate) use exclusion::Exclusion;
@@ -33,6 +35,7 @@ pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
 pub(crate) use place::Placer;
 pub(crate) use superlative::Superlative;
+pub(crate) use vertical::Vertical;
 
 use crate::belief::Belief;
 use crate::map::Map;

@@ -1,0 +1,117 @@
+//! Floors across levels (engine/src/relations/vertical.rs): "above X" and "below X" are the
+//! floor over (under) X's footprint on a map with levels, and the plan direction on one floor.
+
+use beliefnav_engine::map::Map;
+use beliefnav_engine::result::Grounding;
+use beliefnav_engine::{rules::Rules, Engine};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+fn rules() -> Rules {
+    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
+}
+
+fn engine(map: &str) -> Engine {
+    let rules = rules();
+    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+fn goal(g: &Grounding) -> String {
+    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
+}
+
+fn vertical_note(g: &Grounding) -> String {
+    g.trace
+        .iter()
+        .find(|t| t.chain.rule.starts_with("vertical_prepositions"))
+        .and_then(|t| t.note.clone())
+        .unwrap_or_default()
+}
+
+#[test]
+fn above_and_below_are_the_floors_over_and_under_the_footprint() {
+    let e = engine("tests/fixtures/two_storeys.ron");
+    for (phrase, want) in [
+        // Two restrooms upstairs; only R1 is over the lobby.
+        ("the restroom above the lobby", "R1"),
+        ("the office directly above the lobby", "U1"),
+        ("the room below the meeting room", "O1"),
+        ("the office under R2", "O2"),
+    ] {
+        let g = e.ground_from(phrase, Some("K0")).unwrap();
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        let n = vertical_note(&g);
+        assert!(n.starts_with("frame: levels"), "{phrase}: {n}");
+    }
+    // The plan changes floor by the stairs.
+    let g = e
+        .ground_from("the restroom above the lobby", Some("K0"))
+        .unwrap();
+    let plan = e
+        .plan(&g, Some("K0"), beliefnav_engine::plan::Planner::Shortest)
+        .unwrap()
+        .expect("a plan");
+    let path = &plan.areas;
+    let at = |id: &str| path.iter().position(|p| p == id);
+    assert!(
+        at("S0").is_some() && at("S0") < at("S1"),
+        "up the stairs: {path:?}"
+    );
+    // Nothing is above the top floor: read on the plan, and the trace says so.
+    let g = e.ground("the room above the meeting room").unwrap();
+    assert!(vertical_note(&g).starts_with("frame: map"), "{:?}", g.trace);
+}
+
+#[test]
+fn on_a_generated_campus_the_room_above_is_on_the_next_floor_of_the_same_building() {
+    let rules = rules();
+    let raw = beliefnav_engine::gen::campus(300, 3, 7);
+    let map = Map::from_raw(raw, &rules.file.map).unwrap();
+    let e = Engine::new(map, rules);
+    let mut checked = 0;
+    for a in &e.map.areas {
+        let Some(level) = a.level.as_deref() else {
+            continue;
+        };
+        // Rooms of each building's first floor ("B2:1").
+        if !level.ends_with(":1") || a.category != "room" || checked >= 6 {
+            continue;
+        }
+        checked += 1;
+        let g = e.ground(&format!("the room above {}", a.id)).unwrap();
+        let j = e.map.index_of(&goal(&g)).unwrap();
+        let b = &e.map.areas[j];
+        let building = level.trim_end_matches(":1");
+        assert_eq!(
+            b.level.as_deref(),
+            Some(format!("{building}:2").as_str()),
+            "above {}: {}",
+            a.id,
+            b.id
+        );
+        // Its footprint overlaps the landmark's.
+        let (lo, hi) = (a.lo.sup(&b.lo), a.hi.inf(&b.hi));
+        assert!(
+            lo.x < hi.x && lo.y < hi.y,
+            "above {}: {} does not overlap",
+            a.id,
+            b.id
+        );
+    }
+    assert_eq!(checked, 6);
+}
+
+#[test]
+fn on_a_single_floor_above_stays_north_on_the_plan() {
+    let e = engine("maps/spine.geojson");
+    let above = e.ground("the room above the lobby").unwrap();
+    let north = e.ground("the room north of the lobby").unwrap();
+    let ids = |g: &Grounding| g.top.iter().map(|t| t.id.clone()).collect::<Vec<_>>();
+    assert_eq!(ids(&above), ids(&north));
+    assert!(
+        vertical_note(&above).contains("this map has one level"),
+        "{:?}",
+        above.trace
+    );
+}
