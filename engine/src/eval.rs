@@ -541,6 +541,16 @@ impl<'a> Eval<'a> {
         ordinal_used: bool,
         counts_from_reference: bool,
     ) -> Option<Node> {
+        // "the inner of the two stairs": depth adjectives rank the head's candidates first.
+        for (tok, order) in &d.head.depths {
+            if let Some(n) = node.clone() {
+                let sel = relations::Depth {
+                    inner: *order == beliefnav_grammar::DepthOrder::Inner,
+                };
+                let rule = format!("depths[{:?}]", tok.text);
+                node = Some(self.select(&sel, StepKind::Superlative, tok.span, rule, n, None));
+            }
+        }
         for c in post {
             self.dummies(&c.dummies, "dummies");
             let Some(n) = node.clone() else {
@@ -1126,6 +1136,7 @@ impl Engine {
             .iter()
             .map(|d| &d.token)
             .chain(np.sizes.iter().map(|s| &s.token))
+            .chain(np.depths.iter().map(|d| &d.0))
             .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
             .filter(|(w, _)| self.index.get(w).is_some())
             .map(|(text, span)| Term { text, span })

@@ -107,6 +107,9 @@ pub struct UpdateParams {
     pub vertical_near_weight: f64,
     #[serde(default = "default_vertical_level_weight")]
     pub vertical_level_weight: f64,
+    /// The building's outline: a wall with no area within this many metres beyond it.
+    #[serde(default = "default_outline_probe")]
+    pub outline_probe: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -171,6 +174,10 @@ fn default_vertical_near_weight() -> f64 {
 
 fn default_vertical_level_weight() -> f64 {
     0.02
+}
+
+fn default_outline_probe() -> f64 {
+    1.0
 }
 
 fn default_two() -> f64 {
@@ -349,6 +356,7 @@ impl RuleFile {
             ("updates.egocentric_far_sigma", u.egocentric_far_sigma),
             ("updates.landmark_frame_spread", u.landmark_frame_spread),
             ("updates.vertical_sigma", u.vertical_sigma),
+            ("updates.outline_probe", u.outline_probe),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -600,6 +608,7 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("tighteners", k(&v.tighteners)),
         ("ends", k(&v.ends)),
         ("landmark_frame", k(&v.landmark_frame)),
+        ("depths", k(&v.depths)),
         ("facing_hints", l(&v.facing_hints)),
     ]
 }

@@ -70,6 +70,15 @@ pub enum ShapeOrder {
     Compact,
 }
 
+/// Which end of the building's depth a depth adjective ranks first ("inner", "outermost").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum DepthOrder {
+    /// Farthest from the building's outline.
+    Inner,
+    /// Nearest to it.
+    Outer,
+}
+
 /// A direction word used as an adjective or region ("the north exit", "on the west side").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirWord {
@@ -99,6 +108,9 @@ pub struct NounPhrase {
     /// "the long room": shape adjectives.
     #[serde(default)]
     pub shapes: Vec<(Token, ShapeOrder)>,
+    /// "the inner of the two stairs", "the outermost office": depth adjectives.
+    #[serde(default)]
+    pub depths: Vec<(Token, DepthOrder)>,
     /// Articles, fillers and dummy words: identity updates, shown in the trace.
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
@@ -118,6 +130,7 @@ impl NounPhrase {
             && self.sizes.is_empty()
             && self.orientations.is_empty()
             && self.shapes.is_empty()
+            && self.depths.is_empty()
             && self.nearest.is_none()
             && self.ordinal.is_none()
     }

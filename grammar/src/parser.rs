@@ -396,6 +396,16 @@ impl<'a> Builder<'a> {
                         .unwrap_or(ShapeOrder::Elongated);
                     np.shapes.push((token, order));
                 }
+                "K_DEPTH" => {
+                    let token = self.token(&c);
+                    let order = self
+                        .vocab
+                        .depths
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(DepthOrder::Inner);
+                    np.depths.push((token, order));
+                }
                 "near_adj" => np.nearest = Some(self.token(&c)),
                 "K_ORDINAL" => {
                     let token = self.token(&c);

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::ast::{DirMode, Extreme, ShapeOrder, SizeOrder};
+use crate::ast::{DepthOrder, DirMode, Extreme, ShapeOrder, SizeOrder};
 use crate::error::GrammarError;
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
@@ -59,6 +59,10 @@ pub struct Vocabulary {
     /// Shape adjectives: "long" ranks elongated areas first, "square" compact ones.
     #[serde(default)]
     pub shapes: BTreeMap<String, ShapeOrder>,
+    /// Depth adjectives: "inner" ranks the areas farthest from the building's outline first,
+    /// "outermost" the nearest.
+    #[serde(default)]
+    pub depths: BTreeMap<String, DepthOrder>,
     /// Counted steps before a direction ("two doors east of X") and the rank they name.
     #[serde(default)]
     pub counts: BTreeMap<String, usize>,
@@ -275,6 +279,11 @@ impl Vocabulary {
                 phrases: k(&self.shapes),
             },
             Class {
+                rule: "K_DEPTH",
+                field: "depths",
+                phrases: k(&self.depths),
+            },
+            Class {
                 rule: "K_COUNT",
                 field: "counts",
                 phrases: k(&self.counts),
@@ -374,6 +383,7 @@ impl Vocabulary {
                 "K_ORDINAL",
                 "K_ORIENT",
                 "K_SHAPE",
+                "K_DEPTH",
             ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.
@@ -481,6 +491,7 @@ impl Vocabulary {
                 "K_ORDINAL",
                 "K_NUMBER",
                 "K_LMFRAME",
+                "K_DEPTH",
             ];
             let mut out: Vec<String> = self
                 .classes()

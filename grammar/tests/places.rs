@@ -86,3 +86,18 @@ fn above_and_below_carry_their_floor_step_and_plan_direction() {
         }
     );
 }
+
+#[test]
+fn depth_adjectives_belong_to_the_noun_phrase() {
+    let c = parse("the inner of the two stairs");
+    let h = &c.destination.head;
+    assert_eq!(h.depths.len(), 1, "{h:#?}");
+    assert_eq!(h.depths[0].1, beliefnav_grammar::DepthOrder::Inner);
+    assert_eq!(h.count.as_ref().map(|c| c.1), Some(2));
+    assert_eq!(words(&c.destination), vec!["stairs"]);
+    let c = parse("the outermost office");
+    assert_eq!(
+        c.destination.head.depths[0].1,
+        beliefnav_grammar::DepthOrder::Outer
+    );
+}

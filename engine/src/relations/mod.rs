@@ -10,6 +10,7 @@
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
 //! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
 //! | vertical | "the restroom above the lobby", "below X" | `vertical.rs` |
+//! | depth | "the inner of the two stairs", "the outermost office" | `outline.rs` |
 //! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
@@ -23,6 +24,7 @@ mod facing;
 pub(crate) mod group;
 mod kind;
 mod order;
+pub(crate) mod outline;
 mod place;
 mod superlative;
 mod vertical;
@@ -33,6 +35,7 @@ pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
+pub(crate) use outline::Depth;
 pub(crate) use place::Placer;
 pub(crate) use superlative::Superlative;
 pub(crate) use vertical::Vertical;

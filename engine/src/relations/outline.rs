@@ -1,0 +1,184 @@
+//! The building's outline: the pieces of area walls with nothing mapped beyond them, which the
+//! relations about the outside of a building read ("the inner of the two stairs", "the
+//! outermost office", "along the south wall").
+//!
+//! Every wall segment of every area on the levels asked for is cut into pieces of at most
+//! `PIECE` metres; a piece is on the outline when no other area on its level contains either of
+//! the two points `outline_probe / 2` and `outline_probe` metres beyond its middle (RON
+//! `updates`; real maps leave gaps for the walls between units, so one probe at the wall itself
+//! would call every wall an outside one). A courtyard's walls are outline too.
+
+use nalgebra::Vector2;
+
+use super::{Context, Outcome, Selector};
+use crate::belief::Belief;
+use crate::map::geometry::P2;
+use crate::map::Map;
+use crate::spatial::rank_by;
+
+/// Longest piece a wall segment is cut into, metres.
+const PIECE: f64 = 1.0;
+
+/// One piece of the outline.
+#[derive(Debug, Clone)]
+pub(crate) struct Piece {
+    pub a: P2,
+    pub b: P2,
+    /// The area whose wall it is.
+    pub area: usize,
+}
+
+impl Piece {
+    pub fn mid(&self) -> P2 {
+        P2::from((self.a.coords + self.b.coords) / 2.0)
+    }
+
+    /// Distance from `p` to the piece.
+    pub fn distance(&self, p: &P2) -> f64 {
+        let d = self.b - self.a;
+        let len2 = d.norm_squared();
+        let t = if len2 > 0.0 {
+            ((p - self.a).dot(&d) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p - (self.a + d * t)).norm()
+    }
+}
+
+/// The outline pieces of the areas on the levels of `areas` (all areas' levels when empty).
+pub(crate) fn outline(map: &Map, probe: f64, areas: &[usize]) -> Vec<Piece> {
+    let levels: Vec<&Option<String>> = areas.iter().map(|&j| &map.areas[j].level).collect();
+    let mut out = Vec::new();
+    for (i, a) in map.areas.iter().enumerate() {
+        if !levels.is_empty() && !levels.contains(&&a.level) {
+            continue;
+        }
+        for shape in &a.shapes {
+            for ring in std::iter::once(&shape.outer).chain(&shape.holes) {
+                for k in 0..ring.len() {
+                    let (p, q) = (ring[k], ring[(k + 1) % ring.len()]);
+                    let len = (q - p).norm();
+                    if len < 1e-9 {
+                        continue;
+                    }
+                    let pieces = (len / PIECE).ceil().clamp(1.0, 64.0) as usize;
+                    let n0 = Vector2::new(-(q - p).y, (q - p).x) / len;
+                    for s in 0..pieces {
+                        let a0 = p + (q - p) * (s as f64 / pieces as f64);
+                        let b0 = p + (q - p) * ((s + 1) as f64 / pieces as f64);
+                        let m = P2::from((a0.coords + b0.coords) / 2.0);
+                        // The normal that leaves this area.
+                        let n = if map.contains(i, &(m + n0 * 1e-3)) {
+                            -n0
+                        } else {
+                            n0
+                        };
+                        let covered = [0.5 * probe, probe].iter().any(|d| {
+                            let x = m + n * *d;
+                            map.within_box(x, x, 0.0)
+                                .into_iter()
+                                .any(|j| j != i && map.same_level(i, j) && map.contains(j, &x))
+                        });
+                        if !covered {
+                            out.push(Piece {
+                                a: a0,
+                                b: b0,
+                                area: i,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// How deep area `j` lies in the building: its gap to the nearest outline piece on its level
+/// (0 when a wall of its own is outline) plus `centroid_weight` times its centre's distance to
+/// it, as landmark distances are measured. `None` when its level has no outline.
+pub(crate) fn depth(cx: &Context, pieces: &[Piece], j: usize) -> Option<f64> {
+    let a = &cx.map.areas[j];
+    let mine: Vec<&Piece> = pieces
+        .iter()
+        .filter(|p| cx.map.areas[p.area].level == a.level)
+        .collect();
+    if mine.is_empty() {
+        return None;
+    }
+    let gap = if mine.iter().any(|p| p.area == j) {
+        0.0
+    } else {
+        mine.iter()
+            .map(|p| {
+                let m = p.mid();
+                ((cx.map.closest_point(j, &m) - m).norm() - PIECE / 2.0).max(0.0)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let centre = mine
+        .iter()
+        .map(|p| p.distance(&a.centroid))
+        .fold(f64::INFINITY, f64::min);
+    Some(gap + cx.p.centroid_weight * centre)
+}
+
+/// "the inner of the two stairs", "the outermost office": the candidates ranked by their depth
+/// in the building, Eq. 9's `exp(beta (t - 1))` with `t` the normalised depth (inner) or minus
+/// it (outer).
+pub(crate) struct Depth {
+    pub inner: bool,
+}
+
+impl Selector for Depth {
+    fn name(&self) -> &'static str {
+        "depth"
+    }
+
+    fn select(&self, cx: &Context, candidates: &Belief, _: Option<&Belief>) -> Outcome {
+        let cands = cx.candidates(candidates);
+        if cands.len() < 2 {
+            return Outcome::Ignored(format!(
+                "only {} candidate(s): nothing to rank by depth",
+                cands.len()
+            ));
+        }
+        let pieces = outline(cx.map, cx.p.outline_probe, &cands);
+        let d: Vec<(usize, f64)> = cands
+            .iter()
+            .filter_map(|&j| depth(cx, &pieces, j).map(|x| (j, x)))
+            .collect();
+        if d.len() < 2 {
+            return Outcome::Ignored("the map has no outline around the candidates".into());
+        }
+        let sign = if self.inner { 1.0 } else { -1.0 };
+        let score = |j: usize| d.iter().find(|x| x.0 == j).map_or(-1e9, |x| sign * x.1);
+        let mut w = candidates.w.clone();
+        rank_by(
+            &mut w,
+            score,
+            cx.p.beta,
+            cx.p.candidate_fraction,
+            Some(cx.map),
+        );
+        let best = d
+            .iter()
+            .copied()
+            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)).then(b.0.cmp(&a.0)))
+            .expect("two or more");
+        match Belief::from_weights(w) {
+            Some(b) => Outcome::Applied(
+                b,
+                format!(
+                    "{} of {} candidates by depth from the building's outline: {} at {:.1} m",
+                    if self.inner { "innermost" } else { "outermost" },
+                    d.len(),
+                    cx.label(best.0),
+                    best.1
+                ),
+            ),
+            None => Outcome::Ignored("no candidate left to rank".into()),
+        }
+    }
+}
