@@ -110,6 +110,12 @@ pub struct UpdateParams {
     /// The building's outline: a wall with no area within this many metres beyond it.
     #[serde(default = "default_outline_probe")]
     pub outline_probe: f64,
+    /// "along the south wall": a Gaussian of this sigma (metres) on the gap to that wall.
+    #[serde(default = "default_wall_sigma")]
+    pub wall_sigma: f64,
+    /// "the hallway that runs past A and B": a Gaussian of this sigma on each landmark's gap.
+    #[serde(default = "default_passes_sigma")]
+    pub passes_sigma: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -178,6 +184,14 @@ fn default_vertical_level_weight() -> f64 {
 
 fn default_outline_probe() -> f64 {
     1.0
+}
+
+fn default_wall_sigma() -> f64 {
+    1.5
+}
+
+fn default_passes_sigma() -> f64 {
+    2.0
 }
 
 fn default_two() -> f64 {
@@ -357,6 +371,8 @@ impl RuleFile {
             ("updates.landmark_frame_spread", u.landmark_frame_spread),
             ("updates.vertical_sigma", u.vertical_sigma),
             ("updates.outline_probe", u.outline_probe),
+            ("updates.wall_sigma", u.wall_sigma),
+            ("updates.passes_sigma", u.passes_sigma),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -609,6 +625,11 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("ends", k(&v.ends)),
         ("landmark_frame", k(&v.landmark_frame)),
         ("depths", k(&v.depths)),
+        ("wall_prepositions", l(&v.wall_prepositions)),
+        ("walls", l(&v.walls)),
+        ("outer_walls", l(&v.outer_walls)),
+        ("outside", l(&v.outside)),
+        ("passes", l(&v.passes)),
         ("facing_hints", l(&v.facing_hints)),
     ]
 }

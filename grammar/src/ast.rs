@@ -208,6 +208,13 @@ pub enum PlaceRelation {
     /// "the restroom above the lobby": `step` levels up (negative: down) over the landmark's
     /// footprint; on a map with no level there, the plan direction `angle` of the same word.
     Vertical { step: i64, angle: f64 },
+    /// "along the south wall", "on the outside wall of the west wing": areas on the building's
+    /// outline, on its side facing `angle` (any side when `None`), near the landmark if any.
+    Wall { angle: Option<f64> },
+    /// "right outside the kitchen": the area the landmark's door opens onto, outside it.
+    Outside,
+    /// "the hallway that runs past A and B": a corridor near every landmark.
+    Passes,
 }
 
 /// A relation with the phrase that introduced it.

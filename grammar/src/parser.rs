@@ -672,6 +672,44 @@ impl<'a> Builder<'a> {
                 }
                 (Relation::Level { label, step }, format!("levels[{key:?}]"))
             }
+            "wall" => {
+                let angle = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_DIR")
+                    .map(|c| self.dir_word(c).angle);
+                let words: Vec<String> = parts
+                    .iter()
+                    .filter(|c| matches!(c.as_rule(), "K_WALLPREP" | "K_WALL" | "K_OUTERWALL"))
+                    .map(|c| phrase_key(c.as_str()))
+                    .collect();
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Wall { angle },
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("walls[{:?}]", words.join(" ")),
+                )
+            }
+            "outside" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Outside,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("outside[{key:?}]"),
+                )
+            }
+            "passes" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Passes,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("passes[{key:?}]"),
+                )
+            }
             "landmark_frame" => {
                 let key = phrase_key(parts[0].as_str());
                 let angle = self.vocab.landmark_frame.get(&key).copied().unwrap_or(0.0);

@@ -100,6 +100,22 @@ pub struct Vocabulary {
     /// Hints after such a landmark that name its frame ("as you face it"): read, and shown.
     #[serde(default)]
     pub facing_hints: Vec<String>,
+    /// Prepositions before a wall: "along the south wall", "against the outside wall".
+    #[serde(default)]
+    pub wall_prepositions: Vec<String>,
+    /// Plain wall words ("wall"): with a direction, the building's outline on that side.
+    #[serde(default)]
+    pub walls: Vec<String>,
+    /// Outer wall words ("outside wall", "facade"): the building's outline, also of a part of
+    /// it ("on the outside wall of the west wing").
+    #[serde(default)]
+    pub outer_walls: Vec<String>,
+    /// "right outside X": the area X's door opens onto, outside X.
+    #[serde(default)]
+    pub outside: Vec<String>,
+    /// "the hallway that runs past A and B": a corridor next to each landmark.
+    #[serde(default)]
+    pub passes: Vec<String>,
     /// Named floors ("the ground floor", "the basement") and the level label each stands for.
     #[serde(default)]
     pub floors: BTreeMap<String, String>,
@@ -344,6 +360,31 @@ impl Vocabulary {
                 phrases: v(&self.facing_hints),
             },
             Class {
+                rule: "K_WALLPREP",
+                field: "wall_prepositions",
+                phrases: v(&self.wall_prepositions),
+            },
+            Class {
+                rule: "K_WALL",
+                field: "walls",
+                phrases: v(&self.walls),
+            },
+            Class {
+                rule: "K_OUTERWALL",
+                field: "outer_walls",
+                phrases: v(&self.outer_walls),
+            },
+            Class {
+                rule: "K_OUTSIDE",
+                field: "outside",
+                phrases: v(&self.outside),
+            },
+            Class {
+                rule: "K_PASSES",
+                field: "passes",
+                phrases: v(&self.passes),
+            },
+            Class {
                 rule: "K_FLOOR",
                 field: "floors",
                 phrases: k(&self.floors),
@@ -402,6 +443,8 @@ impl Vocabulary {
                 "K_LEVELSTEP",
                 "K_EGO",
                 "K_LMFRAME",
+                "K_OUTSIDE",
+                "K_PASSES",
             ],
         ];
         let classes = self.classes();
@@ -456,6 +499,8 @@ impl Vocabulary {
                 "K_DIRPREP",
                 "K_UNKNOWN",
                 "K_LMFRAME",
+                "K_OUTSIDE",
+                "K_PASSES",
             ];
             self.classes()
                 .iter()
@@ -492,6 +537,8 @@ impl Vocabulary {
                 "K_NUMBER",
                 "K_LMFRAME",
                 "K_DEPTH",
+                "K_OUTSIDE",
+                "K_PASSES",
             ];
             let mut out: Vec<String> = self
                 .classes()

@@ -101,3 +101,39 @@ fn depth_adjectives_belong_to_the_noun_phrase() {
         beliefnav_grammar::DepthOrder::Outer
     );
 }
+
+#[test]
+fn walls_thresholds_and_corridors_that_run_past() {
+    let (rel, lms, rule) = place("the office along the south wall");
+    assert_eq!(rel, PlaceRelation::Wall { angle: Some(270.0) });
+    assert!(lms.is_empty());
+    assert_eq!(rule, "walls[\"along wall\"]");
+    let (rel, lms, _) = place("the door on the outside wall of the west wing");
+    assert_eq!(rel, PlaceRelation::Wall { angle: None });
+    assert_eq!(lms, vec![vec!["wing".to_string()]]);
+    // A plain wall with a landmark is a side of that landmark, as before.
+    let c = parse("the room on the north wall of the hallway");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Directional { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    let (rel, lms, rule) = place("wait right outside the kitchen");
+    assert_eq!(rel, PlaceRelation::Outside);
+    assert_eq!(lms, vec![vec!["kitchen".to_string()]]);
+    assert_eq!(rule, "outside[\"outside\"]");
+    let c = parse("the hallway that runs past the kitchen and the lobby");
+    let d = &c.destination;
+    let Relation::Place {
+        relation: PlaceRelation::Passes,
+        landmarks,
+    } = &d.constraints[0].relation
+    else {
+        panic!("{:#?}", d.constraints);
+    };
+    let words: Vec<Vec<&str>> = landmarks.iter().map(words).collect();
+    assert_eq!(words, vec![vec!["kitchen"], vec!["lobby"]]);
+}

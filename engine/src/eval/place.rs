@@ -53,6 +53,18 @@ impl Eval<'_> {
                 }),
                 StepKind::Directional,
             ),
+            PlaceRelation::Wall { angle } => (
+                Box::new(relations::Wall {
+                    angle,
+                    tight: c.tight,
+                }),
+                StepKind::Directional,
+            ),
+            PlaceRelation::Outside => (Box::new(relations::Outside), StepKind::Proximity),
+            PlaceRelation::Passes => (
+                Box::new(relations::Passes { tight: c.tight }),
+                StepKind::Proximity,
+            ),
         };
         (
             self.place(rel.as_ref(), kind, c, c.phrase.span, nodes),

@@ -125,7 +125,7 @@ impl Placer for LandmarkFrame {
             }
             if notes.len() < 2 {
                 notes.push(format!(
-                    "frame: {frame}; this side is {:.0} deg in the map frame",
+                    "frame: {frame}, so this side is {:.0} deg in the map frame",
                     side.rem_euclid(360.0)
                 ));
             }
@@ -146,7 +146,8 @@ impl Placer for LandmarkFrame {
             *o *= (1.0 - x / top).max(0.0);
         }
         match Belief::from_weights(out) {
-            Some(b) => Outcome::Applied(b, notes.join("; ")),
+            // Labels end no clause: "(H1)," reads as the id, "(H1);" would not.
+            Some(b) => Outcome::Applied(b, notes.join(", and ")),
             None => Outcome::Ignored("frame: landmark; no area lies on that side of it".into()),
         }
     }

@@ -11,6 +11,9 @@
 //! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
 //! | vertical | "the restroom above the lobby", "below X" | `vertical.rs` |
 //! | depth | "the inner of the two stairs", "the outermost office" | `outline.rs` |
+//! | wall | "along the south wall", "on the outside wall of X" | `wall.rs` |
+//! | outside | "right outside the kitchen" | `outside.rs` |
+//! | passes | "the hallway that runs past A and B" | `passes.rs` |
 //! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
@@ -25,9 +28,12 @@ pub(crate) mod group;
 mod kind;
 mod order;
 pub(crate) mod outline;
+mod outside;
+mod passes;
 mod place;
 mod superlative;
 mod vertical;
+mod wall;
 
 pub(crate) use egocentric::Egocentric;
 pub(crate) use exclusion::Exclusion;
@@ -36,9 +42,12 @@ pub(crate) use group::Group;
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
 pub(crate) use outline::Depth;
+pub(crate) use outside::Outside;
+pub(crate) use passes::Passes;
 pub(crate) use place::Placer;
 pub(crate) use superlative::Superlative;
 pub(crate) use vertical::Vertical;
+pub(crate) use wall::Wall;
 
 use crate::belief::Belief;
 use crate::map::Map;

@@ -24,6 +24,8 @@ const PIECE: f64 = 1.0;
 pub(crate) struct Piece {
     pub a: P2,
     pub b: P2,
+    /// Unit normal pointing out of the building.
+    pub out: Vector2<f64>,
     /// The area whose wall it is.
     pub area: usize,
 }
@@ -84,6 +86,7 @@ pub(crate) fn outline(map: &Map, probe: f64, areas: &[usize]) -> Vec<Piece> {
                             out.push(Piece {
                                 a: a0,
                                 b: b0,
+                                out: n,
                                 area: i,
                             });
                         }

@@ -136,7 +136,7 @@ impl Placer for Vertical {
             }
         }
         if let (false, Some(b)) = (notes.is_empty(), Belief::from_weights(out)) {
-            return Outcome::Applied(b, notes.join("; "));
+            return Outcome::Applied(b, notes.join(", and "));
         }
         // No level there: the word's plan direction, like any directional preposition.
         let sp = Spatial { map, p };
