@@ -137,3 +137,13 @@ fn walls_thresholds_and_corridors_that_run_past() {
     let words: Vec<Vec<&str>> = landmarks.iter().map(words).collect();
     assert_eq!(words, vec![vec!["kitchen"], vec!["lobby"]]);
 }
+
+#[test]
+fn wait_opens_a_command() {
+    let c = parse("Wait for me in the lobby");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("wait for me in")
+    );
+    assert_eq!(words(&c.destination), vec!["lobby"]);
+}
