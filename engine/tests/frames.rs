@@ -1,28 +1,10 @@
 //! Frames of reference (engine/src/relations/): the robot's, measured from its point and
 //! heading, and the landmark's own facing; every directional step names its frame.
 
-use beliefnav_engine::result::{Grounding, StepKind};
-use beliefnav_engine::{map::Map, rules::Rules, Engine, Pose};
-
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-fn engine(map: &str) -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
-    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
-    Engine::new(map, rules)
-}
-
-fn goal(g: &Grounding) -> String {
-    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
-}
-
-fn note(g: &Grounding, rule: &str) -> String {
-    g.trace
-        .iter()
-        .find(|t| t.chain.rule.starts_with(rule))
-        .and_then(|t| t.note.clone())
-        .unwrap_or_default()
-}
+mod common;
+use beliefnav_engine::result::StepKind;
+use beliefnav_engine::Pose;
+use common::{engine, engine_of, goal, note, raw_map, rect};
 
 #[test]
 fn on_your_left_is_the_room_beside_the_robot_in_a_long_corridor() {
@@ -96,7 +78,6 @@ fn behind_you_and_in_front_of_you_follow_the_heading() {
         "{:?}",
         out.ignored
     );
-    let _ = StepKind::Directional;
 }
 
 #[test]
@@ -146,29 +127,21 @@ fn every_directional_step_names_its_frame() {
 }
 
 /// A hall with a free-standing kiosk (no door, no shared wall) and a bench on each side of it.
-fn kiosk_hall() -> Engine {
-    use beliefnav_engine::map::{RawArea, RawMap};
+fn kiosk_hall() -> beliefnav_engine::Engine {
     let rect = |id: &str, sub: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
-        let mut a = RawArea::new(id, "room", vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)]);
+        let mut a = rect(id, "room", x0, y0, x1, y1);
         a.subcategory = Some(sub.into());
         a
     };
-    let raw = RawMap {
-        name: "hall".into(),
-        north: 90.0,
-        georef: None,
-        start: None,
-        areas: vec![
+    engine_of(raw_map(
+        "hall",
+        vec![
             rect("hall", "hall", 0.0, 0.0, 20.0, 20.0),
             rect("kiosk", "kiosk", 9.0, 9.0, 11.0, 11.0),
             rect("bench-w", "bench", 5.0, 9.0, 6.0, 11.0),
             rect("bench-e", "bench", 14.0, 9.0, 15.0, 11.0),
         ],
-        doors: vec![],
-    };
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
-    let map = Map::from_raw(raw, &rules.file.map).unwrap();
-    Engine::new(map, rules)
+    ))
 }
 
 #[test]

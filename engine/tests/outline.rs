@@ -1,50 +1,19 @@
 //! The building's outline (engine/src/relations/outline.rs): "inner" and "outer" rank by the
 //! distance to it.
 
-use beliefnav_engine::map::{Map, RawArea, RawMap};
-use beliefnav_engine::result::Grounding;
-use beliefnav_engine::{rules::Rules, Engine};
-
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
-}
-
-fn engine_of(raw: RawMap) -> Engine {
-    let rules = rules();
-    let map = Map::from_raw(raw, &rules.file.map).unwrap();
-    Engine::new(map, rules)
-}
-
-fn office() -> Engine {
-    let rules = rules();
-    let map = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
-    Engine::new(map, rules)
-}
-
-fn goal(g: &Grounding) -> String {
-    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
-}
-
-fn rect(id: &str, category: &str, x0: f64, y0: f64, x1: f64, y1: f64) -> RawArea {
-    RawArea::new(id, category, vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
-}
+mod common;
+use common::{engine, engine_of, goal, raw_map, rect};
 
 /// A hall with one stair in a corner, on the outer wall, and one in the middle.
-fn two_stairs() -> RawMap {
-    RawMap {
-        name: "hall".into(),
-        north: 90.0,
-        georef: None,
-        start: None,
-        areas: vec![
+fn two_stairs() -> beliefnav_engine::map::RawMap {
+    raw_map(
+        "hall",
+        vec![
             rect("hall", "area", 0.0, 0.0, 30.0, 20.0),
             rect("corner", "stairs", 0.0, 0.0, 3.0, 5.0),
             rect("middle", "stairs", 14.0, 8.0, 17.0, 12.0),
         ],
-        doors: vec![],
-    }
+    )
 }
 
 #[test]
@@ -73,7 +42,7 @@ fn inner_and_outer_rank_by_the_distance_to_the_outline() {
 #[test]
 fn the_inner_phone_room_of_the_office_is_far_from_its_outer_walls() {
     // maps/office.ron is an 80 m x 50 m rectangle: its outline is the map's box.
-    let e = office();
+    let e = engine("maps/office.ron");
     let (lo, hi) = (e.map.lo, e.map.hi);
     let margin = |id: &str| {
         let a = &e.map.areas[e.map.index_of(id).unwrap()];

@@ -1,32 +1,14 @@
 //! Floors across levels (engine/src/relations/vertical.rs): "above X" and "below X" are the
 //! floor over (under) X's footprint on a map with levels, and the plan direction on one floor.
 
+mod common;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::result::Grounding;
-use beliefnav_engine::{rules::Rules, Engine};
-
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
-}
-
-fn engine(map: &str) -> Engine {
-    let rules = rules();
-    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
-    Engine::new(map, rules)
-}
-
-fn goal(g: &Grounding) -> String {
-    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
-}
+use beliefnav_engine::Engine;
+use common::{engine, goal, note, rules};
 
 fn vertical_note(g: &Grounding) -> String {
-    g.trace
-        .iter()
-        .find(|t| t.chain.rule.starts_with("vertical_prepositions"))
-        .and_then(|t| t.note.clone())
-        .unwrap_or_default()
+    note(g, "vertical_prepositions")
 }
 
 #[test]

@@ -1,25 +1,10 @@
 //! Walls and thresholds (engine/src/relations/wall.rs, outside.rs, passes.rs): "along the south
 //! wall", "right outside X", "the hallway that runs past A and B".
 
-use beliefnav_engine::map::{Map, RawArea, RawMap};
+mod common;
+use beliefnav_engine::map::Area;
 use beliefnav_engine::result::Grounding;
-use beliefnav_engine::{rules::Rules, Engine};
-
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
-fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
-}
-
-fn engine(map: &str) -> Engine {
-    let rules = rules();
-    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
-    Engine::new(map, rules)
-}
-
-fn goal(g: &Grounding) -> String {
-    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
-}
+use common::{engine, engine_of, goal, note, raw_map, rect};
 
 /// The areas holding at least a tenth of the top probability.
 fn candidates(g: &Grounding) -> Vec<String> {
@@ -31,14 +16,6 @@ fn candidates(g: &Grounding) -> Vec<String> {
         .collect()
 }
 
-fn note(g: &Grounding, rule: &str) -> String {
-    g.trace
-        .iter()
-        .find(|t| t.chain.rule.starts_with(rule))
-        .and_then(|t| t.note.clone())
-        .unwrap_or_default()
-}
-
 #[test]
 fn along_a_wall_keeps_the_areas_on_that_side_of_the_outline() {
     let e = engine("maps/office.ron");
@@ -48,8 +25,7 @@ fn along_a_wall_keeps_the_areas_on_that_side_of_the_outline() {
     for (phrase, on_wall) in [
         (
             "the office along the east wall",
-            &(|a: &beliefnav_engine::map::Area| (a.hi.x - box_hi.x).abs() < 0.01)
-                as &dyn Fn(&beliefnav_engine::map::Area) -> bool,
+            &(|a: &Area| (a.hi.x - box_hi.x).abs() < 0.01) as &dyn Fn(&Area) -> bool,
         ),
         ("the meeting room against the north wall", &|a| {
             (a.hi.y - box_hi.y).abs() < 0.01
@@ -85,26 +61,16 @@ fn along_a_wall_keeps_the_areas_on_that_side_of_the_outline() {
 }
 
 /// A hall with an exit to a mapped plaza outside.
-fn plaza() -> Engine {
-    let rect = |id: &str, cat: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
-        RawArea::new(id, cat, vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
-    };
-    let raw = RawMap {
-        name: "plaza".into(),
-        north: 90.0,
-        georef: None,
-        start: None,
-        areas: vec![
+fn plaza() -> beliefnav_engine::Engine {
+    engine_of(raw_map(
+        "plaza",
+        vec![
             rect("hall", "area", 0.0, 0.0, 20.0, 10.0),
             rect("door", "exit", 8.0, -1.0, 12.0, 0.0),
             rect("plaza", "area", 0.0, -15.0, 20.0, -1.0),
             rect("shop", "room", 20.0, 0.0, 26.0, 10.0),
         ],
-        doors: vec![],
-    };
-    let rules = rules();
-    let map = Map::from_raw(raw, &rules.file.map).unwrap();
-    Engine::new(map, rules)
+    ))
 }
 
 #[test]

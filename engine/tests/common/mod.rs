@@ -1,0 +1,56 @@
+//! Helpers shared by the tests of the relations in `engine/src/relations/` (frames, floors,
+//! outline, walls): the shipped rules and maps, small hand-built maps, and trace lookups.
+#![allow(dead_code)]
+
+use beliefnav_engine::map::{Map, RawArea, RawMap};
+use beliefnav_engine::result::Grounding;
+use beliefnav_engine::{rules::Rules, Engine};
+
+pub const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+pub fn rules() -> Rules {
+    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
+}
+
+/// An engine on a map of the repository (`maps/spine.geojson`).
+pub fn engine(map: &str) -> Engine {
+    let rules = rules();
+    let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+pub fn engine_of(raw: RawMap) -> Engine {
+    let rules = rules();
+    let map = Map::from_raw(raw, &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
+/// A map of the given areas, doors inferred from shared walls.
+pub fn raw_map(name: &str, areas: Vec<RawArea>) -> RawMap {
+    RawMap {
+        name: name.into(),
+        north: 90.0,
+        georef: None,
+        start: None,
+        areas,
+        doors: vec![],
+    }
+}
+
+/// An axis-aligned rectangle area.
+pub fn rect(id: &str, category: &str, x0: f64, y0: f64, x1: f64, y1: f64) -> RawArea {
+    RawArea::new(id, category, vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+}
+
+pub fn goal(g: &Grounding) -> String {
+    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
+}
+
+/// The note of the first trace step whose rule starts with `rule`.
+pub fn note(g: &Grounding, rule: &str) -> String {
+    g.trace
+        .iter()
+        .find(|t| t.chain.rule.starts_with(rule))
+        .and_then(|t| t.note.clone())
+        .unwrap_or_default()
+}
