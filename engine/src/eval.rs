@@ -18,6 +18,8 @@ use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
 use crate::text::words;
 use crate::Engine;
 
+mod place;
+
 #[derive(Clone)]
 struct Node {
     b: Belief,
@@ -500,38 +502,23 @@ impl<'a> Eval<'a> {
         }
     }
 
-    /// "on your left": Eq. 13 from the area the robot stands in, towards its heading turned by
-    /// `angle`; the frame is the robot's, so the trace says so.
+    /// "on your left": from the robot's point and heading (relations/egocentric.rs); the frame
+    /// is the robot's, so the trace says so.
     fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
-        let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
-        let here = self
-            .pose
-            .and_then(|p| crate::pose::area_at(&self.e.map, p.point()));
-        let (Some(pose), Some(here)) = (self.pose, here) else {
-            let why = match self.pose {
-                None => "where is the robot facing? give its pose (--at X,Y,HEADING)",
-                Some(_) => "the robot's position is outside every area of the map",
-            };
+        let Some(pose) = self.pose else {
+            let why = "where is the robot facing? give its pose (--at X,Y,HEADING)";
             self.ignore(c.span, why.to_string());
+            let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
             let info = StepInfo::note(Some(format!("frame: robot; {why}: ignored")));
             self.push(chain, vec![], None, info);
             return None;
         };
-        // Map-frame angle of the direction, as a compass angle for `Map::direction`.
-        let north = self.e.map.north.y.atan2(self.e.map.north.x).to_degrees();
-        let compass = pose.heading_deg + angle + 90.0 - north;
-        let mut w = vec![0.0; self.e.map.len()];
-        w[here] = 1.0;
-        let robot = Belief::from_weights(w)?;
-        let b = self.spatial().directional(&robot, compass, c.tight)?;
-        let info = StepInfo::note(Some(format!(
-            "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
-            self.e.map.areas[here].id,
-            pose.heading_deg,
-            (pose.heading_deg + angle).rem_euclid(360.0)
-        )));
-        let step = self.push(chain, vec![], Some(&b), info);
-        Some(Node { b, step })
+        let ego = relations::Egocentric {
+            pose,
+            angle,
+            tight: c.tight,
+        };
+        self.place(&ego, StepKind::Directional, c, c.span, vec![])
     }
 
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
@@ -638,6 +625,16 @@ impl<'a> Eval<'a> {
         ordinal_used: bool,
         counts_from_reference: bool,
     ) -> Option<Node> {
+        // "the inner of the two stairs": depth adjectives rank the head's candidates first.
+        for (tok, order) in &d.head.depths {
+            if let Some(n) = node.clone() {
+                let sel = relations::Depth {
+                    inner: *order == beliefnav_grammar::DepthOrder::Inner,
+                };
+                let rule = format!("depths[{:?}]", tok.text);
+                node = Some(self.select(&sel, StepKind::Superlative, tok.span, rule, n, None));
+            }
+        }
         for c in post {
             self.dummies(&c.dummies, "dummies");
             let Some(n) = node.clone() else {
@@ -813,6 +810,13 @@ impl<'a> Eval<'a> {
         if let Relation::Egocentric { angle } = &c.relation {
             return (self.egocentric(c, *angle), vec![]);
         }
+        if let Relation::Place {
+            relation,
+            landmarks,
+        } = &c.relation
+        {
+            return self.placed(c, relation, landmarks);
+        }
         let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
@@ -827,6 +831,7 @@ impl<'a> Eval<'a> {
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }
+            | Relation::Place { .. }
             | Relation::Unknown { .. } => return (None, vec![]),
         };
         let mut floated = Vec::new();
@@ -907,9 +912,16 @@ impl<'a> Eval<'a> {
                 "no area stands in this relation to its landmark".into(),
             );
         }
-        let note = b.is_none().then(|| {
-            "no area stands in this relation to its landmark: constraint ignored".to_string()
-        });
+        let note = match b {
+            None => Some(
+                "no area stands in this relation to its landmark: constraint ignored".to_string(),
+            ),
+            // Compass directions are the map's own: the trace names the frame of every side.
+            Some(_) if matches!(c.relation, Relation::Directional { .. }) => {
+                Some("frame: map".to_string())
+            }
+            Some(_) => None,
+        };
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
         (b.map(|b| Node { b, step }), floated)
@@ -1327,6 +1339,7 @@ impl Engine {
             .iter()
             .map(|d| &d.token)
             .chain(np.sizes.iter().map(|s| &s.token))
+            .chain(np.depths.iter().map(|d| &d.0))
             .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
             .filter(|(w, _)| self.index.get(w).is_some())
             .map(|(text, span)| Term { text, span })

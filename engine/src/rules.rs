@@ -87,6 +87,35 @@ pub struct UpdateParams {
     pub between_width: f64,
     pub between_sigma_min: f64,
     pub across_sigma_min: f64,
+    /// Frames and floors (engine/src/relations/): the robot's frame, measured from its point.
+    #[serde(default = "default_egocentric_sigma")]
+    pub egocentric_sigma: f64,
+    #[serde(default = "default_two")]
+    pub egocentric_sharpness: f64,
+    #[serde(default = "default_egocentric_far_sigma")]
+    pub egocentric_far_sigma: f64,
+    #[serde(default = "default_egocentric_far_weight")]
+    pub egocentric_far_weight: f64,
+    /// "left of X as you face it": the directional Gaussian's width, times this.
+    #[serde(default = "default_landmark_frame_spread")]
+    pub landmark_frame_spread: f64,
+    /// "the restroom above the lobby": footprint overlap on the next level, a Gaussian of this
+    /// sigma (metres) on the plan gap weighted `vertical_near_weight`, and the whole level.
+    #[serde(default = "default_vertical_sigma")]
+    pub vertical_sigma: f64,
+    #[serde(default = "default_vertical_near_weight")]
+    pub vertical_near_weight: f64,
+    #[serde(default = "default_vertical_level_weight")]
+    pub vertical_level_weight: f64,
+    /// The building's outline: a wall with no area within this many metres beyond it.
+    #[serde(default = "default_outline_probe")]
+    pub outline_probe: f64,
+    /// "along the south wall": a Gaussian of this sigma (metres) on the gap to that wall.
+    #[serde(default = "default_wall_sigma")]
+    pub wall_sigma: f64,
+    /// "the hallway that runs past A and B": a Gaussian of this sigma on each landmark's gap.
+    #[serde(default = "default_passes_sigma")]
+    pub passes_sigma: f64,
     pub corridor_categories: Vec<String>,
     pub uncounted_categories: Vec<String>,
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
@@ -131,6 +160,50 @@ pub struct MapParams {
     /// Largest map file (each file of an IMDF folder), in bytes.
     #[serde(default = "default_max_file_bytes")]
     pub max_file_bytes: u64,
+}
+
+fn default_egocentric_sigma() -> f64 {
+    4.0
+}
+
+fn default_egocentric_far_sigma() -> f64 {
+    20.0
+}
+
+fn default_egocentric_far_weight() -> f64 {
+    0.05
+}
+
+fn default_landmark_frame_spread() -> f64 {
+    0.5
+}
+
+fn default_vertical_sigma() -> f64 {
+    3.0
+}
+
+fn default_vertical_near_weight() -> f64 {
+    0.3
+}
+
+fn default_vertical_level_weight() -> f64 {
+    0.02
+}
+
+fn default_outline_probe() -> f64 {
+    1.0
+}
+
+fn default_wall_sigma() -> f64 {
+    1.5
+}
+
+fn default_passes_sigma() -> f64 {
+    2.0
+}
+
+fn default_two() -> f64 {
+    2.0
 }
 
 fn default_max_areas() -> usize {
@@ -301,6 +374,13 @@ impl RuleFile {
             ("updates.between_width", u.between_width),
             ("updates.between_sigma_min", u.between_sigma_min),
             ("updates.across_sigma_min", u.across_sigma_min),
+            ("updates.egocentric_sigma", u.egocentric_sigma),
+            ("updates.egocentric_far_sigma", u.egocentric_far_sigma),
+            ("updates.landmark_frame_spread", u.landmark_frame_spread),
+            ("updates.vertical_sigma", u.vertical_sigma),
+            ("updates.outline_probe", u.outline_probe),
+            ("updates.wall_sigma", u.wall_sigma),
+            ("updates.passes_sigma", u.passes_sigma),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",
@@ -339,6 +419,10 @@ impl RuleFile {
             ("updates.inside_beta", u.inside_beta),
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
+            ("updates.egocentric_sharpness", u.egocentric_sharpness),
+            ("updates.egocentric_far_weight", u.egocentric_far_weight),
+            ("updates.vertical_near_weight", u.vertical_near_weight),
+            ("updates.vertical_level_weight", u.vertical_level_weight),
             ("map.adjacency_min_shared", self.map.adjacency_min_shared),
             // A negative cost makes every shortest path loop through the stairs forever.
             ("map.level_change_cost", self.map.level_change_cost),
@@ -446,6 +530,7 @@ impl RuleFile {
                 "directional_prepositions",
                 &self.vocabulary.directional_prepositions,
             ),
+            ("landmark_frame", &self.vocabulary.landmark_frame),
         ];
         for (class, map) in angles {
             for (field, angle) in map {
@@ -467,6 +552,18 @@ impl RuleFile {
                     let (problem, help) = range_text(1, MAX_RANK as u64);
                     return Err(bad(&name, rank, &problem, help));
                 }
+            }
+        }
+        // "above" reads as a floor only where the grammar reads it at all.
+        for (field, step) in &self.vocabulary.vertical_prepositions {
+            let name = format!("vocabulary.vertical_prepositions[{field:?}]");
+            if !self.vocabulary.directional_prepositions.contains_key(field) {
+                let help = format!("add `{field:?}` to `vocabulary.directional_prepositions` with its plan direction, or remove it here");
+                return Err(bad(&name, step, "is not a directional preposition", help));
+            }
+            if *step == 0 || step.unsigned_abs() > MAX_RANK as u64 {
+                let help = "give the levels up (1) or down (-1) it names".to_string();
+                return Err(bad(&name, step, "is out of range", help));
             }
         }
         // Ordinals count from the reference (1, 2...), from the far end (-1 the last) or name
@@ -570,6 +667,14 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("ordinals", k(&v.ordinals)),
         ("tighteners", k(&v.tighteners)),
         ("ends", k(&v.ends)),
+        ("landmark_frame", k(&v.landmark_frame)),
+        ("depths", k(&v.depths)),
+        ("wall_prepositions", l(&v.wall_prepositions)),
+        ("walls", l(&v.walls)),
+        ("outer_walls", l(&v.outer_walls)),
+        ("outside", l(&v.outside)),
+        ("passes", l(&v.passes)),
+        ("facing_hints", l(&v.facing_hints)),
     ]
 }
 

@@ -70,6 +70,15 @@ pub enum ShapeOrder {
     Compact,
 }
 
+/// Which end of the building's depth a depth adjective ranks first ("inner", "outermost").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum DepthOrder {
+    /// Farthest from the building's outline.
+    Inner,
+    /// Nearest to it.
+    Outer,
+}
+
 /// A direction word used as an adjective or region ("the north exit", "on the west side").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirWord {
@@ -99,6 +108,9 @@ pub struct NounPhrase {
     /// "the long room": shape adjectives.
     #[serde(default)]
     pub shapes: Vec<(Token, ShapeOrder)>,
+    /// "the inner of the two stairs", "the outermost office": depth adjectives.
+    #[serde(default)]
+    pub depths: Vec<(Token, DepthOrder)>,
     /// Articles, fillers and dummy words: identity updates, shown in the trace.
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
@@ -121,6 +133,7 @@ impl NounPhrase {
             && self.sizes.is_empty()
             && self.orientations.is_empty()
             && self.shapes.is_empty()
+            && self.depths.is_empty()
             && self.nearest.is_none()
             && self.ordinal.is_none()
     }
@@ -178,9 +191,33 @@ pub enum Relation {
     /// "on your left", "in front of you": a direction in the robot's frame, `angle` degrees
     /// counter-clockwise from its heading.
     Egocentric { angle: f64 },
+    /// A relation evaluated by one file of `engine/src/relations/` that turns its landmarks
+    /// (in the order written) into a belief over the map.
+    Place {
+        relation: PlaceRelation,
+        landmarks: Vec<Description>,
+    },
     /// A relation the rules do not define ("with the microwaves", "before the lobby"): kept
     /// out of the place words and reported as not understood.
     Unknown { landmark: Option<Box<Description>> },
+}
+
+/// The relations of [`Relation::Place`], each with what its RON phrase says.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum PlaceRelation {
+    /// "left of the printer (as you face it)", "in front of X", "behind X": `angle` degrees
+    /// counter-clockwise from the side X opens onto, as seen by someone facing it.
+    LandmarkFrame { angle: f64 },
+    /// "the restroom above the lobby": `step` levels up (negative: down) over the landmark's
+    /// footprint; on a map with no level there, the plan direction `angle` of the same word.
+    Vertical { step: i64, angle: f64 },
+    /// "along the south wall", "on the outside wall of the west wing": areas on the building's
+    /// outline, on its side facing `angle` (any side when `None`), near the landmark if any.
+    Wall { angle: Option<f64> },
+    /// "right outside the kitchen": the area the landmark's door opens onto, outside it.
+    Outside,
+    /// "the hallway that runs past A and B": a corridor near every landmark.
+    Passes,
 }
 
 /// A relation with the phrase that introduced it.

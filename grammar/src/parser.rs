@@ -398,6 +398,16 @@ impl<'a> Builder<'a> {
                         .unwrap_or(ShapeOrder::Elongated);
                     np.shapes.push((token, order));
                 }
+                "K_DEPTH" => {
+                    let token = self.token(&c);
+                    let order = self
+                        .vocab
+                        .depths
+                        .get(&token.text)
+                        .copied()
+                        .unwrap_or(DepthOrder::Inner);
+                    np.depths.push((token, order));
+                }
                 "near_adj" => np.nearest = Some(self.token(&c)),
                 "K_OTHER" => np.other = Some(self.token(&c)),
                 "K_ORDINAL" => {
@@ -460,7 +470,12 @@ impl<'a> Builder<'a> {
         let kind = rel.as_rule();
         let rel_span = rel.as_span();
         let mut parts: Vec<P> = rel.into_inner().collect();
-        let is_landmark = |c: &P| matches!(c.as_rule(), "landmark" | "side_landmark");
+        let is_landmark = |c: &P| {
+            matches!(
+                c.as_rule(),
+                "landmark" | "side_landmark" | "framed_landmark"
+            )
+        };
         let landmarks: Vec<Box<Description>> = parts
             .iter()
             .filter(|c| is_landmark(c))
@@ -549,15 +564,25 @@ impl<'a> Builder<'a> {
                     .get(&key)
                     .copied()
                     .unwrap_or(0.0);
-                (
-                    Relation::Directional {
-                        angle,
-                        mode: DirMode::Outside,
-                        count: None,
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("directional_prepositions[{key:?}]"),
-                )
+                let landmark = lm.next().expect("landmark");
+                match self.vocab.vertical_prepositions.get(&key) {
+                    Some(&step) if step != 0 => (
+                        Relation::Place {
+                            relation: PlaceRelation::Vertical { step, angle },
+                            landmarks: vec![*landmark],
+                        },
+                        format!("vertical_prepositions[{key:?}]"),
+                    ),
+                    _ => (
+                        Relation::Directional {
+                            angle,
+                            mode: DirMode::Outside,
+                            count: None,
+                            landmark,
+                        },
+                        format!("directional_prepositions[{key:?}]"),
+                    ),
+                }
             }
             "directional" => {
                 let dp = parts
@@ -668,6 +693,60 @@ impl<'a> Builder<'a> {
                     }
                 }
                 (Relation::Level { label, step }, format!("levels[{key:?}]"))
+            }
+            "wall" => {
+                let angle = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_DIR")
+                    .map(|c| self.dir_word(c).angle);
+                let words: Vec<String> = parts
+                    .iter()
+                    .filter(|c| matches!(c.as_rule(), "K_WALLPREP" | "K_WALL" | "K_OUTERWALL"))
+                    .map(|c| phrase_key(c.as_str()))
+                    .collect();
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Wall { angle },
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("walls[{:?}]", words.join(" ")),
+                )
+            }
+            "outside" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Outside,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("outside[{key:?}]"),
+                )
+            }
+            "passes" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Passes,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("passes[{key:?}]"),
+                )
+            }
+            "landmark_frame" => {
+                let key = phrase_key(parts[0].as_str());
+                let angle = self.vocab.landmark_frame.get(&key).copied().unwrap_or(0.0);
+                let hint = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_FACING")
+                    .map(|c| format!(" + facing_hints[{:?}]", phrase_key(c.as_str())))
+                    .unwrap_or_default();
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::LandmarkFrame { angle },
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("landmark_frame[{key:?}]{hint}"),
+                )
             }
             "unknown" => {
                 let key = phrase_key(parts[0].as_str());

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::ast::{DirMode, Extreme, ShapeOrder, SizeOrder};
+use crate::ast::{DepthOrder, DirMode, Extreme, ShapeOrder, SizeOrder};
 use crate::error::GrammarError;
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
@@ -47,6 +47,10 @@ pub struct Vocabulary {
     pub direction_links: Vec<String>,
     /// One-word directional prepositions with their angle: "above" 90, "below" 270.
     pub directional_prepositions: BTreeMap<String, f64>,
+    /// Those of `directional_prepositions` that, on a map with levels, mean the floor `n` levels
+    /// up (negative: down) over the landmark's footprint: "above" 1, "below" -1.
+    #[serde(default)]
+    pub vertical_prepositions: BTreeMap<String, i64>,
     pub sizes: BTreeMap<String, SizeOrder>,
     /// Size words that compare two ("the smaller auditorium east of X"): they pick between the
     /// two best candidates, not over every area the rest of the phrase lets in. Each must also
@@ -60,6 +64,10 @@ pub struct Vocabulary {
     /// Shape adjectives: "long" ranks elongated areas first, "square" compact ones.
     #[serde(default)]
     pub shapes: BTreeMap<String, ShapeOrder>,
+    /// Depth adjectives: "inner" ranks the areas farthest from the building's outline first,
+    /// "outermost" the nearest.
+    #[serde(default)]
+    pub depths: BTreeMap<String, DepthOrder>,
     /// Counted steps before a direction ("two doors east of X") and the rank they name.
     #[serde(default)]
     pub counts: BTreeMap<String, usize>,
@@ -108,6 +116,30 @@ pub struct Vocabulary {
     /// What ends the thing carried and opens the destination ("to", "into", "over to").
     #[serde(default)]
     pub carry_particles: Vec<String>,
+    /// Directions in a landmark's own frame ("left of the printer", "in front of X", "behind X"),
+    /// degrees counter-clockwise from the side the landmark opens onto, as seen by someone
+    /// facing it: "in front of" 0, "right of" 90, "behind" 180, "left of" 270.
+    #[serde(default)]
+    pub landmark_frame: BTreeMap<String, f64>,
+    /// Hints after such a landmark that name its frame ("as you face it"): read, and shown.
+    #[serde(default)]
+    pub facing_hints: Vec<String>,
+    /// Prepositions before a wall: "along the south wall", "against the outside wall".
+    #[serde(default)]
+    pub wall_prepositions: Vec<String>,
+    /// Plain wall words ("wall"): with a direction, the building's outline on that side.
+    #[serde(default)]
+    pub walls: Vec<String>,
+    /// Outer wall words ("outside wall", "facade"): the building's outline, also of a part of
+    /// it ("on the outside wall of the west wing").
+    #[serde(default)]
+    pub outer_walls: Vec<String>,
+    /// "right outside X": the area X's door opens onto, outside X.
+    #[serde(default)]
+    pub outside: Vec<String>,
+    /// "the hallway that runs past A and B": a corridor next to each landmark.
+    #[serde(default)]
+    pub passes: Vec<String>,
     /// Named floors ("the ground floor", "the basement") and the level label each stands for.
     #[serde(default)]
     pub floors: BTreeMap<String, String>,
@@ -287,6 +319,11 @@ impl Vocabulary {
                 phrases: k(&self.shapes),
             },
             Class {
+                rule: "K_DEPTH",
+                field: "depths",
+                phrases: k(&self.depths),
+            },
+            Class {
                 rule: "K_COUNT",
                 field: "counts",
                 phrases: k(&self.counts),
@@ -357,6 +394,41 @@ impl Vocabulary {
                 phrases: k(&self.egocentric),
             },
             Class {
+                rule: "K_LMFRAME",
+                field: "landmark_frame",
+                phrases: k(&self.landmark_frame),
+            },
+            Class {
+                rule: "K_FACING",
+                field: "facing_hints",
+                phrases: v(&self.facing_hints),
+            },
+            Class {
+                rule: "K_WALLPREP",
+                field: "wall_prepositions",
+                phrases: v(&self.wall_prepositions),
+            },
+            Class {
+                rule: "K_WALL",
+                field: "walls",
+                phrases: v(&self.walls),
+            },
+            Class {
+                rule: "K_OUTERWALL",
+                field: "outer_walls",
+                phrases: v(&self.outer_walls),
+            },
+            Class {
+                rule: "K_OUTSIDE",
+                field: "outside",
+                phrases: v(&self.outside),
+            },
+            Class {
+                rule: "K_PASSES",
+                field: "passes",
+                phrases: v(&self.passes),
+            },
+            Class {
                 rule: "K_FLOOR",
                 field: "floors",
                 phrases: k(&self.floors),
@@ -397,6 +469,7 @@ impl Vocabulary {
                 "K_ORDINAL",
                 "K_ORIENT",
                 "K_SHAPE",
+                "K_DEPTH",
             ],
             // Direction prefixes are left out: "in" before a direction ("in the south part of")
             // and "in" before a place ("in the west wing") are told apart by what follows.
@@ -414,6 +487,9 @@ impl Vocabulary {
                 "K_LEVELPREFIX",
                 "K_LEVELSTEP",
                 "K_EGO",
+                "K_LMFRAME",
+                "K_OUTSIDE",
+                "K_PASSES",
             ],
         ];
         let classes = self.classes();
@@ -467,6 +543,9 @@ impl Vocabulary {
                 "K_ORDER",
                 "K_DIRPREP",
                 "K_UNKNOWN",
+                "K_LMFRAME",
+                "K_OUTSIDE",
+                "K_PASSES",
             ];
             self.classes()
                 .iter()
@@ -501,6 +580,10 @@ impl Vocabulary {
                 "K_NEAR",
                 "K_ORDINAL",
                 "K_NUMBER",
+                "K_LMFRAME",
+                "K_DEPTH",
+                "K_OUTSIDE",
+                "K_PASSES",
             ];
             let mut out: Vec<String> = self
                 .classes()

@@ -9,6 +9,13 @@
 //! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
 //! | kind | the head's kind of place ("phone room") | `kind.rs` |
 //! | comparative | "the smaller auditorium east of 109" | `comparative.rs` |
+//! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
+//! | vertical | "the restroom above the lobby", "below X" | `vertical.rs` |
+//! | depth | "the inner of the two stairs", "the outermost office" | `outline.rs` |
+//! | wall | "along the south wall", "on the outside wall of X" | `wall.rs` |
+//! | outside | "right outside the kitchen" | `outside.rs` |
+//! | passes | "the hallway that runs past A and B" | `passes.rs` |
+//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
 //!
 //! Every relation here implements [`Selector`]: it reads the candidates (areas within
 //! `candidate_fraction` of the best weight) and, when it needs one, a landmark belief grounded
@@ -16,17 +23,33 @@
 //! reason, and the evaluator reports that part of the phrase as not understood.
 
 pub(crate) mod comparative;
+mod egocentric;
 mod exclusion;
+mod facing;
 pub(crate) mod group;
 mod kind;
 mod order;
+pub(crate) mod outline;
+mod outside;
+mod passes;
+mod place;
 mod superlative;
+mod vertical;
+mod wall;
 
+pub(crate) use egocentric::Egocentric;
 pub(crate) use exclusion::Exclusion;
+pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
+pub(crate) use outline::Depth;
+pub(crate) use outside::Outside;
+pub(crate) use passes::Passes;
+pub(crate) use place::Placer;
 pub(crate) use superlative::Superlative;
+pub(crate) use vertical::Vertical;
+pub(crate) use wall::Wall;
 
 use crate::belief::Belief;
 use crate::map::Map;

@@ -1,0 +1,149 @@
+//! The relations of `Relation::Place` (engine/src/relations/): each phrase of the RON class
+//! becomes its relation with its landmarks, and the words around it keep their old readings.
+
+mod common;
+use beliefnav_grammar::{PlaceRelation, Relation};
+use common::*;
+
+fn place(input: &str) -> (PlaceRelation, Vec<Vec<String>>, String) {
+    let c = parse(input);
+    let k = &c.destination.constraints[0];
+    match &k.relation {
+        Relation::Place {
+            relation,
+            landmarks,
+        } => (
+            *relation,
+            landmarks
+                .iter()
+                .map(|l| words(l).iter().map(|w| w.to_string()).collect())
+                .collect(),
+            k.rule.clone(),
+        ),
+        r => panic!("{input:?}: not a place relation: {r:?}"),
+    }
+}
+
+#[test]
+fn landmark_frame_phrases_take_the_facing_hint_with_them() {
+    let (rel, lms, rule) = place("the room left of the printer as you face it");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 270.0 });
+    assert_eq!(lms, vec![vec!["printer".to_string()]]);
+    assert_eq!(
+        rule,
+        "landmark_frame[\"left of\"] + facing_hints[\"as you face it\"]"
+    );
+    // "right" is a tightener elsewhere ("right next to"), and a side here.
+    let (rel, _, _) = place("the office right of the kitchen");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 90.0 });
+    let (rel, _, _) = place("the desk in front of the lobby");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 0.0 });
+    let c = parse("the room right next to the kitchen");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Proximity { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    // The robot's own frame is still read first.
+    let c = parse("the door in front of you");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Egocentric { angle } if angle == 0.0
+    ));
+    // A hint with no landmark frame before it stays a relation the rules do not know.
+    let c = parse("the room on the north side as you face it");
+    assert!(
+        c.destination
+            .constraints
+            .iter()
+            .any(|k| matches!(k.relation, Relation::Unknown { .. })),
+        "{:#?}",
+        c.destination.constraints
+    );
+}
+
+#[test]
+fn above_and_below_carry_their_floor_step_and_plan_direction() {
+    let (rel, lms, rule) = place("the restroom above the lobby");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: 1,
+            angle: 90.0
+        }
+    );
+    assert_eq!(lms, vec![vec!["lobby".to_string()]]);
+    assert_eq!(rule, "vertical_prepositions[\"above\"]");
+    let (rel, _, _) = place("the room directly below the kitchen");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: -1,
+            angle: 270.0
+        }
+    );
+}
+
+#[test]
+fn depth_adjectives_belong_to_the_noun_phrase() {
+    let c = parse("the inner of the two stairs");
+    let h = &c.destination.head;
+    assert_eq!(h.depths.len(), 1, "{h:#?}");
+    assert_eq!(h.depths[0].1, beliefnav_grammar::DepthOrder::Inner);
+    assert_eq!(h.count.as_ref().map(|c| c.1), Some(2));
+    assert_eq!(words(&c.destination), vec!["stairs"]);
+    let c = parse("the outermost office");
+    assert_eq!(
+        c.destination.head.depths[0].1,
+        beliefnav_grammar::DepthOrder::Outer
+    );
+}
+
+#[test]
+fn walls_thresholds_and_corridors_that_run_past() {
+    let (rel, lms, rule) = place("the office along the south wall");
+    assert_eq!(rel, PlaceRelation::Wall { angle: Some(270.0) });
+    assert!(lms.is_empty());
+    assert_eq!(rule, "walls[\"along wall\"]");
+    let (rel, lms, _) = place("the door on the outside wall of the west wing");
+    assert_eq!(rel, PlaceRelation::Wall { angle: None });
+    assert_eq!(lms, vec![vec!["wing".to_string()]]);
+    // A plain wall with a landmark is a side of that landmark, as before.
+    let c = parse("the room on the north wall of the hallway");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Directional { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    let (rel, lms, rule) = place("wait right outside the kitchen");
+    assert_eq!(rel, PlaceRelation::Outside);
+    assert_eq!(lms, vec![vec!["kitchen".to_string()]]);
+    assert_eq!(rule, "outside[\"outside\"]");
+    let c = parse("the hallway that runs past the kitchen and the lobby");
+    let d = &c.destination;
+    let Relation::Place {
+        relation: PlaceRelation::Passes,
+        landmarks,
+    } = &d.constraints[0].relation
+    else {
+        panic!("{:#?}", d.constraints);
+    };
+    let words: Vec<Vec<&str>> = landmarks.iter().map(words).collect();
+    assert_eq!(words, vec![vec!["kitchen"], vec!["lobby"]]);
+}
+
+#[test]
+fn wait_opens_a_command() {
+    let c = parse("Wait for me in the lobby");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("wait for me in")
+    );
+    assert_eq!(words(&c.destination), vec!["lobby"]);
+}
