@@ -133,3 +133,17 @@ fn egocentric_directions_turn_with_the_robot() {
         g.ignored
     );
 }
+
+#[test]
+fn an_area_on_two_levels_joins_them() {
+    // The stairs S1 are tagged on levels "-1;0" (as OSM does): they open onto both floors.
+    let e = engine("tests/fixtures/basement.ron");
+    let g = e.ground_from("the kitchen", Some("B01")).unwrap();
+    let plan = e
+        .plan(&g, Some("B01"), beliefnav_engine::plan::Planner::Shortest)
+        .unwrap()
+        .expect("a path up the stairs");
+    assert_eq!(plan.areas.first().map(String::as_str), Some("B01"));
+    assert_eq!(plan.areas.last().map(String::as_str), Some("G01"));
+    assert!(plan.areas.iter().any(|a| a == "S1"), "{:?}", plan.areas);
+}

@@ -349,8 +349,15 @@ impl Map {
             .ok_or_else(|| unknown_id(id, &self.by_id, what))
     }
 
+    /// Whether two areas share a level; an area on several levels (`"-1;0"`, a stair or a
+    /// ramp as OSM tags them) shares each of them.
     pub fn same_level(&self, a: usize, b: usize) -> bool {
-        self.areas[a].level == self.areas[b].level
+        match (&self.areas[a].level, &self.areas[b].level) {
+            (Some(x), Some(y)) if x != y && (x.contains(';') || y.contains(';')) => x
+                .split(';')
+                .any(|l| y.split(';').any(|m| l.trim() == m.trim())),
+            (x, y) => x == y,
+        }
     }
 
     /// Areas whose bounding boxes meet the box `[lo, hi]` grown by `margin`.
