@@ -12,9 +12,9 @@ use beliefnav_grammar::{
 };
 
 use crate::belief::Belief;
-use crate::relations::{self, Outcome, Selector};
+use crate::relations::{self, Outcome, Selector, Spatial};
 use crate::result::*;
-use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
+use crate::spatial::{projection, rank_by, rank_by_ratio};
 use crate::text::words;
 use crate::Engine;
 
@@ -182,11 +182,7 @@ impl<'a> Eval<'a> {
         node: Node,
         landmark: Option<Node>,
     ) -> Node {
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
-        let outcome = sel.select(&cx, &node.b, landmark.as_ref().map(|l| &l.b));
+        let outcome = sel.select(&self.cx(), &node.b, landmark.as_ref().map(|l| &l.b));
         let mut inputs = vec![node.step];
         inputs.extend(landmark.map(|l| l.step));
         inputs.retain(|&s| s != usize::MAX);
@@ -206,8 +202,9 @@ impl<'a> Eval<'a> {
         }
     }
 
-    fn spatial(&self) -> Spatial<'a> {
-        Spatial {
+    /// What the relations see.
+    fn cx(&self) -> relations::Context<'a> {
+        relations::Context {
             map: &self.e.map,
             p: &self.e.rules.file.updates,
         }
@@ -439,7 +436,11 @@ impl<'a> Eval<'a> {
         let mut w = vec![0.0; self.e.map.len()];
         w[here] = 1.0;
         let robot = Belief::from_weights(w)?;
-        let b = self.spatial().directional(&robot, compass, c.tight)?;
+        let dir = relations::Directional {
+            angle: compass,
+            tight: c.tight,
+        };
+        let b = dir.apply(&self.cx(), &[&robot])?.b;
         let info = StepInfo::note(Some(format!(
             "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
             self.e.map.areas[here].id,
@@ -500,7 +501,10 @@ impl<'a> Eval<'a> {
     /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
     fn nearest_place(&mut self, c: &Constraint, landmark: &Description) -> Option<Node> {
         let l = self.description(landmark, None, true).0?;
-        let b = self.spatial().proximity(&l.b, c.tight)?;
+        let spread = c.tight;
+        let b = relations::Proximity { spread }
+            .apply(&self.cx(), &[&l.b])?
+            .b;
         let chain = self.chain_step(StepKind::Proximity, c.phrase.span, c.rule.clone());
         let info = StepInfo::note(Some(
             "nothing to rank: the place nearest the landmark".into(),
@@ -619,14 +623,6 @@ impl<'a> Eval<'a> {
         node
     }
 
-    /// Whether a landmark is mostly an exit or entrance (a threshold, not a container).
-    fn is_threshold(&self, l: &Belief) -> bool {
-        let list = &self.e.rules.file.updates.threshold_categories;
-        l.ranked(1)
-            .first()
-            .is_some_and(|&(i, p)| p >= 0.5 && self.e.map.areas[i].is_any_of(list))
-    }
-
     fn is_generic(&self, word: &str) -> bool {
         self.e
             .rules
@@ -651,7 +647,6 @@ impl<'a> Eval<'a> {
         if let Relation::Egocentric { angle } = &c.relation {
             return (self.egocentric(c, *angle), vec![]);
         }
-        let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
@@ -675,7 +670,6 @@ impl<'a> Eval<'a> {
             floated.extend(up);
         }
         let inputs: Vec<usize> = nodes.iter().flatten().map(|n| n.step).collect();
-        let mut kind = kind;
         if nodes
             .iter()
             .any(|n| n.as_ref().is_none_or(|n| !n.b.informative))
@@ -688,56 +682,69 @@ impl<'a> Eval<'a> {
             return (None, floated);
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
-        let b = match &c.relation {
-            Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread * c.tight),
+        let cx = self.cx();
+        // The ordinal's mask outlives the relation that counts with it.
+        let like: Vec<bool>;
+        let rel: Box<dyn Spatial + '_> = match &c.relation {
+            Relation::Proximity { spread, .. } => Box::new(relations::Proximity {
+                spread: *spread * c.tight,
+            }),
             Relation::Directional {
                 angle,
                 count: Some(n),
                 mode: DirMode::Outside | DirMode::Auto,
                 ..
-            } => {
-                kind = StepKind::Directional;
-                sp.counted(l[0], *angle, *n, None)
-            }
+            } => Box::new(relations::Counted {
+                angle: *angle,
+                n: *n,
+                like: None,
+            }),
             Relation::Directional {
                 angle,
                 count: None,
                 mode: DirMode::Outside | DirMode::Auto,
                 ..
-            } if self.ordinal.is_some() && !sp.is_container(l[0]) => {
-                let (n, like) = self.ordinal.take().expect("checked");
+            } if self.ordinal.is_some() && !relations::is_container(&cx, l[0]) => {
+                let (n, mask) = self.ordinal.take().expect("checked");
                 self.ordinal_used = true;
-                sp.counted(l[0], *angle, n, Some(&like))
+                like = mask;
+                Box::new(relations::Counted {
+                    angle: *angle,
+                    n,
+                    like: Some(&like),
+                })
             }
             Relation::Directional { angle, mode, .. } => {
                 let inside = match mode {
                     DirMode::Inside => true,
                     DirMode::Outside => false,
-                    DirMode::Auto => sp.is_container(l[0]),
+                    DirMode::Auto => relations::is_container(&cx, l[0]),
                 };
                 if inside {
-                    kind = StepKind::Inside;
-                    sp.inside(l[0], *angle)
+                    Box::new(relations::Inside { angle: *angle })
                 } else {
-                    sp.directional(l[0], *angle, c.tight)
+                    Box::new(relations::Directional {
+                        angle: *angle,
+                        tight: c.tight,
+                    })
                 }
             }
-            Relation::Across { .. } => sp.across(l[0]),
-            // "just inside the west exit": an exit contains nothing; the place is the one the
-            // exit opens into (RON `threshold_categories`).
-            Relation::Containment { .. } if self.is_threshold(l[0]) => {
-                sp.proximity(l[0], 0.5 * c.tight)
-            }
-            Relation::Containment { .. } => sp.containment(l[0]),
-            Relation::End { far, .. } => {
-                let from = self
+            Relation::Across { .. } => Box::new(relations::Across),
+            Relation::Containment { .. } => Box::new(relations::Containment { tight: c.tight }),
+            Relation::End { far, .. } => Box::new(relations::End {
+                away_from: self
                     .from
                     .filter(|_| *far)
-                    .map(|f| self.e.map.areas[f].centroid);
-                sp.end(l[0], from)
-            }
-            Relation::Between { .. } => sp.between(l[0], l[1]),
-            _ => None,
+                    .map(|f| self.e.map.areas[f].centroid),
+            }),
+            Relation::Between { .. } => Box::new(relations::Between),
+            _ => return (None, floated),
+        };
+        let spread = rel.apply(&cx, &l);
+        let kind = rel.kind();
+        let (b, note) = match spread {
+            Some(s) => (Some(s.b), s.note),
+            None => (None, None),
         };
         if b.is_none() {
             self.ignore(
@@ -745,8 +752,10 @@ impl<'a> Eval<'a> {
                 "no area stands in this relation to its landmark".into(),
             );
         }
-        let note = b.is_none().then(|| {
-            "no area stands in this relation to its landmark: constraint ignored".to_string()
+        let note = note.or_else(|| {
+            b.is_none().then(|| {
+                "no area stands in this relation to its landmark: constraint ignored".to_string()
+            })
         });
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
@@ -757,13 +766,9 @@ impl<'a> Eval<'a> {
     /// and constraints leave, before the adjectives pick in it; otherwise the phrase was
     /// read differently from what was meant.
     fn check_group(&mut self, np: &NounPhrase, record: bool, w: &[f64]) {
-        let e = self.e;
         if let (Some((tok, said)), true) = (&np.count, record) {
             let group = Belief::from_weights(w.to_vec());
-            let cx = relations::Context {
-                map: &e.map,
-                p: &e.rules.file.updates,
-            };
+            let cx = self.cx();
             if let Some(note) = group.and_then(|g| relations::group::check_count(&cx, &g, *said)) {
                 self.ignore(tok.span, note);
             }

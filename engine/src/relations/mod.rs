@@ -1,39 +1,116 @@
-//! Relations that pick among candidates: given the belief the rest of the phrase leaves in play
-//! (the head within its constraints), each re-weights it by one rule and says what it did.
+//! The relations of the phrase language, one file each, found by name.
 //!
-//! | relation | phrase | file |
-//! |---|---|---|
-//! | superlative | "the office farthest from the entrance" | `superlative.rs` |
-//! | order | "the third room from the west exit" | `order.rs` |
-//! | group | "the middle one of the three offices" | `group.rs` |
-//! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
-//! | kind | the head's kind of place ("phone room") | `kind.rs` |
+//! Two kinds. A **spatial relation** ([`Spatial`]) turns the belief over its landmark(s) into a
+//! belief over the map ("near the kitchen" is a belief spread around the kitchen); the
+//! evaluator multiplies it into the head's prior. A **selector** ([`Selector`]) picks among the
+//! candidates the rest of the phrase leaves in play (the head within its constraints) and says
+//! what it did.
 //!
-//! Every relation here implements [`Selector`]: it reads the candidates (areas within
-//! `candidate_fraction` of the best weight) and, when it needs one, a landmark belief grounded
-//! from the uniform prior. A selector that cannot apply returns [`Outcome::Ignored`] with the
-//! reason, and the evaluator reports that part of the phrase as not understood.
+//! | relation | phrase | RON (vocabulary) | trait | file |
+//! |---|---|---|---|---|
+//! | proximity | "near the kitchen", "next to X" | `proximity` | `Spatial` | `proximity.rs` |
+//! | directional | "north of the lobby" | `directions`, `direction_prefixes` | `Spatial` | `directional.rs` |
+//! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
+//! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
+//! | between | "between 113 and 115" | `between` | `Spatial` | `between.rs` |
+//! | across | "across the hall from the kitchen" | `across` | `Spatial` | `across.rs` |
+//! | containment | "in the west wing", "just inside the west exit" | `containment` | `Spatial` | `containment.rs` |
+//! | end | "at the (far) end of the corridor" | `ends` | `Spatial` | `end.rs` |
+//! | superlative | "the office farthest from the entrance" | `superlatives` | `Selector` | `superlative.rs` |
+//! | order | "the third room from the west exit" | `orders` | `Selector` | `order.rs` |
+//! | group | "the middle one of the three offices" | `ordinals`, `group_counts` | `Selector` | `group.rs` |
+//! | exclusion | "not the one by the kitchen" | `negations` | `Selector` | `exclusion.rs` |
+//! | kind | the head's kind of place ("phone room") | `matching.generic_heads` | function | `kind.rs` |
+//!
+//! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
+//! it, the `updates` parameters it reads; a test checks both exist in the shipped rules), and
+//! returns its belief with what the trace says about it, or `None` when no area stands in the
+//! relation. A selector reads the candidates (areas within `candidate_fraction` of the best
+//! weight) and, when it needs one, a landmark belief grounded from the uniform prior. A selector
+//! that cannot apply returns [`Outcome::Ignored`] with the reason, and the evaluator reports that
+//! part of the phrase as not understood.
+//!
+//! Every spatial relation spreads from the landmark's *support* (its few strongest areas), so a
+//! multi-modal landmark ("the phone booth" with four candidates) spreads around each of its
+//! areas, and only areas near the support are visited (via the map's BVH). Distances are polygon
+//! gaps, not centroid distances: "next to" means sharing a wall, and the Gaussian is evaluated
+//! per area rather than integrated, which would favour big areas.
 
+mod across;
+mod between;
+mod containment;
+mod counted;
+mod directional;
+mod end;
 mod exclusion;
 pub(crate) mod group;
+mod inside;
 mod kind;
 mod order;
+mod proximity;
 mod superlative;
 
+pub(crate) use across::Across;
+pub(crate) use between::Between;
+pub(crate) use containment::Containment;
+pub(crate) use counted::Counted;
+pub(crate) use directional::Directional;
+pub(crate) use end::End;
 pub(crate) use exclusion::Exclusion;
 pub(crate) use group::Group;
+pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::kind_mask;
 pub(crate) use order::Order;
+pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
+
+use nalgebra::Vector2;
 
 use crate::belief::Belief;
 use crate::map::Map;
+use crate::result::StepKind;
 use crate::rules::UpdateParams;
 
-/// What a selector sees.
+/// What a relation sees: the map and the `updates` parameters of the rules.
 pub(crate) struct Context<'a> {
     pub map: &'a Map,
     pub p: &'a UpdateParams,
+}
+
+/// The RON a spatial relation is declared by. Documentation the compiler keeps honest: a test
+/// holds every declaration to the shipped rules.
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) struct Declared {
+    /// Vocabulary classes (fields under `vocabulary:`) whose phrases fire it.
+    pub phrases: &'static [&'static str],
+    /// Fields under `updates:` it reads.
+    pub params: &'static [&'static str],
+}
+
+/// What a spatial relation did: its belief over the map and its note for the trace.
+pub(crate) struct Spread {
+    pub b: Belief,
+    pub note: Option<String>,
+}
+
+impl Spread {
+    /// A belief from raw weights, with no note; `None` when nothing has weight.
+    pub fn of(w: Vec<f64>) -> Option<Spread> {
+        Belief::from_weights(w).map(|b| Spread { b, note: None })
+    }
+}
+
+/// One relation from landmark beliefs to a belief over the map ("near X", "between X and Y").
+pub(crate) trait Spatial {
+    /// The trace's kind for its step.
+    fn kind(&self) -> StepKind;
+    /// Its RON phrases and parameters.
+    #[cfg_attr(not(test), allow(dead_code))]
+    fn declared(&self) -> Declared;
+    /// The belief over the map, given the beliefs over its landmarks (one each, in the order the
+    /// phrase names them); `None` when no area stands in this relation to them.
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread>;
 }
 
 /// What a selector did.
@@ -107,5 +184,109 @@ impl Context<'_> {
 
     pub fn label(&self, j: usize) -> String {
         self.map.areas[j].label()
+    }
+
+    /// Eq. 12's width around area `i`: `clamp(sqrt(rho |B_i|), sigma_min, sigma_max) * spread`.
+    pub fn sigma(&self, i: usize, spread: f64) -> f64 {
+        (self.p.rho * self.map.areas[i].size)
+            .sqrt()
+            .clamp(self.p.sigma_min, self.p.sigma_max)
+            * spread
+    }
+
+    /// The landmark's support that spatial relations spread from (`support_cutoff`,
+    /// `max_support`).
+    pub fn support(&self, b: &Belief) -> Vec<(usize, f64)> {
+        b.support(self.p.support_cutoff, self.p.max_support)
+    }
+
+    /// Removes the landmark itself: "near X" is never X.
+    pub fn exclude_support(&self, out: &mut [f64], landmark: &Belief) {
+        let top = landmark.max();
+        if top > 0.0 {
+            for (o, l) in out.iter_mut().zip(&landmark.w) {
+                *o *= (1.0 - l / top).max(0.0);
+            }
+        }
+    }
+
+    /// Distance from the centre of `j` to area `i`, which breaks ties between areas touching it,
+    /// and the vector from `i`'s closest point to that centre.
+    pub fn reach(&self, i: usize, j: usize) -> (f64, Vector2<f64>) {
+        let c = self.map.areas[j].centroid;
+        let q = self.map.closest_point(i, &c);
+        ((c - q).norm(), c - q)
+    }
+
+    /// Whether `j` is a corridor (`corridor_categories`).
+    pub fn is_corridor(&self, j: usize) -> bool {
+        self.map.areas[j].is_any_of(&self.p.corridor_categories)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One of each spatial relation, by name.
+    fn all() -> Vec<(&'static str, Box<dyn Spatial>)> {
+        vec![
+            ("proximity", Box::new(Proximity { spread: 1.0 })),
+            (
+                "directional",
+                Box::new(Directional {
+                    angle: 90.0,
+                    tight: 1.0,
+                }),
+            ),
+            ("inside", Box::new(Inside { angle: 90.0 })),
+            (
+                "counted",
+                Box::new(Counted {
+                    angle: 0.0,
+                    n: 2,
+                    like: None,
+                }),
+            ),
+            ("between", Box::new(Between)),
+            ("across", Box::new(Across)),
+            ("containment", Box::new(Containment { tight: 1.0 })),
+            ("end", Box::new(End { away_from: None })),
+        ]
+    }
+
+    /// Every class and parameter a relation declares is one the shipped rules define.
+    #[test]
+    fn declared_ron_exists_in_the_rules() {
+        let text = include_str!("../../../rules/default.ron");
+        let v: ron::Value = ron::from_str(text).expect("default rules parse");
+        let section = |name: &str| -> Vec<String> {
+            let ron::Value::Map(top) = &v else {
+                panic!("rules are a struct")
+            };
+            let Some(ron::Value::Map(m)) = top.get(&ron::Value::String(name.into())) else {
+                panic!("no `{name}` section")
+            };
+            m.keys()
+                .filter_map(|k| match k {
+                    ron::Value::String(s) => Some(s.clone()),
+                    _ => None,
+                })
+                .collect()
+        };
+        let (vocabulary, updates) = (section("vocabulary"), section("updates"));
+        for (name, r) in all() {
+            let d = r.declared();
+            assert!(!d.phrases.is_empty(), "{name} declares no phrases");
+            for c in d.phrases {
+                assert!(
+                    vocabulary.iter().any(|k| k == c),
+                    "{name}: no vocabulary `{c}`"
+                );
+            }
+            for p in d.params {
+                assert!(updates.iter().any(|k| k == p), "{name}: no updates `{p}`");
+            }
+        }
     }
 }

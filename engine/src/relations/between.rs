@@ -1,0 +1,83 @@
+//! "between 113 and 115", "in between X and Y" (RON `between`): for each pair `(i, k)` of the two
+//! landmarks' supports on one level, the areas `j` whose centre projects strictly inside the
+//! segment `c_i c_k` get `exp(-(d_seg(j)^2 + cw perp_j^2) / (2 sigma^2))` with `d_seg` the gap
+//! from the segment to `j`'s polygon, `perp` its centre's offset from the segment and
+//! `sigma = max(between_width |c_i c_k|, between_sigma_min)`. Each pair spreads its mass
+//! `L1(i) L2(k) / (|c_i c_k|^2 + between_sigma_min^2)` over its band, so a tight pair ("the
+//! office between 113 and 115") concentrates while a far pair spreads thin, and of an ambiguous
+//! landmark ("between 108 and the stairs") the pair closest together weighs most.
+
+use super::{Context, Declared, Spatial, Spread};
+use crate::belief::Belief;
+use crate::map::geometry;
+use crate::result::StepKind;
+
+pub(crate) const RON: Declared = Declared {
+    phrases: &["between", "conjunctions"],
+    params: &[
+        "between_width",
+        "between_sigma_min",
+        "centroid_weight",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+pub(crate) struct Between;
+
+impl Spatial for Between {
+    fn kind(&self) -> StepKind {
+        StepKind::Between
+    }
+
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
+        let [first, second] = landmarks else {
+            return None;
+        };
+        let mut out = vec![0.0; cx.map.len()];
+        let (s1, s2) = (cx.support(first), cx.support(second));
+        for &(i, li) in &s1 {
+            for &(k, lk) in &s2 {
+                if i == k || !cx.map.same_level(i, k) {
+                    continue;
+                }
+                let (a, b) = (cx.map.areas[i].centroid, cx.map.areas[k].centroid);
+                let seg = b - a;
+                let len = seg.norm();
+                if len < 1e-6 {
+                    continue;
+                }
+                let sigma = (cx.p.between_width * len).max(cx.p.between_sigma_min);
+                let lo = a.inf(&b);
+                let hi = a.sup(&b);
+                let mut band: Vec<(usize, f64)> = Vec::new();
+                for j in cx.map.within_box(lo, hi, 2.0 * sigma) {
+                    if j == i || j == k || !cx.map.same_level(i, j) {
+                        continue;
+                    }
+                    let c = cx.map.areas[j].centroid;
+                    let t = (c - a).dot(&seg) / (len * len);
+                    if t <= 0.0 || t >= 1.0 {
+                        continue;
+                    }
+                    let perp = ((c - a) - seg * t).norm();
+                    let d = geometry::segment_gap(&a, &b, &cx.map.areas[j].shapes);
+                    let d2 = d * d + cx.p.centroid_weight * perp * perp;
+                    band.push((j, (-d2 / (2.0 * sigma * sigma)).exp()));
+                }
+                let total: f64 = band.iter().map(|x| x.1).sum();
+                let pair = li * lk / (len * len + cx.p.between_sigma_min * cx.p.between_sigma_min);
+                if total > 0.0 {
+                    for (j, v) in band {
+                        out[j] += pair * v / total;
+                    }
+                }
+            }
+        }
+        Spread::of(out)
+    }
+}

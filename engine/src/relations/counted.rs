@@ -1,0 +1,83 @@
+//! "two doors east of X" (RON `counts`) and "the second office east of X" (the head's
+//! `ordinals`, counting only areas like the head): the areas in line with X in the direction `e`
+//! (their centres within X's half-width of the line through X's centre, `uncounted_categories`
+//! such as corridors and exits passed over), ranked by distance along `e`; the `n`-th gets
+//! `exp(-(rank - n)^2 / 0.5)`, its neighbours in the ranking a little. A landmark area with no
+//! `n`-th area in line says nothing.
+
+use nalgebra::Vector2;
+
+use super::{Context, Declared, Spatial, Spread};
+use crate::belief::Belief;
+use crate::result::StepKind;
+
+pub(crate) const RON: Declared = Declared {
+    phrases: &["counts", "ordinals", "directions"],
+    params: &[
+        "rho",
+        "sigma_min",
+        "sigma_max",
+        "directional_spread",
+        "uncounted_categories",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+pub(crate) struct Counted<'a> {
+    /// Compass degrees counter-clockwise from east, north at 90.
+    pub angle: f64,
+    /// Which one in line, from 1.
+    pub n: usize,
+    /// Only areas it marks are counted ("the second *office* east of X").
+    pub like: Option<&'a [bool]>,
+}
+
+impl Spatial for Counted<'_> {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
+    }
+
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
+        let landmark = landmarks.first()?;
+        let n = self.n;
+        let e = cx.map.direction(self.angle);
+        let u = Vector2::new(-e.y, e.x);
+        let mut out = vec![0.0; cx.map.len()];
+        for (i, li) in cx.support(landmark) {
+            let a = &cx.map.areas[i];
+            let across = a
+                .shapes
+                .iter()
+                .flat_map(|s| s.outer.iter())
+                .map(|p| (p - a.centroid).dot(&u).abs())
+                .fold(0.0, f64::max);
+            let reach = 3.0 * cx.sigma(i, cx.p.directional_spread) * (n as f64 + 1.0);
+            let mut line: Vec<(f64, usize)> = cx
+                .map
+                .around(i, reach)
+                .into_iter()
+                .filter(|&j| j != i && !cx.uncounted(j) && self.like.is_none_or(|l| l[j]))
+                .filter_map(|j| {
+                    let d = cx.map.areas[j].centroid - a.centroid;
+                    let (ahead, side) = (d.dot(&e), d.dot(&u).abs());
+                    (ahead > 0.0 && side <= across).then_some((ahead, j))
+                })
+                .collect();
+            line.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            if line.len() < n {
+                // No n-th area in line from this landmark: it says nothing here.
+                continue;
+            }
+            for (rank, (_, j)) in line.iter().enumerate() {
+                let off = rank as f64 + 1.0 - n as f64;
+                out[*j] += li * (-(off * off) / 0.5).exp();
+            }
+        }
+        Spread::of(out)
+    }
+}

@@ -1,0 +1,97 @@
+//! "at the end of the corridor", "at the far end of X" (RON `ends`; `true` for the far end):
+//! the two ends of X's support outline along its principal axis (PCA of the outline points,
+//! so a corridor drawn as several segments has the ends of the whole), each the middle of the
+//! outline's extreme edge; areas near an end get `exp(-d^2 / (2 sigma_min^2))` of their distance
+//! `d` to it. "The far end" keeps only the end farther from the robot.
+
+use nalgebra::Vector2;
+
+use super::{Context, Declared, Spatial, Spread};
+use crate::belief::Belief;
+use crate::map::geometry::P2;
+use crate::result::StepKind;
+
+pub(crate) const RON: Declared = Declared {
+    phrases: &["ends"],
+    params: &["sigma_min", "support_cutoff", "max_support"],
+};
+
+pub(crate) struct End {
+    /// "The far end": the robot's position, whose end is not meant.
+    pub away_from: Option<P2>,
+}
+
+impl Spatial for End {
+    fn kind(&self) -> StepKind {
+        StepKind::End
+    }
+
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
+        let landmark = landmarks.first()?;
+        let support = cx.support(landmark);
+        let pts: Vec<P2> = support
+            .iter()
+            .flat_map(|&(i, _)| {
+                cx.map.areas[i]
+                    .shapes
+                    .iter()
+                    .flat_map(|s| s.outer.iter().copied())
+            })
+            .collect();
+        if pts.len() < 2 {
+            return None;
+        }
+        let mean = pts.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / pts.len() as f64;
+        let cov = pts.iter().fold(nalgebra::Matrix2::zeros(), |c, p| {
+            let d = p.coords - mean;
+            c + d * d.transpose()
+        });
+        let eig = cov.symmetric_eigen();
+        let k = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+            0
+        } else {
+            1
+        };
+        let axis: Vector2<f64> = eig.eigenvectors.column(k).into_owned();
+        let proj = |p: &P2| (p.coords - mean).dot(&axis);
+        let lo = pts
+            .iter()
+            .copied()
+            .min_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+        let hi = pts
+            .iter()
+            .copied()
+            .max_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+        // The end point is the middle of the outline's extreme edge, not one corner of it.
+        let width = (cx.p.sigma_min).max(1.0);
+        let end_at = |extreme: P2| {
+            let near: Vec<&P2> = pts
+                .iter()
+                .filter(|p| (proj(p) - proj(&extreme)).abs() <= width)
+                .collect();
+            P2::from(near.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / near.len() as f64)
+        };
+        let mut ends = vec![end_at(lo), end_at(hi)];
+        if let Some(from) = self.away_from {
+            ends.sort_by(|a, b| (b - from).norm().total_cmp(&(a - from).norm()));
+            ends.truncate(1);
+        }
+        let sigma = cx.p.sigma_min;
+        let mut out = vec![0.0; cx.map.len()];
+        for e in &ends {
+            let level = cx.map.areas[support[0].0].level.clone();
+            for j in cx.map.within_box(*e, *e, 3.0 * sigma) {
+                if cx.map.areas[j].level != level {
+                    continue;
+                }
+                let d = (cx.map.closest_point(j, e) - e).norm();
+                out[j] += (-(d * d) / (2.0 * sigma * sigma)).exp();
+            }
+        }
+        Spread::of(out)
+    }
+}
