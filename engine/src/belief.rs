@@ -47,6 +47,9 @@ impl Belief {
 
     /// The areas holding the belief: weight at least `cutoff` x the top, at most `k` of them,
     /// renormalised. Spatial updates spread from these.
+    /// Areas as likely as the `k`-th (to 1e-9 of the top, as in [`Belief::ranked`]) are kept
+    /// too, up to `4 k` in all: of a region of fourteen equally likely rooms, twelve chosen by
+    /// rounding would be another twelve when the map is turned.
     pub fn support(&self, cutoff: f64, k: usize) -> Vec<(usize, f64)> {
         let top = self.max();
         let mut s: Vec<(usize, f64)> = self
@@ -56,8 +59,15 @@ impl Belief {
             .enumerate()
             .filter(|&(_, x)| x > 0.0 && x >= cutoff * top)
             .collect();
-        s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        s.truncate(k);
+        s.sort_by(self.order());
+        if k > 0 && s.len() > k {
+            let key = self.key();
+            let last = key(s[k - 1].1);
+            let tied = s[k..].iter().take_while(|x| key(x.1) == last).count();
+            s.truncate(k + tied.min(3 * k));
+        } else {
+            s.truncate(k);
+        }
         let sum: f64 = s.iter().map(|x| x.1).sum();
         if sum > 0.0 {
             s.iter_mut().for_each(|x| x.1 /= sum);
@@ -69,16 +79,7 @@ impl Belief {
     /// top are ties: rounding must not decide between two equally likely areas (the same map
     /// turned a quarter would otherwise answer with the other one).
     pub fn ranked(&self, k: usize) -> Vec<(usize, f64)> {
-        let quantum = self.max() * 1e-9;
-        let key = |x: f64| {
-            if quantum > 0.0 {
-                (x / quantum).round()
-            } else {
-                x
-            }
-        };
-        let order =
-            |a: &(usize, f64), b: &(usize, f64)| key(b.1).total_cmp(&key(a.1)).then(a.0.cmp(&b.0));
+        let order = self.order();
         let mut r: Vec<(usize, f64)> = self
             .w
             .iter()
@@ -94,6 +95,24 @@ impl Belief {
         r.sort_by(order);
         r.truncate(k);
         r
+    }
+
+    /// A weight in units of 1e-9 of the top: equal keys are equally likely.
+    fn key(&self) -> impl Fn(f64) -> f64 + Copy {
+        let quantum = self.max() * 1e-9;
+        move |x: f64| {
+            if quantum > 0.0 {
+                (x / quantum).round()
+            } else {
+                x
+            }
+        }
+    }
+
+    /// Decreasing weight, weights within 1e-9 of the top of each other tied, ties by index.
+    fn order(&self) -> impl Fn(&(usize, f64), &(usize, f64)) -> std::cmp::Ordering + Copy {
+        let key = self.key();
+        move |a: &(usize, f64), b: &(usize, f64)| key(b.1).total_cmp(&key(a.1)).then(a.0.cmp(&b.0))
     }
 
     /// Product of several beliefs (constraints on one head), each floored at `eps` x its top

@@ -7,15 +7,13 @@
 //! by direction and size adjectives (Eq. 9); appositions refine the result further.
 
 use beliefnav_grammar::{
-    Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, SizeOrder, Span,
-    Token,
+    Command, Constraint, Description, DirWord, NounPhrase, Relation, Span, Token,
 };
 
 use crate::belief::Belief;
 use crate::relations::{self, Outcome, Selector, Spatial};
 use crate::result::*;
-use crate::spatial::{projection, rank_by, rank_by_ratio};
-use crate::text::words;
+use crate::spatial::{projection, rank_by};
 use crate::Engine;
 
 #[derive(Clone)]
@@ -683,63 +681,11 @@ impl<'a> Eval<'a> {
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let cx = self.cx();
-        // The ordinal's mask outlives the relation that counts with it.
-        let like: Vec<bool>;
-        let rel: Box<dyn Spatial + '_> = match &c.relation {
-            Relation::Proximity { spread, .. } => Box::new(relations::Proximity {
-                spread: *spread * c.tight,
-            }),
-            Relation::Directional {
-                angle,
-                count: Some(n),
-                mode: DirMode::Outside | DirMode::Auto,
-                ..
-            } => Box::new(relations::Counted {
-                angle: *angle,
-                n: *n,
-                like: None,
-            }),
-            Relation::Directional {
-                angle,
-                count: None,
-                mode: DirMode::Outside | DirMode::Auto,
-                ..
-            } if self.ordinal.is_some() && !relations::is_container(&cx, l[0]) => {
-                let (n, mask) = self.ordinal.take().expect("checked");
-                self.ordinal_used = true;
-                like = mask;
-                Box::new(relations::Counted {
-                    angle: *angle,
-                    n,
-                    like: Some(&like),
-                })
-            }
-            Relation::Directional { angle, mode, .. } => {
-                let inside = match mode {
-                    DirMode::Inside => true,
-                    DirMode::Outside => false,
-                    DirMode::Auto => relations::is_container(&cx, l[0]),
-                };
-                if inside {
-                    Box::new(relations::Inside { angle: *angle })
-                } else {
-                    Box::new(relations::Directional {
-                        angle: *angle,
-                        tight: c.tight,
-                    })
-                }
-            }
-            Relation::Across { .. } => Box::new(relations::Across),
-            Relation::Containment { .. } => Box::new(relations::Containment { tight: c.tight }),
-            Relation::End { far, .. } => Box::new(relations::End {
-                away_from: self
-                    .from
-                    .filter(|_| *far)
-                    .map(|f| self.e.map.areas[f].centroid),
-            }),
-            Relation::Between { .. } => Box::new(relations::Between),
-            _ => return (None, floated),
+        let far_from = self.from.map(|f| self.e.map.areas[f].centroid);
+        let Some((rel, counted)) = relations::of(c, &cx, &l, &mut self.ordinal, far_from) else {
+            return (None, floated);
         };
+        self.ordinal_used |= counted;
         let spread = rel.apply(&cx, &l);
         let kind = rel.kind();
         let (b, note) = match spread {
@@ -958,55 +904,9 @@ impl<'a> Eval<'a> {
         if dirs.is_empty() {
             self.check_group(np, record, &w);
         }
-        for s in &np.sizes {
-            // Sizes are already scale-free: rank by (size / best size)^size_beta among the
-            // candidates, so near-equal areas stay near-equal instead of being stretched to [0, 1].
-            let sign = if s.order == SizeOrder::Larger {
-                1.0
-            } else {
-                -1.0
-            };
-            rank_by_ratio(
-                &mut w,
-                |j| sign * e.map.areas[j].size.ln(),
-                u.size_beta,
-                u.candidate_fraction,
-            );
-            rules.push(format!("sizes[{:?}]", s.token.text));
-            ranked = true;
-        }
-        // Shape and orientation from each area's principal axes: elongation
-        // `el = 1 - l2/l1` of its outline's second moments, alignment `|cos(axis - angle)|`.
-        for o in &np.orientations {
-            let v = e.map.direction(o.angle);
-            rank_by(
-                &mut w,
-                |j| {
-                    let (axis, el) = e.map.principal_axis(j);
-                    el * axis.dot(&v).abs()
-                },
-                u.beta,
-                u.candidate_fraction,
-                None,
-            );
-            rules.push(format!("orientations[{:?}]", o.token.text));
-            ranked = true;
-        }
-        for (t, order) in &np.shapes {
-            let sign = match order {
-                beliefnav_grammar::ShapeOrder::Elongated => 1.0,
-                beliefnav_grammar::ShapeOrder::Compact => -1.0,
-            };
-            rank_by(
-                &mut w,
-                |j| sign * e.map.principal_axis(j).1,
-                u.beta,
-                u.candidate_fraction,
-                None,
-            );
-            rules.push(format!("shapes[{:?}]", t.text));
-            ranked = true;
-        }
+        let shaped = crate::spatial::rank_by_shape(&e.map, u, np, &mut w);
+        ranked |= !shaped.is_empty();
+        rules.extend(shaped);
         if let Some(near) = &np.nearest {
             match self.from {
                 Some(start) => {
@@ -1084,57 +984,6 @@ fn has_order(d: &Description) -> bool {
         .iter()
         .any(|c| matches!(c.relation, Relation::Order { .. }))
         || d.appositions.iter().any(has_order)
-}
-
-/// A query term: a word, or a synonym concept covering several words.
-pub(crate) struct Term {
-    pub text: String,
-    pub span: Span,
-}
-
-impl Engine {
-    /// Required terms (content words, concepts) and optional ones (direction and size words
-    /// that some area is named with, such as "west" in "west wing").
-    pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {
-        let mut ws: Vec<(String, Span)> = Vec::new();
-        for t in &np.words {
-            for w in words(&t.text) {
-                ws.push((w, t.span));
-            }
-        }
-        let plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
-        let mut required = Vec::new();
-        let mut covered = vec![false; ws.len()];
-        for hit in self.concepts.find(&plain) {
-            let span = Span::new(ws[hit.start].1.start, ws[hit.start + hit.len - 1].1.end);
-            required.push(Term {
-                text: hit.concept,
-                span,
-            });
-            covered[hit.start..hit.start + hit.len]
-                .iter_mut()
-                .for_each(|c| *c = true);
-        }
-        for (k, (w, span)) in ws.iter().enumerate() {
-            if !covered[k] {
-                required.push(Term {
-                    text: w.clone(),
-                    span: *span,
-                });
-            }
-        }
-        required.sort_by_key(|t| t.span.start);
-        let optional = np
-            .directions
-            .iter()
-            .map(|d| &d.token)
-            .chain(np.sizes.iter().map(|s| &s.token))
-            .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
-            .filter(|(w, _)| self.index.get(w).is_some())
-            .map(|(text, span)| Term { text, span })
-            .collect();
-        (required, optional)
-    }
 }
 
 fn round3(x: f64) -> f64 {

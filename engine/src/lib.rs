@@ -39,6 +39,7 @@ pub mod rng;
 pub mod rules;
 pub mod spatial;
 pub mod synth;
+mod terms;
 pub mod text;
 
 use std::path::PathBuf;

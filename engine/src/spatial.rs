@@ -2,10 +2,57 @@
 //! shape and orientation adjectives, superlatives and "inside" use. The spatial relations
 //! themselves (proximity, directional, between, ...) live in `relations/`, one file each.
 
+use beliefnav_grammar::{NounPhrase, ShapeOrder, SizeOrder};
 use nalgebra::Vector2;
 
 use crate::map::geometry::P2;
 use crate::map::Map;
+use crate::rules::UpdateParams;
+
+/// Ranks `w` by the size, orientation and shape adjectives of `np`, in that order; the rule of
+/// each one applied, for the chain.
+///
+/// Sizes are already scale-free: `(size / best size)^size_beta` among the candidates, so
+/// near-equal areas stay near-equal instead of being stretched to [0, 1]. Shape and orientation
+/// come from each area's principal axes: elongation `el = 1 - l2/l1` of its outline's second
+/// moments, alignment `|cos(axis - angle)|`.
+pub(crate) fn rank_by_shape(
+    map: &Map,
+    u: &UpdateParams,
+    np: &NounPhrase,
+    w: &mut [f64],
+) -> Vec<String> {
+    let mut rules = Vec::new();
+    for s in &np.sizes {
+        let sign = if s.order == SizeOrder::Larger {
+            1.0
+        } else {
+            -1.0
+        };
+        let size = |j: usize| sign * map.areas[j].size.ln();
+        rank_by_ratio(w, size, u.size_beta, u.candidate_fraction);
+        rules.push(format!("sizes[{:?}]", s.token.text));
+    }
+    for o in &np.orientations {
+        let v = map.direction(o.angle);
+        let along = |j: usize| {
+            let (axis, el) = map.principal_axis(j);
+            el * axis.dot(&v).abs()
+        };
+        rank_by(w, along, u.beta, u.candidate_fraction, None);
+        rules.push(format!("orientations[{:?}]", o.token.text));
+    }
+    for (t, order) in &np.shapes {
+        let sign = match order {
+            ShapeOrder::Elongated => 1.0,
+            ShapeOrder::Compact => -1.0,
+        };
+        let elongation = |j: usize| sign * map.principal_axis(j).1;
+        rank_by(w, elongation, u.beta, u.candidate_fraction, None);
+        rules.push(format!("shapes[{:?}]", t.text));
+    }
+    rules
+}
 
 /// Multiplies `w` by the paper's directional scaling (Eq. 9) generalised to any score:
 /// gamma = exp(beta (t - 1)), with t the score normalised over the current candidates (areas

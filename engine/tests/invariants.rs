@@ -1,11 +1,12 @@
 //! Invariants of grounding as property tests (bounded case counts, so the suite stays fast):
-//! a dummy word changes nothing, turning a map together with its north changes no answer,
+//! a dummy word changes nothing, turning a shipped map together with its north by any angle
+//! changes no answer,
 //! renaming an area changes only its id, and an area's id alone grounds to it.
 
 use std::collections::BTreeSet;
 use std::sync::OnceLock;
 
-use beliefnav_engine::map::{parse_ron, Map, RawMap};
+use beliefnav_engine::map::{load_raw_level, parse_ron, Map, RawMap};
 use beliefnav_engine::result::Grounding;
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
@@ -122,21 +123,9 @@ proptest! {
     }
 }
 
-/// The office map turned by `deg` degrees about `(cx, cy)`, its north turned with it.
-fn rotated(deg: f64, cx: f64, cy: f64) -> RawMap {
-    let mut raw = office_raw();
-    // Quarter turns are exact (sin 180° is 0, not 1.2e-16): the noise of the test's own
-    // arithmetic must not be what moves an answer.
-    let exact = [
-        (0.0, (0.0, 1.0)),
-        (90.0, (1.0, 0.0)),
-        (180.0, (0.0, -1.0)),
-        (270.0, (-1.0, 0.0)),
-    ];
-    let (s, c) = exact
-        .iter()
-        .find(|q| q.0 == deg.rem_euclid(360.0))
-        .map_or_else(|| deg.to_radians().sin_cos(), |q| q.1);
+/// `raw` turned by `deg` degrees about `(cx, cy)`, its north turned with it.
+fn rotated(mut raw: RawMap, deg: f64, cx: f64, cy: f64) -> RawMap {
+    let (s, c) = deg.to_radians().sin_cos();
     let turn = |(x, y): (f64, f64)| {
         let (dx, dy) = (x - cx, y - cy);
         (cx + c * dx - s * dy, cy + s * dx + c * dy)
@@ -155,34 +144,120 @@ fn rotated(deg: f64, cx: f64, cy: f64) -> RawMap {
     raw
 }
 
-proptest! {
-    // Each case loads a map: few cases.
-    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+/// A shipped map with the commands written for it (its dev set), and its engine.
+struct Shipped {
+    raw: RawMap,
+    engine: Engine,
+    phrases: Vec<String>,
+}
 
-    // Quarter turns only: the spatial updates cut their support with axis-aligned boxes
-    // (`Map::within_box`, `Map::around`), which other angles grow, so at 120.5 degrees "the
-    // working area north of the kitchen" becomes ambiguous (305 ok -> 301 ambiguous).
+/// The office with the generated phrases (and the relations the dev sets lack), the spine
+/// office and the PolyMap IMDF level with their dev sets.
+fn shipped() -> &'static [Shipped] {
+    static S: OnceLock<Vec<Shipped>> = OnceLock::new();
+    S.get_or_init(|| {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+        let lines = |files: &[&str]| -> Vec<String> {
+            files
+                .iter()
+                .flat_map(|f| {
+                    let text = std::fs::read_to_string(format!("{root}/bench/{f}")).unwrap();
+                    text.lines()
+                        .filter(|l| !l.trim().is_empty())
+                        .map(|l| {
+                            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+                            v["text"].as_str().unwrap().to_string()
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        let mut office: Vec<String> = Vec::new();
+        for h in HEADS {
+            office.push(format!("the {h}"));
+            for r in RELATIONS.iter().chain(MORE_RELATIONS) {
+                for l in LANDMARKS {
+                    office.push(format!("the {h} {r} the {l}"));
+                }
+            }
+        }
+        let load = |path: &str, level: Option<&str>| {
+            load_raw_level(format!("{root}/{path}").as_ref(), level).expect("shipped map loads")
+        };
+        let spine = [
+            "spine.queries.jsonl",
+            "spine-hard.queries.jsonl",
+            "spine-para.queries.jsonl",
+        ];
+        [
+            (office_raw(), office),
+            (load("maps/spine.geojson", None), lines(&spine)),
+            (
+                load("maps/polymap-imdf", Some("Academic building №3:1")),
+                lines(&["polymap-b3-1.queries.jsonl"]),
+            ),
+        ]
+        .into_iter()
+        .map(|(raw, phrases)| Shipped {
+            engine: engine_of(raw.clone()),
+            raw,
+            phrases,
+        })
+        .collect()
+    })
+}
+
+/// Relations the rotation property adds to [`RELATIONS`]: the ones that cut by distance.
+const MORE_RELATIONS: &[&str] = &[
+    "between the kitchen and",
+    "at the end of",
+    "in",
+    "two doors east of",
+    "farthest from",
+    "just inside",
+];
+
+proptest! {
+    // Each case loads three maps: few cases.
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    // Any angle: the spatial relations cut by distances (polygon gaps, a radius around a
+    // point, the gap to a segment), never by axis-aligned boxes, and take directions relative
+    // to the map's north. Boxes only narrow the search; cutoffs met exactly, closest points
+    // tied between two corners and equally likely areas are decided the same way at any angle.
     #[test]
-    fn turning_the_map_with_its_north_changes_no_answer(
-        quarter in -2i32..=2,
+    fn turning_a_map_with_its_north_changes_no_answer(
+        deg in 0.0f64..360.0,
         cx in -100.0f64..100.0,
         cy in -100.0f64..100.0,
-        phrases in proptest::collection::vec(phrase(), 6),
+        picks in proptest::collection::vec(0usize..100_000, 8),
     ) {
-        let deg = 90.0 * f64::from(quarter);
-        let turned = engine_of(rotated(deg, cx, cy));
-        for p in &phrases {
-            let a = office().ground(p).expect("parses");
-            let b = turned.ground(p).expect("parses");
-            let (sa, ga, ta, na) = answer(&a);
-            let (sb, gb, tb, nb) = answer(&b);
-            prop_assert_eq!((sa, ga, na), (sb, gb, nb), "{:?} turned {}", p, deg);
-            // Probabilities agree to rounding; ids in the order of clearly different p.
-            for ((ia, pa), (ib, pb)) in ta.iter().zip(&tb) {
-                prop_assert!((pa - pb).abs() <= 20, "{:?}: {} {} vs {} {}", p, ia, pa, ib, pb);
+        for m in shipped() {
+            let turned = engine_of(rotated(m.raw.clone(), deg, cx, cy));
+            for k in &picks {
+                let p = &m.phrases[k % m.phrases.len()];
+                let a = m.engine.ground(p).expect("parses");
+                let b = turned.ground(p).expect("parses");
+                let (sa, ga, ta, na) = answer(&a);
+                let (sb, gb, tb, nb) = answer(&b);
+                prop_assert_eq!((sa, ga, na), (sb, gb, nb), "{:?} turned {}", p, deg);
+                prop_assert_eq!(ta.len(), tb.len(), "{:?} turned {}", p, deg);
+                // Probabilities agree to rounding, and the ids with them, but for areas as
+                // likely as each other.
+                for (k, ((ia, pa), (ib, pb))) in ta.iter().zip(&tb).enumerate() {
+                    prop_assert!((pa - pb).abs() <= 20, "{:?}: {} {} vs {} {}", p, ia, pa, ib, pb);
+                    let tied = |id: &String| {
+                        ta.iter().any(|(i, q)| i == id && (q - pa).abs() <= 20)
+                    };
+                    prop_assert!(ia == ib || tied(ib), "{:?} turned {}: #{} {} vs {}", p, deg, k, ia, ib);
+                }
             }
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
 
     #[test]
     fn renaming_an_area_changes_only_its_id(i in 0usize..1000, phrases in proptest::collection::vec(phrase(), 6)) {
@@ -261,8 +336,74 @@ fn an_area_id_alone_grounds_to_that_area() {
     assert!(wrong.is_empty(), "{wrong:#?}");
 }
 
+/// Turns the property above once found an answer to change at, one per kind of tie, each with
+/// what the unturned map answers (the property only says the two agree).
+#[test]
+fn ties_are_decided_alike_at_any_angle() {
+    let [office, spine, _] = shipped() else {
+        panic!("three shipped maps")
+    };
+    let cases: &[(&Shipped, f64, &str, &str)] = &[
+        // 221 lies straight north of the game room's notch, equidistant from its two corners:
+        // not east of it (turned 45 degrees, the nearer corner was the east one: 221).
+        (
+            office,
+            45.0,
+            "the meeting room east of the game room",
+            "Ok 232",
+        ),
+        // Nothing lies north of the kitchen; rooms exactly beside it (cos 1e-16) are not north.
+        (
+            office,
+            45.0,
+            "the meeting room north of the kitchen",
+            "Ambiguous 112",
+        ),
+        // 303 is exactly 3 sigma_min from the game room's end.
+        (
+            office,
+            33.3,
+            "the working area at the end of the game room",
+            "Ok 312",
+        ),
+        // Fourteen equally likely rooms of the south side, cut at twelve.
+        (
+            spine,
+            200.0,
+            "the conference room at the west end of the south side, right by the west wing",
+            "Ok 101",
+        ),
+        // The north row is equally far north of the hallway: counted in index order.
+        (
+            spine,
+            200.0,
+            "first room on the north side of the hall",
+            "Ok 201",
+        ),
+        // The main entrance's centre is level with the lobby's: not between it and a lab.
+        (
+            spine,
+            0.0,
+            "the lab on the south side of the hallway, between the lobby and the electronics lab",
+            "Ok 111",
+        ),
+    ];
+    for &(m, deg, phrase, want) in cases {
+        let a = m.engine.ground(phrase).expect("parses");
+        let (status, goal, ..) = answer(&a);
+        assert_eq!(
+            format!("{status} {}", goal.unwrap_or_default()),
+            want,
+            "{phrase}"
+        );
+        let turned = engine_of(rotated(m.raw.clone(), deg, 12.3, -4.5));
+        let b = turned.ground(phrase).expect("parses");
+        assert_eq!(answer(&a), answer(&b), "{phrase:?} turned {deg}");
+    }
+}
+
 /// A north written as a negative angle (-270) is the same north as 90: found by the rotation
-/// property above, whose negative quarter turns gave "north of the kitchen" another answer.
+/// property above, whose negative quarter turns once gave "north of the kitchen" another answer.
 #[test]
 fn a_negative_north_is_the_same_north() {
     let mut raw = office_raw();

@@ -27,6 +27,11 @@ pub use raw::{RawArea, RawMap};
 
 use crate::rules::MapParams;
 
+/// Distances this close are one distance: far above the rounding of coordinates in metres
+/// (~1e-13 for a building), far below anything drawn. Comparisons against a cutoff allow it, so
+/// a cutoff met exactly (round coordinates make that common) is met however the map is turned.
+pub(crate) const TIE_METRES: f64 = 1e-9;
+
 /// One area of the map with its derived geometry.
 #[derive(Debug, Clone)]
 pub struct Area {
@@ -348,7 +353,9 @@ impl Map {
         self.bvh.intersect_aabb(&aabb).map(|i| i as usize).collect()
     }
 
-    /// Areas on the same level as `i` whose boxes come within `radius` of its box.
+    /// Areas on the same level as `i` whose boxes come within `radius` of its box: a superset of
+    /// those within `radius` by polygon gap, which depends on how the map is turned. Callers cut
+    /// by distance ([`Map::gap_within`]); the boxes only narrow the search.
     pub fn around(&self, i: usize, radius: f64) -> Vec<usize> {
         let a = &self.areas[i];
         let mut v: Vec<usize> = self
@@ -412,7 +419,10 @@ impl Map {
 
     /// The gap between two areas when it may be at most `limit`; `None` when their boxes are
     /// already farther apart (the cheap test spares the polygon distance).
+    /// A gap of exactly `limit` (round coordinates make them common) is within it however the
+    /// map is turned.
     pub fn gap_within(&self, a: usize, b: usize, limit: f64) -> Option<f64> {
+        let limit = limit + TIE_METRES;
         if !self.same_level(a, b) || self.box_gap(a, b) > limit {
             return None;
         }
@@ -431,6 +441,39 @@ impl Map {
             }
         }
         best.1
+    }
+
+    /// The distance from `p` to area `i` (0 inside it) and the mean offset `p - q` over the
+    /// points `q` of `i` at that distance. A point equidistant from two corners lies straight out
+    /// from between them, not beside one of them: picking one would leave the choice to rounding,
+    /// which changes when the map is turned.
+    pub fn offset_from(&self, i: usize, p: &P2) -> (f64, nalgebra::Vector2<f64>) {
+        let mut nearest: Vec<(f64, P2)> = Vec::new();
+        for s in &self.areas[i].shapes {
+            if s.contains(p) {
+                return (0.0, nalgebra::Vector2::zeros());
+            }
+            nearest.extend(s.segments().map(|seg| {
+                let q = parry2d_f64::query::PointQuery::project_local_point(&seg, p, true).point;
+                ((q - p).norm(), q)
+            }));
+        }
+        let best = nearest.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+        if !best.is_finite() {
+            return (0.0, nalgebra::Vector2::zeros());
+        }
+        // Ties to a nanometre; a corner is the end of two edges: counted once.
+        let mut tied: Vec<P2> = Vec::new();
+        for (d, q) in nearest {
+            if d <= best + TIE_METRES && tied.iter().all(|t| (t - q).norm() > TIE_METRES) {
+                tied.push(q);
+            }
+        }
+        let mean = tied
+            .iter()
+            .fold(nalgebra::Vector2::zeros(), |m, q| m + q.coords)
+            / tied.len() as f64;
+        (best, p.coords - mean)
     }
 
     /// Whether point `p` lies inside area `i`.

@@ -1,7 +1,7 @@
 //! "between 113 and 115", "in between X and Y" (RON `between`): for each pair `(i, k)` of the two
-//! landmarks' supports on one level, the areas `j` whose centre projects strictly inside the
-//! segment `c_i c_k` get `exp(-(d_seg(j)^2 + cw perp_j^2) / (2 sigma^2))` with `d_seg` the gap
-//! from the segment to `j`'s polygon, `perp` its centre's offset from the segment and
+//! landmarks' supports on one level, the areas `j` within `2 sigma` of the segment `c_i c_k`
+//! whose centre projects strictly inside it get `exp(-(d_seg(j)^2 + cw perp_j^2) / (2 sigma^2))`
+//! with `d_seg` the gap from the segment to `j`'s polygon, `perp` its centre's offset from the segment and
 //! `sigma = max(between_width |c_i c_k|, between_sigma_min)`. Each pair spreads its mass
 //! `L1(i) L2(k) / (|c_i c_k|^2 + between_sigma_min^2)` over its band, so a tight pair ("the
 //! office between 113 and 115") concentrates while a far pair spreads thin, and of an ambiguous
@@ -9,7 +9,7 @@
 
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
-use crate::map::geometry;
+use crate::map::{geometry, TIE_METRES};
 use crate::result::StepKind;
 
 pub(crate) const RON: Declared = Declared {
@@ -52,20 +52,26 @@ impl Spatial for Between {
                     continue;
                 }
                 let sigma = (cx.p.between_width * len).max(cx.p.between_sigma_min);
-                let lo = a.inf(&b);
-                let hi = a.sup(&b);
+                // The band is the areas within `2 sigma` of the segment: a distance, so the same
+                // areas whichever way the map is turned (the box query only narrows the search).
+                let band_width = 2.0 * sigma;
                 let mut band: Vec<(usize, f64)> = Vec::new();
-                for j in cx.map.within_box(lo, hi, 2.0 * sigma) {
+                for j in cx.map.within_box(a.inf(&b), a.sup(&b), band_width) {
                     if j == i || j == k || !cx.map.same_level(i, j) {
                         continue;
                     }
                     let c = cx.map.areas[j].centroid;
                     let t = (c - a).dot(&seg) / (len * len);
-                    if t <= 0.0 || t >= 1.0 {
+                    // Strictly between the ends: a centre level with an end (a door below the
+                    // lobby's middle) is out, also when rounding puts it a hair inside.
+                    if t * len <= TIE_METRES || t * len >= len - TIE_METRES {
                         continue;
                     }
                     let perp = ((c - a) - seg * t).norm();
                     let d = geometry::segment_gap(&a, &b, &cx.map.areas[j].shapes);
+                    if d > band_width + TIE_METRES {
+                        continue;
+                    }
                     let d2 = d * d + cx.p.centroid_weight * perp * perp;
                     band.push((j, (-d2 / (2.0 * sigma * sigma)).exp()));
                 }

@@ -2,13 +2,15 @@
 //! `ordinals`, counting only areas like the head): the areas in line with X in the direction `e`
 //! (their centres within X's half-width of the line through X's centre, `uncounted_categories`
 //! such as corridors and exits passed over), ranked by distance along `e`; the `n`-th gets
-//! `exp(-(rank - n)^2 / 0.5)`, its neighbours in the ranking a little. A landmark area with no
+//! `exp(-(rank - n)^2 / 0.5)`, its neighbours in the ranking a little. Only areas within
+//! `3 sigma directional_spread (n + 1)` of X by polygon gap are looked at. A landmark area with no
 //! `n`-th area in line says nothing.
 
 use nalgebra::Vector2;
 
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
+use crate::map::TIE_METRES;
 use crate::result::StepKind;
 
 pub(crate) const RON: Declared = Declared {
@@ -24,16 +26,16 @@ pub(crate) const RON: Declared = Declared {
     ],
 };
 
-pub(crate) struct Counted<'a> {
+pub(crate) struct Counted {
     /// Compass degrees counter-clockwise from east, north at 90.
     pub angle: f64,
     /// Which one in line, from 1.
     pub n: usize,
     /// Only areas it marks are counted ("the second *office* east of X").
-    pub like: Option<&'a [bool]>,
+    pub like: Option<Vec<bool>>,
 }
 
-impl Spatial for Counted<'_> {
+impl Spatial for Counted {
     fn kind(&self) -> StepKind {
         StepKind::Directional
     }
@@ -61,14 +63,19 @@ impl Spatial for Counted<'_> {
                 .map
                 .around(i, reach)
                 .into_iter()
-                .filter(|&j| j != i && !cx.uncounted(j) && self.like.is_none_or(|l| l[j]))
+                .filter(|&j| j != i && !cx.uncounted(j) && self.like.as_ref().is_none_or(|l| l[j]))
+                // Within `reach` by polygon gap, whichever way the map is turned (`around` only
+                // narrows the search by boxes).
+                .filter(|&j| cx.map.gap_within(i, j, reach).is_some())
                 .filter_map(|j| {
                     let d = cx.map.areas[j].centroid - a.centroid;
                     let (ahead, side) = (d.dot(&e), d.dot(&u).abs());
-                    (ahead > 0.0 && side <= across).then_some((ahead, j))
+                    // A centre exactly level with X, or exactly on the edge of its line, is
+                    // decided alike at any angle.
+                    (ahead > TIE_METRES && side <= across + TIE_METRES).then_some((ahead, j))
                 })
                 .collect();
-            line.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            super::sort_line(&mut line);
             if line.len() < n {
                 // No n-th area in line from this landmark: it says nothing here.
                 continue;

@@ -29,6 +29,10 @@ pub(crate) const RON: Declared = Declared {
     ],
 };
 
+/// Cosines at or below this are rounding noise of "exactly beside": far below any real offset
+/// (1e-9 of the way north is a nanometre per metre), far above the noise (~1e-14).
+const COS_EPSILON: f64 = 1e-9;
+
 pub(crate) struct Directional {
     /// Compass degrees counter-clockwise from east, north at 90.
     pub angle: f64,
@@ -61,7 +65,10 @@ impl Spatial for Directional {
                     continue;
                 }
                 let cos = v.dot(&e) / r;
-                if cos <= 0.0 {
+                // Beside the landmark (cos 0) is not beyond it. Rounding leaves cos ~1e-16 there,
+                // and when nothing lies beyond, those specks alone would pick the answer, and pick
+                // another when the map is turned: they count as 0.
+                if cos <= COS_EPSILON {
                     continue;
                 }
                 let Some(g) = cx.map.gap_within(i, j, radius) else {

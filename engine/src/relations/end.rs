@@ -1,14 +1,15 @@
 //! "at the end of the corridor", "at the far end of X" (RON `ends`; `true` for the far end):
 //! the two ends of X's support outline along its principal axis (PCA of the outline points,
 //! so a corridor drawn as several segments has the ends of the whole), each the middle of the
-//! outline's extreme edge; areas near an end get `exp(-d^2 / (2 sigma_min^2))` of their distance
-//! `d` to it. "The far end" keeps only the end farther from the robot.
+//! outline's extreme edge; areas within `3 sigma_min` of an end get `exp(-d^2 / (2 sigma_min^2))`
+//! of their distance `d` to it. "The far end" keeps only the end farther from the robot.
 
 use nalgebra::Vector2;
 
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
 use crate::map::geometry::P2;
+use crate::map::TIE_METRES;
 use crate::result::StepKind;
 
 pub(crate) const RON: Declared = Declared {
@@ -71,7 +72,8 @@ impl Spatial for End {
         let end_at = |extreme: P2| {
             let near: Vec<&P2> = pts
                 .iter()
-                .filter(|p| (proj(p) - proj(&extreme)).abs() <= width)
+                // A corner exactly `width` in is in, whatever rounding says after a turn.
+                .filter(|p| (proj(p) - proj(&extreme)).abs() <= width + TIE_METRES)
                 .collect();
             P2::from(near.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / near.len() as f64)
         };
@@ -84,11 +86,16 @@ impl Spatial for End {
         let mut out = vec![0.0; cx.map.len()];
         for e in &ends {
             let level = cx.map.areas[support[0].0].level.clone();
-            for j in cx.map.within_box(*e, *e, 3.0 * sigma) {
+            // Areas within `3 sigma` of the end point (a radius, not the box the query uses).
+            let radius = 3.0 * sigma;
+            for j in cx.map.within_box(*e, *e, radius) {
                 if cx.map.areas[j].level != level {
                     continue;
                 }
                 let d = (cx.map.closest_point(j, e) - e).norm();
+                if d > radius + TIE_METRES {
+                    continue;
+                }
                 out[j] += (-(d * d) / (2.0 * sigma * sigma)).exp();
             }
         }

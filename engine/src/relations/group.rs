@@ -54,7 +54,7 @@ impl Selector for Group {
             .zip(&pts)
             .map(|(&j, p)| ((p - mean).dot(&axis), j))
             .collect();
-        line.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        super::sort_line(&mut line);
         let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
         let target = match target_index(0, ranked.len()) {
             Ok(t) => t,

@@ -64,9 +64,11 @@ pub(crate) use order::Order;
 pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
 
+use beliefnav_grammar::{Constraint, DirMode, Relation};
 use nalgebra::Vector2;
 
 use crate::belief::Belief;
+use crate::map::geometry::P2;
 use crate::map::Map;
 use crate::result::StepKind;
 use crate::rules::UpdateParams;
@@ -127,6 +129,80 @@ pub(crate) trait Selector {
     fn name(&self) -> &'static str;
     /// Re-weights `candidates`; `landmark` is the grounded reference, when the phrase has one.
     fn select(&self, cx: &Context, candidates: &Belief, landmark: Option<&Belief>) -> Outcome;
+}
+
+/// The spatial relation constraint `c` names, given its grounded landmarks `l`: the paper's
+/// directional becomes a counted step with a count ("two doors east of"), or with the head's
+/// ordinal (`ordinal`, taken when used: the `bool`), and "inside" towards that side for an
+/// `Inside` preposition or a landmark that contains areas. `robot` is where "the far end" is
+/// measured from. `None` for relations that are not spatial (levels, selectors).
+pub(crate) fn of(
+    c: &Constraint,
+    cx: &Context,
+    l: &[&Belief],
+    ordinal: &mut Option<(usize, Vec<bool>)>,
+    robot: Option<P2>,
+) -> Option<(Box<dyn Spatial>, bool)> {
+    let plain = |r: Box<dyn Spatial>| Some((r, false));
+    match &c.relation {
+        Relation::Proximity { spread, .. } => plain(Box::new(Proximity {
+            spread: *spread * c.tight,
+        })),
+        Relation::Directional {
+            angle,
+            count: Some(n),
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } => plain(Box::new(Counted {
+            angle: *angle,
+            n: *n,
+            like: None,
+        })),
+        Relation::Directional {
+            angle,
+            count: None,
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } if ordinal.is_some() && !is_container(cx, l[0]) => {
+            let (n, like) = ordinal.take().expect("checked");
+            let counted = Counted {
+                angle: *angle,
+                n,
+                like: Some(like),
+            };
+            Some((Box::new(counted), true))
+        }
+        Relation::Directional { angle, mode, .. } => {
+            let inside = match mode {
+                DirMode::Inside => true,
+                DirMode::Outside => false,
+                DirMode::Auto => is_container(cx, l[0]),
+            };
+            if inside {
+                plain(Box::new(Inside { angle: *angle }))
+            } else {
+                plain(Box::new(Directional {
+                    angle: *angle,
+                    tight: c.tight,
+                }))
+            }
+        }
+        Relation::Across { .. } => plain(Box::new(Across)),
+        Relation::Containment { .. } => plain(Box::new(Containment { tight: c.tight })),
+        Relation::End { far, .. } => plain(Box::new(End {
+            away_from: robot.filter(|_| *far),
+        })),
+        Relation::Between { .. } => plain(Box::new(Between)),
+        _ => None,
+    }
+}
+
+/// Sorts `(position, area)` pairs along a line, nearest first. Positions within a nanometre are
+/// one position, kept in index order: rooms of one row are equally far north of the hallway,
+/// and rounding must not order them (differently when the map is turned).
+pub(crate) fn sort_line(line: &mut [(f64, usize)]) {
+    let key = |x: f64| (x / crate::map::TIE_METRES).round();
+    line.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.1.cmp(&b.1)));
 }
 
 impl Context<'_> {
@@ -213,9 +289,7 @@ impl Context<'_> {
     /// Distance from the centre of `j` to area `i`, which breaks ties between areas touching it,
     /// and the vector from `i`'s closest point to that centre.
     pub fn reach(&self, i: usize, j: usize) -> (f64, Vector2<f64>) {
-        let c = self.map.areas[j].centroid;
-        let q = self.map.closest_point(i, &c);
-        ((c - q).norm(), c - q)
+        self.map.offset_from(i, &self.map.areas[j].centroid)
     }
 
     /// Whether `j` is a corridor (`corridor_categories`).

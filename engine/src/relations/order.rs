@@ -49,7 +49,7 @@ impl Selector for Order {
             .map(|j| (cx.distance(l, j), j))
             .filter(|x| x.0.is_finite())
             .collect();
-        line.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        super::sort_line(&mut line);
         let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
         let target = match target_index(self.n, ranked.len()) {
             Ok(t) => t,

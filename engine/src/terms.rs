@@ -1,0 +1,59 @@
+//! The query terms of a noun phrase: its content words, with synonym concepts ("meeting room")
+//! found over several words, and the direction and size words that some area is also named
+//! with ("west" of "west wing"), which only boost what the required terms match.
+
+use beliefnav_grammar::{NounPhrase, Span};
+
+use crate::text::words;
+use crate::Engine;
+
+/// A query term: a word, or a synonym concept covering several words.
+pub(crate) struct Term {
+    pub text: String,
+    pub span: Span,
+}
+
+impl Engine {
+    /// Required terms (content words, concepts) and optional ones (direction and size words
+    /// that some area is named with, such as "west" in "west wing").
+    pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {
+        let mut ws: Vec<(String, Span)> = Vec::new();
+        for t in &np.words {
+            for w in words(&t.text) {
+                ws.push((w, t.span));
+            }
+        }
+        let plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
+        let mut required = Vec::new();
+        let mut covered = vec![false; ws.len()];
+        for hit in self.concepts.find(&plain) {
+            let span = Span::new(ws[hit.start].1.start, ws[hit.start + hit.len - 1].1.end);
+            required.push(Term {
+                text: hit.concept,
+                span,
+            });
+            covered[hit.start..hit.start + hit.len]
+                .iter_mut()
+                .for_each(|c| *c = true);
+        }
+        for (k, (w, span)) in ws.iter().enumerate() {
+            if !covered[k] {
+                required.push(Term {
+                    text: w.clone(),
+                    span: *span,
+                });
+            }
+        }
+        required.sort_by_key(|t| t.span.start);
+        let optional = np
+            .directions
+            .iter()
+            .map(|d| &d.token)
+            .chain(np.sizes.iter().map(|s| &s.token))
+            .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
+            .filter(|(w, _)| self.index.get(w).is_some())
+            .map(|(text, span)| Term { text, span })
+            .collect();
+        (required, optional)
+    }
+}
