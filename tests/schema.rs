@@ -46,8 +46,9 @@ fn eval_json(phrase: &str, extra: &[&str]) -> Value {
 }
 
 /// One phrase per status, plus typos, an ignored part and the explanation.
-const CASES: [(&str, &str, &[&str]); 5] = [
+const CASES: [(&str, &str, &[&str]); 6] = [
     ("the meeting room near the north exit", "ok", &["--explain"]),
+    ("the room that backs onto the kitchen", "ok", &[]),
     (
         "the room betwen the kitchen and the lobby",
         "ambiguous",

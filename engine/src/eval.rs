@@ -288,7 +288,11 @@ impl<'a> Eval<'a> {
                 }
                 Relation::Unknown { .. } => {
                     self.dummies(&c.dummies, "dummies");
-                    let reason = format!("no rule for the relation `{}`", c.phrase.text);
+                    let reason = if c.rule.starts_with("adjacency[") {
+                        format!("`{}` with no place: say what it is", c.phrase.text)
+                    } else {
+                        format!("no rule for the relation `{}`", c.phrase.text)
+                    };
                     self.ignore(c.span, reason.clone());
                     let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
                     let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
@@ -438,15 +442,25 @@ impl<'a> Eval<'a> {
             angle: compass,
             tight: c.tight,
         };
-        let b = dir.apply(&self.cx(), &[&robot])?.b;
-        let info = StepInfo::note(Some(format!(
+        let frame = format!(
             "frame: robot, in {} facing {:.0} deg; this side is {:.0} deg in the map frame",
             self.e.map.areas[here].id,
             pose.heading_deg,
             (pose.heading_deg + angle).rem_euclid(360.0)
-        )));
-        let step = self.push(chain, vec![], Some(&b), info);
-        Some(Node { b, step })
+        );
+        match dir.apply(&self.cx(), &[&robot]) {
+            Ok(s) => {
+                let step = self.push(chain, vec![], Some(&s.b), StepInfo::note(Some(frame)));
+                Some(Node { b: s.b, step })
+            }
+            Err(why) => {
+                // Nothing on that side (the robot's area is at the edge of the map).
+                self.ignore(c.span, why.clone());
+                let info = StepInfo::note(Some(format!("{frame}; {why}: ignored")));
+                self.push(chain, vec![], None, info);
+                None
+            }
+        }
     }
 
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
@@ -501,7 +515,8 @@ impl<'a> Eval<'a> {
         let l = self.description(landmark, None, true).0?;
         let spread = c.tight;
         let b = relations::Proximity { spread }
-            .apply(&self.cx(), &[&l.b])?
+            .apply(&self.cx(), &[&l.b])
+            .ok()?
             .b;
         let chain = self.chain_step(StepKind::Proximity, c.phrase.span, c.rule.clone());
         let info = StepInfo::note(Some(
@@ -649,6 +664,7 @@ impl<'a> Eval<'a> {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
             Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
+            Relation::Adjacency { kind, landmark } => (relations::step_of(*kind), vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
@@ -686,23 +702,14 @@ impl<'a> Eval<'a> {
             return (None, floated);
         };
         self.ordinal_used |= counted;
-        let spread = rel.apply(&cx, &l);
         let kind = rel.kind();
-        let (b, note) = match spread {
-            Some(s) => (Some(s.b), s.note),
-            None => (None, None),
+        let (b, note) = match rel.apply(&cx, &l) {
+            Ok(s) => (Some(s.b), s.note),
+            Err(why) => {
+                self.ignore(c.span, why.clone());
+                (None, Some(format!("{why}: constraint ignored")))
+            }
         };
-        if b.is_none() {
-            self.ignore(
-                c.span,
-                "no area stands in this relation to its landmark".into(),
-            );
-        }
-        let note = note.or_else(|| {
-            b.is_none().then(|| {
-                "no area stands in this relation to its landmark: constraint ignored".to_string()
-            })
-        });
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
         (b.map(|b| Node { b, step }), floated)

@@ -54,6 +54,12 @@ pub enum StepKind {
     Inside,
     Between,
     Across,
+    /// "the room that opens onto X": shares a door with X.
+    OpensOnto,
+    /// "the office that backs onto X": shares a wall with X but no door.
+    BacksOnto,
+    /// "the room facing X": across the corridor its door opens onto from X.
+    Faces,
     Containment,
     End,
     /// "not the one by the kitchen": the described place taken out of the candidates.

@@ -92,6 +92,16 @@ pub struct UpdateParams {
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
     #[serde(default)]
     pub threshold_categories: Vec<String>,
+    /// Kinds of space a door opens onto and one faces across ("the room facing the kitchen").
+    #[serde(default)]
+    pub facing_categories: Vec<String>,
+    /// Shortest shared wall, metres, that "backs onto" counts.
+    #[serde(default = "default_backs_min_wall")]
+    pub backs_min_wall: f64,
+}
+
+fn default_backs_min_wall() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -293,6 +303,7 @@ impl RuleFile {
             ("updates.between_width", u.between_width),
             ("updates.between_sigma_min", u.between_sigma_min),
             ("updates.across_sigma_min", u.across_sigma_min),
+            ("updates.backs_min_wall", u.backs_min_wall),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",

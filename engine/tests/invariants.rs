@@ -215,6 +215,9 @@ const MORE_RELATIONS: &[&str] = &[
     "two doors east of",
     "farthest from",
     "just inside",
+    "that opens onto",
+    "that backs onto",
+    "facing",
 ];
 
 proptest! {

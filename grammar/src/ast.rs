@@ -61,6 +61,17 @@ pub enum Extreme {
     Farthest,
 }
 
+/// How an area stands to its landmark across their walls ("opens onto", "backs onto", "faces").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Adjacency {
+    /// "the room that opens onto the main corridor": shares a door with it.
+    Opens,
+    /// "the office that backs onto the kitchen": shares a wall with it, but no door.
+    Backs,
+    /// "the room facing the kitchen": its door opens onto a corridor across which it lies.
+    Faces,
+}
+
 /// Which shapes a shape adjective ranks first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub enum ShapeOrder {
@@ -146,6 +157,12 @@ pub enum Relation {
     },
     /// "across (the hall) from X": the other side of the corridor X opens on.
     Across { landmark: Box<Description> },
+    /// "the room that opens onto / backs onto / faces X"; also written after its landmark, "the
+    /// space that the main entrance opens into".
+    Adjacency {
+        kind: Adjacency,
+        landmark: Box<Description>,
+    },
     /// "in X": areas inside X, or X itself.
     Containment { landmark: Box<Description> },
     /// "at the end of X": near either end of X along its length; `far` ("the far end") picks

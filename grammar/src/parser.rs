@@ -320,7 +320,7 @@ impl<'a> Builder<'a> {
                 "description" => head = Some(self.description(c)),
                 "attachment" => {
                     if let Some(d) = c.into_inner().next() {
-                        appositions.push(self.description(d));
+                        appositions.push(self.clause_landmark(self.description(d)));
                     }
                 }
                 _ => {}
@@ -348,6 +348,37 @@ impl<'a> Builder<'a> {
             constraints,
             appositions: vec![],
         }
+    }
+
+    /// "(the space) that the main entrance opens into": a clause that is a noun phrase and an
+    /// adjacency phrase with no place after it says the head stands in that relation to the
+    /// noun phrase. These relations are symmetric (a shared door, a shared wall, facing each
+    /// other), so it is the relation with the noun phrase as its landmark.
+    fn clause_landmark(&self, d: Description) -> Description {
+        let trailing = match d.constraints.as_slice() {
+            [c] if matches!(c.relation, Relation::Unknown { landmark: None }) => {
+                self.vocab.adjacency.get(&c.phrase.text).copied()
+            }
+            _ => None,
+        };
+        let (Some(kind), false) = (trailing, d.head.is_empty()) else {
+            return d;
+        };
+        let mut d = d;
+        let mut c = d.constraints.pop().expect("one constraint");
+        let head = std::mem::take(&mut d.head);
+        let span = head.span.unwrap_or(d.span);
+        c.relation = Relation::Adjacency {
+            kind,
+            landmark: Box::new(Description {
+                span,
+                head,
+                constraints: vec![],
+                appositions: vec![],
+            }),
+        };
+        d.constraints.push(c);
+        d
     }
 
     fn np(&self, p: P) -> NounPhrase {
@@ -506,6 +537,16 @@ impl<'a> Builder<'a> {
                     },
                     format!("across[{key:?}]"),
                 )
+            }
+            "adjacency" => {
+                let key = phrase_key(parts[0].as_str());
+                let rule = format!("adjacency[{key:?}]");
+                match (lm.next(), self.vocab.adjacency.get(&key)) {
+                    (Some(landmark), Some(&kind)) => (Relation::Adjacency { kind, landmark }, rule),
+                    // No place after it: the clause's own noun phrase may be its landmark
+                    // (`clause_landmark`); anywhere else it is not understood.
+                    (landmark, _) => (Relation::Unknown { landmark }, rule),
+                }
             }
             "end" => {
                 let key = phrase_key(parts[0].as_str());

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::ast::{DirMode, Extreme, ShapeOrder, SizeOrder};
+use crate::ast::{Adjacency, DirMode, Extreme, ShapeOrder, SizeOrder};
 use crate::error::GrammarError;
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
@@ -35,6 +35,10 @@ pub struct Vocabulary {
     /// Proximity phrases with a spread factor (1.0 = the default Gaussian width).
     pub proximity: BTreeMap<String, f64>,
     pub across: Vec<String>,
+    /// Walls between an area and its landmark: "opens onto" (a door), "backs onto" (a wall, no
+    /// door), "faces" (across the corridor its door opens onto).
+    #[serde(default)]
+    pub adjacency: BTreeMap<String, Adjacency>,
     pub between: Vec<String>,
     pub containment: Vec<String>,
     /// Direction words with their angle in degrees counter-clockwise from east.
@@ -213,6 +217,11 @@ impl Vocabulary {
                 phrases: v(&self.across),
             },
             Class {
+                rule: "K_ADJ",
+                field: "adjacency",
+                phrases: k(&self.adjacency),
+            },
+            Class {
                 rule: "K_BETWEEN",
                 field: "between",
                 phrases: v(&self.between),
@@ -358,6 +367,7 @@ impl Vocabulary {
             &[
                 "K_BETWEEN",
                 "K_ACROSS",
+                "K_ADJ",
                 "K_END",
                 "K_PROX",
                 "K_DIRPREP",
@@ -415,6 +425,7 @@ impl Vocabulary {
             const CLASSES: &[&str] = &[
                 "K_PROX",
                 "K_ACROSS",
+                "K_ADJ",
                 "K_BETWEEN",
                 "K_END",
                 "K_NOT",
@@ -440,6 +451,7 @@ impl Vocabulary {
             const CLASSES: &[&str] = &[
                 "K_PROX",
                 "K_ACROSS",
+                "K_ADJ",
                 "K_BETWEEN",
                 "K_CONTAIN",
                 "K_DIR",

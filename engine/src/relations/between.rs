@@ -34,9 +34,9 @@ impl Spatial for Between {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let [first, second] = landmarks else {
-            return None;
+            return Err(super::NO_AREA.into());
         };
         let mut out = vec![0.0; cx.map.len()];
         let (s1, s2) = (cx.support(first), cx.support(second));

@@ -35,8 +35,8 @@ impl Spatial for Containment {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         if Self::is_threshold(cx, landmark) {
             let spread = 0.5 * self.tight;
             return Proximity { spread }.apply(cx, landmarks);

@@ -44,8 +44,8 @@ impl Spatial for Counted {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         let n = self.n;
         let e = cx.map.direction(self.angle);
         let u = Vector2::new(-e.y, e.x);

@@ -49,8 +49,8 @@ impl Spatial for Directional {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         let e = cx.map.direction(self.angle);
         let mut out = vec![0.0; cx.map.len()];
         for (i, li) in cx.support(landmark) {

@@ -31,8 +31,8 @@ impl Spatial for End {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         let support = cx.support(landmark);
         let pts: Vec<P2> = support
             .iter()
@@ -44,7 +44,7 @@ impl Spatial for End {
             })
             .collect();
         if pts.len() < 2 {
-            return None;
+            return Err(super::NO_AREA.into());
         }
         let mean = pts.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / pts.len() as f64;
         let cov = pts.iter().fold(nalgebra::Matrix2::zeros(), |c, p| {
@@ -62,11 +62,13 @@ impl Spatial for End {
         let lo = pts
             .iter()
             .copied()
-            .min_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+            .min_by(|a, b| proj(a).total_cmp(&proj(b)))
+            .ok_or(super::NO_AREA)?;
         let hi = pts
             .iter()
             .copied()
-            .max_by(|a, b| proj(a).total_cmp(&proj(b)))?;
+            .max_by(|a, b| proj(a).total_cmp(&proj(b)))
+            .ok_or(super::NO_AREA)?;
         // The end point is the middle of the outline's extreme edge, not one corner of it.
         let width = (cx.p.sigma_min).max(1.0);
         let end_at = |extreme: P2| {

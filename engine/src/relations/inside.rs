@@ -35,8 +35,8 @@ impl Spatial for Inside {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         let e = cx.map.direction(self.angle);
         let mut base = vec![0.0; cx.map.len()];
         let support = cx.support(landmark);

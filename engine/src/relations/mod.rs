@@ -14,6 +14,9 @@
 //! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
 //! | between | "between 113 and 115" | `between` | `Spatial` | `between.rs` |
 //! | across | "across the hall from the kitchen" | `across` | `Spatial` | `across.rs` |
+//! | opens onto | "the room that opens onto the main corridor" | `adjacency` (`Opens`) | `Spatial` | `opens.rs` |
+//! | backs onto | "the office that backs onto the kitchen" | `adjacency` (`Backs`) | `Spatial` | `backs.rs` |
+//! | faces | "the meeting room facing the kitchen" | `adjacency` (`Faces`) | `Spatial` | `faces.rs` |
 //! | containment | "in the west wing", "just inside the west exit" | `containment` | `Spatial` | `containment.rs` |
 //! | end | "at the (far) end of the corridor" | `ends` | `Spatial` | `end.rs` |
 //! | superlative | "the office farthest from the entrance" | `superlatives` | `Selector` | `superlative.rs` |
@@ -24,7 +27,7 @@
 //!
 //! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
 //! it, the `updates` parameters it reads; a test checks both exist in the shipped rules), and
-//! returns its belief with what the trace says about it, or `None` when no area stands in the
+//! returns its belief with what the trace says about it, or the reason no area stands in the
 //! relation. A selector reads the candidates (areas within `candidate_fraction` of the best
 //! weight) and, when it needs one, a landmark belief grounded from the uniform prior. A selector
 //! that cannot apply returns [`Outcome::Ignored`] with the reason, and the evaluator reports that
@@ -37,34 +40,40 @@
 //! per area rather than integrated, which would favour big areas.
 
 mod across;
+mod backs;
 mod between;
 mod containment;
 mod counted;
 mod directional;
 mod end;
 mod exclusion;
+mod faces;
 pub(crate) mod group;
 mod inside;
 mod kind;
+mod opens;
 mod order;
 mod proximity;
 mod superlative;
 
 pub(crate) use across::Across;
+pub(crate) use backs::Backs;
 pub(crate) use between::Between;
 pub(crate) use containment::Containment;
 pub(crate) use counted::Counted;
 pub(crate) use directional::Directional;
 pub(crate) use end::End;
 pub(crate) use exclusion::Exclusion;
+pub(crate) use faces::Faces;
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::kind_mask;
+pub(crate) use opens::Opens;
 pub(crate) use order::Order;
 pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
 
-use beliefnav_grammar::{Constraint, DirMode, Relation};
+use beliefnav_grammar::{Adjacency, Constraint, DirMode, Relation};
 use nalgebra::Vector2;
 
 use crate::belief::Belief;
@@ -96,11 +105,32 @@ pub(crate) struct Spread {
     pub note: Option<String>,
 }
 
+/// The reason a spatial relation gives when it could not apply, unless it says more.
+pub(crate) const NO_AREA: &str = "no area stands in this relation to its landmark";
+
 impl Spread {
-    /// A belief from raw weights, with no note; `None` when nothing has weight.
-    pub fn of(w: Vec<f64>) -> Option<Spread> {
-        Belief::from_weights(w).map(|b| Spread { b, note: None })
+    /// A belief from raw weights, with no note; [`NO_AREA`] when nothing has weight.
+    pub fn of(w: Vec<f64>) -> Result<Spread, String> {
+        Belief::from_weights(w)
+            .map(|b| Spread { b, note: None })
+            .ok_or_else(|| NO_AREA.to_string())
     }
+
+    /// The same, with a note for the trace.
+    pub fn noted(w: Vec<f64>, note: String) -> Result<Spread, String> {
+        Spread::of(w).map(|s| Spread {
+            note: Some(note),
+            ..s
+        })
+    }
+}
+
+/// The first landmark, which every relation but between needs.
+fn first<'b>(landmarks: &[&'b Belief]) -> Result<&'b Belief, String> {
+    landmarks
+        .first()
+        .copied()
+        .ok_or_else(|| NO_AREA.to_string())
 }
 
 /// One relation from landmark beliefs to a belief over the map ("near X", "between X and Y").
@@ -111,8 +141,8 @@ pub(crate) trait Spatial {
     #[cfg_attr(not(test), allow(dead_code))]
     fn declared(&self) -> Declared;
     /// The belief over the map, given the beliefs over its landmarks (one each, in the order the
-    /// phrase names them); `None` when no area stands in this relation to them.
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread>;
+    /// phrase names them); the reason, for the trace, when no area stands in this relation.
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String>;
 }
 
 /// What a selector did.
@@ -188,12 +218,26 @@ pub(crate) fn of(
             }
         }
         Relation::Across { .. } => plain(Box::new(Across)),
+        Relation::Adjacency { kind, .. } => plain(match kind {
+            Adjacency::Opens => Box::new(Opens),
+            Adjacency::Backs => Box::new(Backs),
+            Adjacency::Faces => Box::new(Faces { tight: c.tight }),
+        }),
         Relation::Containment { .. } => plain(Box::new(Containment { tight: c.tight })),
         Relation::End { far, .. } => plain(Box::new(End {
             away_from: robot.filter(|_| *far),
         })),
         Relation::Between { .. } => plain(Box::new(Between)),
         _ => None,
+    }
+}
+
+/// The trace's kind of an adjacency relation, before it is dispatched.
+pub(crate) fn step_of(kind: Adjacency) -> StepKind {
+    match kind {
+        Adjacency::Opens => StepKind::OpensOnto,
+        Adjacency::Backs => StepKind::BacksOnto,
+        Adjacency::Faces => StepKind::Faces,
     }
 }
 
@@ -326,6 +370,9 @@ mod tests {
             ("across", Box::new(Across)),
             ("containment", Box::new(Containment { tight: 1.0 })),
             ("end", Box::new(End { away_from: None })),
+            ("opens", Box::new(Opens)),
+            ("backs", Box::new(Backs)),
+            ("faces", Box::new(Faces { tight: 1.0 })),
         ]
     }
 

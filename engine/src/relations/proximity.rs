@@ -34,8 +34,8 @@ impl Spatial for Proximity {
         RON
     }
 
-    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Option<Spread> {
-        let landmark = landmarks.first()?;
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
         let mut out = vec![0.0; cx.map.len()];
         for (i, li) in cx.support(landmark) {
             let sigma = cx.sigma(i, self.spread);

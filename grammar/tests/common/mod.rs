@@ -62,6 +62,7 @@ pub fn landmark(c: &Constraint) -> &Description {
         Relation::Proximity { landmark, .. }
         | Relation::Directional { landmark, .. }
         | Relation::Across { landmark }
+        | Relation::Adjacency { landmark, .. }
         | Relation::Containment { landmark }
         | Relation::End { landmark, .. }
         | Relation::Exclusion { landmark }
