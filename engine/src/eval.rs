@@ -7,15 +7,13 @@
 //! by direction and size adjectives (Eq. 9); appositions refine the result further.
 
 use beliefnav_grammar::{
-    Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, SizeOrder, Span,
-    Token,
+    Command, Constraint, Description, DirWord, NounPhrase, Relation, Span, Token,
 };
 
 use crate::belief::Belief;
-use crate::relations::{self, Outcome, Selector};
+use crate::relations::{self, Outcome, Selector, Spatial};
 use crate::result::*;
-use crate::spatial::{projection, rank_by, rank_by_ratio, Spatial};
-use crate::text::words;
+use crate::spatial::{projection, rank_by};
 use crate::Engine;
 
 mod place;
@@ -197,11 +195,7 @@ impl<'a> Eval<'a> {
         node: Node,
         landmark: Option<Node>,
     ) -> Node {
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
-        let outcome = sel.select(&cx, &node.b, landmark.as_ref().map(|l| &l.b));
+        let outcome = sel.select(&self.cx(), &node.b, landmark.as_ref().map(|l| &l.b));
         let mut inputs = vec![node.step];
         inputs.extend(landmark.map(|l| l.step));
         inputs.retain(|&s| s != usize::MAX);
@@ -221,8 +215,9 @@ impl<'a> Eval<'a> {
         }
     }
 
-    fn spatial(&self) -> Spatial<'a> {
-        Spatial {
+    /// What the relations see.
+    fn cx(&self) -> relations::Context<'a> {
+        relations::Context {
             map: &self.e.map,
             p: &self.e.rules.file.updates,
         }
@@ -311,7 +306,11 @@ impl<'a> Eval<'a> {
                 }
                 Relation::Unknown { .. } => {
                     self.dummies(&c.dummies, "dummies");
-                    let reason = format!("no rule for the relation `{}`", c.phrase.text);
+                    let reason = if c.rule.starts_with("adjacency[") {
+                        format!("`{}` with no place: say what it is", c.phrase.text)
+                    } else {
+                        format!("no rule for the relation `{}`", c.phrase.text)
+                    };
                     self.ignore(c.span, reason.clone());
                     let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
                     let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
@@ -571,7 +570,11 @@ impl<'a> Eval<'a> {
     /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
     fn nearest_place(&mut self, c: &Constraint, landmark: &Description) -> Option<Node> {
         let l = self.description(landmark, None, true).0?;
-        let b = self.spatial().proximity(&l.b, c.tight)?;
+        let spread = c.tight;
+        let b = relations::Proximity { spread }
+            .apply(&self.cx(), &[&l.b])
+            .ok()?
+            .b;
         let chain = self.chain_step(StepKind::Proximity, c.phrase.span, c.rule.clone());
         let info = StepInfo::note(Some(
             "nothing to rank: the place nearest the landmark".into(),
@@ -765,7 +768,7 @@ impl<'a> Eval<'a> {
                 Relation::Region { direction } => direction.angle,
                 Relation::Directional {
                     angle,
-                    mode: DirMode::Inside,
+                    mode: beliefnav_grammar::DirMode::Inside,
                     count: None,
                     ..
                 } => *angle,
@@ -776,14 +779,6 @@ impl<'a> Eval<'a> {
                 .any(|w| nouns.iter().any(|n| n == w))
                 .then_some(angle)
         })
-    }
-
-    /// Whether a landmark is mostly an exit or entrance (a threshold, not a container).
-    fn is_threshold(&self, l: &Belief) -> bool {
-        let list = &self.e.rules.file.updates.threshold_categories;
-        l.ranked(1)
-            .first()
-            .is_some_and(|&(i, p)| p >= 0.5 && self.e.map.areas[i].is_any_of(list))
     }
 
     fn is_generic(&self, word: &str) -> bool {
@@ -817,11 +812,11 @@ impl<'a> Eval<'a> {
         {
             return self.placed(c, relation, landmarks);
         }
-        let sp = self.spatial();
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
             Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
+            Relation::Adjacency { kind, landmark } => (relations::step_of(*kind), vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
@@ -842,7 +837,6 @@ impl<'a> Eval<'a> {
             floated.extend(up);
         }
         let inputs: Vec<usize> = nodes.iter().flatten().map(|n| n.step).collect();
-        let mut kind = kind;
         if nodes
             .iter()
             .any(|n| n.as_ref().is_none_or(|n| !n.b.informative))
@@ -855,72 +849,26 @@ impl<'a> Eval<'a> {
             return (None, floated);
         }
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
-        let b = match &c.relation {
-            Relation::Proximity { spread, .. } => sp.proximity(l[0], *spread * c.tight),
-            Relation::Directional {
-                angle,
-                count: Some(n),
-                mode: DirMode::Outside | DirMode::Auto,
-                ..
-            } => {
-                kind = StepKind::Directional;
-                sp.counted(l[0], *angle, *n, None)
-            }
-            Relation::Directional {
-                angle,
-                count: None,
-                mode: DirMode::Outside | DirMode::Auto,
-                ..
-            } if self.ordinal.is_some() && !sp.is_container(l[0]) => {
-                let (n, like) = self.ordinal.take().expect("checked");
-                self.ordinal_used = true;
-                sp.counted(l[0], *angle, n, Some(&like))
-            }
-            Relation::Directional { angle, mode, .. } => {
-                let inside = match mode {
-                    DirMode::Inside => true,
-                    DirMode::Outside => false,
-                    DirMode::Auto => sp.is_container(l[0]),
-                };
-                if inside {
-                    kind = StepKind::Inside;
-                    sp.inside(l[0], *angle)
-                } else {
-                    sp.directional(l[0], *angle, c.tight)
-                }
-            }
-            Relation::Across { .. } => sp.across(l[0]),
-            // "just inside the west exit": an exit contains nothing; the place is the one the
-            // exit opens into (RON `threshold_categories`).
-            Relation::Containment { .. } if self.is_threshold(l[0]) => {
-                sp.proximity(l[0], 0.5 * c.tight)
-            }
-            Relation::Containment { .. } => sp.containment(l[0]),
-            Relation::End { far, .. } => {
-                let from = self
-                    .from
-                    .filter(|_| *far)
-                    .map(|f| self.e.map.areas[f].centroid);
-                sp.end(l[0], from)
-            }
-            Relation::Between { .. } => sp.between(l[0], l[1]),
-            _ => None,
+        let cx = self.cx();
+        let far_from = self.from.map(|f| self.e.map.areas[f].centroid);
+        let Some((rel, counted)) = relations::of(c, &cx, &l, &mut self.ordinal, far_from) else {
+            return (None, floated);
         };
-        if b.is_none() {
-            self.ignore(
-                c.span,
-                "no area stands in this relation to its landmark".into(),
-            );
-        }
-        let note = match b {
-            None => Some(
-                "no area stands in this relation to its landmark: constraint ignored".to_string(),
-            ),
-            // Compass directions are the map's own: the trace names the frame of every side.
-            Some(_) if matches!(c.relation, Relation::Directional { .. }) => {
-                Some("frame: map".to_string())
+        self.ordinal_used |= counted;
+        let kind = rel.kind();
+        let (b, note) = match rel.apply(&cx, &l) {
+            Ok(s) => (Some(s.b), s.note),
+            Err(why) => {
+                self.ignore(c.span, why.clone());
+                (None, Some(format!("{why}: constraint ignored")))
             }
-            Some(_) => None,
+        };
+        // Compass directions are the map's own: the trace names the frame of every side.
+        let note = match (&b, note) {
+            (Some(_), note) if matches!(c.relation, Relation::Directional { .. }) => {
+                Some(note.map_or_else(|| "frame: map".to_string(), |n| format!("frame: map; {n}")))
+            }
+            (_, note) => note,
         };
         let chain = self.chain_step(kind, c.phrase.span, c.rule.clone());
         let step = self.push(chain, inputs, b.as_ref(), StepInfo::note(note));
@@ -931,13 +879,9 @@ impl<'a> Eval<'a> {
     /// and constraints leave, before the adjectives pick in it; otherwise the phrase was
     /// read differently from what was meant.
     fn check_group(&mut self, np: &NounPhrase, record: bool, w: &[f64]) {
-        let e = self.e;
         if let (Some((tok, said)), true) = (&np.count, record) {
             let group = Belief::from_weights(w.to_vec());
-            let cx = relations::Context {
-                map: &e.map,
-                p: &e.rules.file.updates,
-            };
+            let cx = self.cx();
             if let Some(note) = group.and_then(|g| relations::group::check_count(&cx, &g, *said)) {
                 self.ignore(tok.span, note);
             }
@@ -1127,64 +1071,10 @@ impl<'a> Eval<'a> {
         if dirs.is_empty() {
             self.check_group(np, record, &w);
         }
-        for s in &np.sizes {
-            // Sizes are already scale-free: rank by (size / best size)^size_beta among the
-            // candidates, so near-equal areas stay near-equal instead of being stretched to [0, 1].
-            let sign = if s.order == SizeOrder::Larger {
-                1.0
-            } else {
-                -1.0
-            };
-            let score = |j: usize| sign * e.map.areas[j].size.ln();
-            let word = s.token.text.to_lowercase();
-            let comparative = e.rules.file.vocabulary.comparatives.contains(&word)
-                && crate::relations::comparative::rank_pair(
-                    &mut w,
-                    score,
-                    u.size_beta,
-                    u.candidate_fraction,
-                )
-                .is_some();
-            if comparative {
-                rules.push(format!("comparatives[{:?}] of the best two", s.token.text));
-            } else {
-                rank_by_ratio(&mut w, score, u.size_beta, u.candidate_fraction);
-                rules.push(format!("sizes[{:?}]", s.token.text));
-            }
-            ranked = true;
-        }
-        // Shape and orientation from each area's principal axes: elongation
-        // `el = 1 - l2/l1` of its outline's second moments, alignment `|cos(axis - angle)|`.
-        for o in &np.orientations {
-            let v = e.map.direction(o.angle);
-            rank_by(
-                &mut w,
-                |j| {
-                    let (axis, el) = e.map.principal_axis(j);
-                    el * axis.dot(&v).abs()
-                },
-                u.beta,
-                u.candidate_fraction,
-                None,
-            );
-            rules.push(format!("orientations[{:?}]", o.token.text));
-            ranked = true;
-        }
-        for (t, order) in &np.shapes {
-            let sign = match order {
-                beliefnav_grammar::ShapeOrder::Elongated => 1.0,
-                beliefnav_grammar::ShapeOrder::Compact => -1.0,
-            };
-            rank_by(
-                &mut w,
-                |j| sign * e.map.principal_axis(j).1,
-                u.beta,
-                u.candidate_fraction,
-                None,
-            );
-            rules.push(format!("shapes[{:?}]", t.text));
-            ranked = true;
-        }
+        let comparatives = &e.rules.file.vocabulary.comparatives;
+        let shaped = crate::spatial::rank_by_shape(&e.map, u, np, comparatives, &mut w);
+        ranked |= !shaped.is_empty();
+        rules.extend(shaped);
         if let Some(near) = &np.nearest {
             match self.from {
                 Some(start) => {
@@ -1293,58 +1183,6 @@ fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
         | Relation::End { landmark, .. } => vec![landmark],
         Relation::Between { first, second } => vec![first, second],
         _ => vec![],
-    }
-}
-
-/// A query term: a word, or a synonym concept covering several words.
-pub(crate) struct Term {
-    pub text: String,
-    pub span: Span,
-}
-
-impl Engine {
-    /// Required terms (content words, concepts) and optional ones (direction and size words
-    /// that some area is named with, such as "west" in "west wing").
-    pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {
-        let mut ws: Vec<(String, Span)> = Vec::new();
-        for t in &np.words {
-            for w in words(&t.text) {
-                ws.push((w, t.span));
-            }
-        }
-        let plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
-        let mut required = Vec::new();
-        let mut covered = vec![false; ws.len()];
-        for hit in self.concepts.find(&plain) {
-            let span = Span::new(ws[hit.start].1.start, ws[hit.start + hit.len - 1].1.end);
-            required.push(Term {
-                text: hit.concept,
-                span,
-            });
-            covered[hit.start..hit.start + hit.len]
-                .iter_mut()
-                .for_each(|c| *c = true);
-        }
-        for (k, (w, span)) in ws.iter().enumerate() {
-            if !covered[k] {
-                required.push(Term {
-                    text: w.clone(),
-                    span: *span,
-                });
-            }
-        }
-        required.sort_by_key(|t| t.span.start);
-        let optional = np
-            .directions
-            .iter()
-            .map(|d| &d.token)
-            .chain(np.sizes.iter().map(|s| &s.token))
-            .chain(np.depths.iter().map(|d| &d.0))
-            .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
-            .filter(|(w, _)| self.index.get(w).is_some())
-            .map(|(text, span)| Term { text, span })
-            .collect();
-        (required, optional)
     }
 }
 

@@ -121,6 +121,16 @@ pub struct UpdateParams {
     /// Kinds that are thresholds, not containers: "inside the exit" is the area it opens into.
     #[serde(default)]
     pub threshold_categories: Vec<String>,
+    /// Kinds of space a door opens onto and one faces across ("the room facing the kitchen").
+    #[serde(default)]
+    pub facing_categories: Vec<String>,
+    /// Shortest shared wall, metres, that "backs onto" counts.
+    #[serde(default = "default_backs_min_wall")]
+    pub backs_min_wall: f64,
+}
+
+fn default_backs_min_wall() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -136,7 +146,7 @@ pub struct ResultParams {
 }
 
 fn default_contradiction() -> f64 {
-    0.05
+    1e-6
 }
 
 /// Map-building parameters that belong to the rules (they are the same for every map).
@@ -381,6 +391,7 @@ impl RuleFile {
             ("updates.outline_probe", u.outline_probe),
             ("updates.wall_sigma", u.wall_sigma),
             ("updates.passes_sigma", u.passes_sigma),
+            ("updates.backs_min_wall", u.backs_min_wall),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",

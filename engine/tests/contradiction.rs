@@ -63,7 +63,7 @@ fn a_side_some_named_area_is_on_is_not_contradicted() {
 
 #[test]
 fn the_threshold_comes_from_the_rule_file() {
-    let text = default_rules().replacen("contradiction: 0.05", "contradiction: 0.0", 1);
+    let text = default_rules().replacen("contradiction: 0.000001", "contradiction: 0.0", 1);
     let e = engine_with(&text);
     let g = e.ground("the kitchen south of the lobby").unwrap();
     assert!(contradicted(&g).is_empty());

@@ -41,7 +41,7 @@ fn above_and_below_are_the_floors_over_and_under_the_footprint() {
         "up the stairs: {path:?}"
     );
     // Nothing is above the top floor: read on the plan, and the trace says so.
-    let g = e.ground("the room above the meeting room").unwrap();
+    let g = e.ground("the room above the storage room").unwrap();
     assert!(vertical_note(&g).starts_with("frame: map"), "{:?}", g.trace);
 }
 

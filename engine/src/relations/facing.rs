@@ -15,10 +15,10 @@ use nalgebra::Vector2;
 
 use super::place::Placer;
 use super::{Context, Outcome};
+use super::{Directional, Spatial};
 use crate::belief::Belief;
 use crate::map::Map;
 use crate::rules::UpdateParams;
-use crate::spatial::Spatial;
 use crate::Pose;
 
 pub(crate) struct LandmarkFrame {
@@ -83,10 +83,6 @@ impl Placer for LandmarkFrame {
         let Some(l) = landmarks.first() else {
             return Outcome::Ignored("no landmark".into());
         };
-        let sp = Spatial {
-            map: cx.map,
-            p: cx.p,
-        };
         let spread = self.tight * cx.p.landmark_frame_spread;
         let support = l.support(cx.p.support_cutoff, cx.p.max_support);
         let mut out = vec![0.0; cx.map.len()];
@@ -115,9 +111,13 @@ impl Placer for LandmarkFrame {
             let side = f.y.atan2(f.x).to_degrees() + self.angle;
             let mut one = vec![0.0; cx.map.len()];
             one[i] = 1.0;
-            let Some(b) = Belief::from_weights(one)
-                .and_then(|one| sp.directional(&one, compass(cx.map, side), spread))
-            else {
+            let Some(b) = Belief::from_weights(one).and_then(|one| {
+                let d = Directional {
+                    angle: compass(cx.map, side),
+                    tight: spread,
+                };
+                d.apply(cx, &[&one]).ok().map(|s| s.b)
+            }) else {
                 continue;
             };
             for (o, x) in out.iter_mut().zip(&b.w) {

@@ -1,64 +1,174 @@
-//! Relations that pick among candidates: given the belief the rest of the phrase leaves in play
-//! (the head within its constraints), each re-weights it by one rule and says what it did.
+//! The relations of the phrase language, one file each, found by name.
 //!
-//! | relation | phrase | file |
-//! |---|---|---|
-//! | superlative | "the office farthest from the entrance" | `superlative.rs` |
-//! | order | "the third room from the west exit" | `order.rs` |
-//! | group | "the middle one of the three offices" | `group.rs` |
-//! | exclusion | "not the one by the kitchen" | `exclusion.rs` |
-//! | kind | the head's kind of place ("phone room") | `kind.rs` |
-//! | comparative | "the smaller auditorium east of 109" | `comparative.rs` |
-//! | landmark frame | "left of the printer as you face it", "behind X" | `facing.rs` |
-//! | vertical | "the restroom above the lobby", "below X" | `vertical.rs` |
-//! | depth | "the inner of the two stairs", "the outermost office" | `outline.rs` |
-//! | wall | "along the south wall", "on the outside wall of X" | `wall.rs` |
-//! | outside | "right outside the kitchen" | `outside.rs` |
-//! | passes | "the hallway that runs past A and B" | `passes.rs` |
-//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric.rs` |
+//! Two kinds. A **spatial relation** ([`Spatial`]) turns the belief over its landmark(s) into a
+//! belief over the map ("near the kitchen" is a belief spread around the kitchen); the
+//! evaluator multiplies it into the head's prior. A **selector** ([`Selector`]) picks among the
+//! candidates the rest of the phrase leaves in play (the head within its constraints) and says
+//! what it did.
 //!
-//! Every relation here implements [`Selector`]: it reads the candidates (areas within
-//! `candidate_fraction` of the best weight) and, when it needs one, a landmark belief grounded
-//! from the uniform prior. A selector that cannot apply returns [`Outcome::Ignored`] with the
-//! reason, and the evaluator reports that part of the phrase as not understood.
+//! | relation | phrase | RON (vocabulary) | trait | file |
+//! |---|---|---|---|---|
+//! | proximity | "near the kitchen", "next to X" | `proximity` | `Spatial` | `proximity.rs` |
+//! | directional | "north of the lobby" | `directions`, `direction_prefixes` | `Spatial` | `directional.rs` |
+//! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
+//! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
+//! | between | "between 113 and 115" | `between` | `Spatial` | `between.rs` |
+//! | across | "across the hall from the kitchen" | `across` | `Spatial` | `across.rs` |
+//! | opens onto | "the room that opens onto the main corridor" | `adjacency` (`Opens`) | `Spatial` | `opens.rs` |
+//! | backs onto | "the office that backs onto the kitchen" | `adjacency` (`Backs`) | `Spatial` | `backs.rs` |
+//! | faces | "the meeting room facing the kitchen" | `adjacency` (`Faces`) | `Spatial` | `faces.rs` |
+//! | containment | "in the west wing", "just inside the west exit" | `containment` | `Spatial` | `containment.rs` |
+//! | end | "at the (far) end of the corridor" | `ends` | `Spatial` | `end.rs` |
+//! | superlative | "the office farthest from the entrance" | `superlatives` | `Selector` | `superlative.rs` |
+//! | order | "the third room from the west exit" | `orders` | `Selector` | `order.rs` |
+//! | group | "the middle one of the three offices" | `ordinals`, `group_counts` | `Selector` | `group.rs` |
+//! | exclusion | "not the one by the kitchen" | `negations` | `Selector` | `exclusion.rs` |
+//! | kind | the head's kind of place ("phone room") | `matching.generic_heads` | function | `kind.rs` |
+//! | comparative | "the smaller auditorium east of 109" | `comparatives` | function | `comparative.rs` |
+//! | other | "the other phone room" | `others` | `Selector` (exclusion) | `exclusion.rs` |
+//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric` | `Placer` | `egocentric.rs` |
+//! | landmark frame | "left of the printer as you face it", "behind X" | `landmark_frame`, `facing_hints` | `Placer` | `facing.rs` |
+//! | vertical | "the restroom above the lobby", "below X" | `vertical_prepositions` | `Placer` | `vertical.rs` |
+//! | wall | "along the south wall", "on the outside wall of X" | `wall_prepositions`, `walls`, `outer_walls` | `Placer` | `wall.rs` |
+//! | outside | "right outside the kitchen" | `outside` | `Placer` | `outside.rs` |
+//! | passes | "the hallway that runs past A and B" | `passes` | `Placer` | `passes.rs` |
+//! | depth | "the inner of the two stairs", "the outermost office" | `depths` | `Selector` | `outline.rs` |
+//!
+//! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
+//! it, the `updates` parameters it reads; a test checks both exist in the shipped rules), and
+//! returns its belief with what the trace says about it, or the reason no area stands in the
+//! relation. A selector reads the candidates (areas within `candidate_fraction` of the best
+//! weight) and, when it needs one, a landmark belief grounded from the uniform prior. A selector
+//! that cannot apply returns [`Outcome::Ignored`] with the reason, and the evaluator reports that
+//! part of the phrase as not understood.
+//!
+//! Every spatial relation spreads from the landmark's *support* (its few strongest areas), so a
+//! multi-modal landmark ("the phone booth" with four candidates) spreads around each of its
+//! areas, and only areas near the support are visited (via the map's BVH). Distances are polygon
+//! gaps, not centroid distances: "next to" means sharing a wall, and the Gaussian is evaluated
+//! per area rather than integrated, which would favour big areas.
 
+mod across;
+mod backs;
+mod between;
 pub(crate) mod comparative;
+mod containment;
+mod counted;
+mod directional;
 mod egocentric;
+mod end;
 mod exclusion;
+mod faces;
 mod facing;
 pub(crate) mod group;
+mod inside;
 mod kind;
+mod opens;
 mod order;
 pub(crate) mod outline;
 mod outside;
 mod passes;
 mod place;
+mod proximity;
 mod superlative;
 mod vertical;
 mod wall;
 
+pub(crate) use across::Across;
+pub(crate) use backs::Backs;
+pub(crate) use between::Between;
+pub(crate) use containment::Containment;
+pub(crate) use counted::Counted;
+pub(crate) use directional::Directional;
 pub(crate) use egocentric::Egocentric;
+pub(crate) use end::End;
 pub(crate) use exclusion::Exclusion;
+pub(crate) use faces::Faces;
 pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
+pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::kind_mask;
+pub(crate) use opens::Opens;
 pub(crate) use order::Order;
 pub(crate) use outline::Depth;
 pub(crate) use outside::Outside;
 pub(crate) use passes::Passes;
 pub(crate) use place::Placer;
+pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
 pub(crate) use vertical::Vertical;
 pub(crate) use wall::Wall;
 
+use beliefnav_grammar::{Adjacency, Constraint, DirMode, Relation};
+use nalgebra::Vector2;
+
 use crate::belief::Belief;
+use crate::map::geometry::P2;
 use crate::map::Map;
+use crate::result::StepKind;
 use crate::rules::UpdateParams;
 
-/// What a selector sees.
+/// What a relation sees: the map and the `updates` parameters of the rules.
 pub(crate) struct Context<'a> {
     pub map: &'a Map,
     pub p: &'a UpdateParams,
+}
+
+/// The RON a spatial relation is declared by. Documentation the compiler keeps honest: a test
+/// holds every declaration to the shipped rules.
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) struct Declared {
+    /// Vocabulary classes (fields under `vocabulary:`) whose phrases fire it.
+    pub phrases: &'static [&'static str],
+    /// Fields under `updates:` it reads.
+    pub params: &'static [&'static str],
+}
+
+/// What a spatial relation did: its belief over the map and its note for the trace.
+pub(crate) struct Spread {
+    pub b: Belief,
+    pub note: Option<String>,
+}
+
+/// The reason a spatial relation gives when it could not apply, unless it says more.
+pub(crate) const NO_AREA: &str = "no area stands in this relation to its landmark";
+
+impl Spread {
+    /// A belief from raw weights, with no note; [`NO_AREA`] when nothing has weight.
+    pub fn of(w: Vec<f64>) -> Result<Spread, String> {
+        Belief::from_weights(w)
+            .map(|b| Spread { b, note: None })
+            .ok_or_else(|| NO_AREA.to_string())
+    }
+
+    /// The same, with a note for the trace.
+    pub fn noted(w: Vec<f64>, note: String) -> Result<Spread, String> {
+        Spread::of(w).map(|s| Spread {
+            note: Some(note),
+            ..s
+        })
+    }
+}
+
+/// The first landmark, which every relation but between needs.
+fn first<'b>(landmarks: &[&'b Belief]) -> Result<&'b Belief, String> {
+    landmarks
+        .first()
+        .copied()
+        .ok_or_else(|| NO_AREA.to_string())
+}
+
+/// One relation from landmark beliefs to a belief over the map ("near X", "between X and Y").
+pub(crate) trait Spatial {
+    /// The trace's kind for its step.
+    fn kind(&self) -> StepKind;
+    /// Its RON phrases and parameters.
+    #[cfg_attr(not(test), allow(dead_code))]
+    fn declared(&self) -> Declared;
+    /// The belief over the map, given the beliefs over its landmarks (one each, in the order the
+    /// phrase names them); the reason, for the trace, when no area stands in this relation.
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String>;
 }
 
 /// What a selector did.
@@ -75,6 +185,94 @@ pub(crate) trait Selector {
     fn name(&self) -> &'static str;
     /// Re-weights `candidates`; `landmark` is the grounded reference, when the phrase has one.
     fn select(&self, cx: &Context, candidates: &Belief, landmark: Option<&Belief>) -> Outcome;
+}
+
+/// The spatial relation constraint `c` names, given its grounded landmarks `l`: the paper's
+/// directional becomes a counted step with a count ("two doors east of"), or with the head's
+/// ordinal (`ordinal`, taken when used: the `bool`), and "inside" towards that side for an
+/// `Inside` preposition or a landmark that contains areas. `robot` is where "the far end" is
+/// measured from. `None` for relations that are not spatial (levels, selectors).
+pub(crate) fn of(
+    c: &Constraint,
+    cx: &Context,
+    l: &[&Belief],
+    ordinal: &mut Option<(usize, Vec<bool>)>,
+    robot: Option<P2>,
+) -> Option<(Box<dyn Spatial>, bool)> {
+    let plain = |r: Box<dyn Spatial>| Some((r, false));
+    match &c.relation {
+        Relation::Proximity { spread, .. } => plain(Box::new(Proximity {
+            spread: *spread * c.tight,
+        })),
+        Relation::Directional {
+            angle,
+            count: Some(n),
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } => plain(Box::new(Counted {
+            angle: *angle,
+            n: *n,
+            like: None,
+        })),
+        Relation::Directional {
+            angle,
+            count: None,
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } if ordinal.is_some() && !is_container(cx, l[0]) => {
+            let (n, like) = ordinal.take().expect("checked");
+            let counted = Counted {
+                angle: *angle,
+                n,
+                like: Some(like),
+            };
+            Some((Box::new(counted), true))
+        }
+        Relation::Directional { angle, mode, .. } => {
+            let inside = match mode {
+                DirMode::Inside => true,
+                DirMode::Outside => false,
+                DirMode::Auto => is_container(cx, l[0]),
+            };
+            if inside {
+                plain(Box::new(Inside { angle: *angle }))
+            } else {
+                plain(Box::new(Directional {
+                    angle: *angle,
+                    tight: c.tight,
+                }))
+            }
+        }
+        Relation::Across { .. } => plain(Box::new(Across)),
+        Relation::Adjacency { kind, .. } => plain(match kind {
+            Adjacency::Opens => Box::new(Opens),
+            Adjacency::Backs => Box::new(Backs),
+            Adjacency::Faces => Box::new(Faces { tight: c.tight }),
+        }),
+        Relation::Containment { .. } => plain(Box::new(Containment { tight: c.tight })),
+        Relation::End { far, .. } => plain(Box::new(End {
+            away_from: robot.filter(|_| *far),
+        })),
+        Relation::Between { .. } => plain(Box::new(Between)),
+        _ => None,
+    }
+}
+
+/// The trace's kind of an adjacency relation, before it is dispatched.
+pub(crate) fn step_of(kind: Adjacency) -> StepKind {
+    match kind {
+        Adjacency::Opens => StepKind::OpensOnto,
+        Adjacency::Backs => StepKind::BacksOnto,
+        Adjacency::Faces => StepKind::Faces,
+    }
+}
+
+/// Sorts `(position, area)` pairs along a line, nearest first. Positions within a nanometre are
+/// one position, kept in index order: rooms of one row are equally far north of the hallway,
+/// and rounding must not order them (differently when the map is turned).
+pub(crate) fn sort_line(line: &mut [(f64, usize)]) {
+    let key = |x: f64| (x / crate::map::TIE_METRES).round();
+    line.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.1.cmp(&b.1)));
 }
 
 impl Context<'_> {
@@ -132,5 +330,110 @@ impl Context<'_> {
 
     pub fn label(&self, j: usize) -> String {
         self.map.areas[j].label()
+    }
+
+    /// Eq. 12's width around area `i`: `clamp(sqrt(rho |B_i|), sigma_min, sigma_max) * spread`.
+    pub fn sigma(&self, i: usize, spread: f64) -> f64 {
+        (self.p.rho * self.map.areas[i].size)
+            .sqrt()
+            .clamp(self.p.sigma_min, self.p.sigma_max)
+            * spread
+    }
+
+    /// The landmark's support that spatial relations spread from (`support_cutoff`,
+    /// `max_support`).
+    pub fn support(&self, b: &Belief) -> Vec<(usize, f64)> {
+        b.support(self.p.support_cutoff, self.p.max_support)
+    }
+
+    /// Removes the landmark itself: "near X" is never X.
+    pub fn exclude_support(&self, out: &mut [f64], landmark: &Belief) {
+        let top = landmark.max();
+        if top > 0.0 {
+            for (o, l) in out.iter_mut().zip(&landmark.w) {
+                *o *= (1.0 - l / top).max(0.0);
+            }
+        }
+    }
+
+    /// Distance from the centre of `j` to area `i`, which breaks ties between areas touching it,
+    /// and the vector from `i`'s closest point to that centre.
+    pub fn reach(&self, i: usize, j: usize) -> (f64, Vector2<f64>) {
+        self.map.offset_from(i, &self.map.areas[j].centroid)
+    }
+
+    /// Whether `j` is a corridor (`corridor_categories`).
+    pub fn is_corridor(&self, j: usize) -> bool {
+        self.map.areas[j].is_any_of(&self.p.corridor_categories)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One of each spatial relation, by name.
+    fn all() -> Vec<(&'static str, Box<dyn Spatial>)> {
+        vec![
+            ("proximity", Box::new(Proximity { spread: 1.0 })),
+            (
+                "directional",
+                Box::new(Directional {
+                    angle: 90.0,
+                    tight: 1.0,
+                }),
+            ),
+            ("inside", Box::new(Inside { angle: 90.0 })),
+            (
+                "counted",
+                Box::new(Counted {
+                    angle: 0.0,
+                    n: 2,
+                    like: None,
+                }),
+            ),
+            ("between", Box::new(Between)),
+            ("across", Box::new(Across)),
+            ("containment", Box::new(Containment { tight: 1.0 })),
+            ("end", Box::new(End { away_from: None })),
+            ("opens", Box::new(Opens)),
+            ("backs", Box::new(Backs)),
+            ("faces", Box::new(Faces { tight: 1.0 })),
+        ]
+    }
+
+    /// Every class and parameter a relation declares is one the shipped rules define.
+    #[test]
+    fn declared_ron_exists_in_the_rules() {
+        let text = include_str!("../../../rules/default.ron");
+        let v: ron::Value = ron::from_str(text).expect("default rules parse");
+        let section = |name: &str| -> Vec<String> {
+            let ron::Value::Map(top) = &v else {
+                panic!("rules are a struct")
+            };
+            let Some(ron::Value::Map(m)) = top.get(&ron::Value::String(name.into())) else {
+                panic!("no `{name}` section")
+            };
+            m.keys()
+                .filter_map(|k| match k {
+                    ron::Value::String(s) => Some(s.clone()),
+                    _ => None,
+                })
+                .collect()
+        };
+        let (vocabulary, updates) = (section("vocabulary"), section("updates"));
+        for (name, r) in all() {
+            let d = r.declared();
+            assert!(!d.phrases.is_empty(), "{name} declares no phrases");
+            for c in d.phrases {
+                assert!(
+                    vocabulary.iter().any(|k| k == c),
+                    "{name}: no vocabulary `{c}`"
+                );
+            }
+            for p in d.params {
+                assert!(updates.iter().any(|k| k == p), "{name}: no updates `{p}`");
+            }
+        }
     }
 }

@@ -16,9 +16,9 @@
 
 use super::place::Placer;
 use super::{Context, Outcome};
+use super::{Directional, Spatial};
 use crate::belief::Belief;
 use crate::map::{self, geometry, Map};
-use crate::spatial::Spatial;
 
 pub(crate) struct Vertical {
     /// Levels up (negative: down).
@@ -139,7 +139,10 @@ impl Placer for Vertical {
             return Outcome::Applied(b, notes.join(", and "));
         }
         // No level there: the word's plan direction, like any directional preposition.
-        let sp = Spatial { map, p };
+        let plan = Directional {
+            angle: self.angle,
+            tight: self.tight,
+        };
         let why = if levels.len() < 2 {
             "this map has one level".to_string()
         } else {
@@ -148,7 +151,7 @@ impl Placer for Vertical {
                 if up { "above" } else { "below" }
             )
         };
-        match sp.directional(l, self.angle, self.tight) {
+        match plan.apply(&Context { map, p }, &[l]).ok().map(|s| s.b) {
             Some(b) => Outcome::Applied(
                 b,
                 format!(
