@@ -631,9 +631,7 @@ impl<'a> Eval<'a> {
         // "the inner of the two stairs": depth adjectives rank the head's candidates first.
         for (tok, order) in &d.head.depths {
             if let Some(n) = node.clone() {
-                let sel = relations::Depth {
-                    inner: *order == beliefnav_grammar::DepthOrder::Inner,
-                };
+                let sel = relations::Depth { order: *order };
                 let rule = format!("depths[{:?}]", tok.text);
                 node = Some(self.select(&sel, StepKind::Superlative, tok.span, rule, n, None));
             }

@@ -65,3 +65,40 @@ fn the_inner_phone_room_of_the_office_is_far_from_its_outer_walls() {
         g.ignored
     );
 }
+
+#[test]
+fn the_corner_room_has_outside_walls_on_two_sides_that_meet() {
+    // Three rooms in a row north of a corridor: the end rooms are corners, the middle one has
+    // one outside wall (north).
+    let e = engine_of(raw_map(
+        "row",
+        vec![
+            rect("west", "office", 0.0, 5.0, 5.0, 10.0),
+            rect("mid", "office", 5.0, 5.0, 10.0, 10.0),
+            rect("east", "office", 10.0, 5.0, 15.0, 10.0),
+            rect("hall", "corridor", 0.0, 0.0, 15.0, 5.0),
+        ],
+    ));
+    let g = e.ground("the corner office").unwrap();
+    let top: Vec<&str> = g.top.iter().take(2).map(|t| t.id.as_str()).collect();
+    assert!(
+        top.contains(&"west") && top.contains(&"east"),
+        "{:?}",
+        g.top
+    );
+    let mid = g.top.iter().find(|t| t.id == "mid").map_or(0.0, |t| t.p);
+    assert!(mid < 0.05, "{:?}", g.top);
+    // Two corners: a question, not a guess; a side picks one.
+    assert_ne!(g.status, beliefnav_engine::result::Status::Ok);
+    assert_eq!(
+        goal(&e.ground("the corner office on the east side").unwrap()),
+        "east"
+    );
+    // No corner among the candidates is reported.
+    let g = e.ground("the corner corridor").unwrap();
+    assert!(
+        g.ignored.iter().any(|i| i.text == "corner"),
+        "{:?}",
+        g.ignored
+    );
+}

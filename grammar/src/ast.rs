@@ -88,6 +88,8 @@ pub enum DepthOrder {
     Inner,
     /// Nearest to it.
     Outer,
+    /// On the outline on two sides that meet at an angle: "the corner room".
+    Corner,
 }
 
 /// A direction word used as an adjective or region ("the north exit", "on the west side").

@@ -8,6 +8,7 @@
 //! `updates`; real maps leave gaps for the walls between units, so one probe at the wall itself
 //! would call every wall an outside one). A courtyard's walls are outline too.
 
+use beliefnav_grammar::DepthOrder;
 use nalgebra::Vector2;
 
 use super::{Context, Outcome, Selector};
@@ -130,8 +131,28 @@ pub(crate) fn depth(cx: &Context, pieces: &[Piece], j: usize) -> Option<f64> {
 /// "the inner of the two stairs", "the outermost office": the candidates ranked by their depth
 /// in the building, Eq. 9's `exp(beta (t - 1))` with `t` the normalised depth (inner) or minus
 /// it (outer).
+///
+/// "the corner room" ranks by corner-ness instead: the widest angle between the outward normals
+/// of the candidate's own outline pieces (90 degrees for a room with outside walls on two sides
+/// that meet, 0 for one outside wall, none for an inner room).
 pub(crate) struct Depth {
-    pub inner: bool,
+    pub order: DepthOrder,
+}
+
+/// The widest angle, degrees, between the outward normals of area `j`'s outline pieces.
+fn corner_angle(pieces: &[Piece], j: usize) -> f64 {
+    let normals: Vec<Vector2<f64>> = pieces
+        .iter()
+        .filter(|p| p.area == j)
+        .map(|p| p.out)
+        .collect();
+    let mut widest: f64 = 0.0;
+    for (k, a) in normals.iter().enumerate() {
+        for b in &normals[k + 1..] {
+            widest = widest.max(a.dot(b).clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    widest
 }
 
 impl Selector for Depth {
@@ -148,6 +169,10 @@ impl Selector for Depth {
             ));
         }
         let pieces = outline(cx.map, cx.p.outline_probe, &cands);
+        if self.order == DepthOrder::Corner {
+            return corner(cx, candidates, &cands, &pieces);
+        }
+        let inner = self.order == DepthOrder::Inner;
         let d: Vec<(usize, f64)> = cands
             .iter()
             .filter_map(|&j| depth(cx, &pieces, j).map(|x| (j, x)))
@@ -155,7 +180,7 @@ impl Selector for Depth {
         if d.len() < 2 {
             return Outcome::Ignored("the map has no outline around the candidates".into());
         }
-        let sign = if self.inner { 1.0 } else { -1.0 };
+        let sign = if inner { 1.0 } else { -1.0 };
         let score = |j: usize| d.iter().find(|x| x.0 == j).map_or(-1e9, |x| sign * x.1);
         let mut w = candidates.w.clone();
         rank_by(
@@ -175,7 +200,7 @@ impl Selector for Depth {
                 b,
                 format!(
                     "{} of {} candidates by depth from the building's outline: {} at {:.1} m",
-                    if self.inner { "innermost" } else { "outermost" },
+                    if inner { "innermost" } else { "outermost" },
                     d.len(),
                     cx.label(best.0),
                     best.1
@@ -183,5 +208,42 @@ impl Selector for Depth {
             ),
             None => Outcome::Ignored("no candidate left to rank".into()),
         }
+    }
+}
+
+/// "the corner room": the candidates ranked by [`corner_angle`] (Eq. 9 over the candidates); a
+/// corner needs two outside walls at least 45 degrees apart, and none among them is reported.
+fn corner(cx: &Context, candidates: &Belief, cands: &[usize], pieces: &[Piece]) -> Outcome {
+    let angles: Vec<(usize, f64)> = cands
+        .iter()
+        .map(|&j| (j, corner_angle(pieces, j)))
+        .collect();
+    let Some(best) = angles
+        .iter()
+        .copied()
+        .filter(|a| a.1 >= 45.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+    else {
+        return Outcome::Ignored("no candidate has outside walls on two sides".into());
+    };
+    let mut w = candidates.w.clone();
+    let score = |j: usize| {
+        angles
+            .iter()
+            .find(|a| a.0 == j)
+            .map_or(0.0, |a| a.1.min(90.0))
+    };
+    rank_by(&mut w, score, cx.p.beta, cx.p.candidate_fraction, None);
+    match Belief::from_weights(w) {
+        Some(b) => Outcome::Applied(
+            b,
+            format!(
+                "corner of {} candidates: {} has outside walls {:.0} deg apart",
+                cands.len(),
+                cx.label(best.0),
+                best.1
+            ),
+        ),
+        None => Outcome::Ignored("no candidate left to rank".into()),
     }
 }
