@@ -16,7 +16,9 @@ use crate::result::*;
 use crate::spatial::{projection, rank_by};
 use crate::Engine;
 
+mod context;
 mod place;
+mod robot;
 
 #[derive(Clone)]
 struct Node {
@@ -458,115 +460,6 @@ impl<'a> Eval<'a> {
         (node, floated)
     }
 
-    /// A constraint with a hard edge that no area the head names satisfies ("the lab west of the
-    /// lobby" where every lab is east of it) is reported, not silently outvoted by the head's
-    /// words: the areas the head's words name (adjectives aside) hold less than
-    /// `result.contradiction` of the weight the constraint gives its best area.
-    fn contradiction(&mut self, head: &NounPhrase, constraint: &Belief, said: Span) {
-        let bare = NounPhrase {
-            span: head.span,
-            words: head.words.clone(),
-            ..NounPhrase::default()
-        };
-        if bare.words.is_empty() {
-            return;
-        }
-        let Some(named) = self.precise(&bare, &[], None, false) else {
-            return;
-        };
-        let (top, named_top) = (constraint.max(), named.b.max());
-        if top <= 0.0 || named_top <= 0.0 {
-            return;
-        }
-        let fit = (0..constraint.w.len())
-            // Every area the words name at all: a weaker match is still one ("open area" for
-            // the lobby as well as for the open workspaces).
-            .filter(|&j| named.b.w[j] > 0.0)
-            .map(|j| constraint.w[j] / top)
-            .fold(0.0, f64::max);
-        if fit < self.e.rules.file.result.contradiction {
-            let what = bare
-                .words
-                .iter()
-                .map(|t| t.text.as_str())
-                .collect::<Vec<_>>()
-                .join(" ");
-            let reason = format!(
-                "contradicted: no `{}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
-                what.trim(),
-                fit * 100.0
-            );
-            self.ignore(said, reason);
-            self.contradicted.push((said, what.trim().to_string()));
-        }
-    }
-
-    /// "on your left": from the robot's point and heading (relations/egocentric.rs); the frame
-    /// is the robot's, so the trace says so.
-    fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
-        let Some(pose) = self.pose else {
-            let why = "where is the robot facing? give its pose (--at X,Y,HEADING)";
-            self.ignore(c.span, why.to_string());
-            let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
-            let info = StepInfo::note(Some(format!("frame: robot; {why}: ignored")));
-            self.push(chain, vec![], None, info);
-            return None;
-        };
-        let ego = relations::Egocentric {
-            pose,
-            angle,
-            tight: c.tight,
-        };
-        self.place(&ego, StepKind::Directional, c, c.span, vec![])
-    }
-
-    /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
-    fn level(&mut self, c: &Constraint, label: Option<&str>, step: Option<i64>) -> Option<Node> {
-        let map = &self.e.map;
-        let levels = crate::map::levels(map);
-        let target = match (label, step) {
-            (Some("top"), _) => levels.last().map(|l| l.1.clone()),
-            (Some("bottom"), _) => levels.first().map(|l| l.1.clone()),
-            (Some(l), _) => levels
-                .iter()
-                .find(|x| x.1 == l || crate::map::level_short(&x.1) == l)
-                .map(|x| x.1.clone()),
-            (None, Some(k)) => {
-                let here = self.from.and_then(|f| map.areas[f].level.clone());
-                let at = here.and_then(|h| levels.iter().position(|x| x.1 == h));
-                at.and_then(|i| usize::try_from(i as i64 + k).ok())
-                    .and_then(|i| levels.get(i))
-                    .map(|x| x.1.clone())
-            }
-            (None, None) => None,
-        };
-        let chain = self.chain_step(StepKind::Level, c.span, c.rule.clone());
-        let Some(target) = target else {
-            let known: Vec<String> = levels.iter().map(|l| format!("`{}`", l.1)).collect();
-            let why = if known.is_empty() {
-                "this map has no levels".to_string()
-            } else if step.is_some() && self.from.is_none() {
-                "which level is the robot on? give --from".to_string()
-            } else {
-                format!("no such level; the map has {}", known.join(", "))
-            };
-            self.ignore(c.span, why.clone());
-            let info = StepInfo::note(Some(format!("{why}: ignored")));
-            self.push(chain, vec![], None, info);
-            return None;
-        };
-        let w: Vec<f64> = map
-            .areas
-            .iter()
-            .map(|a| f64::from(u8::from(crate::map::on_level(a, &target))))
-            .collect();
-        let b = Belief::from_weights(w)?;
-        let n = b.w.iter().filter(|&&x| x > 0.0).count();
-        let info = StepInfo::note(Some(format!("the {n} areas on level `{target}`")));
-        let step = self.push(chain, vec![], Some(&b), info);
-        Some(Node { b, step })
-    }
-
     /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
     fn nearest_place(&mut self, c: &Constraint, landmark: &Description) -> Option<Node> {
         let l = self.description(landmark, None, true).0?;
@@ -705,78 +598,6 @@ impl<'a> Eval<'a> {
             }
         }
         node
-    }
-
-    /// "the other phone room": the area in play (the last answer, else the robot's area) is
-    /// excluded when it is one of the candidates; with none among them, "other" is reported.
-    fn other(&mut self, tok: &Token, n: Node) -> Node {
-        let rule = format!("others[{:?}]", tok.text);
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
-        let cands = cx.candidates(&n.b);
-        let played = [self.in_play, self.from]
-            .into_iter()
-            .flatten()
-            .find(|a| cands.contains(a));
-        if played.is_none() && self.dest_excludes {
-            // "the other phone booth, not the one by whitney": the phrase says which one is
-            // the first; its exclusion does the work.
-            let chain = self.chain_step(StepKind::Dummy, tok.span, rule);
-            let note = "the one it is other than is excluded elsewhere in the phrase".to_string();
-            self.push(chain, vec![n.step], Some(&n.b), StepInfo::note(Some(note)));
-            return n;
-        }
-        let Some(a) = played else {
-            let reason = "other than which? no candidate is in play (the last answer or the robot's area): name the one meant";
-            self.ignore(tok.span, reason.into());
-            let chain = self.chain_step(StepKind::Exclusion, tok.span, rule);
-            self.push(
-                chain,
-                vec![n.step],
-                None,
-                StepInfo::note(Some(format!("{reason}: ignored"))),
-            );
-            return n;
-        };
-        let mut w = vec![0.0; self.e.map.len()];
-        w[a] = 1.0;
-        let l = Belief::from_weights(w).map(|b| Node {
-            b,
-            step: usize::MAX,
-        });
-        self.select(
-            &relations::Exclusion,
-            StepKind::Exclusion,
-            tok.span,
-            rule,
-            n,
-            l,
-        )
-    }
-
-    /// The direction of an end the description names ("at the east end", "at the north end of
-    /// the hallway"): where an ordinal with no reference counts from. An end is a region whose
-    /// direction noun is one of RON `vocabulary.end_nouns`.
-    fn counting_end(&self, d: &Description) -> Option<f64> {
-        let nouns = &self.e.rules.file.vocabulary.end_nouns;
-        d.constraints.iter().find_map(|c| {
-            let angle = match &c.relation {
-                Relation::Region { direction } => direction.angle,
-                Relation::Directional {
-                    angle,
-                    mode: beliefnav_grammar::DirMode::Inside,
-                    count: None,
-                    ..
-                } => *angle,
-                _ => return None,
-            };
-            let text = self.text(c.phrase.span).to_lowercase();
-            text.split_whitespace()
-                .any(|w| nouns.iter().any(|n| n == w))
-                .then_some(angle)
-        })
     }
 
     fn is_generic(&self, word: &str) -> bool {

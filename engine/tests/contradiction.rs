@@ -8,11 +8,7 @@ use beliefnav_engine::{map::Map, rules::Rules, Engine};
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine_with(rules_text: &str) -> Engine {
-    let dir = std::env::temp_dir().join(format!("bn-contra-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("r{}.ron", rules_text.len()));
-    std::fs::write(&path, rules_text).unwrap();
-    let rules = Rules::load(&path).unwrap();
+    let rules = Rules::from_str(rules_text, "rules.ron").unwrap();
     let map = Map::load(
         format!("{ROOT}/maps/spine.geojson").as_ref(),
         &rules.file.map,

@@ -1,0 +1,127 @@
+//! The evaluator's honesty checks and the references a phrase makes to its context: a side that
+//! contradicts the head ("the lab west of the lobby"), "the other one" (the area in play) and
+//! the end an ordinal counts from ("the last room at the east end").
+
+use beliefnav_grammar::{Description, NounPhrase, Relation, Span, Token};
+
+use super::{Eval, Node, StepInfo};
+use crate::belief::Belief;
+use crate::relations;
+use crate::result::StepKind;
+
+impl Eval<'_> {
+    /// A constraint with a hard edge that no area the head names satisfies ("the lab west of the
+    /// lobby" where every lab is east of it) is reported, not silently outvoted by the head's
+    /// words: the areas the head's words name (adjectives aside) hold less than
+    /// `result.contradiction` of the weight the constraint gives its best area.
+    pub(super) fn contradiction(&mut self, head: &NounPhrase, constraint: &Belief, said: Span) {
+        let bare = NounPhrase {
+            span: head.span,
+            words: head.words.clone(),
+            ..NounPhrase::default()
+        };
+        if bare.words.is_empty() {
+            return;
+        }
+        let Some(named) = self.precise(&bare, &[], None, false) else {
+            return;
+        };
+        let (top, named_top) = (constraint.max(), named.b.max());
+        if top <= 0.0 || named_top <= 0.0 {
+            return;
+        }
+        let fit = (0..constraint.w.len())
+            // Every area the words name at all: a weaker match is still one ("open area" for
+            // the lobby as well as for the open workspaces).
+            .filter(|&j| named.b.w[j] > 0.0)
+            .map(|j| constraint.w[j] / top)
+            .fold(0.0, f64::max);
+        if fit < self.e.rules.file.result.contradiction {
+            let what = bare
+                .words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let reason = format!(
+                "contradicted: no `{}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
+                what.trim(),
+                fit * 100.0
+            );
+            self.ignore(said, reason);
+            self.contradicted.push((said, what.trim().to_string()));
+        }
+    }
+
+    /// "the other phone room": the area in play (the last answer, else the robot's area) is
+    /// excluded when it is one of the candidates; with none among them, "other" is reported.
+    pub(super) fn other(&mut self, tok: &Token, n: Node) -> Node {
+        let rule = format!("others[{:?}]", tok.text);
+        let cx = relations::Context {
+            map: &self.e.map,
+            p: &self.e.rules.file.updates,
+        };
+        let cands = cx.candidates(&n.b);
+        let played = [self.in_play, self.from]
+            .into_iter()
+            .flatten()
+            .find(|a| cands.contains(a));
+        if played.is_none() && self.dest_excludes {
+            // "the other phone booth, not the one by whitney": the phrase says which one is
+            // the first; its exclusion does the work.
+            let chain = self.chain_step(StepKind::Dummy, tok.span, rule);
+            let note = "the one it is other than is excluded elsewhere in the phrase".to_string();
+            self.push(chain, vec![n.step], Some(&n.b), StepInfo::note(Some(note)));
+            return n;
+        }
+        let Some(a) = played else {
+            let reason = "other than which? no candidate is in play (the last answer or the robot's area): name the one meant";
+            self.ignore(tok.span, reason.into());
+            let chain = self.chain_step(StepKind::Exclusion, tok.span, rule);
+            self.push(
+                chain,
+                vec![n.step],
+                None,
+                StepInfo::note(Some(format!("{reason}: ignored"))),
+            );
+            return n;
+        };
+        let mut w = vec![0.0; self.e.map.len()];
+        w[a] = 1.0;
+        let l = Belief::from_weights(w).map(|b| Node {
+            b,
+            step: usize::MAX,
+        });
+        self.select(
+            &relations::Exclusion,
+            StepKind::Exclusion,
+            tok.span,
+            rule,
+            n,
+            l,
+        )
+    }
+
+    /// The direction of an end the description names ("at the east end", "at the north end of
+    /// the hallway"): where an ordinal with no reference counts from. An end is a region whose
+    /// direction noun is one of RON `vocabulary.end_nouns`.
+    pub(super) fn counting_end(&self, d: &Description) -> Option<f64> {
+        let nouns = &self.e.rules.file.vocabulary.end_nouns;
+        d.constraints.iter().find_map(|c| {
+            let angle = match &c.relation {
+                Relation::Region { direction } => direction.angle,
+                Relation::Directional {
+                    angle,
+                    mode: beliefnav_grammar::DirMode::Inside,
+                    count: None,
+                    ..
+                } => *angle,
+                _ => return None,
+            };
+            let text = self.text(c.phrase.span).to_lowercase();
+            text.split_whitespace()
+                .any(|w| nouns.iter().any(|n| n == w))
+                .then_some(angle)
+        })
+    }
+}

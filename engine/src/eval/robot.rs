@@ -1,0 +1,82 @@
+//! Relations measured from the robot rather than from a landmark on the plan: "on your left"
+//! (its pose) and floors ("upstairs", "on level -1", counted from its level).
+
+use beliefnav_grammar::Constraint;
+
+use super::{Eval, Node, StepInfo};
+use crate::belief::Belief;
+use crate::relations;
+use crate::result::StepKind;
+
+impl Eval<'_> {
+    /// "on your left": from the robot's point and heading (relations/egocentric.rs); the frame
+    /// is the robot's, so the trace says so.
+    pub(super) fn egocentric(&mut self, c: &Constraint, angle: f64) -> Option<Node> {
+        let Some(pose) = self.pose else {
+            let why = "where is the robot facing? give its pose (--at X,Y,HEADING)";
+            self.ignore(c.span, why.to_string());
+            let chain = self.chain_step(StepKind::Directional, c.span, c.rule.clone());
+            let info = StepInfo::note(Some(format!("frame: robot; {why}: ignored")));
+            self.push(chain, vec![], None, info);
+            return None;
+        };
+        let ego = relations::Egocentric {
+            pose,
+            angle,
+            tight: c.tight,
+        };
+        self.place(&ego, StepKind::Directional, c, c.span, vec![])
+    }
+
+    /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.
+    pub(super) fn level(
+        &mut self,
+        c: &Constraint,
+        label: Option<&str>,
+        step: Option<i64>,
+    ) -> Option<Node> {
+        let map = &self.e.map;
+        let levels = crate::map::levels(map);
+        let target = match (label, step) {
+            (Some("top"), _) => levels.last().map(|l| l.1.clone()),
+            (Some("bottom"), _) => levels.first().map(|l| l.1.clone()),
+            (Some(l), _) => levels
+                .iter()
+                .find(|x| x.1 == l || crate::map::level_short(&x.1) == l)
+                .map(|x| x.1.clone()),
+            (None, Some(k)) => {
+                let here = self.from.and_then(|f| map.areas[f].level.clone());
+                let at = here.and_then(|h| levels.iter().position(|x| x.1 == h));
+                at.and_then(|i| usize::try_from(i as i64 + k).ok())
+                    .and_then(|i| levels.get(i))
+                    .map(|x| x.1.clone())
+            }
+            (None, None) => None,
+        };
+        let chain = self.chain_step(StepKind::Level, c.span, c.rule.clone());
+        let Some(target) = target else {
+            let known: Vec<String> = levels.iter().map(|l| format!("`{}`", l.1)).collect();
+            let why = if known.is_empty() {
+                "this map has no levels".to_string()
+            } else if step.is_some() && self.from.is_none() {
+                "which level is the robot on? give --from".to_string()
+            } else {
+                format!("no such level; the map has {}", known.join(", "))
+            };
+            self.ignore(c.span, why.clone());
+            let info = StepInfo::note(Some(format!("{why}: ignored")));
+            self.push(chain, vec![], None, info);
+            return None;
+        };
+        let w: Vec<f64> = map
+            .areas
+            .iter()
+            .map(|a| f64::from(u8::from(crate::map::on_level(a, &target))))
+            .collect();
+        let b = Belief::from_weights(w)?;
+        let n = b.w.iter().filter(|&&x| x > 0.0).count();
+        let info = StepInfo::note(Some(format!("the {n} areas on level `{target}`")));
+        let step = self.push(chain, vec![], Some(&b), info);
+        Some(Node { b, step })
+    }
+}
