@@ -444,33 +444,35 @@ impl RuleFile {
                 return Err(bad(name, &value, "must be zero or positive", help));
             }
         }
-        if let Some(c) = self
-            .vocabulary
-            .comparatives
-            .iter()
-            .find(|c| !self.vocabulary.sizes.contains_key(c.as_str()))
-        {
-            let help = format!("add `{c}` to `vocabulary.sizes` too, or remove it here");
-            return Err(bad(
-                "vocabulary.comparatives",
-                &format!("`{c}`"),
-                "names a word that is not a size word",
-                help,
-            ));
-        }
-        if let Some(n) = self
-            .vocabulary
-            .end_nouns
-            .iter()
-            .find(|n| !self.vocabulary.direction_nouns.contains_key(n.as_str()))
-        {
-            let help = format!("add `{n}` to `vocabulary.direction_nouns` too, or remove it here");
-            return Err(bad(
-                "vocabulary.end_nouns",
-                &format!("`{n}`"),
-                "names a word that is not a direction noun",
-                help,
-            ));
+        // Lists that name words of another class: each word must be in that class too.
+        let v = &self.vocabulary;
+        let subsets: [(&str, &[String], &str, &dyn Fn(&str) -> bool, &str); 2] = [
+            (
+                "comparatives",
+                &v.comparatives,
+                "sizes",
+                &|w| v.sizes.contains_key(w),
+                "size word",
+            ),
+            (
+                "end_nouns",
+                &v.end_nouns,
+                "direction_nouns",
+                &|w| v.direction_nouns.contains_key(w),
+                "direction noun",
+            ),
+        ];
+        for (field, words, class, known, what) in subsets {
+            if let Some(w) = words.iter().find(|w| !known(w)) {
+                let help = format!("add `{w}` to `vocabulary.{class}` too, or remove it here");
+                let problem = format!("names a word that is not a {what}");
+                return Err(bad(
+                    &format!("vocabulary.{field}"),
+                    &format!("`{w}`"),
+                    &problem,
+                    help,
+                ));
+            }
         }
         if u.sigma_max < u.sigma_min {
             let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);
