@@ -145,6 +145,11 @@ pub struct ResultParams {
     pub contradiction: f64,
 }
 
+/// The keys of a vocabulary class.
+fn keys<T>(m: &std::collections::BTreeMap<String, T>) -> Vec<String> {
+    m.keys().cloned().collect()
+}
+
 fn default_contradiction() -> f64 {
     1e-6
 }
@@ -446,24 +451,24 @@ impl RuleFile {
         }
         // Lists that name words of another class: each word must be in that class too.
         let v = &self.vocabulary;
-        let subsets: [(&str, &[String], &str, &dyn Fn(&str) -> bool, &str); 2] = [
+        let subsets = [
             (
                 "comparatives",
                 &v.comparatives,
                 "sizes",
-                &|w| v.sizes.contains_key(w),
+                keys(&v.sizes),
                 "size word",
             ),
             (
                 "end_nouns",
                 &v.end_nouns,
                 "direction_nouns",
-                &|w| v.direction_nouns.contains_key(w),
+                keys(&v.direction_nouns),
                 "direction noun",
             ),
         ];
         for (field, words, class, known, what) in subsets {
-            if let Some(w) = words.iter().find(|w| !known(w)) {
+            if let Some(w) = words.iter().find(|w| !known.contains(w)) {
                 let help = format!("add `{w}` to `vocabulary.{class}` too, or remove it here");
                 let problem = format!("names a word that is not a {what}");
                 return Err(bad(
