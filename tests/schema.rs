@@ -46,7 +46,7 @@ fn eval_json(phrase: &str, extra: &[&str]) -> Value {
 }
 
 /// One phrase per status, plus typos, an ignored part and the explanation.
-const CASES: [(&str, &str, &[&str]); 6] = [
+const CASES: [(&str, &str, &[&str]); 7] = [
     ("the meeting room near the north exit", "ok", &["--explain"]),
     ("the room that backs onto the kitchen", "ok", &[]),
     (
@@ -56,6 +56,8 @@ const CASES: [(&str, &str, &[&str]); 6] = [
     ),
     ("room 124 toward the lobby", "partial", &[]),
     ("the zorblax", "no_match", &[]),
+    // A floor word on a map without levels: a `level` step, reported.
+    ("the kitchen on the ground floor", "partial", &[]),
     (
         "the printer accross from the kitchen",
         "ambiguous",
