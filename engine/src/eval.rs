@@ -670,7 +670,17 @@ impl<'a> Eval<'a> {
         let l: Vec<&Belief> = nodes.iter().flatten().map(|n| &n.b).collect();
         let cx = self.cx();
         let far_from = self.from.map(|f| self.e.map.areas[f].centroid);
-        let Some((rel, counted)) = relations::of(c, &cx, &l, &mut self.ordinal, far_from) else {
+        // "past X" is beyond X from the robot: its pose, else its area (or the map's start).
+        let beyond = self
+            .e
+            .rules
+            .file
+            .vocabulary
+            .beyond
+            .contains(&c.phrase.text.to_lowercase());
+        let robot = self.pose.map(|p| p.point()).or(far_from);
+        let Some((rel, counted)) = relations::of(c, &cx, &l, &mut self.ordinal, robot, beyond)
+        else {
             return (None, floated);
         };
         self.ordinal_used |= counted;

@@ -460,6 +460,13 @@ impl RuleFile {
                 "size word",
             ),
             (
+                "beyond",
+                &v.beyond,
+                "proximity",
+                keys(&v.proximity),
+                "proximity phrase",
+            ),
+            (
                 "end_nouns",
                 &v.end_nouns,
                 "direction_nouns",

@@ -305,3 +305,38 @@ fn a_count_after_a_landmark_counts_the_head() {
         1
     );
 }
+
+#[test]
+fn past_a_landmark_is_its_far_side_from_the_robot() {
+    // South row: ... 114 115 (elbert) 116; the wings WW (west) and EW (east).
+    let e = engine("maps/spine.geojson");
+    let from_west = e
+        .ground_from("the room just past elbert", Some("WW"))
+        .unwrap();
+    let from_east = e
+        .ground_from("the room just past elbert", Some("EW"))
+        .unwrap();
+    assert_eq!(
+        from_west.goal.as_ref().unwrap().id,
+        "116",
+        "{:?}",
+        from_west.top
+    );
+    assert_eq!(
+        from_east.goal.as_ref().unwrap().id,
+        "114",
+        "{:?}",
+        from_east.top
+    );
+    let note = |g: &Grounding| {
+        g.trace
+            .iter()
+            .filter_map(|t| t.note.clone())
+            .find(|n| n.starts_with("frame: robot approach"))
+    };
+    assert!(note(&from_west).is_some(), "{:?}", from_west.trace);
+    // Where the robot is unknown, "past" stays the proximity RON declares it as.
+    let g = ground(&e, "the room just past elbert");
+    assert!(note(&g).is_none());
+    assert!(g.chain.iter().any(|c| c.kind == StepKind::Proximity));
+}

@@ -105,6 +105,10 @@ pub struct Vocabulary {
     /// Each must also be in `direction_nouns`.
     #[serde(default)]
     pub end_nouns: Vec<String>,
+    /// Proximity phrases that, where the robot's position is known, mean the far side of the
+    /// landmark from it: "the first room past the kitchen". Each must also be in `proximity`.
+    #[serde(default)]
+    pub beyond: Vec<String>,
     /// "the other phone room": the one of the kind that is not the place already in play (the
     /// last answer in a dialogue, else the robot's own area).
     #[serde(default)]

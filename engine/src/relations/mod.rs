@@ -9,6 +9,7 @@
 //! | relation | phrase | RON (vocabulary) | trait | file |
 //! |---|---|---|---|---|
 //! | proximity | "near the kitchen", "next to X" | `proximity` | `Spatial` | `proximity.rs` |
+//! | beyond | "the first room past the kitchen" (from the robot) | `beyond` (of `proximity`) | `Spatial` | `beyond.rs` |
 //! | directional | "north of the lobby" | `directions`, `direction_prefixes` | `Spatial` | `directional.rs` |
 //! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
 //! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
@@ -51,6 +52,7 @@
 mod across;
 mod backs;
 mod between;
+mod beyond;
 pub(crate) mod comparative;
 mod containment;
 mod counted;
@@ -77,6 +79,7 @@ mod wall;
 pub(crate) use across::Across;
 pub(crate) use backs::Backs;
 pub(crate) use between::Between;
+pub(crate) use beyond::Beyond;
 pub(crate) use containment::Containment;
 pub(crate) use counted::Counted;
 pub(crate) use directional::Directional;
@@ -198,9 +201,15 @@ pub(crate) fn of(
     l: &[&Belief],
     ordinal: &mut Option<(usize, Vec<bool>)>,
     robot: Option<P2>,
+    beyond: bool,
 ) -> Option<(Box<dyn Spatial>, bool)> {
     let plain = |r: Box<dyn Spatial>| Some((r, false));
     match &c.relation {
+        // "past the kitchen": beyond it from where the robot is (beyond.rs).
+        Relation::Proximity { .. } if beyond && robot.is_some() => plain(Box::new(Beyond {
+            from: robot.expect("checked"),
+            tight: c.tight,
+        })),
         Relation::Proximity { spread, .. } => plain(Box::new(Proximity {
             spread: *spread * c.tight,
         })),
