@@ -73,12 +73,13 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
         .map(String::as_str)
         .filter(|d| !d.contains(' '))
         .collect();
-    // "closest X" also reads "the closest X to the robot": only unambiguous phrases are modifiers.
+    // "closest X" also reads "the closest X to the robot", and "past X" is beyond X from the
+    // robot (RON `beyond`): only phrases that are proximity wherever the robot is are modifiers.
     let proximity: Vec<&str> = voc
         .proximity
         .keys()
         .map(String::as_str)
-        .filter(|p| !voc.nearest.iter().any(|n| n == p))
+        .filter(|p| !voc.nearest.iter().any(|n| n == p) && !voc.beyond.iter().any(|n| n == p))
         .collect();
     // The eight compass words the rule file spells as "north", "north east", ...: Table I's dictionary.
     let compass: Vec<(&str, f64)> = voc
