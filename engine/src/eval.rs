@@ -362,7 +362,7 @@ impl<'a> Eval<'a> {
         };
         self.ordinal_used = false;
         // Constraints with a hard edge (a side of a landmark, the far side of a corridor): one
-        // can exclude every area the head names, and that is reported (see `contradiction`).
+        // can exclude every area the head names, and that is reported (see `contradictions`).
         // "between" and "at the end of" are left out: their bands are narrower than people
         // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
         let mut hard: Vec<(Belief, Span)> = Vec::new();
@@ -421,9 +421,7 @@ impl<'a> Eval<'a> {
         let mut node = if !d.head.is_empty() || !regions.is_empty() || phrase {
             let node = self.precise(&d.head, &regions, prior, true);
             if d.head.ordinal.is_none() && d.head.count.is_none() {
-                for (b, span) in &hard {
-                    self.contradiction(&d.head, b, *span);
-                }
+                self.contradictions(&d.head, &hard);
             }
             if !nested {
                 // A head of the destination itself (or of an apposition): did its words name
@@ -975,21 +973,19 @@ impl<'a> Eval<'a> {
     }
 }
 
-/// Whether a description counts from a reference anywhere ("from X", "counting from X").
-/// Whether the destination or an apposition excludes a place ("not the one by lassen").
-fn excludes(d: &Description) -> bool {
-    d.constraints
-        .iter()
-        .any(|c| matches!(c.relation, Relation::Exclusion { .. }))
-        || d.appositions.iter().any(excludes)
+/// Whether one of the description's own constraints (not its landmarks') is of a kind.
+fn has_own(d: &Description, kind: fn(&Relation) -> bool) -> bool {
+    d.constraints.iter().any(|c| kind(&c.relation))
 }
 
+/// Whether the destination or an apposition excludes a place ("not the one by lassen").
+fn excludes(d: &Description) -> bool {
+    has_own(d, |r| matches!(r, Relation::Exclusion { .. })) || d.appositions.iter().any(excludes)
+}
+
+/// Whether a description counts from a reference anywhere ("from X", "counting from X").
 fn has_order(d: &Description) -> bool {
-    let own = |d: &Description| {
-        d.constraints
-            .iter()
-            .any(|c| matches!(c.relation, Relation::Order { .. }))
-    };
+    let own = |d: &Description| has_own(d, |r| matches!(r, Relation::Order { .. }));
     // A count after a landmark with no ordinal counts the head's (see `counts_for_head`).
     let floated = |d: &Description| {
         d.head.ordinal.is_some()

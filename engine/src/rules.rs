@@ -140,7 +140,7 @@ pub struct ResultParams {
     pub ambiguity_ratio: f64,
     pub unique_landmark: f64,
     /// A constraint that the best area the head names fits with less than this fraction of the
-    /// weight it gives its own best area is reported as contradicted (see `Eval::contradiction`).
+    /// weight it gives its own best area is reported as contradicted (see `Eval::contradictions`).
     #[serde(default = "default_contradiction")]
     pub contradiction: f64,
 }

@@ -13,43 +13,48 @@ impl Eval<'_> {
     /// A constraint with a hard edge that no area the head names satisfies ("the lab west of the
     /// lobby" where every lab is east of it) is reported, not silently outvoted by the head's
     /// words: the areas the head's words name (adjectives aside) hold less than
-    /// `result.contradiction` of the weight the constraint gives its best area.
-    pub(super) fn contradiction(&mut self, head: &NounPhrase, constraint: &Belief, said: Span) {
+    /// `result.contradiction` of the weight the constraint gives its best area. The head's words
+    /// are matched once for all of `hard`.
+    pub(super) fn contradictions(&mut self, head: &NounPhrase, hard: &[(Belief, Span)]) {
+        if hard.is_empty() || head.words.is_empty() {
+            return;
+        }
         let bare = NounPhrase {
             span: head.span,
             words: head.words.clone(),
             ..NounPhrase::default()
         };
-        if bare.words.is_empty() {
-            return;
-        }
         let Some(named) = self.precise(&bare, &[], None, false) else {
             return;
         };
-        let (top, named_top) = (constraint.max(), named.b.max());
-        if top <= 0.0 || named_top <= 0.0 {
+        if named.b.max() <= 0.0 {
             return;
         }
-        let fit = (0..constraint.w.len())
-            // Every area the words name at all: a weaker match is still one ("open area" for
-            // the lobby as well as for the open workspaces).
-            .filter(|&j| named.b.w[j] > 0.0)
-            .map(|j| constraint.w[j] / top)
-            .fold(0.0, f64::max);
-        if fit < self.e.rules.file.result.contradiction {
-            let what = bare
-                .words
-                .iter()
-                .map(|t| t.text.as_str())
-                .collect::<Vec<_>>()
-                .join(" ");
-            let reason = format!(
-                "contradicted: no `{}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
-                what.trim(),
-                fit * 100.0
-            );
-            self.ignore(said, reason);
-            self.contradicted.push((said, what.trim().to_string()));
+        let what = bare
+            .words
+            .iter()
+            .map(|t| t.text.as_str())
+            .collect::<Vec<_>>()
+            .join(" ");
+        for (constraint, said) in hard {
+            let top = constraint.max();
+            if top <= 0.0 {
+                continue;
+            }
+            let fit = (0..constraint.w.len())
+                // Every area the words name at all: a weaker match is still one ("open area"
+                // for the lobby as well as for the open workspaces).
+                .filter(|&j| named.b.w[j] > 0.0)
+                .map(|j| constraint.w[j] / top)
+                .fold(0.0, f64::max);
+            if fit < self.e.rules.file.result.contradiction {
+                let reason = format!(
+                    "contradicted: no `{what}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
+                    fit * 100.0
+                );
+                self.ignore(*said, reason);
+                self.contradicted.push((*said, what.clone()));
+            }
         }
     }
 
@@ -57,11 +62,7 @@ impl Eval<'_> {
     /// excluded when it is one of the candidates; with none among them, "other" is reported.
     pub(super) fn other(&mut self, tok: &Token, n: Node) -> Node {
         let rule = format!("others[{:?}]", tok.text);
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
-        let cands = cx.candidates(&n.b);
+        let cands = self.cx().candidates(&n.b);
         let played = [self.in_play, self.from]
             .into_iter()
             .flatten()

@@ -82,10 +82,7 @@ impl Eval<'_> {
         span: Span,
         landmarks: Vec<Node>,
     ) -> Option<Node> {
-        let cx = relations::Context {
-            map: &self.e.map,
-            p: &self.e.rules.file.updates,
-        };
+        let cx = self.cx();
         let ls: Vec<&Belief> = landmarks.iter().map(|l| &l.b).collect();
         let outcome = rel.place(&cx, &ls);
         let inputs: Vec<usize> = landmarks.iter().map(|l| l.step).collect();

@@ -96,7 +96,7 @@ impl Group {
             .iter()
             .map(|&j| (-cx.map.areas[j].centroid.coords.dot(&v), j))
             .collect();
-        line.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        super::sort_line(&mut line);
         let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
         let k = n.unsigned_abs() as usize;
         if k > ranked.len() {
