@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the cargo-fuzz targets of fuzz/ one after the other, MINUTES each (default 5) or until
-# RUNS executions (default 10 million, env RUNS), whichever comes first, niced, one job each, and
+# RUNS executions (default 10 million, env RUNS), whichever comes first, niced (env NICE, default
+# 15), one job each, and
 # prints a line per target: executions, coverage, findings.
 #
 #   bash scripts/fuzz.sh            # every target, 5 minutes each
@@ -39,13 +40,13 @@ timeout_of() {
     esac
 }
 
-nice -n 15 cargo +nightly fuzz build -O
+nice -n "${NICE:-15}" cargo +nightly fuzz build -O
 mkdir -p logs
 printf '%-8s %12s %8s %8s %s\n' target execs cov ft findings
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t"
     log="logs/$t.log"
-    nice -n 15 cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
+    nice -n "${NICE:-15}" cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
         -max_total_time=$((minutes * 60)) -runs="${RUNS:-10000000}" -timeout="$(timeout_of "$t")" -rss_limit_mb=2048 \
         -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1 || true
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
