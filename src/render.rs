@@ -175,7 +175,10 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
                 },
                 vec![landmark],
             ),
-            Relation::Between { first, second } => ("between", vec![first, second]),
+            Relation::Between { first, second } => (
+                "between",
+                std::iter::once(&**first).chain(second.as_deref()).collect(),
+            ),
             Relation::Across { landmark } => ("across", vec![landmark]),
             Relation::Adjacency { landmark, .. } => ("adjacency", vec![landmark]),
             Relation::Containment { landmark } => ("containment", vec![landmark]),
@@ -186,6 +189,7 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Order { landmark } => ("order", vec![landmark]),
             Relation::Level { .. } => ("level", vec![]),
             Relation::Egocentric { .. } => ("egocentric", vec![]),
+            Relation::Travel { .. } => ("travel", vec![]),
             Relation::Place { landmarks, .. } => ("place", landmarks.iter().collect()),
             Relation::Unknown { landmark } => ("unknown", landmark.iter().map(|l| &**l).collect()),
         };

@@ -19,6 +19,7 @@ use crate::Engine;
 mod context;
 mod place;
 mod robot;
+mod whole;
 
 #[derive(Clone)]
 struct Node {
@@ -126,7 +127,16 @@ impl<'a> Eval<'a> {
     }
 
     pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
-        let d = &cmd.destination;
+        let (d, whole) = self.e.without_whole_map(&cmd.destination);
+        let d = &d;
+        for w in whole {
+            self.chain.push(ChainStep {
+                text: self.text(w.span),
+                span: [w.span.start, w.span.end],
+                kind: StepKind::Dummy,
+                rule: w.rule,
+            });
+        }
         self.dest_ordinal = d.head.ordinal.as_ref().map(|o| o.1);
         self.dest_has_order = has_order(d);
         self.dest_excludes = excludes(d);
@@ -221,7 +231,9 @@ impl<'a> Eval<'a> {
     fn cx(&self) -> relations::Context<'a> {
         relations::Context {
             map: &self.e.map,
+            graph: &self.e.graph,
             p: &self.e.rules.file.updates,
+            outline: &self.e.outline,
         }
     }
 
@@ -317,6 +329,22 @@ impl<'a> Eval<'a> {
                     let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
                     let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
                     self.push(chain, vec![], None, info);
+                }
+                // "as you go east" orders the head's count (`counting_end`); alone it says
+                // nothing about where the place is.
+                Relation::Travel { .. } => {
+                    self.dummies(&c.dummies, "dummies");
+                    if d.head.ordinal.is_none() {
+                        let reason = format!(
+                            "`{}` orders a count, and there is none (\"the second room {}\")",
+                            self.text(c.span),
+                            self.text(c.span)
+                        );
+                        self.ignore(c.span, reason.clone());
+                        let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
+                        let info = StepInfo::note(Some(format!("{reason}: ignored")));
+                        self.push(chain, vec![], None, info);
+                    }
                 }
                 Relation::Order { .. } if counts_for_head => floated.push(c),
                 Relation::Exclusion { .. }
@@ -622,12 +650,8 @@ impl<'a> Eval<'a> {
         if let Relation::Egocentric { angle } = &c.relation {
             return (self.egocentric(c, *angle), vec![]);
         }
-        if let Relation::Place {
-            relation,
-            landmarks,
-        } = &c.relation
-        {
-            return self.placed(c, relation, landmarks);
+        if let Relation::Place { landmarks, .. } = &c.relation {
+            return self.placed(c, landmarks);
         }
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
@@ -636,10 +660,15 @@ impl<'a> Eval<'a> {
             Relation::Adjacency { kind, landmark } => (relations::step_of(*kind), vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
-            Relation::Between { first, second } => (StepKind::Between, vec![first, second]),
+            Relation::Between { first, second } => {
+                // One plural landmark is both ends of the pairs.
+                let second = second.as_deref().unwrap_or(first);
+                (StepKind::Between, vec![first, second])
+            }
             Relation::Region { .. }
             | Relation::Level { .. }
             | Relation::Egocentric { .. }
+            | Relation::Travel { .. }
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }
@@ -648,7 +677,13 @@ impl<'a> Eval<'a> {
         };
         let mut floated = Vec::new();
         let mut nodes: Vec<Option<Node>> = Vec::new();
-        for l in landmarks {
+        for (k, l) in landmarks.iter().enumerate() {
+            // "between the stairs" names one plural landmark twice: ground it once, or each
+            // nested "between" would double the work.
+            if let Some(same) = landmarks[..k].iter().position(|m| m.span == l.span) {
+                nodes.push(nodes[same].clone());
+                continue;
+            }
             let (n, up) = self.description(l, None, true);
             nodes.push(n);
             floated.extend(up);
@@ -713,6 +748,35 @@ impl<'a> Eval<'a> {
                 self.ignore(tok.span, note);
             }
         }
+    }
+
+    /// "the two side-by-side offices": of the candidates (within `candidate_fraction` of the
+    /// best), those that share a wall with no other candidate keep only `epsilon` of their
+    /// weight; the group the count and adjectives then pick in is the ones side by side. With
+    /// no two candidates side by side nothing changes, and the word is reported.
+    fn together(&mut self, np: &NounPhrase, w: &mut [f64], rules: &mut Vec<String>) {
+        let Some(tok) = &np.together else { return };
+        let map = &self.e.map;
+        let u = &self.e.rules.file.updates;
+        let top = w.iter().copied().fold(0.0, f64::max);
+        let cand: Vec<bool> = w
+            .iter()
+            .map(|&x| x > 0.0 && x >= u.candidate_fraction * top)
+            .collect();
+        let paired: Vec<bool> = (0..w.len())
+            .map(|j| cand[j] && map.touching[j].iter().any(|t| t.0 != j && cand[t.0]))
+            .collect();
+        if !paired.iter().any(|&p| p) {
+            let reason = "no two candidates share a wall".to_string();
+            self.ignore(tok.span, reason);
+            return;
+        }
+        for (x, (&c, &p)) in w.iter_mut().zip(cand.iter().zip(&paired)) {
+            if c && !p {
+                *x *= u.epsilon;
+            }
+        }
+        rules.push(format!("together[{:?}]", tok.text));
     }
 
     /// Paper Eq. 7: w(i) = gamma(i) * attention(i) * prior(i), normalised.
@@ -882,6 +946,7 @@ impl<'a> Eval<'a> {
         );
         for (k, d) in region_dirs.iter().chain(&dirs).enumerate() {
             if k == region_dirs.len() {
+                self.together(np, &mut w, &mut rules);
                 self.check_group(np, record, &w);
             }
             let v = e.map.direction(d.angle);
@@ -896,6 +961,7 @@ impl<'a> Eval<'a> {
             ranked = true;
         }
         if dirs.is_empty() {
+            self.together(np, &mut w, &mut rules);
             self.check_group(np, record, &w);
         }
         let comparatives = &e.rules.file.vocabulary.comparatives;
@@ -1006,7 +1072,9 @@ fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
         | Relation::Across { landmark }
         | Relation::Containment { landmark }
         | Relation::End { landmark, .. } => vec![landmark],
-        Relation::Between { first, second } => vec![first, second],
+        Relation::Between { first, second } => {
+            std::iter::once(&**first).chain(second.as_deref()).collect()
+        }
         _ => vec![],
     }
 }

@@ -133,6 +133,8 @@ pub struct Engine {
     /// The map's kinds of place, described for phrase-level matching.
     pub kinds: kinds::MapKinds,
     pub(crate) graph: DoorGraph,
+    /// The building's outline (relations/outline.rs), found the first time a phrase needs it.
+    pub(crate) outline: std::sync::OnceLock<Vec<relations::outline::Piece>>,
 }
 
 impl Engine {
@@ -189,6 +191,7 @@ impl Engine {
             matcher,
             kinds,
             graph,
+            outline: std::sync::OnceLock::new(),
         }
     }
 

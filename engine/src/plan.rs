@@ -27,6 +27,27 @@ impl Planner {
 /// The door graph of a map: nodes are areas, edges doors weighted by walking length.
 pub struct DoorGraph {
     graph: UnGraph<usize, (f64, usize)>,
+    /// Area -> the doors (indexes into `map.doors`) it has.
+    doors_of: Vec<Vec<usize>>,
+}
+
+/// A door reached at some walking distance, for the heap of [`DoorGraph::walking`] (nearest
+/// first; distances are finite, so `total_cmp` orders them).
+#[derive(PartialEq)]
+struct Reached(f64, usize);
+
+impl Eq for Reached {}
+
+impl PartialOrd for Reached {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Reached {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
 }
 
 impl DoorGraph {
@@ -40,7 +61,65 @@ impl DoorGraph {
             let w = (a.goal - d.point).norm() + (d.point - b.goal).norm() + d.cost;
             graph.add_edge(NodeIndex::new(d.a), NodeIndex::new(d.b), (w, k));
         }
-        DoorGraph { graph }
+        let mut doors_of = vec![Vec::new(); map.len()];
+        for (k, d) in map.doors.iter().enumerate() {
+            doors_of[d.a].push(k);
+            if d.b != d.a {
+                doors_of[d.b].push(k);
+            }
+        }
+        DoorGraph { graph, doors_of }
+    }
+
+    /// Walking distance from area `from` to each of `targets`, door to door: from `from`'s goal
+    /// point to one of its doors, straight across each area passed from the door one entered by
+    /// to the door one leaves by (plus each door's `cost`), to the target's goal point. Unlike
+    /// [`DoorGraph::distances`] a walk along a corridor does not detour through the corridor's
+    /// middle. Infinite for a target no door path reaches; 0 for `from` itself. The search
+    /// stops once every target is settled.
+    pub fn walking(&self, map: &Map, from: usize, targets: &[usize]) -> Vec<f64> {
+        let mut best = vec![f64::INFINITY; targets.len()];
+        let mut at = vec![f64::INFINITY; map.doors.len()];
+        let mut heap = std::collections::BinaryHeap::new();
+        let start = map.areas[from].goal;
+        for &k in &self.doors_of[from] {
+            let d = (map.doors[k].point - start).norm() + map.doors[k].cost;
+            if d < at[k] {
+                at[k] = d;
+                heap.push(Reached(d, k));
+            }
+        }
+        for (t, &j) in targets.iter().enumerate() {
+            if j == from {
+                best[t] = 0.0;
+            }
+        }
+        while let Some(Reached(d, k)) = heap.pop() {
+            if d > at[k] {
+                continue;
+            }
+            // Every target already has a walk no longer than any still to be found.
+            if best.iter().all(|&b| b <= d) {
+                break;
+            }
+            let door = &map.doors[k];
+            for (t, &j) in targets.iter().enumerate() {
+                if j == door.a || j == door.b {
+                    best[t] = best[t].min(d + (map.areas[j].goal - door.point).norm());
+                }
+            }
+            for area in [door.a, door.b] {
+                for &m in &self.doors_of[area] {
+                    let next = &map.doors[m];
+                    let nd = d + (next.point - door.point).norm() + next.cost;
+                    if nd < at[m] {
+                        at[m] = nd;
+                        heap.push(Reached(nd, m));
+                    }
+                }
+            }
+        }
+        best
     }
 
     /// Walking distance from `from` to every area (infinite where no door path leads).

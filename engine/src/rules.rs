@@ -113,6 +113,14 @@ pub struct UpdateParams {
     /// "along the south wall": a Gaussian of this sigma (metres) on the gap to that wall.
     #[serde(default = "default_wall_sigma")]
     pub wall_sigma: f64,
+    /// "the exit at the bottom of the lobby": what lies beyond the end of a landmark with nothing
+    /// inside, at this fraction of the landmark's own weight (relations/inside.rs).
+    #[serde(default = "default_end_neighbour_weight")]
+    pub end_neighbour_weight: f64,
+    /// "the office farthest from the entrance": rank by walking distance through doors (else by
+    /// the plan's polygon gaps), relations/superlative.rs.
+    #[serde(default = "default_true")]
+    pub superlative_walking: bool,
     /// "the hallway that runs past A and B": a Gaussian of this sigma on each landmark's gap.
     #[serde(default = "default_passes_sigma")]
     pub passes_sigma: f64,
@@ -215,6 +223,14 @@ fn default_wall_sigma() -> f64 {
 
 fn default_passes_sigma() -> f64 {
     2.0
+}
+
+fn default_true() -> bool {
+    true
+}
+
+fn default_end_neighbour_weight() -> f64 {
+    0.5
 }
 
 fn default_two() -> f64 {
@@ -433,6 +449,7 @@ impl RuleFile {
             ("updates.beta", u.beta),
             ("updates.size_beta", u.size_beta),
             ("updates.inside_beta", u.inside_beta),
+            ("updates.end_neighbour_weight", u.end_neighbour_weight),
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
             ("updates.egocentric_sharpness", u.egocentric_sharpness),
@@ -485,6 +502,16 @@ impl RuleFile {
                     help,
                 ));
             }
+        }
+        // "neighbouring X" is proximity: a noun-phrase word tried before the relations would
+        // take it over ("the two neighbouring labs" is `together` only where it is not one).
+        if let Some(w) = v.together.iter().find(|w| v.proximity.contains_key(*w)) {
+            return Err(bad(
+                "vocabulary.together",
+                &format!("`{w}`"),
+                "is also a proximity phrase, which it would hide (\"neighbouring X\")",
+                format!("remove `{w}` from `vocabulary.together` or from `vocabulary.proximity`"),
+            ));
         }
         if u.sigma_max < u.sigma_min {
             let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);

@@ -174,3 +174,48 @@ fn a_landmark_without_a_door_is_seen_from_the_robot_or_reported() {
         );
     }
 }
+
+#[test]
+fn to_the_right_with_no_landmark_is_the_robots_right() {
+    let e = engine("maps/spine.geojson");
+    let h1 = e.map.index_of("H1").unwrap();
+    let y = (e.map.areas[h1].lo.y + e.map.areas[h1].hi.y) / 2.0;
+    // Facing east in the hallway: the right is the south row, the left the north row.
+    let at = Some(Pose {
+        x: -20.0,
+        y,
+        heading_deg: 0.0,
+    });
+    for (phrase, south) in [
+        ("the room to the right", true),
+        ("the office on the right", true),
+        ("the room on the left", false),
+        ("the office to the left", false),
+    ] {
+        let g = e.ground_at(phrase, None, at).unwrap();
+        let id = goal(&g);
+        let a = &e.map.areas[e.map.index_of(&id).unwrap()];
+        assert_eq!(a.centroid.y < y, south, "{phrase}: {id}");
+        assert!(
+            note(&g, "egocentric").starts_with("frame: robot"),
+            "{phrase}"
+        );
+    }
+    // "to the right of X" is still X's own frame.
+    let g = e
+        .ground_at("the phone booth to the right of the kitchen", None, at)
+        .unwrap();
+    assert!(
+        g.chain.iter().any(|c| c.rule.starts_with("landmark_frame")),
+        "{:?}",
+        g.chain
+    );
+    // Without the robot's pose the side is unknown: asked for, not guessed.
+    let g = e.ground("the room to the right").unwrap();
+    assert!(
+        g.ignored.iter().any(|i| i.reason.contains("--at")),
+        "{:?}",
+        g.ignored
+    );
+    assert_ne!(g.status, beliefnav_engine::result::Status::Ok);
+}

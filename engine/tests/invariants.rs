@@ -422,3 +422,42 @@ fn a_negative_north_is_the_same_north() {
         assert_eq!(answer(&a), answer(&b), "{p}");
     }
 }
+
+/// An L-shaped room (the centroid close to the inner corner, so the goal comes from the scan
+/// lines) with a notch that makes it asymmetric, turned by `deg` about the origin.
+fn l_room(deg: f64, long: f64) -> Vec<beliefnav_engine::map::geometry::P2> {
+    use beliefnav_engine::map::geometry::P2;
+    let (s, c) = deg.to_radians().sin_cos();
+    [
+        (0.0, 0.0),
+        (long, 0.0),
+        (long, 2.0),
+        (2.5, 2.0),
+        (2.5, 7.0),
+        (1.0, 7.0),
+        (1.0, 6.0),
+        (0.0, 6.0),
+    ]
+    .iter()
+    .map(|&(x, y)| P2::new(c * x - s * y, s * x + c * y))
+    .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Goal points turn with the map: the scan lines are the shape's own principal axes.
+    #[test]
+    fn goal_points_turn_with_the_map(deg in 0.0f64..360.0, long in 6.0f64..14.0) {
+        use beliefnav_engine::map::geometry::{interior_point, Shape, P2};
+        let shape = |deg: f64| vec![Shape { outer: l_room(deg, long), holes: vec![] }];
+        let centroid = |sh: &[Shape]| sh[0].centroid().unwrap().1;
+        let flat = shape(0.0);
+        let turned = shape(deg);
+        let g0 = interior_point(&flat, &centroid(&flat)).unwrap();
+        let g1 = interior_point(&turned, &centroid(&turned)).unwrap();
+        let (s, c) = deg.to_radians().sin_cos();
+        let want = P2::new(c * g0.x - s * g0.y, s * g0.x + c * g0.y);
+        prop_assert!((g1 - want).norm() < 1e-6, "{deg} deg: {g1} vs {want}");
+        prop_assert!(turned[0].contains(&g1));
+    }
+}

@@ -460,3 +460,24 @@ fn map_params_take_the_new_limits_from_ron() {
     let e = parse_ron("(name: \"x\", areas: [])", "x.ron").map(|r| r.areas.len());
     assert_eq!(e.ok(), Some(0));
 }
+
+#[test]
+fn nested_plural_betweens_ground_each_landmark_once() {
+    // Each "between" of "between between ... the kitchen" grounds its one plural landmark once:
+    // the trace grows by a constant per level, not doubling.
+    let e = beliefnav_engine::Engine::new(
+        beliefnav_engine::map::Map::load(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/spine.geojson").as_ref(),
+            &beliefnav_engine::rules::Rules::builtin().file.map,
+        )
+        .unwrap(),
+        beliefnav_engine::rules::Rules::builtin(),
+    );
+    let steps = |n: usize| {
+        let phrase = format!("{}the kitchen", "between ".repeat(n));
+        e.ground(&phrase).unwrap().trace.len()
+    };
+    let (a, b, c) = (steps(2), steps(6), steps(11));
+    assert_eq!(b - a, (c - b) * 4 / 5, "{a} {b} {c}");
+    assert!(c <= 3 * 11 + 2, "{c} steps for 11 nested betweens");
+}

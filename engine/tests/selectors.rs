@@ -340,3 +340,112 @@ fn past_a_landmark_is_its_far_side_from_the_robot() {
     assert!(note(&g).is_none());
     assert!(g.chain.iter().any(|c| c.kind == StepKind::Proximity));
 }
+
+#[test]
+fn a_direction_of_travel_orders_the_count() {
+    let e = engine("maps/spine.geojson");
+    // North-row conference rooms west to east: 201 202 205 209 212 214.
+    let north_conference = |from_east: bool, k: usize| {
+        let mut rooms: Vec<usize> = (0..e.map.len())
+            .filter(|&j| {
+                let a = &e.map.areas[j];
+                a.subcategory.as_deref() == Some("conference room") && a.centroid.y > 0.0
+            })
+            .collect();
+        rooms.sort_by(|&a, &b| {
+            e.map.areas[a]
+                .centroid
+                .x
+                .total_cmp(&e.map.areas[b].centroid.x)
+        });
+        if from_east {
+            rooms.reverse();
+        }
+        e.map.areas[rooms[k - 1]].id.clone()
+    };
+    // "first" is the first met on the way, "last" the last, "next-to-last" the one before it.
+    let first = north_conference(false, 1);
+    let penultimate = north_conference(true, 2);
+    is!(e, "the first conference room on the north side as you go east" => first.as_str(), StepKind::Group);
+    is!(e, "the next-to-last conference room on the north side as you go east" => penultimate.as_str(), StepKind::Group);
+    is!(e, "the second conference room on the north side going west" => north_conference(true, 2).as_str(), StepKind::Group);
+    // With nothing to count, the direction of travel is reported, not used.
+    let g = ground(&e, "the conference room as you go east");
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("orders a count")),
+        "{:?}",
+        g.ignored
+    );
+    assert_ne!(g.status, Status::Ok);
+}
+
+#[test]
+fn an_ordinal_that_begins_like_a_relation_is_an_ordinal() {
+    // "next to last" starts like "next to": the ordinal wins, and the last room needs its end.
+    let e = engine("maps/spine.geojson");
+    let g = ground(&e, "the next to last conference room at the east end");
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "ordinals[\"next to last\"]"),
+        "{:?}",
+        g.chain
+    );
+    assert!(!g.chain.iter().any(|c| c.rule.starts_with("proximity")));
+}
+
+#[test]
+fn side_by_side_keeps_the_candidates_that_share_a_wall() {
+    let e = engine("maps/spine.geojson");
+    // South-row offices: 103 and 104 share a wall; 114 stands alone between 113 and 115.
+    let g = ground(
+        &e,
+        "the eastern of the two side-by-side offices on the south side",
+    );
+    assert_eq!(goal_id(&g), "104", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("together[\"side by side\"]")),
+        "{:?}",
+        g.chain
+    );
+    let g = ground(
+        &e,
+        "the western of the two offices next to each other on the south side",
+    );
+    assert_eq!(goal_id(&g), "103", "{:?}", g.top);
+    // No two phone booths share a wall: said so, and no answer is forced.
+    let g = ground(&e, "the two phone booths side by side");
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("no two candidates share a wall")),
+        "{:?}",
+        g.ignored
+    );
+    assert_ne!(g.status, Status::Ok);
+    // Before "to" the same word is the proximity phrase.
+    let g = ground(&e, "the room adjacent to the kitchen");
+    assert!(g.chain.iter().any(|c| c.kind == StepKind::Proximity));
+}
+
+fn goal_id(g: &Grounding) -> &str {
+    g.goal.as_ref().map(|g| g.id.as_str()).unwrap_or("")
+}
+
+#[test]
+fn a_together_word_that_is_a_proximity_phrase_is_refused() {
+    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+    let text = text.replace(
+        "together: [\"side by side\",",
+        "together: [\"neighbouring\", \"side by side\",",
+    );
+    let err = Rules::from_str(&text, "rules.ron").err().expect("refused");
+    let shown = format!("{err:?}");
+    assert!(shown.contains("vocabulary.together"), "{shown}");
+    assert!(shown.contains("neighbouring"), "{shown}");
+}

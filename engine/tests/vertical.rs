@@ -97,3 +97,52 @@ fn on_a_single_floor_above_stays_north_on_the_plan() {
         above.trace
     );
 }
+
+#[test]
+fn the_floor_above_a_landmark_is_that_whole_level() {
+    let e = engine("tests/fixtures/two_storeys.ron");
+    for (phrase, want) in [
+        // The meeting room is not over the lobby: the floor is meant, not the footprint.
+        ("the meeting room on the floor above the lobby", "M1"),
+        ("the kitchen one floor down from the meeting room", "K0"),
+        ("the storage room one floor up from the kitchen", "T1"),
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, beliefnav_engine::result::Status::Ok, "{phrase}");
+        let n = note(&g, "level_steps");
+        assert!(n.starts_with("frame: levels;"), "{phrase}: {n}");
+    }
+    // Both restrooms upstairs are on that floor: the phrase does not pick one.
+    let g = e
+        .ground("the restroom one floor up from the kitchen")
+        .unwrap();
+    let mut top2: Vec<&str> = g.top.iter().take(2).map(|t| t.id.as_str()).collect();
+    top2.sort();
+    assert_eq!(top2, ["R1", "R2"]);
+    // No floor below the ground floor: reported, and the answer is not `ok`.
+    let g = e.ground("the office on the floor below the lobby").unwrap();
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("no level 1 below")),
+        "{:?}",
+        g.ignored
+    );
+    assert_ne!(g.status, beliefnav_engine::result::Status::Ok);
+}
+
+#[test]
+fn a_level_step_is_not_eaten_as_a_dummy() {
+    // "one" is a dummy word, but "one floor up" is a level step as a whole.
+    let e = engine("tests/fixtures/two_storeys.ron");
+    let g = e
+        .ground_from("the restroom one floor up", Some("L0"))
+        .unwrap();
+    assert!(
+        g.chain.iter().any(|c| c.rule == "levels[\"one floor up\"]"),
+        "{:?}",
+        g.chain
+    );
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}

@@ -136,6 +136,9 @@ pub struct NounPhrase {
     /// "the other phone room": not the one already in play.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other: Option<Token>,
+    /// "the two side-by-side offices": only candidates sharing a wall with another one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub together: Option<Token>,
 }
 
 impl NounPhrase {
@@ -147,6 +150,7 @@ impl NounPhrase {
             && self.orientations.is_empty()
             && self.shapes.is_empty()
             && self.depths.is_empty()
+            && self.together.is_none()
             && self.nearest.is_none()
             && self.ordinal.is_none()
     }
@@ -168,10 +172,11 @@ pub enum Relation {
         count: Option<usize>,
         landmark: Box<Description>,
     },
-    /// "between X and Y".
+    /// "between X and Y"; `second` is `None` for one plural landmark ("between the stairs"),
+    /// whose pairs are drawn from it alone.
     Between {
         first: Box<Description>,
-        second: Box<Description>,
+        second: Option<Box<Description>>,
     },
     /// "across (the hall) from X": the other side of the corridor X opens on.
     Across { landmark: Box<Description> },
@@ -207,6 +212,9 @@ pub enum Relation {
         label: Option<String>,
         step: Option<i64>,
     },
+    /// "as you go east": the direction of travel, which orders a count of the head ("the
+    /// next-to-last room as you go east" is the second from the east end).
+    Travel { direction: DirWord },
     /// "on your left", "in front of you": a direction in the robot's frame, `angle` degrees
     /// counter-clockwise from its heading.
     Egocentric { angle: f64 },
@@ -230,6 +238,9 @@ pub enum PlaceRelation {
     /// "the restroom above the lobby": `step` levels up (negative: down) over the landmark's
     /// footprint; on a map with no level there, the plan direction `angle` of the same word.
     Vertical { step: i64, angle: f64 },
+    /// "on the floor above the lobby", "two floors down from X": every area of the level `step`
+    /// levels up (negative: down) from the landmark's.
+    Floor { step: i64 },
     /// "along the south wall", "on the outside wall of the west wing": areas on the building's
     /// outline, on its side facing `angle` (any side when `None`), near the landmark if any.
     Wall { angle: Option<f64> },

@@ -441,6 +441,7 @@ impl<'a> Builder<'a> {
                 }
                 "near_adj" => np.nearest = Some(self.token(&c)),
                 "K_OTHER" => np.other = Some(self.token(&c)),
+                "together" => np.together = Some(self.token(&c)),
                 "K_ORDINAL" => {
                     let token = self.token(&c);
                     let rank = self.vocab.ordinals.get(&token.text).copied().unwrap_or(1);
@@ -590,8 +591,9 @@ impl<'a> Builder<'a> {
             "between" => {
                 let key = phrase_key(parts[0].as_str());
                 let first = lm.next().expect("landmark");
-                // One plural landmark ("between the stairs"): pairs are drawn from it alone.
-                let second = lm.next().unwrap_or_else(|| first.clone());
+                // One plural landmark ("between the stairs"): pairs are drawn from it alone. Not
+                // a copy of it: nested, copies would double the tree at each "between".
+                let second = lm.next();
                 (
                     Relation::Between { first, second },
                     format!("between[{key:?}]"),
@@ -705,12 +707,33 @@ impl<'a> Builder<'a> {
                     format!("orders[{key:?}]"),
                 )
             }
+            "travel" => {
+                let key = phrase_key(parts[0].as_str());
+                let dir = parts
+                    .iter()
+                    .find(|c| c.as_rule() == "K_DIR")
+                    .expect("grammar: travel has a direction");
+                let direction = self.dir_word(dir);
+                let rule = format!("travel[{key:?}] + directions[{:?}]", direction.token.text);
+                (Relation::Travel { direction }, rule)
+            }
             "egocentric" => {
                 let key = phrase_key(parts[0].as_str());
                 let angle = self.vocab.egocentric.get(&key).copied().unwrap_or(0.0);
                 (
                     Relation::Egocentric { angle },
                     format!("egocentric[{key:?}]"),
+                )
+            }
+            "floor_of" => {
+                let key = phrase_key(parts[0].as_str());
+                let step = self.vocab.level_steps.get(&key).copied().unwrap_or(0);
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Floor { step },
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("level_steps[{key:?}]"),
                 )
             }
             "floor" => {

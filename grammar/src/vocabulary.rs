@@ -113,10 +113,23 @@ pub struct Vocabulary {
     /// last answer in a dialogue, else the robot's own area).
     #[serde(default)]
     pub others: Vec<String>,
+    /// Landmarks that name the whole map ("the south side of the building", "in the building")
+    /// where no area is named so: a side within it is a region of the map, being in it is
+    /// identity (engine/src/eval/whole.rs).
+    #[serde(default)]
+    pub whole_map: Vec<String>,
     /// Nouns of a side named by a place: "on the hallway side" keeps the candidates closest to
     /// the hallway.
     #[serde(default)]
     pub place_sides: Vec<String>,
+    /// A direction of travel follows these: "the next-to-last room on the north side as you go
+    /// east" counts from the end one starts at (the west) to the end one walks to.
+    #[serde(default)]
+    pub travel: Vec<String>,
+    /// "the two side-by-side offices", "the rooms next to each other": the group is the
+    /// candidates that share a wall with another candidate.
+    #[serde(default)]
+    pub together: Vec<String>,
     /// Verbs that carry something somewhere ("take", "bring"): in "take the spare cables to the
     /// team room" the words up to a `carry_particles` word are the thing carried, not a place.
     #[serde(default)]
@@ -387,6 +400,16 @@ impl Vocabulary {
                 phrases: v(&self.others),
             },
             Class {
+                rule: "K_TOGETHER",
+                field: "together",
+                phrases: v(&self.together),
+            },
+            Class {
+                rule: "K_TRAVEL",
+                field: "travel",
+                phrases: v(&self.travel),
+            },
+            Class {
                 rule: "K_PLACESIDE",
                 field: "place_sides",
                 phrases: v(&self.place_sides),
@@ -480,6 +503,7 @@ impl Vocabulary {
                 "K_CLAUSE",
                 "K_NUMBER",
                 "K_ORDINAL",
+                "K_TOGETHER",
                 "K_ORIENT",
                 "K_SHAPE",
                 "K_DEPTH",
@@ -500,6 +524,7 @@ impl Vocabulary {
                 "K_UNKNOWN",
                 "K_LEVELPREFIX",
                 "K_LEVELSTEP",
+                "K_TRAVEL",
                 "K_EGO",
                 "K_LMFRAME",
                 "K_OUTSIDE",

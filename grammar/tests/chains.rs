@@ -282,7 +282,7 @@ fn between_has_two_landmarks() {
         }] => {
             assert_eq!(rule, "between[\"between\"]");
             assert_eq!(at(input, first.span), "yosemite");
-            assert_eq!(at(input, second.span), "hardware");
+            assert_eq!(at(input, second.as_ref().unwrap().span), "hardware");
         }
         c => panic!("{c:#?}"),
     }
@@ -294,7 +294,11 @@ fn nested_landmark_keeps_its_own_constraint() {
     let d = parse(input).destination;
     assert_eq!(words(&d), ["office"]);
     assert_eq!(d.constraints.len(), 1, "{d:#?}");
-    let Relation::Between { first, second } = &d.constraints[0].relation else {
+    let Relation::Between {
+        first,
+        second: Some(second),
+    } = &d.constraints[0].relation
+    else {
         panic!("{d:#?}")
     };
     assert_eq!(words(first), ["shasta"]);

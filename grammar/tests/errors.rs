@@ -117,12 +117,22 @@ fn check_spans(input: &str, d: &Description) {
         match &c.relation {
             Relation::Between { first, second } => {
                 check_spans(input, first);
-                check_spans(input, second);
+                if let Some(second) = second {
+                    check_spans(input, second);
+                }
             }
             Relation::Region { direction } => {
                 at(input, direction.token.span);
             }
-            Relation::Unknown { landmark: None } => {}
+            Relation::Place { landmarks, .. } => {
+                for l in landmarks {
+                    check_spans(input, l);
+                }
+            }
+            Relation::Unknown { landmark: None }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. } => {}
             _ => check_spans(input, landmark(c)),
         }
     }
@@ -238,4 +248,32 @@ fn too_many_relations_is_an_error_not_a_slow_parse() {
     let ok = "the meeting room next to the kitchen, south of the lobby, between the lab and the \
               library, across the hall from 124, not the one by the stairs";
     assert!(grammar().parse(ok).is_ok());
+}
+
+/// Descriptions in a parsed tree, itself included.
+fn descriptions(d: &beliefnav_grammar::Description) -> usize {
+    let mut n = 1;
+    for c in &d.constraints {
+        n += match &c.relation {
+            Relation::Between { first, second } => {
+                descriptions(first) + second.as_deref().map_or(0, descriptions)
+            }
+            Relation::Proximity { landmark, .. } | Relation::Directional { landmark, .. } => {
+                descriptions(landmark)
+            }
+            _ => 0,
+        };
+    }
+    n + d.appositions.iter().map(descriptions).sum::<usize>()
+}
+
+#[test]
+fn nested_plural_betweens_grow_the_tree_linearly() {
+    // "between between ... the kitchen": one plural landmark per "between", not two copies of
+    // it (which doubled the tree, and the work of grounding it, at each level).
+    for n in [1usize, 6, 11] {
+        let phrase = format!("{}the kitchen", "between ".repeat(n));
+        let d = grammar().parse(&phrase).unwrap().destination;
+        assert_eq!(descriptions(&d), n + 1, "{phrase}");
+    }
 }

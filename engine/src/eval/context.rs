@@ -108,6 +108,16 @@ impl Eval<'_> {
     /// direction noun is one of RON `vocabulary.end_nouns`.
     pub(super) fn counting_end(&self, d: &Description) -> Option<f64> {
         let nouns = &self.e.rules.file.vocabulary.end_nouns;
+        // "the second room as you go east": counted from the end one starts at; "the last" (and
+        // "the next-to-last") from the end one walks to.
+        let travel = d.constraints.iter().find_map(|c| match &c.relation {
+            Relation::Travel { direction } => Some(direction.angle),
+            _ => None,
+        });
+        if let Some(angle) = travel {
+            let n = d.head.ordinal.as_ref().map_or(0, |o| o.1);
+            return Some(if n > 0 { angle + 180.0 } else { angle });
+        }
         d.constraints.iter().find_map(|c| {
             let angle = match &c.relation {
                 Relation::Region { direction } => direction.angle,

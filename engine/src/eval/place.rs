@@ -1,13 +1,13 @@
 //! The evaluator's dispatch of [`Relation::Place`](beliefnav_grammar::Relation::Place): grounds
 //! its landmarks, builds the relation of `engine/src/relations/` the phrase names, and records
 //! its step. Adding such a relation touches the RON file, the grammar, its own file and one arm
-//! here.
+//! of `relations::placed`.
 
-use beliefnav_grammar::{Constraint, Description, PlaceRelation, Span};
+use beliefnav_grammar::{Constraint, Description, Span};
 
 use super::{Eval, Node, StepInfo};
 use crate::belief::Belief;
-use crate::relations::{self, Outcome, Placer};
+use crate::relations::{self, Spatial};
 use crate::result::StepKind;
 
 impl Eval<'_> {
@@ -16,7 +16,6 @@ impl Eval<'_> {
     pub(super) fn placed<'d>(
         &mut self,
         c: &'d Constraint,
-        relation: &PlaceRelation,
         landmarks: &'d [Description],
     ) -> (Option<Node>, Vec<&'d Constraint>) {
         let mut floated = Vec::new();
@@ -36,64 +35,33 @@ impl Eval<'_> {
                 }
             }
         }
-        let (rel, kind): (Box<dyn Placer>, StepKind) = match *relation {
-            PlaceRelation::LandmarkFrame { angle } => (
-                Box::new(relations::LandmarkFrame {
-                    angle,
-                    tight: c.tight,
-                    pose: self.pose,
-                }),
-                StepKind::Directional,
-            ),
-            PlaceRelation::Vertical { step, angle } => (
-                Box::new(relations::Vertical {
-                    step,
-                    angle,
-                    tight: c.tight,
-                }),
-                StepKind::Directional,
-            ),
-            PlaceRelation::Wall { angle } => (
-                Box::new(relations::Wall {
-                    angle,
-                    tight: c.tight,
-                }),
-                StepKind::Directional,
-            ),
-            PlaceRelation::Outside => (Box::new(relations::Outside), StepKind::Proximity),
-            PlaceRelation::Passes => (
-                Box::new(relations::Passes { tight: c.tight }),
-                StepKind::Proximity,
-            ),
+        let Some(rel) = relations::placed(c, self.pose) else {
+            return (None, floated);
         };
-        (
-            self.place(rel.as_ref(), kind, c, c.phrase.span, nodes),
-            floated,
-        )
+        (self.place(rel.as_ref(), c, c.phrase.span, nodes), floated)
     }
 
     /// Runs a placing relation on its grounded landmarks and records its step; one that cannot
     /// apply is reported and changes nothing.
     pub(super) fn place(
         &mut self,
-        rel: &dyn Placer,
-        kind: StepKind,
+        rel: &dyn Spatial,
         c: &Constraint,
         span: Span,
         landmarks: Vec<Node>,
     ) -> Option<Node> {
         let cx = self.cx();
         let ls: Vec<&Belief> = landmarks.iter().map(|l| &l.b).collect();
-        let outcome = rel.place(&cx, &ls);
+        let outcome = rel.apply(&cx, &ls);
         let inputs: Vec<usize> = landmarks.iter().map(|l| l.step).collect();
-        let chain = self.chain_step(kind, span, c.rule.clone());
+        let chain = self.chain_step(rel.kind(), span, c.rule.clone());
         match outcome {
-            Outcome::Applied(b, note) => {
-                let step = self.push(chain, inputs, Some(&b), StepInfo::note(Some(note)));
-                Some(Node { b, step })
+            Ok(s) => {
+                let step = self.push(chain, inputs, Some(&s.b), StepInfo::note(s.note));
+                Some(Node { b: s.b, step })
             }
-            Outcome::Ignored(why) => {
-                self.ignore(c.span, format!("{}: {why}", rel.name()));
+            Err(why) => {
+                self.ignore(c.span, why.clone());
                 let info = StepInfo::note(Some(format!("{why}: ignored")));
                 self.push(chain, inputs, None, info);
                 None

@@ -25,7 +25,7 @@ impl Eval<'_> {
             angle,
             tight: c.tight,
         };
-        self.place(&ego, StepKind::Directional, c, c.span, vec![])
+        self.place(&ego, c, c.span, vec![])
     }
 
     /// "on level -1", "on the ground floor", "upstairs": the areas on that level, uniformly.

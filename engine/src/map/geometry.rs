@@ -283,15 +283,84 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
         }
         candidates.push(*centroid);
     }
+    // Scan in the shapes' own frame (their principal axes), so a map turned by any angle gets
+    // its goal points turned with it.
+    let frame = principal_frame(shapes, centroid);
     for s in shapes {
-        candidates.extend(s.scan_midpoints());
+        let turned = Shape {
+            outer: s.outer.iter().map(|p| frame.to_local(p)).collect(),
+            holes: s
+                .holes
+                .iter()
+                .map(|h| h.iter().map(|p| frame.to_local(p)).collect())
+                .collect(),
+        };
+        candidates.extend(turned.scan_midpoints().iter().map(|p| frame.to_map(p)));
     }
-    candidates
+    let scored: Vec<(f64, P2)> = candidates
         .into_iter()
         .filter(inside)
         .map(|p| (clearance(&p), p))
-        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .collect();
+    // Of candidates as clear as the clearest (a corridor's midpoints all are), the first found:
+    // the scan order is the shape's own, so rounding after a turn cannot pick another one.
+    let best = scored.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max);
+    scored
+        .into_iter()
+        .find(|c| c.0 >= best - 1e-7)
         .map(|(_, p)| p)
+}
+
+/// A frame centred on a point with its x axis along the shapes' long axis.
+struct Frame {
+    origin: P2,
+    /// Unit x axis of the frame, in map coordinates.
+    x: Vector2<f64>,
+}
+
+impl Frame {
+    fn to_local(&self, p: &P2) -> P2 {
+        let d = p - self.origin;
+        P2::new(d.dot(&self.x), self.x.perp(&d))
+    }
+
+    fn to_map(&self, p: &P2) -> P2 {
+        let y = Vector2::new(-self.x.y, self.x.x);
+        self.origin + self.x * p.x + y * p.y
+    }
+}
+
+/// The principal axes of the shapes' outer corners about `centre`: x along the larger spread,
+/// its sign towards the side with the larger third moment, so the frame turns with the shapes.
+/// Shapes as spread one way as the other (a square) have no such axis; the map's x is used.
+fn principal_frame(shapes: &[Shape], centre: &P2) -> Frame {
+    let pts: Vec<Vector2<f64>> = shapes
+        .iter()
+        .flat_map(|s| s.outer.iter().map(|p| p - centre))
+        .collect();
+    let cov = pts
+        .iter()
+        .fold(nalgebra::Matrix2::zeros(), |c, d| c + d * d.transpose());
+    let eig = cov.symmetric_eigen();
+    let (big, small) = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
+    let spread = eig.eigenvalues[big].abs().max(1e-12);
+    let mut x: Vector2<f64> = eig.eigenvectors.column(big).into_owned();
+    if (eig.eigenvalues[big] - eig.eigenvalues[small]).abs() <= 1e-9 * spread
+        || !x.norm().is_finite()
+    {
+        x = Vector2::new(1.0, 0.0);
+    } else {
+        x /= x.norm();
+        let skew: f64 = pts.iter().map(|d| d.dot(&x).powi(3)).sum();
+        if skew < 0.0 {
+            x = -x;
+        }
+    }
+    Frame { origin: *centre, x }
 }
 
 impl Shape {

@@ -16,9 +16,9 @@
 
 use nalgebra::Vector2;
 
-use super::place::Placer;
-use super::{Context, Outcome};
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
+use crate::result::StepKind;
 use crate::Pose;
 
 pub(crate) struct Egocentric {
@@ -29,16 +29,30 @@ pub(crate) struct Egocentric {
     pub tight: f64,
 }
 
-impl Placer for Egocentric {
-    fn name(&self) -> &'static str {
-        "egocentric"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["egocentric"],
+    params: &[
+        "egocentric_sigma",
+        "egocentric_sharpness",
+        "egocentric_far_sigma",
+        "egocentric_far_weight",
+    ],
+};
+
+impl Spatial for Egocentric {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
     }
 
-    fn place(&self, cx: &Context, _: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, _: &[&Belief]) -> Result<Spread, String> {
         let map = cx.map;
         let p = self.pose.point();
         let Some(here) = crate::pose::area_at(map, p) else {
-            return Outcome::Ignored(
+            return Err(
                 "frame: robot; the robot's position is outside every area of the map".into(),
             );
         };
@@ -75,11 +89,10 @@ impl Placer for Egocentric {
             map.areas[here].id, self.pose.heading_deg, p.x, p.y,
         );
         match Belief::from_weights(w) {
-            Some(b) => Outcome::Applied(
-                b,
+            Some(b) => Spread::with(b,
                 format!("{frame}, measured from the robot's position (sigma {sigma:.1} m, that side to {far:.0} m)"),
             ),
-            None => Outcome::Ignored(format!(
+            None => Err(format!(
                 "{frame}; no area on that side within {radius:.0} m of the robot"
             )),
         }

@@ -2,7 +2,9 @@
 //! the two ends of X's support outline along its principal axis (PCA of the outline points,
 //! so a corridor drawn as several segments has the ends of the whole), each the middle of the
 //! outline's extreme edge; areas within `3 sigma_min` of an end get `exp(-d^2 / (2 sigma_min^2))`
-//! of their distance `d` to it. "The far end" keeps only the end farther from the robot.
+//! of their distance `d` to it. "The far end" keeps only the end farther from the robot; with
+//! the robot's position unknown, the end away from the middle of the level, which is where a
+//! wing of a building has its far end, whatever its own long axis.
 
 use nalgebra::Vector2;
 
@@ -20,6 +22,29 @@ pub(crate) const RON: Declared = Declared {
 pub(crate) struct End {
     /// "The far end": the robot's position, whose end is not meant.
     pub away_from: Option<P2>,
+    /// "The far end" said with the robot's position unknown: the end away from the middle of
+    /// the level, when the landmark has one ("the far end of the west wing"); else both ends.
+    pub far: bool,
+}
+
+/// The far end of a landmark from the middle of its level (the mean of its areas' centres):
+/// the middle of the outline points farthest from it (within `width`). `None` when that point
+/// is not clearly off the middle (a corridor through the middle has no far end from there).
+fn away_from_the_middle(cx: &Context, i: usize, pts: &[P2], width: f64) -> Option<P2> {
+    let map = cx.map;
+    let level: Vec<usize> = (0..map.len()).filter(|&k| map.same_level(i, k)).collect();
+    let middle = level
+        .iter()
+        .fold(Vector2::zeros(), |m, &k| m + map.areas[k].centroid.coords)
+        / level.len().max(1) as f64;
+    let middle = P2::from(middle);
+    let far = pts.iter().map(|p| (p - middle).norm()).reduce(f64::max)?;
+    let near: Vec<&P2> = pts
+        .iter()
+        .filter(|p| (*p - middle).norm() >= far - width - TIE_METRES)
+        .collect();
+    let end = P2::from(near.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / near.len() as f64);
+    ((end - middle).norm() >= 0.5 * far).then_some(end)
 }
 
 impl Spatial for End {
@@ -83,6 +108,10 @@ impl Spatial for End {
         if let Some(from) = self.away_from {
             ends.sort_by(|a, b| (b - from).norm().total_cmp(&(a - from).norm()));
             ends.truncate(1);
+        } else if self.far {
+            if let Some(end) = away_from_the_middle(cx, support[0].0, &pts, width) {
+                ends = vec![end];
+            }
         }
         let sigma = cx.p.sigma_min;
         let mut out = vec![0.0; cx.map.len()];

@@ -13,11 +13,11 @@
 
 use nalgebra::Vector2;
 
-use super::place::Placer;
-use super::{Context, Outcome};
-use super::{Directional, Spatial};
+use super::Directional;
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
 use crate::map::Map;
+use crate::result::StepKind;
 use crate::rules::UpdateParams;
 use crate::Pose;
 
@@ -74,14 +74,28 @@ pub(crate) fn compass(map: &Map, map_deg: f64) -> f64 {
     map_deg + 90.0 - north
 }
 
-impl Placer for LandmarkFrame {
-    fn name(&self) -> &'static str {
-        "landmark_frame"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["landmark_frame", "facing_hints"],
+    params: &[
+        "landmark_frame_spread",
+        "corridor_categories",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+impl Spatial for LandmarkFrame {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
     }
 
-    fn place(&self, cx: &Context, landmarks: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let Some(l) = landmarks.first() else {
-            return Outcome::Ignored("no landmark".into());
+            return Err("no landmark".into());
         };
         let spread = self.tight * cx.p.landmark_frame_spread;
         let support = l.support(cx.p.support_cutoff, cx.p.max_support);
@@ -131,7 +145,7 @@ impl Placer for LandmarkFrame {
             }
         }
         if notes.is_empty() {
-            return Outcome::Ignored(if unknown.is_empty() {
+            return Err(if unknown.is_empty() {
                 "frame: landmark; no area lies on that side of it".into()
             } else {
                 format!(
@@ -147,8 +161,8 @@ impl Placer for LandmarkFrame {
         }
         match Belief::from_weights(out) {
             // Labels end no clause: "(H1)," reads as the id, "(H1);" would not.
-            Some(b) => Outcome::Applied(b, notes.join(", and ")),
-            None => Outcome::Ignored("frame: landmark; no area lies on that side of it".into()),
+            Some(b) => Spread::with(b, notes.join(", and ")),
+            None => Err("frame: landmark; no area lies on that side of it".into()),
         }
     }
 }

@@ -1,8 +1,9 @@
 //! The relations of the phrase language, one file each, found by name.
 //!
 //! Two kinds. A **spatial relation** ([`Spatial`]) turns the belief over its landmark(s) into a
-//! belief over the map ("near the kitchen" is a belief spread around the kitchen); the
-//! evaluator multiplies it into the head's prior. A **selector** ([`Selector`]) picks among the
+//! belief over the map ("near the kitchen" is a belief spread around the kitchen; "on your
+//! left" has no landmark and is measured from the robot); the evaluator multiplies it into the
+//! head's prior, and the trace names the frame each one used (map, robot, landmark, levels). A **selector** ([`Selector`]) picks among the
 //! candidates the rest of the phrase leaves in play (the head within its constraints) and says
 //! what it did.
 //!
@@ -27,12 +28,13 @@
 //! | kind | the head's kind of place ("phone room") | `matching.generic_heads` | function | `kind.rs` |
 //! | comparative | "the smaller auditorium east of 109" | `comparatives` | function | `comparative.rs` |
 //! | other | "the other phone room" | `others` | `Selector` (exclusion) | `exclusion.rs` |
-//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric` | `Placer` | `egocentric.rs` |
-//! | landmark frame | "left of the printer as you face it", "behind X" | `landmark_frame`, `facing_hints` | `Placer` | `facing.rs` |
-//! | vertical | "the restroom above the lobby", "below X" | `vertical_prepositions` | `Placer` | `vertical.rs` |
-//! | wall | "along the south wall", "on the outside wall of X" | `wall_prepositions`, `walls`, `outer_walls` | `Placer` | `wall.rs` |
-//! | outside | "right outside the kitchen" | `outside` | `Placer` | `outside.rs` |
-//! | passes | "the hallway that runs past A and B" | `passes` | `Placer` | `passes.rs` |
+//! | egocentric | "the room on your left" (from the robot's pose) | `egocentric` | `Spatial` | `egocentric.rs` |
+//! | landmark frame | "left of the printer as you face it", "behind X" | `landmark_frame`, `facing_hints` | `Spatial` | `facing.rs` |
+//! | vertical | "the restroom above the lobby", "below X" | `vertical_prepositions` | `Spatial` | `vertical.rs` |
+//! | floor of | "on the floor above the lobby", "one floor up from X" | `level_steps` | `Spatial` | `vertical.rs` |
+//! | wall | "along the south wall", "on the outside wall of X" | `wall_prepositions`, `walls`, `outer_walls` | `Spatial` | `wall.rs` |
+//! | outside | "right outside the kitchen" | `outside` | `Spatial` | `outside.rs` |
+//! | passes | "the hallway that runs past A and B" | `passes` | `Spatial` | `passes.rs` |
 //! | depth | "the inner of the two stairs", "the outermost office" | `depths` | `Selector` | `outline.rs` |
 //!
 //! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
@@ -70,7 +72,6 @@ mod order;
 pub(crate) mod outline;
 mod outside;
 mod passes;
-mod place;
 mod proximity;
 mod superlative;
 mod vertical;
@@ -96,13 +97,12 @@ pub(crate) use order::Order;
 pub(crate) use outline::Depth;
 pub(crate) use outside::Outside;
 pub(crate) use passes::Passes;
-pub(crate) use place::Placer;
 pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
-pub(crate) use vertical::Vertical;
+pub(crate) use vertical::{Floor, Vertical};
 pub(crate) use wall::Wall;
 
-use beliefnav_grammar::{Adjacency, Constraint, DirMode, Relation};
+use beliefnav_grammar::{Adjacency, Constraint, DirMode, PlaceRelation, Relation};
 use nalgebra::Vector2;
 
 use crate::belief::Belief;
@@ -111,10 +111,13 @@ use crate::map::Map;
 use crate::result::StepKind;
 use crate::rules::UpdateParams;
 
-/// What a relation sees: the map and the `updates` parameters of the rules.
+/// What a relation sees: the map, its door graph and the `updates` parameters of the rules.
 pub(crate) struct Context<'a> {
     pub map: &'a Map,
+    pub graph: &'a crate::plan::DoorGraph,
     pub p: &'a UpdateParams,
+    /// The building's outline, found on first use (outline.rs).
+    pub outline: &'a std::sync::OnceLock<Vec<outline::Piece>>,
 }
 
 /// The RON a spatial relation is declared by. Documentation the compiler keeps honest: a test
@@ -143,6 +146,14 @@ impl Spread {
         Belief::from_weights(w)
             .map(|b| Spread { b, note: None })
             .ok_or_else(|| NO_AREA.to_string())
+    }
+
+    /// A belief already made, with its note for the trace.
+    pub fn with(b: Belief, note: String) -> Result<Spread, String> {
+        Ok(Spread {
+            b,
+            note: Some(note),
+        })
     }
 
     /// The same, with a note for the trace.
@@ -261,10 +272,35 @@ pub(crate) fn of(
         Relation::Containment { .. } => plain(Box::new(Containment { tight: c.tight })),
         Relation::End { far, .. } => plain(Box::new(End {
             away_from: robot.filter(|_| *far),
+            far: *far,
         })),
         Relation::Between { .. } => plain(Box::new(Between)),
         _ => None,
     }
+}
+
+/// The spatial relation of a [`Relation::Place`](beliefnav_grammar::Relation::Place) or
+/// [`Relation::Egocentric`] constraint (`None` for others); `pose` is the robot's, when known.
+pub(crate) fn placed(c: &Constraint, pose: Option<crate::Pose>) -> Option<Box<dyn Spatial>> {
+    let tight = c.tight;
+    Some(match &c.relation {
+        Relation::Egocentric { angle } => Box::new(Egocentric {
+            pose: pose?,
+            angle: *angle,
+            tight,
+        }),
+        Relation::Place { relation, .. } => match *relation {
+            PlaceRelation::LandmarkFrame { angle } => {
+                Box::new(LandmarkFrame { angle, tight, pose })
+            }
+            PlaceRelation::Vertical { step, angle } => Box::new(Vertical { step, angle, tight }),
+            PlaceRelation::Floor { step } => Box::new(Floor { step }),
+            PlaceRelation::Wall { angle } => Box::new(Wall { angle, tight }),
+            PlaceRelation::Outside => Box::new(Outside),
+            PlaceRelation::Passes => Box::new(Passes { tight }),
+        },
+        _ => return None,
+    })
 }
 
 /// The trace's kind of an adjacency relation, before it is dispatched.
@@ -318,6 +354,32 @@ impl Context<'_> {
         } else {
             f64::INFINITY
         }
+    }
+
+    /// Walking distance from a landmark to each of `targets` (plan.rs, door to door), averaged
+    /// over the landmark's strong support like [`Context::distance`]; infinite where no door
+    /// path leads from any of it.
+    pub fn walking(&self, landmark: &Belief, targets: &[usize]) -> Vec<f64> {
+        let support = landmark.support(0.5, self.p.max_support);
+        let mut sum = vec![0.0; targets.len()];
+        let mut weight = vec![0.0; targets.len()];
+        for (i, li) in support {
+            for (t, d) in self
+                .graph
+                .walking(self.map, i, targets)
+                .into_iter()
+                .enumerate()
+            {
+                if d.is_finite() {
+                    sum[t] += li * d;
+                    weight[t] += li;
+                }
+            }
+        }
+        sum.iter()
+            .zip(&weight)
+            .map(|(s, w)| if *w > 0.0 { s / w } else { f64::INFINITY })
+            .collect()
     }
 
     /// Whether `j` is of a kind that is passed over when counting rooms (corridors, exits).
@@ -404,10 +466,54 @@ mod tests {
             ("between", Box::new(Between)),
             ("across", Box::new(Across)),
             ("containment", Box::new(Containment { tight: 1.0 })),
-            ("end", Box::new(End { away_from: None })),
+            (
+                "end",
+                Box::new(End {
+                    away_from: None,
+                    far: true,
+                }),
+            ),
             ("opens", Box::new(Opens)),
             ("backs", Box::new(Backs)),
             ("faces", Box::new(Faces { tight: 1.0 })),
+            (
+                "egocentric",
+                Box::new(Egocentric {
+                    pose: crate::Pose {
+                        x: 0.0,
+                        y: 0.0,
+                        heading_deg: 0.0,
+                    },
+                    angle: 90.0,
+                    tight: 1.0,
+                }),
+            ),
+            (
+                "landmark frame",
+                Box::new(LandmarkFrame {
+                    angle: 90.0,
+                    tight: 1.0,
+                    pose: None,
+                }),
+            ),
+            (
+                "vertical",
+                Box::new(Vertical {
+                    step: 1,
+                    angle: 90.0,
+                    tight: 1.0,
+                }),
+            ),
+            (
+                "wall",
+                Box::new(Wall {
+                    angle: None,
+                    tight: 1.0,
+                }),
+            ),
+            ("floor of", Box::new(Floor { step: 1 })),
+            ("outside", Box::new(Outside)),
+            ("passes", Box::new(Passes { tight: 1.0 })),
         ]
     }
 

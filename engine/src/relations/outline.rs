@@ -49,14 +49,23 @@ impl Piece {
     }
 }
 
-/// The outline pieces of the areas on the levels of `areas` (all areas' levels when empty).
-pub(crate) fn outline(map: &Map, probe: f64, areas: &[usize]) -> Vec<Piece> {
+/// The outline pieces of the areas on the levels of `areas` (all areas' levels when empty):
+/// the map's whole outline is found once per engine (`cx.outline`) and filtered here, since
+/// finding it costs a point-in-polygon test per metre of wall.
+pub(crate) fn outline(cx: &Context, areas: &[usize]) -> Vec<Piece> {
+    let map = cx.map;
+    let all = cx.outline.get_or_init(|| whole(map, cx.p.outline_probe));
     let levels: Vec<&Option<String>> = areas.iter().map(|&j| &map.areas[j].level).collect();
+    all.iter()
+        .filter(|p| levels.is_empty() || levels.contains(&&map.areas[p.area].level))
+        .cloned()
+        .collect()
+}
+
+/// Every outline piece of the map.
+fn whole(map: &Map, probe: f64) -> Vec<Piece> {
     let mut out = Vec::new();
     for (i, a) in map.areas.iter().enumerate() {
-        if !levels.is_empty() && !levels.contains(&&a.level) {
-            continue;
-        }
         for shape in &a.shapes {
             for ring in std::iter::once(&shape.outer).chain(&shape.holes) {
                 for k in 0..ring.len() {
@@ -67,16 +76,18 @@ pub(crate) fn outline(map: &Map, probe: f64, areas: &[usize]) -> Vec<Piece> {
                     }
                     let pieces = (len / PIECE).ceil().clamp(1.0, 64.0) as usize;
                     let n0 = Vector2::new(-(q - p).y, (q - p).x) / len;
+                    // The normal that leaves this area: one side of a wall is in it, along all
+                    // of the wall.
+                    let mid = P2::from((p.coords + q.coords) / 2.0);
+                    let n = if map.contains(i, &(mid + n0 * 1e-3)) {
+                        -n0
+                    } else {
+                        n0
+                    };
                     for s in 0..pieces {
                         let a0 = p + (q - p) * (s as f64 / pieces as f64);
                         let b0 = p + (q - p) * ((s + 1) as f64 / pieces as f64);
                         let m = P2::from((a0.coords + b0.coords) / 2.0);
-                        // The normal that leaves this area.
-                        let n = if map.contains(i, &(m + n0 * 1e-3)) {
-                            -n0
-                        } else {
-                            n0
-                        };
                         let covered = [0.5 * probe, probe].iter().any(|d| {
                             let x = m + n * *d;
                             map.within_box(x, x, 0.0)
@@ -114,12 +125,21 @@ pub(crate) fn depth(cx: &Context, pieces: &[Piece], j: usize) -> Option<f64> {
     let gap = if mine.iter().any(|p| p.area == j) {
         0.0
     } else {
-        mine.iter()
-            .map(|p| {
-                let m = p.mid();
-                ((cx.map.closest_point(j, &m) - m).norm() - PIECE / 2.0).max(0.0)
-            })
-            .fold(f64::INFINITY, f64::min)
+        // The distance from `j`'s box to a piece is never more than from `j` itself: the exact
+        // distance (a walk over `j`'s edges) is only taken for pieces that could still beat the
+        // best so far, which keeps this linear in the pieces rather than pieces x edges.
+        let mut best = f64::INFINITY;
+        for p in &mine {
+            let m = p.mid();
+            let dx = (a.lo.x - m.x).max(m.x - a.hi.x).max(0.0);
+            let dy = (a.lo.y - m.y).max(m.y - a.hi.y).max(0.0);
+            if (dx * dx + dy * dy).sqrt() - PIECE / 2.0 >= best {
+                continue;
+            }
+            let d = ((cx.map.closest_point(j, &m) - m).norm() - PIECE / 2.0).max(0.0);
+            best = best.min(d);
+        }
+        best
     };
     let centre = mine
         .iter()
@@ -168,7 +188,7 @@ impl Selector for Depth {
                 cands.len()
             ));
         }
-        let pieces = outline(cx.map, cx.p.outline_probe, &cands);
+        let pieces = outline(cx, &cands);
         if self.order == DepthOrder::Corner {
             return corner(cx, candidates, &cands, &pieces);
         }

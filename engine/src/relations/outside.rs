@@ -10,20 +10,34 @@
 //! there, the exit itself is the nearest mapped place, and the trace says so.
 
 use super::facing::facing;
-use super::place::Placer;
-use super::{Context, Outcome};
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
+use crate::result::StepKind;
 
 pub(crate) struct Outside;
 
-impl Placer for Outside {
-    fn name(&self) -> &'static str {
-        "outside"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["outside"],
+    params: &[
+        "corridor_categories",
+        "threshold_categories",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+impl Spatial for Outside {
+    fn kind(&self) -> StepKind {
+        StepKind::Proximity
     }
 
-    fn place(&self, cx: &Context, landmarks: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let Some(l) = landmarks.first() else {
-            return Outcome::Ignored("no landmark".into());
+            return Err("no landmark".into());
         };
         let (map, p) = (cx.map, cx.p);
         let corridor = |k: usize| map.areas[k].is_any_of(&p.corridor_categories);
@@ -86,8 +100,8 @@ impl Placer for Outside {
             }
         }
         match Belief::from_weights(w) {
-            Some(b) => Outcome::Applied(b, format!("frame: landmark; {}", notes.join(", and "))),
-            None => Outcome::Ignored("the landmark has no door to anything outside it".into()),
+            Some(b) => Spread::with(b, format!("frame: landmark; {}", notes.join(", and "))),
+            None => Err("the landmark has no door to anything outside it".into()),
         }
     }
 }

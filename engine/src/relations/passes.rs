@@ -7,26 +7,41 @@
 //! areas of `k`'s name on its level: a corridor drawn as segments runs past what any of its
 //! segments passes, and of its segments those passing the landmarks weigh most.
 
-use super::place::Placer;
-use super::{Context, Outcome};
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
+use crate::result::StepKind;
 
 pub(crate) struct Passes {
     pub tight: f64,
 }
 
-impl Placer for Passes {
-    fn name(&self) -> &'static str {
-        "passes"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["passes"],
+    params: &[
+        "passes_sigma",
+        "corridor_categories",
+        "epsilon",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+impl Spatial for Passes {
+    fn kind(&self) -> StepKind {
+        StepKind::Proximity
     }
 
-    fn place(&self, cx: &Context, landmarks: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let (map, p) = (cx.map, cx.p);
         let corridors: Vec<usize> = (0..map.len())
             .filter(|&k| map.areas[k].is_any_of(&p.corridor_categories))
             .collect();
         if corridors.is_empty() || landmarks.is_empty() {
-            return Outcome::Ignored("this map has no corridor-kind area to run past".into());
+            return Err("this map has no corridor-kind area to run past".into());
         }
         let sigma = p.passes_sigma * self.tight;
         // Per landmark, how near each corridor area is to it.
@@ -72,14 +87,13 @@ impl Placer for Passes {
                 * own.max(p.epsilon);
         }
         match Belief::from_weights(w) {
-            Some(b) => Outcome::Applied(
-                b,
+            Some(b) => Spread::with(b,
                 format!(
                     "frame: map; corridors near each of the {} landmark(s), segments of one named corridor together",
                     landmarks.len()
                 ),
             ),
-            None => Outcome::Ignored("no corridor runs near every landmark".into()),
+            None => Err("no corridor runs near every landmark".into()),
         }
     }
 }

@@ -2,6 +2,11 @@
 //! candidates ranked by their distance to the landmark, like a direction adjective ranks by
 //! projection (Eq. 9): `gamma(j) = exp(beta (t(j) - 1))` with `t` the normalised nearness (or
 //! farness) among the candidates.
+//!
+//! The distance is the walk from the landmark (plan.rs `DoorGraph::walking`: door to door, each
+//! area crossed in a straight line) when RON `updates.superlative_walking` is on and doors lead
+//! to at least two candidates; otherwise, and for candidates no door path reaches, the plan
+//! distance of [`Context::distance`] (polygon gaps). The trace says which.
 
 use beliefnav_grammar::Extreme;
 
@@ -21,11 +26,29 @@ impl Selector for Superlative {
             return Outcome::Ignored("a superlative needs a place to measure from".into());
         };
         let cands = cx.candidates(candidates);
-        let d: Vec<(usize, f64)> = cands
-            .iter()
-            .map(|&j| (j, cx.distance(l, j)))
-            .filter(|x| x.1.is_finite())
-            .collect();
+        let plan = || -> Vec<(usize, f64)> {
+            cands
+                .iter()
+                .map(|&j| (j, cx.distance(l, j)))
+                .filter(|x| x.1.is_finite())
+                .collect()
+        };
+        // Walking distance where doors lead to at least two candidates; else the plan's.
+        let (d, by) = if cx.p.superlative_walking {
+            let walk: Vec<(usize, f64)> = cands
+                .iter()
+                .copied()
+                .zip(cx.walking(l, &cands))
+                .filter(|x| x.1.is_finite())
+                .collect();
+            if walk.len() >= 2 {
+                (walk, "walking")
+            } else {
+                (plan(), "plan distance: no door path to two of them")
+            }
+        } else {
+            (plan(), "plan distance")
+        };
         if d.len() < 2 {
             return Outcome::Ignored(format!(
                 "only {} candidate(s) to compare: nothing to rank",
@@ -66,7 +89,7 @@ impl Selector for Superlative {
             Some(b) => Outcome::Applied(
                 b,
                 format!(
-                    "{} of {} candidates: {} at {:.1} m",
+                    "{} of {} candidates by {by}: {} at {:.1} m",
                     match self.0 {
                         Extreme::Nearest => "nearest",
                         Extreme::Farthest => "farthest",

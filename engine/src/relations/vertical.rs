@@ -14,11 +14,11 @@
 //! the plan, as the directions of `directional_prepositions` (north and south), and the trace
 //! says so.
 
-use super::place::Placer;
-use super::{Context, Outcome};
-use super::{Directional, Spatial};
+use super::Directional;
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
 use crate::map::{self, geometry, Map};
+use crate::result::StepKind;
 
 pub(crate) struct Vertical {
     /// Levels up (negative: down).
@@ -70,14 +70,29 @@ pub(crate) fn overlap(map: &Map, a: usize, b: usize) -> f64 {
     }
 }
 
-impl Placer for Vertical {
-    fn name(&self) -> &'static str {
-        "vertical"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["vertical_prepositions"],
+    params: &[
+        "vertical_sigma",
+        "vertical_near_weight",
+        "vertical_level_weight",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+impl Spatial for Vertical {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
     }
 
-    fn place(&self, cx: &Context, landmarks: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let Some(l) = landmarks.first() else {
-            return Outcome::Ignored("no landmark".into());
+            return Err("no landmark".into());
         };
         let (map, p) = (cx.map, cx.p);
         let levels = map::levels(map);
@@ -136,7 +151,7 @@ impl Placer for Vertical {
             }
         }
         if let (false, Some(b)) = (notes.is_empty(), Belief::from_weights(out)) {
-            return Outcome::Applied(b, notes.join(", and "));
+            return Spread::with(b, notes.join(", and "));
         }
         // No level there: the word's plan direction, like any directional preposition.
         let plan = Directional {
@@ -151,17 +166,93 @@ impl Placer for Vertical {
                 if up { "above" } else { "below" }
             )
         };
-        match plan.apply(&Context { map, p }, &[l]).ok().map(|s| s.b) {
-            Some(b) => Outcome::Applied(
+        match plan.apply(cx, &[l]).ok().map(|s| s.b) {
+            Some(b) => Spread::with(
                 b,
                 format!(
                     "frame: map; {why}, so it reads as a side on the plan ({:.0} deg)",
                     self.angle
                 ),
             ),
-            None => Outcome::Ignored(format!(
+            None => Err(format!(
                 "{why}, and no area lies on that side of it on the plan"
             )),
         }
+    }
+}
+
+/// "on the floor above the lobby", "two floors down from X": every area of the level `step`
+/// levels from each support area's own (in `map::levels` order), weighted `L(i)`. Unlike
+/// [`Vertical`] the footprint does not matter: the floor is meant, not what is over the lobby.
+pub(crate) struct Floor {
+    /// Levels up (negative: down).
+    pub step: i64,
+}
+
+pub(crate) const FLOOR_RON: Declared = Declared {
+    phrases: &["level_steps"],
+    params: &["support_cutoff", "max_support"],
+};
+
+impl Spatial for Floor {
+    fn kind(&self) -> StepKind {
+        StepKind::Level
+    }
+
+    fn declared(&self) -> Declared {
+        FLOOR_RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let l = super::first(landmarks)?;
+        let map = cx.map;
+        let levels = map::levels(map);
+        let mut out = vec![0.0; map.len()];
+        let mut notes: Vec<String> = Vec::new();
+        for (i, li) in l.support(cx.p.support_cutoff, cx.p.max_support) {
+            let own = ranks(&levels, map, i);
+            // An area on two levels (stairs tagged "0;1") counts from its top going up, its
+            // bottom going down.
+            let base = if self.step > 0 {
+                own.iter().max()
+            } else {
+                own.iter().min()
+            };
+            let Some(target) = base
+                .and_then(|&b| usize::try_from(b as i64 + self.step).ok())
+                .and_then(|t| levels.get(t))
+            else {
+                continue;
+            };
+            let label = &target.1;
+            for (j, a) in map.areas.iter().enumerate() {
+                if map::on_level(a, label) {
+                    out[j] += li;
+                }
+            }
+            if notes.len() < 2 {
+                notes.push(format!(
+                    "frame: levels; {} is on level `{}`: {} floor(s) {} is `{label}`",
+                    cx.label(i),
+                    map.areas[i].level.as_deref().unwrap_or("?"),
+                    self.step.unsigned_abs(),
+                    if self.step > 0 { "up" } else { "down" },
+                ));
+            }
+        }
+        if notes.is_empty() {
+            let known: Vec<String> = levels.iter().map(|l| format!("`{}`", l.1)).collect();
+            return Err(if known.len() < 2 {
+                "this map has one level".to_string()
+            } else {
+                format!(
+                    "no level {} {} the landmark's; the map has {}",
+                    self.step.unsigned_abs(),
+                    if self.step > 0 { "above" } else { "below" },
+                    known.join(", ")
+                )
+            });
+        }
+        Spread::noted(out, notes.join(", and "))
     }
 }

@@ -11,9 +11,9 @@
 //! wing or by it on the building's outline, not the wing itself.
 
 use super::outline::outline;
-use super::place::Placer;
-use super::{Context, Outcome};
+use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
+use crate::result::StepKind;
 
 pub(crate) struct Wall {
     /// The side of the outline (compass angle as the directions of the RON); any when `None`.
@@ -21,12 +21,27 @@ pub(crate) struct Wall {
     pub tight: f64,
 }
 
-impl Placer for Wall {
-    fn name(&self) -> &'static str {
-        "wall"
+pub(crate) const RON: Declared = Declared {
+    phrases: &["wall_prepositions", "walls", "outer_walls"],
+    params: &[
+        "wall_sigma",
+        "outline_probe",
+        "centroid_weight",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+impl Spatial for Wall {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
     }
 
-    fn place(&self, cx: &Context, landmarks: &[&Belief]) -> Outcome {
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let map = cx.map;
         let support = landmarks
             .first()
@@ -34,7 +49,7 @@ impl Placer for Wall {
             .unwrap_or_default();
         let on: Vec<usize> = support.iter().map(|s| s.0).collect();
         let facing = self.angle.map(|a| map.direction(a));
-        let pieces: Vec<_> = outline(map, cx.p.outline_probe, &on)
+        let pieces: Vec<_> = outline(cx, &on)
             .into_iter()
             .filter(|p| facing.is_none_or(|e| p.out.dot(&e) >= std::f64::consts::FRAC_1_SQRT_2))
             .collect();
@@ -43,7 +58,7 @@ impl Placer for Wall {
             None => "outline".to_string(),
         };
         if pieces.is_empty() {
-            return Outcome::Ignored(format!(
+            return Err(format!(
                 "frame: map; the building has no {side} with nothing mapped beyond it"
             ));
         }
@@ -91,14 +106,13 @@ impl Placer for Wall {
             .collect::<std::collections::BTreeSet<_>>()
             .len();
         match Belief::from_weights(w) {
-            Some(b) => Outcome::Applied(
-                b,
+            Some(b) => Spread::with(b,
                 format!(
                     "frame: map; the building's {side}: walls of {on_it} areas with nothing mapped beyond them{}",
                     if support.is_empty() { "" } else { ", near the landmark" }
                 ),
             ),
-            None => Outcome::Ignored(format!(
+            None => Err(format!(
                 "frame: map; no area of the landmark lies on the building's {side}"
             )),
         }

@@ -1,0 +1,224 @@
+//! Landmarks that name the whole map: "the exit on the south side of the building", "along the
+//! south wall of the building", "the biggest meeting room in the building".
+//!
+//! A landmark whose head is only a phrase of RON `vocabulary.whole_map` ("building", "floor")
+//! and whose words name no area of this map (a campus whose areas are buildings keeps them as
+//! landmarks) is the whole map. Before evaluation the destination is rewritten:
+//!
+//! | written | read as |
+//! |---|---|
+//! | "on the south side of the building", "at the west end of the building" (a side *within*) | the region "on the south side": the head ranked by how far south it lies |
+//! | "in the building", "on this floor" | nothing: every area is in it (an identity step) |
+//! | "along the south wall of the building" (a wall preposition, a wall word) | "along the south wall" (the building's outline) |
+//!
+//! A side *outside* ("north of the building") and every other relation are left as written:
+//! no area lies outside the whole map, and the evaluator says the landmark matched nothing.
+
+use beliefnav_grammar::{Constraint, Description, DirMode, DirWord, PlaceRelation, Relation, Span};
+
+use crate::Engine;
+
+/// A part of the phrase the rewrite read as the whole map: its span and its rule, for the chain.
+pub(super) struct WholeNote {
+    pub span: Span,
+    pub rule: String,
+}
+
+impl Engine {
+    /// The `whole_map` phrase a landmark is, when it is one and no area is named by its words.
+    fn whole_map(&self, d: &Description) -> Option<String> {
+        let h = &d.head;
+        let plain = d.constraints.is_empty()
+            && d.appositions.is_empty()
+            && h.directions.is_empty()
+            && h.sizes.is_empty()
+            && h.orientations.is_empty()
+            && h.shapes.is_empty()
+            && h.depths.is_empty()
+            && h.nearest.is_none()
+            && h.ordinal.is_none()
+            && h.count.is_none()
+            && h.other.is_none();
+        if !plain || h.words.is_empty() {
+            return None;
+        }
+        let said: Vec<String> = h
+            .words
+            .iter()
+            .flat_map(|t| crate::text::words(&t.text))
+            .collect();
+        let said = said.join(" ");
+        let listed = self
+            .rules
+            .file
+            .vocabulary
+            .whole_map
+            .iter()
+            .any(|w| crate::text::words(w).join(" ") == said);
+        // Exact terms, not the matcher's neighbours: whether this map names an area so must not
+        // depend on the embedder.
+        let named = self
+            .terms(h)
+            .0
+            .iter()
+            .any(|t| self.index.get(&t.text).is_some());
+        (listed && !named).then_some(said)
+    }
+
+    /// The destination with its whole-map landmarks rewritten (module doc), and what was read so.
+    pub(super) fn without_whole_map(&self, d: &Description) -> (Description, Vec<WholeNote>) {
+        let mut notes = Vec::new();
+        let d = self.rewrite(d, &mut notes);
+        (d, notes)
+    }
+
+    fn rewrite(&self, d: &Description, notes: &mut Vec<WholeNote>) -> Description {
+        let mut out = d.clone();
+        out.constraints = Vec::with_capacity(d.constraints.len());
+        for c in &d.constraints {
+            if let Some(c) = self.rewrite_constraint(c, notes) {
+                out.constraints.push(c);
+            }
+        }
+        out.appositions = d
+            .appositions
+            .iter()
+            .map(|a| self.rewrite(a, notes))
+            .collect();
+        out
+    }
+
+    /// "along the south wall of the building": a wall preposition whose landmark is only the
+    /// side of the whole map named by a wall word ("the north wall of the hallway" stays the
+    /// hallway's side). Its angle, the `whole_map` phrase, and the whole-map landmark.
+    fn wall_of_whole<'c>(&self, c: &'c Constraint) -> Option<(f64, String, &'c Description)> {
+        let v = &self.rules.file.vocabulary;
+        let Relation::Proximity { landmark, .. } = &c.relation else {
+            return None;
+        };
+        if !v.wall_prepositions.contains(&c.phrase.text)
+            || !landmark.head.is_empty()
+            || landmark.constraints.len() != 1
+        {
+            return None;
+        }
+        let side = &landmark.constraints[0];
+        let Relation::Directional {
+            angle,
+            count: None,
+            landmark: whole,
+            ..
+        } = &side.relation
+        else {
+            return None;
+        };
+        let said = crate::text::words(&side.phrase.text);
+        let walls = v
+            .walls
+            .iter()
+            .any(|w| said.iter().any(|s| s == &crate::text::normalize_word(w)));
+        let whole_said = self.whole_map(whole)?;
+        walls.then_some((*angle, whole_said, whole.as_ref()))
+    }
+
+    fn rewrite_constraint(&self, c: &Constraint, notes: &mut Vec<WholeNote>) -> Option<Constraint> {
+        let mut c = c.clone();
+        let mut note = |l: &Description, said: String, rule: &mut String| {
+            notes.push(WholeNote {
+                span: l.span,
+                rule: format!("whole_map[{said:?}]"),
+            });
+            rule.push_str(&format!(" + whole_map[{said:?}]"));
+        };
+        if let Some((angle, said, span)) =
+            self.wall_of_whole(&c).map(|(a, said, l)| (a, said, l.span))
+        {
+            notes.push(WholeNote {
+                span,
+                rule: format!("whole_map[{said:?}]"),
+            });
+            c.rule.push_str(&format!(" + whole_map[{said:?}]"));
+            c.relation = Relation::Place {
+                relation: PlaceRelation::Wall { angle: Some(angle) },
+                landmarks: Vec::new(),
+            };
+            return Some(c);
+        }
+        match &mut c.relation {
+            Relation::Directional {
+                angle,
+                mode: DirMode::Inside | DirMode::Auto,
+                count: None,
+                landmark,
+            } => {
+                if let Some(said) = self.whole_map(landmark) {
+                    let angle = *angle;
+                    note(landmark, said, &mut c.rule);
+                    c.relation = Relation::Region {
+                        direction: DirWord {
+                            token: c.phrase.clone(),
+                            angle,
+                        },
+                    };
+                    return Some(c);
+                }
+            }
+            Relation::Containment { landmark } => {
+                if let Some(said) = self.whole_map(landmark) {
+                    let mut rule = c.rule.clone();
+                    note(landmark, said, &mut rule);
+                    // The phrase itself ("in") is identity too: every area is in the building.
+                    notes.push(WholeNote {
+                        span: c.phrase.span,
+                        rule,
+                    });
+                    return None;
+                }
+            }
+            Relation::Place {
+                relation: PlaceRelation::Wall { .. },
+                landmarks,
+            } => {
+                let mut kept = Vec::with_capacity(landmarks.len());
+                for l in landmarks.drain(..) {
+                    match self.whole_map(&l) {
+                        Some(said) => note(&l, said, &mut c.rule),
+                        None => kept.push(l),
+                    }
+                }
+                *landmarks = kept;
+            }
+            _ => {}
+        }
+        // Landmarks of landmarks: "the room north of the exit on the west side of the building".
+        match &mut c.relation {
+            Relation::Proximity { landmark, .. }
+            | Relation::Directional { landmark, .. }
+            | Relation::Across { landmark }
+            | Relation::Adjacency { landmark, .. }
+            | Relation::Containment { landmark }
+            | Relation::End { landmark, .. }
+            | Relation::Exclusion { landmark }
+            | Relation::Superlative { landmark, .. }
+            | Relation::Order { landmark } => **landmark = self.rewrite(landmark, notes),
+            Relation::Between { first, second } => {
+                **first = self.rewrite(first, notes);
+                if let Some(second) = second {
+                    **second = self.rewrite(second, notes);
+                }
+            }
+            Relation::Place { landmarks, .. } => {
+                for l in landmarks.iter_mut() {
+                    *l = self.rewrite(l, notes);
+                }
+            }
+            Relation::Unknown { landmark: Some(l) } => **l = self.rewrite(l, notes),
+            Relation::Region { .. }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. }
+            | Relation::Unknown { landmark: None } => {}
+        }
+        Some(c)
+    }
+}
