@@ -54,6 +54,15 @@ fn opener_is_stripped() {
     assert_eq!(at(input, c.destination.head.span.unwrap()), "the kitchen");
     head!("go to the kitchen" => ["kitchen"]);
     head!("please, the kitchen" => ["kitchen"]);
+    // Verbs in a row, each with its objects: "go stand at", "come meet me at".
+    for (input, opener) in [
+        ("go stand at the kitchen", "go stand at"),
+        ("come meet me at the kitchen", "come meet me at"),
+        ("head out to the kitchen", "head out to"),
+    ] {
+        let c = head!(input => ["kitchen"]);
+        assert_eq!(at(input, c.opener.expect("an opener").span), opener);
+    }
 }
 
 #[test]
