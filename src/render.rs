@@ -182,6 +182,8 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
             Relation::Across { landmark } => ("across", vec![landmark]),
             Relation::Adjacency { landmark, .. } => ("adjacency", vec![landmark]),
             Relation::Containment { landmark } => ("containment", vec![landmark]),
+            Relation::Before { landmark } => ("before", vec![landmark]),
+            Relation::Origin { landmark } => ("origin", vec![landmark]),
             Relation::End { landmark, .. } => ("end", vec![landmark]),
             Relation::Region { .. } => ("region", vec![]),
             Relation::Exclusion { landmark } => ("exclusion", vec![landmark]),

@@ -71,6 +71,11 @@ pub(crate) struct Eval<'a> {
     dest_excludes: bool,
     /// Whether the head whose constraint is being evaluated has an ordinal.
     ordinal_head: bool,
+    /// That ordinal's rank (negative: from the far end), for "the last room before X".
+    head_rank: Option<i64>,
+    /// Where the robot comes from when the phrase says so ("coming from the west wing"): used
+    /// instead of its pose or area by the relations measured from it.
+    origin: Option<crate::map::geometry::P2>,
 }
 
 /// Whether the heads of the destination and its appositions named anything on the map.
@@ -120,6 +125,8 @@ impl<'a> Eval<'a> {
             in_play: None,
             dest_excludes: false,
             ordinal_head: false,
+            head_rank: None,
+            origin: None,
             chain: Vec::new(),
             trace: Vec::new(),
             unmatched: Vec::new(),
@@ -140,6 +147,12 @@ impl<'a> Eval<'a> {
         self.dest_ordinal = d.head.ordinal.as_ref().map(|o| o.1);
         self.dest_has_order = has_order(d);
         self.dest_excludes = excludes(d);
+        // "coming from X" anywhere in the phrase: grounded first, for every relation after it.
+        for c in origins(d) {
+            if let Relation::Origin { landmark } = &c.relation {
+                self.origin(c, landmark);
+            }
+        }
         let node = self.description(d, None, false).0;
         let node = match (node, self.kind.take()) {
             (Some(n), Some((mask, span))) => Some(self.apply_kind(n, &mask, span)),
@@ -346,6 +359,8 @@ impl<'a> Eval<'a> {
                         self.push(chain, vec![], None, info);
                     }
                 }
+                // Grounded before the rest of the phrase (`origin`).
+                Relation::Origin { .. } => self.dummies(&c.dummies, "dummies"),
                 Relation::Order { .. } if counts_for_head => floated.push(c),
                 Relation::Exclusion { .. }
                 | Relation::Superlative { .. }
@@ -406,9 +421,11 @@ impl<'a> Eval<'a> {
             self.dummies(&c.dummies, "dummies");
             self.ordinal = ordinal.clone().filter(|_| !moved);
             self.ordinal_head = d.head.ordinal.is_some();
+            self.head_rank = d.head.ordinal.as_ref().map(|o| o.1);
             let (node, up) = self.relation(c);
             self.ordinal = None;
             self.ordinal_head = false;
+            self.head_rank = None;
             if moved {
                 if let Some(t) = self.trace.last_mut() {
                     t.note.get_or_insert_with(|| {
@@ -659,6 +676,7 @@ impl<'a> Eval<'a> {
             Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
             Relation::Adjacency { kind, landmark } => (relations::step_of(*kind), vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
+            Relation::Before { landmark } => (StepKind::Directional, vec![landmark]),
             Relation::End { landmark, .. } => (StepKind::End, vec![landmark]),
             Relation::Between { first, second } => {
                 // One plural landmark is both ends of the pairs.
@@ -669,6 +687,7 @@ impl<'a> Eval<'a> {
             | Relation::Level { .. }
             | Relation::Egocentric { .. }
             | Relation::Travel { .. }
+            | Relation::Origin { .. }
             | Relation::Exclusion { .. }
             | Relation::Superlative { .. }
             | Relation::Order { .. }
@@ -711,8 +730,13 @@ impl<'a> Eval<'a> {
             .vocabulary
             .beyond
             .contains(&c.phrase.text.to_lowercase());
-        let robot = self.pose.map(|p| p.point()).or(far_from);
-        let Some((rel, counted)) = relations::of(c, &cx, &l, &mut self.ordinal, robot, beyond)
+        let robot = self.origin.or(self.pose.map(|p| p.point())).or(far_from);
+        let last = self
+            .head_rank
+            .filter(|&k| k < 0)
+            .map(|k| k.unsigned_abs() as usize);
+        let Some((rel, counted)) =
+            relations::of(c, &cx, &l, &mut self.ordinal, robot, beyond, last)
         else {
             return (None, floated);
         };
@@ -1064,6 +1088,21 @@ fn has_order(d: &Description) -> bool {
     own(d) || floated(d) || d.appositions.iter().any(has_order)
 }
 
+/// The "coming from X" constraints of a description, its landmarks' and its appositions'.
+fn origins(d: &Description) -> Vec<&Constraint> {
+    let mut out = Vec::new();
+    for c in &d.constraints {
+        if matches!(c.relation, Relation::Origin { .. }) {
+            out.push(c);
+        }
+        for l in spatial_landmarks(&c.relation) {
+            out.extend(origins(l));
+        }
+    }
+    out.extend(d.appositions.iter().flat_map(origins));
+    out
+}
+
 /// The landmarks of a spatial relation (those a count from a reference can follow).
 fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
     match r {
@@ -1071,7 +1110,8 @@ fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
         | Relation::Directional { landmark, .. }
         | Relation::Across { landmark }
         | Relation::Containment { landmark }
-        | Relation::End { landmark, .. } => vec![landmark],
+        | Relation::End { landmark, .. }
+        | Relation::Before { landmark } => vec![landmark],
         Relation::Between { first, second } => {
             std::iter::once(&**first).chain(second.as_deref()).collect()
         }

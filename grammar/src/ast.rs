@@ -186,6 +186,12 @@ pub enum Relation {
         kind: Adjacency,
         landmark: Box<Description>,
     },
+    /// "coming from the west wing": the robot comes from X; relations measured from the robot
+    /// ("before", "past", "the far end") measure from X.
+    Origin { landmark: Box<Description> },
+    /// "the last room before you reach the lobby": on the near side of X from the robot,
+    /// counted from X.
+    Before { landmark: Box<Description> },
     /// "in X": areas inside X, or X itself.
     Containment { landmark: Box<Description> },
     /// "at the end of X": near either end of X along its length; `far` ("the far end") picks

@@ -294,23 +294,31 @@ impl<'a> Builder<'a> {
     fn command(&self, p: P, input: &str) -> Command {
         let mut opener = None;
         let mut destination = None;
+        let mut origin = None;
         for c in p.into_inner() {
             match c.as_rule() {
+                // The relation of "coming from X, go to ..." is one of the destination's.
+                "origin_lead" => {
+                    let wrapped = c.into_inner().next().expect("grammar: an origin");
+                    origin = Some(self.constraint_of(wrapped));
+                }
                 "lead" => opener = Some(self.token(&c)),
                 "destination" => destination = Some(self.destination(c)),
                 _ => {}
             }
         }
+        let mut destination = destination.unwrap_or_else(|| Description {
+            span: Span::new(0, input.len()),
+            head: NounPhrase::default(),
+            constraints: vec![],
+            appositions: vec![],
+        });
+        destination.constraints.extend(origin);
         Command {
             input: input.to_string(),
             corrections: Vec::new(),
             opener,
-            destination: destination.unwrap_or_else(|| Description {
-                span: Span::new(0, input.len()),
-                head: NounPhrase::default(),
-                constraints: vec![],
-                appositions: vec![],
-            }),
+            destination,
         }
     }
 
@@ -499,6 +507,15 @@ impl<'a> Builder<'a> {
             }
         }
         let rel = rel.expect("grammar: a constraint holds a relation");
+        self.build_constraint(span, dummies, tight, rel)
+    }
+
+    /// A relation written with no dummies or tighteners in front ("coming from X, ...").
+    fn constraint_of(&self, rel: P) -> Constraint {
+        self.build_constraint(self.span(&rel), Vec::new(), 1.0, rel)
+    }
+
+    fn build_constraint(&self, span: Span, dummies: Vec<Token>, tight: f64, rel: P) -> Constraint {
         let kind = rel.as_rule();
         let rel_span = rel.as_span();
         let mut parts: Vec<P> = rel.into_inner().collect();
@@ -705,6 +722,24 @@ impl<'a> Builder<'a> {
                         landmark: lm.next().expect("landmark"),
                     },
                     format!("orders[{key:?}]"),
+                )
+            }
+            "origin" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Origin {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("origins[{key:?}]"),
+                )
+            }
+            "before" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Before {
+                        landmark: lm.next().expect("landmark"),
+                    },
+                    format!("before[{key:?}]"),
                 )
             }
             "travel" => {

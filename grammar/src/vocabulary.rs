@@ -126,6 +126,13 @@ pub struct Vocabulary {
     /// east" counts from the end one starts at (the west) to the end one walks to.
     #[serde(default)]
     pub travel: Vec<String>,
+    /// "the last room before you reach the lobby": the near side of a landmark from the robot.
+    #[serde(default)]
+    pub before: Vec<String>,
+    /// "coming from the west wing": where the robot comes from, in place of its position, for
+    /// the relations measured from it ("before", "past", "the far end").
+    #[serde(default)]
+    pub origins: Vec<String>,
     /// "the two side-by-side offices", "the rooms next to each other": the group is the
     /// candidates that share a wall with another candidate.
     #[serde(default)]
@@ -405,6 +412,16 @@ impl Vocabulary {
                 phrases: v(&self.together),
             },
             Class {
+                rule: "K_ORIGIN",
+                field: "origins",
+                phrases: v(&self.origins),
+            },
+            Class {
+                rule: "K_BEFORE",
+                field: "before",
+                phrases: v(&self.before),
+            },
+            Class {
                 rule: "K_TRAVEL",
                 field: "travel",
                 phrases: v(&self.travel),
@@ -525,6 +542,8 @@ impl Vocabulary {
                 "K_LEVELPREFIX",
                 "K_LEVELSTEP",
                 "K_TRAVEL",
+                "K_BEFORE",
+                "K_ORIGIN",
                 "K_EGO",
                 "K_LMFRAME",
                 "K_OUTSIDE",

@@ -80,3 +80,37 @@ impl Eval<'_> {
         Some(Node { b, step })
     }
 }
+
+impl Eval<'_> {
+    /// "coming from the west wing": grounds the place the robot comes from and keeps the centre
+    /// of its strong support as the robot's position for this phrase.
+    pub(super) fn origin(&mut self, c: &Constraint, landmark: &beliefnav_grammar::Description) {
+        let node = self.description(landmark, None, true).0;
+        let Some(n) = node.filter(|n| n.b.informative) else {
+            let reason = "the place the robot comes from matched nothing on the map".to_string();
+            self.ignore(c.span, reason.clone());
+            let chain = self.chain_step(StepKind::Ignored, c.phrase.span, c.rule.clone());
+            let info = StepInfo::note(Some(format!("{reason}: ignored")));
+            self.push(chain, vec![], None, info);
+            return;
+        };
+        let support = n.b.support(0.5, self.e.rules.file.updates.max_support);
+        let total: f64 = support.iter().map(|s| s.1).sum();
+        if total <= 0.0 {
+            return;
+        }
+        let at = support
+            .iter()
+            .map(|&(i, w)| self.e.map.areas[i].centroid.coords * w)
+            .sum::<nalgebra::Vector2<f64>>()
+            / total;
+        let at = crate::map::geometry::P2::from(at);
+        self.origin = Some(at);
+        let chain = self.chain_step(StepKind::Dummy, c.phrase.span, c.rule.clone());
+        let note = format!(
+            "frame: robot; it comes from ({:.1}, {:.1}): \"before\", \"past\" and \"the far end\" are measured from there",
+            at.x, at.y
+        );
+        self.push(chain, vec![n.step], None, StepInfo::note(Some(note)));
+    }
+}

@@ -197,6 +197,8 @@ impl Engine {
             | Relation::Across { landmark }
             | Relation::Adjacency { landmark, .. }
             | Relation::Containment { landmark }
+            | Relation::Before { landmark }
+            | Relation::Origin { landmark }
             | Relation::End { landmark, .. }
             | Relation::Exclusion { landmark }
             | Relation::Superlative { landmark, .. }

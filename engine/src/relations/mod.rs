@@ -11,6 +11,7 @@
 //! |---|---|---|---|---|
 //! | proximity | "near the kitchen", "next to X" | `proximity` | `Spatial` | `proximity.rs` |
 //! | beyond | "the first room past the kitchen" (from the robot) | `beyond` (of `proximity`) | `Spatial` | `beyond.rs` |
+//! | before | "the last room before you reach the lobby" (from the robot) | `before` | `Spatial` | `before.rs` |
 //! | directional | "north of the lobby" | `directions`, `direction_prefixes` | `Spatial` | `directional.rs` |
 //! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
 //! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
@@ -53,6 +54,7 @@
 
 mod across;
 mod backs;
+mod before;
 mod between;
 mod beyond;
 pub(crate) mod comparative;
@@ -79,6 +81,7 @@ mod wall;
 
 pub(crate) use across::Across;
 pub(crate) use backs::Backs;
+pub(crate) use before::Before;
 pub(crate) use between::Between;
 pub(crate) use beyond::Beyond;
 pub(crate) use containment::Containment;
@@ -205,7 +208,8 @@ pub(crate) trait Selector {
 /// directional becomes a counted step with a count ("two doors east of"), or with the head's
 /// ordinal (`ordinal`, taken when used: the `bool`), and "inside" towards that side for an
 /// `Inside` preposition or a landmark that contains areas. `robot` is where "the far end" is
-/// measured from. `None` for relations that are not spatial (levels, selectors).
+/// measured from; `last` the head's count from the far end ("the last room before X": 1).
+/// `None` for relations that are not spatial (levels, selectors).
 pub(crate) fn of(
     c: &Constraint,
     cx: &Context,
@@ -213,6 +217,7 @@ pub(crate) fn of(
     ordinal: &mut Option<(usize, Vec<bool>)>,
     robot: Option<P2>,
     beyond: bool,
+    last: Option<usize>,
 ) -> Option<(Box<dyn Spatial>, bool)> {
     let plain = |r: Box<dyn Spatial>| Some((r, false));
     match &c.relation {
@@ -275,6 +280,14 @@ pub(crate) fn of(
             far: *far,
         })),
         Relation::Between { .. } => plain(Box::new(Between)),
+        // "the last room before the lobby": the head's "last" counts from the landmark.
+        Relation::Before { .. } => Some((
+            Box::new(Before {
+                from: robot,
+                n: last.unwrap_or(1),
+            }),
+            last.is_some(),
+        )),
         _ => None,
     }
 }
@@ -512,6 +525,7 @@ mod tests {
                 }),
             ),
             ("floor of", Box::new(Floor { step: 1 })),
+            ("before", Box::new(Before { from: None, n: 1 })),
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
         ]

@@ -64,6 +64,8 @@ pub fn landmark(c: &Constraint) -> &Description {
         | Relation::Across { landmark }
         | Relation::Adjacency { landmark, .. }
         | Relation::Containment { landmark }
+        | Relation::Before { landmark }
+        | Relation::Origin { landmark }
         | Relation::End { landmark, .. }
         | Relation::Exclusion { landmark }
         | Relation::Superlative { landmark, .. }

@@ -1,0 +1,75 @@
+//! "the last room before you reach the lobby", "the office just before the kitchen": on the
+//! near side of the landmark as seen from where the robot is (its pose, else its area `--from`,
+//! else the map's start), counted from the landmark: the counted step of `counted.rs` in the
+//! direction from the landmark's strong support to the robot, `n = |ordinal|` for "the last"
+//! (1) or "the next-to-last" (2), else 1. With no robot position there is no near side, and
+//! the part is reported.
+
+use super::facing::compass;
+use super::{Context, Counted, Declared, Spatial, Spread};
+use crate::belief::Belief;
+use crate::map::geometry::P2;
+use crate::result::StepKind;
+
+pub(crate) const RON: Declared = Declared {
+    phrases: &["before"],
+    params: &["directional_spread", "uncounted_categories", "max_support"],
+};
+
+pub(crate) struct Before {
+    /// Where the robot is, map metres; `None` when unknown.
+    pub from: Option<P2>,
+    /// Which one before the landmark, from 1 (the last one before it).
+    pub n: usize,
+}
+
+impl Spatial for Before {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
+    }
+
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let landmark = super::first(landmarks)?;
+        let Some(from) = self.from else {
+            return Err(
+                "before it coming from where? give --from or the robot's pose (--at)".into(),
+            );
+        };
+        let support = landmark.support(0.5, cx.p.max_support);
+        let total: f64 = support.iter().map(|s| s.1).sum();
+        if total <= 0.0 {
+            return Err(super::NO_AREA.into());
+        }
+        let at = support
+            .iter()
+            .map(|&(i, w)| cx.map.areas[i].centroid.coords * w)
+            .sum::<nalgebra::Vector2<f64>>()
+            / total;
+        let v = from.coords - at;
+        if v.norm() < 1e-6 {
+            return Err("the robot is at the landmark: before it from which side?".into());
+        }
+        let map_deg = v.y.atan2(v.x).to_degrees();
+        let counted = Counted {
+            angle: compass(cx.map, map_deg),
+            n: self.n,
+            like: None,
+        };
+        let s = counted.apply(cx, landmarks)?;
+        let seen = format!(
+            "frame: robot approach; number {} before the landmark coming from ({:.1}, {:.1}), {:.0} deg in the map frame",
+            self.n,
+            from.x,
+            from.y,
+            map_deg.rem_euclid(360.0)
+        );
+        Ok(Spread {
+            b: s.b,
+            note: Some(s.note.map_or(seen.clone(), |n| format!("{seen}; {n}"))),
+        })
+    }
+}
