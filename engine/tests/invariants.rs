@@ -447,17 +447,61 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
     /// Goal points turn with the map: the scan lines are the shape's own principal axes.
     #[test]
-    fn goal_points_turn_with_the_map(deg in 0.0f64..360.0, long in 6.0f64..14.0) {
+    fn goal_points_turn_with_the_map(deg in 0.0f64..360.0, long in 6.0f64..14.0, which in 0usize..3) {
         use beliefnav_engine::map::geometry::{interior_point, Shape, P2};
-        let shape = |deg: f64| vec![Shape { outer: l_room(deg, long), holes: vec![] }];
+        let turn = |deg: f64, p: &P2| {
+            let (s, c) = deg.to_radians().sin_cos();
+            P2::new(c * p.x - s * p.y, s * p.x + c * p.y)
+        };
+        // An asymmetric L, a symmetric U (centroid in its notch) and a 2 m corridor (centroid
+        // exactly as clear as the cutoff): the last two have no lopsided end.
+        let outer: Vec<P2> = match which {
+            0 => l_room(0.0, long),
+            1 => [(0.0, 0.0), (long, 0.0), (long, 6.0), (long - 2.0, 6.0), (long - 2.0, 2.0),
+                  (2.0, 2.0), (2.0, 6.0), (0.0, 6.0)]
+                .iter().map(|&(x, y)| P2::new(x, y)).collect(),
+            _ => [(0.0, 0.0), (4.0 * long, 0.0), (4.0 * long, 2.0), (0.0, 2.0)]
+                .iter().map(|&(x, y)| P2::new(x, y)).collect(),
+        };
+        let shape = |deg: f64| vec![Shape { outer: outer.iter().map(|p| turn(deg, p)).collect(), holes: vec![] }];
         let centroid = |sh: &[Shape]| sh[0].centroid().unwrap().1;
+        let north = |deg: f64| turn(deg, &P2::new(0.0, 1.0)).coords;
         let flat = shape(0.0);
         let turned = shape(deg);
-        let g0 = interior_point(&flat, &centroid(&flat)).unwrap();
-        let g1 = interior_point(&turned, &centroid(&turned)).unwrap();
-        let (s, c) = deg.to_radians().sin_cos();
-        let want = P2::new(c * g0.x - s * g0.y, s * g0.x + c * g0.y);
-        prop_assert!((g1 - want).norm() < 1e-6, "{deg} deg: {g1} vs {want}");
+        let g0 = interior_point(&flat, &centroid(&flat), &north(0.0)).unwrap();
+        let g1 = interior_point(&turned, &centroid(&turned), &north(deg)).unwrap();
+        let want = turn(deg, &g0);
+        prop_assert!((g1 - want).norm() < 1e-6, "{which} at {deg} deg, long {long}: {g1} vs {want} (flat {g0})");
         prop_assert!(turned[0].contains(&g1));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+    /// Goal points and door points of the shipped maps turn with them: walking distances (and
+    /// so superlatives) are measured between them.
+    #[test]
+    fn goal_and_door_points_of_the_shipped_maps_turn_with_them(
+        deg in 0.0f64..360.0,
+        cx in -100.0f64..100.0,
+        cy in -100.0f64..100.0,
+    ) {
+        let (s, c) = deg.to_radians().sin_cos();
+        let turn = |p: &beliefnav_engine::map::geometry::P2| {
+            let (dx, dy) = (p.x - cx, p.y - cy);
+            beliefnav_engine::map::geometry::P2::new(cx + c * dx - s * dy, cy + s * dx + c * dy)
+        };
+        for m in shipped() {
+            let a = &m.engine.map;
+            let b = Map::from_raw(rotated(m.raw.clone(), deg, cx, cy), &Rules::builtin().file.map).unwrap();
+            for (x, y) in a.areas.iter().zip(&b.areas) {
+                prop_assert!((turn(&x.goal) - y.goal).norm() < 1e-6, "goal of {} at {deg}", x.id);
+            }
+            prop_assert_eq!(a.doors.len(), b.doors.len());
+            for (x, y) in a.doors.iter().zip(&b.doors) {
+                prop_assert!((turn(&x.point) - y.point).norm() < 1e-6,
+                    "door {}-{} at {deg}", a.areas[x.a].id, a.areas[x.b].id);
+            }
+        }
     }
 }

@@ -236,6 +236,13 @@ fn check_raw_into(
                 .help("give north in degrees, e.g. 90.0 for +y"),
         );
     }
+    // Goal points as the loader finds them (a north that is no angle is reported above).
+    let rad = raw.north.rem_euclid(360.0).to_radians();
+    let north = if rad.is_finite() {
+        nalgebra::Vector2::new(rad.cos(), rad.sin())
+    } else {
+        nalgebra::Vector2::new(0.0, 1.0)
+    };
     let mut ctx = Ctx {
         raw,
         spans,
@@ -286,7 +293,7 @@ fn check_raw_into(
                 ),
             );
         }
-        let g = validate::area_geometry(a, params.max_vertices)
+        let g = validate::area_geometry(a, params.max_vertices, &north)
             .map_err(|p| ctx.about(Finding::error(p.code, p.message).help(p.help), i));
         match g {
             Ok(g) => geo.push(Some(Geo {

@@ -94,17 +94,10 @@ impl Eval<'_> {
             self.push(chain, vec![], None, info);
             return;
         };
-        let support = n.b.support(0.5, self.e.rules.file.updates.max_support);
-        let total: f64 = support.iter().map(|s| s.1).sum();
-        if total <= 0.0 {
+        let max_support = self.e.rules.file.updates.max_support;
+        let Some(at) = relations::support_centre(&self.e.map, max_support, &n.b) else {
             return;
-        }
-        let at = support
-            .iter()
-            .map(|&(i, w)| self.e.map.areas[i].centroid.coords * w)
-            .sum::<nalgebra::Vector2<f64>>()
-            / total;
-        let at = crate::map::geometry::P2::from(at);
+        };
         self.origin = Some(at);
         let chain = self.chain_step(StepKind::Dummy, c.phrase.span, c.rule.clone());
         let note = format!(

@@ -179,7 +179,9 @@ pub fn shared_wall(a: &[Shape], b: &[Shape], tol: f64) -> (f64, Option<P2>) {
                     if hi - lo > 1e-6 {
                         total += hi - lo;
                         let mid = s.a + u * ((lo + hi) / 2.0);
-                        if best.is_none_or(|(l, _)| hi - lo > l) {
+                        // Of pieces as long as each other (to a nanometre) the first in ring
+                        // order: rounding after a turn must not move the door.
+                        if best.is_none_or(|(l, _)| hi - lo > l + 1e-9) {
                             best = Some((hi - lo, mid));
                         }
                     }
@@ -265,7 +267,10 @@ impl SegmentIndex {
 /// Scan lines always cross a polygon's interior (its projection on either axis is an interval),
 /// holes included, so a ring corridor around a courtyard gets a point in the middle of the
 /// corridor; the work is linear in the number of corners per candidate.
-pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
+///
+/// `north` (the map's, a unit vector) settles the frame of shapes with no long axis or no
+/// lopsided end, so that a map turned together with its north gets the same points, turned.
+pub fn interior_point(shapes: &[Shape], centroid: &P2, north: &Vector2<f64>) -> Option<P2> {
     let inside = |p: &P2| shapes.iter().any(|s| s.contains(p));
     let clearance = |p: &P2| {
         shapes
@@ -278,14 +283,15 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2) -> Option<P2> {
         // A centroid well clear of the walls is as good as any probe, and most rooms have one:
         // skipping the search keeps loading a 10,000-area campus fast.
         let size: f64 = shapes.iter().map(Shape::area).sum();
-        if clearance(centroid) >= (0.2 * size.max(0.0).sqrt()).min(1.0) {
+        // A clearance met exactly (a 2 m corridor) must be met after a turn too.
+        if clearance(centroid) >= (0.2 * size.max(0.0).sqrt()).min(1.0) - 1e-9 {
             return Some(*centroid);
         }
         candidates.push(*centroid);
     }
     // Scan in the shapes' own frame (their principal axes), so a map turned by any angle gets
     // its goal points turned with it.
-    let frame = principal_frame(shapes, centroid);
+    let frame = principal_frame(shapes, centroid, north);
     for s in shapes {
         let turned = Shape {
             outer: s.outer.iter().map(|p| frame.to_local(p)).collect(),
@@ -332,8 +338,10 @@ impl Frame {
 
 /// The principal axes of the shapes' outer corners about `centre`: x along the larger spread,
 /// its sign towards the side with the larger third moment, so the frame turns with the shapes.
-/// Shapes as spread one way as the other (a square) have no such axis; the map's x is used.
-fn principal_frame(shapes: &[Shape], centre: &P2) -> Frame {
+/// Shapes as spread one way as the other (a square) have no such axis: x is the map's north.
+/// Symmetric shapes (no larger third moment) point x towards north, or, across north, west
+/// of it (north turned a quarter counter-clockwise).
+fn principal_frame(shapes: &[Shape], centre: &P2, north: &Vector2<f64>) -> Frame {
     let pts: Vec<Vector2<f64>> = shapes
         .iter()
         .flat_map(|s| s.outer.iter().map(|p| p - centre))
@@ -352,11 +360,20 @@ fn principal_frame(shapes: &[Shape], centre: &P2) -> Frame {
     if (eig.eigenvalues[big] - eig.eigenvalues[small]).abs() <= 1e-9 * spread
         || !x.norm().is_finite()
     {
-        x = Vector2::new(1.0, 0.0);
+        x = *north;
     } else {
         x /= x.norm();
         let skew: f64 = pts.iter().map(|d| d.dot(&x).powi(3)).sum();
-        if skew < 0.0 {
+        let scale: f64 = pts.iter().map(|d| d.dot(&x).abs().powi(3)).sum();
+        let west = Vector2::new(-north.y, north.x);
+        let towards = if skew.abs() > 1e-9 * scale {
+            skew
+        } else if x.dot(north).abs() > 1e-9 {
+            x.dot(north)
+        } else {
+            x.dot(&west)
+        };
+        if towards < 0.0 {
             x = -x;
         }
     }
@@ -400,7 +417,10 @@ impl Shape {
                     .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
                     .filter(|(w, _)| *w > 0.0)
                     .collect();
-                stretches.sort_by(|a, b| b.0.total_cmp(&a.0));
+                // Widest first; widths equal to a nanometre keep their order along the line, so
+                // rounding after a turn cannot swap two equally wide stretches.
+                let key = |w: f64| (w / 1e-9).round();
+                stretches.sort_by(|a, b| key(b.0).total_cmp(&key(a.0)));
                 for (_, mid) in stretches.into_iter().take(3) {
                     out.push(if axis == 1 {
                         P2::new(mid, level)

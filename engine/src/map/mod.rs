@@ -168,6 +168,9 @@ impl Map {
                 Some("split the map by building or level (`--level`), or raise `map.max_areas` in the rule file".into()),
             ));
         }
+        // -270 and 90 are the same north: normalise first so every later angle agrees.
+        let rad = raw.north.rem_euclid(360.0).to_radians();
+        let north = nalgebra::Vector2::new(rad.cos(), rad.sin());
         let mut by_id = HashMap::new();
         let mut areas = Vec::with_capacity(raw.areas.len());
         for (i, a) in raw.areas.into_iter().enumerate() {
@@ -183,7 +186,7 @@ impl Map {
                     Some("area ids must be unique; rename one of them".into()),
                 ));
             }
-            areas.push(build_area(a, params)?);
+            areas.push(build_area(a, params, &north)?);
         }
         let aabbs: Vec<Aabb> = areas.iter().map(|a| Aabb::new(a.lo, a.hi)).collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
@@ -200,8 +203,6 @@ impl Map {
             ),
             None => None,
         };
-        // -270 and 90 are the same north: normalise first so every later angle agrees.
-        let rad = raw.north.rem_euclid(360.0).to_radians();
         let georef = match raw.georef {
             Some((lon, lat)) => Some(project::Projector::new(lon, lat)?),
             None => None,
@@ -218,7 +219,7 @@ impl Map {
         let mut map = Map {
             robot_frame,
             name: raw.name,
-            north: nalgebra::Vector2::new(rad.cos(), rad.sin()),
+            north,
             start,
             areas,
             doors: Vec::new(),
@@ -560,8 +561,12 @@ fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError 
     )
 }
 
-fn build_area(a: RawArea, params: &MapParams) -> Result<Area, MapError> {
-    let g = validate::area_geometry(&a, params.max_vertices)
+fn build_area(
+    a: RawArea,
+    params: &MapParams,
+    north: &nalgebra::Vector2<f64>,
+) -> Result<Area, MapError> {
+    let g = validate::area_geometry(&a, params.max_vertices, north)
         .map_err(|p| MapError::invalid(p.message, Some(p.help)))?;
     Ok(Area {
         id: a.id,

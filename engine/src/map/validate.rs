@@ -132,7 +132,11 @@ fn hole_problem(outer: &[P2], hole: &[P2], id: &str, k: usize) -> Option<Problem
 
 /// Checks an area's rings and derives its geometry. `max_vertices` bounds the corners of all its
 /// rings together, so that no single area can make loading slow.
-pub(crate) fn area_geometry(a: &RawArea, max_vertices: usize) -> Result<AreaGeometry, Problem> {
+pub(crate) fn area_geometry(
+    a: &RawArea,
+    max_vertices: usize,
+    north: &nalgebra::Vector2<f64>,
+) -> Result<AreaGeometry, Problem> {
     let corners = a.polygon.len()
         + a.holes.iter().map(Vec::len).sum::<usize>()
         + a.parts.iter().map(Vec::len).sum::<usize>();
@@ -181,7 +185,7 @@ pub(crate) fn area_geometry(a: &RawArea, max_vertices: usize) -> Result<AreaGeom
         moment += c.coords * area;
     }
     let centroid = P2::from(moment / size);
-    let Some(goal) = geometry::interior_point(&shapes, &centroid) else {
+    let Some(goal) = geometry::interior_point(&shapes, &centroid, north) else {
         let message = format!("area `{}`: no interior point found", a.id);
         return Err(problem(
             "beliefnav::check::degenerate",

@@ -39,16 +39,9 @@ impl Spatial for Before {
                 "before it coming from where? give --from or the robot's pose (--at)".into(),
             );
         };
-        let support = landmark.support(0.5, cx.p.max_support);
-        let total: f64 = support.iter().map(|s| s.1).sum();
-        if total <= 0.0 {
-            return Err(super::NO_AREA.into());
-        }
-        let at = support
-            .iter()
-            .map(|&(i, w)| cx.map.areas[i].centroid.coords * w)
-            .sum::<nalgebra::Vector2<f64>>()
-            / total;
+        let at = super::support_centre(cx.map, cx.p.max_support, landmark)
+            .ok_or(super::NO_AREA)?
+            .coords;
         let v = from.coords - at;
         if v.norm() < 1e-6 {
             return Err("the robot is at the landmark: before it from which side?".into());

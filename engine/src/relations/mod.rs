@@ -168,6 +168,22 @@ impl Spread {
     }
 }
 
+/// The centre of a landmark's strong support (weight >= half the top), weighted: where "past
+/// X", "before X" and "coming from X" take X to be. `None` for a belief with no weight.
+pub(crate) fn support_centre(map: &Map, max_support: usize, landmark: &Belief) -> Option<P2> {
+    let support = landmark.support(0.5, max_support);
+    let total: f64 = support.iter().map(|s| s.1).sum();
+    (total > 0.0).then(|| {
+        P2::from(
+            support
+                .iter()
+                .map(|&(i, w)| map.areas[i].centroid.coords * w)
+                .sum::<Vector2<f64>>()
+                / total,
+        )
+    })
+}
+
 /// The first landmark, which every relation but between needs.
 fn first<'b>(landmarks: &[&'b Belief]) -> Result<&'b Belief, String> {
     landmarks
