@@ -275,11 +275,72 @@ impl Engine {
         if !self.matcher.embeds_phrases() {
             return Vec::new();
         }
+        // A relation whose place is only the whole map ("through the middle of the building")
+        // says where, not what kind: its words would only pull towards kinds whose glosses
+        // mention a building (an exit).
+        let whole: Vec<String> = self
+            .rules
+            .file
+            .vocabulary
+            .whole_map
+            .iter()
+            .flat_map(|w| words(w))
+            .collect();
         d.constraints
             .iter()
-            .filter(|c| matches!(c.relation, Relation::Unknown { .. }))
+            .filter(|c| match &c.relation {
+                Relation::Unknown { landmark: Some(l) } => {
+                    let mut said = Vec::new();
+                    content_words(l, &mut said);
+                    !said.iter().all(|w| whole.contains(w))
+                }
+                Relation::Unknown { landmark: None } => true,
+                _ => false,
+            })
             .map(|c| c.span)
             .collect()
+    }
+}
+
+/// The content words of a description and of the places its relations name.
+fn content_words(d: &Description, out: &mut Vec<String>) {
+    out.extend(d.head.words.iter().flat_map(|t| words(&t.text)));
+    for c in &d.constraints {
+        match &c.relation {
+            Relation::Proximity { landmark, .. }
+            | Relation::Directional { landmark, .. }
+            | Relation::Across { landmark }
+            | Relation::Adjacency { landmark, .. }
+            | Relation::Containment { landmark }
+            | Relation::End { landmark, .. }
+            | Relation::Exclusion { landmark }
+            | Relation::Superlative { landmark, .. }
+            | Relation::Order { landmark }
+            | Relation::Before { landmark }
+            | Relation::Origin { landmark }
+            | Relation::Unknown {
+                landmark: Some(landmark),
+            } => content_words(landmark, out),
+            Relation::Between { first, second } => {
+                content_words(first, out);
+                if let Some(s) = second {
+                    content_words(s, out);
+                }
+            }
+            Relation::Place { landmarks, .. } => {
+                for l in landmarks {
+                    content_words(l, out);
+                }
+            }
+            Relation::Region { .. }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. }
+            | Relation::Unknown { landmark: None } => {}
+        }
+    }
+    for a in &d.appositions {
+        content_words(a, out);
     }
 }
 

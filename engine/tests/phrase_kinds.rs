@@ -285,3 +285,26 @@ fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
     );
     assert_eq!(files(), map_files + 1);
 }
+
+#[test]
+fn a_relation_to_the_whole_map_says_nothing_of_the_kind() {
+    // "through the middle of the building" says where, not what: embedded with the head it
+    // pulled "the main drag" to the exits, whose gloss mentions the building.
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let g = e
+        .ground("the main drag that runs east-west through the middle of the building")
+        .unwrap();
+    let note = phrase_note(&g).unwrap_or_default();
+    assert!(!note.contains("building"), "{note}");
+    assert!(
+        !(g.status == Status::Ok && kind_of(&e, &g.goal.as_ref().unwrap().id) == "exit"),
+        "{:?} {:?}",
+        g.status,
+        g.top
+    );
+    // A relation to a real place still joins the phrase: "the spot with the microwaves".
+    let g = e.ground("the spot with the microwaves").unwrap();
+    let note = phrase_note(&g).unwrap_or_default();
+    assert!(note.contains("microwaves"), "{note}");
+}
