@@ -1095,7 +1095,7 @@ fn origins(d: &Description) -> Vec<&Constraint> {
         if matches!(c.relation, Relation::Origin { .. }) {
             out.push(c);
         }
-        for l in spatial_landmarks(&c.relation) {
+        for l in c.relation.landmarks() {
             out.extend(origins(l));
         }
     }

@@ -306,37 +306,8 @@ impl Engine {
 fn content_words(d: &Description, out: &mut Vec<String>) {
     out.extend(d.head.words.iter().flat_map(|t| words(&t.text)));
     for c in &d.constraints {
-        match &c.relation {
-            Relation::Proximity { landmark, .. }
-            | Relation::Directional { landmark, .. }
-            | Relation::Across { landmark }
-            | Relation::Adjacency { landmark, .. }
-            | Relation::Containment { landmark }
-            | Relation::End { landmark, .. }
-            | Relation::Exclusion { landmark }
-            | Relation::Superlative { landmark, .. }
-            | Relation::Order { landmark }
-            | Relation::Before { landmark }
-            | Relation::Origin { landmark }
-            | Relation::Unknown {
-                landmark: Some(landmark),
-            } => content_words(landmark, out),
-            Relation::Between { first, second } => {
-                content_words(first, out);
-                if let Some(s) = second {
-                    content_words(s, out);
-                }
-            }
-            Relation::Place { landmarks, .. } => {
-                for l in landmarks {
-                    content_words(l, out);
-                }
-            }
-            Relation::Region { .. }
-            | Relation::Level { .. }
-            | Relation::Egocentric { .. }
-            | Relation::Travel { .. }
-            | Relation::Unknown { landmark: None } => {}
+        for l in c.relation.landmarks() {
+            content_words(l, out);
         }
     }
     for a in &d.appositions {

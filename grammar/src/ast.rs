@@ -235,6 +235,67 @@ pub enum Relation {
     Unknown { landmark: Option<Box<Description>> },
 }
 
+impl Relation {
+    /// The places this relation names, in the order written (none for a region, a level, a
+    /// direction of the robot's or of travel).
+    pub fn landmarks_mut(&mut self) -> Vec<&mut Description> {
+        match self {
+            Relation::Proximity { landmark, .. }
+            | Relation::Directional { landmark, .. }
+            | Relation::Across { landmark }
+            | Relation::Adjacency { landmark, .. }
+            | Relation::Containment { landmark }
+            | Relation::Before { landmark }
+            | Relation::Origin { landmark }
+            | Relation::End { landmark, .. }
+            | Relation::Exclusion { landmark }
+            | Relation::Superlative { landmark, .. }
+            | Relation::Order { landmark }
+            | Relation::Unknown {
+                landmark: Some(landmark),
+            } => vec![&mut **landmark],
+            Relation::Between { first, second } => std::iter::once(&mut **first)
+                .chain(second.as_deref_mut())
+                .collect(),
+            Relation::Place { landmarks, .. } => landmarks.iter_mut().collect(),
+            Relation::Region { .. }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. }
+            | Relation::Unknown { landmark: None } => Vec::new(),
+        }
+    }
+
+    /// [`Relation::landmarks_mut`], read only.
+    pub fn landmarks(&self) -> Vec<&Description> {
+        match self {
+            Relation::Proximity { landmark, .. }
+            | Relation::Directional { landmark, .. }
+            | Relation::Across { landmark }
+            | Relation::Adjacency { landmark, .. }
+            | Relation::Containment { landmark }
+            | Relation::Before { landmark }
+            | Relation::Origin { landmark }
+            | Relation::End { landmark, .. }
+            | Relation::Exclusion { landmark }
+            | Relation::Superlative { landmark, .. }
+            | Relation::Order { landmark }
+            | Relation::Unknown {
+                landmark: Some(landmark),
+            } => vec![&**landmark],
+            Relation::Between { first, second } => {
+                std::iter::once(&**first).chain(second.as_deref()).collect()
+            }
+            Relation::Place { landmarks, .. } => landmarks.iter().collect(),
+            Relation::Region { .. }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. }
+            | Relation::Unknown { landmark: None } => Vec::new(),
+        }
+    }
+}
+
 /// The relations of [`Relation::Place`], each with what its RON phrase says.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum PlaceRelation {

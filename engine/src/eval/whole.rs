@@ -191,35 +191,8 @@ impl Engine {
             _ => {}
         }
         // Landmarks of landmarks: "the room north of the exit on the west side of the building".
-        match &mut c.relation {
-            Relation::Proximity { landmark, .. }
-            | Relation::Directional { landmark, .. }
-            | Relation::Across { landmark }
-            | Relation::Adjacency { landmark, .. }
-            | Relation::Containment { landmark }
-            | Relation::Before { landmark }
-            | Relation::Origin { landmark }
-            | Relation::End { landmark, .. }
-            | Relation::Exclusion { landmark }
-            | Relation::Superlative { landmark, .. }
-            | Relation::Order { landmark } => **landmark = self.rewrite(landmark, notes),
-            Relation::Between { first, second } => {
-                **first = self.rewrite(first, notes);
-                if let Some(second) = second {
-                    **second = self.rewrite(second, notes);
-                }
-            }
-            Relation::Place { landmarks, .. } => {
-                for l in landmarks.iter_mut() {
-                    *l = self.rewrite(l, notes);
-                }
-            }
-            Relation::Unknown { landmark: Some(l) } => **l = self.rewrite(l, notes),
-            Relation::Region { .. }
-            | Relation::Level { .. }
-            | Relation::Egocentric { .. }
-            | Relation::Travel { .. }
-            | Relation::Unknown { landmark: None } => {}
+        for l in c.relation.landmarks_mut() {
+            *l = self.rewrite(l, notes);
         }
         Some(c)
     }
