@@ -32,10 +32,11 @@ max_len() {
 
 # Seconds one input may take before it counts as a hang. A rule file compiles a whole grammar:
 # tens of milliseconds in a release build, but seconds under the fuzzer's instrumentation on a
-# busy machine, so its bound is wider.
+# busy machine, so its bound is wider. The grammar and ground targets compile the shipped grammar
+# on their first input (10 s instrumented on a quiet machine, 0.4 s in release): the same bound.
 timeout_of() {
     case $1 in
-        rules) echo 60 ;;
+        rules|grammar|ground) echo 60 ;;
         *) echo 10 ;;
     esac
 }
