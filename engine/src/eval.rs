@@ -69,9 +69,8 @@ pub(crate) struct Eval<'a> {
     pub in_play: Option<usize>,
     /// Whether the destination excludes a place somewhere ("not the one by lassen").
     dest_excludes: bool,
-    /// Whether the head whose constraint is being evaluated has an ordinal.
-    ordinal_head: bool,
-    /// That ordinal's rank (negative: from the far end), for "the last room before X".
+    /// The rank of the ordinal of the head whose constraint is being evaluated (negative: from
+    /// the far end), for "the last room before X"; `None` when it has none.
     head_rank: Option<i64>,
     /// Where the robot comes from when the phrase says so ("coming from the west wing"): used
     /// instead of its pose or area by the relations measured from it.
@@ -124,7 +123,6 @@ impl<'a> Eval<'a> {
             contradicted: Vec::new(),
             in_play: None,
             dest_excludes: false,
-            ordinal_head: false,
             head_rank: None,
             origin: None,
             chain: Vec::new(),
@@ -134,14 +132,17 @@ impl<'a> Eval<'a> {
     }
 
     pub fn run(&mut self, cmd: &Command) -> Option<Belief> {
-        let (d, whole) = self.e.without_whole_map(&cmd.destination);
-        let d = &d;
+        let rewritten = self.e.without_whole_map(cmd);
+        let (d, whole) = match &rewritten {
+            Some((d, notes)) => (d, notes.as_slice()),
+            None => (&cmd.destination, &[][..]),
+        };
         for w in whole {
             self.chain.push(ChainStep {
                 text: self.text(w.span),
                 span: [w.span.start, w.span.end],
                 kind: StepKind::Dummy,
-                rule: w.rule,
+                rule: w.rule.clone(),
             });
         }
         self.dest_ordinal = d.head.ordinal.as_ref().map(|o| o.1);
@@ -313,7 +314,7 @@ impl<'a> Eval<'a> {
     ) -> (Option<Node>, Vec<&'d Constraint>) {
         // "the third room on the north side of the hallway from the west exit": a count from a
         // reference after a landmark with no ordinal of its own counts the enclosing head's.
-        let counts_for_head = nested && self.ordinal_head && d.head.ordinal.is_none();
+        let counts_for_head = nested && self.head_rank.is_some() && d.head.ordinal.is_none();
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
         let float =
@@ -420,11 +421,9 @@ impl<'a> Eval<'a> {
             }
             self.dummies(&c.dummies, "dummies");
             self.ordinal = ordinal.clone().filter(|_| !moved);
-            self.ordinal_head = d.head.ordinal.is_some();
             self.head_rank = d.head.ordinal.as_ref().map(|o| o.1);
             let (node, up) = self.relation(c);
             self.ordinal = None;
-            self.ordinal_head = false;
             self.head_rank = None;
             if moved {
                 if let Some(t) = self.trace.last_mut() {
@@ -664,8 +663,8 @@ impl<'a> Eval<'a> {
         if let Relation::Level { label, step } = &c.relation {
             return (self.level(c, label.as_deref(), *step), vec![]);
         }
-        if let Relation::Egocentric { angle } = &c.relation {
-            return (self.egocentric(c, *angle), vec![]);
+        if let Relation::Egocentric { .. } = &c.relation {
+            return (self.egocentric(c), vec![]);
         }
         if let Relation::Place { landmarks, .. } = &c.relation {
             return self.placed(c, landmarks);

@@ -14,7 +14,9 @@
 //! A side *outside* ("north of the building") and every other relation are left as written:
 //! no area lies outside the whole map, and the evaluator says the landmark matched nothing.
 
-use beliefnav_grammar::{Constraint, Description, DirMode, DirWord, PlaceRelation, Relation, Span};
+use beliefnav_grammar::{
+    Command, Constraint, Description, DirMode, DirWord, PlaceRelation, Relation, Span,
+};
 
 use crate::Engine;
 
@@ -65,11 +67,21 @@ impl Engine {
         (listed && !named).then_some(said)
     }
 
-    /// The destination with its whole-map landmarks rewritten (module doc), and what was read so.
-    pub(super) fn without_whole_map(&self, d: &Description) -> (Description, Vec<WholeNote>) {
+    /// The destination of `cmd` with its whole-map landmarks rewritten (module doc), and what
+    /// was read so; `None`, and no copy of the tree, when no `whole_map` phrase is in the input.
+    pub(super) fn without_whole_map(&self, cmd: &Command) -> Option<(Description, Vec<WholeNote>)> {
+        let said = crate::text::words(&cmd.input);
+        let mentioned = self.rules.file.vocabulary.whole_map.iter().any(|w| {
+            crate::text::words(w)
+                .iter()
+                .all(|x| said.iter().any(|s| s == x))
+        });
+        if !mentioned {
+            return None;
+        }
         let mut notes = Vec::new();
-        let d = self.rewrite(d, &mut notes);
-        (d, notes)
+        let d = self.rewrite(&cmd.destination, &mut notes);
+        Some((d, notes))
     }
 
     fn rewrite(&self, d: &Description, notes: &mut Vec<WholeNote>) -> Description {
