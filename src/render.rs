@@ -179,7 +179,12 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
                 "between",
                 std::iter::once(&**first).chain(second.as_deref()).collect(),
             ),
-            Relation::Across { landmark } => ("across", vec![landmark]),
+            Relation::Across { landmark, crossed } => (
+                "across",
+                std::iter::once(&**landmark)
+                    .chain(crossed.as_deref())
+                    .collect(),
+            ),
             Relation::Adjacency { landmark, .. } => ("adjacency", vec![landmark]),
             Relation::Containment { landmark } => ("containment", vec![landmark]),
             Relation::Before { landmark } => ("before", vec![landmark]),

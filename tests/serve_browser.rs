@@ -231,7 +231,8 @@ fn a_person_types_a_phrase_and_sees_the_goal() {
     let shot = b.screenshot("office-near-north-exit.png");
     eprintln!("screenshot: {}", shot.display());
 
-    b.ask("the meeting room across from the game room", 2);
+    // Phone rooms 252 and 255 are both set into the game room.
+    b.ask("the phone room in the game room", 2);
     assert_eq!(b.text("status"), "ambiguous");
     assert!(
         b.text("question").starts_with("did you mean"),

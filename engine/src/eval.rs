@@ -17,6 +17,7 @@ use crate::spatial::{projection, rank_by};
 use crate::Engine;
 
 mod context;
+mod named;
 mod place;
 mod robot;
 mod whole;
@@ -137,6 +138,8 @@ impl<'a> Eval<'a> {
             Some((d, notes)) => (d, notes.as_slice()),
             None => (&cmd.destination, &[][..]),
         };
+        let named = self.e.with_names(d);
+        let d = named.as_ref().unwrap_or(d);
         for w in whole {
             self.chain.push(ChainStep {
                 text: self.text(w.span),
@@ -604,7 +607,11 @@ impl<'a> Eval<'a> {
                         .map(|o| o.1)
                         .or(self.dest_ordinal)
                         .unwrap_or(1);
-                    let sel = relations::Order { n: k };
+                    // "from the west": a side, not a place; its first areas are counted.
+                    let side = landmark.head.words.is_empty()
+                        && landmark.constraints.is_empty()
+                        && !landmark.head.directions.is_empty();
+                    let sel = relations::Order { n: k, side };
                     self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
                 }
                 Relation::Exclusion { landmark } => {
@@ -672,7 +679,13 @@ impl<'a> Eval<'a> {
         let (kind, landmarks): (StepKind, Vec<&'d Description>) = match &c.relation {
             Relation::Proximity { landmark, .. } => (StepKind::Proximity, vec![landmark]),
             Relation::Directional { landmark, .. } => (StepKind::Directional, vec![landmark]),
-            Relation::Across { landmark } => (StepKind::Across, vec![landmark]),
+            // "across the main corridor from X": X, then the corridor crossed.
+            Relation::Across { landmark, crossed } => (
+                StepKind::Across,
+                std::iter::once(&**landmark)
+                    .chain(crossed.as_deref())
+                    .collect(),
+            ),
             Relation::Adjacency { kind, landmark } => (relations::step_of(*kind), vec![landmark]),
             Relation::Containment { landmark } => (StepKind::Containment, vec![landmark]),
             Relation::Before { landmark } => (StepKind::Directional, vec![landmark]),
@@ -1107,7 +1120,7 @@ fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
     match r {
         Relation::Proximity { landmark, .. }
         | Relation::Directional { landmark, .. }
-        | Relation::Across { landmark }
+        | Relation::Across { landmark, .. }
         | Relation::Containment { landmark }
         | Relation::End { landmark, .. }
         | Relation::Before { landmark } => vec![landmark],

@@ -68,10 +68,11 @@ fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> Stri
             .unwrap_or(w.word.trim_start_matches('@'))
             .to_string()
     };
+    // A whole name ("=north exit") restates its words: shown in the trace, not here.
     let words: Vec<String> = t
         .words
         .iter()
-        .filter(|w| !w.matched.is_empty())
+        .filter(|w| !w.matched.is_empty() && !w.word.starts_with(crate::index::NAME_PREFIX))
         .map(|w| format!("`{}`", written(w)))
         .collect();
     let ranked: Vec<String> = t

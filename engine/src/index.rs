@@ -10,6 +10,16 @@ use std::collections::HashMap;
 use crate::map::Map;
 use crate::text::{normalize_word, words, Concepts};
 
+/// What begins the term of a whole name ("=north corridor"); like a concept's `@`, such a
+/// term only matches exactly.
+pub const NAME_PREFIX: char = '=';
+
+/// The term of a whole name of several normalised words.
+pub fn name_term<S: AsRef<str>>(ws: &[S]) -> String {
+    let joined: Vec<&str> = ws.iter().map(AsRef::as_ref).collect();
+    format!("{NAME_PREFIX}{}", joined.join(" "))
+}
+
 /// The terms of a map.
 pub struct TermIndex {
     pub terms: Vec<String>,
@@ -22,6 +32,8 @@ pub struct TermIndex {
     /// kind of 102, "whitney" only names 209.
     pub kind_postings: Vec<Vec<usize>>,
     by_text: HashMap<String, usize>,
+    /// Whether any term is a whole name.
+    names: bool,
 }
 
 impl TermIndex {
@@ -57,6 +69,11 @@ impl TermIndex {
             for (k, field) in fields.enumerate() {
                 let ws = words(field);
                 let is_kind = k < 1 + usize::from(a.subcategory.is_some());
+                // A name of several words is also one term (eval/named.rs): "north corridor"
+                // names c-n-1 as a whole, which "north entrance hall" does not.
+                if !is_kind && ws.len() >= 2 {
+                    add(name_term(&ws), &mut mine);
+                }
                 for hit in concepts.find(&ws) {
                     let t = add(hit.concept, &mut mine);
                     if is_kind {
@@ -93,6 +110,7 @@ impl TermIndex {
             .map(|p| (1.0 + n / p.len().max(1) as f64).ln())
             .collect();
         TermIndex {
+            names: terms.iter().any(|t| t.starts_with(NAME_PREFIX)),
             terms,
             idf,
             postings,
@@ -100,6 +118,16 @@ impl TermIndex {
             kind_postings,
             by_text,
         }
+    }
+
+    /// Whether some area's name or alias has two words or more.
+    pub fn has_names(&self) -> bool {
+        self.names
+    }
+
+    /// Whether `ws` (normalised words) is the whole name or an alias of some area.
+    pub fn is_name<S: AsRef<str>>(&self, ws: &[S]) -> bool {
+        self.get(&name_term(ws)).is_some()
     }
 
     pub fn get(&self, term: &str) -> Option<usize> {

@@ -512,7 +512,7 @@ impl Engine {
     }
 
     pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {
-        if word.starts_with('@') {
+        if word.starts_with('@') || word.starts_with(crate::index::NAME_PREFIX) {
             return self
                 .index
                 .get(word)

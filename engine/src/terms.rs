@@ -44,6 +44,14 @@ impl Engine {
                 });
             }
         }
+        // The words as a whole name (eval/named.rs): one more term, held by the areas named so.
+        let whole = crate::index::name_term(&plain);
+        if plain.len() >= 2 && self.index.get(&whole).is_some() {
+            required.push(Term {
+                text: whole,
+                span: Span::new(ws[0].1.start, ws[ws.len() - 1].1.end),
+            });
+        }
         required.sort_by_key(|t| t.span.start);
         let optional = np
             .directions

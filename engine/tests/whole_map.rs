@@ -143,7 +143,7 @@ fn what_lies_at_the_end_of_a_landmark_belongs_to_that_end() {
         "WW"
     );
     // The weight is RON's: at 0, nothing beyond the end is in play and the exits tie.
-    let off = spine_with(|t| t.replace("end_neighbour_weight: 0.5", "end_neighbour_weight: 0.0"));
+    let off = spine_with(|t| t.replace("end_neighbour_weight: 0.3", "end_neighbour_weight: 0.0"));
     let g = off.ground("the exit at the bottom of the lobby").unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
 }

@@ -179,7 +179,12 @@ pub enum Relation {
         second: Option<Box<Description>>,
     },
     /// "across (the hall) from X": the other side of the corridor X opens on.
-    Across { landmark: Box<Description> },
+    Across {
+        landmark: Box<Description>,
+        /// "across the main corridor from X": the corridor crossed, when one is named.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        crossed: Option<Box<Description>>,
+    },
     /// "the room that opens onto / backs onto / faces X"; also written after its landmark, "the
     /// space that the main entrance opens into".
     Adjacency {
@@ -236,13 +241,13 @@ pub enum Relation {
 }
 
 impl Relation {
-    /// The places this relation names, in the order written (none for a region, a level, a
-    /// direction of the robot's or of travel).
+    /// The places this relation names, in the order written, but for "across" (its landmark,
+    /// then the corridor crossed); none for a region, a level, a direction of the robot's or of
+    /// travel.
     pub fn landmarks_mut(&mut self) -> Vec<&mut Description> {
         match self {
             Relation::Proximity { landmark, .. }
             | Relation::Directional { landmark, .. }
-            | Relation::Across { landmark }
             | Relation::Adjacency { landmark, .. }
             | Relation::Containment { landmark }
             | Relation::Before { landmark }
@@ -256,6 +261,9 @@ impl Relation {
             } => vec![&mut **landmark],
             Relation::Between { first, second } => std::iter::once(&mut **first)
                 .chain(second.as_deref_mut())
+                .collect(),
+            Relation::Across { landmark, crossed } => std::iter::once(&mut **landmark)
+                .chain(crossed.as_deref_mut())
                 .collect(),
             Relation::Place { landmarks, .. } => landmarks.iter_mut().collect(),
             Relation::Region { .. }
@@ -271,7 +279,6 @@ impl Relation {
         match self {
             Relation::Proximity { landmark, .. }
             | Relation::Directional { landmark, .. }
-            | Relation::Across { landmark }
             | Relation::Adjacency { landmark, .. }
             | Relation::Containment { landmark }
             | Relation::Before { landmark }
@@ -286,6 +293,9 @@ impl Relation {
             Relation::Between { first, second } => {
                 std::iter::once(&**first).chain(second.as_deref()).collect()
             }
+            Relation::Across { landmark, crossed } => std::iter::once(&**landmark)
+                .chain(crossed.as_deref())
+                .collect(),
             Relation::Place { landmarks, .. } => landmarks.iter().collect(),
             Relation::Region { .. }
             | Relation::Level { .. }

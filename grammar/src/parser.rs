@@ -522,7 +522,7 @@ impl<'a> Builder<'a> {
         let is_landmark = |c: &P| {
             matches!(
                 c.as_rule(),
-                "landmark" | "side_landmark" | "framed_landmark"
+                "landmark" | "side_landmark" | "framed_landmark" | "crossed"
             )
         };
         let landmarks: Vec<Box<Description>> = parts
@@ -568,12 +568,20 @@ impl<'a> Builder<'a> {
             }
             "across" => {
                 let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Across {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("across[{key:?}]"),
-                )
+                // Written first, the corridor crossed: "across the main corridor from X".
+                let (crossed, landmark) = match (lm.next(), lm.next()) {
+                    (Some(c), Some(l)) => (Some(c), l),
+                    (Some(l), None) => (None, l),
+                    _ => unreachable!("grammar: across holds a landmark"),
+                };
+                let rule = match parts.get(1) {
+                    Some(link) if crossed.is_some() => format!(
+                        "across[{key:?}] + across_links[{:?}]",
+                        phrase_key(link.as_str())
+                    ),
+                    _ => format!("across[{key:?}]"),
+                };
+                (Relation::Across { landmark, crossed }, rule)
             }
             "adjacency" => {
                 let key = phrase_key(parts[0].as_str());

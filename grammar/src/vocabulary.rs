@@ -122,6 +122,10 @@ pub struct Vocabulary {
     /// the hallway.
     #[serde(default)]
     pub place_sides: Vec<String>,
+    /// "across the main corridor from the kitchen": what links the corridor crossed to the
+    /// landmark (the corridor named is the one crossed).
+    #[serde(default)]
+    pub across_links: Vec<String>,
     /// A direction of travel follows these: "the next-to-last room on the north side as you go
     /// east" counts from the end one starts at (the west) to the end one walks to.
     #[serde(default)]
@@ -420,6 +424,11 @@ impl Vocabulary {
                 rule: "K_BEFORE",
                 field: "before",
                 phrases: v(&self.before),
+            },
+            Class {
+                rule: "K_ACROSSLINK",
+                field: "across_links",
+                phrases: v(&self.across_links),
             },
             Class {
                 rule: "K_TRAVEL",

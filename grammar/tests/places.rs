@@ -147,3 +147,36 @@ fn wait_opens_a_command() {
     );
     assert_eq!(words(&c.destination), vec!["lobby"]);
 }
+
+#[test]
+fn across_names_the_corridor_crossed_before_from() {
+    let c = parse("the room across the main corridor from the kitchen");
+    let k = &c.destination.constraints[0];
+    match &k.relation {
+        Relation::Across { landmark, crossed } => {
+            assert_eq!(words(landmark), ["kitchen"]);
+            let crossed = crossed.as_deref().expect("a corridor crossed");
+            let input = "the room across the main corridor from the kitchen";
+            assert_eq!(
+                &input[crossed.span.start..crossed.span.end],
+                "the main corridor"
+            );
+        }
+        r => panic!("not across: {r:?}"),
+    }
+    assert_eq!(k.rule, "across[\"across\"] + across_links[\"from\"]");
+    // The fixed phrases keep one landmark.
+    for q in [
+        "the room across the hall from the kitchen",
+        "the room across from the kitchen",
+        "the room across the kitchen",
+    ] {
+        match &parse(q).destination.constraints[0].relation {
+            Relation::Across { landmark, crossed } => {
+                assert!(crossed.is_none(), "{q}");
+                assert_eq!(words(landmark), ["kitchen"], "{q}");
+            }
+            r => panic!("{q}: not across: {r:?}"),
+        }
+    }
+}

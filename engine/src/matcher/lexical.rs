@@ -25,7 +25,8 @@ impl Lexical {
         if a == b {
             return 1.0;
         }
-        if is_numeric(a) || is_numeric(b) || a.starts_with('@') || b.starts_with('@') {
+        let whole = |w: &str| w.starts_with('@') || w.starts_with(crate::index::NAME_PREFIX);
+        if is_numeric(a) || is_numeric(b) || whole(a) || whole(b) {
             return 0.0;
         }
         let (la, lb) = (a.chars().count(), b.chars().count());

@@ -43,6 +43,7 @@ pub fn embeddable(term: &str) -> bool {
     !term.is_empty()
         && !is_numeric(term)
         && !term.starts_with('@')
+        && !term.starts_with(crate::index::NAME_PREFIX)
         && words(term).len() == 1
         && words(term)[0] == term
 }

@@ -5,6 +5,11 @@
 //! `exp(-along^2 / (2 sigma^2))` of their offset along the wall, `along = (c_j - c_i) . u` with
 //! `u` perpendicular to `n`, `sigma = max(sqrt|B_i| / 2, across_sigma_min)`. The wall X shares
 //! with the corridor fixes the corridor's local axis, which handles bends.
+//!
+//! "across the main corridor from X" (RON `across_links`) names the corridor crossed: each
+//! corridor `k` counts with the weight `C(k) / max C` of that corridor's belief (0 below
+//! `candidate_fraction`), so only the
+//! corridors named are crossed; X bordering none of them is no area in this relation.
 
 use nalgebra::Vector2;
 
@@ -14,16 +19,20 @@ use crate::map::geometry::P2;
 use crate::result::StepKind;
 
 pub(crate) const RON: Declared = Declared {
-    phrases: &["across"],
+    phrases: &["across", "across_links"],
     params: &[
         "across_sigma_min",
+        "candidate_fraction",
         "corridor_categories",
         "support_cutoff",
         "max_support",
     ],
 };
 
-pub(crate) struct Across;
+pub(crate) struct Across {
+    /// The second landmark is the corridor crossed ("across the main corridor from X").
+    pub crossed: bool,
+}
 
 impl Spatial for Across {
     fn kind(&self) -> StepKind {
@@ -36,15 +45,39 @@ impl Spatial for Across {
 
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
+        // The corridor named, as a weight per area (every corridor when none is named).
+        let crossed: Option<Vec<f64>> = match (self.crossed, landmarks.get(1)) {
+            (true, Some(c)) => {
+                let top = c.max();
+                // Corridors the words barely match (below `candidate_fraction` of the best)
+                // are not the one named.
+                let keep = |x: f64| {
+                    if x >= cx.p.candidate_fraction * top {
+                        x / top
+                    } else {
+                        0.0
+                    }
+                };
+                (top > 0.0).then(|| c.w.iter().map(|&x| keep(x)).collect())
+            }
+            _ => None,
+        };
         let mut out = vec![0.0; cx.map.len()];
         let corridor = |j: usize| cx.is_corridor(j);
         for (i, li) in cx.support(landmark) {
             let sigma = sigma(cx, i);
             for &(k, _, wall) in cx.map.touching[i].iter().filter(|t| corridor(t.0)) {
+                let ck = crossed.as_ref().map_or(1.0, |c| c[k]);
+                if ck <= 0.0 {
+                    continue;
+                }
                 for (j, w) in beyond(cx, i, wall, &cx.map.touching[k], sigma, &corridor) {
-                    out[j] += li * w;
+                    out[j] += li * ck * w;
                 }
             }
+        }
+        if crossed.is_some() && out.iter().all(|&x| x <= 0.0) {
+            return Err("the landmark borders none of the corridors named".into());
         }
         Spread::of(out)
     }
@@ -53,6 +86,35 @@ impl Spatial for Across {
 /// The tolerance along the wall for landmark area `i`: `max(sqrt|B_i| / 2, across_sigma_min)`.
 pub(super) fn sigma(cx: &Context, i: usize) -> f64 {
     (cx.map.areas[i].size.sqrt() / 2.0).max(cx.p.across_sigma_min)
+}
+
+/// The unit normal of area `i`'s wall through `wall`, pointing out of `i`: the perpendicular
+/// of the boundary segment it lies on (the longest of those as near), not the direction from
+/// `i`'s centre, which a wall shared over part of a side would tilt. `None` for a degenerate
+/// area.
+fn wall_normal(cx: &Context, i: usize, wall: P2) -> Option<Vector2<f64>> {
+    use parry2d_f64::query::PointQuery;
+    let a = &cx.map.areas[i];
+    let seg = a
+        .shapes
+        .iter()
+        .flat_map(|s| s.segments())
+        .filter(|s| s.length() > 1e-9)
+        .map(|s| (s.distance_to_local_point(&wall, true), s))
+        .min_by(|x, y| {
+            let near = |d: f64| (d / crate::map::TIE_METRES).round();
+            near(x.0)
+                .total_cmp(&near(y.0))
+                .then(y.1.length().total_cmp(&x.1.length()))
+        })?
+        .1;
+    let d = (seg.b - seg.a) / seg.length();
+    let n = Vector2::new(-d.y, d.x);
+    Some(if n.dot(&(wall - a.centroid)) < 0.0 {
+        -n
+    } else {
+        n
+    })
 }
 
 /// Of the areas `others` bordering the space that area `i` meets at `wall`, those (spaces
@@ -67,11 +129,9 @@ pub(super) fn beyond(
     space: &dyn Fn(usize) -> bool,
 ) -> Vec<(usize, f64)> {
     let ci = cx.map.areas[i].centroid;
-    let n = wall - ci;
-    if n.norm() < 1e-9 {
+    let Some(n) = wall_normal(cx, i, wall) else {
         return Vec::new();
-    }
-    let n = n / n.norm();
+    };
     let u = Vector2::new(-n.y, n.x);
     others
         .iter()

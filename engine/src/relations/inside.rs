@@ -4,18 +4,19 @@
 //! support) ranked by how far they lie in the direction `e`, Eq. 9's
 //! `gamma(j) = exp(inside_beta (t(j) - 1))` with `t` the normalised projection `c_j . e`.
 //!
-//! A landmark with nothing inside it also has what lies at that end of it: "the exit at the
-//! bottom of the lobby" is outside the lobby, against its south wall. Each area `j` beyond the
-//! support area `i`'s extreme edge in `e` (its centre past that edge) gets, on top,
-//! `end_neighbour_weight * max(base) * L(i) exp(-d^2 / (2 sigma_min^2))`, `d` its distance to the
-//! middle of that edge, within `3 sigma_min`. The landmark itself stays first for a phrase with
-//! no head of another kind ("the north end of the west wing").
+//! A landmark with nothing inside it also has what borders it at that end: "the exit at the
+//! bottom of the lobby" is outside the lobby, against its south wall; "the meeting room at the
+//! west end of the middle corridor" opens onto the corridor near its west end. Each area `j`
+//! sharing a wall with a support area `i` (and not itself in the support) gets, on top,
+//! `end_neighbour_weight * max(base) * max_i L(i) exp(inside_beta (t(j) - 1))`, with `t` the
+//! projection on `e` of the middle of the wall it shares with `i`, normalised over the whole
+//! support's outline (0 at its back, 1 at its end in `e`). The landmark itself stays first for
+//! a phrase with no head of another kind ("the north end of the west wing").
 
 use nalgebra::Vector2;
 
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
-use crate::map::geometry::P2;
 use crate::map::TIE_METRES;
 use crate::result::StepKind;
 use crate::spatial::rank_by;
@@ -78,43 +79,45 @@ impl Spatial for Inside {
         );
         if !contained {
             let top = base.iter().copied().fold(0.0, f64::max);
-            let mut beyond = vec![0.0; cx.map.len()];
-            for &(i, li) in &support {
-                at_the_end(cx, i, &e, li * top * cx.p.end_neighbour_weight, &mut beyond);
-            }
-            for (b, x) in base.iter_mut().zip(beyond) {
-                *b += x;
+            let beside = bordering(cx, &support, &e);
+            for (b, x) in base.iter_mut().zip(beside) {
+                *b += top * cx.p.end_neighbour_weight * x;
             }
         }
         Spread::of(base)
     }
 }
 
-/// Adds `weight exp(-d^2 / (2 sigma_min^2))` to each area beyond `i`'s extreme edge towards `e`.
-fn at_the_end(cx: &Context, i: usize, e: &Vector2<f64>, weight: f64, out: &mut [f64]) {
-    let pts: Vec<P2> = cx.map.areas[i]
-        .shapes
+/// For each area sharing a wall with the support (not in it), `max_i L(i) exp(inside_beta (t -
+/// 1))` with `t` the normalised position of that wall's middle along `e` over the support's
+/// outline; 0 for the others.
+fn bordering(cx: &Context, support: &[(usize, f64)], e: &Vector2<f64>) -> Vec<f64> {
+    let mut out = vec![0.0; cx.map.len()];
+    let along = support
         .iter()
-        .flat_map(|s| s.outer.iter().copied())
-        .collect();
-    let Some(far) = pts.iter().map(|p| p.coords.dot(e)).reduce(f64::max) else {
-        return;
-    };
-    let width = cx.p.sigma_min.max(1.0);
-    let edge: Vec<&P2> = pts
-        .iter()
-        .filter(|p| p.coords.dot(e) >= far - width - TIE_METRES)
-        .collect();
-    let end = P2::from(edge.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / edge.len() as f64);
-    let sigma = cx.p.sigma_min;
-    let radius = 3.0 * sigma;
-    for j in cx.map.around(i, radius) {
-        if j == i || cx.map.areas[j].centroid.coords.dot(e) <= far + TIE_METRES {
-            continue;
-        }
-        let d = (cx.map.closest_point(j, &end) - end).norm();
-        if d <= radius + TIE_METRES {
-            out[j] += weight * (-(d * d) / (2.0 * sigma * sigma)).exp();
+        .flat_map(|&(i, _)| cx.map.areas[i].shapes.iter())
+        .flat_map(|s| s.outer.iter())
+        .map(|p| p.coords.dot(e));
+    let (lo, hi) = along.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
+    let span = hi - lo;
+    if !span.is_finite() || span <= TIE_METRES {
+        return out;
+    }
+    let top = support.iter().map(|s| s.1).fold(0.0, f64::max);
+    if top <= 0.0 {
+        return out;
+    }
+    for &(i, li) in support {
+        for &(j, _, wall) in &cx.map.touching[i] {
+            if support.iter().any(|s| s.0 == j) {
+                continue;
+            }
+            let t = ((wall.coords.dot(e) - lo) / span).clamp(0.0, 1.0);
+            let w = li / top * (cx.p.inside_beta * (t - 1.0)).exp();
+            out[j] = out[j].max(w);
         }
     }
+    out
 }

@@ -16,7 +16,7 @@
 //! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
 //! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
 //! | between | "between 113 and 115" | `between` | `Spatial` | `between.rs` |
-//! | across | "across the hall from the kitchen" | `across` | `Spatial` | `across.rs` |
+//! | across | "across the hall from the kitchen", "across the main corridor from X" | `across`, `across_links` | `Spatial` | `across.rs` |
 //! | opens onto | "the room that opens onto the main corridor" | `adjacency` (`Opens`) | `Spatial` | `opens.rs` |
 //! | backs onto | "the office that backs onto the kitchen" | `adjacency` (`Backs`) | `Spatial` | `backs.rs` |
 //! | faces | "the meeting room facing the kitchen" | `adjacency` (`Faces`) | `Spatial` | `faces.rs` |
@@ -284,7 +284,9 @@ pub(crate) fn of(
                 }))
             }
         }
-        Relation::Across { .. } => plain(Box::new(Across)),
+        Relation::Across { crossed, .. } => plain(Box::new(Across {
+            crossed: crossed.is_some(),
+        })),
         Relation::Adjacency { kind, .. } => plain(match kind {
             Adjacency::Opens => Box::new(Opens),
             Adjacency::Backs => Box::new(Backs),
@@ -493,7 +495,7 @@ mod tests {
                 }),
             ),
             ("between", Box::new(Between)),
-            ("across", Box::new(Across)),
+            ("across", Box::new(Across { crossed: false })),
             ("containment", Box::new(Containment { tight: 1.0 })),
             (
                 "end",

@@ -10,6 +10,8 @@ use crate::belief::Belief;
 pub(crate) struct Order {
     /// The head's ordinal (1 when the phrase gave none: "the room from X" is the first).
     pub n: i64,
+    /// The reference is a side ("from the west"), a spread region whose areas may be counted.
+    pub side: bool,
 }
 
 /// The 0-based index an ordinal names among `len` ranked areas.
@@ -36,12 +38,12 @@ impl Selector for Order {
         let Some(l) = landmark else {
             return Outcome::Ignored("counted from where? the reference matched nothing".into());
         };
-        // "from X" never counts X itself, when X is one place (not a spread region such as
-        // "the east end", whose areas may be the first counted).
+        // "from X" never counts X itself, when X is one place (not a side such as "the west",
+        // whose areas are the first counted).
         let all: Vec<usize> = cx
             .candidates(candidates)
             .into_iter()
-            .filter(|&j| l.w[j] < 0.5)
+            .filter(|&j| self.side || l.w[j] < 0.5)
             .collect();
         let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
         let mut line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }

@@ -61,7 +61,7 @@ pub fn landmark(c: &Constraint) -> &Description {
     match &c.relation {
         Relation::Proximity { landmark, .. }
         | Relation::Directional { landmark, .. }
-        | Relation::Across { landmark }
+        | Relation::Across { landmark, .. }
         | Relation::Adjacency { landmark, .. }
         | Relation::Containment { landmark }
         | Relation::Before { landmark }

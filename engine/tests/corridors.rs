@@ -1,0 +1,142 @@
+//! Corridors drawn as several named pieces (the shipped office): adjectives that are words of a
+//! name ("the middle corridor", eval/named.rs), the corridor crossed ("across the north corridor
+//! from sequoia", relations/across.rs) and what opens onto one end of a corridor ("the meeting
+//! room at the west end of the middle corridor", relations/inside.rs).
+
+mod common;
+
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::Engine;
+use common::{engine, engine_of, goal, note, raw_map, rect};
+
+fn office() -> Engine {
+    engine("maps/office.ron")
+}
+
+fn ranked(g: &Grounding) -> Vec<&str> {
+    g.top.iter().map(|t| t.id.as_str()).collect()
+}
+
+#[test]
+fn an_ordinal_that_begins_a_name_is_a_word_of_it() {
+    let e = office();
+    // "middle" would pick the middle one of the corridors; the office names a "middle corridor".
+    let g = e.ground("the west end of the middle corridor").unwrap();
+    assert_eq!(goal(&g), "c-m-1", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        !g.chain.iter().any(|c| c.rule.starts_with("ordinals")),
+        "{:?}",
+        g.chain
+    );
+    // An ordinal that spells no name still selects.
+    let g = e.ground("the middle one of the three phone rooms on the north corridor");
+    assert!(g.is_ok());
+}
+
+#[test]
+fn a_direction_that_begins_a_name_is_a_word_of_it() {
+    let e = office();
+    // The north entrance hall is a corridor too, and lies farther north: the corridor *named*
+    // "north corridor" is meant, not the northernmost corridor.
+    let g = e.ground("the north corridor").unwrap();
+    assert!(goal(&g).starts_with("c-n-"), "{:?}", g.top);
+    let hall = g.top.iter().find(|t| t.id == "c-nh").map_or(0.0, |t| t.p);
+    assert!(hall < 0.05, "{:?}", g.top);
+    // The whole name is a term of its own in the trace.
+    assert!(g.trace.iter().any(|t| t
+        .words
+        .iter()
+        .any(|w| w.word == "=north corridor" && !w.matched.is_empty())));
+}
+
+#[test]
+fn a_name_with_an_adjective_is_found_on_a_hand_built_map() {
+    // No vocabulary of the rules knows "first aid": the map's own name decides.
+    let mut aid = rect("r1", "room", 0.0, 0.0, 4.0, 4.0);
+    aid.name = Some("first aid room".into());
+    let e = engine_of(raw_map(
+        "row",
+        vec![
+            rect("r0", "room", -4.0, 0.0, 0.0, 4.0),
+            aid,
+            rect("r2", "room", 4.0, 0.0, 8.0, 4.0),
+        ],
+    ));
+    let g = e.ground("the first aid room").unwrap();
+    assert_eq!(goal(&g), "r1", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Without the name, "first" counts: the first room from the west is r0.
+    let g = e.ground("the first room from the west").unwrap();
+    assert_eq!(goal(&g), "r0", "{:?}", g.top);
+}
+
+#[test]
+fn the_corridor_named_is_the_one_crossed() {
+    let e = office();
+    // Sequoia lies between the north and the middle corridor's blocks; across the north
+    // corridor from it is acadia, not a room of its own block.
+    let g = e
+        .ground("the room across the north corridor from sequoia")
+        .unwrap();
+    assert_eq!(goal(&g), "112", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "across[\"across\"] + across_links[\"from\"]"),
+        "{:?}",
+        g.chain
+    );
+    let g = e
+        .ground("the phone room across the middle corridor from denali")
+        .unwrap();
+    assert_eq!(goal(&g), "210", "{:?}", g.top);
+    // Denali does not border the north corridor: said so, not guessed.
+    let g = e
+        .ground("the room across the north corridor from denali")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        note(&g, "across").contains("borders none of the corridors named"),
+        "{:?}",
+        g.trace
+    );
+}
+
+#[test]
+fn the_plain_across_phrases_stay() {
+    let e = engine("maps/spine.geojson");
+    for q in [
+        "the room across the hall from the kitchen",
+        "the room across the main hallway from the kitchen",
+    ] {
+        let g = e.ground(q).unwrap();
+        assert_eq!(goal(&g), "111", "{q}: {:?}", g.top);
+    }
+}
+
+#[test]
+fn what_opens_onto_one_end_of_a_corridor_is_at_that_end() {
+    let e = office();
+    let g = e
+        .ground("the meeting room at the west end of the middle corridor")
+        .unwrap();
+    assert_eq!(goal(&g), "204", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Both offices at the east end of the north corridor, one on each side: asked, not guessed.
+    let g = e
+        .ground("the office at the east end of the north corridor")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["130", "234"], "{:?}", g.top);
+    // On a one-piece hallway the same: the two rooms at its west end.
+    let g = engine("maps/spine.geojson")
+        .ground("the room at the west end of the hallway")
+        .unwrap();
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["101", "201"], "{:?}", g.top);
+}
