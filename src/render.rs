@@ -19,6 +19,7 @@ fn kind(k: StepKind) -> &'static str {
         StepKind::Faces => "faces",
         StepKind::Containment => "containment",
         StepKind::End => "end",
+        StepKind::Middle => "middle",
         StepKind::Exclusion => "exclusion",
         StepKind::Superlative => "superlative",
         StepKind::Order => "order",

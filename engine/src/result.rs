@@ -62,6 +62,8 @@ pub enum StepKind {
     Faces,
     Containment,
     End,
+    /// "in the middle of the hallway": around the middle of X (of the map with no X).
+    Middle,
     /// "not the one by the kitchen": the described place taken out of the candidates.
     Exclusion,
     /// "farthest from X": the candidates ranked by distance to X.

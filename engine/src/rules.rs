@@ -113,10 +113,14 @@ pub struct UpdateParams {
     /// "along the south wall": a Gaussian of this sigma (metres) on the gap to that wall.
     #[serde(default = "default_wall_sigma")]
     pub wall_sigma: f64,
-    /// "the exit at the bottom of the lobby": what lies beyond the end of a landmark with nothing
-    /// inside, at this fraction of the landmark's own weight (relations/inside.rs).
+    /// "the exit at the bottom of the lobby": what borders that end of a landmark with nothing
+    /// inside, at this fraction of the landmark's own weight (relations/inside.rs, middle.rs).
     #[serde(default = "default_end_neighbour_weight")]
     pub end_neighbour_weight: f64,
+    /// "in the middle of X": the Gaussian's width as a fraction of half of X's length
+    /// (relations/middle.rs).
+    #[serde(default = "default_middle_spread")]
+    pub middle_spread: f64,
     /// "the office farthest from the entrance": rank by walking distance through doors (else by
     /// the plan's polygon gaps), relations/superlative.rs.
     #[serde(default = "default_true")]
@@ -230,7 +234,11 @@ fn default_true() -> bool {
 }
 
 fn default_end_neighbour_weight() -> f64 {
-    0.5
+    0.3
+}
+
+fn default_middle_spread() -> f64 {
+    0.25
 }
 
 fn default_two() -> f64 {
@@ -450,6 +458,7 @@ impl RuleFile {
             ("updates.size_beta", u.size_beta),
             ("updates.inside_beta", u.inside_beta),
             ("updates.end_neighbour_weight", u.end_neighbour_weight),
+            ("updates.middle_spread", u.middle_spread),
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
             ("updates.egocentric_sharpness", u.egocentric_sharpness),

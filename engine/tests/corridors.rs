@@ -140,3 +140,58 @@ fn what_opens_onto_one_end_of_a_corridor_is_at_that_end() {
     two.sort();
     assert_eq!(two, ["101", "201"], "{:?}", g.top);
 }
+
+#[test]
+fn the_middle_of_a_corridor_is_the_middle_of_all_its_pieces() {
+    let e = office();
+    let g = e
+        .ground("the phone room in the middle of the middle corridor")
+        .unwrap();
+    assert_eq!(goal(&g), "210", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "middles[\"in the middle of\"]"
+                && c.kind == beliefnav_engine::result::StepKind::Middle),
+        "{:?}",
+        g.chain
+    );
+    // Alone, the middle of the whole floor: of the east-west corridors, the middle one's centre.
+    let g = e.ground("the east-west corridor in the middle").unwrap();
+    assert_eq!(goal(&g), "c-m-3", "{:?}", g.top);
+    // "in the middle of the building" is the same: the building is the whole map.
+    let h = e
+        .ground("the east-west corridor in the middle of the building")
+        .unwrap();
+    assert_eq!(goal(&h), "c-m-3", "{:?}", h.top);
+    // The weight is RON's: with a spread of 10 half-lengths the middle says nothing.
+    let text = std::fs::read_to_string(format!("{}/rules/default.ron", common::ROOT)).unwrap();
+    let wide = text.replace("middle_spread: 0.25", "middle_spread: 10.0");
+    let rules = beliefnav_engine::rules::Rules::from_str(&wide, "wide.ron").unwrap();
+    let map = beliefnav_engine::map::Map::load(
+        format!("{}/maps/office.ron", common::ROOT).as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    let g = Engine::new(map, rules)
+        .ground("the phone room in the middle of the middle corridor")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+#[test]
+fn the_middle_one_of_a_group_stays_a_group() {
+    let e = engine("maps/spine.geojson");
+    // Three rooms between the west wing and office 204 on the north side: 201, 202, 203.
+    let g = e
+        .ground("the middle of the three rooms between the west wing and 204")
+        .unwrap();
+    assert!(
+        g.chain
+            .iter()
+            .all(|c| c.kind != beliefnav_engine::result::StepKind::Middle),
+        "{:?}",
+        g.chain
+    );
+}

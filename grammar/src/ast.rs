@@ -325,6 +325,9 @@ pub enum PlaceRelation {
     Outside,
     /// "the hallway that runs past A and B": a corridor near every landmark.
     Passes,
+    /// "in the middle of the hallway": around the middle of the landmark (of the whole map
+    /// with none: "the corridor in the middle").
+    Middle,
 }
 
 /// A relation with the phrase that introduced it.

@@ -829,6 +829,21 @@ impl<'a> Builder<'a> {
                     format!("outside[{key:?}]"),
                 )
             }
+            "middle" => {
+                let key = phrase_key(parts[0].as_str());
+                let class = if parts[0].as_rule() == "K_MIDDLEALONE" {
+                    "middles_alone"
+                } else {
+                    "middles"
+                };
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::Middle,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("{class}[{key:?}]"),
+                )
+            }
             "passes" => {
                 let key = phrase_key(parts[0].as_str());
                 (

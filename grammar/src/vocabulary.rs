@@ -126,6 +126,12 @@ pub struct Vocabulary {
     /// landmark (the corridor named is the one crossed).
     #[serde(default)]
     pub across_links: Vec<String>,
+    /// "in the middle of the hallway", "halfway down X": the middle of a landmark.
+    #[serde(default)]
+    pub middles: Vec<String>,
+    /// "the corridor in the middle": the middle of the whole map, with no landmark.
+    #[serde(default)]
+    pub middles_alone: Vec<String>,
     /// A direction of travel follows these: "the next-to-last room on the north side as you go
     /// east" counts from the end one starts at (the west) to the end one walks to.
     #[serde(default)]
@@ -429,6 +435,16 @@ impl Vocabulary {
                 rule: "K_ACROSSLINK",
                 field: "across_links",
                 phrases: v(&self.across_links),
+            },
+            Class {
+                rule: "K_MIDDLE",
+                field: "middles",
+                phrases: v(&self.middles),
+            },
+            Class {
+                rule: "K_MIDDLEALONE",
+                field: "middles_alone",
+                phrases: v(&self.middles_alone),
             },
             Class {
                 rule: "K_TRAVEL",

@@ -180,3 +180,25 @@ fn across_names_the_corridor_crossed_before_from() {
         }
     }
 }
+
+#[test]
+fn middles_take_a_landmark_or_stand_alone() {
+    let (rel, lms, rule) = place("the phone room in the middle of the corridor");
+    assert_eq!(rel, PlaceRelation::Middle);
+    assert_eq!(lms, vec![vec!["corridor".to_string()]]);
+    assert_eq!(rule, "middles[\"in the middle of\"]");
+    let (rel, lms, rule) = place("the corridor in the middle");
+    assert_eq!(rel, PlaceRelation::Middle);
+    assert!(lms.is_empty());
+    assert_eq!(rule, "middles_alone[\"in the middle\"]");
+    let (_, lms, _) = place("the office halfway down the hallway");
+    assert_eq!(lms, vec![vec!["hallway".to_string()]]);
+    // "the middle of the three offices" picks one of a group: no relation.
+    let c = parse("the middle of the three offices");
+    assert!(
+        c.destination.constraints.is_empty(),
+        "{:#?}",
+        c.destination.constraints
+    );
+    assert_eq!(c.destination.head.ordinal.as_ref().map(|o| o.1), Some(0));
+}

@@ -187,8 +187,10 @@ impl Engine {
                     return None;
                 }
             }
+            // "along the south wall of the building", "in the middle of the building": the
+            // relation with no landmark is the whole map's.
             Relation::Place {
-                relation: PlaceRelation::Wall { .. },
+                relation: PlaceRelation::Wall { .. } | PlaceRelation::Middle,
                 landmarks,
             } => {
                 let mut kept = Vec::with_capacity(landmarks.len());

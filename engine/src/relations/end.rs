@@ -68,22 +68,8 @@ impl Spatial for End {
                     .flat_map(|s| s.outer.iter().copied())
             })
             .collect();
-        if pts.len() < 2 {
-            return Err(super::NO_AREA.into());
-        }
-        let mean = pts.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / pts.len() as f64;
-        let cov = pts.iter().fold(nalgebra::Matrix2::zeros(), |c, p| {
-            let d = p.coords - mean;
-            c + d * d.transpose()
-        });
-        let eig = cov.symmetric_eigen();
-        let k = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
-            0
-        } else {
-            1
-        };
-        let axis: Vector2<f64> = eig.eigenvectors.column(k).into_owned();
-        let proj = |p: &P2| (p.coords - mean).dot(&axis);
+        let (mean, axis) = super::principal_axis(&pts).ok_or(super::NO_AREA)?;
+        let proj = |p: &P2| (p - mean).dot(&axis);
         let lo = pts
             .iter()
             .copied()

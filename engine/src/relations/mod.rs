@@ -22,6 +22,7 @@
 //! | faces | "the meeting room facing the kitchen" | `adjacency` (`Faces`) | `Spatial` | `faces.rs` |
 //! | containment | "in the west wing", "just inside the west exit" | `containment` | `Spatial` | `containment.rs` |
 //! | end | "at the (far) end of the corridor" | `ends` | `Spatial` | `end.rs` |
+//! | middle | "in the middle of the hallway", "the corridor in the middle" | `middles`, `middles_alone` | `Spatial` | `middle.rs` |
 //! | superlative | "the office farthest from the entrance" | `superlatives` | `Selector` | `superlative.rs` |
 //! | order | "the third room from the west exit" | `orders` | `Selector` | `order.rs` |
 //! | group | "the middle one of the three offices" | `ordinals`, `group_counts` | `Selector` | `group.rs` |
@@ -69,6 +70,7 @@ mod facing;
 pub(crate) mod group;
 mod inside;
 mod kind;
+mod middle;
 mod opens;
 mod order;
 pub(crate) mod outline;
@@ -95,6 +97,7 @@ pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::kind_mask;
+pub(crate) use middle::Middle;
 pub(crate) use opens::Opens;
 pub(crate) use order::Order;
 pub(crate) use outline::Depth;
@@ -329,6 +332,7 @@ pub(crate) fn placed(c: &Constraint, pose: Option<crate::Pose>) -> Option<Box<dy
             PlaceRelation::Wall { angle } => Box::new(Wall { angle, tight }),
             PlaceRelation::Outside => Box::new(Outside),
             PlaceRelation::Passes => Box::new(Passes { tight }),
+            PlaceRelation::Middle => Box::new(Middle),
         },
         _ => return None,
     })
@@ -341,6 +345,22 @@ pub(crate) fn step_of(kind: Adjacency) -> StepKind {
         Adjacency::Backs => StepKind::BacksOnto,
         Adjacency::Faces => StepKind::Faces,
     }
+}
+
+/// The mean of `pts` and the unit vector of their major principal axis (the eigenvector of
+/// their covariance with the larger eigenvalue); `None` for fewer than two points.
+pub(crate) fn principal_axis(pts: &[P2]) -> Option<(P2, Vector2<f64>)> {
+    if pts.len() < 2 {
+        return None;
+    }
+    let mean = pts.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / pts.len() as f64;
+    let cov = pts.iter().fold(nalgebra::Matrix2::zeros(), |c, p| {
+        let d = p.coords - mean;
+        c + d * d.transpose()
+    });
+    let eig = cov.symmetric_eigen();
+    let k = usize::from(eig.eigenvalues[0] < eig.eigenvalues[1]);
+    Some((P2::from(mean), eig.eigenvectors.column(k).into_owned()))
 }
 
 /// Sorts `(position, area)` pairs along a line, nearest first. Positions within a nanometre are
@@ -546,6 +566,7 @@ mod tests {
             ("before", Box::new(Before { from: None, n: 1 })),
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
+            ("middle", Box::new(Middle)),
         ]
     }
 

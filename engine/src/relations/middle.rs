@@ -1,0 +1,147 @@
+//! "in the middle of the hallway", "halfway down X", "the corridor in the middle" (RON `middles`,
+//! `middles_alone`): around the middle of the landmark.
+//!
+//! The middle `m` is the centre of the support's outline in its principal frame (the midpoint of
+//! its extent along each principal axis, so a corridor drawn as five pieces has the middle of the
+//! whole); each connected part of the support (areas sharing walls) has its own, so "the
+//! corridor" on a map of several separate corridors is the middle of each. `g(p) = exp(-|p - m|^2 / (2 sigma^2))`, `sigma = max(middle_spread * half its length,
+//! sigma_min)`. The areas inside the landmark get `L(i) g(c_j)`; a landmark with nothing inside
+//! gets `L(i) g(c_i)` on its own areas, and each area sharing a wall with it (as for "at the west
+//! end of X", inside.rs) `end_neighbour_weight * max(base) * max_i L(i)/max L g(w)`, `w` the middle
+//! of that wall: "the phone room in the middle of the middle corridor" opens onto it there. With
+//! no landmark, every area of the map is the support: the middle of the whole floor.
+
+use nalgebra::Vector2;
+
+use super::{Context, Declared, Spatial, Spread};
+use crate::belief::Belief;
+use crate::map::geometry::P2;
+use crate::result::StepKind;
+
+pub(crate) const RON: Declared = Declared {
+    phrases: &["middles", "middles_alone"],
+    params: &[
+        "middle_spread",
+        "end_neighbour_weight",
+        "sigma_min",
+        "support_cutoff",
+        "max_support",
+    ],
+};
+
+pub(crate) struct Middle;
+
+/// The centre of `pts` in their principal frame and half their length along the major axis.
+pub(super) fn outline_middle(pts: &[P2]) -> Option<(P2, f64)> {
+    let (mean, axis) = super::principal_axis(pts)?;
+    let across = Vector2::new(-axis.y, axis.x);
+    let extent = |v: &Vector2<f64>| {
+        pts.iter()
+            .map(|p| (p.coords - mean.coords).dot(v))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    };
+    let ((a0, a1), (b0, b1)) = (extent(&axis), extent(&across));
+    let m = mean + axis * ((a0 + a1) / 2.0) + across * ((b0 + b1) / 2.0);
+    Some((m, (a1 - a0) / 2.0))
+}
+
+impl Spatial for Middle {
+    fn kind(&self) -> StepKind {
+        StepKind::Middle
+    }
+
+    fn declared(&self) -> Declared {
+        RON
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let n = cx.map.len();
+        let Some(landmark) = landmarks.first() else {
+            // No landmark: the middle of the whole map.
+            let all: Vec<usize> = (0..n).collect();
+            let g = gaussian(cx, &all).ok_or(super::NO_AREA)?;
+            let base = (0..n).map(|j| g(&cx.map.areas[j].centroid)).collect();
+            return Spread::of(base);
+        };
+        let support = cx.support(landmark);
+        let mut base = vec![0.0; n];
+        let mut beside = vec![0.0f64; n];
+        let lmax = support.iter().map(|s| s.1).fold(0.0, f64::max);
+        let mut contained = false;
+        // Each connected part of the support has its own middle: "the corridor" on a map with
+        // several is the middle of each, not of their union.
+        for part in connected(cx, &support) {
+            let ids: Vec<usize> = part.iter().map(|s| s.0).collect();
+            let Some(g) = gaussian(cx, &ids) else {
+                continue;
+            };
+            for &(i, li) in &part {
+                let inside = cx.map.inside(i);
+                contained |= !inside.is_empty();
+                for j in inside {
+                    base[j] += li * g(&cx.map.areas[j].centroid);
+                }
+                base[i] += li * g(&cx.map.areas[i].centroid);
+                for &(j, _, wall) in &cx.map.touching[i] {
+                    if support.iter().all(|s| s.0 != j) && lmax > 0.0 {
+                        beside[j] = beside[j].max(li / lmax * g(&wall));
+                    }
+                }
+            }
+        }
+        if contained {
+            // The areas inside: the landmark itself is not in its own middle.
+            for &(i, _) in &support {
+                base[i] = 0.0;
+            }
+            return Spread::of(base);
+        }
+        let top = base.iter().copied().fold(0.0, f64::max);
+        for (b, x) in base.iter_mut().zip(beside) {
+            *b += top * cx.p.end_neighbour_weight * x;
+        }
+        Spread::of(base)
+    }
+}
+
+/// `g(p) = exp(-|p - m|^2 / (2 sigma^2))` around the middle `m` of the outline of `areas`.
+fn gaussian(cx: &Context, areas: &[usize]) -> Option<impl Fn(&P2) -> f64> {
+    let pts: Vec<P2> = areas
+        .iter()
+        .flat_map(|&i| cx.map.areas[i].shapes.iter())
+        .flat_map(|s| s.outer.iter().copied())
+        .collect();
+    let (m, half) = outline_middle(&pts)?;
+    let sigma = (cx.p.middle_spread * half).max(cx.p.sigma_min);
+    Some(move |p: &P2| (-(p - m).norm_squared() / (2.0 * sigma * sigma)).exp())
+}
+
+/// The support split into parts whose areas share walls (in support order within each part).
+fn connected(cx: &Context, support: &[(usize, f64)]) -> Vec<Vec<(usize, f64)>> {
+    let mut part = vec![usize::MAX; support.len()];
+    let mut parts = Vec::new();
+    for start in 0..support.len() {
+        if part[start] != usize::MAX {
+            continue;
+        }
+        let id = parts.len();
+        part[start] = id;
+        let mut stack = vec![start];
+        let mut members = Vec::new();
+        while let Some(k) = stack.pop() {
+            members.push(k);
+            for (m, s) in support.iter().enumerate() {
+                let touches = cx.map.touching[support[k].0].iter().any(|t| t.0 == s.0);
+                if part[m] == usize::MAX && touches {
+                    part[m] = id;
+                    stack.push(m);
+                }
+            }
+        }
+        members.sort_unstable();
+        parts.push(members.into_iter().map(|k| support[k]).collect());
+    }
+    parts
+}
