@@ -1009,23 +1009,26 @@ impl<'a> Eval<'a> {
                 Some(start) => {
                     // Walking distance through doors; areas no door path reaches rank last.
                     let d = e.graph.distances(&e.map, start);
+                    let sign = if np.farthest { 1.0 } else { -1.0 };
                     rank_by(
                         &mut w,
-                        |j| if d[j].is_finite() { -d[j] } else { -1e9 },
+                        |j| if d[j].is_finite() { sign * d[j] } else { -1e9 },
                         u.beta,
                         u.candidate_fraction,
                         Some(&e.map),
                     );
+                    let class = if np.farthest { "farthest" } else { "nearest" };
                     rules.push(format!(
-                        "nearest[{:?}] from {}",
+                        "{class}[{:?}] from {}",
                         near.text, e.map.areas[start].id
                     ));
                     ranked = true;
                 }
                 None => {
                     info.note = Some(format!(
-                        "`{}`: nearest to where? give --from (this map has no start area)",
-                        near.text
+                        "`{}`: {} to where? give --from (this map has no start area)",
+                        near.text,
+                        if np.farthest { "farthest" } else { "nearest" }
                     ))
                 }
             }

@@ -736,6 +736,16 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("outside", l(&v.outside)),
         ("passes", l(&v.passes)),
         ("facing_hints", l(&v.facing_hints)),
+        ("across_links", l(&v.across_links)),
+        ("middles", l(&v.middles)),
+        ("middles_alone", l(&v.middles_alone)),
+        ("farthest", l(&v.farthest)),
+        ("travel", l(&v.travel)),
+        ("before", l(&v.before)),
+        ("origins", l(&v.origins)),
+        ("together", l(&v.together)),
+        ("place_sides", l(&v.place_sides)),
+        ("whole_map", l(&v.whole_map)),
     ]
 }
 

@@ -229,3 +229,23 @@ fn at_the_end_of_a_hallway_means_near_its_ends() {
         far.top
     );
 }
+
+#[test]
+fn farthest_first_in_a_noun_phrase_means_farthest_from_the_robot() {
+    let e = office();
+    let g = e
+        .ground_from("the farthest printer", Some("lobby"))
+        .unwrap();
+    // From the lobby, p-3 is the nearest printer: the farthest is another one.
+    assert_ne!(g.goal.as_ref().unwrap().id, "p-3", "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("farthest[\"farthest\"] from lobby")),
+        "{:?}",
+        g.chain
+    );
+    let near = e.ground_from("the nearest printer", Some("130")).unwrap();
+    let far = e.ground_from("the furthest printer", Some("130")).unwrap();
+    assert_ne!(near.goal.unwrap().id, far.goal.unwrap().id);
+}

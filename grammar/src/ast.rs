@@ -128,6 +128,9 @@ pub struct NounPhrase {
     pub dummies: Vec<Token>,
     /// "the nearest restroom": nearest to the robot, ranked by walking distance from its start.
     pub nearest: Option<Token>,
+    /// The nearness word is a farthest one ("the farthest meeting room"): ranked the other way.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub farthest: bool,
     /// "the second office east of the lobby": the rank, counted among areas like the head
     /// (negative: from the far end, -1 the last; 0: the middle one).
     pub ordinal: Option<(Token, i64)>,

@@ -447,7 +447,10 @@ impl<'a> Builder<'a> {
                         .unwrap_or(DepthOrder::Inner);
                     np.depths.push((token, order));
                 }
-                "near_adj" => np.nearest = Some(self.token(&c)),
+                "near_adj" => {
+                    np.farthest = c.clone().into_inner().any(|k| k.as_rule() == "K_FAR");
+                    np.nearest = Some(self.token(&c));
+                }
                 "K_OTHER" => np.other = Some(self.token(&c)),
                 "together" => np.together = Some(self.token(&c)),
                 "K_ORDINAL" => {

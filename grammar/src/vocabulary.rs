@@ -78,6 +78,9 @@ pub struct Vocabulary {
     /// Words that, first in a noun phrase, mean nearest to the robot ("the nearest restroom").
     #[serde(default)]
     pub nearest: Vec<String>,
+    /// ...and farthest from it ("the farthest meeting room").
+    #[serde(default)]
+    pub farthest: Vec<String>,
     /// Ordinals in a noun phrase ("the second office east of X") and the rank they name:
     /// 1, 2, ... counted from the reference; -1 the last, -2 the one before it; 0 the middle one.
     #[serde(default)]
@@ -375,6 +378,11 @@ impl Vocabulary {
                 rule: "K_NEAR",
                 field: "nearest",
                 phrases: v(&self.nearest),
+            },
+            Class {
+                rule: "K_FAR",
+                field: "farthest",
+                phrases: v(&self.farthest),
             },
             Class {
                 rule: "K_ORDINAL",

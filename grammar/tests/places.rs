@@ -202,3 +202,19 @@ fn middles_take_a_landmark_or_stand_alone() {
     );
     assert_eq!(c.destination.head.ordinal.as_ref().map(|o| o.1), Some(0));
 }
+
+#[test]
+fn farthest_first_in_a_noun_phrase_is_from_the_robot() {
+    let c = parse("the farthest meeting room");
+    assert!(c.destination.head.nearest.is_some());
+    assert!(c.destination.head.farthest);
+    assert!(c.destination.constraints.is_empty());
+    let c = parse("the nearest meeting room");
+    assert!(!c.destination.head.farthest);
+    // With a landmark it stays the superlative relation.
+    let c = parse("the room farthest from the lobby");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Superlative { .. }
+    ));
+}
