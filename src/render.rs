@@ -20,6 +20,7 @@ fn kind(k: StepKind) -> &'static str {
         StepKind::Containment => "containment",
         StepKind::End => "end",
         StepKind::Middle => "middle",
+        StepKind::On => "on",
         StepKind::Exclusion => "exclusion",
         StepKind::Superlative => "superlative",
         StepKind::Order => "order",

@@ -115,6 +115,21 @@ impl Belief {
         move |a: &(usize, f64), b: &(usize, f64)| key(b.1).total_cmp(&key(a.1)).then(a.0.cmp(&b.0))
     }
 
+    /// Areas outside `kind` keep `eps` of their weight, when some area of the kind has any;
+    /// else the belief is unchanged.
+    pub fn keep_kind(self, kind: &[bool], eps: f64) -> Belief {
+        if !self.w.iter().zip(kind).any(|(x, &k)| k && *x > 0.0) {
+            return self;
+        }
+        let w = self
+            .w
+            .iter()
+            .zip(kind)
+            .map(|(x, &k)| if k { *x } else { x * eps })
+            .collect();
+        Belief::from_weights(w).unwrap_or(self)
+    }
+
     /// Product of several beliefs (constraints on one head), each floored at `eps` x its top
     /// so that one unmet constraint lowers a candidate instead of vetoing it.
     pub fn product(parts: &[Belief], eps: f64) -> Option<Belief> {

@@ -53,6 +53,9 @@ pub(crate) struct Eval<'a> {
     last_kind: Vec<Vec<(usize, f64)>>,
     /// The kind of place the destination's first head with a kind names.
     pub kind: Option<(Vec<bool>, Span)>,
+    /// The areas of the kind the destination's head names by its own words (a confident
+    /// match, not a reading of a phrase): what a clause with no head of its own keeps to.
+    head_kind: Option<Vec<bool>>,
     /// Parts of the phrase that changed nothing, and why.
     pub ignored: Vec<Ignored>,
     /// The kinds an unclear phrase came closest to (phrase-level matching), for the question.
@@ -117,6 +120,7 @@ impl<'a> Eval<'a> {
             dest_ordinal: None,
             dest_has_order: false,
             last_kind: Vec::new(),
+            head_kind: None,
             kind: None,
             ignored: Vec::new(),
             step_beliefs: None,
@@ -318,6 +322,11 @@ impl<'a> Eval<'a> {
         // "the third room on the north side of the hallway from the west exit": a count from a
         // reference after a landmark with no ordinal of its own counts the enclosing head's.
         let counts_for_head = nested && self.head_rank.is_some() && d.head.ordinal.is_none();
+        // "..., the one that faces the lobby": a description with no head of its own restricts
+        // the head's candidates; it brings in no area of another kind than the head names.
+        let within = (outer.is_some() && d.head.is_empty())
+            .then(|| self.head_kind.clone())
+            .flatten();
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
         let float =
@@ -451,7 +460,11 @@ impl<'a> Eval<'a> {
             1 => factors.pop(),
             _ => {
                 let parts: Vec<Belief> = factors.iter().map(|n| n.b.clone()).collect();
-                let b = Belief::product(&parts, self.e.rules.file.updates.epsilon);
+                let eps = self.e.rules.file.updates.epsilon;
+                let b = Belief::product(&parts, eps).map(|b| match &within {
+                    Some(kind) => b.keep_kind(kind, eps),
+                    None => b,
+                });
                 let inputs = factors.iter().map(|n| n.step).collect();
                 let chain =
                     self.chain_step(StepKind::Combine, d.span, "product of constraints".into());
@@ -489,6 +502,10 @@ impl<'a> Eval<'a> {
         } else {
             prior
         };
+        if !nested && self.head_kind.is_none() {
+            self.head_kind =
+                relations::named_kind(&self.e.index, self.e.map.len(), &self.last_kind);
+        }
         if !nested && self.kind.is_none() && !self.last_kind.is_empty() {
             let mask = relations::kind_mask(&self.e.index, self.e.map.len(), &self.last_kind);
             let span = d.head.span.unwrap_or(d.span);

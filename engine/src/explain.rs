@@ -139,6 +139,7 @@ fn relation(g: &Grounding, t: &TraceStep, k: StepKind) -> String {
         StepKind::End => format!("put the belief at the end of {}", near()),
         StepKind::Middle if t.inputs.is_empty() => "put the belief in the middle of the map".into(),
         StepKind::Middle => format!("put the belief in the middle of {}", near()),
+        StepKind::On => format!("kept what lies along {}", near()),
         StepKind::Exclusion => format!("took {lm} out{within}"),
         StepKind::Superlative => format!("ranked by distance to {lm}{within}"),
         StepKind::Order => format!("counted from {lm}{within}"),

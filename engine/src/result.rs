@@ -64,6 +64,8 @@ pub enum StepKind {
     End,
     /// "in the middle of the hallway": around the middle of X (of the map with no X).
     Middle,
+    /// "the office on the north corridor": what opens onto the corridor X.
+    On,
     /// "not the one by the kitchen": the described place taken out of the candidates.
     Exclusion,
     /// "farthest from X": the candidates ranked by distance to X.

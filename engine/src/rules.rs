@@ -117,6 +117,10 @@ pub struct UpdateParams {
     /// inside, at this fraction of the landmark's own weight (relations/inside.rs, middle.rs).
     #[serde(default = "default_end_neighbour_weight")]
     pub end_neighbour_weight: f64,
+    /// "the office on the north corridor": an area sharing only a wall with the corridor, at
+    /// this fraction of one with a door onto it (relations/on.rs).
+    #[serde(default = "default_on_wall_weight")]
+    pub on_wall_weight: f64,
     /// "in the middle of X": the Gaussian's width as a fraction of half of X's length
     /// (relations/middle.rs).
     #[serde(default = "default_middle_spread")]
@@ -235,6 +239,10 @@ fn default_true() -> bool {
 
 fn default_end_neighbour_weight() -> f64 {
     0.3
+}
+
+fn default_on_wall_weight() -> f64 {
+    0.5
 }
 
 fn default_middle_spread() -> f64 {
@@ -459,6 +467,7 @@ impl RuleFile {
             ("updates.inside_beta", u.inside_beta),
             ("updates.end_neighbour_weight", u.end_neighbour_weight),
             ("updates.middle_spread", u.middle_spread),
+            ("updates.on_wall_weight", u.on_wall_weight),
             ("updates.centroid_weight", u.centroid_weight),
             ("updates.directional_sharpness", u.directional_sharpness),
             ("updates.egocentric_sharpness", u.egocentric_sharpness),
@@ -738,6 +747,7 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("facing_hints", l(&v.facing_hints)),
         ("across_links", l(&v.across_links)),
         ("middles", l(&v.middles)),
+        ("on_corridor", l(&v.on_corridor)),
         ("middles_alone", l(&v.middles_alone)),
         ("farthest", l(&v.farthest)),
         ("travel", l(&v.travel)),

@@ -195,3 +195,58 @@ fn the_middle_one_of_a_group_stays_a_group() {
         g.chain
     );
 }
+
+#[test]
+fn what_lies_on_a_corridor_opens_onto_it() {
+    let e = office();
+    // Redwood and arches are the meeting rooms with a door onto the south corridor.
+    let g = e.ground("the meeting room on the south corridor").unwrap();
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["202", "404"], "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "on_corridor[\"on\"]"
+                && c.kind == beliefnav_engine::result::StepKind::On),
+        "{:?}",
+        g.chain
+    );
+    // 210 and 252 have doors onto the middle corridor, 203 and 255 onto the south corridor.
+    for (q, want) in [
+        ("the phone room off the middle corridor", ["210", "252"]),
+        ("the phone room off the south corridor", ["203", "255"]),
+    ] {
+        let g = e.ground(q).unwrap();
+        let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+        two.sort();
+        assert_eq!(two, want, "{q}: {:?}", g.top);
+    }
+    // A landmark that is no corridor: near it, as before.
+    let g = e.ground("the phone room along the game room").unwrap();
+    assert!(
+        note(&g, "on_corridor").contains("is no corridor"),
+        "{:?}",
+        g.trace
+    );
+    // "on" before a side, the robot's side or a floor keeps those readings.
+    let g = e.ground("the meeting room on the north side").unwrap();
+    assert!(g
+        .chain
+        .iter()
+        .all(|c| c.kind != beliefnav_engine::result::StepKind::On));
+}
+
+#[test]
+fn a_clause_with_no_head_of_its_own_keeps_the_heads_kind() {
+    let e = office();
+    // No meeting room on the south corridor faces the lobby: the answer stays one of the two
+    // meeting rooms (asked about), never the library that does face it.
+    let g = e
+        .ground("the meeting room on the south corridor that faces the lobby")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["202", "404"], "{:?}", g.top);
+}

@@ -328,6 +328,9 @@ pub enum PlaceRelation {
     Outside,
     /// "the hallway that runs past A and B": a corridor near every landmark.
     Passes,
+    /// "the office on the north corridor": what opens onto the landmark corridor (near the
+    /// landmark when it is no corridor).
+    On,
     /// "in the middle of the hallway": around the middle of the landmark (of the whole map
     /// with none: "the corridor in the middle").
     Middle,

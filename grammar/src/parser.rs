@@ -832,6 +832,16 @@ impl<'a> Builder<'a> {
                     format!("outside[{key:?}]"),
                 )
             }
+            "on_place" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Place {
+                        relation: PlaceRelation::On,
+                        landmarks: lm.map(|l| *l).collect(),
+                    },
+                    format!("on_corridor[{key:?}]"),
+                )
+            }
             "middle" => {
                 let key = phrase_key(parts[0].as_str());
                 let class = if parts[0].as_rule() == "K_MIDDLEALONE" {

@@ -129,6 +129,9 @@ pub struct Vocabulary {
     /// landmark (the corridor named is the one crossed).
     #[serde(default)]
     pub across_links: Vec<String>,
+    /// "the office on the north corridor", "off the hallway": what opens onto a corridor.
+    #[serde(default)]
+    pub on_corridor: Vec<String>,
     /// "in the middle of the hallway", "halfway down X": the middle of a landmark.
     #[serde(default)]
     pub middles: Vec<String>,
@@ -443,6 +446,11 @@ impl Vocabulary {
                 rule: "K_ACROSSLINK",
                 field: "across_links",
                 phrases: v(&self.across_links),
+            },
+            Class {
+                rule: "K_ON",
+                field: "on_corridor",
+                phrases: v(&self.on_corridor),
             },
             Class {
                 rule: "K_MIDDLE",

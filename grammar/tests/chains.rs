@@ -163,8 +163,11 @@ fn several_constraints_on_one_head() {
         a.head
     );
     assert_eq!(a.constraints.len(), 1);
-    assert_eq!(a.constraints[0].rule, "proximity[\"along\"]");
-    let corridor = landmark(&a.constraints[0]);
+    assert_eq!(a.constraints[0].rule, "on_corridor[\"along\"]");
+    let Relation::Place { landmarks, .. } = &a.constraints[0].relation else {
+        panic!("{:#?}", a.constraints[0])
+    };
+    let corridor = &landmarks[0];
     assert_eq!(words(corridor), ["corridor"]);
     assert_eq!(corridor.head.directions.len(), 1);
     assert_eq!(corridor.head.directions[0].angle, 90.0);

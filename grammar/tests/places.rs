@@ -218,3 +218,34 @@ fn farthest_first_in_a_noun_phrase_is_from_the_robot() {
         Relation::Superlative { .. }
     ));
 }
+
+#[test]
+fn on_a_place_comes_after_every_reading_of_on() {
+    let (rel, lms, rule) = place("the office on the north corridor");
+    assert_eq!(rel, PlaceRelation::On);
+    assert_eq!(lms, vec![vec!["corridor".to_string()]]);
+    assert_eq!(rule, "on_corridor[\"on\"]");
+    // a side, a side and then a relation, the robot's side, a floor, a depth phrase
+    for q in [
+        "the meeting room on the north side",
+        "the meeting room on the south side west of the lobby",
+        "the room on your left",
+        "the kitchen on the second floor",
+    ] {
+        let c = parse(q);
+        assert!(
+            !c.destination.constraints.iter().any(|k| matches!(
+                k.relation,
+                Relation::Place {
+                    relation: PlaceRelation::On,
+                    ..
+                }
+            )),
+            "{q}: {:#?}",
+            c.destination.constraints
+        );
+    }
+    let c = parse("the room on the corner");
+    assert!(c.destination.constraints.is_empty());
+    assert_eq!(c.destination.head.depths.len(), 1);
+}

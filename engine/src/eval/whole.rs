@@ -105,8 +105,14 @@ impl Engine {
     /// hallway's side). Its angle, the `whole_map` phrase, and the whole-map landmark.
     fn wall_of_whole<'c>(&self, c: &'c Constraint) -> Option<(f64, String, &'c Description)> {
         let v = &self.rules.file.vocabulary;
-        let Relation::Proximity { landmark, .. } = &c.relation else {
-            return None;
+        // "along" and "on" are also `on_corridor` phrases, "next to" and "by" proximity ones.
+        let landmark = match &c.relation {
+            Relation::Proximity { landmark, .. } => &**landmark,
+            Relation::Place {
+                relation: PlaceRelation::On,
+                landmarks,
+            } if landmarks.len() == 1 => &landmarks[0],
+            _ => return None,
         };
         if !v.wall_prepositions.contains(&c.phrase.text)
             || !landmark.head.is_empty()

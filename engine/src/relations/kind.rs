@@ -9,14 +9,19 @@
 
 use crate::index::TermIndex;
 
-/// The areas of the first kind the head names, when it also names a disjoint one; `terms` holds,
-/// per head word, its matched terms with their similarity.
-pub(crate) fn kind_mask(
+/// The areas of the first kind the head's words name by a confident match (similarity at least
+/// 0.8), whatever else they name.
+pub(crate) fn named_kind(
     index: &TermIndex,
     n: usize,
     terms: &[Vec<(usize, f64)>],
 ) -> Option<Vec<bool>> {
-    let kinds: Vec<Vec<bool>> = terms
+    kinds(index, n, terms).into_iter().next()
+}
+
+/// Per head word with a confident kind match, the areas of that kind.
+fn kinds(index: &TermIndex, n: usize, terms: &[Vec<(usize, f64)>]) -> Vec<Vec<bool>> {
+    terms
         .iter()
         .filter_map(|word| {
             let mut mask = vec![false; n];
@@ -30,7 +35,17 @@ pub(crate) fn kind_mask(
             }
             any.then_some(mask)
         })
-        .collect();
+        .collect()
+}
+
+/// The areas of the first kind the head names, when it also names a disjoint one; `terms` holds,
+/// per head word, its matched terms with their similarity.
+pub(crate) fn kind_mask(
+    index: &TermIndex,
+    n: usize,
+    terms: &[Vec<(usize, f64)>],
+) -> Option<Vec<bool>> {
+    let kinds = kinds(index, n, terms);
     let (first, rest) = kinds.split_first()?;
     let disjoint = |other: &Vec<bool>| !first.iter().zip(other).any(|(a, b)| *a && *b);
     rest.iter().any(disjoint).then(|| first.clone())

@@ -22,6 +22,7 @@
 //! | faces | "the meeting room facing the kitchen" | `adjacency` (`Faces`) | `Spatial` | `faces.rs` |
 //! | containment | "in the west wing", "just inside the west exit" | `containment` | `Spatial` | `containment.rs` |
 //! | end | "at the (far) end of the corridor" | `ends` | `Spatial` | `end.rs` |
+//! | on | "the office on the north corridor", "off the hallway" | `on_corridor` | `Spatial` | `on.rs` |
 //! | middle | "in the middle of the hallway", "the corridor in the middle" | `middles`, `middles_alone` | `Spatial` | `middle.rs` |
 //! | superlative | "the office farthest from the entrance" | `superlatives` | `Selector` | `superlative.rs` |
 //! | order | "the third room from the west exit" | `orders` | `Selector` | `order.rs` |
@@ -71,6 +72,7 @@ pub(crate) mod group;
 mod inside;
 mod kind;
 mod middle;
+mod on;
 mod opens;
 mod order;
 pub(crate) mod outline;
@@ -96,8 +98,9 @@ pub(crate) use faces::Faces;
 pub(crate) use facing::LandmarkFrame;
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
-pub(crate) use kind::kind_mask;
+pub(crate) use kind::{kind_mask, named_kind};
 pub(crate) use middle::Middle;
+pub(crate) use on::On;
 pub(crate) use opens::Opens;
 pub(crate) use order::Order;
 pub(crate) use outline::Depth;
@@ -333,6 +336,7 @@ pub(crate) fn placed(c: &Constraint, pose: Option<crate::Pose>) -> Option<Box<dy
             PlaceRelation::Outside => Box::new(Outside),
             PlaceRelation::Passes => Box::new(Passes { tight }),
             PlaceRelation::Middle => Box::new(Middle),
+            PlaceRelation::On => Box::new(On { tight }),
         },
         _ => return None,
     })
@@ -567,6 +571,7 @@ mod tests {
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
             ("middle", Box::new(Middle)),
+            ("on", Box::new(On { tight: 1.0 })),
         ]
     }
 
