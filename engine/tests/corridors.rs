@@ -250,3 +250,24 @@ fn a_clause_with_no_head_of_its_own_keeps_the_heads_kind() {
     two.sort();
     assert_eq!(two, ["202", "404"], "{:?}", g.top);
 }
+
+#[test]
+fn an_ordinal_short_of_areas_in_line_counts_along_the_corridor() {
+    let e = engine("maps/spine.geojson");
+    // The lobby's own row has one office east of it (114); along the hallway, both sides, the
+    // offices east of the lobby are 211 (north) then 114.
+    let g = e.ground("the second office east of the lobby").unwrap();
+    assert_eq!(goal(&g), "114", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Phone booths east of the lobby: 210 (north), then 113 (south).
+    let g = e
+        .ground("the second phone booth east of the lobby")
+        .unwrap();
+    assert_eq!(goal(&g), "113", "{:?}", g.top);
+    // In line there are enough: the lobby's own row counts, as before.
+    let g = e.ground("two doors east of the lobby").unwrap();
+    assert_eq!(goal(&g), "112", "{:?}", g.top);
+    // Beyond what the corridor holds, it says nothing.
+    let g = e.ground("the ninth office east of the lobby").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}

@@ -3,8 +3,11 @@
 //! (their centres within X's half-width of the line through X's centre, `uncounted_categories`
 //! such as corridors and exits passed over), ranked by distance along `e`; the `n`-th gets
 //! `exp(-(rank - n)^2 / 0.5)`, its neighbours in the ranking a little. Only areas within
-//! `3 sigma directional_spread (n + 1)` of X by polygon gap are looked at. A landmark area with no
-//! `n`-th area in line says nothing.
+//! `3 sigma directional_spread (n + 1)` of X by polygon gap are looked at. With fewer than `n` in
+//! line, the count goes along the corridors X opens onto (`corridor_categories`): the areas
+//! bordering them, both sides, ahead of X's centre along `e` ("the second office east of the
+//! lobby" when the lobby's own row has one office east of it). A landmark area with no `n`-th
+//! area either way says nothing.
 
 use nalgebra::Vector2;
 
@@ -21,6 +24,7 @@ pub(crate) const RON: Declared = Declared {
         "sigma_max",
         "directional_spread",
         "uncounted_categories",
+        "corridor_categories",
         "support_cutoff",
         "max_support",
     ],
@@ -33,6 +37,31 @@ pub(crate) struct Counted {
     pub n: usize,
     /// Only areas it marks are counted ("the second *office* east of X").
     pub like: Option<Vec<bool>>,
+}
+
+impl Counted {
+    /// The areas bordering the corridors area `i` borders (both sides), ahead of `i`'s centre
+    /// along `e`, nearest first, as `(ahead, area)`.
+    fn along_corridors(&self, cx: &Context, i: usize, e: &Vector2<f64>) -> Vec<(f64, usize)> {
+        let ci = cx.map.areas[i].centroid;
+        let mut seen = vec![false; cx.map.len()];
+        let mut line = Vec::new();
+        for &(k, _, _) in cx.map.touching[i].iter().filter(|t| cx.is_corridor(t.0)) {
+            for &(j, _, _) in &cx.map.touching[k] {
+                let unlike = self.like.as_ref().is_some_and(|l| !l[j]);
+                if j == i || seen[j] || cx.uncounted(j) || unlike {
+                    continue;
+                }
+                seen[j] = true;
+                let ahead = (cx.map.areas[j].centroid - ci).dot(e);
+                if ahead > TIE_METRES {
+                    line.push((ahead, j));
+                }
+            }
+        }
+        super::sort_line(&mut line);
+        line
+    }
 }
 
 impl Spatial for Counted {
@@ -76,6 +105,9 @@ impl Spatial for Counted {
                 })
                 .collect();
             super::sort_line(&mut line);
+            if line.len() < n {
+                line = self.along_corridors(cx, i, &e);
+            }
             if line.len() < n {
                 // No n-th area in line from this landmark: it says nothing here.
                 continue;
