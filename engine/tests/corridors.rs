@@ -271,3 +271,43 @@ fn an_ordinal_short_of_areas_in_line_counts_along_the_corridor() {
     let g = e.ground("the ninth office east of the lobby").unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
 }
+
+/// A walkway drawn under two rooms at its west end (as real IMDF levels draw them), with two
+/// rooms bordering it at its east end.
+fn walkway_under_rooms() -> Engine {
+    let mut hall = rect("hall", "corridor", 0.0, 0.0, 30.0, 10.0);
+    hall.name = Some("hall".into());
+    engine_of(raw_map(
+        "walkway",
+        vec![
+            hall,
+            rect("ra", "room", 0.0, 6.0, 6.0, 10.0),
+            rect("rb", "room", 0.0, 0.0, 6.0, 4.0),
+            rect("rc", "room", 24.0, 10.0, 30.0, 16.0),
+            rect("rd", "room", 24.0, -6.0, 30.0, 0.0),
+        ],
+    ))
+}
+
+#[test]
+fn across_a_room_drawn_over_the_walkway_is_its_other_side() {
+    let e = walkway_under_rooms();
+    let g = e.ground("the room opposite ra").unwrap();
+    assert_eq!(goal(&g), "rb", "{:?}", g.top);
+    let g = e.ground("the room across the hall from rb").unwrap();
+    assert_eq!(goal(&g), "ra", "{:?}", g.top);
+}
+
+#[test]
+fn a_corridor_holding_rooms_still_has_what_borders_its_ends() {
+    let e = walkway_under_rooms();
+    // ra and rb lie in the walkway's polygon, at its west end: not at its east end.
+    let g = e.ground("the room at the east end of the hall").unwrap();
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["rc", "rd"], "{:?}", g.top);
+    let g = e.ground("the room at the west end of the hall").unwrap();
+    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["ra", "rb"], "{:?}", g.top);
+}

@@ -10,6 +10,10 @@
 //! corridor `k` counts with the weight `C(k) / max C` of that corridor's belief (0 below
 //! `candidate_fraction`), so only the
 //! corridors named are crossed; X bordering none of them is no area in this relation.
+//!
+//! A room drawn over a walkway's polygon (real IMDF data does) shares only the walkway's outer
+//! wall: across from it is what lies on the walkway's other side, the areas inside or bordering
+//! it beyond its long axis through its centre, weighted alike by their offset along that axis.
 
 use nalgebra::Vector2;
 
@@ -66,8 +70,19 @@ impl Spatial for Across {
         let corridor = |j: usize| cx.is_corridor(j);
         for (i, li) in cx.support(landmark) {
             let sigma = sigma(cx, i);
+            let ci = cx.map.areas[i].centroid;
             for &(k, _, wall) in cx.map.touching[i].iter().filter(|t| corridor(t.0)) {
                 let ck = crossed.as_ref().map_or(1.0, |c| c[k]);
+                // A room drawn over the walkway (real maps do) shares the walkway's outer wall,
+                // not a wall across which anything lies: across is the walkway's other side.
+                if cx.map.contains(k, &ci) {
+                    if ck > 0.0 {
+                        for (j, w) in over_the_walkway(cx, i, k, sigma) {
+                            out[j] += li * ck * w;
+                        }
+                    }
+                    continue;
+                }
                 if ck <= 0.0 {
                     continue;
                 }
@@ -86,6 +101,35 @@ impl Spatial for Across {
 /// The tolerance along the wall for landmark area `i`: `max(sqrt|B_i| / 2, across_sigma_min)`.
 pub(super) fn sigma(cx: &Context, i: usize) -> f64 {
     (cx.map.areas[i].size.sqrt() / 2.0).max(cx.p.across_sigma_min)
+}
+
+/// For area `i` drawn over walkway `k`: the areas inside `k` or bordering it (spaces aside)
+/// whose centres lie on the other side of `k`'s long axis (through its centre), each with
+/// `exp(-along^2 / (2 sigma^2))` of its offset from `i` along that axis.
+fn over_the_walkway(cx: &Context, i: usize, k: usize, sigma: f64) -> Vec<(usize, f64)> {
+    let (axis, _) = cx.map.principal_axis(k);
+    let n = Vector2::new(-axis.y, axis.x);
+    let ck = cx.map.areas[k].centroid;
+    let ci = cx.map.areas[i].centroid;
+    let side = (ci - ck).dot(&n);
+    if side.abs() < 1e-9 {
+        return Vec::new();
+    }
+    let mut js: Vec<usize> = cx.map.inside(k);
+    js.extend(cx.map.touching[k].iter().map(|t| t.0));
+    js.sort_unstable();
+    js.dedup();
+    js.into_iter()
+        .filter(|&j| j != i && j != k && !cx.is_corridor(j))
+        .filter_map(|j| {
+            let cj = cx.map.areas[j].centroid;
+            if (cj - ck).dot(&n) * side >= 0.0 {
+                return None;
+            }
+            let along = (cj - ci).dot(&axis);
+            Some((j, (-(along * along) / (2.0 * sigma * sigma)).exp()))
+        })
+        .collect()
 }
 
 /// The unit normal of area `i`'s wall through `wall`, pointing out of `i`: the perpendicular

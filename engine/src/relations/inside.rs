@@ -11,7 +11,9 @@
 //! `end_neighbour_weight * max(base) * max_i L(i) exp(inside_beta (t(j) - 1))`, with `t` the
 //! projection on `e` of the middle of the wall it shares with `i`, normalised over the whole
 //! support's outline (0 at its back, 1 at its end in `e`). The landmark itself stays first for
-//! a phrase with no head of another kind ("the north end of the west wing").
+//! a phrase with no head of another kind ("the north end of the west wing"). A corridor is read
+//! so even when its polygon holds areas (real maps draw rooms over the walkway): those areas,
+//! its own and what borders it are all in play.
 
 use nalgebra::Vector2;
 
@@ -25,6 +27,7 @@ pub(crate) const RON: Declared = Declared {
     phrases: &["directions", "direction_prefixes", "direction_nouns"],
     params: &[
         "inside_beta",
+        "corridor_categories",
         "end_neighbour_weight",
         "sigma_min",
         "support_cutoff",
@@ -65,7 +68,11 @@ impl Spatial for Inside {
                 contained = true;
             }
         }
-        if !contained {
+        // A corridor is read as its own areas and what borders it, with whatever its polygon
+        // holds (real maps draw rooms over the walkway): "the classroom at the east end of the
+        // corridor" may open onto its east end.
+        let open = !contained || support.first().is_some_and(|&(i, _)| cx.is_corridor(i));
+        if open {
             for &(i, li) in &support {
                 base[i] += li;
             }
@@ -77,7 +84,7 @@ impl Spatial for Inside {
             0.0,
             None,
         );
-        if !contained {
+        if open {
             let top = base.iter().copied().fold(0.0, f64::max);
             let beside = bordering(cx, &support, &e);
             for (b, x) in base.iter_mut().zip(beside) {

@@ -8,7 +8,8 @@
 //! sigma_min)`. The areas inside the landmark get `L(i) g(c_j)`; a landmark with nothing inside
 //! gets `L(i) g(c_i)` on its own areas, and each area sharing a wall with it (as for "at the west
 //! end of X", inside.rs) `end_neighbour_weight * max(base) * max_i L(i)/max L g(w)`, `w` the middle
-//! of that wall: "the phone room in the middle of the middle corridor" opens onto it there. With
+//! of that wall: "the phone room in the middle of the middle corridor" opens onto it there (a
+//! corridor is read so even when its polygon holds areas, as in inside.rs). With
 //! no landmark, every area of the map is the support: the middle of the whole floor.
 
 use nalgebra::Vector2;
@@ -22,6 +23,7 @@ pub(crate) const RON: Declared = Declared {
     phrases: &["middles", "middles_alone"],
     params: &[
         "middle_spread",
+        "corridor_categories",
         "end_neighbour_weight",
         "sigma_min",
         "support_cutoff",
@@ -91,7 +93,8 @@ impl Spatial for Middle {
                 }
             }
         }
-        if contained {
+        let corridor = support.first().is_some_and(|&(i, _)| cx.is_corridor(i));
+        if contained && !corridor {
             // The areas inside: the landmark itself is not in its own middle.
             for &(i, _) in &support {
                 base[i] = 0.0;
