@@ -135,6 +135,9 @@ pub struct Engine {
     pub(crate) graph: DoorGraph,
     /// The building's outline (relations/outline.rs), found the first time a phrase needs it.
     pub(crate) outline: std::sync::OnceLock<Vec<relations::outline::Piece>>,
+    /// The words of the rules' relation phrases ("halfway", "between"): a word the rules know
+    /// as such is no misspelling of a map term ("halfway" is not "hallway").
+    pub(crate) relation_words: std::collections::HashSet<String>,
 }
 
 impl Engine {
@@ -183,6 +186,7 @@ impl Engine {
         let graph = DoorGraph::new(&map);
         let kinds =
             kinds::MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
+        let relation_words = rules::relation_words(&rules.file.vocabulary);
         Engine {
             map,
             rules,
@@ -192,6 +196,7 @@ impl Engine {
             kinds,
             graph,
             outline: std::sync::OnceLock::new(),
+            relation_words,
         }
     }
 
@@ -513,6 +518,14 @@ impl Engine {
 
     pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {
         if word.starts_with('@') || word.starts_with(crate::index::NAME_PREFIX) {
+            return self
+                .index
+                .get(word)
+                .map(|t| vec![(t, 1.0)])
+                .unwrap_or_default();
+        }
+        if self.relation_words.contains(word) {
+            // Only the exact term: a relation word that also names an area still does.
             return self
                 .index
                 .get(word)

@@ -704,6 +704,39 @@ impl RuleFile {
     }
 }
 
+/// The normalised words of the vocabulary's relation phrases (not its fillers, articles, verbs
+/// or adjectives), for [`crate::Engine`]: such a word is matched to map terms only exactly.
+pub(crate) fn relation_words(v: &Vocabulary) -> std::collections::HashSet<String> {
+    let relation_classes = [
+        "proximity",
+        "across",
+        "across_links",
+        "between",
+        "containment",
+        "middles",
+        "middles_alone",
+        "on_corridor",
+        "superlatives",
+        "orders",
+        "ends",
+        "landmark_frame",
+        "outside",
+        "passes",
+        "before",
+        "travel",
+        "origins",
+        "together",
+        "facing_hints",
+        "wall_prepositions",
+    ];
+    vocabulary_classes(v)
+        .into_iter()
+        .filter(|(name, _)| relation_classes.contains(name))
+        .flat_map(|(_, phrases)| phrases)
+        .flat_map(crate::text::words)
+        .collect()
+}
+
 /// Every phrase list of the vocabulary with its field name.
 fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
     fn l(x: &[String]) -> Vec<&str> {
@@ -746,6 +779,8 @@ fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
         ("passes", l(&v.passes)),
         ("facing_hints", l(&v.facing_hints)),
         ("across_links", l(&v.across_links)),
+        ("superlatives", k(&v.superlatives)),
+        ("orders", l(&v.orders)),
         ("middles", l(&v.middles)),
         ("on_corridor", l(&v.on_corridor)),
         ("middles_alone", l(&v.middles_alone)),

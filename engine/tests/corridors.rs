@@ -311,3 +311,14 @@ fn a_corridor_holding_rooms_still_has_what_borders_its_ends() {
     two.sort();
     assert_eq!(two, ["ra", "rb"], "{:?}", g.top);
 }
+
+#[test]
+fn a_relation_word_is_no_misspelling_of_a_map_term() {
+    let e = engine("maps/spine.geojson");
+    // "halfway" is one edit from "hallway", but the rules know it (`middles`: "halfway along").
+    let g = e.ground("halfway").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    // A real misspelling still reads.
+    let g = e.ground("the hallwya").unwrap();
+    assert_eq!(goal(&g), "H1", "{:?}", g.top);
+}
