@@ -322,3 +322,39 @@ fn a_relation_word_is_no_misspelling_of_a_map_term() {
     let g = e.ground("the hallwya").unwrap();
     assert_eq!(goal(&g), "H1", "{:?}", g.top);
 }
+
+#[test]
+fn a_count_from_a_reference_does_not_order_mirror_images() {
+    let e = office();
+    // Phone rooms 203 and 216 are mirror images across the middle block from the west exit:
+    // equally far, so neither is "the first" or "the second".
+    for q in [
+        "the first phone room from the west exit",
+        "the second phone room from the west exit",
+    ] {
+        let g = e.ground(q).unwrap();
+        assert_ne!(g.status, Status::Ok, "{q}: {:?}", g.top);
+        let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
+        two.sort();
+        assert_eq!(two, ["203", "216"], "{q}: {:?}", g.top);
+        assert!(
+            note(&g, "orders").contains("as far as"),
+            "{q}: {:?}",
+            g.trace
+        );
+    }
+}
+
+#[test]
+fn but_before_a_place_excludes_it() {
+    let e = office();
+    let g = e
+        .ground("any meeting room but yosemite near the north exit")
+        .unwrap();
+    assert!(g.top.first().is_some_and(|t| t.id != "124"), "{:?}", g.top);
+    assert!(
+        g.top.iter().all(|t| t.id != "124" || t.p < 0.01),
+        "{:?}",
+        g.top
+    );
+}

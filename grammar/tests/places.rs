@@ -249,3 +249,18 @@ fn on_a_place_comes_after_every_reading_of_on() {
     assert!(c.destination.constraints.is_empty());
     assert_eq!(c.destination.head.depths.len(), 1);
 }
+
+#[test]
+fn but_excludes_unless_a_negation_follows() {
+    let c = parse("any meeting room but yosemite");
+    match &c.destination.constraints[0].relation {
+        Relation::Exclusion { landmark } => assert_eq!(words(landmark), ["yosemite"]),
+        r => panic!("not an exclusion: {r:?}"),
+    }
+    assert_eq!(c.destination.constraints[0].rule, "negations[\"but\"]");
+    // "but not yosemite": the link "but", then the exclusion "not yosemite" of the whole place.
+    let c = parse("the meeting room but not yosemite");
+    assert!(c.destination.constraints.is_empty(), "{:#?}", c.destination);
+    let a = &c.destination.appositions[0];
+    assert_eq!(a.constraints[0].rule, "negations[\"not\"]");
+}

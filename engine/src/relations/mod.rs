@@ -367,6 +367,25 @@ pub(crate) fn principal_axis(pts: &[P2]) -> Option<(P2, Vector2<f64>)> {
     Some((P2::from(mean), eig.eigenvectors.column(k).into_owned()))
 }
 
+/// Two areas this close (metres) in a count from a reference are as far as each other: mirror
+/// images across a corridor, which no person would put in an order.
+pub(crate) const TIE_COUNT_METRES: f64 = 0.05;
+
+/// The rank of each entry of a sorted line, entries within [`TIE_COUNT_METRES`] of the one
+/// before sharing the mean rank of their run.
+pub(crate) fn tied_positions(line: &[(f64, usize)]) -> Vec<f64> {
+    let mut out = vec![0.0; line.len()];
+    let mut start = 0;
+    for k in 1..=line.len() {
+        if k == line.len() || line[k].0 - line[k - 1].0 > TIE_COUNT_METRES {
+            let mean = (start + k - 1) as f64 / 2.0;
+            out[start..k].iter_mut().for_each(|x| *x = mean);
+            start = k;
+        }
+    }
+    out
+}
+
 /// Sorts `(position, area)` pairs along a line, nearest first. Positions within a nanometre are
 /// one position, kept in index order: rooms of one row are equally far north of the hallway,
 /// and rounding must not order them (differently when the map is turned).
@@ -445,11 +464,24 @@ impl Context<'_> {
     /// Multiplies the candidates' weights by `factor(rank)` for a ranking of them, and every
     /// other area by the factor of the rank after the last: the result, normalised.
     pub fn reweight_ranked(&self, b: &Belief, ranked: &[usize], target: f64) -> Option<Belief> {
+        let positions: Vec<f64> = (0..ranked.len()).map(|k| k as f64).collect();
+        self.reweight_at(b, ranked, &positions, target)
+    }
+
+    /// [`Context::reweight_ranked`] with each candidate at its own position in the ranking
+    /// (tied candidates share the mean of their ranks, [`tied_positions`]).
+    pub fn reweight_at(
+        &self,
+        b: &Belief,
+        ranked: &[usize],
+        positions: &[f64],
+        target: f64,
+    ) -> Option<Belief> {
         let bump = |rank: f64| (-(rank - target).powi(2) / 0.5).exp();
         let outside = bump(ranked.len() as f64);
         let mut w: Vec<f64> = b.w.iter().map(|x| x * outside).collect();
-        for (rank, &j) in ranked.iter().enumerate() {
-            w[j] = b.w[j] * bump(rank as f64);
+        for (&j, &pos) in ranked.iter().zip(positions) {
+            w[j] = b.w[j] * bump(pos);
         }
         Belief::from_weights(w)
     }

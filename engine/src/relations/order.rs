@@ -58,11 +58,25 @@ impl Selector for Order {
             Err(why) => return Outcome::Ignored(why),
         };
         let pick = ranked[target as usize];
-        match cx.reweight_ranked(candidates, &ranked, target) {
+        // Candidates as far from the reference as each other share their ranks: the count
+        // cannot tell them apart, and says so.
+        let positions = super::tied_positions(&line);
+        let tied: Vec<String> = ranked
+            .iter()
+            .zip(&positions)
+            .filter(|&(&j, &p)| j != pick && (p - positions[target as usize]).abs() < 1e-9)
+            .map(|(&j, _)| cx.label(j))
+            .collect();
+        let tie = if tied.is_empty() {
+            String::new()
+        } else {
+            format!(", as far as {}", tied.join(", "))
+        };
+        match cx.reweight_at(candidates, &ranked, &positions, target) {
             Some(b) => Outcome::Applied(
                 b,
                 format!(
-                    "counted {} candidates from the reference: number {} is {}",
+                    "counted {} candidates from the reference: number {} is {}{tie}",
                     ranked.len(),
                     target as usize + 1,
                     cx.label(pick)
