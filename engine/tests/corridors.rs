@@ -358,3 +358,11 @@ fn but_before_a_place_excludes_it() {
         g.top
     );
 }
+
+#[test]
+fn a_landmark_with_doors_on_two_sides_faces_no_one_way() {
+    // The lobby has doors north (south corridor) and west (south entrance hall): "behind" it
+    // is not a side, and with no robot pose the frame is unknown.
+    let g = office().ground("the room behind the lobby").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}

@@ -2,7 +2,8 @@
 //! direction in the landmark's own frame. Its facing `f` is the side it opens onto: the mean
 //! direction from its centre to its doors (doors onto `corridor_categories` first, then any
 //! door, then the walls it shares with a corridor). Doors that disagree (a room between two
-//! corridors, `|sum of unit vectors| < n / 2`) give no facing. Without one, someone facing it
+//! corridors, or on a corner with doors on two sides: `|sum of unit vectors| < 0.75 n`) give no
+//! facing. Without one, someone facing it
 //! stands where the robot is (`f` from the landmark towards the pose), and with no pose either
 //! the frame is unknown and the part is reported.
 //!
@@ -20,6 +21,10 @@ use crate::map::Map;
 use crate::result::StepKind;
 use crate::rules::UpdateParams;
 use crate::Pose;
+
+/// How closely the directions to a landmark's doors must agree for it to face one way: two doors
+/// at right angles (a lobby on a corner) do not (`|sum| = 0.71 n`); two on one wall do.
+const AGREE: f64 = 0.75;
 
 pub(crate) struct LandmarkFrame {
     /// Degrees counter-clockwise from the landmark's facing.
@@ -55,7 +60,7 @@ pub(crate) fn facing(map: &Map, p: &UpdateParams, i: usize) -> Option<(Vector2<f
         onto_corridor
     };
     let sum: Vector2<f64> = chosen.iter().map(|(_, v)| v / v.norm()).sum();
-    if chosen.is_empty() || sum.norm() < chosen.len() as f64 / 2.0 {
+    if chosen.is_empty() || sum.norm() < AGREE * chosen.len() as f64 {
         return None;
     }
     let f = sum / sum.norm();
