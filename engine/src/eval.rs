@@ -360,7 +360,10 @@ impl<'a> Eval<'a> {
                 // nothing about where the place is.
                 Relation::Travel { .. } => {
                     self.dummies(&c.dummies, "dummies");
-                    if d.head.ordinal.is_none() {
+                    // Written after a landmark ("the last office on the south corridor going
+                    // east"), it orders the enclosing head's count.
+                    let heads_count = nested && self.head_rank.is_some();
+                    if d.head.ordinal.is_none() && !heads_count {
                         let reason = format!(
                             "`{}` orders a count, and there is none (\"the second room {}\")",
                             self.text(c.span),

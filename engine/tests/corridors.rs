@@ -366,3 +366,18 @@ fn a_landmark_with_doors_on_two_sides_faces_no_one_way() {
     let g = office().ground("the room behind the lobby").unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
 }
+
+#[test]
+fn travel_written_after_a_landmark_orders_the_heads_count() {
+    let e = office();
+    // Offices on the south corridor, west to east: 205, 207, 406, 408.
+    let g = e
+        .ground("the last office on the south corridor going east")
+        .unwrap();
+    assert_eq!(goal(&g), "408", "{:?}", g.top);
+    let g = e
+        .ground("the first office on the south corridor going east")
+        .unwrap();
+    assert_eq!(goal(&g), "205", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}

@@ -110,10 +110,7 @@ impl Eval<'_> {
         let nouns = &self.e.rules.file.vocabulary.end_nouns;
         // "the second room as you go east": counted from the end one starts at; "the last" (and
         // "the next-to-last") from the end one walks to.
-        let travel = d.constraints.iter().find_map(|c| match &c.relation {
-            Relation::Travel { direction } => Some(direction.angle),
-            _ => None,
-        });
+        let travel = travel_in(d);
         if let Some(angle) = travel {
             let n = d.head.ordinal.as_ref().map_or(0, |o| o.1);
             return Some(if n > 0 { angle + 180.0 } else { angle });
@@ -135,4 +132,13 @@ impl Eval<'_> {
                 .then_some(angle)
         })
     }
+}
+
+/// The direction of travel a description or one of its landmarks names ("the last office on the
+/// south corridor going east": written after the landmark, it orders the head's count).
+fn travel_in(d: &Description) -> Option<f64> {
+    d.constraints.iter().find_map(|c| match &c.relation {
+        Relation::Travel { direction } => Some(direction.angle),
+        r => r.landmarks().into_iter().find_map(travel_in),
+    })
 }
