@@ -381,3 +381,21 @@ fn travel_written_after_a_landmark_orders_the_heads_count() {
     assert_eq!(goal(&g), "205", "{:?}", g.top);
     assert!(g.ignored.is_empty(), "{:?}", g.ignored);
 }
+
+#[test]
+fn along_a_side_is_on_that_side() {
+    let e = engine("maps/spine.geojson");
+    // The phone booths on the north side of the hallway are 203 and 210; "along" that side is
+    // in it, not near it (which would bring in the south side's booths across the hallway).
+    let along = e
+        .ground("the phone booth along the north side of the hallway")
+        .unwrap();
+    let mut two: Vec<&str> = ranked(&along).into_iter().take(2).collect();
+    two.sort();
+    assert_eq!(two, ["203", "210"], "{:?}", along.top);
+    assert!(
+        note(&along, "on_corridor").contains("a side"),
+        "{:?}",
+        along.trace
+    );
+}

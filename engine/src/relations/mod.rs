@@ -336,10 +336,25 @@ pub(crate) fn placed(c: &Constraint, pose: Option<crate::Pose>) -> Option<Box<dy
             PlaceRelation::Outside => Box::new(Outside),
             PlaceRelation::Passes => Box::new(Passes { tight }),
             PlaceRelation::Middle => Box::new(Middle),
-            PlaceRelation::On => Box::new(On { tight }),
+            PlaceRelation::On => Box::new(On {
+                tight,
+                // "along the east side of the east wing": a side (no head of its own) is where
+                // the place is, not what it is near.
+                side: landmarks_of(c)
+                    .first()
+                    .is_some_and(|l| l.head.words.is_empty()),
+            }),
         },
         _ => return None,
     })
+}
+
+/// The landmarks of a [`Relation::Place`] constraint (none for another relation).
+fn landmarks_of(c: &Constraint) -> &[beliefnav_grammar::Description] {
+    match &c.relation {
+        Relation::Place { landmarks, .. } => landmarks,
+        _ => &[],
+    }
 }
 
 /// The trace's kind of an adjacency relation, before it is dispatched.
@@ -603,7 +618,13 @@ mod tests {
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
             ("middle", Box::new(Middle)),
-            ("on", Box::new(On { tight: 1.0 })),
+            (
+                "on",
+                Box::new(On {
+                    tight: 1.0,
+                    side: false,
+                }),
+            ),
         ]
     }
 

@@ -4,12 +4,13 @@
 //! When the landmark's best area is a corridor (`corridor_categories`), each area `j` bordering a
 //! corridor area `i` of the support gets `max_i L(i)/max L * (1 if a door joins them, else
 //! on_wall_weight)`; the corridor's own areas are not on it. A landmark that is no corridor ("along
-//! the west wing") reads as proximity, as these words did before they had a rule of their own.
+//! the west wing") reads as proximity, as these words did before they had a rule of their own;
+//! a side with no head of its own ("along the east side of the east wing") as containment.
 
 use std::collections::HashSet;
 
 use super::opens::{door_source, doors_at};
-use super::{Context, Declared, Proximity, Spatial, Spread};
+use super::{Containment, Context, Declared, Proximity, Spatial, Spread};
 use crate::belief::Belief;
 use crate::result::StepKind;
 
@@ -26,6 +27,9 @@ pub(crate) const RON: Declared = Declared {
 pub(crate) struct On {
     /// The tighteners' factor, for the proximity reading ("right along the west wing").
     pub tight: f64,
+    /// The landmark is a side with no head of its own ("along the east side of the east wing"):
+    /// the place is in it, as with "in".
+    pub side: bool,
 }
 
 impl Spatial for On {
@@ -39,6 +43,10 @@ impl Spatial for On {
 
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
+        if self.side {
+            let within = Containment { tight: self.tight }.apply(cx, landmarks)?;
+            return Spread::with(within.b, "a side: the areas in it".into());
+        }
         let support = cx.support(landmark);
         let corridors: Vec<(usize, f64)> = support
             .iter()
