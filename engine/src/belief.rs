@@ -12,6 +12,9 @@ pub struct Belief {
     pub w: Vec<f64>,
     /// False for the uniform prior and for updates that found nothing to restrict by.
     pub informative: bool,
+    /// A part of the map named only by adjectives ("the east wing" where no area is a wing):
+    /// a side of it is within it.
+    pub region: bool,
 }
 
 impl Belief {
@@ -20,6 +23,7 @@ impl Belief {
         Belief {
             w: vec![1.0 / n.max(1) as f64; n],
             informative: false,
+            region: false,
         }
     }
 
@@ -38,6 +42,7 @@ impl Belief {
         Some(Belief {
             w,
             informative: true,
+            region: false,
         })
     }
 

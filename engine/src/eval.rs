@@ -1078,8 +1078,10 @@ impl<'a> Eval<'a> {
             info.note =
                 Some("no area both matches these words and satisfies the constraints".into());
         }
+        let region = !matched_any && ranked && !np.words.is_empty();
         let b = b.map(|mut b| {
             b.informative = informative;
+            b.region = region;
             b
         });
         if !record {

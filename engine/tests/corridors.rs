@@ -399,3 +399,27 @@ fn along_a_side_is_on_that_side() {
         along.trace
     );
 }
+
+#[test]
+fn a_side_of_a_part_named_only_by_adjectives_is_within_it() {
+    // A row of rooms and no wing: "the east wing" is the east part of the map, and its east
+    // side lies within it (a side outside would leave its own easternmost rooms out).
+    let rooms: Vec<_> = (0..6)
+        .map(|k| {
+            let x = 4.0 * k as f64;
+            rect(&format!("r{k}"), "room", x, 0.0, x + 4.0, 4.0)
+        })
+        .collect();
+    let e = engine_of(raw_map("row", rooms));
+    let g = e
+        .ground("the room on the east side of the east wing")
+        .unwrap();
+    assert_eq!(goal(&g), "r5", "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.kind == beliefnav_engine::result::StepKind::Inside),
+        "{:?}",
+        g.chain
+    );
+}

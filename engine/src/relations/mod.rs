@@ -279,7 +279,8 @@ pub(crate) fn of(
             let inside = match mode {
                 DirMode::Inside => true,
                 DirMode::Outside => false,
-                DirMode::Auto => is_container(cx, l[0]),
+                // "the east side of the east wing" where no area is a wing: within that part.
+                DirMode::Auto => is_container(cx, l[0]) || l[0].region,
             };
             if inside {
                 plain(Box::new(Inside { angle: *angle }))
