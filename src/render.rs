@@ -107,8 +107,13 @@ pub fn grounding(g: &Grounding) -> String {
         Some(goal) => {
             let _ = writeln!(
                 s,
-                "goal: {} [{}] p={:.3} at ({:.2}, {:.2})",
-                goal.label, goal.id, goal.p, goal.point[0], goal.point[1]
+                "goal: {}{} [{}] p={:.3} at ({:.2}, {:.2})",
+                if goal.door { "the door of " } else { "" },
+                goal.label,
+                goal.id,
+                goal.p,
+                goal.point[0],
+                goal.point[1]
             );
         }
         None => {

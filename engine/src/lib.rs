@@ -21,6 +21,7 @@
 
 pub mod belief;
 pub mod check;
+mod door;
 mod eval;
 pub mod explain;
 pub mod gen;
@@ -449,13 +450,19 @@ impl Engine {
             }
             (q, _) => q,
         };
+        let asks_door = self.asks_for_door(cmd);
         let goal = top.first().filter(|_| status != Status::NoMatch).map(|t| {
-            let a = &self.map.areas[self.map.index_of(&t.id).expect("ranked ids exist")];
+            let i = self.map.index_of(&t.id).expect("ranked ids exist");
+            let door = asks_door
+                .then(|| self.entry_door(from.or(self.map.start), i))
+                .flatten();
+            let at = door.unwrap_or(self.map.areas[i].goal);
             Goal {
                 id: t.id.clone(),
                 label: t.label.clone(),
                 p: t.p,
-                point: [plan::round(a.goal.x), plan::round(a.goal.y)],
+                point: [plan::round(at.x), plan::round(at.y)],
+                door: door.is_some(),
             }
         });
         let margin = match top.as_slice() {
@@ -508,7 +515,12 @@ impl Engine {
             },
         };
         let to = self.map.require(&goal.id, "goal")?;
-        Ok(self.plan_between(from, to, planner))
+        let plan = self.plan_between(from, to, planner);
+        Ok(if goal.door {
+            plan.map(door::end_at_door)
+        } else {
+            plan
+        })
     }
 
     /// Plans between two area indices; `None` when no door path joins them.

@@ -257,6 +257,8 @@ pub enum Heading {
     NearestDoor,
     /// The goal area has no door: facing the robot frame's +x.
     None,
+    /// The goal is a door ("the kitchen door"): on its doorway, facing into the area.
+    IntoArea,
 }
 
 /// One point to drive through.
@@ -291,8 +293,44 @@ pub struct GoalPose {
 
 /// The pose of `g`'s goal in `frame`; `None` when the grounding has no goal.
 pub fn goal_pose(map: &Map, g: &Grounding, frame: &Frame) -> Option<GoalPose> {
-    let area = map.index_of(&g.goal.as_ref()?.id)?;
+    let goal = g.goal.as_ref()?;
+    let area = map.index_of(&goal.id)?;
+    if goal.door {
+        return Some(door_pose(map, area, goal.point, g.plan.as_ref(), frame));
+    }
     Some(area_pose(map, area, g.plan.as_ref(), frame))
+}
+
+/// The pose on the doorway `door` of area `area` ("the kitchen door"), facing into the area;
+/// the plan (already ending at that door) gives the waypoints.
+fn door_pose(
+    map: &Map,
+    area: usize,
+    door: [f64; 2],
+    plan: Option<&Plan>,
+    frame: &Frame,
+) -> GoalPose {
+    let mut p = area_pose(map, area, plan, frame);
+    let at = P2::new(door[0], door[1]);
+    let inside = map.areas[area].goal;
+    let yaw_map = if (inside - at).norm() > 1e-6 {
+        (inside - at).y.atan2((inside - at).x)
+    } else {
+        -frame.transform.rotation_deg.to_radians()
+    };
+    let yaw = wrap(yaw_map + frame.transform.rotation_deg.to_radians());
+    p.pose = Pose::new(frame, at, yaw);
+    p.yaw_deg = round(yaw.to_degrees(), 1e3);
+    p.heading = Heading::IntoArea;
+    p.map = door;
+    p.wgs84 = map.georef.map(|geo| {
+        let (lon, lat) = geo.unproject(at.x, at.y);
+        [round(lon, 1e7), round(lat, 1e7)]
+    });
+    if let Some(last) = p.waypoints.last_mut() {
+        last.pose = Pose::new(frame, at, yaw);
+    }
+    p
 }
 
 /// The pose at area `area`'s goal point, arriving by `plan` when there is one.

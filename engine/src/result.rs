@@ -29,8 +29,12 @@ pub struct Goal {
     pub id: String,
     pub label: String,
     pub p: f64,
-    /// A point inside the goal polygon, in map metres.
+    /// A point inside the goal polygon, in map metres; for a door ("the kitchen door"), the
+    /// door the robot enters the area by (door.rs).
     pub point: [f64; 2],
+    /// The phrase asked for the area's door: `point` is on its doorway.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub door: bool,
 }
 
 /// One modifier of the chain, in evaluation order (landmarks before what they locate).

@@ -182,3 +182,43 @@ fn a_geojson_map_carries_its_robot_frame_as_a_foreign_member() {
         "{err}"
     );
 }
+
+#[test]
+fn a_door_asked_for_is_the_goal_and_the_robot_faces_into_the_area() {
+    let engine = Engine::new(map(None), Rules::builtin());
+    let (c, r) = (
+        engine.map.index_of("c").unwrap(),
+        engine.map.index_of("r").unwrap(),
+    );
+    let full = engine.plan_between(c, r, Planner::Shortest).unwrap();
+    let door = full.waypoints[full.waypoints.len() - 2];
+    let mut g = engine.ground("the door of r").unwrap();
+    let goal = g.goal.clone().unwrap();
+    assert_eq!(goal.id, "r");
+    assert!(goal.door);
+    assert_eq!(goal.point, door, "the goal point is the door into r");
+    g.plan = engine.plan(&g, None, Planner::Shortest).unwrap();
+    let plan = g.plan.clone().unwrap();
+    assert_eq!(
+        plan.waypoints.last(),
+        Some(&door),
+        "the plan ends at the door"
+    );
+    assert!(plan.length < full.length);
+    let p = pose::goal_pose(&engine.map, &g, &Frame::default()).unwrap();
+    assert_eq!(p.heading, Heading::IntoArea);
+    assert_eq!(p.map, door);
+    // r lies north of the door: the robot faces north into it.
+    assert!(
+        (yaw(&p.pose) - std::f64::consts::FRAC_PI_2).abs() < 0.3,
+        "{}",
+        yaw(&p.pose)
+    );
+    // The area itself keeps its interior point.
+    let g = engine.ground("r").unwrap();
+    assert!(!g.goal.as_ref().unwrap().door);
+    assert_ne!(g.goal.unwrap().point, door);
+    // An area with no door: its interior point, and no door claimed.
+    let g = engine.ground("the door of lone").unwrap();
+    assert!(!g.goal.unwrap().door);
+}

@@ -87,11 +87,14 @@ fn check(phrase: &str) {
         assert!(g.margin.is_finite());
         if let Some(goal) = &g.goal {
             let i = e.map.index_of(&goal.id).unwrap();
-            assert!(
-                e.map.contains(i, &P2::new(goal.point[0], goal.point[1])),
-                "{phrase:?}: goal point outside {}",
-                goal.id
-            );
+            let at = P2::new(goal.point[0], goal.point[1]);
+            // A door asked for ("doors" in the salad) is on the area's boundary, else inside it.
+            let on_it = if goal.door {
+                (e.map.closest_point(i, &at) - at).norm() < 1e-3
+            } else {
+                e.map.contains(i, &at)
+            };
+            assert!(on_it, "{phrase:?}: goal point off {}", goal.id);
         }
         for s in &g.trace {
             for t in &s.top {

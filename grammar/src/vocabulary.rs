@@ -129,6 +129,10 @@ pub struct Vocabulary {
     /// landmark (the corridor named is the one crossed).
     #[serde(default)]
     pub across_links: Vec<String>,
+    /// Words of a destination that is a door ("the kitchen door"): the goal point is the door
+    /// the robot enters the area by (engine door.rs). Read from the head's words and dummies.
+    #[serde(default)]
+    pub door_words: Vec<String>,
     /// "the office on the north corridor", "off the hallway": what opens onto a corridor.
     #[serde(default)]
     pub on_corridor: Vec<String>,
