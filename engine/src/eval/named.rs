@@ -126,48 +126,47 @@ fn fold(e: &Engine, d: &mut Description) {
 
 /// Moves the adjectives `moved` (slot, index) into the words, in the order written.
 fn fold_np(np: &mut NounPhrase, moved: &[(Slot, usize)]) {
-    let take = |slot: Slot, i: usize| moved.contains(&(slot, i));
     let mut tokens: Vec<Token> = Vec::new();
-    let mut keep = |slot: Slot, i: usize, t: &Token| -> bool {
-        if take(slot, i) {
-            tokens.push(t.clone());
-            false
-        } else {
-            true
-        }
-    };
-    let mut i = 0;
-    np.directions.retain(|d| {
-        i += 1;
-        keep(Slot::Direction, i - 1, &d.token)
-    });
-    i = 0;
-    np.sizes.retain(|s| {
-        i += 1;
-        keep(Slot::Size, i - 1, &s.token)
-    });
-    i = 0;
-    np.orientations.retain(|d| {
-        i += 1;
-        keep(Slot::Orientation, i - 1, &d.token)
-    });
-    i = 0;
-    np.shapes.retain(|s| {
-        i += 1;
-        keep(Slot::Shape, i - 1, &s.0)
-    });
-    i = 0;
-    np.depths.retain(|s| {
-        i += 1;
-        keep(Slot::Depth, i - 1, &s.0)
-    });
-    if np
-        .ordinal
-        .as_ref()
-        .is_some_and(|o| !keep(Slot::Ordinal, 0, &o.0))
-    {
-        np.ordinal = None;
+    take(
+        &mut np.directions,
+        Slot::Direction,
+        moved,
+        |d| &d.token,
+        &mut tokens,
+    );
+    take(&mut np.sizes, Slot::Size, moved, |s| &s.token, &mut tokens);
+    take(
+        &mut np.orientations,
+        Slot::Orientation,
+        moved,
+        |d| &d.token,
+        &mut tokens,
+    );
+    take(&mut np.shapes, Slot::Shape, moved, |s| &s.0, &mut tokens);
+    take(&mut np.depths, Slot::Depth, moved, |s| &s.0, &mut tokens);
+    if moved.contains(&(Slot::Ordinal, 0)) {
+        tokens.extend(np.ordinal.take().map(|o| o.0));
     }
     np.words.extend(tokens);
     np.words.sort_by_key(|t| t.span.start);
+}
+
+/// Removes from `list` (the noun phrase's `slot` list) the entries `moved` names, their tokens
+/// added to `out`.
+fn take<T>(
+    list: &mut Vec<T>,
+    slot: Slot,
+    moved: &[(Slot, usize)],
+    token: impl Fn(&T) -> &Token,
+    out: &mut Vec<Token>,
+) {
+    let mut k = 0;
+    list.retain(|x| {
+        k += 1;
+        let go = moved.contains(&(slot, k - 1));
+        if go {
+            out.push(token(x).clone());
+        }
+        !go
+    });
 }
