@@ -17,6 +17,13 @@ fn ranked(g: &Grounding) -> Vec<&str> {
     g.top.iter().map(|t| t.id.as_str()).collect()
 }
 
+/// The two best areas, in id order: a pair the answer cannot tell apart.
+fn top_two(g: &Grounding) -> Vec<&str> {
+    let mut two: Vec<&str> = ranked(g).into_iter().take(2).collect();
+    two.sort();
+    two
+}
+
 #[test]
 fn an_ordinal_that_begins_a_name_is_a_word_of_it() {
     let e = office();
@@ -129,16 +136,12 @@ fn what_opens_onto_one_end_of_a_corridor_is_at_that_end() {
         .ground("the office at the east end of the north corridor")
         .unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["130", "234"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["130", "234"], "{:?}", g.top);
     // On a one-piece hallway the same: the two rooms at its west end.
     let g = engine("maps/spine.geojson")
         .ground("the room at the west end of the hallway")
         .unwrap();
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["101", "201"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["101", "201"], "{:?}", g.top);
 }
 
 #[test]
@@ -201,9 +204,7 @@ fn what_lies_on_a_corridor_opens_onto_it() {
     let e = office();
     // Redwood and arches are the meeting rooms with a door onto the south corridor.
     let g = e.ground("the meeting room on the south corridor").unwrap();
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["202", "404"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["202", "404"], "{:?}", g.top);
     assert!(
         g.chain
             .iter()
@@ -218,9 +219,7 @@ fn what_lies_on_a_corridor_opens_onto_it() {
         ("the phone room off the south corridor", ["203", "255"]),
     ] {
         let g = e.ground(q).unwrap();
-        let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-        two.sort();
-        assert_eq!(two, want, "{q}: {:?}", g.top);
+        assert_eq!(top_two(&g), want, "{q}: {:?}", g.top);
     }
     // A landmark that is no corridor: near it, as before.
     let g = e.ground("the phone room along the game room").unwrap();
@@ -246,9 +245,7 @@ fn a_clause_with_no_head_of_its_own_keeps_the_heads_kind() {
         .ground("the meeting room on the south corridor that faces the lobby")
         .unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["202", "404"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["202", "404"], "{:?}", g.top);
 }
 
 #[test]
@@ -303,13 +300,9 @@ fn a_corridor_holding_rooms_still_has_what_borders_its_ends() {
     let e = walkway_under_rooms();
     // ra and rb lie in the walkway's polygon, at its west end: not at its east end.
     let g = e.ground("the room at the east end of the hall").unwrap();
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["rc", "rd"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["rc", "rd"], "{:?}", g.top);
     let g = e.ground("the room at the west end of the hall").unwrap();
-    let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["ra", "rb"], "{:?}", g.top);
+    assert_eq!(top_two(&g), ["ra", "rb"], "{:?}", g.top);
 }
 
 #[test]
@@ -334,9 +327,7 @@ fn a_count_from_a_reference_does_not_order_mirror_images() {
     ] {
         let g = e.ground(q).unwrap();
         assert_ne!(g.status, Status::Ok, "{q}: {:?}", g.top);
-        let mut two: Vec<&str> = ranked(&g).into_iter().take(2).collect();
-        two.sort();
-        assert_eq!(two, ["203", "216"], "{q}: {:?}", g.top);
+        assert_eq!(top_two(&g), ["203", "216"], "{q}: {:?}", g.top);
         assert!(
             note(&g, "orders").contains("as far as"),
             "{q}: {:?}",
@@ -390,9 +381,7 @@ fn along_a_side_is_on_that_side() {
     let along = e
         .ground("the phone booth along the north side of the hallway")
         .unwrap();
-    let mut two: Vec<&str> = ranked(&along).into_iter().take(2).collect();
-    two.sort();
-    assert_eq!(two, ["203", "210"], "{:?}", along.top);
+    assert_eq!(top_two(&along), ["203", "210"], "{:?}", along.top);
     assert!(
         note(&along, "on_corridor").contains("a side"),
         "{:?}",
