@@ -43,15 +43,7 @@ impl Engine {
                 [.., door, _] if p.waypoints.len() >= 3 => Some(P2::new(door[0], door[1])),
                 _ => None,
             });
-        planned.or_else(|| {
-            let at = self.map.areas[to].goal;
-            self.map
-                .doors
-                .iter()
-                .filter(|d| d.a == to || d.b == to)
-                .map(|d| d.point)
-                .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()))
-        })
+        planned.or_else(|| self.map.nearest_door(to, &self.map.areas[to].goal))
     }
 }
 

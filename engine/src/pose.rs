@@ -347,11 +347,7 @@ pub fn area_pose(map: &Map, area: usize, plan: Option<&Plan>, frame: &Frame) -> 
         _ => None,
     };
     let entry = entry.or_else(|| {
-        map.doors
-            .iter()
-            .filter(|d| d.a == area || d.b == area)
-            .map(|d| d.point)
-            .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()))
+        map.nearest_door(area, &at)
             .map(|p| (p, Heading::NearestDoor))
     });
     let (yaw_map, heading) = match entry {

@@ -501,6 +501,15 @@ impl Map {
         self.areas[i].shapes.iter().any(|s| s.contains(p))
     }
 
+    /// The point of area `area`'s door nearest `at`; `None` for an area with no door.
+    pub fn nearest_door(&self, area: usize, at: &P2) -> Option<P2> {
+        self.doors
+            .iter()
+            .filter(|d| d.a == area || d.b == area)
+            .map(|d| d.point)
+            .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()))
+    }
+
     /// Areas (other than `i`) whose centroid lies inside area `i`: its rooms, if it is a wing.
     /// When none does and the outline is nearly convex, areas in its notches count (the convex
     /// hull): rooms cut out of a lounge are still "in" it.
