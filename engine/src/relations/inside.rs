@@ -95,11 +95,10 @@ impl Spatial for Inside {
     }
 }
 
-/// For each area sharing a wall with the support (not in it), `max_i L(i) exp(inside_beta (t -
-/// 1))` with `t` the normalised position of that wall's middle along `e` over the support's
+/// For each area sharing a wall with the support (not in it), `max_i L(i)/max L exp(inside_beta
+/// (t - 1))` with `t` the normalised position of that wall's middle along `e` over the support's
 /// outline; 0 for the others.
 fn bordering(cx: &Context, support: &[(usize, f64)], e: &Vector2<f64>) -> Vec<f64> {
-    let mut out = vec![0.0; cx.map.len()];
     let along = support
         .iter()
         .flat_map(|&(i, _)| cx.map.areas[i].shapes.iter())
@@ -110,21 +109,10 @@ fn bordering(cx: &Context, support: &[(usize, f64)], e: &Vector2<f64>) -> Vec<f6
     });
     let span = hi - lo;
     if !span.is_finite() || span <= TIE_METRES {
-        return out;
+        return vec![0.0; cx.map.len()];
     }
-    let top = support.iter().map(|s| s.1).fold(0.0, f64::max);
-    if top <= 0.0 {
-        return out;
-    }
-    for &(i, li) in support {
-        for &(j, _, wall) in &cx.map.touching[i] {
-            if support.iter().any(|s| s.0 == j) {
-                continue;
-            }
-            let t = ((wall.coords.dot(e) - lo) / span).clamp(0.0, 1.0);
-            let w = li / top * (cx.p.inside_beta * (t - 1.0)).exp();
-            out[j] = out[j].max(w);
-        }
-    }
-    out
+    cx.bordering(support, |_, wall| {
+        let t = ((wall.coords.dot(e) - lo) / span).clamp(0.0, 1.0);
+        (cx.p.inside_beta * (t - 1.0)).exp()
+    })
 }

@@ -12,6 +12,8 @@
 //! corridor is read so even when its polygon holds areas, as in inside.rs). With
 //! no landmark, every area of the map is the support: the middle of the whole floor.
 
+use std::collections::HashMap;
+
 use nalgebra::Vector2;
 
 use super::{Context, Declared, Spatial, Spread};
@@ -63,35 +65,32 @@ impl Spatial for Middle {
         let Some(landmark) = landmarks.first() else {
             // No landmark: the middle of the whole map.
             let all: Vec<usize> = (0..n).collect();
-            let g = gaussian(cx, &all).ok_or(super::NO_AREA)?;
-            let base = (0..n).map(|j| g(&cx.map.areas[j].centroid)).collect();
+            let b = bell(cx, &all).ok_or(super::NO_AREA)?;
+            let base = (0..n).map(|j| b.at(&cx.map.areas[j].centroid)).collect();
             return Spread::of(base);
         };
         let support = cx.support(landmark);
-        let mut base = vec![0.0; n];
-        let mut beside = vec![0.0f64; n];
-        let lmax = support.iter().map(|s| s.1).fold(0.0, f64::max);
-        let mut contained = false;
         // Each connected part of the support has its own middle: "the corridor" on a map with
         // several is the middle of each, not of their union.
+        let mut bells: HashMap<usize, Bell> = HashMap::new();
         for part in connected(cx, &support) {
             let ids: Vec<usize> = part.iter().map(|s| s.0).collect();
-            let Some(g) = gaussian(cx, &ids) else {
+            if let Some(b) = bell(cx, &ids) {
+                bells.extend(ids.into_iter().map(|i| (i, b)));
+            }
+        }
+        let mut base = vec![0.0; n];
+        let mut contained = false;
+        for &(i, li) in &support {
+            let Some(b) = bells.get(&i) else {
                 continue;
             };
-            for &(i, li) in &part {
-                let inside = cx.map.inside(i);
-                contained |= !inside.is_empty();
-                for j in inside {
-                    base[j] += li * g(&cx.map.areas[j].centroid);
-                }
-                base[i] += li * g(&cx.map.areas[i].centroid);
-                for &(j, _, wall) in &cx.map.touching[i] {
-                    if support.iter().all(|s| s.0 != j) && lmax > 0.0 {
-                        beside[j] = beside[j].max(li / lmax * g(&wall));
-                    }
-                }
+            let inside = cx.map.inside(i);
+            contained |= !inside.is_empty();
+            for j in inside {
+                base[j] += li * b.at(&cx.map.areas[j].centroid);
             }
+            base[i] += li * b.at(&cx.map.areas[i].centroid);
         }
         let corridor = support.first().is_some_and(|&(i, _)| cx.is_corridor(i));
         if contained && !corridor {
@@ -101,6 +100,9 @@ impl Spatial for Middle {
             }
             return Spread::of(base);
         }
+        let beside = cx.bordering(&support, |i, wall| {
+            bells.get(&i).map_or(0.0, |b| b.at(wall))
+        });
         let top = base.iter().copied().fold(0.0, f64::max);
         for (b, x) in base.iter_mut().zip(beside) {
             *b += top * cx.p.end_neighbour_weight * x;
@@ -109,8 +111,21 @@ impl Spatial for Middle {
     }
 }
 
-/// `g(p) = exp(-|p - m|^2 / (2 sigma^2))` around the middle `m` of the outline of `areas`.
-fn gaussian(cx: &Context, areas: &[usize]) -> Option<impl Fn(&P2) -> f64> {
+/// `g(p) = exp(-|p - m|^2 / (2 sigma^2))` around the middle `m` of an outline.
+#[derive(Clone, Copy)]
+struct Bell {
+    m: P2,
+    sigma: f64,
+}
+
+impl Bell {
+    fn at(&self, p: &P2) -> f64 {
+        (-(p - self.m).norm_squared() / (2.0 * self.sigma * self.sigma)).exp()
+    }
+}
+
+/// The bell around the middle of the outline of `areas`.
+fn bell(cx: &Context, areas: &[usize]) -> Option<Bell> {
     let pts: Vec<P2> = areas
         .iter()
         .flat_map(|&i| cx.map.areas[i].shapes.iter())
@@ -118,7 +133,7 @@ fn gaussian(cx: &Context, areas: &[usize]) -> Option<impl Fn(&P2) -> f64> {
         .collect();
     let (m, half) = outline_middle(&pts)?;
     let sigma = (cx.p.middle_spread * half).max(cx.p.sigma_min);
-    Some(move |p: &P2| (-(p - m).norm_squared() / (2.0 * sigma * sigma)).exp())
+    Some(Bell { m, sigma })
 }
 
 /// The support split into parts whose areas share walls (in support order within each part).

@@ -536,6 +536,29 @@ impl Context<'_> {
         self.map.offset_from(i, &self.map.areas[j].centroid)
     }
 
+    /// For each area sharing a wall with an area `i` of `support` (and not itself in it),
+    /// `max_i L(i)/max L * weight(i, w)`, `w` the middle of the wall they share; 0 for the
+    /// others. What borders a landmark at one end (inside.rs) or in its middle (middle.rs).
+    pub fn bordering(
+        &self,
+        support: &[(usize, f64)],
+        weight: impl Fn(usize, &P2) -> f64,
+    ) -> Vec<f64> {
+        let mut out = vec![0.0f64; self.map.len()];
+        let top = support.iter().map(|s| s.1).fold(0.0, f64::max);
+        if top <= 0.0 {
+            return out;
+        }
+        for &(i, li) in support {
+            for &(j, _, wall) in &self.map.touching[i] {
+                if support.iter().all(|s| s.0 != j) {
+                    out[j] = out[j].max(li / top * weight(i, &wall));
+                }
+            }
+        }
+        out
+    }
+
     /// Whether `j` is a corridor (`corridor_categories`).
     pub fn is_corridor(&self, j: usize) -> bool {
         self.map.areas[j].is_any_of(&self.p.corridor_categories)
