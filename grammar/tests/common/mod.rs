@@ -58,23 +58,12 @@ pub fn words(d: &Description) -> Vec<&str> {
 }
 
 pub fn landmark(c: &Constraint) -> &Description {
-    match &c.relation {
-        Relation::Proximity { landmark, .. }
-        | Relation::Directional { landmark, .. }
-        | Relation::Across { landmark, .. }
-        | Relation::Adjacency { landmark, .. }
-        | Relation::Containment { landmark }
-        | Relation::Before { landmark }
-        | Relation::Origin { landmark }
-        | Relation::End { landmark, .. }
-        | Relation::Exclusion { landmark }
-        | Relation::Superlative { landmark, .. }
-        | Relation::Order { landmark }
-        | Relation::Unknown {
-            landmark: Some(landmark),
-        } => landmark,
-        Relation::Place { landmarks, .. } if landmarks.len() == 1 => &landmarks[0],
-        r => panic!("no single landmark in {r:?}"),
+    // `Relation::landmarks` lists across's landmark before the corridor crossed.
+    // "between the stairs" (one plural landmark) has no single one either.
+    match (c.relation.landmarks().as_slice(), &c.relation) {
+        (_, Relation::Between { .. }) => panic!("no single landmark in {:?}", c.relation),
+        ([l], _) | ([l, _], Relation::Across { .. }) => l,
+        (_, r) => panic!("no single landmark in {r:?}"),
     }
 }
 
