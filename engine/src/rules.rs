@@ -484,53 +484,6 @@ impl RuleFile {
                 return Err(bad(name, &value, "must be zero or positive", help));
             }
         }
-        // Lists that name words of another class: each word must be in that class too.
-        let v = &self.vocabulary;
-        let subsets = [
-            (
-                "comparatives",
-                &v.comparatives,
-                "sizes",
-                keys(&v.sizes),
-                "size word",
-            ),
-            (
-                "beyond",
-                &v.beyond,
-                "proximity",
-                keys(&v.proximity),
-                "proximity phrase",
-            ),
-            (
-                "end_nouns",
-                &v.end_nouns,
-                "direction_nouns",
-                keys(&v.direction_nouns),
-                "direction noun",
-            ),
-        ];
-        for (field, words, class, known, what) in subsets {
-            if let Some(w) = words.iter().find(|w| !known.contains(w)) {
-                let help = format!("add `{w}` to `vocabulary.{class}` too, or remove it here");
-                let problem = format!("names a word that is not a {what}");
-                return Err(bad(
-                    &format!("vocabulary.{field}"),
-                    &format!("`{w}`"),
-                    &problem,
-                    help,
-                ));
-            }
-        }
-        // "neighbouring X" is proximity: a noun-phrase word tried before the relations would
-        // take it over ("the two neighbouring labs" is `together` only where it is not one).
-        if let Some(w) = v.together.iter().find(|w| v.proximity.contains_key(*w)) {
-            return Err(bad(
-                "vocabulary.together",
-                &format!("`{w}`"),
-                "is also a proximity phrase, which it would hide (\"neighbouring X\")",
-                format!("remove `{w}` from `vocabulary.together` or from `vocabulary.proximity`"),
-            ));
-        }
         if u.sigma_max < u.sigma_min {
             let problem = format!("is below `updates.sigma_min` ({})", u.sigma_min);
             let help = "make sigma_max at least sigma_min".to_string();
@@ -580,6 +533,8 @@ impl RuleFile {
                 return Err(bad(name, &value, &problem, help));
             }
         }
+        // Before any check of what a list holds: a list too long is refused as such.
+        self.check_vocabulary_size(path)?;
         for (field, spread) in &self.vocabulary.proximity {
             if !(spread.is_finite() && *spread > 0.0) {
                 let name = format!("vocabulary.proximity[{field:?}]");
@@ -647,7 +602,54 @@ impl RuleFile {
                 return Err(bad(&name, rank, "is out of range", help));
             }
         }
-        self.check_vocabulary_size(path)
+        // Lists that name words of another class: each word must be in that class too.
+        let v = &self.vocabulary;
+        let subsets = [
+            (
+                "comparatives",
+                &v.comparatives,
+                "sizes",
+                keys(&v.sizes),
+                "size word",
+            ),
+            (
+                "beyond",
+                &v.beyond,
+                "proximity",
+                keys(&v.proximity),
+                "proximity phrase",
+            ),
+            (
+                "end_nouns",
+                &v.end_nouns,
+                "direction_nouns",
+                keys(&v.direction_nouns),
+                "direction noun",
+            ),
+        ];
+        for (field, words, class, known, what) in subsets {
+            if let Some(w) = words.iter().find(|w| !known.contains(w)) {
+                let help = format!("add `{w}` to `vocabulary.{class}` too, or remove it here");
+                let problem = format!("names a word that is not a {what}");
+                return Err(bad(
+                    &format!("vocabulary.{field}"),
+                    &format!("`{w}`"),
+                    &problem,
+                    help,
+                ));
+            }
+        }
+        // "neighbouring X" is proximity: a noun-phrase word tried before the relations would
+        // take it over ("the two neighbouring labs" is `together` only where it is not one).
+        if let Some(w) = v.together.iter().find(|w| v.proximity.contains_key(*w)) {
+            return Err(bad(
+                "vocabulary.together",
+                &format!("`{w}`"),
+                "is also a proximity phrase, which it would hide (\"neighbouring X\")",
+                format!("remove `{w}` from `vocabulary.together` or from `vocabulary.proximity`"),
+            ));
+        }
+        Ok(())
     }
 
     /// Refuses vocabularies too large to compile quickly (see [`Limits`]), pointing at the list
@@ -664,7 +666,8 @@ impl RuleFile {
             span: None,
         };
         let mut total = 0;
-        for (field, phrases) in vocabulary_classes(&self.vocabulary) {
+        for class in beliefnav_grammar::CLASSES {
+            let (field, phrases) = (class.field, (class.phrases)(&self.vocabulary));
             total += phrases.len();
             if phrases.len() > l.max_class_phrases {
                 return Err(refuse(
@@ -707,91 +710,12 @@ impl RuleFile {
 /// The normalised words of the vocabulary's relation phrases (not its fillers, articles, verbs
 /// or adjectives), for [`crate::Engine`]: such a word is matched to map terms only exactly.
 pub(crate) fn relation_words(v: &Vocabulary) -> std::collections::HashSet<String> {
-    let relation_classes = [
-        "proximity",
-        "across",
-        "across_links",
-        "between",
-        "containment",
-        "middles",
-        "middles_alone",
-        "on_corridor",
-        "superlatives",
-        "orders",
-        "ends",
-        "landmark_frame",
-        "outside",
-        "passes",
-        "before",
-        "travel",
-        "origins",
-        "together",
-        "facing_hints",
-        "wall_prepositions",
-    ];
-    vocabulary_classes(v)
-        .into_iter()
-        .filter(|(name, _)| relation_classes.contains(name))
-        .flat_map(|(_, phrases)| phrases)
+    beliefnav_grammar::CLASSES
+        .iter()
+        .filter(|c| c.roles.has(beliefnav_grammar::Roles::EXACT))
+        .flat_map(|c| (c.phrases)(v))
         .flat_map(crate::text::words)
         .collect()
-}
-
-/// Every phrase list of the vocabulary with its field name.
-fn vocabulary_classes(v: &Vocabulary) -> Vec<(&'static str, Vec<&str>)> {
-    fn l(x: &[String]) -> Vec<&str> {
-        x.iter().map(String::as_str).collect()
-    }
-    fn k<T>(x: &std::collections::BTreeMap<String, T>) -> Vec<&str> {
-        x.keys().map(String::as_str).collect()
-    }
-    vec![
-        ("politeness", l(&v.politeness)),
-        ("verbs", l(&v.verbs)),
-        ("objects", l(&v.objects)),
-        ("particles", l(&v.particles)),
-        ("fillers", l(&v.fillers)),
-        ("articles", l(&v.articles)),
-        ("dummies", l(&v.dummies)),
-        ("clause_openers", l(&v.clause_openers)),
-        ("conjunctions", l(&v.conjunctions)),
-        ("proximity", k(&v.proximity)),
-        ("across", l(&v.across)),
-        ("between", l(&v.between)),
-        ("containment", l(&v.containment)),
-        ("directions", k(&v.directions)),
-        ("direction_prefixes", k(&v.direction_prefixes)),
-        ("direction_nouns", k(&v.direction_nouns)),
-        ("direction_links", l(&v.direction_links)),
-        ("directional_prepositions", k(&v.directional_prepositions)),
-        ("sizes", k(&v.sizes)),
-        ("counts", k(&v.counts)),
-        ("nearest", l(&v.nearest)),
-        ("ordinals", k(&v.ordinals)),
-        ("tighteners", k(&v.tighteners)),
-        ("ends", k(&v.ends)),
-        ("landmark_frame", k(&v.landmark_frame)),
-        ("depths", k(&v.depths)),
-        ("wall_prepositions", l(&v.wall_prepositions)),
-        ("walls", l(&v.walls)),
-        ("outer_walls", l(&v.outer_walls)),
-        ("outside", l(&v.outside)),
-        ("passes", l(&v.passes)),
-        ("facing_hints", l(&v.facing_hints)),
-        ("across_links", l(&v.across_links)),
-        ("superlatives", k(&v.superlatives)),
-        ("orders", l(&v.orders)),
-        ("middles", l(&v.middles)),
-        ("on_corridor", l(&v.on_corridor)),
-        ("middles_alone", l(&v.middles_alone)),
-        ("farthest", l(&v.farthest)),
-        ("travel", l(&v.travel)),
-        ("before", l(&v.before)),
-        ("origins", l(&v.origins)),
-        ("together", l(&v.together)),
-        ("place_sides", l(&v.place_sides)),
-        ("whole_map", l(&v.whole_map)),
-    ]
 }
 
 /// Largest ordinal or count a vocabulary word may name ("the 1000th office" is no description).

@@ -1,55 +1,58 @@
-//! Composes the grammar (static structure + RON vocabulary), runs it with the pest VM and builds
-//! the [`Command`] tree with spans into the user's input.
+//! Parses a destination phrase: the lexer finds where each vocabulary class matches, the
+//! structure (compiled at build time) runs over the input, and the [`Builder`] makes the
+//! [`Command`] tree with spans into the user's input.
+
+use std::sync::OnceLock;
 
 use miette::NamedSource;
 use pest::iterators::Pair;
-use pest_vm::Vm;
 
 use crate::ast::*;
 use crate::error::{GrammarError, ParseError};
+use crate::lexer::Lexicon;
 use crate::normalize::Normalized;
+use crate::vm::{rule_index, Run};
 use crate::vocabulary::{phrase_key, Vocabulary};
 
-/// The structural grammar; vocabulary rules are appended to it at load time.
+/// The structural grammar, as written; build.rs compiles it into the tables `vm.rs` runs.
 pub const STRUCTURE: &str = include_str!("phrase.pest");
 
-/// A compiled grammar for one vocabulary.
+/// The grammar for one vocabulary: the structure, shared by all, and the vocabulary's phrases.
+#[derive(Debug, Clone)]
 pub struct Grammar {
-    vm: Vm,
+    lexicon: Lexicon,
     vocab: Vocabulary,
-    source: String,
 }
 
-type P<'a> = Pair<'a, &'a str>;
+type P<'a> = Pair<'a, &'static str>;
 
 impl Grammar {
-    /// Builds the grammar for `vocab`. Fails on unusable phrases.
+    /// Builds the grammar for `vocab`, in time linear in its phrases. Fails on unusable phrases.
     pub fn compile(vocab: Vocabulary) -> Result<Self, GrammarError> {
-        let source = format!(
-            "{STRUCTURE}\n// ─── generated from the RON vocabulary ───\n{}",
-            vocab.terminal_rules()?
-        );
-        let rules = match pest_meta::parse_and_optimize(&source) {
-            Ok((_, rules)) => rules,
-            Err(errors) => {
-                let text: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
-                return Err(GrammarError::Compile(text.join("\n")));
-            }
-        };
         Ok(Grammar {
-            vm: Vm::new(rules),
+            lexicon: Lexicon::new(&vocab)?,
             vocab,
-            source,
         })
-    }
-
-    /// The full composed pest source (structure plus generated terminals).
-    pub fn source(&self) -> &str {
-        &self.source
     }
 
     pub fn vocabulary(&self) -> &Vocabulary {
         &self.vocab
+    }
+
+    /// Runs the structure from `command` over normalised text.
+    fn run<'i>(
+        &self,
+        text: &'i str,
+    ) -> Result<pest::iterators::Pairs<'i, &'static str>, pest::error::Error<&'static str>> {
+        static COMMAND: OnceLock<usize> = OnceLock::new();
+        let start =
+            *COMMAND.get_or_init(|| rule_index("command").expect("phrase.pest has `command`"));
+        let lattice = self.lexicon.lattice(text);
+        Run {
+            text,
+            lattice: &lattice,
+        }
+        .parse(start)
     }
 
     /// Parses a destination command.
@@ -107,7 +110,7 @@ impl Grammar {
                 Some("describe the destination with fewer relations, or raise `vocabulary.max_relations` in the rule file".into()),
             ));
         }
-        let pairs = match self.vm.parse("command", &norm.text) {
+        let pairs = match self.run(&norm.text) {
             Ok(p) => p,
             Err(e) => return Err(self.explain(input, &norm, e)),
         };
@@ -192,7 +195,12 @@ impl Grammar {
         out
     }
 
-    fn explain(&self, input: &str, norm: &Normalized, e: pest::error::Error<&str>) -> ParseError {
+    fn explain(
+        &self,
+        input: &str,
+        norm: &Normalized,
+        e: pest::error::Error<&'static str>,
+    ) -> ParseError {
         let pos = match e.location {
             pest::error::InputLocation::Pos(p) => p,
             pest::error::InputLocation::Span((s, _)) => s,
@@ -212,8 +220,7 @@ impl Grammar {
         // If appending a place makes the phrase parse, a place is what is missing at the end
         // ("the room next to"), whatever word the parser happened to stop at.
         let missing_place = self
-            .vm
-            .parse("command", &format!("{} kitchen", norm.text.trim_end()))
+            .run(&format!("{} kitchen", norm.text.trim_end()))
             .is_ok();
         let (word, pos, before) = if missing_place {
             (String::new(), norm.text.len(), norm.text.trim_end())

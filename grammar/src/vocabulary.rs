@@ -1,15 +1,14 @@
-//! The vocabulary half of the rule file, and its translation into pest terminal rules.
+//! The vocabulary half of the rule file: every word list the grammar and the evaluator read.
 //!
-//! Each class of phrases becomes one atomic rule `K_*` appended to the static structure in
-//! `phrase.pest`. Phrases are tried longest first (PEG choice is ordered, so "next to" must be
-//! tried before "next"), case-insensitively, and must end on a word boundary.
+//! Which list feeds which grammar terminal, and what else its words are used for, is the class
+//! table (`classes.rs`); the lexer (`lexer.rs`) matches the phrases in an input.
 
 use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
 use crate::ast::{Adjacency, DepthOrder, DirMode, Extreme, ShapeOrder, SizeOrder};
-use crate::error::GrammarError;
+use crate::classes::{Class, Roles, CLASSES};
 
 /// Every word list the grammar needs, as written under `vocabulary:` in the rule file.
 #[derive(Debug, Clone, Deserialize)]
@@ -244,366 +243,24 @@ pub fn phrase_key(text: &str) -> String {
         .join(" ")
 }
 
-/// A class of phrases and the terminal rule it becomes.
-pub(crate) struct Class<'a> {
-    pub rule: &'static str,
-    pub field: &'static str,
-    pub phrases: Vec<&'a str>,
-}
-
 impl Vocabulary {
-    /// The phrase classes in a fixed order, with the RON field each comes from.
-    pub(crate) fn classes(&self) -> Vec<Class<'_>> {
-        fn v(x: &[String]) -> Vec<&str> {
-            x.iter().map(String::as_str).collect()
-        }
-        fn k<T>(x: &BTreeMap<String, T>) -> Vec<&str> {
-            x.keys().map(String::as_str).collect()
-        }
-        vec![
-            Class {
-                rule: "K_POLITE",
-                field: "politeness",
-                phrases: v(&self.politeness),
-            },
-            Class {
-                rule: "K_VERB",
-                field: "verbs",
-                phrases: v(&self.verbs),
-            },
-            Class {
-                rule: "K_OBJECT",
-                field: "objects",
-                phrases: v(&self.objects),
-            },
-            Class {
-                rule: "K_PARTICLE",
-                field: "particles",
-                phrases: v(&self.particles),
-            },
-            Class {
-                rule: "K_FILLER",
-                field: "fillers",
-                phrases: v(&self.fillers),
-            },
-            Class {
-                rule: "K_ARTICLE",
-                field: "articles",
-                phrases: v(&self.articles),
-            },
-            Class {
-                rule: "K_DUMMY",
-                field: "dummies",
-                phrases: v(&self.dummies),
-            },
-            Class {
-                rule: "K_CLAUSE",
-                field: "clause_openers",
-                phrases: v(&self.clause_openers),
-            },
-            Class {
-                rule: "K_AND",
-                field: "conjunctions",
-                phrases: v(&self.conjunctions),
-            },
-            Class {
-                rule: "K_PROX",
-                field: "proximity",
-                phrases: k(&self.proximity),
-            },
-            Class {
-                rule: "K_ACROSS",
-                field: "across",
-                phrases: v(&self.across),
-            },
-            Class {
-                rule: "K_ADJ",
-                field: "adjacency",
-                phrases: k(&self.adjacency),
-            },
-            Class {
-                rule: "K_BETWEEN",
-                field: "between",
-                phrases: v(&self.between),
-            },
-            Class {
-                rule: "K_CONTAIN",
-                field: "containment",
-                phrases: v(&self.containment),
-            },
-            Class {
-                rule: "K_DIR",
-                field: "directions",
-                phrases: k(&self.directions),
-            },
-            Class {
-                rule: "K_DIRPREFIX",
-                field: "direction_prefixes",
-                phrases: k(&self.direction_prefixes),
-            },
-            Class {
-                rule: "K_DIRNOUN",
-                field: "direction_nouns",
-                phrases: k(&self.direction_nouns),
-            },
-            Class {
-                rule: "K_LINK",
-                field: "direction_links",
-                phrases: v(&self.direction_links),
-            },
-            Class {
-                rule: "K_DIRPREP",
-                field: "directional_prepositions",
-                phrases: k(&self.directional_prepositions),
-            },
-            Class {
-                rule: "K_SIZE",
-                field: "sizes",
-                phrases: k(&self.sizes),
-            },
-            Class {
-                rule: "K_ORIENT",
-                field: "orientations",
-                phrases: k(&self.orientations),
-            },
-            Class {
-                rule: "K_SHAPE",
-                field: "shapes",
-                phrases: k(&self.shapes),
-            },
-            Class {
-                rule: "K_DEPTH",
-                field: "depths",
-                phrases: k(&self.depths),
-            },
-            Class {
-                rule: "K_COUNT",
-                field: "counts",
-                phrases: k(&self.counts),
-            },
-            Class {
-                rule: "K_NEAR",
-                field: "nearest",
-                phrases: v(&self.nearest),
-            },
-            Class {
-                rule: "K_FAR",
-                field: "farthest",
-                phrases: v(&self.farthest),
-            },
-            Class {
-                rule: "K_ORDINAL",
-                field: "ordinals",
-                phrases: k(&self.ordinals),
-            },
-            Class {
-                rule: "K_TIGHT",
-                field: "tighteners",
-                phrases: k(&self.tighteners),
-            },
-            Class {
-                rule: "K_END",
-                field: "ends",
-                phrases: k(&self.ends),
-            },
-            Class {
-                rule: "K_NUMBER",
-                field: "group_counts",
-                phrases: k(&self.group_counts),
-            },
-            Class {
-                rule: "K_NOT",
-                field: "negations",
-                phrases: v(&self.negations),
-            },
-            Class {
-                rule: "K_SUPER",
-                field: "superlatives",
-                phrases: k(&self.superlatives),
-            },
-            Class {
-                rule: "K_ORDER",
-                field: "orders",
-                phrases: v(&self.orders),
-            },
-            Class {
-                rule: "K_OTHER",
-                field: "others",
-                phrases: v(&self.others),
-            },
-            Class {
-                rule: "K_TOGETHER",
-                field: "together",
-                phrases: v(&self.together),
-            },
-            Class {
-                rule: "K_ORIGIN",
-                field: "origins",
-                phrases: v(&self.origins),
-            },
-            Class {
-                rule: "K_BEFORE",
-                field: "before",
-                phrases: v(&self.before),
-            },
-            Class {
-                rule: "K_ACROSSLINK",
-                field: "across_links",
-                phrases: v(&self.across_links),
-            },
-            Class {
-                rule: "K_ON",
-                field: "on_corridor",
-                phrases: v(&self.on_corridor),
-            },
-            Class {
-                rule: "K_MIDDLE",
-                field: "middles",
-                phrases: v(&self.middles),
-            },
-            Class {
-                rule: "K_MIDDLEALONE",
-                field: "middles_alone",
-                phrases: v(&self.middles_alone),
-            },
-            Class {
-                rule: "K_TRAVEL",
-                field: "travel",
-                phrases: v(&self.travel),
-            },
-            Class {
-                rule: "K_PLACESIDE",
-                field: "place_sides",
-                phrases: v(&self.place_sides),
-            },
-            Class {
-                rule: "K_CARRY",
-                field: "carry_verbs",
-                phrases: v(&self.carry_verbs),
-            },
-            Class {
-                rule: "K_CARRYTO",
-                field: "carry_particles",
-                phrases: v(&self.carry_particles),
-            },
-            Class {
-                rule: "K_EGO",
-                field: "egocentric",
-                phrases: k(&self.egocentric),
-            },
-            Class {
-                rule: "K_LMFRAME",
-                field: "landmark_frame",
-                phrases: k(&self.landmark_frame),
-            },
-            Class {
-                rule: "K_FACING",
-                field: "facing_hints",
-                phrases: v(&self.facing_hints),
-            },
-            Class {
-                rule: "K_WALLPREP",
-                field: "wall_prepositions",
-                phrases: v(&self.wall_prepositions),
-            },
-            Class {
-                rule: "K_WALL",
-                field: "walls",
-                phrases: v(&self.walls),
-            },
-            Class {
-                rule: "K_OUTERWALL",
-                field: "outer_walls",
-                phrases: v(&self.outer_walls),
-            },
-            Class {
-                rule: "K_OUTSIDE",
-                field: "outside",
-                phrases: v(&self.outside),
-            },
-            Class {
-                rule: "K_PASSES",
-                field: "passes",
-                phrases: v(&self.passes),
-            },
-            Class {
-                rule: "K_FLOOR",
-                field: "floors",
-                phrases: k(&self.floors),
-            },
-            Class {
-                rule: "K_LEVELPREFIX",
-                field: "level_prefixes",
-                phrases: v(&self.level_prefixes),
-            },
-            Class {
-                rule: "K_LEVELSTEP",
-                field: "level_steps",
-                phrases: k(&self.level_steps),
-            },
-            Class {
-                rule: "K_UNKNOWN",
-                field: "unknown_relations",
-                phrases: v(&self.unknown_relations),
-            },
-        ]
-    }
-
     /// Phrases claimed by two classes that can stand in the same position, so one of them can
     /// never fire there. Returned as `(phrase, field, field)`.
     pub fn conflicts(&self) -> Vec<(String, &'static str, &'static str)> {
-        // Classes whose members compete for the same slot of the grammar.
-        const SLOTS: &[&[&str]] = &[
-            &[
-                "K_ARTICLE",
-                "K_OTHER",
-                "K_FILLER",
-                "K_SIZE",
-                "K_DIR",
-                "K_DUMMY",
-                "K_AND",
-                "K_CLAUSE",
-                "K_NUMBER",
-                "K_ORDINAL",
-                "K_TOGETHER",
-                "K_ORIENT",
-                "K_SHAPE",
-                "K_DEPTH",
-            ],
-            // Direction prefixes are left out: "in" before a direction ("in the south part of")
-            // and "in" before a place ("in the west wing") are told apart by what follows.
-            &[
-                "K_BETWEEN",
-                "K_ACROSS",
-                "K_ADJ",
-                "K_END",
-                "K_PROX",
-                "K_DIRPREP",
-                "K_CONTAIN",
-                "K_NOT",
-                "K_SUPER",
-                "K_ORDER",
-                "K_UNKNOWN",
-                "K_LEVELPREFIX",
-                "K_LEVELSTEP",
-                "K_TRAVEL",
-                "K_BEFORE",
-                "K_ORIGIN",
-                "K_EGO",
-                "K_LMFRAME",
-                "K_OUTSIDE",
-                "K_PASSES",
-            ],
-        ];
-        let classes = self.classes();
+        // Direction prefixes are in no slot: "in" before a direction ("in the south part of")
+        // and "in" before a place ("in the west wing") are told apart by what follows.
         let mut out = Vec::new();
-        for slot in SLOTS {
-            let members: Vec<&Class> = classes.iter().filter(|c| slot.contains(&c.rule)).collect();
-            for (i, a) in members.iter().enumerate() {
-                for b in &members[i + 1..] {
-                    for p in &a.phrases {
+        for slot in [Roles::NP_SLOT, Roles::RELATION_SLOT] {
+            let members: Vec<(&Class, Vec<&str>)> = CLASSES
+                .iter()
+                .filter(|c| c.roles.has(slot))
+                .map(|c| (c, (c.phrases)(self)))
+                .collect();
+            for (i, (a, pa)) in members.iter().enumerate() {
+                for (b, pb) in &members[i + 1..] {
+                    for p in pa {
                         let key = phrase_key(p);
-                        if b.phrases.iter().any(|q| phrase_key(q) == key) {
+                        if pb.iter().any(|q| phrase_key(q) == key) {
                             out.push((key, a.field, b.field));
                         }
                     }
@@ -613,16 +270,31 @@ impl Vocabulary {
         out
     }
 
-    /// Whether `word` is a word of some vocabulary phrase.
+    /// The words of the phrases of every class with `roles`, normalised by [`phrase_key`].
+    pub fn words_of(&self, roles: Roles) -> impl Iterator<Item = String> + '_ {
+        CLASSES
+            .iter()
+            .filter(move |c| c.roles.has(roles))
+            .flat_map(|c| (c.phrases)(self))
+            .flat_map(|p| {
+                phrase_key(p)
+                    .split(' ')
+                    .map(str::to_string)
+                    .collect::<Vec<_>>()
+            })
+    }
+
+    /// Whether `word` is a word of some phrase the grammar reads.
     pub fn is_word(&self, word: &str) -> bool {
         self.words().contains(word)
     }
 
     fn words(&self) -> &std::collections::HashSet<String> {
         self.cache.words.get_or_init(|| {
-            self.classes()
+            CLASSES
                 .iter()
-                .flat_map(|c| c.phrases.iter())
+                .filter(|c| c.rule.is_some())
+                .flat_map(|c| (c.phrases)(self))
                 .flat_map(|p| {
                     phrase_key(p)
                         .split(' ')
@@ -636,25 +308,10 @@ impl Vocabulary {
     /// The first words of relation phrases ("between", "next", "across"...).
     pub(crate) fn relation_starts(&self) -> &std::collections::HashSet<String> {
         self.cache.relation_starts.get_or_init(|| {
-            const CLASSES: &[&str] = &[
-                "K_PROX",
-                "K_ACROSS",
-                "K_ADJ",
-                "K_BETWEEN",
-                "K_END",
-                "K_NOT",
-                "K_SUPER",
-                "K_ORDER",
-                "K_DIRPREP",
-                "K_UNKNOWN",
-                "K_LMFRAME",
-                "K_OUTSIDE",
-                "K_PASSES",
-            ];
-            self.classes()
+            CLASSES
                 .iter()
-                .filter(|c| CLASSES.contains(&c.rule))
-                .flat_map(|c| c.phrases.iter())
+                .filter(|c| c.roles.has(Roles::RELATION_START))
+                .flat_map(|c| (c.phrases)(self))
                 .filter_map(|p| phrase_key(p).split(' ').next().map(str::to_string))
                 // "the end of" starts with an article, which is no relation on its own.
                 .filter(|w| !self.articles.iter().chain(&self.dummies).any(|a| a == w))
@@ -665,42 +322,8 @@ impl Vocabulary {
     /// The single words of relation, direction and filler phrases that a typo may stand for.
     pub(crate) fn typo_targets(&self) -> &[String] {
         self.cache.typo_targets.get_or_init(|| {
-            const CLASSES: &[&str] = &[
-                "K_PROX",
-                "K_ACROSS",
-                "K_ADJ",
-                "K_BETWEEN",
-                "K_CONTAIN",
-                "K_DIR",
-                "K_DIRNOUN",
-                "K_DIRPREP",
-                "K_NOT",
-                "K_SUPER",
-                "K_ORDER",
-                "K_END",
-                "K_TIGHT",
-                "K_CLAUSE",
-                "K_FILLER",
-                "K_DUMMY",
-                "K_NEAR",
-                "K_ORDINAL",
-                "K_NUMBER",
-                "K_LMFRAME",
-                "K_DEPTH",
-                "K_OUTSIDE",
-                "K_PASSES",
-            ];
             let mut out: Vec<String> = self
-                .classes()
-                .iter()
-                .filter(|c| CLASSES.contains(&c.rule))
-                .flat_map(|c| c.phrases.iter())
-                .flat_map(|p| {
-                    phrase_key(p)
-                        .split(' ')
-                        .map(str::to_string)
-                        .collect::<Vec<_>>()
-                })
+                .words_of(Roles::TYPO_TARGET)
                 .filter(|w| w.chars().all(char::is_alphabetic))
                 .collect();
             out.sort();
@@ -708,71 +331,8 @@ impl Vocabulary {
             out
         })
     }
-
-    /// The generated `K_*` rules, one per class, as pest source.
-    pub(crate) fn terminal_rules(&self) -> Result<String, GrammarError> {
-        let mut out = String::new();
-        for class in self.classes() {
-            let mut alts: Vec<Vec<String>> = Vec::new();
-            for phrase in &class.phrases {
-                let key = phrase_key(phrase);
-                if key.is_empty() {
-                    return Err(GrammarError::BadPhrase {
-                        field: class.field,
-                        phrase: phrase.to_string(),
-                        reason: "it is empty".into(),
-                    });
-                }
-                if let Some(c) = key.chars().find(|c| !is_phrase_char(*c)) {
-                    return Err(GrammarError::BadPhrase {
-                        field: class.field,
-                        phrase: phrase.to_string(),
-                        reason: format!("character `{c}` cannot appear in a phrase"),
-                    });
-                }
-                alts.push(key.split(' ').map(str::to_string).collect());
-            }
-            // Longest first: more words, then more characters, then alphabetical for determinism.
-            alts.sort_by(|a, b| {
-                b.len()
-                    .cmp(&a.len())
-                    .then(b.join(" ").len().cmp(&a.join(" ").len()))
-                    .then(a.cmp(b))
-            });
-            alts.dedup();
-            let body = if alts.is_empty() {
-                // An empty class never matches.
-                "!ANY ~ ANY".to_string()
-            } else {
-                let choices: Vec<String> = alts
-                    .iter()
-                    .map(|words| {
-                        let lits: Vec<String> = words
-                            .iter()
-                            .map(|w| format!("^\"{}\"", escape(w)))
-                            .collect();
-                        // The word boundary belongs to each alternative: PEG choice commits to
-                        // the first that matches, so "which is" must fail on "which isn't" for
-                        // "which" to be tried.
-                        format!("({} ~ !WCHAR)", lits.join(" ~ SEP ~ "))
-                    })
-                    .collect();
-                format!("({})", choices.join(" | "))
-            };
-            out.push_str(&format!("{} = @{{ {} }}\n", class.rule, body));
-        }
-        out.push_str("SEP = _{ (\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\")+ }\n");
-        out.push_str(
-            "WCHAR = _{ !(\" \" | \"-\" | \"\\t\" | \"\\n\" | \"\\r\" | \",\" | \";\") ~ ANY }\n",
-        );
-        Ok(out)
-    }
 }
 
-fn is_phrase_char(c: char) -> bool {
+pub(crate) fn is_phrase_char(c: char) -> bool {
     c.is_alphanumeric() || matches!(c, ' ' | '\'' | '.' | '&' | '#' | '/')
-}
-
-fn escape(w: &str) -> String {
-    w.replace('\\', "\\\\").replace('"', "\\\"")
 }

@@ -61,8 +61,16 @@ fn every_recorded_phrase_parses_as_recorded() {
         "{} of {} phrases parse differently; the first:\n{}",
         differ.len(),
         now.len(),
-        differ.iter().take(5).cloned().collect::<Vec<_>>().join("\n")
+        differ
+            .iter()
+            .take(5)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     let parsed = now.iter().filter(|v| v.get("parse").is_some()).count();
-    assert!(parsed * 2 > now.len(), "most recorded phrases parse ({parsed})");
+    assert!(
+        parsed * 2 > now.len(),
+        "most recorded phrases parse ({parsed})"
+    );
 }
