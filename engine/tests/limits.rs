@@ -210,6 +210,77 @@ fn huge_vocabularies_are_refused_before_the_grammar_is_built() {
     assert!(err.to_string().contains("at most 10 phrases"), "{err}");
 }
 
+/// rules/default.ron with `extra` phrases put first in the list or map of `field`; a map entry
+/// copies the value of the field's first entry.
+fn with_phrases(field: &str, extra: &[String]) -> String {
+    let text = default_rules();
+    let key = format!("\n        {field}: ");
+    let at = text
+        .find(&key)
+        .unwrap_or_else(|| panic!("`{field}` is in rules/default.ron"))
+        + key.len();
+    let open = text[at..].chars().next().expect("a value");
+    let body = &text[at + 1..];
+    let entries: Vec<String> = match open {
+        '[' => extra.iter().map(|p| format!("{p:?}, ")).collect(),
+        '{' => {
+            // `"key": value,` — the value up to the next comma or brace at depth 0.
+            let colon = body.find(':').expect("a map entry");
+            let value = body[colon + 1..]
+                .split([',', '}'])
+                .next()
+                .expect("a value")
+                .trim()
+                .to_string();
+            extra.iter().map(|p| format!("{p:?}: {value}, ")).collect()
+        }
+        other => panic!("`{field}` opens with `{other}`"),
+    };
+    format!("{}{}{}", &text[..at + 1], entries.concat(), body)
+}
+
+#[test]
+fn every_class_of_the_table_is_limited() {
+    let limit = Rules::builtin().file.limits.max_class_phrases;
+    let extra: Vec<String> = (0..=limit).map(|i| format!("zzq{i}")).collect();
+    for class in beliefnav_grammar::CLASSES {
+        let text = with_phrases(class.field, &extra);
+        let err = match Rules::from_str(&text, "rules.ron") {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{} phrases in `{}` were accepted", limit + 1, class.field),
+        };
+        let says = format!("`vocabulary.{}` = [", class.field);
+        assert!(
+            err.contains(&says) && err.contains("is too long"),
+            "{}: {err}",
+            class.field
+        );
+    }
+}
+
+#[test]
+fn a_class_at_its_limit_loads_and_its_last_phrase_is_read() {
+    // 300 articles took 9-14 s to load when the vocabulary was compiled into the grammar.
+    let limit = Rules::builtin().file.limits.max_class_phrases;
+    let have = Rules::builtin().file.vocabulary.articles.len();
+    let extra: Vec<String> = (0..limit - have).map(|i| format!("zzq{i}")).collect();
+    let rules = Rules::from_str(&with_phrases("articles", &extra), "rules.ron").expect("loads");
+    assert_eq!(rules.file.vocabulary.articles.len(), limit);
+    let last = extra.last().expect("one added");
+    let cmd = rules
+        .grammar
+        .parse(&format!("{last} kitchen"))
+        .expect("parses");
+    let words: Vec<&str> = cmd
+        .destination
+        .head
+        .words
+        .iter()
+        .map(|w| w.text.as_str())
+        .collect();
+    assert_eq!(words, ["kitchen"], "`{last}` is read as an article");
+}
+
 // ── maps ───────────────────────────────────────────────────────────────────────────────────
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<(f64, f64)> {
