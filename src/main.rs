@@ -468,7 +468,10 @@ fn run(cli: Cli) -> Result<i32> {
                 max_bytes,
             )?;
             if let Some(k) = top {
-                engine.rules.file.result.top_k = k.max(1);
+                std::sync::Arc::make_mut(&mut engine.rules)
+                    .file
+                    .result
+                    .top_k = k.max(1);
             }
             if let Some(f) = &from {
                 engine.map.require(f, "--from")?;

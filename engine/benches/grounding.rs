@@ -20,6 +20,8 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 #[path = "shared/phrases.rs"]
 mod phrases;
+#[path = "shared/scale.rs"]
+mod scale;
 use phrases::OFFICE;
 
 fn rules_text() -> String {
@@ -144,6 +146,11 @@ fn load(c: &mut Criterion) {
     g.bench_function("rules-compile", |b| {
         b.iter(|| Rules::from_str(black_box(&text), "rules/default.ron").expect("rules"))
     });
+    // Ten times the phrases of every class: loading must grow at most linearly with them.
+    let ten = scale::scaled(&text, &rules().file.vocabulary, 10);
+    g.bench_function("rules-compile-10x", |b| {
+        b.iter(|| Rules::from_str(black_box(&ten), "rules-10x.ron").expect("rules"))
+    });
     g.bench_function("office-map", |b| {
         b.iter(|| Map::load(black_box(office_path().as_ref()), &params).expect("loads"))
     });
@@ -152,10 +159,10 @@ fn load(c: &mut Criterion) {
             b.iter(|| gen::campus(black_box(n), 5, 1))
         });
     }
-    // `*-map` is Map::from_raw alone; `*-engine` adds Engine::new. Rules are compiled in the
-    // untimed setup (Engine::new takes them by value), which costs ~0.1 s of wall time per
-    // iteration: hence the small sample counts.
-    let fresh = || Rules::from_str(&text, "rules/default.ron").expect("rules");
+    // `*-map` is Map::from_raw alone; `*-engine` adds Engine::new, with rules compiled once
+    // and shared (Engine::new takes an `Arc<Rules>`).
+    let shared = std::sync::Arc::new(rules());
+    let fresh = || shared.clone();
     let office = beliefnav_engine::map::load_raw(office_path().as_ref()).expect("office map");
     for (name, raw) in [
         ("office-84".to_string(), office),

@@ -127,7 +127,9 @@ pub enum EngineError {
 /// A map and a rule set, ready to ground phrases. Build once, ground many.
 pub struct Engine {
     pub map: Map,
-    pub rules: Rules,
+    /// Shared: one compiled rule set serves every engine built from it (reloads of the map,
+    /// tests, several maps).
+    pub rules: std::sync::Arc<Rules>,
     pub index: TermIndex,
     pub concepts: Concepts,
     pub matcher: Box<dyn Matcher>,
@@ -143,12 +145,18 @@ pub struct Engine {
 
 impl Engine {
     /// An engine with the lexical matcher.
-    pub fn new(map: Map, rules: Rules) -> Self {
+    pub fn new(map: Map, rules: impl Into<std::sync::Arc<Rules>>) -> Self {
+        let rules = rules.into();
         let lexical = Box::new(Lexical::new(&rules.file.matching));
         Engine::with_matcher(map, rules, lexical)
     }
 
-    pub fn with_matcher(map: Map, rules: Rules, matcher: Box<dyn Matcher>) -> Self {
+    pub fn with_matcher(
+        map: Map,
+        rules: impl Into<std::sync::Arc<Rules>>,
+        matcher: Box<dyn Matcher>,
+    ) -> Self {
+        let rules = rules.into();
         let concepts = Concepts::new(&rules.file.synonyms);
         let index = TermIndex::build(&map, &concepts);
         Engine::assemble(map, rules, concepts, index, matcher)
@@ -156,7 +164,12 @@ impl Engine {
 
     /// An engine with the chosen matcher. The minilm matcher embeds the map's words here (or
     /// finds them in its disk cache), so this fails when the model folder is missing.
-    pub fn build(map: Map, rules: Rules, choice: MatcherChoice) -> Result<Self, EngineError> {
+    pub fn build(
+        map: Map,
+        rules: impl Into<std::sync::Arc<Rules>>,
+        choice: MatcherChoice,
+    ) -> Result<Self, EngineError> {
+        let rules = rules.into();
         let concepts = Concepts::new(&rules.file.synonyms);
         let index = TermIndex::build(&map, &concepts);
         let matcher: Box<dyn Matcher> = match choice {
@@ -179,7 +192,7 @@ impl Engine {
 
     fn assemble(
         map: Map,
-        rules: Rules,
+        rules: std::sync::Arc<Rules>,
         concepts: Concepts,
         index: TermIndex,
         matcher: Box<dyn Matcher>,

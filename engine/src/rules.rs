@@ -290,6 +290,7 @@ impl Default for MapParams {
 }
 
 /// A loaded rule file with its compiled grammar.
+#[derive(Clone)]
 pub struct Rules {
     pub file: RuleFile,
     pub grammar: Grammar,

@@ -210,33 +210,11 @@ fn huge_vocabularies_are_refused_before_the_grammar_is_built() {
     assert!(err.to_string().contains("at most 10 phrases"), "{err}");
 }
 
-/// rules/default.ron with `extra` phrases put first in the list or map of `field`; a map entry
-/// copies the value of the field's first entry.
+#[path = "../benches/shared/scale.rs"]
+mod scale;
+
 fn with_phrases(field: &str, extra: &[String]) -> String {
-    let text = default_rules();
-    let key = format!("\n        {field}: ");
-    let at = text
-        .find(&key)
-        .unwrap_or_else(|| panic!("`{field}` is in rules/default.ron"))
-        + key.len();
-    let open = text[at..].chars().next().expect("a value");
-    let body = &text[at + 1..];
-    let entries: Vec<String> = match open {
-        '[' => extra.iter().map(|p| format!("{p:?}, ")).collect(),
-        '{' => {
-            // `"key": value,` — the value up to the next comma or brace at depth 0.
-            let colon = body.find(':').expect("a map entry");
-            let value = body[colon + 1..]
-                .split([',', '}'])
-                .next()
-                .expect("a value")
-                .trim()
-                .to_string();
-            extra.iter().map(|p| format!("{p:?}: {value}, ")).collect()
-        }
-        other => panic!("`{field}` opens with `{other}`"),
-    };
-    format!("{}{}{}", &text[..at + 1], entries.concat(), body)
+    scale::with_phrases(&default_rules(), field, extra)
 }
 
 #[test]
@@ -256,6 +234,39 @@ fn every_class_of_the_table_is_limited() {
             class.field
         );
     }
+}
+
+#[test]
+fn ten_times_the_vocabulary_loads_and_reads_the_shipped_phrases_alike() {
+    // The input of the rule-load scaling bench (engine/benches/grounding.rs `rules-compile-10x`).
+    let base = Rules::builtin();
+    let ten = Rules::from_str(
+        &scale::scaled(&default_rules(), &base.file.vocabulary, 10),
+        "10x",
+    )
+    .expect("the scaled rules load");
+    let count = |r: &Rules| -> usize {
+        beliefnav_grammar::CLASSES
+            .iter()
+            .map(|c| (c.phrases)(&r.file.vocabulary).len())
+            .sum()
+    };
+    assert_eq!(count(&ten), 10 * count(&base));
+    for phrase in [
+        "the meeting room near the north exit",
+        "could you please head over to the phone booth next to whitney",
+        "the second office on the south side of the corridor, counting from the east",
+    ] {
+        let a = serde_json::to_value(base.grammar.parse(phrase).unwrap()).unwrap();
+        let b = serde_json::to_value(ten.grammar.parse(phrase).unwrap()).unwrap();
+        assert_eq!(a, b, "{phrase}");
+    }
+    // ...and a new phrase of it is read as its class.
+    let cmd = ten
+        .grammar
+        .parse("the kitchen next to zq3 the lobby")
+        .unwrap();
+    assert_eq!(cmd.destination.constraints.len(), 1, "{cmd:#?}");
 }
 
 #[test]

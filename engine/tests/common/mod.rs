@@ -8,8 +8,16 @@ use beliefnav_engine::{rules::Rules, Engine};
 
 pub const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
-pub fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
+/// The shipped rules, loaded once per test binary and shared by every engine.
+pub fn rules() -> std::sync::Arc<Rules> {
+    static RULES: std::sync::OnceLock<std::sync::Arc<Rules>> = std::sync::OnceLock::new();
+    RULES
+        .get_or_init(|| {
+            Rules::load(format!("{ROOT}/rules/default.ron").as_ref())
+                .unwrap()
+                .into()
+        })
+        .clone()
 }
 
 /// An engine on a map of the repository (`maps/spine.geojson`).
