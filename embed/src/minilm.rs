@@ -26,7 +26,8 @@ const MAX_TOKENS: usize = 256;
 pub const BATCH: usize = 64;
 
 /// The ONNX Runtime library this process loaded, once it is loaded.
-static ORT_LIBRARY: Mutex<Option<PathBuf>> = Mutex::new(None);
+/// The library loaded and the process's one ONNX Runtime environment, made on first use.
+static ORT_LIBRARY: Mutex<Option<(PathBuf, ort::environment::Environment)>> = Mutex::new(None);
 
 /// The loaded embedding model.
 pub struct MiniLm {
@@ -46,7 +47,7 @@ impl MiniLm {
     /// Loads ONNX Runtime (first call in the process only) and the model from `dir`, with mean
     /// pooling over tokens as sentence-transformers does for this model.
     pub fn load(dir: &ModelDir) -> Result<MiniLm, EmbedError> {
-        init_onnx_runtime(dir)?;
+        let environment = init_onnx_runtime(dir)?;
         let read = |name: &str| {
             let path = dir.file(name);
             std::fs::read(&path).map_err(|e| EmbedError::io(path, e))
@@ -59,7 +60,13 @@ impl MiniLm {
         };
         let model = UserDefinedEmbeddingModel::new(read(MODEL_FILE)?, tokenizer)
             .with_pooling(Pooling::Mean);
-        let options = InitOptionsUserDefined::new().with_max_length(MAX_TOKENS);
+        // One intra-op thread: a phrase embeds a handful of words, and on a small robot computer
+        // spreading them over cores costs more in start-up and spinning than it saves (session
+        // creation took 125 ms with one thread and 185 ms with two on a 2-core machine).
+        let options = InitOptionsUserDefined::new()
+            .with_max_length(MAX_TOKENS)
+            .with_environment(environment)
+            .with_intra_threads(1);
         let model = TextEmbedding::try_new_from_user_defined(model, options).map_err(|e| {
             EmbedError::Model {
                 action: "loading",
@@ -142,18 +149,18 @@ fn normalised(mut v: Vec<f32>) -> Result<Vec<f32>, EmbedError> {
 
 /// Opens ONNX Runtime once per process. A failed attempt is not remembered, so a later call
 /// (e.g. after fixing the folder) tries again.
-fn init_onnx_runtime(dir: &ModelDir) -> Result<(), EmbedError> {
+fn init_onnx_runtime(dir: &ModelDir) -> Result<ort::environment::Environment, EmbedError> {
     let mut loaded = ORT_LIBRARY.lock().unwrap_or_else(PoisonError::into_inner);
-    if loaded.is_some() {
-        return Ok(());
+    if let Some((_, environment)) = loaded.as_ref() {
+        return Ok(environment.clone());
     }
     let from_env = std::env::var_os("ORT_DYLIB_PATH").filter(|v| !v.is_empty());
     let path = match &from_env {
         Some(p) => PathBuf::from(p),
         None => dir.file(ORT_LIB_FILE),
     };
-    // ort::init_from only opens the library (and checks its version); fastembed builds the
-    // process's single ONNX Runtime environment on first use, so the builder is not needed.
+    // Telemetry off: ONNX Runtime would otherwise keep a usage database under
+    // ~/.cache/Microsoft at every start (30 ms here), and nothing of beliefnav reports home.
     let builder = ort::init_from(&path).map_err(|e| EmbedError::OnnxRuntime {
         help: if from_env.is_some() {
             "ORT_DYLIB_PATH is set and takes precedence over the model folder; unset it to use the \
@@ -168,7 +175,17 @@ fn init_onnx_runtime(dir: &ModelDir) -> Result<(), EmbedError> {
         path: path.clone(),
         message: e.to_string(),
     })?;
-    drop(builder);
-    *loaded = Some(path);
-    Ok(())
+    let environment =
+        builder
+            .with_telemetry(false)
+            .build()
+            .map_err(|e| EmbedError::OnnxRuntime {
+                help:
+                    "this ONNX Runtime library could not start; run `scripts/fetch-model.sh` again"
+                        .to_string(),
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+    *loaded = Some((path, environment.clone()));
+    Ok(environment)
 }
