@@ -7,8 +7,10 @@
 #   bash scripts/fuzz.sh            # every target, 5 minutes each
 #   bash scripts/fuzz.sh 30 ground  # one target for 30 minutes
 #
-# Needs the nightly toolchain and cargo-fuzz (`rustup toolchain install nightly`,
-# `cargo install cargo-fuzz`). Seeds are fuzz/corpus/<target>/seed-*; what libFuzzer adds there
+# Needs cargo-fuzz (`cargo install cargo-fuzz`) and, for AddressSanitizer, the nightly toolchain.
+# Without nightly (the only toolchain on our machines is stable) it builds with the stable
+# compiler in bootstrap mode (RUSTC_BOOTSTRAP=1, for cargo-fuzz's -Z flags) and no sanitizer
+# (`-s none`): coverage-guided, panics and hangs found, memory errors not. Seeds are fuzz/corpus/<target>/seed-*; what libFuzzer adds there
 # is ignored by git. A crash or timeout lands in fuzz/artifacts/<target>/: replay it with
 # `cargo +nightly fuzz run <target> <file>`, fix it, and add the input to a regular test.
 set -euo pipefail
@@ -30,10 +32,9 @@ max_len() {
     esac
 }
 
-# Seconds one input may take before it counts as a hang. A rule file compiles a whole grammar:
-# tens of milliseconds in a release build, but seconds under the fuzzer's instrumentation on a
-# busy machine, so its bound is wider. The grammar and ground targets compile the shipped grammar
-# on their first input (10 s instrumented on a quiet machine, 0.4 s in release): the same bound.
+# Seconds one input may take before it counts as a hang. A rule file is loaded in about a
+# millisecond, but the rules, grammar and ground targets load the shipped rules (and ground builds
+# an engine) on their first input, which takes longer under instrumentation on a busy machine.
 timeout_of() {
     case $1 in
         rules|grammar|ground) echo 60 ;;
@@ -41,13 +42,21 @@ timeout_of() {
     esac
 }
 
-nice -n "${NICE:-15}" cargo +nightly fuzz build -O
+if rustup toolchain list 2>/dev/null | grep -q nightly; then
+    fuzz=(cargo +nightly fuzz)
+    sanitizer=()
+else
+    export RUSTC_BOOTSTRAP=1
+    fuzz=(cargo fuzz)
+    sanitizer=(-s none)
+fi
+nice -n "${NICE:-15}" "${fuzz[@]}" build -O "${sanitizer[@]}"
 mkdir -p logs
 printf '%-8s %12s %8s %8s %s\n' target execs cov ft findings
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t"
     log="logs/$t.log"
-    nice -n "${NICE:-15}" cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
+    nice -n "${NICE:-15}" "${fuzz[@]}" run -O "${sanitizer[@]}" "$t" "corpus/$t" -- \
         -max_total_time=$((minutes * 60)) -runs="${RUNS:-10000000}" -timeout="$(timeout_of "$t")" -rss_limit_mb=2048 \
         -max_len="$(max_len "$t")" -print_final_stats=1 >"$log" 2>&1 || true
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')

@@ -177,7 +177,11 @@ impl Grammar {
                 // usually a real word ("sit" for "sits"), not a slip of the hand.
                 .filter(|t| {
                     let n = t.chars().count();
-                    (n >= 5 && len >= 5) || (n == 4 && len == 3 && !t.starts_with(&written))
+                    // One edit changes the length by one at most: the cheap test first, as the
+                    // distance is computed for every word of every phrase.
+                    n.abs_diff(len) <= 1
+                        && ((n >= 5 && len >= 5)
+                            || (n == 4 && len == 3 && !t.starts_with(&written)))
                 })
                 .filter(|t| strsim::damerau_levenshtein(&written, t) == 1);
             let (Some(target), None) = (close.next(), close.next()) else {
