@@ -334,6 +334,13 @@ impl Engine {
         in_play: Option<usize>,
     ) -> (Grounding, Vec<StepBelief>) {
         let mut ev = eval::Eval::new(self, &cmd.input, from.or(self.map.start));
+        if let Some(rest) = &cmd.unread {
+            ev.ignored.push(result::Ignored {
+                text: rest.text.clone(),
+                span: [rest.span.start, rest.span.end],
+                reason: "the phrase could not be read on from here".into(),
+            });
+        }
         ev.pose = pose;
         ev.in_play = in_play;
         ev.step_beliefs = keep_steps.then(Vec::new);

@@ -65,3 +65,30 @@ fn the_threshold_comes_from_the_rule_file() {
     assert!(contradicted(&g).is_empty());
     assert_eq!(g.status, Status::Ok);
 }
+
+#[test]
+fn a_sentence_read_only_in_part_is_answered_partial_with_the_rest_ignored() {
+    // On the spine map the kitchen is 208; what follows the comma cannot be read.
+    let e = engine_with(&default_rules());
+    let input = "the kitchen next to the lobby, not that one but the next";
+    let g = e
+        .ground(input)
+        .expect("a person's sentence is no parse error");
+    assert_eq!(g.status, Status::Partial, "{:?}", g.ignored);
+    let rest = g
+        .ignored
+        .iter()
+        .find(|i| i.text == "not that one but the next")
+        .unwrap_or_else(|| panic!("the rest is ignored: {:?}", g.ignored));
+    assert_eq!(
+        &input[rest.span[0]..rest.span[1]],
+        "not that one but the next"
+    );
+    assert!(rest.reason.contains("could not be read"), "{}", rest.reason);
+    let read = e.ground("the kitchen next to the lobby").unwrap();
+    assert_eq!(
+        g.goal.as_ref().map(|x| x.id.clone()),
+        read.goal.as_ref().map(|x| x.id.clone()),
+        "the readable beginning is grounded as it would be alone"
+    );
+}

@@ -379,4 +379,9 @@ pub struct Command {
     /// The command opener that was stripped ("could you please head over to").
     pub opener: Option<Token>,
     pub destination: Description,
+    /// Where the structure could not read on, everything from there to the end: the
+    /// destination is what came before it ("the printer, the one my colleague mentioned
+    /// yesterday"). The evaluator reports it as not understood, so the answer is never `ok`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unread: Option<Token>,
 }

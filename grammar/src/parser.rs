@@ -110,9 +110,19 @@ impl Grammar {
                 Some("describe the destination with fewer relations, or raise `vocabulary.max_relations` in the rule file".into()),
             ));
         }
-        let pairs = match self.run(&norm.text) {
-            Ok(p) => p,
-            Err(e) => return Err(self.explain(input, &norm, e)),
+        let (pairs, unread) = match self.run(&norm.text) {
+            Ok(p) => (p, None),
+            Err(e) => match self.readable_beginning(&norm, &e) {
+                Some((pairs, rest)) => {
+                    let span = Span::new(norm.original(rest), input.len());
+                    let token = Token {
+                        text: span.text(input).trim().to_string(),
+                        span,
+                    };
+                    (pairs, Some(token))
+                }
+                None => return Err(self.explain(input, &norm, e)),
+            },
         };
         let b = Builder {
             vocab: &self.vocab,
@@ -129,7 +139,54 @@ impl Grammar {
         })?;
         let mut command = b.command(command, input);
         command.corrections = corrections;
+        command.unread = unread;
         Ok(command)
+    }
+
+    /// A sentence that reads well up to a point and then goes on in words the structure does
+    /// not know ("the printer, the one my colleague mentioned yesterday") is not an error: its
+    /// longest readable beginning, ending on a word before the point where reading stopped, is
+    /// the destination, and the rest is reported as not understood. A phrase cut short ("the
+    /// room next to") stays an error: what is missing is a place, and saying so helps more.
+    /// Returns the pairs and where the unread rest starts in the normalised text.
+    fn readable_beginning<'n>(
+        &self,
+        norm: &'n Normalized,
+        e: &pest::error::Error<&'static str>,
+    ) -> Option<(pest::iterators::Pairs<'n, &'static str>, usize)> {
+        // Each try is one parse; a handful of words back from the failure is where the
+        // readable part ends, if anywhere.
+        const TRIES: usize = 8;
+        if self.missing_place(norm) {
+            return None;
+        }
+        let text = &norm.text;
+        let stop = match e.location {
+            pest::error::InputLocation::Pos(p) => p,
+            pest::error::InputLocation::Span((s, _)) => s,
+        }
+        .min(text.len());
+        let is_break = |c: char| c.is_whitespace() || matches!(c, ',' | ';' | '-');
+        // Ends of words at or before the stop, nearest first.
+        let ends = text[..stop]
+            .char_indices()
+            .rev()
+            .filter(|&(i, c)| !is_break(c) && text[i + c.len_utf8()..].starts_with(is_break))
+            .map(|(i, c)| i + c.len_utf8());
+        for end in ends.take(TRIES) {
+            if let Ok(pairs) = self.run(&text[..end]) {
+                let rest = end + text[end..].len() - text[end..].trim_start_matches(is_break).len();
+                return Some((pairs, rest));
+            }
+        }
+        None
+    }
+
+    /// Whether appending a place makes the phrase parse: then a place is what is missing at
+    /// the end ("the room next to"), whatever word the parser happened to stop at.
+    fn missing_place(&self, norm: &Normalized) -> bool {
+        self.run(&format!("{} kitchen", norm.text.trim_end()))
+            .is_ok()
     }
 
     /// Reads a word one edit away from exactly one relation or filler word as that word
@@ -221,11 +278,7 @@ impl Grammar {
             .to_string();
         let before = norm.text[..pos.min(norm.text.len())].trim_end();
         let last_word = before.rsplit([' ', ',', ';']).next().unwrap_or("");
-        // If appending a place makes the phrase parse, a place is what is missing at the end
-        // ("the room next to"), whatever word the parser happened to stop at.
-        let missing_place = self
-            .run(&format!("{} kitchen", norm.text.trim_end()))
-            .is_ok();
+        let missing_place = self.missing_place(norm);
         let (word, pos, before) = if missing_place {
             (String::new(), norm.text.len(), norm.text.trim_end())
         } else {
@@ -330,6 +383,7 @@ impl<'a> Builder<'a> {
             corrections: Vec::new(),
             opener,
             destination,
+            unread: None,
         }
     }
 

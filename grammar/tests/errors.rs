@@ -277,3 +277,24 @@ fn nested_plural_betweens_grow_the_tree_linearly() {
         assert_eq!(descriptions(&d), n + 1, "{phrase}");
     }
 }
+
+#[test]
+fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
+    // A person's sentence is no parse error: what reads is the destination, the rest is
+    // reported (the evaluator lists it as ignored, so the answer is never `ok`).
+    let input = "the office next to the kitchen, not that one but the next";
+    let c = parse(input);
+    assert_eq!(words(&c.destination), ["office"]);
+    assert_eq!(
+        landmark(&c.destination.constraints[0]).head.words[0].text,
+        "kitchen"
+    );
+    let unread = c.unread.expect("the rest is kept");
+    assert_eq!(at(input, unread.span), "not that one but the next");
+    assert_eq!(unread.text, "not that one but the next");
+    // A phrase that reads to its end has nothing unread...
+    assert!(parse("the office next to the kitchen").unread.is_none());
+    // ...and one cut short is still an error that says a place is missing.
+    let e = fail("the office next to the kitchen and north of the");
+    assert!(e.message.contains("a place was expected"), "{}", e.message);
+}
