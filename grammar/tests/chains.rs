@@ -493,3 +493,27 @@ fn a_particle_left_at_the_end_is_kept_apart() {
     // A relation that needs a place still says the place is missing.
     assert!(grammar().parse("the kitchen next to").is_err());
 }
+
+#[test]
+fn a_wish_with_a_particle_opens_the_command() {
+    // "i'd like you at X": politeness, then a particle, then the place.
+    let c = parse("I'd like you at the kitchen");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("i'd like you at")
+    );
+    assert_eq!(words(&c.destination), ["kitchen"]);
+    let c = parse("we need you in the lab near the lobby");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("we need you in")
+    );
+    assert_eq!(words(&c.destination), ["lab"]);
+    assert_eq!(words(landmark(&c.destination.constraints[0])), ["lobby"]);
+    // The longer phrase still wins where a verb follows.
+    let c = parse("I'd like you to go to the kitchen");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("i'd like you to go to")
+    );
+}
