@@ -100,7 +100,7 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
         "query file",
         "`--max-file-bytes`",
     )?;
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = beliefnav_engine::limits::read_regular(path, limits.max_file_bytes).map_err(|e| {
         miette!(
             code = "beliefnav::bench::io",
             help = "the last argument of `bench` is a JSONL query file",

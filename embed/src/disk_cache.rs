@@ -19,6 +19,31 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use sha2::{Digest, Sha256};
 
 use crate::model_dir::hex;
+
+/// Largest cache file read: 1 GiB holds the vectors of about 700,000 strings.
+const MAX_CACHE_FILE_BYTES: u64 = 1 << 30;
+
+/// A cache file's bytes, or `None` for anything but a regular file within the size bound. It
+/// is opened with `O_NONBLOCK` and checked on the open handle: a FIFO or `/dev/zero` planted
+/// under the cache's name must neither block the load nor be read without end.
+fn read_cache_file(path: &Path) -> Option<Vec<u8>> {
+    use std::io::Read;
+    let mut open = std::fs::OpenOptions::new();
+    open.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        open.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = open.open(path).ok()?;
+    let meta = file.metadata().ok()?;
+    if !meta.is_file() || meta.len() > MAX_CACHE_FILE_BYTES {
+        return None;
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_CACHE_FILE_BYTES + 1).read_to_end(&mut bytes).ok()?;
+    (bytes.len() as u64 <= MAX_CACHE_FILE_BYTES).then_some(bytes)
+}
 use crate::EmbedError;
 
 const MAGIC: &[u8; 8] = b"BNEMB\x00\x00\x01";
@@ -121,7 +146,7 @@ impl DiskCache {
 
     /// The embeddings stored for `key`, or `None` when there is no file or it fails any check.
     pub fn load(&self, key: &CacheKey) -> Option<HashMap<String, Vec<f32>>> {
-        let bytes = std::fs::read(self.path_for(key)).ok()?;
+        let bytes = read_cache_file(&self.path_for(key))?;
         decode(&bytes, key)
     }
 

@@ -50,7 +50,7 @@ pub fn check_map_file_with(
         return report;
     }
     let mut name = text_path.display().to_string();
-    let mut text = std::fs::read_to_string(&text_path).ok();
+    let mut text = crate::limits::read_regular_text(&text_path, params.max_file_bytes).ok();
     let json = matches!(
         text_path.extension().and_then(|e| e.to_str()),
         Some("json" | "geojson")

@@ -26,7 +26,7 @@ pub fn check_rules_file_with(path: &Path, max_bytes: u64) -> Report {
         report.push(Finding::error("beliefnav::limit", e.message).maybe_help(e.help));
         return report;
     }
-    let text = match std::fs::read_to_string(path) {
+    let text = match crate::limits::read_regular_text(path, max_bytes) {
         Ok(t) => t,
         Err(e) => {
             let mut report = Report::new(None);
