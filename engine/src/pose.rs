@@ -29,6 +29,16 @@ pub struct Transform {
     pub scale: f64,
 }
 
+/// Largest translation accepted, metres: a quarter of the Earth's circumference, far beyond
+/// any SLAM map, and small enough that poses stay exact to the millimetre in f64.
+pub const MAX_TRANSLATION_M: f64 = 1e7;
+/// Largest rotation accepted, degrees (ten turns: a larger number is a unit mix-up).
+pub const MAX_ROTATION_DEG: f64 = 3600.0;
+/// Scale bounds: a map drawn in micrometres or in thousands of kilometres is a mistake, and
+/// outside them a pose over- or underflows.
+pub const MIN_SCALE: f64 = 1e-6;
+pub const MAX_SCALE: f64 = 1e6;
+
 fn one() -> f64 {
     1.0
 }
@@ -112,7 +122,8 @@ impl Transform {
     /// Reads a transform from a `.ron` or `.json` file.
     pub fn load(path: &Path) -> Result<Transform, PoseError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| PoseError::Io {
+        // A transform is a few numbers: 1 MiB is plenty, and a stream is refused.
+        let text = crate::limits::read_regular_text(path, 1 << 20).map_err(|source| PoseError::Io {
             path: name.clone(),
             source,
         })?;
@@ -134,24 +145,40 @@ impl Transform {
         t.checked(&name)
     }
 
-    /// The transform, when its numbers are finite and its scale positive.
+    /// The transform, when its numbers are finite and of sane size: a translation within
+    /// [`MAX_TRANSLATION_M`], a rotation within [`MAX_ROTATION_DEG`], a scale within
+    /// [`MIN_SCALE`]..=[`MAX_SCALE`]. Finite is not enough: `1e308` as a translation or `1e-320`
+    /// as a scale overflows to infinity in the first pose, which JSON then writes as `null`.
     pub fn checked(self, given: &str) -> Result<Transform, PoseError> {
         let (tx, ty) = self.translation;
         let problem = if ![tx, ty, self.rotation_deg, self.scale]
             .iter()
             .all(|x| x.is_finite())
         {
-            "every number must be finite"
+            "every number must be finite".to_string()
+        } else if tx.abs() > MAX_TRANSLATION_M || ty.abs() > MAX_TRANSLATION_M {
+            format!("the translation ({tx}, {ty}) is more than {MAX_TRANSLATION_M:e} m from the origin")
+        } else if self.rotation_deg.abs() > MAX_ROTATION_DEG {
+            format!(
+                "the rotation {} is more than {MAX_ROTATION_DEG} degrees",
+                self.rotation_deg
+            )
         } else if self.scale <= 0.0 {
-            "the scale must be greater than 0"
+            "the scale must be greater than 0".to_string()
+        } else if !(MIN_SCALE..=MAX_SCALE).contains(&self.scale) {
+            format!(
+                "the scale {} is outside {MIN_SCALE:e} to {MAX_SCALE:e}",
+                self.scale
+            )
         } else {
             return Ok(self);
         };
         Err(PoseError::Invalid {
             given: given.to_string(),
-            message: problem.into(),
-            help: "translation in metres, rotation in degrees, scale > 0 (1 for the same metres)"
-                .into(),
+            message: problem,
+            help: format!(
+                "translation in metres (at most {MAX_TRANSLATION_M:e}), rotation in degrees (at most {MAX_ROTATION_DEG}), scale from {MIN_SCALE:e} to {MAX_SCALE:e} (1 for the same metres)"
+            ),
         })
     }
 
