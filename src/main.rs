@@ -7,6 +7,12 @@ macro_rules! outln {
     ($($t:tt)*) => { $crate::emit(&format!($($t)*)) };
 }
 
+/// `eprintln!` that never panics: a closed stderr (`2>&-`, `2>&1 | head`) must not turn a
+/// diagnostic into a panic, and a panic while printing the panic into an abort.
+macro_rules! errln {
+    ($($t:tt)*) => { $crate::emit_err(&format!($($t)*)) };
+}
+
 mod bench;
 mod interactive;
 mod render;
@@ -415,7 +421,7 @@ fn matcher_failure(engine: &Engine) -> Result<()> {
 fn main() {
     report::install();
     std::panic::set_hook(Box::new(|info| {
-        eprintln!(
+        errln!(
             "Error: beliefnav::internal\n\n  × internal error: {info}\n  help: this is a bug in beliefnav; please report it with the command line and the input files"
         );
     }));
@@ -423,7 +429,7 @@ fn main() {
     let code = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli))) {
         Ok(Ok(code)) => code,
         Ok(Err(report)) => {
-            eprintln!("Error: {report:?}");
+            errln!("Error: {report:?}");
             let internal = report
                 .code()
                 .is_some_and(|c| c.to_string() == "beliefnav::grammar::compile");
@@ -515,9 +521,10 @@ fn run(cli: Cli) -> Result<i32> {
                     outln!("{}", serde_json::to_string_pretty(&out).into_diagnostic()?);
                 }
                 Format::Text => {
-                    emit_raw(&render::grounding(&g));
+                    // The phrase and the map's labels are echoed: never a terminal escape.
+                    emit_raw(&render::printable_lines(&render::grounding(&g)));
                     if let Some(why) = &why {
-                        emit_raw(&format!("why:\n{why}"));
+                        emit_raw(&render::printable_lines(&format!("why:\n{why}")));
                     }
                 }
             }
@@ -584,7 +591,7 @@ fn run(cli: Cli) -> Result<i32> {
             let (mut errors, mut warnings) = (0, 0);
             for r in &reports {
                 for f in &r.findings {
-                    eprintln!("{:?}", miette::Report::new(f.clone()));
+                    errln!("{:?}", miette::Report::new(f.clone()));
                 }
                 errors += r.errors().count();
                 warnings += r.warnings().count();
@@ -628,7 +635,7 @@ fn run(cli: Cli) -> Result<i32> {
             let cmd = rules.grammar.parse(&phrase)?;
             match format {
                 Format::Json => outln!("{}", serde_json::to_string_pretty(&cmd).into_diagnostic()?),
-                Format::Text => emit_raw(&render::command(&cmd)),
+                Format::Text => emit_raw(&render::printable_lines(&render::command(&cmd))),
             }
         }
         Cmd::Serve { args, matcher } => {
@@ -651,6 +658,7 @@ fn run(cli: Cli) -> Result<i32> {
                     };
                     engine(&s.rules, &s.map, args, m, max_bytes)
                 }),
+                max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES),
             )?;
         }
         Cmd::Bench {
@@ -719,7 +727,18 @@ fn emit_raw(text: &str) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }
-        eprintln!("beliefnav: cannot write output: {e}");
+        errln!("beliefnav: cannot write output: {e}");
         std::process::exit(exit::INPUT);
     }
+}
+
+/// Writes one line to stderr. A stderr that cannot be written to is ignored: the exit code
+/// still tells the outcome, and there is nowhere left to say more.
+pub fn emit_err(line: &str) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = err
+        .write_all(line.as_bytes())
+        .and_then(|_| err.write_all(b"\n"))
+        .and_then(|_| err.flush());
 }

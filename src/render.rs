@@ -217,7 +217,47 @@ fn describe(s: &mut String, d: &Description, input: &str, depth: usize) {
         }
     }
     for a in &d.appositions {
-        let _ = writeln!(s, "{pad}and the same place:");
+        // Named by its words, so that a heading with nothing under it (", please") still
+        // says what it stands for.
+        let empty = a.head.is_empty() && a.constraints.is_empty() && a.appositions.is_empty();
+        let _ = writeln!(
+            s,
+            "{pad}and the same place: {:?} [{}..{}]{}",
+            a.span.text(input).trim(),
+            a.span.start,
+            a.span.end,
+            if empty { " (adds nothing)" } else { "" }
+        );
         describe(s, a, input, depth + 1);
     }
+}
+
+/// Whether `c` must not reach a terminal as is: control characters (ESC starts the
+/// sequences that retitle, recolour or rewrite a terminal) and the bidirectional overrides
+/// that make text read differently from what it holds.
+fn unsafe_char(c: char) -> bool {
+    c.is_control() || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+}
+
+/// `text` for a terminal: every unsafe character written as `\u{1b}`, kept to `max` characters.
+pub fn printable(text: &str, max: usize) -> String {
+    let escaped = escape(text, |c| unsafe_char(c));
+    beliefnav_engine::limits::clip(&escaped, max).into_owned()
+}
+
+/// Several lines for a terminal: as [`printable`], but line breaks and tabs stay.
+pub fn printable_lines(text: &str) -> String {
+    escape(text, |c| unsafe_char(c) && c != '\n' && c != '\t')
+}
+
+fn escape(text: &str, bad: impl Fn(char) -> bool) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if bad(c) {
+            let _ = write!(out, "\\u{{{:x}}}", c as u32);
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }

@@ -54,10 +54,11 @@ struct Clipped<'a> {
 
 impl<'a> Clipped<'a> {
     fn new(inner: &'a dyn Diagnostic) -> Self {
-        let message = clip(&inner.to_string(), MAX_TEXT).into_owned();
+        // Messages echo phrases and file contents: no terminal escape gets through.
+        let message = crate::render::printable_lines(&clip(&inner.to_string(), MAX_TEXT));
         let help = inner
             .help()
-            .map(|h| clip(&h.to_string(), MAX_TEXT).into_owned());
+            .map(|h| crate::render::printable_lines(&clip(&h.to_string(), MAX_TEXT)));
         let source = inner.source_code().map(|s| Window { inner: s });
         let labels = inner.labels().map(|ls| {
             ls.map(|l| {
@@ -68,7 +69,7 @@ impl<'a> Clipped<'a> {
                     Some(w) => w.char_safe_len(start, len),
                     None => len,
                 };
-                let text = l.label().map(|t| clip(t, 200).into_owned());
+                let text = l.label().map(|t| crate::render::printable(t, 200));
                 LabeledSpan::new_with_span(text, SourceSpan::from((start, len)))
             })
             .collect()

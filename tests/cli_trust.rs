@@ -1,0 +1,149 @@
+//! The command line against closed pipes, files that are not files, terminal escapes in a
+//! phrase and maps that would flood `check` (issue 25).
+
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn beliefnav() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_beliefnav"));
+    c.current_dir(ROOT).env("NO_COLOR", "1");
+    c
+}
+
+/// Runs `cmd` with stdout and stderr both a pipe nobody reads (`... 2>&1 | head -0`); the exit
+/// code, or `None` when a signal ended it.
+fn with_closed_pipes(cmd: &mut Command) -> Option<i32> {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let status = cmd
+        .stdout(writer.try_clone().expect("clone"))
+        .stderr(writer)
+        .status()
+        .expect("runs");
+    status.code()
+}
+
+/// Runs `cmd` to its end, or kills it after 30 s and fails: a blocked open is a hang.
+fn bounded(cmd: &mut Command) -> Output {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if start.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            panic!("still running after 30 s (blocked on a FIFO?)");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let mut out = Output {
+        status: child.wait().expect("wait"),
+        stdout: Vec::new(),
+        stderr: Vec::new(),
+    };
+    child.stdout.take().expect("stdout").read_to_end(&mut out.stdout).expect("stdout");
+    child.stderr.take().expect("stderr").read_to_end(&mut out.stderr).expect("stderr");
+    out
+}
+
+#[test]
+fn closed_pipes_end_quietly_with_the_commands_own_code() {
+    // `check ... 2>&1 | head -1` aborted with 134: the diagnostics go to stderr.
+    let check = with_closed_pipes(beliefnav().args(["check", "--map", "maps/polymap-imdf"]));
+    assert_eq!(check, Some(0), "check on closed pipes");
+    let eval = with_closed_pipes(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        "the meeting room near the north exit",
+        "--map",
+        "maps/office.ron",
+        "--embedder",
+        "lexical",
+    ]));
+    assert_eq!(eval, Some(0), "eval on closed pipes");
+    let parse = with_closed_pipes(beliefnav().args(["parse", "rules/default.ron", "the kitchen"]));
+    assert_eq!(parse, Some(0), "parse on closed pipes");
+    // An error written to a closed stderr is still exit 1, not an abort.
+    let error = with_closed_pipes(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        "the kitchen",
+        "--map",
+        "maps/no-such-map.ron",
+    ]));
+    assert_eq!(error, Some(1), "an input error on closed pipes");
+}
+
+fn mkfifo(path: &Path) {
+    let ok = Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    assert!(ok.success());
+}
+
+#[test]
+fn fifos_and_devices_are_refused_without_blocking() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let fifo = dir.path().join("stream.ron");
+    mkfifo(&fifo);
+    let fifo_map = dir.path().join("stream.osm");
+    mkfifo(&fifo_map);
+    let runs: Vec<Vec<String>> = vec![
+        // the rule file
+        vec!["eval".into(), fifo.display().to_string(), "the kitchen".into(), "--map".into(), "maps/office.ron".into()],
+        // the OSM tag table
+        vec![
+            "eval".into(),
+            "rules/default.ron".into(),
+            "the bakery".into(),
+            "--map".into(),
+            "maps/tud-apb.osm".into(),
+            "--osm-tags".into(),
+            fifo.display().to_string(),
+        ],
+        // a map
+        vec!["eval".into(), "rules/default.ron".into(), "the kitchen".into(), "--map".into(), fifo_map.display().to_string()],
+        // a device that never ends
+        vec!["check".into(), "--rules".into(), "/dev/zero".into()],
+        vec!["parse".into(), "/dev/zero".into(), "the kitchen".into()],
+    ];
+    for args in runs {
+        let out = bounded(beliefnav().args(&args).args(["--embedder", "lexical"].iter().filter(|_| args[0] == "eval")));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("not a regular file"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn terminal_escapes_in_a_phrase_are_not_echoed_raw() {
+    let phrase = "the kitchen \u{1b}]0;owned\u{7} \u{1b}[2J near \u{9b}31m zion";
+    let out = bounded(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        phrase,
+        "--map",
+        "maps/office.ron",
+        "--embedder",
+        "lexical",
+        "--explain",
+    ]));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!text.is_empty(), "an answer: {err}");
+    for shown in [&text, &err] {
+        assert!(
+            !shown.contains(['\u{1b}', '\u{7}', '\u{9b}']),
+            "a raw control character in {shown:?}"
+        );
+    }
+    assert!(text.contains("\\u{1b}"), "the escape is shown escaped: {text}");
+    // Errors echo the phrase too.
+    let out = bounded(beliefnav().args(["parse", "rules/default.ron", "the room near \u{1b}[2J"]));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+}
