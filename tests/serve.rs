@@ -18,15 +18,6 @@ fn office(extra: &[&str]) -> Server {
     Server::start(&args)
 }
 
-/// A phrase with many steps: slow enough to outlast a 1 ms limit in any build.
-fn long_phrase() -> String {
-    let mut p = String::from("the phone room");
-    for _ in 0..12 {
-        p.push_str(" near the kitchen and south of zion");
-    }
-    p
-}
-
 #[test]
 fn ground_returns_eval_json_plus_pose_and_belief() {
     let s = office(&[]);
@@ -371,17 +362,18 @@ fn each_limit_is_enforced_with_its_own_error() {
 
 #[test]
 fn slow_work_times_out_and_keeps_its_slot_until_done() {
-    // One slot and 1 ms: the long phrase times out, and its grounding still holds the slot, so
-    // the next request waits its 1 ms for the slot in vain.
+    // One slot, 300 ms, and work that takes 5 s whatever the machine (the hidden test delay):
+    // the first request times out, and its grounding still holds the slot, so the next one
+    // waits its 300 ms for the slot in vain, long before the 5 s are over.
     let s = office(&[
         "--timeout-ms",
-        "1",
+        "300",
         "--max-concurrent",
         "1",
-        "--max-phrase-chars",
-        "1000",
+        "--debug-work-delay-ms",
+        "5000",
     ]);
-    let slow = json!({"text": long_phrase()});
+    let slow = json!({"text": PHRASE});
     let (status, e) = s.post("/v1/ground", &slow);
     assert_eq!((status, e["code"].as_str()), (503, Some("timeout")), "{e}");
     let (status, e) = s.post("/v1/ground", &slow);

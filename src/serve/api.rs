@@ -6,9 +6,9 @@
 
 use std::sync::Arc;
 
-use axum::body::Bytes;
-use axum::extract::rejection::BytesRejection;
-use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::body::{Body, Bytes};
+use axum::extract::rejection::QueryRejection;
+use axum::extract::{Query, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -49,7 +49,6 @@ impl AppState {
 }
 
 pub fn router(state: AppState) -> Router {
-    let body_limit = state.limits.max_body_bytes;
     Router::new()
         .route("/v1/ground", post(ground))
         .route("/v1/plan", post(plan))
@@ -58,7 +57,7 @@ pub fn router(state: AppState) -> Router {
         .route("/v1/health", get(health))
         .route("/metrics", get(metrics))
         .fallback(not_found)
-        .layer(DefaultBodyLimit::max(body_limit))
+        .method_not_allowed_fallback(method_not_allowed)
         .with_state(state)
 }
 
@@ -135,23 +134,100 @@ async fn not_found() -> ApiError {
     )
 }
 
-/// Parses a JSON body, mapping every failure to an [`ApiError`] pointing into the body.
-fn parse_body<T: serde::de::DeserializeOwned>(
-    body: Result<Bytes, BytesRejection>,
-    limits: &Limits,
-) -> Result<T, ApiError> {
-    let bytes = body.map_err(|r| {
-        if r.status() == StatusCode::PAYLOAD_TOO_LARGE {
-            ApiError::new(
+async fn method_not_allowed(req: axum::extract::Request) -> ApiError {
+    let (method, path) = (req.method().clone(), req.uri().path().to_string());
+    ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method_not_allowed",
+        format!(
+            "`{}` does not take {method}",
+            crate::render::printable(&path, 200)
+        ),
+    )
+    .help("POST /v1/ground, /v1/plan and /v1/svg take a JSON body; GET /v1/map, /v1/health, /metrics and / take none")
+}
+
+/// Any error answer that is not JSON (one a layer or extractor of axum or tower-http made) as
+/// the JSON `{code, message}` of every other error, keeping its status and headers.
+pub async fn json_errors(req: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let res = next.run(req).await;
+    let status = res.status();
+    let is_json = res
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.starts_with("application/json"));
+    if !(status.is_client_error() || status.is_server_error()) || is_json {
+        return res;
+    }
+    let (mut parts, body) = res.into_parts();
+    let text = match axum::body::to_bytes(body, 4096).await {
+        Ok(b) => String::from_utf8_lossy(&b).trim().to_string(),
+        Err(_) => String::new(),
+    };
+    let reason = status.canonical_reason().unwrap_or("error");
+    let code = reason.to_lowercase().replace([' ', '-'], "_");
+    let message = if text.is_empty() {
+        reason.to_lowercase()
+    } else {
+        lowercase_first(&crate::render::printable(&text, 500))
+    };
+    let body = json!({"code": code, "message": message}).to_string();
+    parts.headers.remove(header::CONTENT_LENGTH);
+    parts.headers.insert(
+        header::CONTENT_TYPE,
+        header::HeaderValue::from_static("application/json"),
+    );
+    Response::from_parts(parts, Body::from(body))
+}
+
+/// "Failed to ..." (axum's rejections) as "failed to ...": messages are lowercase.
+fn lowercase_first(text: &str) -> String {
+    let mut c = text.chars();
+    match c.next() {
+        Some(f) => f.to_lowercase().chain(c).collect(),
+        None => String::new(),
+    }
+}
+
+/// Reads a request body of at most `max_body_bytes` within `body_timeout`: a client that
+/// stops sending mid-body gets a 408 instead of holding its connection.
+async fn read_body(body: Body, limits: &Limits) -> Result<Bytes, ApiError> {
+    use http_body_util::BodyExt;
+    let limited = http_body_util::Limited::new(body, limits.max_body_bytes);
+    match tokio::time::timeout(limits.body_timeout, limited.collect()).await {
+        Ok(Ok(collected)) => Ok(collected.to_bytes()),
+        Ok(Err(e)) if e.downcast_ref::<http_body_util::LengthLimitError>().is_some() => {
+            Err(ApiError::new(
                 StatusCode::PAYLOAD_TOO_LARGE,
                 "body_too_large",
                 format!("the request body is over {} bytes", limits.max_body_bytes),
             )
-            .help("send a shorter phrase, or start the server with a larger --max-body-bytes")
-        } else {
-            ApiError::new(StatusCode::BAD_REQUEST, "bad_body", r.body_text())
+            .help("send a shorter phrase, or start the server with a larger --max-body-bytes"))
         }
-    })?;
+        Ok(Err(e)) => Err(ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "bad_body",
+            format!("cannot read the request body: {e}"),
+        )),
+        Err(_) => Err(ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "body_timeout",
+            format!(
+                "the request body did not arrive within {} ms",
+                limits.body_timeout.as_millis()
+            ),
+        )
+        .help("send the whole body at once, or start the server with a larger --body-timeout-ms")),
+    }
+}
+
+/// Reads and parses a JSON body, mapping every failure to an [`ApiError`] pointing into it.
+async fn parse_body<T: serde::de::DeserializeOwned>(
+    body: Body,
+    limits: &Limits,
+) -> Result<T, ApiError> {
+    let bytes = read_body(body, limits).await?;
     serde_json::from_slice(&bytes).map_err(|e| {
         let text = String::from_utf8_lossy(&bytes);
         let at = offset_of(&text, e.line(), e.column());
@@ -284,7 +360,11 @@ where
         _ => return Err(overloaded()),
     };
     let loaded = state.engines.current();
+    let delay = state.limits.work_delay;
     let task = tokio::task::spawn_blocking(move || {
+        if !delay.is_zero() {
+            std::thread::sleep(delay);
+        }
         let out = work(&loaded);
         drop(permit);
         out
@@ -417,9 +497,9 @@ fn ground_in(
 
 async fn ground(
     State(state): State<AppState>,
-    body: Result<Bytes, BytesRejection>,
+    body: Body,
 ) -> Result<Response, ApiError> {
-    let req: GroundRequest = parse_body(body, &state.limits)?;
+    let req: GroundRequest = parse_body(body, &state.limits).await?;
     check_ground(&req, &state.limits)?;
     bounded(&state, move |loaded| {
         let (g, at) = ground_in(loaded, &req)?;
@@ -463,9 +543,9 @@ struct PlanResponse {
 
 async fn plan(
     State(state): State<AppState>,
-    body: Result<Bytes, BytesRejection>,
+    body: Body,
 ) -> Result<Response, ApiError> {
-    let req: PlanRequest = parse_body(body, &state.limits)?;
+    let req: PlanRequest = parse_body(body, &state.limits).await?;
     bounded(&state, move |loaded| {
         let map = &loaded.engine.map;
         let to = map.require(&req.to, "`to`").map_err(ApiError::from_map)?;
@@ -501,9 +581,9 @@ async fn plan(
 /// The engine's SVG heatmap of a grounding (the same body as `/v1/ground`).
 async fn svg(
     State(state): State<AppState>,
-    body: Result<Bytes, BytesRejection>,
+    body: Body,
 ) -> Result<Response, ApiError> {
-    let req: GroundRequest = parse_body(body, &state.limits)?;
+    let req: GroundRequest = parse_body(body, &state.limits).await?;
     check_ground(&req, &state.limits)?;
     let picture = bounded(&state, move |loaded| {
         let (g, _) = ground_in(loaded, &req)?;
@@ -523,7 +603,14 @@ struct MapQuery {
     frame: Option<String>,
 }
 
-async fn map(State(state): State<AppState>, q: Query<MapQuery>) -> Result<Response, ApiError> {
+async fn map(
+    State(state): State<AppState>,
+    q: Result<Query<MapQuery>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    let q = q.map_err(|r| {
+        ApiError::new(StatusCode::BAD_REQUEST, "bad_query", lowercase_first(&r.body_text()))
+            .help("give `?frame=wgs84` or `?frame=map`, once")
+    })?;
     let coords = match q.frame.as_deref() {
         None | Some("wgs84") => Coords::Wgs84,
         Some("map") => Coords::Metres,

@@ -4,6 +4,7 @@
 //! page for people in [`page`].
 
 mod api;
+mod conn;
 mod geo;
 mod metrics;
 mod page;
@@ -16,7 +17,6 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use axum::http::{HeaderName, Request};
-use axum::serve::ListenerExt;
 use beliefnav_engine::pose::{Frame, Transform};
 use beliefnav_engine::Engine;
 use clap::{Args, ValueEnum};
@@ -74,8 +74,26 @@ pub struct ServeArgs {
     #[arg(long, default_value_t = 100)]
     max_top: usize,
     /// Time one grounding or plan may take before the request fails with 503, milliseconds
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..))]
     timeout_ms: u64,
+    /// Time a client has to send a request's headers (and, between requests, to start the
+    /// next one) before its connection is closed, milliseconds
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
+    header_timeout_ms: u64,
+    /// Time a client has to send a request's body once its headers are in, milliseconds
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
+    body_timeout_ms: u64,
+    /// For tests of the time limits: every grounding and plan first sleeps this long, so that
+    /// "the work outlasts --timeout-ms" holds on any machine, in any build (milliseconds)
+    #[arg(long, hide = true, default_value_t = 0)]
+    debug_work_delay_ms: u64,
+    /// Most areas a served map may have (checked before each build, reloads included)
+    #[arg(long, default_value_t = 500_000)]
+    max_areas: usize,
+    /// Most pairs of areas on one level whose bounding boxes meet (checked before each build:
+    /// the build's memory grows with them; copies of one polygon make their square)
+    #[arg(long, default_value_t = 4_000_000)]
+    max_area_pairs: u64,
     /// Groundings and plans running at once; more wait for a slot within --timeout-ms, then 503
     #[arg(long, default_value_t = 8)]
     max_concurrent: usize,
@@ -96,17 +114,20 @@ pub struct ServeArgs {
 #[derive(Debug, Clone)]
 pub struct Limits {
     pub max_body_bytes: usize,
+    pub body_timeout: Duration,
     pub max_phrase_chars: usize,
     pub max_top: usize,
     pub timeout: Duration,
     pub max_concurrent: usize,
+    /// Sleep before each piece of work (`--debug-work-delay-ms`, tests only).
+    pub work_delay: Duration,
 }
 
 /// Builds an engine from the served files; called at start and on every reload.
 pub type Builder = dyn Fn(&Source) -> Result<Engine> + Send + Sync;
 
-/// Runs the server until SIGTERM or Ctrl-C.
-pub fn run(args: ServeArgs, build: Box<Builder>) -> Result<()> {
+/// Runs the server until SIGTERM or Ctrl-C; `max_file_bytes` bounds every file it reads.
+pub fn run(args: ServeArgs, build: Box<Builder>, max_file_bytes: u64) -> Result<()> {
     init_logs(&args.log, args.log_format);
     let transform = match (&args.robot_frame, &args.robot_frame_file) {
         (Some(t), _) => Transform::parse(t)?,
@@ -122,13 +143,20 @@ pub fn run(args: ServeArgs, build: Box<Builder>) -> Result<()> {
         map: args.map.clone(),
         level: args.level.clone(),
         lang: args.lang.clone(),
+        bounds: reload::Bounds {
+            max_file_bytes,
+            max_areas: args.max_areas,
+            max_area_pairs: args.max_area_pairs,
+        },
     };
     let limits = Limits {
         max_body_bytes: args.max_body_bytes,
+        body_timeout: Duration::from_millis(args.body_timeout_ms),
         max_phrase_chars: args.max_phrase_chars,
         max_top: args.max_top.max(1),
         timeout: Duration::from_millis(args.timeout_ms),
         max_concurrent: args.max_concurrent.max(1),
+        work_delay: Duration::from_millis(args.debug_work_delay_ms),
     };
     // One HTTP thread by default: its work per request is small, and on a busy 2-core machine
     // every extra thread waking to steal tasks costs a context switch per request.
@@ -140,7 +168,11 @@ pub fn run(args: ServeArgs, build: Box<Builder>) -> Result<()> {
         .max_blocking_threads(limits.max_concurrent + 4)
         .build()
         .into_diagnostic()?;
-    runtime.block_on(serve(source, build, frame, limits, args))
+    let served = runtime.block_on(serve(source, build, frame, limits, args));
+    // Work still running on the blocking pool (a grounding past its timeout, a reload) must not
+    // keep a stopped server alive: dropping the runtime would wait for it without end.
+    runtime.shutdown_timeout(Duration::from_secs(2));
+    served
 }
 
 async fn serve(
@@ -167,6 +199,7 @@ async fn serve(
     let x_request_id = HeaderName::from_static("x-request-id");
     let app = api::router(state.clone())
         .merge(page::router())
+        .layer(axum::middleware::from_fn(api::json_errors))
         .layer(axum::middleware::from_fn_with_state(
             state.metrics.clone(),
             metrics::record,
@@ -184,7 +217,8 @@ async fn serve(
             .on_request(())
             .on_response(DefaultOnResponse::new().level(tracing::Level::INFO).latency_unit(LatencyUnit::Micros)),
         )
-        .layer(SetRequestIdLayer::new(x_request_id, Counter::default()));
+        .layer(SetRequestIdLayer::new(x_request_id, Counter::default()))
+        .layer(axum::middleware::map_request(bound_request_id));
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|e| {
@@ -198,14 +232,8 @@ async fn serve(
     // Printed on stdout (not only logged) so scripts and tests can read the port chosen.
     crate::emit(&format!("listening on http://{bound}"));
     tracing::info!(%bound, "serving");
-    // Answers are one small write: no reason to let Nagle hold them back.
-    let listener = listener.tap_io(|tcp| {
-        let _ = tcp.set_nodelay(true);
-    });
-    axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown())
-        .await
-        .into_diagnostic()?;
+    let header_timeout = Duration::from_millis(args.header_timeout_ms);
+    conn::serve(listener, app, header_timeout, shutdown()).await;
     tracing::info!("stopped");
     Ok(())
 }
@@ -241,7 +269,7 @@ fn init_logs(filter: &str, format: LogFormat) {
     let filter = EnvFilter::try_from_default_env()
         .or_else(|_| EnvFilter::try_new(filter))
         .unwrap_or_else(|e| {
-            eprintln!("beliefnav: ignoring --log `{filter}`: {e}; logging at info");
+            crate::emit_err(&format!("beliefnav: ignoring --log `{filter}`: {e}; logging at info"));
             EnvFilter::new("info")
         });
     let logs = tracing_subscriber::fmt()
@@ -262,4 +290,22 @@ impl MakeRequestId for Counter {
         let n = self.0.fetch_add(1, Ordering::Relaxed) + 1;
         Some(RequestId::new(n.to_string().parse().ok()?))
     }
+}
+
+/// Longest client `x-request-id` kept, bytes.
+const MAX_REQUEST_ID: usize = 128;
+
+/// Drops a client's `x-request-id` that is long or not printable ASCII, so that the counter
+/// gives the request an id instead: it is echoed in the answer and written to every log line.
+async fn bound_request_id(mut req: Request<axum::body::Body>) -> Request<axum::body::Body> {
+    let bad = req
+        .headers()
+        .get_all("x-request-id")
+        .iter()
+        .any(|v| v.len() > MAX_REQUEST_ID || !v.as_bytes().iter().all(|b| b.is_ascii_graphic()));
+    let many = req.headers().get_all("x-request-id").iter().count() > 1;
+    if bad || many {
+        req.headers_mut().remove("x-request-id");
+    }
+    req
 }

@@ -19,14 +19,52 @@ use sha2::{Digest, Sha256};
 
 use super::Builder;
 
-/// Which files the engine is built from.
+/// Which files the engine is built from, and the bounds a build must fit in.
 #[derive(Debug, Clone)]
 pub struct Source {
     pub rules: PathBuf,
     pub map: PathBuf,
     pub level: Option<String>,
     pub lang: Option<String>,
+    pub bounds: Bounds,
 }
+
+/// What a map may bring before it is built (checked at start and before every reload). The
+/// build's memory grows with the pairs of areas that meet: 10,000 copies of one square, far
+/// under `map.max_areas`, took 2.85 GB and aborted the server, so a reload measures first.
+#[derive(Debug, Clone)]
+pub struct Bounds {
+    /// Largest rule or map file, bytes.
+    pub max_file_bytes: u64,
+    /// Most areas a map may have.
+    pub max_areas: usize,
+    /// Most pairs of areas on one level whose bounding boxes meet.
+    pub max_area_pairs: u64,
+}
+
+/// A file or map that does not fit the [`Bounds`]: the reload is refused before building.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum BoundsError {
+    #[error("cannot read `{path}`: {reason}")]
+    #[diagnostic(
+        code(beliefnav::serve::unreadable),
+        help("serve reads regular files only, each at most --max-file-bytes; the last good rules and map stay in use")
+    )]
+    Unreadable { path: String, reason: String },
+    #[error("map `{path}` has {areas} areas; at most {max} are served")]
+    #[diagnostic(
+        code(beliefnav::serve::too_many_areas),
+        help("split the map (`--level`), or start the server with a larger --max-areas")
+    )]
+    TooManyAreas { path: String, areas: usize, max: usize },
+    #[error("map `{path}` has more than {max} pairs of areas on one level whose boxes meet ({areas} areas)")]
+    #[diagnostic(
+        code(beliefnav::serve::too_crowded),
+        help("areas drawn on top of each other (copies of one polygon?) make the build's memory grow with their square: run `beliefnav check --map` on it, or start the server with a larger --max-area-pairs")
+    )]
+    TooCrowded { path: String, areas: usize, max: u64 },
+}
+
 
 /// One engine as loaded, with what it was loaded from.
 pub struct Loaded {
@@ -71,12 +109,13 @@ impl Engines {
         frame_from_flag: bool,
     ) -> miette::Result<Engines> {
         let stamp = Stamp::of(&source);
-        let engine = build(&source)?;
+        let hashes = precheck(&source)?;
+        let engine = build_guarded(&build, &source)?;
         let loaded = Loaded {
             frame: frame_of(&frame, frame_from_flag, &engine),
             engine,
-            rules_hash: hash_path(&source.rules),
-            map_hash: hash_path(&source.map),
+            rules_hash: hashes.0,
+            map_hash: hashes.1,
             loaded_at: SystemTime::now(),
             generation: 1,
         };
@@ -131,14 +170,18 @@ impl Engines {
             *applied = pending.take().expect("just compared");
         }
         let (old, old_error) = self.snapshot();
-        let (rules_hash, map_hash) = (hash_path(&self.source.rules), hash_path(&self.source.map));
-        // Touched but not changed (an editor saving the same text): nothing to rebuild, unless
-        // the last attempt failed and the error must be re-checked.
-        if rules_hash == old.rules_hash && map_hash == old.map_hash && old_error.is_none() {
-            return None;
-        }
-        match (self.build)(&self.source) {
-            Ok(engine) => {
+        let result = precheck(&self.source).and_then(|(rules_hash, map_hash)| {
+            // Touched but not changed (an editor saving the same text): nothing to rebuild,
+            // unless the last attempt failed and the error must be re-checked.
+            if rules_hash == old.rules_hash && map_hash == old.map_hash && old_error.is_none() {
+                return Ok(None);
+            }
+            let engine = build_guarded(&self.build, &self.source)?;
+            Ok(Some((engine, rules_hash, map_hash)))
+        });
+        match result {
+            Ok(None) => None,
+            Ok(Some((engine, rules_hash, map_hash))) => {
                 let loaded = Loaded {
                     frame: frame_of(&self.frame, self.frame_from_flag, &engine),
                     engine,
@@ -170,6 +213,90 @@ impl Engines {
             }
         }
     }
+}
+
+/// Reads and hashes both sources within the bounds and measures the map, before anything is
+/// built; returns the rule file's and the map's SHA-256.
+fn precheck(source: &Source) -> miette::Result<(String, String)> {
+    let b = &source.bounds;
+    let rules_hash = hash_path(&source.rules, b.max_file_bytes)?;
+    let map_hash = hash_path(&source.map, b.max_file_bytes)?;
+    let opts = beliefnav_engine::map::LoadOptions {
+        level: source.level.as_deref(),
+        language: source.lang.as_deref(),
+        osm_tags: None,
+    };
+    // A map that does not parse is left to the build, which reports it with its span.
+    if let Ok(raw) = beliefnav_engine::map::load_raw_with(&source.map, &opts) {
+        let path = source.map.display().to_string();
+        let areas = raw.areas.len();
+        if areas > b.max_areas {
+            return Err(BoundsError::TooManyAreas {
+                path,
+                areas,
+                max: b.max_areas,
+            }
+            .into());
+        }
+        if meeting_pairs_exceed(&raw, b.max_area_pairs) {
+            return Err(BoundsError::TooCrowded {
+                path,
+                areas,
+                max: b.max_area_pairs,
+            }
+            .into());
+        }
+    }
+    Ok((rules_hash, map_hash))
+}
+
+/// Builds an engine; a panic in the build is a failed build, not a dead reloader.
+fn build_guarded(build: &Arc<Builder>, source: &Source) -> miette::Result<Engine> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| build(source))) {
+        Ok(built) => built,
+        Err(_) => Err(miette::miette!(
+            code = "beliefnav::internal",
+            help = "this is a bug in beliefnav; please report it with the rule and map files",
+            "building the engine from `{}` and `{}` panicked",
+            source.rules.display(),
+            source.map.display()
+        )),
+    }
+}
+
+/// Whether more than `max` pairs of areas on one level have bounding boxes that meet: a sweep
+/// along x per level that stops as soon as the count passes `max`, so that copies of one
+/// polygon (every pair meets) cost `max` steps, not their square.
+fn meeting_pairs_exceed(raw: &beliefnav_engine::map::RawMap, max: u64) -> bool {
+    let mut boxes: Vec<(Option<&str>, [f64; 4])> = raw
+        .areas
+        .iter()
+        .filter_map(|a| {
+            let pts = a.polygon.iter().chain(a.parts.iter().flatten());
+            let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+            for &(x, y) in pts {
+                b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+            }
+            (b[0] <= b[2] && b[1] <= b[3]).then_some((a.level.as_deref(), b))
+        })
+        .collect();
+    boxes.sort_by(|p, q| p.0.cmp(&q.0).then(p.1[0].total_cmp(&q.1[0])));
+    let mut pairs = 0u64;
+    let mut active: Vec<[f64; 4]> = Vec::new();
+    let mut level = None;
+    for (l, b) in boxes {
+        if level != Some(l) {
+            active.clear();
+            level = Some(l);
+        }
+        active.retain(|a| a[2] >= b[0]);
+        pairs += active.iter().filter(|a| a[1] <= b[3] && b[1] <= a[3]).count() as u64;
+        if pairs > max {
+            return true;
+        }
+        active.push(b);
+    }
+    false
 }
 
 /// The flag's frame, or the map's `robot_frame` when no flag gave one.
@@ -208,9 +335,38 @@ pub fn render(report: &miette::Report) -> String {
     }
 }
 
-/// Size and modification time of every file the engine reads (an IMDF map is a folder).
+/// Size, modification and change times and inode of every file the engine reads (an IMDF
+/// map is a folder). The change time and inode catch an edit of the same size whose
+/// modification time was put back (`touch -r`, `cp -p`, a tool restoring times): nobody can set
+/// the change time, and a file replaced by rename has a new inode.
 #[derive(Debug, PartialEq, Eq)]
-struct Stamp(Vec<(PathBuf, Option<(u64, SystemTime)>)>);
+struct Stamp(Vec<(PathBuf, Option<FileStamp>)>);
+
+#[derive(Debug, PartialEq, Eq)]
+struct FileStamp {
+    len: u64,
+    modified: Option<SystemTime>,
+    changed: (i64, i64),
+    inode: u64,
+}
+
+impl FileStamp {
+    fn of(meta: &std::fs::Metadata) -> FileStamp {
+        #[cfg(unix)]
+        let (changed, inode) = {
+            use std::os::unix::fs::MetadataExt;
+            ((meta.ctime(), meta.ctime_nsec()), meta.ino())
+        };
+        #[cfg(not(unix))]
+        let (changed, inode) = ((0, 0), 0);
+        FileStamp {
+            len: meta.len(),
+            modified: meta.modified().ok(),
+            changed,
+            inode,
+        }
+    }
+}
 
 impl Stamp {
     fn of(source: &Source) -> Stamp {
@@ -218,8 +374,7 @@ impl Stamp {
         for p in [&source.rules, &source.map] {
             files.extend(files_of(p).into_iter().map(|f| {
                 let meta = std::fs::metadata(&f).ok();
-                let m = meta.and_then(|m| Some((m.len(), m.modified().ok()?)));
-                (f, m)
+                (f, meta.as_ref().map(FileStamp::of))
             }));
         }
         Stamp(files)
@@ -243,24 +398,30 @@ fn files_of(path: &Path) -> Vec<PathBuf> {
     v
 }
 
-/// SHA-256 of a file, or of a folder's file names and contents; `"unreadable"` when it cannot
-/// be read (the build reports why).
-pub fn hash_path(path: &Path) -> String {
-    let mut h = Sha256::new();
-    let dir = path.is_dir();
-    for f in files_of(path) {
-        if dir {
-            h.update(f.file_name().map(|n| n.as_encoded_bytes()).unwrap_or(b""));
-            h.update([0]);
-        }
-        match std::fs::read(&f) {
-            Ok(bytes) => {
-                h.update((bytes.len() as u64).to_le_bytes());
-                h.update(&bytes);
-            }
-            Err(_) => return "unreadable".into(),
-        }
+/// The SHA-256 of a file's bytes, as `sha256sum` prints it. For a folder (IMDF), the SHA-256 of
+/// the `sha256sum` lines of its files in name order ("HASH  NAME\n"), so that
+/// `cd FOLDER && sha256sum -- * | sha256sum` gives the same. Anything but a regular file
+/// within `max` bytes is an error: the reload is refused rather than the hash faked.
+pub fn hash_path(path: &Path, max: u64) -> Result<String, BoundsError> {
+    let hash_file = |f: &Path| {
+        beliefnav_engine::limits::read_regular(f, max)
+            .map(|bytes| hex(&Sha256::digest(&bytes)))
+            .map_err(|e| BoundsError::Unreadable {
+                path: f.display().to_string(),
+                reason: e.to_string(),
+            })
+    };
+    if !path.is_dir() {
+        return hash_file(path);
     }
-    let digest = h.finalize();
-    digest.iter().map(|b| format!("{b:02x}")).collect()
+    let mut manifest = Sha256::new();
+    for f in files_of(path) {
+        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        manifest.update(format!("{}  {name}\n", hash_file(&f)?));
+    }
+    Ok(hex(&manifest.finalize()))
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
