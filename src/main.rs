@@ -13,6 +13,7 @@ macro_rules! errln {
     ($($t:tt)*) => { $crate::emit_err(&format!($($t)*)) };
 }
 
+mod areas;
 mod bench;
 mod interactive;
 mod render;
@@ -154,7 +155,7 @@ enum Cmd {
         /// OSM tag table (RON) to use instead of the built-in rules/osm.ron
         #[arg(long, value_name = "FILE")]
         osm_tags: Option<PathBuf>,
-        /// Area id to plan from (default: the map's start area)
+        /// Area to plan from, by id or by label or name (default: the map's start area)
         #[arg(long)]
         from: Option<String>,
         /// How many ranked areas to show
@@ -195,7 +196,7 @@ enum Cmd {
         level: Option<String>,
         #[arg(long)]
         lang: Option<String>,
-        /// Area id the robot stands in
+        /// Area the robot stands in, by id or by label or name
         #[arg(long)]
         from: Option<String>,
         #[command(flatten)]
@@ -479,9 +480,10 @@ fn run(cli: Cli) -> Result<i32> {
                     .result
                     .top_k = k.max(1);
             }
-            if let Some(f) = &from {
-                engine.map.require(f, "--from")?;
-            }
+            let from = match &from {
+                Some(f) => Some(areas::resolve_id(&engine.map, f, "--from")?),
+                None => None,
+            };
             // Each step's full belief is kept only for the SVG's panels and the explanation.
             let (mut g, steps) = if interactive {
                 let stdin = std::io::stdin();
@@ -541,9 +543,10 @@ fn run(cli: Cli) -> Result<i32> {
             let rules = rules_or_builtin(rules.as_deref(), max_bytes)?;
             let args = MapArgs::new(&level, &lang, &None);
             let engine = engine_with(rules, &map, args, matcher, max_bytes)?;
-            if let Some(f) = &from {
-                engine.map.require(f, "--from")?;
-            }
+            let from = match &from {
+                Some(f) => Some(areas::resolve_id(&engine.map, f, "--from")?),
+                None => None,
+            };
             let stdin = std::io::stdin();
             let mut input = stdin.lock();
             let mut out = std::io::stdout();

@@ -147,3 +147,40 @@ fn terminal_escapes_in_a_phrase_are_not_echoed_raw() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains('\u{1b}'), "{err:?}");
 }
+
+#[test]
+fn from_takes_a_label_or_a_name_as_well_as_an_id() {
+    let plan_from = |from: &str| {
+        let out = bounded(beliefnav().args([
+            "eval",
+            "rules/default.ron",
+            "the kitchen",
+            "--map",
+            "maps/office.ron",
+            "--embedder",
+            "lexical",
+            "--format",
+            "json",
+            "--from",
+            from,
+        ]));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{from}: {e}: {}", String::from_utf8_lossy(&out.stderr)));
+        v["plan"]["from"].as_str().unwrap_or_default().to_string()
+    };
+    assert_eq!(plan_from("124"), "124");
+    assert_eq!(plan_from("yosemite"), "124");
+    assert_eq!(plan_from("Meeting room  Yosemite (124)"), "124");
+    let out = bounded(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        "the kitchen",
+        "--map",
+        "maps/office.ron",
+        "--from",
+        "yosemitee",
+    ]));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("unknown area `yosemitee`"), "{err}");
+}

@@ -285,3 +285,13 @@ fn a_robot_frame_that_overflows_is_refused_at_start() {
         assert!(err.contains(says), "{flags:?}: {err}");
     }
 }
+
+#[test]
+fn from_and_to_take_labels_too() {
+    let s = office(&[]);
+    let (status, g) = s.post("/v1/ground", &json!({"text": "the kitchen", "from": "yosemite"}));
+    assert_eq!((status, g["plan"]["from"].as_str()), (200, Some("124")), "{g}");
+    let (status, p) = s.post("/v1/plan", &json!({"from": "meeting room yosemite (124)", "to": "kitchen"}));
+    assert_eq!(status, 200, "{p}");
+    assert_eq!(p["plan"]["areas"][0], "124");
+}

@@ -439,13 +439,9 @@ fn ground_in(
     let engine = &loaded.engine;
     let mut at_echo = None;
     let from = match (&req.from, &req.at) {
-        (Some(id), _) => {
-            engine
-                .map
-                .require(id, "`from`")
-                .map_err(ApiError::from_map)?;
-            Some(id.clone())
-        }
+        (Some(given), _) => Some(
+            crate::areas::resolve_id(&engine.map, given, "`from`").map_err(ApiError::from_map)?,
+        ),
         (None, Some(at)) => {
             let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
             let i = pose::area_at(&engine.map, p).ok_or_else(|| {
@@ -548,9 +544,9 @@ async fn plan(
     let req: PlanRequest = parse_body(body, &state.limits).await?;
     bounded(&state, move |loaded| {
         let map = &loaded.engine.map;
-        let to = map.require(&req.to, "`to`").map_err(ApiError::from_map)?;
+        let to = crate::areas::resolve(map, &req.to, "`to`").map_err(ApiError::from_map)?;
         let from = match &req.from {
-            Some(id) => map.require(id, "`from`").map_err(ApiError::from_map)?,
+            Some(given) => crate::areas::resolve(map, given, "`from`").map_err(ApiError::from_map)?,
             None => map.start.ok_or_else(|| {
                 ApiError::unprocessable(
                     "no_start",
@@ -567,7 +563,7 @@ async fn plan(
                     "no_path",
                     format!(
                         "no door path joins `{}` and `{}`",
-                        map.areas[from].id, req.to
+                        map.areas[from].id, map.areas[to].id
                     ),
                 )
                 .help("check the map's doors with `beliefnav check --map ...`")
