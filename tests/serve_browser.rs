@@ -1,7 +1,8 @@
 //! The page at `GET /` in a real headless Chromium, driven over WebDriver (chromedriver): type a
 //! phrase, wait for the answer, check the goal and the question shown, keep screenshots in
 //! `target/tmp/browser/`. Skipped, loudly, when Chromium or chromedriver is not installed
-//! (`scripts/browser-test.sh` installs them from Debian's packages and runs this test).
+//! (`scripts/browser-test.sh` installs them from Debian's packages and runs this test), except
+//! in CI (`CI=true`), where a missing browser fails the test.
 
 #[path = "serve/server.rs"]
 mod server;
@@ -24,6 +25,11 @@ const FLAGS: [&str; 8] = [
     "--no-first-run",
     "--window-size=1400,1100",
 ];
+
+/// Whether this runs in CI (`CI` set to anything but empty, `0` or `false`, as CI services do).
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false"))
+}
 
 fn installed(names: &[&str]) -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
@@ -192,16 +198,30 @@ fn call(method: &str, url: &str, body: Option<Value>) -> Option<Value> {
     serde_json::from_str(&text).ok()
 }
 
-#[test]
-fn a_person_types_a_phrase_and_sees_the_goal() {
+/// Chromium and chromedriver, or `None` (after saying so loudly) when they are missing outside
+/// CI; in CI a missing browser fails the test.
+fn browser_or_skip() -> Option<(PathBuf, PathBuf)> {
     let (Some(chromium), Some(driver)) = (
         installed(&["chromium", "chromium-browser", "google-chrome"]),
         installed(&["chromedriver"]),
     ) else {
+        // In CI a missing browser is a broken setup, not a pass: .ci/run installs both.
+        assert!(
+            !in_ci(),
+            "chromium and/or chromedriver are not installed, and CI is set: the browser test must run in CI (.ci/run installs them)"
+        );
         eprintln!(
             "\n*** SKIPPED the browser test: chromium and/or chromedriver are not installed.\n\
              *** Run scripts/browser-test.sh (apt-get install chromium chromium-driver) to run it.\n"
         );
+        return None;
+    };
+    Some((chromium, driver))
+}
+
+#[test]
+fn a_person_types_a_phrase_and_sees_the_goal() {
+    let Some((chromium, driver)) = browser_or_skip() else {
         return;
     };
     let s = Server::start(&["--rules", "rules/default.ron", "--map", "maps/office.ron"]);
@@ -252,4 +272,73 @@ fn a_person_types_a_phrase_and_sees_the_goal() {
         "{}",
         b.text("error")
     );
+}
+
+#[test]
+fn a_failed_phrase_clears_the_answer_and_every_status_has_a_badge() {
+    let Some((chromium, driver)) = browser_or_skip() else {
+        return;
+    };
+    let s = Server::start(&["--rules", "rules/default.ron", "--map", "maps/office.ron"]);
+    let b = Browser::start(&driver, &chromium);
+    b.cmd("/url", json!({"url": s.base}));
+    b.wait_for("the map", "return document.body.dataset.ready === '1'");
+    // Single-level map: no level selector.
+    assert_eq!(b.js("return document.getElementById('level-box').hidden"), json!(true));
+
+    b.ask("the kitchen with the blue chairs", 1);
+    assert_eq!(b.text("status"), "partial");
+    // The badge is visible: a background that is not white (nor transparent) under white text.
+    let bg = b.js("return getComputedStyle(document.getElementById('status')).backgroundColor");
+    let bg = bg.as_str().unwrap_or_default().to_string();
+    assert!(
+        !["rgba(0, 0, 0, 0)", "rgb(255, 255, 255)", "transparent", ""].contains(&bg.as_str()),
+        "partial badge background {bg}"
+    );
+    assert_eq!(b.js("return !!document.getElementById('goal-marker')"), json!(true));
+
+    b.ask("the room near", 2);
+    assert!(b.text("error").contains("a place was expected"), "{}", b.text("error"));
+    let left = b.js(
+        "return [document.getElementById('answer').hidden, !!document.getElementById('goal-marker'), \
+         document.getElementById('steps').children.length, \
+         [...document.querySelectorAll('#map path')].filter(p => p.getAttribute('fill') !== '#fafafa').length]",
+    );
+    assert_eq!(left, json!([true, false, 0, 0]), "nothing of the last answer stays: {left}");
+    eprintln!("screenshot: {}", b.screenshot("office-after-error.png").display());
+}
+
+#[test]
+fn imdf_labels_are_names_that_do_not_collide_and_levels_can_be_picked() {
+    let Some((chromium, driver)) = browser_or_skip() else {
+        return;
+    };
+    let s = Server::start(&["--rules", "rules/default.ron", "--map", "maps/polymap-imdf"]);
+    let b = Browser::start(&driver, &chromium);
+    b.cmd("/url", json!({"url": s.base}));
+    b.wait_for("the map", "return document.body.dataset.ready === '1'");
+    let labels = b.js("return [...document.querySelectorAll('#map text')].map(t => t.textContent)");
+    let labels: Vec<String> = serde_json::from_value(labels).expect("texts");
+    assert!(!labels.is_empty(), "some labels are drawn");
+    let uuid = |t: &str| t.len() >= 32 && t.chars().filter(|c| *c == '-').count() == 4;
+    assert!(!labels.iter().any(|t| uuid(t)), "a UUID as a label: {labels:?}");
+    // No two drawn labels overlap (their rendered boxes).
+    let overlaps = b.js(
+        "const r = [...document.querySelectorAll('#map text')].map(t => t.getBBox()); let n = 0; \
+         for (let i = 0; i < r.length; i++) for (let j = i + 1; j < r.length; j++) { \
+           const a = r[i], c = r[j]; \
+           if (a.x < c.x + c.width && c.x < a.x + a.width && a.y < c.y + c.height && c.y < a.y + a.height) n++; } \
+         return n",
+    );
+    assert_eq!(overlaps, json!(0), "labels drawn on top of each other");
+    // Several levels: a selector, and picking another level draws other areas.
+    let options = b.js("return document.querySelectorAll('#level option').length");
+    assert!(options.as_u64().unwrap_or(0) >= 2, "levels offered: {options}");
+    assert_eq!(b.js("return document.getElementById('level-box').hidden"), json!(false));
+    let ids = "return [...document.querySelectorAll('#map path')].map(p => p.dataset.id).sort().join(' ')";
+    let before = b.js(ids);
+    b.js("const s = document.getElementById('level'); s.selectedIndex = (s.selectedIndex + 1) % s.options.length; s.dispatchEvent(new Event('change')); return true");
+    let after = b.js(ids);
+    assert_ne!(before, after, "another level shows other areas");
+    eprintln!("screenshot: {}", b.screenshot("imdf-level.png").display());
 }

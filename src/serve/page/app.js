@@ -5,6 +5,9 @@
 const NS = "http://www.w3.org/2000/svg";
 const $ = (id) => document.getElementById(id);
 let MAP = null;
+// The level drawn on the main map, and the answer on it (redrawn when the level changes).
+let LEVEL = null;
+let LAST = null;
 
 function el(name, attrs, parent) {
   const e = document.createElementNS(NS, name);
@@ -23,8 +26,32 @@ function rings(geometry) {
   return geometry.type === "Polygon" ? [geometry.coordinates] : geometry.coordinates;
 }
 
+// An area labelled "-1;0" is on both levels.
+function levelsOf(f) {
+  const l = f.properties.level;
+  return l === null || l === undefined ? [null] : String(l).split(";").map((x) => x.trim());
+}
+
 function onLevel(level) {
-  return MAP.features.filter((f) => (f.properties.level ?? null) === level);
+  return MAP.features.filter((f) => levelsOf(f).includes(level));
+}
+
+// The map's levels, lowest first where they are numbers ("Academic building №3:1" by its "1").
+function mapLevels() {
+  const all = [...new Set(MAP.features.flatMap(levelsOf))];
+  const num = (l) => {
+    const n = parseFloat(String(l ?? "").split(":").pop());
+    return Number.isFinite(n) ? n : Infinity;
+  };
+  return all.sort((a, b) => num(a) - num(b) || String(a).localeCompare(String(b)));
+}
+
+// What to write on an area: its name; else its id when short enough to read; else its label
+// (the kind, for IMDF units whose ids are UUIDs). Long texts are cut.
+function shortLabel(f) {
+  const p = f.properties;
+  const t = (p.name && p.name.trim()) || (p.id.length <= 12 ? p.id : p.label);
+  return t.length > 24 ? t.slice(0, 23) + "…" : t;
 }
 
 // Draws the areas of one level into `svg`, coloured by `mass` (id -> p); returns a function
@@ -58,21 +85,54 @@ function drawAreas(svg, level, mass, opts) {
     }, svg);
     el("title", {}, path).textContent = `${f.properties.label} p=${p.toFixed(4)}`;
   }
-  if (opts.labels) {
-    const size = Math.max(w, h) / 70;
-    for (const f of feats) {
-      const [x, y] = px(f.properties.centroid);
-      const t = el("text", { x, y, "text-anchor": "middle", "font-size": size }, svg);
-      t.textContent = f.properties.id;
-    }
-  }
+  if (opts.labels) drawLabels(svg, feats, px, Math.max(w, h) / 70);
   return { px, w };
 }
 
-function drawAnswer(g) {
+// Labels biggest area first; one that would cover a label already placed is left out (its
+// name is in the area's tooltip), so that crowded maps do not pile texts on each other.
+function drawLabels(svg, feats, px, size) {
+  const boxArea = (f) => {
+    let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+    for (const poly of rings(f.geometry))
+      for (const [x, y] of poly[0]) {
+        x0 = Math.min(x0, x); y0 = Math.min(y0, y);
+        x1 = Math.max(x1, x); y1 = Math.max(y1, y);
+      }
+    return (x1 - x0) * (y1 - y0);
+  };
+  const placed = [];
+  for (const f of [...feats].sort((a, b) => boxArea(b) - boxArea(a))) {
+    const text = shortLabel(f);
+    const [x, y] = px(f.properties.centroid);
+    // A generous estimate of the text's box: 0.6 em a character, 1 em high.
+    const half = (text.length * size * 0.6) / 2;
+    const box = [x - half, y - size, x + half, y + size * 0.2];
+    if (placed.some((b) => b[0] < box[2] && box[0] < b[2] && b[1] < box[3] && box[1] < b[3])) continue;
+    placed.push(box);
+    const t = el("text", { x, y, "text-anchor": "middle", "font-size": size, class: "label" }, svg);
+    t.textContent = text;
+  }
+}
+
+function firstLevel(id) {
+  const f = id && MAP.features.find((x) => x.properties.id === id);
+  return f ? levelsOf(f)[0] : null;
+}
+
+function setLevel(level) {
+  LEVEL = level;
+  $("level").value = level === null ? "" : String(level);
+}
+
+function drawAnswer(g, level) {
   const goal = g.goal ? g.goal.id : null;
-  const goalFeat = goal && MAP.features.find((f) => f.properties.id === goal);
-  const level = goalFeat ? goalFeat.properties.level ?? null : MAP.features[0].properties.level ?? null;
+  if (level === undefined) {
+    // The goal's level, else the top area's, else the level on screen.
+    const to = goal || (g.top && g.top[0] && g.top[0].id);
+    level = to ? firstLevel(to) : LEVEL;
+    setLevel(level);
+  }
   const mass = Object.fromEntries((g.belief || []).map((b) => [b.id, b.p]));
   const { px, w } = drawAreas($("map"), level, mass, { goal, labels: true });
   const svg = $("map");
@@ -82,7 +142,9 @@ function drawAnswer(g) {
       fill: "none", stroke: "#1f77b4", "stroke-width": w / 200, "stroke-dasharray": `${w / 80} ${w / 160}`,
     }, svg);
   }
-  if (g.goal) {
+  // On another level than the goal's, the goal is not drawn (its point would sit on a room
+  // of this level).
+  if (g.goal && onLevel(level).some((f) => f.properties.id === goal)) {
     const [x, y] = px(g.goal.point);
     const c = el("circle", { cx: x, cy: y, r: w / 90, fill: "#2ca02c", stroke: "#000", "stroke-width": w / 600, id: "goal-marker" }, svg);
     el("title", {}, c).textContent = "goal " + g.goal.label;
@@ -111,7 +173,7 @@ function drawSteps(g) {
     const mass = Object.fromEntries((s.top || []).map((t) => [t.id, t.p]));
     const first = (s.top || [])[0];
     const feat = first && MAP.features.find((f) => f.properties.id === first.id);
-    drawAreas(svg, feat ? feat.properties.level ?? null : MAP.features[0].properties.level ?? null, mass, { goal: first && first.id });
+    drawAreas(svg, feat ? levelsOf(feat)[0] : LEVEL, mass, { goal: first && first.id });
     const best = document.createElement("span");
     best.textContent = first ? `top: ${first.label} (${first.p.toFixed(3)})` : "no area";
     div.appendChild(best);
@@ -143,12 +205,23 @@ function showAnswer(g) {
     tr.insertCell().textContent = t.label;
     tr.insertCell().textContent = t.p.toFixed(3);
   }
+  LAST = g;
   drawAnswer(g);
   drawSteps(g);
 }
 
+// The map alone on the level shown, without an answer on it.
+function drawPlain() {
+  drawAreas($("map"), LEVEL, {}, { labels: true });
+}
+
 function showError(e) {
+  // Nothing of the previous answer may stay on screen: it would read as this phrase's.
+  LAST = null;
   $("answer").hidden = true;
+  $("steps").replaceChildren();
+  $("steps-section").hidden = true;
+  if (MAP) drawPlain();
   $("error").hidden = false;
   let text = e.message || String(e);
   if (e.help) text += "\n" + e.help;
@@ -200,7 +273,24 @@ async function start() {
     o.textContent = f.properties.label;
     sel.appendChild(o);
   }
-  drawAreas($("map"), map.features[0].properties.level ?? null, {}, { labels: true });
+  const levels = mapLevels();
+  const levelSel = $("level");
+  for (const l of levels) {
+    const o = document.createElement("option");
+    o.value = l === null ? "" : String(l);
+    o.textContent = l === null ? "(no level)" : String(l);
+    levelSel.appendChild(o);
+  }
+  $("level-box").hidden = levels.length < 2;
+  levelSel.addEventListener("change", () => {
+    const l = levels.find((x) => (x === null ? "" : String(x)) === levelSel.value) ?? null;
+    LEVEL = l;
+    if (LAST) drawAnswer(LAST, l);
+    else drawPlain();
+  });
+  const startLevel = map.start ? firstLevel(map.start) : undefined;
+  setLevel(startLevel !== undefined && startLevel !== null ? startLevel : levels[0] ?? null);
+  drawPlain();
   $("ask").addEventListener("submit", ask);
   document.body.dataset.ready = "1";
 }
