@@ -596,8 +596,8 @@ fn run(cli: Cli) -> Result<i32> {
                 for f in &r.findings {
                     errln!("{:?}", miette::Report::new(f.clone()));
                 }
-                errors += r.errors().count();
-                warnings += r.warnings().count();
+                errors += r.error_count();
+                warnings += r.warning_count();
             }
             outln!("{errors} errors, {warnings} warnings");
             if errors > 0 {

@@ -184,3 +184,44 @@ fn from_takes_a_label_or_a_name_as_well_as_an_id() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("unknown area `yosemitee`"), "{err}");
 }
+
+/// A RON map of `n` squares of 1 m; `apart` puts them 2 m from each other, else all on one spot.
+fn squares(n: usize, apart: bool) -> String {
+    let areas: Vec<String> = (0..n)
+        .map(|i| {
+            let (x, y) = if apart { ((i % 50) as f64 * 2.0, (i / 50) as f64 * 2.0) } else { (0.0, 0.0) };
+            format!(
+                r#"(id: "s{i}", category: "room", polygon: [({x}, {y}), ({}, {y}), ({}, {}), ({x}, {})])"#,
+                x + 1.0,
+                x + 1.0,
+                y + 1.0,
+                y + 1.0
+            )
+        })
+        .collect();
+    format!("(name: \"squares\", areas: [{}])", areas.join(", "))
+}
+
+#[test]
+fn check_says_each_kind_once_with_a_count() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    // 2,000 squares that touch nothing: one unreachable warning each, before.
+    let apart = dir.path().join("apart.ron");
+    std::fs::write(&apart, squares(2000, true)).expect("map");
+    let out = bounded(beliefnav().arg("check").arg("--map").arg(&apart));
+    let (text, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert_eq!(text.trim(), "0 errors, 1999 warnings", "every problem is still counted");
+    assert_eq!(err.matches("beliefnav::check::unreachable").count(), 1, "{err}");
+    assert!(err.contains("1998 more like it: `s2`, `s3`"), "{err}");
+    // 60 copies of one square: 1,770 overlapping pairs, one overlap diagnostic.
+    let copies = dir.path().join("copies.ron");
+    std::fs::write(&copies, squares(60, false)).expect("map");
+    let out = bounded(beliefnav().arg("check").arg("--map").arg(&copies));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let kinds = ["beliefnav::check::overlap", "beliefnav::check::nested"];
+    for k in kinds {
+        assert!(err.matches(k).count() <= 1, "{k} more than once: {} bytes", err.len());
+    }
+    assert!(err.len() < 20_000, "{} bytes of diagnostics for 60 squares", err.len());
+}

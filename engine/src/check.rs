@@ -59,6 +59,11 @@ pub const KNOWN_CATEGORIES: &[&str] = &[
     "structure",
 ];
 
+/// Findings of one kind beyond this many are folded into one ([`Report::fold`]).
+pub const MAX_FINDINGS_PER_KIND: usize = 5;
+/// Examples a folded finding names.
+const FOLD_EXAMPLES: usize = 5;
+
 /// Overlaps smaller than this many square metres are drawing noise, not a problem.
 pub const OVERLAP_MIN_M2: f64 = 0.5;
 /// ...and so are overlaps below this fraction of the smaller area.
@@ -108,6 +113,9 @@ pub struct Finding {
     pub label: String,
     /// The file the span points into (shared by the findings of one report).
     pub source: Option<Arc<NamedSource<String>>>,
+    /// How many problems it stands for: 1, or more for findings of one kind folded into one
+    /// ([`Report::fold`]).
+    pub count: usize,
 }
 
 impl Finding {
@@ -121,6 +129,7 @@ impl Finding {
             span: None,
             label: "here".into(),
             source: None,
+            count: 1,
         }
     }
 
@@ -252,13 +261,78 @@ impl Report {
         self.errors().next().is_some()
     }
 
+    /// Problems found that make the file unusable, folded ones counted one by one.
+    pub fn error_count(&self) -> usize {
+        self.errors().map(|f| f.count).sum()
+    }
+
+    /// Problems found that let the file load, folded ones counted one by one.
+    pub fn warning_count(&self) -> usize {
+        self.warnings().map(|f| f.count).sum()
+    }
+
+    /// Folds the findings of each kind (code) with more than `max` of them into one, at the
+    /// place of the first: its message, then how many more there are and the first few areas
+    /// (or messages) they are about. 40,000 unconnected squares gave 40,000 warnings, and each
+    /// one printed re-read the whole file to find its line: a kind is said once, with a count.
+    pub fn fold(&mut self, max: usize) {
+        let mut per_code: std::collections::HashMap<&'static str, usize> = Default::default();
+        for f in &self.findings {
+            *per_code.entry(f.code).or_default() += 1;
+        }
+        if per_code.values().all(|&n| n <= max) {
+            return;
+        }
+        let mut kept: Vec<Finding> = Vec::new();
+        // kind -> (index of its folded finding in `kept`, examples of the others)
+        let mut folded: std::collections::HashMap<&'static str, (usize, Vec<String>)> =
+            Default::default();
+        for f in std::mem::take(&mut self.findings) {
+            if per_code[f.code] <= max {
+                kept.push(f);
+                continue;
+            }
+            match folded.get_mut(f.code) {
+                None => {
+                    folded.insert(f.code, (kept.len(), Vec::new()));
+                    kept.push(f);
+                }
+                Some((at, examples)) => {
+                    kept[*at].count += f.count;
+                    if examples.len() < FOLD_EXAMPLES {
+                        examples.push(match &f.area {
+                            Some(a) => format!("`{a}`"),
+                            None => f.message.clone(),
+                        });
+                    }
+                }
+            }
+        }
+        for (at, examples) in folded.into_values() {
+            let f = &mut kept[at];
+            let more = f.count - 1;
+            let shown = examples.len();
+            let rest = if more > shown {
+                format!(" and {} more", more - shown)
+            } else {
+                String::new()
+            };
+            f.message = format!(
+                "{}; and {more} more like it: {}{rest}",
+                f.message,
+                examples.join(", ")
+            );
+        }
+        self.findings = kept;
+    }
+
     /// "2 errors, 1 warning".
     pub fn summary(&self) -> String {
         let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
         format!(
             "{}, {}",
-            plural(self.errors().count(), "error"),
-            plural(self.warnings().count(), "warning")
+            plural(self.error_count(), "error"),
+            plural(self.warning_count(), "warning")
         )
     }
 }

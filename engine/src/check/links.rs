@@ -171,10 +171,10 @@ pub(super) fn check_reachability(
                     .expect("two or more groups");
                 (
                     *r,
-                    format!(
-                        "the rest of {whole} (its largest connected group, {} areas)",
-                        g.len()
-                    ),
+                    match g.len() {
+                        1 => format!("the rest of {whole} (no two of its areas are joined)"),
+                        n => format!("the rest of {whole} (its largest connected group, {n} areas)"),
+                    },
                 )
             }
         };

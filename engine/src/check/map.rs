@@ -76,6 +76,7 @@ pub fn check_map_file_with(
         }
         Err(e) => report.push(load_error(e, &spans)),
     }
+    report.fold(super::MAX_FINDINGS_PER_KIND);
     report
 }
 
@@ -89,6 +90,7 @@ pub fn check_raw_map(raw: &RawMap, params: &MapParams, known_categories: &[Strin
         &MapSpans::default(),
         &mut report,
     );
+    report.fold(super::MAX_FINDINGS_PER_KIND);
     report
 }
 
