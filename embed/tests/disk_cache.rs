@@ -110,3 +110,32 @@ fn store_refuses_embeddings_of_another_set() {
         .store(&CacheKey::new(HASH, &keys(&uneven)), &uneven)
         .is_err());
 }
+
+#[test]
+fn a_fifo_or_device_under_the_cache_name_is_a_miss_not_a_hang() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cache = DiskCache::new(dir.path());
+    let map = sample();
+    let names = keys(&map);
+    let key = CacheKey::new(HASH, &names);
+    let path = cache.path_for(&key);
+    let made = std::process::Command::new("mkfifo")
+        .arg(&path)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    // Opening a FIFO for reading blocks until a writer comes: the load must not wait.
+    let (tx, rx) = std::sync::mpsc::channel();
+    let c = DiskCache::new(dir.path());
+    std::thread::spawn(move || {
+        let _ = tx.send(c.load(&key).is_none());
+    });
+    let miss = rx
+        .recv_timeout(std::time::Duration::from_secs(20))
+        .expect("the load returned (it did not block on the FIFO)");
+    assert!(miss, "a FIFO is no cache file");
+    // /dev/zero, which never ends, as the cache file: a miss too.
+    std::fs::remove_file(&path).expect("remove FIFO");
+    std::os::unix::fs::symlink("/dev/zero", &path).expect("symlink");
+    assert!(cache.load(&CacheKey::new(HASH, &names)).is_none());
+}
