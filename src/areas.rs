@@ -8,11 +8,17 @@ use beliefnav_engine::map::{Map, MapError};
 /// answers show, and on IMDF maps the ids are UUIDs nobody types. A name several areas share
 /// is an error listing their ids; nothing at all is the usual unknown-id error with its
 /// did-you-mean.
+#[allow(clippy::result_large_err)] // MapError carries the file text for miette
 pub fn resolve(map: &Map, given: &str, what: &str) -> Result<usize, MapError> {
     if let Some(i) = map.index_of(given) {
         return Ok(i);
     }
-    let norm = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ").to_lowercase();
+    let norm = |s: &str| {
+        s.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .to_lowercase()
+    };
     let wanted = norm(given);
     if wanted.is_empty() {
         return map.require(given, what);
@@ -33,7 +39,11 @@ pub fn resolve(map: &Map, given: &str, what: &str) -> Result<usize, MapError> {
                 .map(|&i| format!("`{}`", map.areas[i].id))
                 .collect();
             let more = many.len().saturating_sub(ids.len());
-            let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+            let more = if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            };
             Err(MapError::invalid(
                 format!(
                     "{what} `{given}` names {} areas: {}{more}",
@@ -47,6 +57,7 @@ pub fn resolve(map: &Map, given: &str, what: &str) -> Result<usize, MapError> {
 }
 
 /// [`resolve`] as the area's id.
+#[allow(clippy::result_large_err)]
 pub fn resolve_id(map: &Map, given: &str, what: &str) -> Result<String, MapError> {
     resolve(map, given, what).map(|i| map.areas[i].id.clone())
 }

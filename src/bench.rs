@@ -100,14 +100,15 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
         "query file",
         "`--max-file-bytes`",
     )?;
-    let bytes = beliefnav_engine::limits::read_regular(path, limits.max_file_bytes).map_err(|e| {
-        miette!(
-            code = "beliefnav::bench::io",
-            help = "the last argument of `bench` is a JSONL query file",
-            "cannot read `{}`: {e}",
-            path.display()
-        )
-    })?;
+    let bytes =
+        beliefnav_engine::limits::read_regular(path, limits.max_file_bytes).map_err(|e| {
+            miette!(
+                code = "beliefnav::bench::io",
+                help = "the last argument of `bench` is a JSONL query file",
+                "cannot read `{}`: {e}",
+                path.display()
+            )
+        })?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
     let mut lines = Vec::new();
     for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {

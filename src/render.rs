@@ -241,7 +241,7 @@ fn unsafe_char(c: char) -> bool {
 
 /// `text` for a terminal: every unsafe character written as `\u{1b}`, kept to `max` characters.
 pub fn printable(text: &str, max: usize) -> String {
-    let escaped = escape(text, |c| unsafe_char(c));
+    let escaped = escape(text, unsafe_char);
     beliefnav_engine::limits::clip(&escaped, max).into_owned()
 }
 

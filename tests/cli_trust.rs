@@ -47,8 +47,18 @@ fn bounded(cmd: &mut Command) -> Output {
         stdout: Vec::new(),
         stderr: Vec::new(),
     };
-    child.stdout.take().expect("stdout").read_to_end(&mut out.stdout).expect("stdout");
-    child.stderr.take().expect("stderr").read_to_end(&mut out.stderr).expect("stderr");
+    child
+        .stdout
+        .take()
+        .expect("stdout")
+        .read_to_end(&mut out.stdout)
+        .expect("stdout");
+    child
+        .stderr
+        .take()
+        .expect("stderr")
+        .read_to_end(&mut out.stderr)
+        .expect("stderr");
     out
 }
 
@@ -81,7 +91,10 @@ fn closed_pipes_end_quietly_with_the_commands_own_code() {
 }
 
 fn mkfifo(path: &Path) {
-    let ok = Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    let ok = Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("mkfifo runs");
     assert!(ok.success());
 }
 
@@ -94,7 +107,13 @@ fn fifos_and_devices_are_refused_without_blocking() {
     mkfifo(&fifo_map);
     let runs: Vec<Vec<String>> = vec![
         // the rule file
-        vec!["eval".into(), fifo.display().to_string(), "the kitchen".into(), "--map".into(), "maps/office.ron".into()],
+        vec![
+            "eval".into(),
+            fifo.display().to_string(),
+            "the kitchen".into(),
+            "--map".into(),
+            "maps/office.ron".into(),
+        ],
         // the OSM tag table
         vec![
             "eval".into(),
@@ -106,13 +125,25 @@ fn fifos_and_devices_are_refused_without_blocking() {
             fifo.display().to_string(),
         ],
         // a map
-        vec!["eval".into(), "rules/default.ron".into(), "the kitchen".into(), "--map".into(), fifo_map.display().to_string()],
+        vec![
+            "eval".into(),
+            "rules/default.ron".into(),
+            "the kitchen".into(),
+            "--map".into(),
+            fifo_map.display().to_string(),
+        ],
         // a device that never ends
         vec!["check".into(), "--rules".into(), "/dev/zero".into()],
         vec!["parse".into(), "/dev/zero".into(), "the kitchen".into()],
     ];
     for args in runs {
-        let out = bounded(beliefnav().args(&args).args(["--embedder", "lexical"].iter().filter(|_| args[0] == "eval")));
+        let out = bounded(
+            beliefnav().args(&args).args(
+                ["--embedder", "lexical"]
+                    .iter()
+                    .filter(|_| args[0] == "eval"),
+            ),
+        );
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert!(err.contains("not a regular file"), "{args:?}: {err}");
@@ -141,7 +172,10 @@ fn terminal_escapes_in_a_phrase_are_not_echoed_raw() {
             "a raw control character in {shown:?}"
         );
     }
-    assert!(text.contains("\\u{1b}"), "the escape is shown escaped: {text}");
+    assert!(
+        text.contains("\\u{1b}"),
+        "the escape is shown escaped: {text}"
+    );
     // Errors echo the phrase too.
     let out = bounded(beliefnav().args(["parse", "rules/default.ron", "the room near \u{1b}[2J"]));
     let err = String::from_utf8_lossy(&out.stderr);
@@ -209,10 +243,21 @@ fn check_says_each_kind_once_with_a_count() {
     let apart = dir.path().join("apart.ron");
     std::fs::write(&apart, squares(2000, true)).expect("map");
     let out = bounded(beliefnav().arg("check").arg("--map").arg(&apart));
-    let (text, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let (text, err) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
     assert_eq!(out.status.code(), Some(0), "{err}");
-    assert_eq!(text.trim(), "0 errors, 1999 warnings", "every problem is still counted");
-    assert_eq!(err.matches("beliefnav::check::unreachable").count(), 1, "{err}");
+    assert_eq!(
+        text.trim(),
+        "0 errors, 1999 warnings",
+        "every problem is still counted"
+    );
+    assert_eq!(
+        err.matches("beliefnav::check::unreachable").count(),
+        1,
+        "{err}"
+    );
     assert!(err.contains("1998 more like it: `s2`, `s3`"), "{err}");
     // 60 copies of one square: 1,770 overlapping pairs, one overlap diagnostic.
     let copies = dir.path().join("copies.ron");
@@ -221,7 +266,15 @@ fn check_says_each_kind_once_with_a_count() {
     let err = String::from_utf8_lossy(&out.stderr);
     let kinds = ["beliefnav::check::overlap", "beliefnav::check::nested"];
     for k in kinds {
-        assert!(err.matches(k).count() <= 1, "{k} more than once: {} bytes", err.len());
+        assert!(
+            err.matches(k).count() <= 1,
+            "{k} more than once: {} bytes",
+            err.len()
+        );
     }
-    assert!(err.len() < 20_000, "{} bytes of diagnostics for 60 squares", err.len());
+    assert!(
+        err.len() < 20_000,
+        "{} bytes of diagnostics for 60 squares",
+        err.len()
+    );
 }

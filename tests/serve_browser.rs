@@ -284,7 +284,10 @@ fn a_failed_phrase_clears_the_answer_and_every_status_has_a_badge() {
     b.cmd("/url", json!({"url": s.base}));
     b.wait_for("the map", "return document.body.dataset.ready === '1'");
     // Single-level map: no level selector.
-    assert_eq!(b.js("return document.getElementById('level-box').hidden"), json!(true));
+    assert_eq!(
+        b.js("return document.getElementById('level-box').hidden"),
+        json!(true)
+    );
 
     b.ask("the kitchen with the blue chairs", 1);
     assert_eq!(b.text("status"), "partial");
@@ -295,17 +298,31 @@ fn a_failed_phrase_clears_the_answer_and_every_status_has_a_badge() {
         !["rgba(0, 0, 0, 0)", "rgb(255, 255, 255)", "transparent", ""].contains(&bg.as_str()),
         "partial badge background {bg}"
     );
-    assert_eq!(b.js("return !!document.getElementById('goal-marker')"), json!(true));
+    assert_eq!(
+        b.js("return !!document.getElementById('goal-marker')"),
+        json!(true)
+    );
 
     b.ask("the room near", 2);
-    assert!(b.text("error").contains("a place was expected"), "{}", b.text("error"));
+    assert!(
+        b.text("error").contains("a place was expected"),
+        "{}",
+        b.text("error")
+    );
     let left = b.js(
         "return [document.getElementById('answer').hidden, !!document.getElementById('goal-marker'), \
          document.getElementById('steps').children.length, \
          [...document.querySelectorAll('#map path')].filter(p => p.getAttribute('fill') !== '#fafafa').length]",
     );
-    assert_eq!(left, json!([true, false, 0, 0]), "nothing of the last answer stays: {left}");
-    eprintln!("screenshot: {}", b.screenshot("office-after-error.png").display());
+    assert_eq!(
+        left,
+        json!([true, false, 0, 0]),
+        "nothing of the last answer stays: {left}"
+    );
+    eprintln!(
+        "screenshot: {}",
+        b.screenshot("office-after-error.png").display()
+    );
 }
 
 #[test]
@@ -321,7 +338,10 @@ fn imdf_labels_are_names_that_do_not_collide_and_levels_can_be_picked() {
     let labels: Vec<String> = serde_json::from_value(labels).expect("texts");
     assert!(!labels.is_empty(), "some labels are drawn");
     let uuid = |t: &str| t.len() >= 32 && t.chars().filter(|c| *c == '-').count() == 4;
-    assert!(!labels.iter().any(|t| uuid(t)), "a UUID as a label: {labels:?}");
+    assert!(
+        !labels.iter().any(|t| uuid(t)),
+        "a UUID as a label: {labels:?}"
+    );
     // No two drawn labels overlap (their rendered boxes).
     let overlaps = b.js(
         "const r = [...document.querySelectorAll('#map text')].map(t => t.getBBox()); let n = 0; \
@@ -333,8 +353,14 @@ fn imdf_labels_are_names_that_do_not_collide_and_levels_can_be_picked() {
     assert_eq!(overlaps, json!(0), "labels drawn on top of each other");
     // Several levels: a selector, and picking another level draws other areas.
     let options = b.js("return document.querySelectorAll('#level option').length");
-    assert!(options.as_u64().unwrap_or(0) >= 2, "levels offered: {options}");
-    assert_eq!(b.js("return document.getElementById('level-box').hidden"), json!(false));
+    assert!(
+        options.as_u64().unwrap_or(0) >= 2,
+        "levels offered: {options}"
+    );
+    assert_eq!(
+        b.js("return document.getElementById('level-box').hidden"),
+        json!(false)
+    );
     let ids = "return [...document.querySelectorAll('#map path')].map(p => p.dataset.id).sort().join(' ')";
     let before = b.js(ids);
     b.js("const s = document.getElementById('level'); s.selectedIndex = (s.selectedIndex + 1) % s.options.length; s.dispatchEvent(new Event('change')); return true");

@@ -41,7 +41,9 @@ fn read_cache_file(path: &Path) -> Option<Vec<u8>> {
         return None;
     }
     let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(MAX_CACHE_FILE_BYTES + 1).read_to_end(&mut bytes).ok()?;
+    file.take(MAX_CACHE_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .ok()?;
     (bytes.len() as u64 <= MAX_CACHE_FILE_BYTES).then_some(bytes)
 }
 use crate::EmbedError;

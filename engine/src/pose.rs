@@ -123,10 +123,11 @@ impl Transform {
     pub fn load(path: &Path) -> Result<Transform, PoseError> {
         let name = path.display().to_string();
         // A transform is a few numbers: 1 MiB is plenty, and a stream is refused.
-        let text = crate::limits::read_regular_text(path, 1 << 20).map_err(|source| PoseError::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let text =
+            crate::limits::read_regular_text(path, 1 << 20).map_err(|source| PoseError::Io {
+                path: name.clone(),
+                source,
+            })?;
         let json = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"));
@@ -157,7 +158,9 @@ impl Transform {
         {
             "every number must be finite".to_string()
         } else if tx.abs() > MAX_TRANSLATION_M || ty.abs() > MAX_TRANSLATION_M {
-            format!("the translation ({tx}, {ty}) is more than {MAX_TRANSLATION_M:e} m from the origin")
+            format!(
+                "the translation ({tx}, {ty}) is more than {MAX_TRANSLATION_M:e} m from the origin"
+            )
         } else if self.rotation_deg.abs() > MAX_ROTATION_DEG {
             format!(
                 "the rotation {} is more than {MAX_ROTATION_DEG} degrees",

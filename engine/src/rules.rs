@@ -359,10 +359,11 @@ impl Rules {
     /// [`Rules::load`] for a file of at most `max_bytes`.
     pub fn load_limited(path: &Path, max_bytes: u64) -> Result<Rules, RulesError> {
         crate::limits::check_file(path, max_bytes, "rule file", "`--max-file-bytes`")?;
-        let text = crate::limits::read_regular_text(path, max_bytes).map_err(|source| RulesError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        let text =
+            crate::limits::read_regular_text(path, max_bytes).map_err(|source| RulesError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
         Rules::from_str(&text, &path.display().to_string())
     }
 

@@ -197,7 +197,10 @@ async fn read_body(body: Body, limits: &Limits) -> Result<Bytes, ApiError> {
     let limited = http_body_util::Limited::new(body, limits.max_body_bytes);
     match tokio::time::timeout(limits.body_timeout, limited.collect()).await {
         Ok(Ok(collected)) => Ok(collected.to_bytes()),
-        Ok(Err(e)) if e.downcast_ref::<http_body_util::LengthLimitError>().is_some() => {
+        Ok(Err(e))
+            if e.downcast_ref::<http_body_util::LengthLimitError>()
+                .is_some() =>
+        {
             Err(ApiError::new(
                 StatusCode::PAYLOAD_TOO_LARGE,
                 "body_too_large",
@@ -491,10 +494,7 @@ fn ground_in(
     Ok((g, at_echo))
 }
 
-async fn ground(
-    State(state): State<AppState>,
-    body: Body,
-) -> Result<Response, ApiError> {
+async fn ground(State(state): State<AppState>, body: Body) -> Result<Response, ApiError> {
     let req: GroundRequest = parse_body(body, &state.limits).await?;
     check_ground(&req, &state.limits)?;
     bounded(&state, move |loaded| {
@@ -537,16 +537,15 @@ struct PlanResponse {
     pose: GoalPose,
 }
 
-async fn plan(
-    State(state): State<AppState>,
-    body: Body,
-) -> Result<Response, ApiError> {
+async fn plan(State(state): State<AppState>, body: Body) -> Result<Response, ApiError> {
     let req: PlanRequest = parse_body(body, &state.limits).await?;
     bounded(&state, move |loaded| {
         let map = &loaded.engine.map;
         let to = crate::areas::resolve(map, &req.to, "`to`").map_err(ApiError::from_map)?;
         let from = match &req.from {
-            Some(given) => crate::areas::resolve(map, given, "`from`").map_err(ApiError::from_map)?,
+            Some(given) => {
+                crate::areas::resolve(map, given, "`from`").map_err(ApiError::from_map)?
+            }
             None => map.start.ok_or_else(|| {
                 ApiError::unprocessable(
                     "no_start",
@@ -575,10 +574,7 @@ async fn plan(
 }
 
 /// The engine's SVG heatmap of a grounding (the same body as `/v1/ground`).
-async fn svg(
-    State(state): State<AppState>,
-    body: Body,
-) -> Result<Response, ApiError> {
+async fn svg(State(state): State<AppState>, body: Body) -> Result<Response, ApiError> {
     let req: GroundRequest = parse_body(body, &state.limits).await?;
     check_ground(&req, &state.limits)?;
     let picture = bounded(&state, move |loaded| {
@@ -604,8 +600,12 @@ async fn map(
     q: Result<Query<MapQuery>, QueryRejection>,
 ) -> Result<Response, ApiError> {
     let q = q.map_err(|r| {
-        ApiError::new(StatusCode::BAD_REQUEST, "bad_query", lowercase_first(&r.body_text()))
-            .help("give `?frame=wgs84` or `?frame=map`, once")
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "bad_query",
+            lowercase_first(&r.body_text()),
+        )
+        .help("give `?frame=wgs84` or `?frame=map`, once")
     })?;
     let coords = match q.frame.as_deref() {
         None | Some("wgs84") => Coords::Wgs84,

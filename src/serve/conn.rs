@@ -72,7 +72,10 @@ pub async fn serve(
     let _ = stop_tx.send(());
     drop(done_rx);
     if tokio::time::timeout(DRAIN, done_tx.closed()).await.is_err() {
-        tracing::warn!("connections still open after {} s; stopping anyway", DRAIN.as_secs());
+        tracing::warn!(
+            "connections still open after {} s; stopping anyway",
+            DRAIN.as_secs()
+        );
     }
 }
 
@@ -116,7 +119,11 @@ pub fn rewrite(head: &[u8]) -> Option<Vec<u8>> {
     let text = std::str::from_utf8(head).ok()?;
     let end = text.find("\r\n\r\n")?;
     let (status_line, headers) = text[..end].split_once("\r\n")?;
-    let status: u16 = status_line.strip_prefix("HTTP/1.1 ")?.get(..3)?.parse().ok()?;
+    let status: u16 = status_line
+        .strip_prefix("HTTP/1.1 ")?
+        .get(..3)?
+        .parse()
+        .ok()?;
     let empty = headers
         .split("\r\n")
         .any(|h| h.eq_ignore_ascii_case("content-length: 0"));
@@ -125,10 +132,7 @@ pub fn rewrite(head: &[u8]) -> Option<Vec<u8>> {
     }
     let (code, message) = match status {
         414 => ("uri_too_long", "the request's URI is too long"),
-        431 => (
-            "headers_too_large",
-            "the request's headers are too large",
-        ),
+        431 => ("headers_too_large", "the request's headers are too large"),
         _ => (
             "bad_request",
             "the request is not valid HTTP/1.1 (its request line or a header could not be read)",
@@ -203,7 +207,10 @@ mod tests {
         let out = String::from_utf8(rewrite(hyper).expect("rewritten")).unwrap();
         let (head, body) = out.split_once("\r\n\r\n").unwrap();
         assert!(head.starts_with("HTTP/1.1 431 "), "{head}");
-        assert!(head.contains(&format!("content-length: {}", body.len())), "{head}");
+        assert!(
+            head.contains(&format!("content-length: {}", body.len())),
+            "{head}"
+        );
         let v: serde_json::Value = serde_json::from_str(body).unwrap();
         assert_eq!(v["code"], "headers_too_large");
         // An answer of the service (a body follows) and a 200 are left alone.

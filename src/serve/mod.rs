@@ -269,7 +269,9 @@ fn init_logs(filter: &str, format: LogFormat) {
     let filter = EnvFilter::try_from_default_env()
         .or_else(|_| EnvFilter::try_new(filter))
         .unwrap_or_else(|e| {
-            crate::emit_err(&format!("beliefnav: ignoring --log `{filter}`: {e}; logging at info"));
+            crate::emit_err(&format!(
+                "beliefnav: ignoring --log `{filter}`: {e}; logging at info"
+            ));
             EnvFilter::new("info")
         });
     let logs = tracing_subscriber::fmt()
@@ -298,11 +300,10 @@ const MAX_REQUEST_ID: usize = 128;
 /// Drops a client's `x-request-id` that is long or not printable ASCII, so that the counter
 /// gives the request an id instead: it is echoed in the answer and written to every log line.
 async fn bound_request_id(mut req: Request<axum::body::Body>) -> Request<axum::body::Body> {
-    let bad = req
-        .headers()
-        .get_all("x-request-id")
-        .iter()
-        .any(|v| v.len() > MAX_REQUEST_ID || !v.as_bytes().iter().all(|b| b.is_ascii_graphic()));
+    let bad =
+        req.headers().get_all("x-request-id").iter().any(|v| {
+            v.len() > MAX_REQUEST_ID || !v.as_bytes().iter().all(|b| b.is_ascii_graphic())
+        });
     let many = req.headers().get_all("x-request-id").iter().count() > 1;
     if bad || many {
         req.headers_mut().remove("x-request-id");

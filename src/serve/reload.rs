@@ -56,15 +56,22 @@ pub enum BoundsError {
         code(beliefnav::serve::too_many_areas),
         help("split the map (`--level`), or start the server with a larger --max-areas")
     )]
-    TooManyAreas { path: String, areas: usize, max: usize },
+    TooManyAreas {
+        path: String,
+        areas: usize,
+        max: usize,
+    },
     #[error("map `{path}` has more than {max} pairs of areas on one level whose boxes meet ({areas} areas)")]
     #[diagnostic(
         code(beliefnav::serve::too_crowded),
         help("areas drawn on top of each other (copies of one polygon?) make the build's memory grow with their square: run `beliefnav check --map` on it, or start the server with a larger --max-area-pairs")
     )]
-    TooCrowded { path: String, areas: usize, max: u64 },
+    TooCrowded {
+        path: String,
+        areas: usize,
+        max: u64,
+    },
 }
-
 
 /// One engine as loaded, with what it was loaded from.
 pub struct Loaded {
@@ -273,7 +280,12 @@ fn meeting_pairs_exceed(raw: &beliefnav_engine::map::RawMap, max: u64) -> bool {
         .iter()
         .filter_map(|a| {
             let pts = a.polygon.iter().chain(a.parts.iter().flatten());
-            let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+            let mut b = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
             for &(x, y) in pts {
                 b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
             }
@@ -290,7 +302,10 @@ fn meeting_pairs_exceed(raw: &beliefnav_engine::map::RawMap, max: u64) -> bool {
             level = Some(l);
         }
         active.retain(|a| a[2] >= b[0]);
-        pairs += active.iter().filter(|a| a[1] <= b[3] && b[1] <= a[3]).count() as u64;
+        pairs += active
+            .iter()
+            .filter(|a| a[1] <= b[3] && b[1] <= a[3])
+            .count() as u64;
         if pairs > max {
             return true;
         }
@@ -416,7 +431,10 @@ pub fn hash_path(path: &Path, max: u64) -> Result<String, BoundsError> {
     }
     let mut manifest = Sha256::new();
     for f in files_of(path) {
-        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         manifest.update(format!("{}  {name}\n", hash_file(&f)?));
     }
     Ok(hex(&manifest.finalize()))

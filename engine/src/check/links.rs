@@ -173,7 +173,9 @@ pub(super) fn check_reachability(
                     *r,
                     match g.len() {
                         1 => format!("the rest of {whole} (no two of its areas are joined)"),
-                        n => format!("the rest of {whole} (its largest connected group, {n} areas)"),
+                        n => {
+                            format!("the rest of {whole} (its largest connected group, {n} areas)")
+                        }
                     },
                 )
             }

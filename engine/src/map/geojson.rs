@@ -200,9 +200,11 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
 
 /// Reads a text file, mapping failures to [`MapError::Io`].
 pub(crate) fn read_text(path: &Path) -> Result<String, MapError> {
-    crate::limits::read_regular_text(path, crate::limits::HARD_MAX_READ_BYTES).map_err(|source| MapError::Io {
-        path: path.display().to_string(),
-        source,
+    crate::limits::read_regular_text(path, crate::limits::HARD_MAX_READ_BYTES).map_err(|source| {
+        MapError::Io {
+            path: path.display().to_string(),
+            source,
+        }
     })
 }
 

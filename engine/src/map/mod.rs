@@ -769,10 +769,12 @@ pub(crate) fn keep_level(mut raw: RawMap, level: &str, path: &Path) -> Result<Ra
 
 /// Reads a native `.ron` map.
 pub fn load_ron(path: &Path) -> Result<RawMap, MapError> {
-    let text = crate::limits::read_regular_text(path, crate::limits::HARD_MAX_READ_BYTES).map_err(|source| MapError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
+    let text = crate::limits::read_regular_text(path, crate::limits::HARD_MAX_READ_BYTES).map_err(
+        |source| MapError::Io {
+            path: path.display().to_string(),
+            source,
+        },
+    )?;
     parse_ron(&text, &path.display().to_string())
 }
 
