@@ -40,13 +40,15 @@ fn ground_after(
             break;
         }
         let Some(q) = &g.question else { break };
-        writeln!(out, "{q}").into_diagnostic()?;
+        // Questions quote the phrase: no terminal escape of it gets through.
+        writeln!(out, "{}", crate::render::printable_lines(q)).into_diagnostic()?;
         for (k, id) in g.options.iter().enumerate() {
             let label = g
                 .top
                 .iter()
                 .find(|t| &t.id == id)
                 .map_or(id.as_str(), |t| &t.label);
+            let label = crate::render::printable(label, 200);
             writeln!(out, "  {}. {label}", k + 1).into_diagnostic()?;
         }
         write!(out, "> ").into_diagnostic()?;
@@ -112,8 +114,8 @@ pub fn repl(
                 Some(goal) => writeln!(
                     out,
                     "goal: {} [{}] p={:.3} ({})",
-                    goal.label,
-                    goal.id,
+                    crate::render::printable(&goal.label, 200),
+                    crate::render::printable(&goal.id, 200),
                     goal.p,
                     serde_json::to_value(g.status)
                         .ok()
@@ -121,8 +123,12 @@ pub fn repl(
                         .unwrap_or_default()
                 )
                 .into_diagnostic()?,
-                None => writeln!(out, "no goal: {}", g.question.unwrap_or_default())
-                    .into_diagnostic()?,
+                None => writeln!(
+                    out,
+                    "no goal: {}",
+                    crate::render::printable_lines(&g.question.unwrap_or_default())
+                )
+                .into_diagnostic()?,
             },
             // A phrase that does not parse is reported and the loop goes on.
             Err(e) => writeln!(out, "{e:?}").into_diagnostic()?,

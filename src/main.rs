@@ -488,7 +488,7 @@ fn run(cli: Cli) -> Result<i32> {
             let (mut g, steps) = if interactive {
                 let stdin = std::io::stdin();
                 let mut input = stdin.lock();
-                let mut err = std::io::stderr();
+                let mut err = QuietPipe(std::io::stderr());
                 let g =
                     interactive::ground(&engine, &phrase, from.as_deref(), &mut input, &mut err)?;
                 (g, Vec::new())
@@ -549,7 +549,7 @@ fn run(cli: Cli) -> Result<i32> {
             };
             let stdin = std::io::stdin();
             let mut input = stdin.lock();
-            let mut out = std::io::stdout();
+            let mut out = QuietPipe(std::io::stdout());
             interactive::repl(&engine, from.as_deref(), &mut input, &mut out)?;
         }
         Cmd::Check {
@@ -732,6 +732,27 @@ fn emit_raw(text: &str) {
         }
         errln!("beliefnav: cannot write output: {e}");
         std::process::exit(exit::INPUT);
+    }
+}
+
+/// A terminal stream whose reader went away (`beliefnav repl | head`): the process ends quietly
+/// with success, as [`emit`] does, instead of reporting "broken pipe" as an input error.
+struct QuietPipe<W>(W);
+
+impl<W: std::io::Write> std::io::Write for QuietPipe<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        quiet(self.0.write(buf))
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        quiet(self.0.flush())
+    }
+}
+
+fn quiet<T>(r: std::io::Result<T>) -> std::io::Result<T> {
+    match r {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        r => r,
     }
 }
 

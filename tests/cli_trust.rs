@@ -278,3 +278,50 @@ fn check_says_each_kind_once_with_a_count() {
         err.len()
     );
 }
+
+#[test]
+fn the_repl_does_not_echo_terminal_escapes_either() {
+    use std::io::Write;
+    let mut child = beliefnav()
+        .args(["repl", "--map", "maps/office.ron", "--embedder", "lexical"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut stdin = child.stdin.take().expect("stdin");
+    // An unclear phrase, so that the question (which quotes its words) is asked; no reply.
+    stdin
+        .write_all("the room \u{1b}[2J\u{1b}]0;owned\u{7}\n\n\n".as_bytes())
+        .expect("phrase");
+    drop(stdin);
+    let out = child.wait_with_output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("where to?"), "{text}");
+    assert!(
+        !text.contains(['\u{1b}', '\u{7}']),
+        "a raw control character in {text:?}"
+    );
+}
+
+#[test]
+fn the_repl_on_a_closed_stdout_ends_quietly() {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let (err_r, err_w) = std::io::pipe().expect("a pipe");
+    let mut child = beliefnav()
+        .args(["repl", "--map", "maps/office.ron", "--embedder", "lexical"])
+        .stdin(Stdio::piped())
+        .stdout(writer)
+        .stderr(err_w)
+        .spawn()
+        .expect("starts");
+    drop(child.stdin.take());
+    let status = child.wait().expect("runs");
+    drop(child);
+    let mut err = String::new();
+    let mut err_r = err_r;
+    err_r.read_to_string(&mut err).expect("stderr");
+    assert_eq!(status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "nothing to say on a closed pipe: {err}");
+}
