@@ -264,6 +264,8 @@ fn check_says_each_kind_once_with_a_count() {
     std::fs::write(&copies, squares(60, false)).expect("map");
     let out = bounded(beliefnav().arg("check").arg("--map").arg(&copies));
     let err = String::from_utf8_lossy(&out.stderr);
+    // Only a few findings are kept per kind, the rest counted: the total is every pair.
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "0 errors, 1770 warnings");
     let kinds = ["beliefnav::check::overlap", "beliefnav::check::nested"];
     for k in kinds {
         assert!(

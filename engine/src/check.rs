@@ -227,18 +227,34 @@ pub struct Report {
     pub findings: Vec<Finding>,
     /// The checked file's text (for an IMDF folder, its `unit.geojson`).
     pub source: Option<Arc<NamedSource<String>>>,
+    /// Per kind, the findings kept in `findings` and the problems counted past them: a kind
+    /// is folded anyway, so 2,000 copies of one square (two million overlapping pairs) keep
+    /// six findings, not two million (900 MB).
+    kinds: std::collections::HashMap<&'static str, (usize, usize)>,
 }
+
+/// Findings of one kind kept before the rest are only counted: more than
+/// [`MAX_FINDINGS_PER_KIND`], so that the kind is folded, and enough for [`FOLD_EXAMPLES`]
+/// examples. Every producer of a report calls [`Report::fold`], which adds the counted rest.
+const KEEP_PER_KIND: usize = MAX_FINDINGS_PER_KIND + 1 + FOLD_EXAMPLES;
 
 impl Report {
     pub(crate) fn new(source: Option<Arc<NamedSource<String>>>) -> Self {
         Report {
             findings: Vec::new(),
             source,
+            kinds: Default::default(),
         }
     }
 
     /// Adds a finding; it points into the report's file unless it brought its own.
     pub(crate) fn push(&mut self, mut f: Finding) {
+        let (kept, past) = self.kinds.entry(f.code).or_default();
+        if *kept >= KEEP_PER_KIND {
+            *past += f.count;
+            return;
+        }
+        *kept += 1;
         if f.source.is_none() {
             f.source = self.source.clone();
         }
@@ -280,6 +296,16 @@ impl Report {
         for f in &self.findings {
             *per_code.entry(f.code).or_default() += 1;
         }
+        // Problems counted but not kept (see `push`) belong to their kind's folded finding.
+        let past: Vec<(&'static str, usize)> = self
+            .kinds
+            .iter_mut()
+            .map(|(code, (_, past))| (*code, std::mem::take(past)))
+            .filter(|(_, n)| *n > 0)
+            .collect();
+        for (code, n) in &past {
+            *per_code.entry(code).or_default() += n;
+        }
         if per_code.values().all(|&n| n <= max) {
             return;
         }
@@ -306,6 +332,11 @@ impl Report {
                         });
                     }
                 }
+            }
+        }
+        for (code, n) in past {
+            if let Some((at, _)) = folded.get(code) {
+                kept[*at].count += n;
             }
         }
         for (at, examples) in folded.into_values() {

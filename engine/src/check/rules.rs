@@ -48,6 +48,7 @@ pub fn check_rules_file_with(path: &Path, max_bytes: u64) -> Report {
             synonym_groups(&rules, &items, &mut report);
         }
     }
+    report.fold(super::MAX_FINDINGS_PER_KIND);
     report
 }
 
