@@ -176,10 +176,18 @@ fn terminal_escapes_in_a_phrase_are_not_echoed_raw() {
         text.contains("\\u{1b}"),
         "the escape is shown escaped: {text}"
     );
-    // Errors echo the phrase too.
+    // `parse` echoes the phrase too, in its chain or in its error.
     let out = bounded(beliefnav().args(["parse", "rules/default.ron", "the room near \u{1b}[2J"]));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!err.contains('\u{1b}'), "{err:?}");
+    let shown = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!shown.contains('\u{1b}'), "{shown:?}");
+    assert!(
+        shown.contains("\\u{1b}"),
+        "the escape is shown escaped: {shown}"
+    );
 }
 
 #[test]
@@ -265,7 +273,10 @@ fn check_says_each_kind_once_with_a_count() {
     let out = bounded(beliefnav().arg("check").arg("--map").arg(&copies));
     let err = String::from_utf8_lossy(&out.stderr);
     // Only a few findings are kept per kind, the rest counted: the total is every pair.
-    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "0 errors, 1770 warnings");
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).trim(),
+        "0 errors, 1770 warnings"
+    );
     let kinds = ["beliefnav::check::overlap", "beliefnav::check::nested"];
     for k in kinds {
         assert!(
