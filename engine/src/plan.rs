@@ -1,8 +1,9 @@
 //! Area-level path planning over the door graph: the paper's depth-first search, and the
-//! shortest path by walking distance (centre -> door -> centre), the default.
+//! shortest path by walking distance (door to door, as plans are measured), the default.
 
 use petgraph::graph::{NodeIndex, UnGraph};
 
+use crate::map::geometry::P2;
 use crate::map::Map;
 use crate::result::Plan;
 
@@ -29,6 +30,8 @@ pub struct DoorGraph {
     graph: UnGraph<usize, (f64, usize)>,
     /// Area -> the doors (indexes into `map.doors`) it has.
     doors_of: Vec<Vec<usize>>,
+    /// Area -> the smallest area index of its connected part of the door graph.
+    part: Vec<usize>,
 }
 
 /// A door reached at some walking distance, for the heap of [`DoorGraph::walking`] (nearest
@@ -68,7 +71,17 @@ impl DoorGraph {
                 doors_of[d.b].push(k);
             }
         }
-        DoorGraph { graph, doors_of }
+        let part = parts(map);
+        DoorGraph {
+            graph,
+            doors_of,
+            part,
+        }
+    }
+
+    /// Whether some door path joins areas `a` and `b`.
+    pub fn joined(&self, a: usize, b: usize) -> bool {
+        self.part[a] == self.part[b]
     }
 
     /// Walking distance from area `from` to each of `targets`, door to door: from `from`'s goal
@@ -135,30 +148,24 @@ impl DoorGraph {
 
     /// Plans from area `from` to area `to`; `None` when no door path joins them.
     pub fn plan(&self, map: &Map, from: usize, to: usize, planner: Planner) -> Option<Plan> {
-        let path: Vec<usize> = match planner {
-            Planner::Shortest => {
-                let (_, nodes) = petgraph::algo::astar(
-                    &self.graph,
-                    NodeIndex::new(from),
-                    |n| n.index() == to,
-                    |e| e.weight().0,
-                    |_| 0.0,
-                )?;
-                nodes.into_iter().map(|n| n.index()).collect()
+        let (path, mut waypoints) = match planner {
+            Planner::Shortest => self.shortest(map, from, to)?,
+            Planner::Dfs => {
+                let path = self.dfs(map, from, to)?;
+                let mut waypoints = vec![map.areas[from].goal];
+                for w in path.windows(2) {
+                    let door = self
+                        .graph
+                        .edges_connecting(NodeIndex::new(w[0]), NodeIndex::new(w[1]))
+                        .min_by(|x, y| x.weight().0.total_cmp(&y.weight().0))
+                        .map(|e| map.doors[e.weight().1].point);
+                    if let Some(p) = door {
+                        waypoints.push(p);
+                    }
+                }
+                (path, waypoints)
             }
-            Planner::Dfs => self.dfs(map, from, to)?,
         };
-        let mut waypoints = vec![map.areas[from].goal];
-        for w in path.windows(2) {
-            let door = self
-                .graph
-                .edges_connecting(NodeIndex::new(w[0]), NodeIndex::new(w[1]))
-                .min_by(|x, y| x.weight().0.total_cmp(&y.weight().0))
-                .map(|e| map.doors[e.weight().1].point);
-            if let Some(p) = door {
-                waypoints.push(p);
-            }
-        }
         if from != to {
             waypoints.push(map.areas[to].goal);
         }
@@ -170,6 +177,93 @@ impl DoorGraph {
             waypoints: waypoints.iter().map(|p| [round(p.x), round(p.y)]).collect(),
             length: round(length),
         })
+    }
+
+    /// The shortest walk from `from`'s goal point to `to`'s, measured as the plan's length is
+    /// (straight lines door to door, plus each door's `cost`): Dijkstra over (door, area
+    /// entered) states. A search over areas with centre-door-centre weights is not the same:
+    /// it charges every corridor passed a detour through its middle, and so prefers routes
+    /// through few large areas over shorter ones through many. Returns the areas passed and
+    /// the waypoints up to the last door (the caller adds `to`'s goal point).
+    fn shortest(&self, map: &Map, from: usize, to: usize) -> Option<(Vec<usize>, Vec<P2>)> {
+        let start = map.areas[from].goal;
+        if from == to {
+            return Some((vec![from], vec![start]));
+        }
+        let other = |k: usize, area: usize| {
+            let d = &map.doors[k];
+            if d.a == area {
+                d.b
+            } else {
+                d.a
+            }
+        };
+        // State `s` = door `s / 2` passed into its area `a` (`s % 2 == 0`) or `b`.
+        let state = |k: usize, into: usize| 2 * k + usize::from(into != map.doors[k].a);
+        let entered = |s: usize| {
+            let d = &map.doors[s / 2];
+            if s % 2 == 0 {
+                d.a
+            } else {
+                d.b
+            }
+        };
+        let mut dist = vec![f64::INFINITY; 2 * map.doors.len()];
+        let mut prev = vec![usize::MAX; 2 * map.doors.len()];
+        let mut heap = std::collections::BinaryHeap::new();
+        for &k in &self.doors_of[from] {
+            let s = state(k, other(k, from));
+            let d = (map.doors[k].point - start).norm() + map.doors[k].cost;
+            if d < dist[s] {
+                dist[s] = d;
+                heap.push(Reached(d, s));
+            }
+        }
+        let goal = map.areas[to].goal;
+        let mut best: Option<(f64, usize)> = None;
+        while let Some(Reached(d, s)) = heap.pop() {
+            if d > dist[s] {
+                continue;
+            }
+            if best.is_some_and(|(b, _)| b <= d) {
+                break;
+            }
+            let (k, area) = (s / 2, entered(s));
+            let p = map.doors[k].point;
+            if area == to {
+                let total = d + (goal - p).norm();
+                if best.is_none_or(|(b, _)| total < b) {
+                    best = Some((total, s));
+                }
+                continue;
+            }
+            for &m in &self.doors_of[area] {
+                if m == k {
+                    continue;
+                }
+                let next = state(m, other(m, area));
+                let nd = d + (map.doors[m].point - p).norm() + map.doors[m].cost;
+                if nd < dist[next] {
+                    dist[next] = nd;
+                    prev[next] = s;
+                    heap.push(Reached(nd, next));
+                }
+            }
+        }
+        let (_, mut s) = best?;
+        let mut states = vec![s];
+        while prev[s] != usize::MAX {
+            s = prev[s];
+            states.push(s);
+        }
+        states.reverse();
+        let mut path = vec![from];
+        let mut waypoints = vec![start];
+        for s in states {
+            path.push(entered(s));
+            waypoints.push(map.doors[s / 2].point);
+        }
+        Some((path, waypoints))
     }
 
     fn dfs(&self, map: &Map, from: usize, to: usize) -> Option<Vec<usize>> {
@@ -212,6 +306,26 @@ impl DoorGraph {
         v.dedup();
         v
     }
+}
+
+/// Connected parts of the door graph by union-find: each area's part is named by its
+/// smallest member.
+fn parts(map: &Map) -> Vec<usize> {
+    let mut up: Vec<usize> = (0..map.len()).collect();
+    fn root(up: &mut [usize], mut x: usize) -> usize {
+        while up[x] != x {
+            up[x] = up[up[x]];
+            x = up[x];
+        }
+        x
+    }
+    for d in &map.doors {
+        let (a, b) = (root(&mut up, d.a), root(&mut up, d.b));
+        if a != b {
+            up[a.max(b)] = a.min(b);
+        }
+    }
+    (0..map.len()).map(|i| root(&mut up, i)).collect()
 }
 
 pub(crate) fn round(x: f64) -> f64 {

@@ -259,3 +259,127 @@ fn no_goal_means_no_plan() {
         .unwrap()
         .is_none());
 }
+
+/// The shortest walk from `from`'s goal point to `to`'s, by a plain Dijkstra over doors written
+/// here (independent of `plan.rs`): a door reaches every door of the two areas it joins, at the
+/// straight distance plus that door's cost; the walk starts at the doors of `from` and ends
+/// from a door of `to`. Infinite when no door path joins them.
+fn dijkstra_doors(m: &Map, from: usize, to: usize) -> f64 {
+    if from == to {
+        return 0.0;
+    }
+    let mut of: Vec<Vec<usize>> = vec![Vec::new(); m.len()];
+    for (k, d) in m.doors.iter().enumerate() {
+        of[d.a].push(k);
+        of[d.b].push(k);
+    }
+    let n = m.doors.len();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
+    let start = m.areas[from].goal;
+    for &k in &of[from] {
+        dist[k] = dist[k].min((m.doors[k].point - start).norm() + m.doors[k].cost);
+    }
+    // O(n^2) selection: slow but obviously right, which is the point of a reference.
+    let mut best = f64::INFINITY;
+    loop {
+        let Some(k) = (0..n)
+            .filter(|&k| !done[k] && dist[k].is_finite())
+            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+        else {
+            break;
+        };
+        done[k] = true;
+        let d = &m.doors[k];
+        if d.a == to || d.b == to {
+            best = best.min(dist[k] + (m.areas[to].goal - d.point).norm());
+        }
+        for area in [d.a, d.b] {
+            for &j in &of[area] {
+                let nd = dist[k] + (m.doors[j].point - d.point).norm() + m.doors[j].cost;
+                if nd < dist[j] {
+                    dist[j] = nd;
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The length a plan walks plus the cost of each door it passes (found by its waypoint).
+fn walked_with_costs(m: &Map, p: &Plan) -> f64 {
+    let mut cost = 0.0;
+    for (k, w) in p.areas.windows(2).enumerate() {
+        let (a, b) = (m.index_of(&w[0]).unwrap(), m.index_of(&w[1]).unwrap());
+        let at = p.waypoints[k + 1];
+        let door = m
+            .doors
+            .iter()
+            .filter(|d| (d.a, d.b) == (a, b) || (d.a, d.b) == (b, a))
+            .min_by(|x, y| {
+                let dx = (x.point.x - at[0]).hypot(x.point.y - at[1]);
+                let dy = (y.point.x - at[0]).hypot(y.point.y - at[1]);
+                dx.total_cmp(&dy)
+            })
+            .expect("consecutive plan areas share a door");
+        cost += door.cost;
+    }
+    p.length + cost
+}
+
+/// Every shipped map: the `shortest` plan is as short as an independent search says, for a
+/// spread of start and goal areas (and no plan exactly where the search finds no path).
+#[test]
+fn shortest_plans_are_shortest_on_every_shipped_map() {
+    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let maps = [
+        "office.ron",
+        "spine.geojson",
+        "berlin-hbf.osm",
+        "tud-apb.osm",
+        "polymap-imdf",
+    ];
+    for name in maps {
+        let m = Map::load(format!("{ROOT}/maps/{name}").as_ref(), &rules.file.map)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let g = DoorGraph::new(&m);
+        let n = m.len();
+        let (mut planned, mut unreachable) = (0, 0);
+        for from in (0..n).step_by((n / 6).max(1)) {
+            for to in (0..n).step_by((n / 40).max(1)) {
+                let want = dijkstra_doors(&m, from, to);
+                let got = g.plan(&m, from, to, Planner::Shortest);
+                let (a, b) = (&m.areas[from].id, &m.areas[to].id);
+                match got {
+                    None => {
+                        assert!(want.is_infinite(), "{name}: {a} -> {b}: no plan, but {want:.2} m");
+                        unreachable += 1;
+                    }
+                    Some(p) => {
+                        assert_connected(&m, &p);
+                        let walked = walked_with_costs(&m, &p);
+                        // Waypoints and lengths are rounded to centimetres.
+                        let slack = 0.01 * (p.waypoints.len() as f64 + 1.0);
+                        assert!(
+                            (walked - want).abs() <= slack,
+                            "{name}: {a} -> {b}: plan walks {walked:.2} m, the shortest is {want:.2} m"
+                        );
+                        planned += 1;
+                    }
+                }
+            }
+        }
+        assert!(planned > 20, "{name}: only {planned} plans ({unreachable} unreachable)");
+    }
+}
+
+/// The case the issue found: lobby -> kitchen was planned at 66.5 m (fewest detours through
+/// area centres) while a 59.6 m walk exists.
+#[test]
+fn office_lobby_to_kitchen_takes_the_short_walk() {
+    let e = office();
+    let (from, to) = (e.map.index_of("lobby").unwrap(), e.map.index_of("kitchen").unwrap());
+    let p = e.plan_between(from, to, Planner::Shortest).unwrap();
+    assert!(p.length < 60.0, "{} m: {:?}", p.length, p.areas);
+    assert_eq!(p.length, round(walked(&p)));
+}
