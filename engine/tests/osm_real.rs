@@ -40,9 +40,13 @@ fn berlin_hbf_shops_are_kinds_people_name() {
     );
     // The second "Kamps" is on level -1: same name, its own id.
     assert_eq!(area(&e, "Kamps@-1").level.as_deref(), Some("-1"));
+    // The pharmacy (`indoor=yes`, loaded since issue 25) is a "drugstore" too in the tag
+    // table's words: the answer asks between the two rather than pick one.
+    let g = e.ground("the drugstore").unwrap();
+    assert_eq!(g.status, Status::Ambiguous);
+    assert!(g.options.iter().any(|o| o == "Rossmann"), "{:?}", g.options);
     for (phrase, want) in [
         ("the optician", "KRASS Optik"),
-        ("the drugstore", "Rossmann"),
         ("the toilets", "rail&fresh"),
         ("the Europaplatz entrance", "Eingang Europaplatz"),
         ("the bakery next to Starbucks", "Le Crobag"),

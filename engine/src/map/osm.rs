@@ -25,6 +25,8 @@ use super::raw::{Pt, RawArea, RawMap};
 
 /// Side of the square exit area drawn around an entrance node, in metres.
 const ENTRANCE_SIZE_M: f64 = 2.0;
+/// Side of the square area drawn around a point of interest (an ATM node), as for IMDF amenities.
+const POI_SIZE_M: f64 = 1.5;
 
 /// How to read an `.osm` file.
 #[derive(Debug, Clone)]
@@ -216,7 +218,14 @@ fn parse(
     let way_index: HashMap<i64, &Way> = ways.iter().map(|w| (w.id, w)).collect();
     let closed = |w: &Way| w.nodes.len() >= 4 && w.nodes.first() == w.nodes.last();
     let mut candidates: Vec<Candidate> = Vec::new();
-    for w in ways.iter().filter(|w| indoor_kind(&w.tags).is_some()) {
+    let mut skipped = Skipped::default();
+    for w in &ways {
+        if area_kind(&w.tags, &opts.tags).is_none() {
+            if let Some(tag) = place_tag(&w.tags) {
+                skipped.add("way(s)", tag, reason_of(&w.tags, &opts.tags));
+            }
+            continue;
+        }
         if !closed(w) {
             warnings.push(format!(
                 "way {}: skipped, an `indoor` area must be a closed way",
@@ -232,7 +241,13 @@ fn parse(
             inners: vec![],
         });
     }
-    for r in relations.iter().filter(|r| indoor_kind(&r.tags).is_some()) {
+    for r in &relations {
+        if area_kind(&r.tags, &opts.tags).is_none() {
+            if let Some(tag) = place_tag(&r.tags) {
+                skipped.add("relation(s)", tag, reason_of(&r.tags, &opts.tags));
+            }
+            continue;
+        }
         if r.tags.get("type").map(String::as_str) != Some("multipolygon") {
             continue;
         }
@@ -296,20 +311,17 @@ fn parse(
     let mut copies: Vec<Vec<usize>> = Vec::with_capacity(candidates.len());
     for (c, polys) in candidates.iter().zip(&polygons) {
         let shape = build_shape(polys, &projector, &c.element)?;
-        let fallback = indoor_kind(c.tags).unwrap_or("area");
+        let fallback = area_kind(c.tags, &opts.tags).unwrap_or("area");
         let mut area = describe(c.tags, fallback, opts);
         area.polygon = shape.polygon;
         area.holes = shape.holes;
         area.parts = shape.parts;
-        let base = c
-            .tags
-            .get("ref")
-            .or(area.name.as_ref())
-            .filter(|s| !s.trim().is_empty())
-            .cloned()
-            .unwrap_or_else(|| c.fallback_id.clone());
+        let base = id_base(c.tags, area.name.as_ref(), &c.fallback_id);
+        let mut notes = Vec::new();
+        let levels = osm_tags::levels_noted(c.tags, &mut notes);
+        warnings.extend(notes.into_iter().map(|n| format!("{}: {n}", c.element)));
         let mut mine = Vec::new();
-        for (id, level) in ids.per_level(&base, &c.fallback_id, osm_tags::levels(c.tags)) {
+        for (id, level) in ids.per_level(&base, &c.fallback_id, levels) {
             let mut one = area.clone();
             (one.id, one.level) = (id, level);
             // A `ref` that became the id needs no alias; under `ref@level` it does.
@@ -320,6 +332,14 @@ fn parse(
         copies.push(mine);
     }
     let indoor_count = areas.len();
+    // area -> the candidate it is a copy of (`copy_of` was a scan per pair: quadratic on maps
+    // whose level lists multiply the areas).
+    let mut owner = vec![usize::MAX; indoor_count];
+    for (c, list) in copies.iter().enumerate() {
+        for &i in list {
+            owner[i] = c;
+        }
+    }
 
     let mut on_node: HashMap<i64, Vec<usize>> = HashMap::new();
     for (i, c) in candidates.iter().enumerate() {
@@ -354,7 +374,7 @@ fn parse(
         for (k, &a) in on.iter().enumerate() {
             for &b in &on[k + 1..] {
                 // A node reused by outlines on two levels is not a door between them.
-                if areas[a].level == areas[b].level && copy_of(&copies, a) != copy_of(&copies, b) {
+                if areas[a].level == areas[b].level && owner[a] != owner[b] {
                     paired = true;
                     doors.add(&areas[a].id, &areas[b].id);
                 }
@@ -440,15 +460,74 @@ fn parse(
             "{unplaced} entrance node(s) have no `level` and are on no indoor area: skipped"
         ));
     }
+    // Points of interest drawn as nodes (an ATM, a vending machine, a kiosk) inside an indoor
+    // area become small areas at their point with a door into it, as IMDF amenities do.
+    let mut pois: Vec<i64> = node_tags
+        .iter()
+        .filter(|(_, t)| !t.contains_key("door") && !t.contains_key("entrance"))
+        .filter(|(_, t)| place_tag(t).is_some())
+        .map(|(id, _)| *id)
+        .collect();
+    pois.sort_unstable();
+    for node in pois {
+        let tags = &node_tags[&node];
+        let tag = place_tag(tags).unwrap_or_default();
+        if !known_place(tags, &opts.tags) {
+            skipped.add("node(s)", tag, "no kind for that tag in the tag table");
+            continue;
+        }
+        let Some(&(lon, lat)) = coords.get(&node) else {
+            continue;
+        };
+        let at = projector.project(lon, lat);
+        let mut notes = Vec::new();
+        let mut levels = osm_tags::levels_noted(tags, &mut notes);
+        warnings.extend(notes.into_iter().map(|n| format!("node {node}: {n}")));
+        // The smallest indoor area it stands in, on its level when it gives one.
+        let into = (0..indoor_count)
+            .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
+            .min_by(|&a, &b| ring_size(&areas[a]).total_cmp(&ring_size(&areas[b])));
+        let Some(into) = into else {
+            skipped.add("node(s)", tag, "not inside any indoor area (on its level)");
+            continue;
+        };
+        if levels.is_empty() {
+            levels.extend(areas[into].level.clone());
+        }
+        let mut poi = describe(tags, "area", opts);
+        // A machine against a wall: its square shrinks until it lies inside the area it stands
+        // in, rather than poke into the shop next door.
+        let square = |h: f64| {
+            vec![
+                (at.0 - h, at.1 - h),
+                (at.0 + h, at.1 - h),
+                (at.0 + h, at.1 + h),
+                (at.0 - h, at.1 + h),
+            ]
+        };
+        let mut h = POI_SIZE_M / 2.0;
+        while h > 0.1 && !square(h).iter().all(|&p| inside(&areas[into], p)) {
+            h /= 2.0;
+        }
+        poi.polygon = square(h);
+        let fallback = format!("n{node}");
+        let base = id_base(tags, poi.name.as_ref(), &fallback);
+        let container: Vec<usize> = copies[owner[into]].clone();
+        for (id, level) in ids.per_level(&base, &fallback, levels) {
+            let mut one = poi.clone();
+            (one.id, one.level) = (id, level);
+            one.aliases.retain(|a| a != &one.id);
+            for &i in container.iter().filter(|&&i| areas[i].level == one.level) {
+                doors.add(&one.id, &areas[i].id);
+            }
+            areas.push(one);
+        }
+    }
+    warnings.extend(skipped.warnings());
     let mut doors = doors.list;
     doors.extend(inferred_doors(&areas, &doors, &with_node_doors));
 
-    let name = ways
-        .iter()
-        .map(|w| &w.tags)
-        .chain(relations.iter().map(|r| &r.tags))
-        .find(|t| t.contains_key("building") && t.contains_key("name"))
-        .and_then(|t| t.get("name").cloned())
+    let name = building_name(&ways, &relations, &way_index, &coords, &candidates)
         .unwrap_or_else(|| fallback_name.to_string());
     Ok((
         RawMap {
@@ -501,6 +580,64 @@ fn indoor_kind(tags: &Tags) -> Option<&'static str> {
         Some("area") => Some("area"),
         Some("corridor") => Some("corridor"),
         _ => None,
+    }
+}
+
+/// Keys that say what a place is for: an `indoor=yes` outline or a node carrying one with an
+/// entry in the tag table is a place a person can ask for ("the pharmacy", "the ATM").
+const PLACE_KEYS: [&str; 7] = [
+    "amenity",
+    "shop",
+    "healthcare",
+    "office",
+    "craft",
+    "tourism",
+    "leisure",
+];
+
+/// The first place tag of an element, as `key=value`.
+fn place_tag(tags: &Tags) -> Option<String> {
+    PLACE_KEYS
+        .iter()
+        .find_map(|k| tags.get(*k).map(|v| format!("{k}={v}")))
+}
+
+/// Whether the tag table gives one of the element's place tags a kind.
+fn known_place(tags: &Tags, table: &OsmTags) -> bool {
+    PLACE_KEYS.iter().any(|k| {
+        let (Some(v), Some(values)) = (tags.get(*k), table.tags.get(*k)) else {
+            return false;
+        };
+        v.split(';')
+            .map(str::trim)
+            .any(|v| v != "no" && (values.contains_key(v) || values.contains_key("*")))
+    })
+}
+
+/// The kind an outline is loaded as: Simple Indoor Tagging's `indoor=room|area|corridor`, or
+/// `indoor=yes` on a place the tag table knows (the station's pharmacy is tagged so).
+fn area_kind(tags: &Tags, table: &OsmTags) -> Option<&'static str> {
+    indoor_kind(tags).or_else(|| {
+        (tags.get("indoor").map(String::as_str) == Some("yes") && known_place(tags, table))
+            .then_some("area")
+    })
+}
+
+/// Counts of what was left out, by element kind, tag and reason: one warning each, so a user
+/// sees that the station's ATMs were not loaded, and why.
+#[derive(Default)]
+struct Skipped(std::collections::BTreeMap<(&'static str, String, &'static str), usize>);
+
+impl Skipped {
+    fn add(&mut self, kind: &'static str, tag: String, reason: &'static str) {
+        *self.0.entry((kind, tag, reason)).or_default() += 1;
+    }
+
+    fn warnings(self) -> Vec<String> {
+        self.0
+            .into_iter()
+            .map(|((kind, tag, why), n)| format!("skipped {n} {kind} tagged `{tag}`: {why}"))
+            .collect()
     }
 }
 
@@ -573,11 +710,100 @@ fn on_levels(area: &RawArea, levels: &[String]) -> bool {
     levels.is_empty() || area.level.as_ref().is_some_and(|l| levels.contains(l))
 }
 
-fn copy_of(copies: &[Vec<usize>], area: usize) -> usize {
-    copies
+/// What names an area's id: a `ref` that reads as a room number ("E023", "2.101": no spaces),
+/// else the name, else a `ref` of any form, else the element. A ref such as "Berlin 4" (a
+/// restaurant's branch number) says nothing a visitor would use as an id.
+fn id_base(tags: &Tags, name: Option<&String>, fallback: &str) -> String {
+    let given = |s: &&String| !s.trim().is_empty();
+    let reference = tags.get("ref").filter(given);
+    let room_number = reference.filter(|r| !r.trim().contains(char::is_whitespace));
+    room_number
+        .or(name.filter(given))
+        .or(reference)
+        .cloned()
+        .unwrap_or_else(|| fallback.to_string())
+}
+
+/// The name of the building the indoor areas lie in: of the named `building` outlines (ways,
+/// or a multipolygon's outer ways), the one around the most areas. The first named building
+/// in the file is often a neighbour (the station's file names "Cube Berlin" first).
+fn building_name(
+    ways: &[Way],
+    relations: &[Relation],
+    way_index: &HashMap<i64, &Way>,
+    coords: &HashMap<i64, (f64, f64)>,
+    candidates: &[Candidate],
+) -> Option<String> {
+    let ring = |nodes: &[i64]| -> Option<Vec<Pt>> {
+        nodes.iter().map(|n| coords.get(n).copied()).collect()
+    };
+    let named = |t: &Tags| {
+        t.contains_key("building")
+            .then(|| t.get("name"))
+            .flatten()
+            .filter(|n| !n.trim().is_empty())
+            .cloned()
+    };
+    let mut buildings: Vec<(String, Vec<Vec<Pt>>)> = Vec::new();
+    for w in ways {
+        if let (Some(n), Some(r)) = (named(&w.tags), ring(&w.nodes)) {
+            buildings.push((n, vec![r]));
+        }
+    }
+    for r in relations {
+        if let Some(n) = named(&r.tags) {
+            let outers = r
+                .ways
+                .iter()
+                .filter(|(_, inner)| !inner)
+                .filter_map(|(id, _)| way_index.get(id).and_then(|w| ring(&w.nodes)))
+                .collect();
+            buildings.push((n, outers));
+        }
+    }
+    // A sample is enough to tell which building holds the areas, and keeps a file of many
+    // buildings and areas from a product of both.
+    let step = (candidates.len() / 500).max(1);
+    let points: Vec<Pt> = candidates
         .iter()
-        .position(|c| c.contains(&area))
-        .unwrap_or(usize::MAX)
+        .step_by(step)
+        .filter_map(|c| c.outers.first().and_then(|r| r.first()))
+        .filter_map(|n| coords.get(n).copied())
+        .collect();
+    let mut best: Option<(usize, String)> = None;
+    for (name, rings) in buildings {
+        let n = points
+            .iter()
+            .filter(|&&p| rings.iter().any(|r| in_ring(r, p)))
+            .count();
+        if n > 0 && best.as_ref().is_none_or(|(m, _)| n > *m) {
+            best = Some((n, name));
+        }
+    }
+    best.map(|(_, name)| name)
+}
+
+/// Why an outline with a place tag was not loaded, for the skip warning.
+fn reason_of(tags: &Tags, table: &OsmTags) -> &'static str {
+    match (tags.get("indoor").map(String::as_str), known_place(tags, table)) {
+        (Some("yes"), _) => "`indoor=yes` with no kind for that tag in the tag table",
+        (_, true) => "no `indoor=room|area|corridor` (or `indoor=yes`) tag",
+        (_, false) => "no `indoor` area tag and no kind for that tag in the tag table",
+    }
+}
+
+/// The surface of an area's outline (holes and parts aside): enough to pick the smallest of
+/// the areas a point stands in.
+fn ring_size(area: &RawArea) -> f64 {
+    let r = &area.polygon;
+    (0..r.len())
+        .map(|k| {
+            let (a, b) = (r[k], r[(k + 1) % r.len()]);
+            a.0 * b.1 - b.0 * a.1
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0
 }
 
 fn inside(area: &RawArea, p: Pt) -> bool {

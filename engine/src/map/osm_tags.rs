@@ -168,24 +168,48 @@ pub(crate) fn names(tags: &Tags, lang: &str) -> (Option<String>, Vec<String>) {
     (name.map(str::to_string), aliases)
 }
 
+/// The widest range of whole levels spelled out level by level (`0-50` is 51 levels); and the
+/// most levels one element is placed on. Real buildings stay far below; an element copied onto
+/// thousands of levels is a tagging mistake that would multiply the map.
+pub(crate) const MAX_LEVEL_SPAN: i64 = 50;
+pub(crate) const MAX_LEVELS_PER_ELEMENT: usize = 64;
+
 /// The levels an element lies on, from `level` and `repeat_on`: lists (`0;1`), ranges
 /// (`-1-3`, `-2--1`, `0-1`) and decimal commas (`0,5`), in order without repeats.
 pub(crate) fn levels(tags: &Tags) -> Vec<String> {
+    levels_noted(tags, &mut Vec::new())
+}
+
+/// [`levels`], saying in `notes` what it could not read as written: a range wider than
+/// [`MAX_LEVEL_SPAN`] (kept as its two ends), more than [`MAX_LEVELS_PER_ELEMENT`] levels
+/// (the first ones kept).
+pub(crate) fn levels_noted(tags: &Tags, notes: &mut Vec<String>) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
+    let mut seen: std::collections::HashSet<String> = std::collections::HashSet::new();
+    let mut dropped = 0usize;
     for key in ["level", "repeat_on"] {
         for part in tags.get(key).into_iter().flat_map(|v| v.split(';')) {
-            for level in expand(part.trim()) {
-                if !out.contains(&level) {
+            for level in expand(part.trim(), key, notes) {
+                if out.len() >= MAX_LEVELS_PER_ELEMENT {
+                    dropped += usize::from(!seen.contains(&level));
+                    continue;
+                }
+                if seen.insert(level.clone()) {
                     out.push(level);
                 }
             }
         }
     }
+    if dropped > 0 {
+        notes.push(format!(
+            "lies on more than {MAX_LEVELS_PER_ELEMENT} levels: placed on the first {MAX_LEVELS_PER_ELEMENT}, {dropped} more left out"
+        ));
+    }
     out
 }
 
 /// One `level` list item: a number, a range of whole numbers, or a label kept as written.
-fn expand(item: &str) -> Vec<String> {
+fn expand(item: &str, key: &str, notes: &mut Vec<String>) -> Vec<String> {
     if item.is_empty() {
         return Vec::new();
     }
@@ -202,8 +226,15 @@ fn expand(item: &str) -> Vec<String> {
     if let Some(i) = split {
         let (lo, hi) = (&item[..i], &item[i + 1..]);
         if let (Ok(lo), Ok(hi)) = (lo.parse::<i64>(), hi.parse::<i64>()) {
-            if lo <= hi && hi - lo <= 50 {
+            // `hi - lo` overflows for ranges such as i64::MIN-i64::MAX: checked, it is just wide.
+            let span = hi.checked_sub(lo);
+            if lo <= hi && span.is_some_and(|s| s <= MAX_LEVEL_SPAN) {
                 return (lo..=hi).map(|l| l.to_string()).collect();
+            }
+            if lo <= hi {
+                notes.push(format!(
+                    "`{key}={item}` spans more than {MAX_LEVEL_SPAN} levels: read as its two ends `{lo}` and `{hi}`"
+                ));
             }
         }
         if let (Some(lo), Some(hi)) = (number(lo), number(hi)) {
@@ -294,6 +325,32 @@ mod tests {
         assert_eq!(l(&[("level", "1"), ("repeat_on", "2-3")]), ["1", "2", "3"]);
         assert_eq!(l(&[("level", "EG")]), ["EG"]);
         assert!(l(&[]).is_empty());
+    }
+
+    #[test]
+    fn huge_and_wide_ranges_are_bounded_and_said() {
+        let noted = |pairs: &[(&str, &str)]| {
+            let mut notes = Vec::new();
+            (levels_noted(&tags(pairs), &mut notes), notes)
+        };
+        // Used to overflow `hi - lo` (a panic in debug builds, a wrapped range in release).
+        let huge = "-9223372036854775808-9223372036854775807";
+        for key in ["level", "repeat_on"] {
+            let (got, notes) = noted(&[(key, huge)]);
+            assert_eq!(got.len(), 2, "{key}: {got:?}");
+            assert!(
+                notes.len() == 1 && notes[0].contains("two ends"),
+                "{key}: {notes:?}"
+            );
+        }
+        let (got, notes) = noted(&[("level", "0-51")]);
+        assert_eq!((got, notes.len()), (vec!["0".to_string(), "51".to_string()], 1));
+        let (got, notes) = noted(&[("level", "0-50")]);
+        assert_eq!((got.len(), notes.len()), (51, 0));
+        let list: Vec<String> = (0..200).map(|i| i.to_string()).collect();
+        let (got, notes) = noted(&[("level", &list.join(";"))]);
+        assert_eq!(got.len(), MAX_LEVELS_PER_ELEMENT);
+        assert!(notes[0].contains("136 more"), "{notes:?}");
     }
 
     #[test]
