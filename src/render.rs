@@ -132,6 +132,8 @@ pub fn grounding(g: &Grounding) -> String {
             p.length,
             p.areas.join(" -> ")
         );
+    } else if let Some(why) = &g.no_plan {
+        let _ = writeln!(s, "plan: none ({why})");
     }
     s
 }

@@ -424,7 +424,7 @@ impl<'a> Eval<'a> {
         // can exclude every area the head names, and that is reported (see `contradictions`).
         // "between" and "at the end of" are left out: their bands are narrower than people
         // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
-        let mut hard: Vec<(Belief, Span)> = Vec::new();
+        let mut hard: Vec<(Belief, Span, bool)> = Vec::new();
         while let Some((c, moved)) = pending.pop() {
             if let Relation::Region { direction } = &c.relation {
                 regions.push((c, direction));
@@ -448,11 +448,14 @@ impl<'a> Eval<'a> {
                 }
             }
             if let Some(n) = &node {
+                // A level is as hard an edge as a side: "the toilets on level 1" with every
+                // toilet on level 0 must not answer with one of those.
                 if matches!(
                     c.relation,
-                    Relation::Directional { .. } | Relation::Across { .. }
+                    Relation::Directional { .. } | Relation::Across { .. } | Relation::Level { .. }
                 ) {
-                    hard.push((n.b.clone(), c.span));
+                    let level = matches!(c.relation, Relation::Level { .. });
+                    hard.push((n.b.clone(), c.span, level));
                 }
             }
             factors.extend(node);
@@ -857,6 +860,9 @@ impl<'a> Eval<'a> {
         let mut opt_score = vec![0.0; n];
         let mut req_weight = 0.0;
         let mut unmatched_spans: Vec<Span> = Vec::new();
+        // The index's own terms (`@cafe`), for the phrase-level kind match; `info.unmatched`
+        // holds what the person wrote, for questions and the trace.
+        let mut unmatched_terms: Vec<String> = Vec::new();
         let mut opt_weight = 0.0;
         for (term, is_opt) in required
             .iter()
@@ -866,7 +872,8 @@ impl<'a> Eval<'a> {
             let matches = e.similar(&term.text);
             if matches.is_empty() {
                 if !is_opt {
-                    info.unmatched.push(term.text.clone());
+                    unmatched_terms.push(term.text.clone());
+                    info.unmatched.push(written(self.input, &term.text, term.span));
                     unmatched_spans.push(term.span);
                 }
                 continue;
@@ -909,12 +916,13 @@ impl<'a> Eval<'a> {
             }
             let mut shown: Vec<(String, f64)> = matches
                 .iter()
-                .map(|&(t, s)| (e.index.terms[t].clone(), round3(s)))
+                .map(|&(t, s)| (shown_term(&e.index.terms[t]), round3(s)))
                 .collect();
             shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
             shown.truncate(4);
             info.words.push(WordMatch {
-                word: term.text.clone(),
+                word: written(self.input, &term.text, term.span),
+                term: term.text.clone(),
                 span: [term.span.start, term.span.end],
                 weight: round3(weight),
                 matched: shown,
@@ -925,7 +933,7 @@ impl<'a> Eval<'a> {
         // read, with the description's unknown relations, as one phrase against the map's
         // described kinds; a decided kind is one more required term and covers those words.
         let relations = std::mem::take(&mut self.relation_words);
-        let (words, spans) = (&info.unmatched, &unmatched_spans);
+        let (words, spans) = (&unmatched_terms, &unmatched_spans);
         if let Some(fill) = e.phrase_fill(self.input, np, &relations, words, spans) {
             req_weight += fill.weight;
             for &(a, s) in &fill.areas {
@@ -933,6 +941,7 @@ impl<'a> Eval<'a> {
             }
             if fill.decided {
                 info.unmatched.clear();
+                unmatched_terms.clear();
                 unmatched_spans.clear();
                 if record {
                     fill.forgive(&mut self.ignored, &mut self.trace);
@@ -1158,4 +1167,22 @@ fn spatial_landmarks(r: &Relation) -> Vec<&Description> {
 
 fn round3(x: f64) -> f64 {
     (x * 1000.0).round() / 1000.0
+}
+
+/// A term as a person reads it: a synonym concept (`@cafe`) or a whole name (`=north exit`)
+/// is the index's own spelling, so it shows as the words written for it.
+fn written(input: &str, term: &str, span: Span) -> String {
+    if !term.starts_with('@') && !term.starts_with(crate::index::NAME_PREFIX) {
+        return term.to_string();
+    }
+    input
+        .get(span.start..span.end)
+        .map(str::trim)
+        .filter(|w| !w.is_empty())
+        .map_or_else(|| shown_term(term), str::to_string)
+}
+
+/// An area's term without the index's marks: `@meeting room` -> `meeting room`.
+pub(crate) fn shown_term(term: &str) -> String {
+    term.trim_start_matches(['@', crate::index::NAME_PREFIX]).to_string()
 }

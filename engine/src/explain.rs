@@ -51,6 +51,10 @@ pub fn explain(map: &Map, g: &Grounding, steps: &[StepBelief]) -> String {
         let words: Vec<String> = g.unmatched.iter().map(|w| format!("`{w}`")).collect();
         let _ = writeln!(s, "no area matches {}.", words.join(", "));
     }
+    // Before the verdict, which stays the last line.
+    if let Some(why) = &g.no_plan {
+        let _ = writeln!(s, "{why}.");
+    }
     let _ = writeln!(s, "{}", verdict(map, g));
     s
 }
@@ -72,7 +76,7 @@ fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> Stri
     let words: Vec<String> = t
         .words
         .iter()
-        .filter(|w| !w.matched.is_empty() && !w.word.starts_with(crate::index::NAME_PREFIX))
+        .filter(|w| !w.matched.is_empty() && !w.term.starts_with(crate::index::NAME_PREFIX))
         .map(|w| format!("`{}`", written(w)))
         .collect();
     let ranked: Vec<String> = t
@@ -143,7 +147,12 @@ fn relation(g: &Grounding, t: &TraceStep, k: StepKind) -> String {
         StepKind::Exclusion => format!("took {lm} out{within}"),
         StepKind::Superlative => format!("ranked by distance to {lm}{within}"),
         StepKind::Order => format!("counted from {lm}{within}"),
-        StepKind::Level => "kept only the areas on that level".to_string(),
+        // The level is one factor among others (off-level areas keep `epsilon`): "kept only"
+        // would be untrue when the head's kind is on no area of that level.
+        StepKind::Level if contradicted(g, t) => {
+            "found no area of the kind asked for on that level".to_string()
+        }
+        StepKind::Level => "put the belief on the areas of that level".to_string(),
         StepKind::Group => format!("picked one out of the group{within}"),
         StepKind::Kind => format!("kept only areas of the head's kind{within}"),
         StepKind::Combine => {
@@ -158,6 +167,13 @@ fn relation(g: &Grounding, t: &TraceStep, k: StepKind) -> String {
         format!(": {}", tops(&t.top))
     };
     format!("'{}' {what}{now}", t.chain.text)
+}
+
+/// Whether the step's part of the phrase was reported as contradicting the head.
+fn contradicted(g: &Grounding, t: &TraceStep) -> bool {
+    g.ignored
+        .iter()
+        .any(|i| i.span == t.chain.span && i.reason.starts_with("contradicted: "))
 }
 
 /// Steps named by their top areas: "kitchen and lobby".

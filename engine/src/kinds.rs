@@ -426,6 +426,7 @@ impl Engine {
             weight,
             areas,
             word: WordMatch {
+                term: phrase.clone(),
                 word: phrase,
                 span: [span.start, span.end],
                 weight: round3(weight),

@@ -403,13 +403,42 @@ impl Engine {
                 };
                 (Status::NoMatch, Vec::new(), Some(q))
             }
+            Some(b) if hopeless(&ev.heads.unmatched, &cmd.input, close_count(b, r.ambiguity_ratio)) => {
+                // "room 999" on a map without it: the head's other words ("room") fit many
+                // areas about equally, and asking which of them is not an answer to the
+                // question that was asked.
+                let words: Vec<String> = ev
+                    .heads
+                    .unmatched
+                    .iter()
+                    .map(|span| format!("`{}`", span.text(&cmd.input)))
+                    .collect();
+                let n = close_count(b, r.ambiguity_ratio);
+                let shown: Vec<String> = self
+                    .ranked(b, n.min(MAX_OPTIONS))
+                    .into_iter()
+                    .map(|t| t.label)
+                    .collect();
+                let rest = if n > shown.len() {
+                    format!(" and {} more", n - shown.len())
+                } else {
+                    String::new()
+                };
+                let q = format!(
+                    "no area matches {}; without it the phrase fits {n} areas about equally ({}{rest})",
+                    words.join(", "),
+                    shown.join(", ")
+                );
+                (Status::NoMatch, self.ranked(b, k.max(1)), Some(q))
+            }
             Some(b) => {
                 let top = self.ranked(b, k.max(1));
-                let close: Vec<&Ranked> = top
-                    .iter()
-                    .filter(|t| t.p >= r.ambiguity_ratio * top[0].p)
-                    .take(4)
-                    .collect();
+                // The options come from the whole belief, not from the top `k`: a tie wider
+                // than `k` must not leave out the area meant. A question names at most
+                // MAX_OPTIONS of them and says how many more there are.
+                let n_close = close_count(b, r.ambiguity_ratio);
+                let offered = self.ranked(b, n_close.clamp(1, MAX_OPTIONS));
+                let close: Vec<&Ranked> = offered.iter().collect();
                 let contradicted = |i: &Ignored| {
                     ev.contradicted
                         .iter()
@@ -446,11 +475,17 @@ impl Engine {
                         })
                         .collect();
                     options = close.iter().map(|t| t.id.clone()).collect();
-                    (
-                        Status::Ambiguous,
-                        top.clone(),
-                        Some(format!("{not_understood}did you mean {}?", or_list(&names))),
-                    )
+                    let q = if n_close > close.len() {
+                        let mut names = names;
+                        names.push(format!("one of the {} others", n_close - close.len()));
+                        format!(
+                            "{not_understood}{n_close} areas fit about equally; did you mean {}?",
+                            or_list(&names)
+                        )
+                    } else {
+                        format!("{not_understood}did you mean {}?", or_list(&names))
+                    };
+                    (Status::Ambiguous, top.clone(), Some(q))
                 } else if !ev.ignored.is_empty() {
                     let q = format!("{not_understood}is it {}?", top[0].label);
                     (Status::Partial, top, Some(q))
@@ -485,6 +520,9 @@ impl Engine {
                 door: door.is_some(),
             }
         });
+        let no_plan = goal
+            .as_ref()
+            .and_then(|g| self.no_plan_reason(from.or(self.map.start), &g.id));
         let margin = match top.as_slice() {
             [a, b, ..] => a.p - b.p,
             [a] => a.p,
@@ -514,6 +552,7 @@ impl Engine {
             chain: ev.chain,
             trace: ev.trace,
             plan: None,
+            no_plan,
             belief: belief.map(|b| with_mass(&b)).unwrap_or_default(),
         };
         (g, step_beliefs)
@@ -541,6 +580,34 @@ impl Engine {
         } else {
             plan
         })
+    }
+
+    /// Why no plan can reach the goal `to` (an id) from `from`, or `None` when one can: no
+    /// start area is known, or no door path joins them (another level with no stairs or
+    /// elevator linked, an area drawn with no door). An `ok` answer without a plan says why.
+    pub fn no_plan_reason(&self, from: Option<usize>, to: &str) -> Option<String> {
+        let to_i = self.map.index_of(to)?;
+        let Some(from) = from else {
+            return Some(
+                "no plan: the map names no start area; give the robot's area (--from AREA, or `from`)"
+                    .into(),
+            );
+        };
+        if self.graph.joined(from, to_i) {
+            return None;
+        }
+        let (a, b) = (&self.map.areas[from], &self.map.areas[to_i]);
+        let levels = match (&a.level, &b.level) {
+            (Some(x), Some(y)) if x != y => format!(
+                " (`{}` is on level `{x}`, `{}` on level `{y}`, and no stairs or elevator joins them)",
+                a.id, b.id
+            ),
+            _ => String::new(),
+        };
+        Some(format!(
+            "no plan: no door path leads from `{}` to `{}`{levels}",
+            a.id, b.id
+        ))
     }
 
     /// Plans between two area indices; `None` when no door path joins them.
@@ -577,6 +644,28 @@ impl Engine {
             })
             .collect()
     }
+}
+
+/// The most options a question names: more than a person can take in is no question.
+pub const MAX_OPTIONS: usize = 5;
+
+/// How many areas hold at least `ratio` of the top probability: the options of a question.
+fn close_count(b: &Belief, ratio: f64) -> usize {
+    let top = b.max();
+    b.w.iter().filter(|&&x| x > 0.0 && x >= ratio * top).count()
+}
+
+/// Whether the destination's head left a word unmatched that nothing else can stand in for:
+/// a number or id ("room 999": only that room would do), or any word when the rest of the
+/// phrase fits more areas than a question can offer.
+fn hopeless(unmatched: &[beliefnav_grammar::Span], input: &str, close: usize) -> bool {
+    if unmatched.is_empty() || close < 2 {
+        return false;
+    }
+    let numbered = unmatched
+        .iter()
+        .any(|s| s.text(input).chars().any(|c| c.is_ascii_digit()));
+    numbered || close > MAX_OPTIONS
 }
 
 /// "A or B", "A, by K, or B": when any option carries a hint, commas close every option.

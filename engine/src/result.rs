@@ -107,7 +107,12 @@ pub struct TypoFix {
 /// A query word and what it matched on the map.
 #[derive(Debug, Clone, Serialize)]
 pub struct WordMatch {
+    /// The word as the person wrote it (a synonym or a whole name: the words it stands for).
     pub word: String,
+    /// The index's term for it (`@cafe`, `=north exit`, a normalised word): for the engine's
+    /// own reading of the trace, never shown.
+    #[serde(skip)]
+    pub term: String,
     pub span: [usize; 2],
     /// IDF weight of the word on this map: specific words weigh more.
     pub weight: f64,
@@ -175,6 +180,9 @@ pub struct Grounding {
     pub trace: Vec<TraceStep>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plan: Option<Plan>,
+    /// Why there is no plan to the goal (no start area, no door path there), when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_plan: Option<String>,
     /// The final belief, `(area index, p)` for every area with mass: for heatmaps.
     #[serde(skip)]
     pub belief: Vec<(usize, f64)>,

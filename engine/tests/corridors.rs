@@ -54,7 +54,7 @@ fn a_direction_that_begins_a_name_is_a_word_of_it() {
     assert!(g.trace.iter().any(|t| t
         .words
         .iter()
-        .any(|w| w.word == "=north corridor" && !w.matched.is_empty())));
+        .any(|w| w.word == "north corridor" && w.term == "=north corridor" && !w.matched.is_empty())));
 }
 
 #[test]

@@ -14,8 +14,8 @@ impl Eval<'_> {
     /// lobby" where every lab is east of it) is reported, not silently outvoted by the head's
     /// words: the areas the head's words name (adjectives aside) hold less than
     /// `result.contradiction` of the weight the constraint gives its best area. The head's words
-    /// are matched once for all of `hard`.
-    pub(super) fn contradictions(&mut self, head: &NounPhrase, hard: &[(Belief, Span)]) {
+    /// are matched once for all of `hard`; its flag marks a level ("on level 1").
+    pub(super) fn contradictions(&mut self, head: &NounPhrase, hard: &[(Belief, Span, bool)]) {
         if hard.is_empty() || head.words.is_empty() {
             return;
         }
@@ -36,7 +36,7 @@ impl Eval<'_> {
             .map(|t| t.text.as_str())
             .collect::<Vec<_>>()
             .join(" ");
-        for (constraint, said) in hard {
+        for (constraint, said, level) in hard {
             let top = constraint.max();
             if top <= 0.0 {
                 continue;
@@ -48,10 +48,14 @@ impl Eval<'_> {
                 .map(|j| constraint.w[j] / top)
                 .fold(0.0, f64::max);
             if fit < self.e.rules.file.result.contradiction {
-                let reason = format!(
-                    "contradicted: no `{what}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
-                    fit * 100.0
-                );
+                let reason = if *level {
+                    format!("contradicted: no `{what}` is on that level")
+                } else {
+                    format!(
+                        "contradicted: no `{what}` lies there (the best holds {:.1} % of the weight of the area that fits it best)",
+                        fit * 100.0
+                    )
+                };
                 self.ignore(*said, reason);
                 self.contradicted.push((*said, what.clone()));
             }
