@@ -22,7 +22,7 @@
 //! ```
 
 mod links;
-mod locate;
+pub(crate) mod locate;
 mod map;
 mod names;
 mod overlap;

@@ -10,6 +10,9 @@ use miette::{Diagnostic, NamedSource, SourceSpan};
 use serde::Deserialize;
 use thiserror::Error;
 
+mod values;
+pub use values::MAX_EPSILON;
+
 /// Everything in a rule file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -376,6 +379,7 @@ impl Rules {
     /// Parses and compiles rule-file text; `name` is used in messages.
     pub fn from_str(text: &str, name: &str) -> Result<Rules, RulesError> {
         let file: RuleFile = ron::from_str(text).map_err(|e| syntax_error(text, name, e))?;
+        values::duplicate_keys(text, name)?;
         file.validate(name)
             .map_err(|e| locate_value(e, text, name))?;
         let grammar = Grammar::compile(file.vocabulary.clone())?;
@@ -651,7 +655,7 @@ impl RuleFile {
                 format!("remove `{w}` from `vocabulary.together` or from `vocabulary.proximity`"),
             ));
         }
-        Ok(())
+        self.validate_values(path)
     }
 
     /// Refuses vocabularies too large to compile quickly (see [`Limits`]), pointing at the list
