@@ -311,6 +311,23 @@ fn check_raw_into(
         }
     }
 
+    // Areas drawn on top of one another make every pairwise check (and its findings) grow
+    // with the square of their number: say so once, as loading does, and skip those checks.
+    let pairs = near_pair_count(&ctx, &geo, params.adjacency_tolerance, crate::map::max_wall_pairs(geo.len()));
+    if pairs > crate::map::max_wall_pairs(geo.len()) {
+        let message = format!(
+            "more than {} pairs of areas lie on or against one another ({} areas): areas are drawn on top of one another, so overlaps, doors and reachability were not checked",
+            crate::map::max_wall_pairs(geo.len()),
+            geo.len()
+        );
+        report.push(
+            Finding::error("beliefnav::check::stacked", message)
+                .help("remove the repeated areas, or give each its own `level`; the map does not load as it is"),
+        );
+        names::check_words(&ctx, report);
+        names::check_categories(&ctx, known, report);
+        return;
+    }
     check_overlaps(&ctx, &geo, report);
     let doors = links::check_doors(&ctx, &geo, report);
     links::check_reachability(&ctx, &geo, doors, params, report);
@@ -323,6 +340,37 @@ fn boxes_within(a: &Geo, b: &Geo, margin: f64) -> bool {
         && b.lo.x <= a.hi.x + margin
         && a.lo.y <= b.hi.y + margin
         && b.lo.y <= a.hi.y + margin
+}
+
+/// How many pairs [`near_pairs`] would give, counting no further than just past `limit`.
+fn near_pair_count(ctx: &Ctx, geo: &[Option<Geo>], margin: f64, limit: usize) -> usize {
+    use parry2d_f64::bounding_volume::Aabb;
+    use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+    let valid: Vec<(usize, &Geo)> = geo
+        .iter()
+        .enumerate()
+        .filter_map(|(i, g)| g.as_ref().map(|g| (i, g)))
+        .collect();
+    let boxes: Vec<Aabb> = valid.iter().map(|(_, g)| Aabb::new(g.lo, g.hi)).collect();
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+    let grow = nalgebra::Vector2::new(margin, margin);
+    let mut n = 0;
+    for &(i, gi) in &valid {
+        let query = Aabb::new(gi.lo - grow, gi.hi + grow);
+        for k in bvh.intersect_aabb(&query) {
+            let (j, gj) = valid[k as usize];
+            if j > i
+                && ctx.raw.areas[i].level == ctx.raw.areas[j].level
+                && boxes_within(gi, gj, margin)
+            {
+                n += 1;
+            }
+        }
+        if n > limit {
+            break;
+        }
+    }
+    n
 }
 
 /// Pairs of valid areas on the same level whose boxes come within `margin`, found through a BVH

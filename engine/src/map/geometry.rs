@@ -270,6 +270,9 @@ impl SegmentIndex {
 ///
 /// `north` (the map's, a unit vector) settles the frame of shapes with no long axis or no
 /// lopsided end, so that a map turned together with its north gets the same points, turned.
+/// Above this many parts, goal-point candidates are scored within their own part only.
+const MAX_PARTS_SCORED_TOGETHER: usize = 32;
+
 pub fn interior_point(shapes: &[Shape], centroid: &P2, north: &Vector2<f64>) -> Option<P2> {
     let inside = |p: &P2| shapes.iter().any(|s| s.contains(p));
     let clearance = |p: &P2| {
@@ -292,6 +295,11 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2, north: &Vector2<f64>) -> 
     // Scan in the shapes' own frame (their principal axes), so a map turned by any angle gets
     // its goal points turned with it.
     let frame = principal_frame(shapes, centroid, north);
+    // Each candidate is scored against every part when there are few; an area of thousands
+    // of parts scores each candidate against the part it came from (parts are separate
+    // pieces), or every candidate would be measured against every part: 30 s for 4,000.
+    let few = shapes.len() <= MAX_PARTS_SCORED_TOGETHER;
+    let mut scored: Vec<(f64, P2)> = Vec::new();
     for s in shapes {
         let turned = Shape {
             outer: s.outer.iter().map(|p| frame.to_local(p)).collect(),
@@ -301,13 +309,25 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2, north: &Vector2<f64>) -> 
                 .map(|h| h.iter().map(|p| frame.to_local(p)).collect())
                 .collect(),
         };
-        candidates.extend(turned.scan_midpoints().iter().map(|p| frame.to_map(p)));
+        let mine = turned.scan_midpoints().into_iter().map(|p| frame.to_map(&p));
+        if few {
+            candidates.extend(mine);
+        } else {
+            scored.extend(
+                mine.filter(|p| s.contains(p))
+                    .map(|p| (s.boundary_distance(&p), p)),
+            );
+        }
     }
-    let scored: Vec<(f64, P2)> = candidates
-        .into_iter()
-        .filter(inside)
-        .map(|p| (clearance(&p), p))
-        .collect();
+    if few {
+        scored = candidates
+            .into_iter()
+            .filter(inside)
+            .map(|p| (clearance(&p), p))
+            .collect();
+    } else if let Some(&c) = candidates.first() {
+        scored.insert(0, (clearance(&c), c));
+    }
     // Of candidates as clear as the clearest (a corridor's midpoints all are), the first found:
     // the scan order is the shape's own, so rounding after a turn cannot pick another one.
     let best = scored.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max);

@@ -174,6 +174,7 @@ impl Map {
         let mut by_id = HashMap::new();
         let mut areas = Vec::with_capacity(raw.areas.len());
         for (i, a) in raw.areas.into_iter().enumerate() {
+            check_text_lengths(i, &a)?;
             if a.id.trim().is_empty() {
                 return Err(MapError::invalid(
                     format!("area #{i} has an empty id"),
@@ -231,7 +232,7 @@ impl Map {
             by_id,
             bvh,
         };
-        map.touching = map.compute_touching(params);
+        map.touching = map.compute_touching(params)?;
         map.doors = if raw.doors.is_empty() {
             map.touching
                 .iter()
@@ -298,15 +299,43 @@ impl Map {
         // A negative or NaN cost would make shortest paths loop; the rule check refuses them,
         // and this keeps a hand-built MapParams from doing harm.
         let cost = params.level_change_cost.max(0.0);
+        // Each stair joins the level right above it (and so, from there, the one below): a
+        // stairwell drawn on 6,000 levels is 6,000 links, not one per pair of its copies.
+        let height = |a: &Area| -> f64 {
+            a.level
+                .as_deref()
+                .into_iter()
+                .flat_map(|l| l.split(';'))
+                .filter_map(|l| level_short(l).parse::<f64>().ok())
+                .fold(f64::INFINITY, f64::min)
+        };
         let mut links = Vec::new();
         for (i, a) in self.areas.iter().enumerate().filter(|(_, a)| vertical(a)) {
-            for j in self.within_box(a.lo, a.hi, 0.0) {
-                let b = &self.areas[j];
-                if j <= i || a.level == b.level || !vertical(b) {
-                    continue;
-                }
-                let overlap = self.contains(i, &b.centroid) || self.contains(j, &a.centroid);
-                if overlap && !listed.contains(&(i.min(j), i.max(j))) {
+            let h = height(a);
+            let partners: Vec<(usize, f64)> = self
+                .within_box(a.lo, a.hi, 0.0)
+                .into_iter()
+                .filter(|&j| j != i && a.level != self.areas[j].level && vertical(&self.areas[j]))
+                .filter(|&j| {
+                    let b = &self.areas[j];
+                    self.contains(i, &b.centroid) || self.contains(j, &a.centroid)
+                })
+                .map(|j| (j, height(&self.areas[j])))
+                .collect();
+            let next = partners
+                .iter()
+                .map(|x| x.1)
+                .filter(|&hj| hj > h)
+                .fold(f64::INFINITY, f64::min);
+            for (j, hj) in partners {
+                // Each pair once: numbered levels from the lower side to the next level up
+                // only; labels on one height ("0;1" and "0") or without a number, every pair.
+                let keep = if h.is_finite() && hj.is_finite() {
+                    (hj > h && hj == next) || (hj == h && j > i)
+                } else {
+                    j > i
+                };
+                if keep && !listed.contains(&(i.min(j), i.max(j))) {
                     links.push(Door {
                         a: i,
                         b: j,
@@ -319,8 +348,14 @@ impl Map {
         self.doors.extend(links);
     }
 
-    fn compute_touching(&self, params: &MapParams) -> Vec<Vec<(usize, f64, P2)>> {
+    /// Pairs of areas sharing a wall, refused once there are more than [`max_wall_pairs`]:
+    /// areas side by side on a floor share walls with a few neighbours each (a plan is a
+    /// planar map), so only areas drawn on top of one another get there, and storing every
+    /// pair of them (and a door per pair) grows with the square of their number.
+    fn compute_touching(&self, params: &MapParams) -> Result<Vec<Vec<(usize, f64, P2)>>, MapError> {
         let tol = params.adjacency_tolerance;
+        let limit = max_wall_pairs(self.areas.len());
+        let mut pairs = 0usize;
         let mut touching = vec![Vec::new(); self.areas.len()];
         for (i, a) in self.areas.iter().enumerate() {
             for j in self.within_box(a.lo, a.hi, tol) {
@@ -331,10 +366,24 @@ impl Map {
                 if let Some(mid) = mid.filter(|_| len > 0.0) {
                     touching[i].push((j, len, mid));
                     touching[j].push((i, len, mid));
+                    pairs += 1;
                 }
             }
+            if pairs > limit {
+                let busiest = (0..=i).max_by_key(|&k| touching[k].len()).unwrap_or(i);
+                let n = touching[busiest].len();
+                return Err(MapError::invalid(
+                    format!(
+                        "map `{}` has more than {limit} pairs of areas sharing a wall ({} areas): areas are drawn on top of one another (`{}` shares walls with {n} others)",
+                        self.name,
+                        self.areas.len(),
+                        self.areas[busiest].id
+                    ),
+                    Some("remove the repeated areas (`beliefnav check` lists overlapping ones), or give each its own `level`".into()),
+                ));
+            }
         }
-        touching
+        Ok(touching)
     }
 
     pub fn len(&self) -> usize {
@@ -552,6 +601,37 @@ impl Map {
         let a = angle_deg.to_radians() - std::f64::consts::FRAC_PI_2 + north;
         nalgebra::Vector2::new(a.cos(), a.sin())
     }
+}
+
+/// The most characters of an id, name, alias, category or level label. Names on real maps
+/// are a few words; a megabyte "name" is a broken export, and every later step (index, trace,
+/// messages) would copy it.
+pub const MAX_NAME_CHARS: usize = 1_000;
+
+/// At most this many pairs of areas may share a wall: a few per area on a real floor plan.
+pub fn max_wall_pairs(areas: usize) -> usize {
+    16 * areas + 1_000
+}
+
+fn check_text_lengths(i: usize, a: &RawArea) -> Result<(), MapError> {
+    let fields = [("id", Some(&a.id)), ("name", a.name.as_ref()), ("category", Some(&a.category))]
+        .into_iter()
+        .chain([("subcategory", a.subcategory.as_ref()), ("level", a.level.as_ref())])
+        .chain(a.aliases.iter().map(|x| ("alias", Some(x))));
+    for (what, text) in fields {
+        let Some(text) = text else { continue };
+        if text.len() > MAX_NAME_CHARS && text.chars().count() > MAX_NAME_CHARS {
+            let shown = crate::limits::clip(text, 40);
+            return Err(MapError::invalid(
+                format!(
+                    "area #{i}: its {what} `{shown}` has {} characters; at most {MAX_NAME_CHARS} are accepted",
+                    text.chars().count()
+                ),
+                Some(format!("shorten the {what}: names on a map are a few words")),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn unknown_id(id: &str, by_id: &HashMap<String, usize>, what: &str) -> MapError {
