@@ -57,17 +57,35 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
     let mut pending: Vec<Pending> = Vec::new();
     let mut first_index: HashMap<String, usize> = HashMap::new();
 
+    // Skipped features by id, with why: a door to one of them is dropped with that reason,
+    // not reported as a door to an area that does not exist.
+    let mut skipped: HashMap<String, String> = HashMap::new();
+    let id_of = |feature: &Value| {
+        feature
+            .get("properties")
+            .and_then(|p| p.get("id"))
+            .and_then(scalar_text)
+            .or_else(|| feature.get("id").and_then(scalar_text))
+    };
     for (index, feature) in features.iter().enumerate() {
         let what = format!("feature {index}");
         let Some(geometry) = read_geometry(feature, &what)? else {
-            warnings.push(format!("{what}: skipped, it has no geometry"));
+            let why = "it has no geometry".to_string();
+            warnings.push(format!("{what}: skipped, {why}"));
+            if let Some(id) = id_of(feature) {
+                skipped.entry(id).or_insert(format!("{what} was skipped: {why}"));
+            }
             continue;
         };
         let Some(polygons) = polygons_of(&geometry, &what)? else {
-            warnings.push(format!(
-                "{what}: skipped a {} geometry; only Polygon and MultiPolygon features become areas",
+            let why = format!(
+                "a {} geometry; only Polygon and MultiPolygon features become areas",
                 geometry.type_name()
-            ));
+            );
+            warnings.push(format!("{what}: skipped {why}"));
+            if let Some(id) = id_of(feature) {
+                skipped.entry(id).or_insert(format!("{what} was skipped: it has {why}"));
+            }
             continue;
         };
         let empty = JsonMap::new();
@@ -134,6 +152,10 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             ));
         }
         for other in p.doors {
+            if let (false, Some(why)) = (first_index.contains_key(&other), skipped.get(&other)) {
+                warnings.push(format!("{}: door to `{other}` dropped; {why}", p.what));
+                continue;
+            }
             if !first_index.contains_key(&other) {
                 return Err(MapError::invalid(
                     format!("{}: door to unknown area `{other}`", p.what),
@@ -581,6 +603,19 @@ mod tests {
         let room = r#"{"id":"a","category":"room"}"#;
         let door = err_text(r#"{"id":"a","category":"room","doors":["b"]}"#, SQUARE);
         assert!(door.contains("unknown area `b`"), "{door}");
+        // A door to a feature that was skipped says so, and why, instead.
+        let text = format!(
+            r#"{{"type":"FeatureCollection","features":[
+                {{"type":"Feature","properties":{{"id":"a","category":"room","doors":["b"]}},"geometry":{SQUARE}}},
+                {{"type":"Feature","properties":{{"id":"b","category":"room"}},"geometry":null}}]}}"#
+        );
+        let (map, warnings) = parse_geojson_with_warnings(&text, "t").expect("loads without b");
+        assert!(map.doors.is_empty());
+        assert!(
+            warnings.iter().any(|w| w.contains("door to `b` dropped")
+                && w.contains("feature 1 was skipped: it has no geometry")),
+            "{warnings:?}"
+        );
         let name = err_text(r#"{"id":"a","category":"room","name":[1]}"#, SQUARE);
         assert!(name.contains("`name` must be a string"), "{name}");
         let far = r#"{"type":"Polygon","coordinates":[[[0,0],[500,0],[500,500]]]}"#;

@@ -332,6 +332,7 @@ fn read_units(
 ) -> Result<Vec<Unit>, MapError> {
     let doc = read_collection(dir, "unit", true)?.unwrap_or_default();
     let (mut units, mut unknown_level) = (Vec::new(), 0);
+    let mut example: Option<String> = None;
     for (i, f) in features(&doc, dir, "unit")?.iter().enumerate() {
         let id = id_of(f).unwrap_or_else(|| format!("unit{i}"));
         let what = format!("unit {i} (`{id}`) of `unit.geojson`");
@@ -346,6 +347,7 @@ fn read_units(
         let level_id = f.pointer("/properties/level_id").and_then(Value::as_str);
         let Some(&level) = level_id.and_then(|l| level_index.get(l)) else {
             unknown_level += 1;
+            example.get_or_insert_with(|| level_id.unwrap_or("").to_string());
             continue;
         };
         let props = f.get("properties").cloned().unwrap_or_default();
@@ -355,6 +357,20 @@ fn read_units(
             polygons,
             props,
         });
+    }
+    if units.is_empty() && unknown_level > 0 {
+        // Said here: otherwise the first complaint is that there are no coordinates to centre
+        // the projection on, which points nowhere near the fault.
+        let example = example.filter(|e| !e.is_empty()).map_or_else(
+            || "they have none".to_string(),
+            |e| format!("e.g. `{}`", crate::limits::clip(&e, 60)),
+        );
+        return Err(MapError::invalid(
+            format!(
+                "none of the {unknown_level} unit(s) of `unit.geojson` is on a level of `level.geojson` (their `level_id`: {example})"
+            ),
+            Some("give each unit the `id` of a feature of `level.geojson` as its `properties.level_id`".into()),
+        ));
     }
     if unknown_level > 0 {
         warnings.push(format!(
