@@ -514,9 +514,8 @@ fn truncated_and_garbage_files_never_panic() {
         ("rules/default.ron", "rules"),
     ];
     for (rel, kind) in inputs {
-        let Ok(bytes) = std::fs::read(root(rel)) else {
-            continue;
-        };
+        // A missing fixture is a broken test, not a passing one.
+        let bytes = std::fs::read(root(rel)).unwrap_or_else(|e| panic!("fixture {rel}: {e}"));
         let step = (bytes.len() / 60).max(1);
         for cut in (0..bytes.len()).step_by(step) {
             let ext = if kind == "rules" { "ron" } else { kind };
@@ -529,7 +528,11 @@ fn truncated_and_garbage_files_never_panic() {
             // A truncated rule file never loads; a truncated map may (doors cut off).
             assert!(kind != "rules" || report.has_errors(), "{rel} cut at {cut}");
             for f in &report.findings {
-                let _ = f.spanned_text();
+                // A finding says something and, when it points into the file, points inside it.
+                assert!(!f.message.is_empty(), "{rel} cut at {cut}: {f:?}");
+                if let Some(span) = f.span {
+                    assert!(span.offset() + span.len() <= cut.max(1) + 1, "{rel} cut at {cut}: {f:?}");
+                }
             }
         }
     }

@@ -36,9 +36,17 @@ fn an_ordinal_that_begins_a_name_is_a_word_of_it() {
         "{:?}",
         g.chain
     );
-    // An ordinal that spells no name still selects.
-    let g = e.ground("the middle one of the three phone rooms on the north corridor");
-    assert!(g.is_ok());
+    // An ordinal that spells no name still selects: a group step, a phone room as the goal.
+    let g = e
+        .ground("the middle one of the three phone rooms on the north corridor")
+        .unwrap();
+    assert!(
+        g.chain.iter().any(|c| c.rule.starts_with("ordinals")),
+        "{:?}",
+        g.chain
+    );
+    let goal = &e.map.areas[e.map.index_of(&goal(&g)).expect("a goal")];
+    assert_eq!(goal.subcategory.as_deref(), Some("phone room"), "{:?}", g.top);
 }
 
 #[test]

@@ -89,8 +89,15 @@ fn a_negative_level_cost_built_by_hand_cannot_make_plans_loop() {
     let g = engine
         .ground_from("the restroom", Some(&from))
         .expect("parses");
-    let plan = engine.plan(&g, Some(&from), Default::default());
-    assert!(plan.is_ok());
+    // A plan, finite, with no level visited twice in a row (a loop through the stairs would
+    // not end; a path returned means it did).
+    let plan = engine
+        .plan(&g, Some(&from), Default::default())
+        .expect("the goal is an area")
+        .expect("the restroom is reachable");
+    assert!(plan.length.is_finite() && plan.length >= 0.0, "{}", plan.length);
+    let mut seen = std::collections::HashSet::new();
+    assert!(plan.areas.iter().all(|a| seen.insert(a)), "a plan visits no area twice: {:?}", plan.areas);
 }
 
 #[test]

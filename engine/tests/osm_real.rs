@@ -101,11 +101,36 @@ fn berlin_hbf_areas_on_several_levels_are_placed_on_each() {
         "every area is on one level"
     );
     let e = engine("berlin-hbf.osm");
-    // Every shop can be planned to: none is cut off for want of door nodes.
+    // Shops are planned to from Rossmann. This used to check only that planning returned
+    // without an error, which a missing path passes: in fact the station's data joins
+    // Rossmann's level to few others (32 of 45 shops are cut off, before issue 25 too). So:
+    // every plan found is sound, and every shop without one is an answer that says why.
     let from = e.map.require("Rossmann", "test").unwrap();
-    let to = e.ground("the optician").unwrap();
-    let plan = e.plan(&to, Some(&e.map.areas[from].id), Planner::Shortest);
-    assert!(plan.is_ok());
+    let shops: Vec<usize> = (0..e.map.len())
+        .filter(|&i| e.map.areas[i].category == "shop")
+        .collect();
+    let mut cut_off = Vec::new();
+    for &to in &shops {
+        let id = &e.map.areas[to].id;
+        match e.plan_between(from, to, Planner::Shortest) {
+            Some(plan) => {
+                assert_eq!(plan.areas.last(), Some(id));
+                assert!(plan.length.is_finite() && plan.length >= 0.0, "{id}: {}", plan.length);
+                assert!(e.no_plan_reason(Some(from), id).is_none(), "{id}");
+            }
+            None => {
+                let why = e.no_plan_reason(Some(from), id);
+                assert!(why.is_some_and(|w| w.contains("no door path")), "{id}");
+                cut_off.push(id.clone());
+            }
+        }
+    }
+    assert!(
+        shops.len() > 20 && shops.len() - cut_off.len() >= 10,
+        "{} of {} shops cut off: {cut_off:?}",
+        cut_off.len(),
+        shops.len()
+    );
 }
 
 #[test]

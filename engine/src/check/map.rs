@@ -313,10 +313,10 @@ fn check_raw_into(
 
     // Areas drawn on top of one another make every pairwise check (and its findings) grow
     // with the square of their number: say so once, as loading does, and skip those checks.
-    let pairs = near_pair_count(&ctx, &geo, params.adjacency_tolerance, crate::map::max_wall_pairs(geo.len()));
-    if pairs > crate::map::max_wall_pairs(geo.len()) {
+    let limit = crate::map::max_wall_pairs(geo.len());
+    if wall_pair_count(&ctx, &geo, params.adjacency_tolerance, limit) > limit {
         let message = format!(
-            "more than {} pairs of areas lie on or against one another ({} areas): areas are drawn on top of one another, so overlaps, doors and reachability were not checked",
+            "more than {} pairs of areas share a wall ({} areas): areas are drawn on top of one another, so overlaps, doors and reachability were not checked",
             crate::map::max_wall_pairs(geo.len()),
             geo.len()
         );
@@ -342,8 +342,10 @@ fn boxes_within(a: &Geo, b: &Geo, margin: f64) -> bool {
         && b.lo.y <= a.hi.y + margin
 }
 
-/// How many pairs [`near_pairs`] would give, counting no further than just past `limit`.
-fn near_pair_count(ctx: &Ctx, geo: &[Option<Geo>], margin: f64, limit: usize) -> usize {
+/// How many pairs of areas share a wall, counted as [`Map::from_raw`] counts them (same
+/// levels, same tolerance), no further than just past `limit`: check and load must agree on
+/// which maps are refused.
+fn wall_pair_count(ctx: &Ctx, geo: &[Option<Geo>], tol: f64, limit: usize) -> usize {
     use parry2d_f64::bounding_volume::Aabb;
     use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
     let valid: Vec<(usize, &Geo)> = geo
@@ -353,18 +355,18 @@ fn near_pair_count(ctx: &Ctx, geo: &[Option<Geo>], margin: f64, limit: usize) ->
         .collect();
     let boxes: Vec<Aabb> = valid.iter().map(|(_, g)| Aabb::new(g.lo, g.hi)).collect();
     let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
-    let grow = nalgebra::Vector2::new(margin, margin);
+    let grow = nalgebra::Vector2::new(tol, tol);
+    let level = |i: usize| ctx.raw.areas[i].level.as_deref();
     let mut n = 0;
     for &(i, gi) in &valid {
         let query = Aabb::new(gi.lo - grow, gi.hi + grow);
         for k in bvh.intersect_aabb(&query) {
             let (j, gj) = valid[k as usize];
-            if j > i
-                && ctx.raw.areas[i].level == ctx.raw.areas[j].level
-                && boxes_within(gi, gj, margin)
-            {
-                n += 1;
+            if j <= i || !crate::map::same_level_labels(level(i), level(j)) {
+                continue;
             }
+            let (len, mid) = crate::map::geometry::shared_wall(&gi.shapes, &gj.shapes, tol);
+            n += usize::from(mid.is_some() && len > 0.0);
         }
         if n > limit {
             break;

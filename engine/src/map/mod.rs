@@ -407,12 +407,7 @@ impl Map {
     /// Whether two areas share a level; an area on several levels (`"-1;0"`, a stair or a
     /// ramp as OSM tags them) shares each of them.
     pub fn same_level(&self, a: usize, b: usize) -> bool {
-        match (&self.areas[a].level, &self.areas[b].level) {
-            (Some(x), Some(y)) if x != y && (x.contains(';') || y.contains(';')) => x
-                .split(';')
-                .any(|l| y.split(';').any(|m| l.trim() == m.trim())),
-            (x, y) => x == y,
-        }
+        same_level_labels(self.areas[a].level.as_deref(), self.areas[b].level.as_deref())
     }
 
     /// Areas whose bounding boxes meet the box `[lo, hi]` grown by `margin`.
@@ -600,6 +595,16 @@ impl Map {
         let north = self.north.y.atan2(self.north.x);
         let a = angle_deg.to_radians() - std::f64::consts::FRAC_PI_2 + north;
         nalgebra::Vector2::new(a.cos(), a.sin())
+    }
+}
+
+/// Whether two level labels share a level (`"-1;0"` is on both); see [`Map::same_level`].
+pub(crate) fn same_level_labels(a: Option<&str>, b: Option<&str>) -> bool {
+    match (a, b) {
+        (Some(x), Some(y)) if x != y && (x.contains(';') || y.contains(';')) => x
+            .split(';')
+            .any(|l| y.split(';').any(|m| l.trim() == m.trim())),
+        (x, y) => x == y,
     }
 }
 
