@@ -286,7 +286,7 @@ enum GenCmd {
         floors: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Output `.ron` map (default: stdout)
+        /// Output `.ron` map (default: stdout; other extensions are refused)
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
@@ -301,9 +301,10 @@ enum BenchCmd {
         /// Rule file (default: the shipped rules/default.ron)
         #[arg(long)]
         rules: Option<PathBuf>,
-        /// Modifiers generated per key area and update type (the paper's K)
-        #[arg(long, default_value_t = 10)]
-        k: usize,
+        /// Modifiers generated per key area and update type (the paper's K; at most 100)
+        #[arg(long, default_value_t = 10,
+              value_parser = clap::value_parser!(u64).range(1..=beliefnav_engine::synth::MAX_K as u64))]
+        k: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         #[arg(long, value_enum, default_value = "text")]
@@ -614,7 +615,33 @@ fn run(cli: Cli) -> Result<i32> {
                 },
         } => {
             // clap bounds both (gen::MAX_AREAS, gen::MAX_FLOORS), so they fit in usize.
-            let raw = beliefnav_engine::gen::campus(areas as usize, floors as usize, seed);
+            let (areas, floors) = (areas as usize, floors as usize);
+            let least = beliefnav_engine::gen::min_areas(floors);
+            // Usage errors (exit 2), like clap's own range checks of the same flags.
+            let usage = |message: String| -> ! {
+                use clap::CommandFactory;
+                Cli::command()
+                    .error(clap::error::ErrorKind::ValueValidation, message)
+                    .exit()
+            };
+            if areas < least {
+                usage(format!(
+                    "`--areas {areas}` is too few for `--floors {floors}`: each floor needs at least {} areas, {least} in all (ask for `--areas {least}` or more, or fewer floors)",
+                    beliefnav_engine::gen::MIN_PER_FLOOR
+                ));
+            }
+            // gen writes the native RON map; another extension would be a file that lies.
+            if let Some(ext) = output
+                .as_ref()
+                .and_then(|p| p.extension())
+                .map(|e| e.to_string_lossy().to_lowercase())
+                .filter(|e| e != "ron")
+            {
+                usage(format!(
+                    "`gen campus` writes a RON map, not `.{ext}`: name the output e.g. `campus.ron`"
+                ));
+            }
+            let raw = beliefnav_engine::gen::campus(areas, floors, seed);
             let text = ron::ser::to_string_pretty(&raw, ron::ser::PrettyConfig::default())
                 .into_diagnostic()?;
             match output {
@@ -677,7 +704,8 @@ fn run(cli: Cli) -> Result<i32> {
         } => {
             let rules = rules_or_builtin(rules.as_deref(), max_bytes)?;
             let map = Map::load(&map, &map_params(&rules, max_bytes))?;
-            bench::synth(&Engine::new(map, rules), k, seed, format)?;
+            // clap bounds k by synth::MAX_K.
+            bench::synth(&Engine::new(map, rules), k as usize, seed, format)?;
         }
         Cmd::Bench {
             synth: None,

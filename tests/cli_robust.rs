@@ -234,3 +234,31 @@ fn gen_refuses_absurd_sizes_with_a_usage_error() {
         assert!(err.contains("is not in"), "{args:?}: {err}");
     }
 }
+
+/// `--areas 1 --floors 200` made 1,002 areas, and `-o x.geojson` wrote RON into it: both are
+/// usage errors now, like `bench synth --k` past its bound.
+#[test]
+fn gen_and_synth_refuse_what_they_cannot_do_as_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.geojson");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (&["gen", "campus", "--areas", "1", "--floors", "200"], "too few for `--floors 200`"),
+        (&["gen", "campus", "--areas", "100", "-o", out], "not `.geojson`"),
+        (
+            &["bench", "synth", "--map", "maps/office.ron", "--k", "1000000"],
+            "is not in 1..=100",
+        ),
+    ];
+    for (args, want) in cases {
+        let (code, stdout, err) = run(beliefnav().args(args));
+        assert_eq!(code, 2, "{args:?}: {stdout}{err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new(out).exists(), "nothing written");
+    let ok = dir.path().join("x.ron");
+    let (code, _, err) = run(beliefnav().args(["gen", "campus", "--areas", "14", "--floors", "2", "-o", ok.to_str().unwrap()]));
+    assert_eq!(code, 0, "{err}");
+    let raw = beliefnav_engine::map::load_raw(&ok).unwrap();
+    assert_eq!(raw.areas.len(), 14);
+}

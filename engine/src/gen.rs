@@ -99,6 +99,14 @@ struct BuildingPlan {
 pub const MAX_AREAS: usize = 500_000;
 /// Most floors per building the CLI asks [`campus`] for.
 pub const MAX_FLOORS: usize = 200;
+/// Fewest areas a floor of [`campus`] has (a corridor, rooms, stairs, an exit...): below
+/// `MIN_PER_FLOOR * floors` areas the campus is larger than asked.
+pub const MIN_PER_FLOOR: usize = 7;
+
+/// The fewest areas [`campus`] can make exactly for `floors` floors.
+pub fn min_areas(floors: usize) -> usize {
+    MIN_PER_FLOOR * floors.max(1)
+}
 
 /// A deterministic synthetic campus of `areas` areas (exactly, when `areas >= 7 * floors`)
 /// on `floors` floors per building; buildings are added as needed for about

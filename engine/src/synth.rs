@@ -62,6 +62,10 @@ fn angle_diff(a: f64, b: f64) -> f64 {
     d.min(360.0 - d)
 }
 
+/// Most modifiers per key area and update type `bench synth --k` accepts: the set grows as
+/// `k x areas x update types`, and the paper's K is 10.
+pub const MAX_K: usize = 100;
+
 /// Runs the benchmark with `k` modifiers per key area and update type.
 pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
     let voc = &engine.rules.file.vocabulary;
