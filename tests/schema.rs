@@ -76,6 +76,19 @@ fn eval_json_follows_the_schema_for_every_status() {
         check(&v, "#", &g, phrase);
         seen.extend(g.as_object().expect("an object").keys().cloned());
     }
+    // A map without a start area: the answer says why it has no plan.
+    let g = eval_json_checked(beliefnav().args([
+        "eval",
+        "rules/default.ron",
+        "the lobby",
+        "--map",
+        "maps/spine.geojson",
+        "--format",
+        "json",
+    ]));
+    assert!(g["no_plan"].as_str().is_some_and(|w| w.contains("no start area")), "{g:#}");
+    check(&v, "#", &g, "no plan");
+    seen.extend(g.as_object().expect("an object").keys().cloned());
     assert!(seen.contains("plan") && seen.contains("typos") && seen.contains("explanation"));
     // Every top-level field the schema documents shows up in real output.
     let s = schema();
