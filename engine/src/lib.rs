@@ -477,9 +477,12 @@ impl Engine {
                     options = close.iter().map(|t| t.id.clone()).collect();
                     let q = if n_close > close.len() {
                         let mut names = names;
-                        names.push(format!("one of the {} others", n_close - close.len()));
+                        names.push(match n_close - close.len() {
+                            1 => "the one other".to_string(),
+                            rest => format!("one of the {rest} others"),
+                        });
                         format!(
-                            "{not_understood}{n_close} areas fit about equally; did you mean {}?",
+                            "{not_understood}did you mean {}? ({n_close} areas fit about equally)",
                             or_list(&names)
                         )
                     } else {

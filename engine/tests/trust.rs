@@ -125,7 +125,7 @@ fn a_wide_tie_asks_about_a_bounded_number_and_says_how_many_more() {
     assert_eq!(g.options.len(), beliefnav_engine::MAX_OPTIONS);
     assert!(g.options.iter().all(|o| o != "b6"), "{:?}", g.options);
     let q = g.question.unwrap();
-    assert!(q.contains("6 areas") && q.contains("one of the 1 others"), "{q}");
+    assert!(q.contains("(6 areas fit about equally)") && q.contains("or the one other?"), "{q}");
 }
 
 #[test]
