@@ -309,31 +309,39 @@ impl Map {
                 .filter_map(|l| level_short(l).parse::<f64>().ok())
                 .fold(f64::INFINITY, f64::min)
         };
+        // Heights once per area: a stairwell on 6,000 levels has 6,000 copies in every box query.
+        let heights: Vec<f64> = self.areas.iter().map(height).collect();
         let mut links = Vec::new();
         for (i, a) in self.areas.iter().enumerate().filter(|(_, a)| vertical(a)) {
-            let h = height(a);
-            let partners: Vec<(usize, f64)> = self
+            let h = heights[i];
+            let mut partners: Vec<(usize, f64)> = self
                 .within_box(a.lo, a.hi, 0.0)
                 .into_iter()
                 .filter(|&j| j != i && a.level != self.areas[j].level && vertical(&self.areas[j]))
-                .filter(|&j| {
-                    let b = &self.areas[j];
-                    self.contains(i, &b.centroid) || self.contains(j, &a.centroid)
-                })
-                .map(|j| (j, height(&self.areas[j])))
+                .map(|j| (j, heights[j]))
                 .collect();
-            let next = partners
-                .iter()
-                .map(|x| x.1)
-                .filter(|&hj| hj > h)
-                .fold(f64::INFINITY, f64::min);
+            partners.sort_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)));
+            let overlaps = |j: usize| {
+                let b = &self.areas[j];
+                self.contains(i, &b.centroid) || self.contains(j, &a.centroid)
+            };
+            // Each pair once: numbered levels from the lower side to the next level up that
+            // overlaps; labels on one height ("0;1" and "0") or without a number, every pair.
+            let mut next = f64::INFINITY;
             for (j, hj) in partners {
-                // Each pair once: numbered levels from the lower side to the next level up
-                // only; labels on one height ("0;1" and "0") or without a number, every pair.
                 let keep = if h.is_finite() && hj.is_finite() {
-                    (hj > h && hj == next) || (hj == h && j > i)
+                    if hj > next {
+                        continue;
+                    }
+                    let up = hj > h;
+                    (up || (hj == h && j > i)) && overlaps(j) && {
+                        if up {
+                            next = hj;
+                        }
+                        true
+                    }
                 } else {
-                    j > i
+                    j > i && overlaps(j)
                 };
                 if keep && !listed.contains(&(i.min(j), i.max(j))) {
                     links.push(Door {
