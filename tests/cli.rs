@@ -127,7 +127,9 @@ fn eval_ambiguous_and_no_match_in_text() {
     let (code, out, _) = run(&mut eval("the meeting room", &[]));
     assert_eq!(code, 4, "{out}");
     assert!(
-        out.contains("status: Ambiguous") && out.contains("question: ") && out.contains("did you mean"),
+        out.contains("status: Ambiguous")
+            && out.contains("question: ")
+            && out.contains("did you mean"),
         "{out}"
     );
     let (code, out, _) = run(&mut eval("the flux capacitor", &[]));

@@ -243,10 +243,23 @@ fn gen_and_synth_refuse_what_they_cannot_do_as_asked() {
     let out = dir.path().join("x.geojson");
     let out = out.to_str().unwrap();
     let cases: [(&[&str], &str); 3] = [
-        (&["gen", "campus", "--areas", "1", "--floors", "200"], "too few for `--floors 200`"),
-        (&["gen", "campus", "--areas", "100", "-o", out], "not `.geojson`"),
         (
-            &["bench", "synth", "--map", "maps/office.ron", "--k", "1000000"],
+            &["gen", "campus", "--areas", "1", "--floors", "200"],
+            "too few for `--floors 200`",
+        ),
+        (
+            &["gen", "campus", "--areas", "100", "-o", out],
+            "not `.geojson`",
+        ),
+        (
+            &[
+                "bench",
+                "synth",
+                "--map",
+                "maps/office.ron",
+                "--k",
+                "1000000",
+            ],
             "is not in 1..=100",
         ),
     ];
@@ -257,7 +270,16 @@ fn gen_and_synth_refuse_what_they_cannot_do_as_asked() {
     }
     assert!(!std::path::Path::new(out).exists(), "nothing written");
     let ok = dir.path().join("x.ron");
-    let (code, _, err) = run(beliefnav().args(["gen", "campus", "--areas", "14", "--floors", "2", "-o", ok.to_str().unwrap()]));
+    let (code, _, err) = run(beliefnav().args([
+        "gen",
+        "campus",
+        "--areas",
+        "14",
+        "--floors",
+        "2",
+        "-o",
+        ok.to_str().unwrap(),
+    ]));
     assert_eq!(code, 0, "{err}");
     let raw = beliefnav_engine::map::load_raw(&ok).unwrap();
     assert_eq!(raw.areas.len(), 14);

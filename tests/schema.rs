@@ -86,7 +86,12 @@ fn eval_json_follows_the_schema_for_every_status() {
         "--format",
         "json",
     ]));
-    assert!(g["no_plan"].as_str().is_some_and(|w| w.contains("no start area")), "{g:#}");
+    assert!(
+        g["no_plan"]
+            .as_str()
+            .is_some_and(|w| w.contains("no start area")),
+        "{g:#}"
+    );
     check(&v, "#", &g, "no plan");
     seen.extend(g.as_object().expect("an object").keys().cloned());
     assert!(seen.contains("plan") && seen.contains("typos") && seen.contains("explanation"));

@@ -873,7 +873,8 @@ impl<'a> Eval<'a> {
             if matches.is_empty() {
                 if !is_opt {
                     unmatched_terms.push(term.text.clone());
-                    info.unmatched.push(written(self.input, &term.text, term.span));
+                    info.unmatched
+                        .push(written(self.input, &term.text, term.span));
                     unmatched_spans.push(term.span);
                 }
                 continue;
@@ -1184,5 +1185,6 @@ fn written(input: &str, term: &str, span: Span) -> String {
 
 /// An area's term without the index's marks: `@meeting room` -> `meeting room`.
 pub(crate) fn shown_term(term: &str) -> String {
-    term.trim_start_matches(['@', crate::index::NAME_PREFIX]).to_string()
+    term.trim_start_matches(['@', crate::index::NAME_PREFIX])
+        .to_string()
 }

@@ -403,7 +403,13 @@ impl Engine {
                 };
                 (Status::NoMatch, Vec::new(), Some(q))
             }
-            Some(b) if hopeless(&ev.heads.unmatched, &cmd.input, close_count(b, r.ambiguity_ratio)) => {
+            Some(b)
+                if hopeless(
+                    &ev.heads.unmatched,
+                    &cmd.input,
+                    close_count(b, r.ambiguity_ratio),
+                ) =>
+            {
                 // "room 999" on a map without it: the head's other words ("room") fit many
                 // areas about equally, and asking which of them is not an answer to the
                 // question that was asked.

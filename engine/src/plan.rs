@@ -202,7 +202,7 @@ impl DoorGraph {
         let state = |k: usize, into: usize| 2 * k + usize::from(into != map.doors[k].a);
         let entered = |s: usize| {
             let d = &map.doors[s / 2];
-            if s % 2 == 0 {
+            if s.is_multiple_of(2) {
                 d.a
             } else {
                 d.b

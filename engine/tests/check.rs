@@ -531,7 +531,10 @@ fn truncated_and_garbage_files_never_panic() {
                 // A finding says something and, when it points into the file, points inside it.
                 assert!(!f.message.is_empty(), "{rel} cut at {cut}: {f:?}");
                 if let Some(span) = f.span {
-                    assert!(span.offset() + span.len() <= cut.max(1) + 1, "{rel} cut at {cut}: {f:?}");
+                    assert!(
+                        span.offset() + span.len() <= cut.max(1) + 1,
+                        "{rel} cut at {cut}: {f:?}"
+                    );
                 }
             }
         }

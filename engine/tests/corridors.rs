@@ -46,7 +46,12 @@ fn an_ordinal_that_begins_a_name_is_a_word_of_it() {
         g.chain
     );
     let goal = &e.map.areas[e.map.index_of(&goal(&g)).expect("a goal")];
-    assert_eq!(goal.subcategory.as_deref(), Some("phone room"), "{:?}", g.top);
+    assert_eq!(
+        goal.subcategory.as_deref(),
+        Some("phone room"),
+        "{:?}",
+        g.top
+    );
 }
 
 #[test]
@@ -59,10 +64,12 @@ fn a_direction_that_begins_a_name_is_a_word_of_it() {
     let hall = g.top.iter().find(|t| t.id == "c-nh").map_or(0.0, |t| t.p);
     assert!(hall < 0.05, "{:?}", g.top);
     // The whole name is a term of its own in the trace.
-    assert!(g.trace.iter().any(|t| t
-        .words
+    assert!(g
+        .trace
         .iter()
-        .any(|w| w.word == "north corridor" && w.term == "=north corridor" && !w.matched.is_empty())));
+        .any(|t| t.words.iter().any(|w| w.word == "north corridor"
+            && w.term == "=north corridor"
+            && !w.matched.is_empty())));
 }
 
 #[test]

@@ -46,8 +46,17 @@ fn check_map(name: &str, raw: RawMap) {
     );
     let Ok(map) = loaded else { return };
     for (i, a) in map.areas.iter().enumerate() {
-        assert!(a.size.is_finite() && a.size > 0.0, "{name}: {}: size {}", a.id, a.size);
-        assert!(a.centroid.x.is_finite() && a.centroid.y.is_finite(), "{name}: {}", a.id);
+        assert!(
+            a.size.is_finite() && a.size > 0.0,
+            "{name}: {}: size {}",
+            a.id,
+            a.size
+        );
+        assert!(
+            a.centroid.x.is_finite() && a.centroid.y.is_finite(),
+            "{name}: {}",
+            a.id
+        );
         assert!(map.contains(i, &a.goal), "{name}: {}: goal outside", a.id);
     }
     for d in &map.doors {
@@ -64,7 +73,10 @@ fn grammar_corpus() {
         if let Ok(cmd) = rules.grammar.parse(&phrase) {
             assert_eq!(cmd.input, phrase, "{name}");
             let d = &cmd.destination;
-            assert!(d.span.start <= d.span.end && d.span.end <= phrase.len(), "{name}");
+            assert!(
+                d.span.start <= d.span.end && d.span.end <= phrase.len(),
+                "{name}"
+            );
             assert!(
                 phrase.is_char_boundary(d.span.start) && phrase.is_char_boundary(d.span.end),
                 "{name}"
@@ -82,17 +94,27 @@ fn ground_corpus() {
     for (name, phrase) in corpus("ground") {
         let Ok(g) = e.ground(&phrase) else { continue };
         for t in &g.top {
-            assert!(t.p.is_finite() && (0.0..=1.0 + 1e-9).contains(&t.p), "{name}: p = {}", t.p);
+            assert!(
+                t.p.is_finite() && (0.0..=1.0 + 1e-9).contains(&t.p),
+                "{name}: p = {}",
+                t.p
+            );
         }
         assert!(g.margin.is_finite(), "{name}");
         if !g.belief.is_empty() {
             let sum: f64 = g.belief.iter().map(|(_, p)| p).sum();
-            assert!(g.belief.iter().all(|(_, p)| p.is_finite() && *p >= 0.0), "{name}");
+            assert!(
+                g.belief.iter().all(|(_, p)| p.is_finite() && *p >= 0.0),
+                "{name}"
+            );
             assert!((sum - 1.0).abs() < 1e-6, "{name}: belief sums to {sum}");
         }
         if let Some(goal) = &g.goal {
             let i = e.map.index_of(&goal.id).expect("goal is an area");
-            assert!(e.map.contains(i, &P2::new(goal.point[0], goal.point[1])), "{name}");
+            assert!(
+                e.map.contains(i, &P2::new(goal.point[0], goal.point[1])),
+                "{name}"
+            );
         }
         for w in g.trace.iter().flat_map(|s| &s.words) {
             assert!(w.weight.is_finite(), "{name}");

@@ -95,9 +95,17 @@ fn a_negative_level_cost_built_by_hand_cannot_make_plans_loop() {
         .plan(&g, Some(&from), Default::default())
         .expect("the goal is an area")
         .expect("the restroom is reachable");
-    assert!(plan.length.is_finite() && plan.length >= 0.0, "{}", plan.length);
+    assert!(
+        plan.length.is_finite() && plan.length >= 0.0,
+        "{}",
+        plan.length
+    );
     let mut seen = std::collections::HashSet::new();
-    assert!(plan.areas.iter().all(|a| seen.insert(a)), "a plan visits no area twice: {:?}", plan.areas);
+    assert!(
+        plan.areas.iter().all(|a| seen.insert(a)),
+        "a plan visits no area twice: {:?}",
+        plan.areas
+    );
 }
 
 #[test]

@@ -115,7 +115,11 @@ fn berlin_hbf_areas_on_several_levels_are_placed_on_each() {
         match e.plan_between(from, to, Planner::Shortest) {
             Some(plan) => {
                 assert_eq!(plan.areas.last(), Some(id));
-                assert!(plan.length.is_finite() && plan.length >= 0.0, "{id}: {}", plan.length);
+                assert!(
+                    plan.length.is_finite() && plan.length >= 0.0,
+                    "{id}: {}",
+                    plan.length
+                );
                 assert!(e.no_plan_reason(Some(from), id).is_none(), "{id}");
             }
             None => {

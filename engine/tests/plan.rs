@@ -282,13 +282,10 @@ fn dijkstra_doors(m: &Map, from: usize, to: usize) -> f64 {
     }
     // O(n^2) selection: slow but obviously right, which is the point of a reference.
     let mut best = f64::INFINITY;
-    loop {
-        let Some(k) = (0..n)
-            .filter(|&k| !done[k] && dist[k].is_finite())
-            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-        else {
-            break;
-        };
+    while let Some(k) = (0..n)
+        .filter(|&k| !done[k] && dist[k].is_finite())
+        .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+    {
         done[k] = true;
         let d = &m.doors[k];
         if d.a == to || d.b == to {
@@ -352,7 +349,10 @@ fn shortest_plans_are_shortest_on_every_shipped_map() {
                 let (a, b) = (&m.areas[from].id, &m.areas[to].id);
                 match got {
                     None => {
-                        assert!(want.is_infinite(), "{name}: {a} -> {b}: no plan, but {want:.2} m");
+                        assert!(
+                            want.is_infinite(),
+                            "{name}: {a} -> {b}: no plan, but {want:.2} m"
+                        );
                         unreachable += 1;
                     }
                     Some(p) => {
@@ -369,7 +369,10 @@ fn shortest_plans_are_shortest_on_every_shipped_map() {
                 }
             }
         }
-        assert!(planned > 20, "{name}: only {planned} plans ({unreachable} unreachable)");
+        assert!(
+            planned > 20,
+            "{name}: only {planned} plans ({unreachable} unreachable)"
+        );
     }
 }
 
@@ -378,7 +381,10 @@ fn shortest_plans_are_shortest_on_every_shipped_map() {
 #[test]
 fn office_lobby_to_kitchen_takes_the_short_walk() {
     let e = office();
-    let (from, to) = (e.map.index_of("lobby").unwrap(), e.map.index_of("kitchen").unwrap());
+    let (from, to) = (
+        e.map.index_of("lobby").unwrap(),
+        e.map.index_of("kitchen").unwrap(),
+    );
     let p = e.plan_between(from, to, Planner::Shortest).unwrap();
     assert!(p.length < 60.0, "{} m: {:?}", p.length, p.areas);
     assert_eq!(p.length, round(walked(&p)));

@@ -1,6 +1,7 @@
 //! Answers a person would call wrong, and inputs that used to blow up (issue 25): a level word
 //! dropped, OSM places never loaded, a question over hopeless matches, `ok` with no plan and no
 //! reason, the index's own tokens shown to people, rule values that switch features off.
+#![allow(clippy::result_large_err)] // helpers return RulesError/MapError, which carry the file text
 
 use beliefnav_engine::map::osm::parse_osm_with_warnings;
 use beliefnav_engine::map::{Map, RawArea, RawMap};
@@ -35,7 +36,10 @@ fn a_level_with_nothing_of_the_kind_is_not_answered_ok_elsewhere() {
         );
         let why = beliefnav_engine::explain::explain(&e.map, &g, &steps);
         assert!(!why.contains("kept only"), "{phrase}: {why}");
-        assert!(why.contains("found no area of the kind asked for on that level"), "{why}");
+        assert!(
+            why.contains("found no area of the kind asked for on that level"),
+            "{why}"
+        );
     }
     // Where the kind is on that level, the level still decides, and the answer is ok.
     let g = e.ground("the toilets on level 0").unwrap();
@@ -125,7 +129,10 @@ fn a_wide_tie_asks_about_a_bounded_number_and_says_how_many_more() {
     assert_eq!(g.options.len(), beliefnav_engine::MAX_OPTIONS);
     assert!(g.options.iter().all(|o| o != "b6"), "{:?}", g.options);
     let q = g.question.unwrap();
-    assert!(q.contains("(6 areas fit about equally)") && q.contains("or the one other?"), "{q}");
+    assert!(
+        q.contains("(6 areas fit about equally)") && q.contains("or the one other?"),
+        "{q}"
+    );
 }
 
 #[test]
@@ -135,14 +142,24 @@ fn ok_without_a_plan_says_why() {
     let g = e.ground("the optician").unwrap();
     assert_eq!(g.status, Status::Ok);
     assert!(
-        g.no_plan.as_deref().is_some_and(|w| w.contains("no start area")),
+        g.no_plan
+            .as_deref()
+            .is_some_and(|w| w.contains("no start area")),
         "{:?}",
         g.no_plan
     );
     // With a start that no door path joins to the goal: the levels are named.
-    let mut a = RawArea::new("a", "room", vec![(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)]);
+    let mut a = RawArea::new(
+        "a",
+        "room",
+        vec![(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)],
+    );
     a.level = Some("0".into());
-    let mut b = RawArea::new("lab", "lab", vec![(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)]);
+    let mut b = RawArea::new(
+        "lab",
+        "lab",
+        vec![(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)],
+    );
     b.level = Some("1".into());
     let raw = RawMap {
         robot_frame: None,
@@ -159,7 +176,10 @@ fn ok_without_a_plan_says_why() {
     assert_eq!(g.status, Status::Ok);
     assert!(e.plan(&g, None, Default::default()).unwrap().is_none());
     let why = g.no_plan.unwrap();
-    assert!(why.contains("no door path") && why.contains("level `1`"), "{why}");
+    assert!(
+        why.contains("no door path") && why.contains("level `1`"),
+        "{why}"
+    );
     // A plan that exists leaves no reason behind.
     let office = engine("office.ron");
     assert!(office.ground("room 124").unwrap().no_plan.is_none());
@@ -200,12 +220,36 @@ fn rules_with(edit: impl Fn(&str) -> String) -> Result<Rules, RulesError> {
 #[test]
 fn rule_values_that_switch_features_off_are_refused() {
     let cases: [(&str, &str, &str); 8] = [
-        ("\"east west\": 0.0", "\"east west\": NaN", "vocabulary.orientations"),
-        ("\"on your left\": 90.0", "\"on your left\": inf", "vocabulary.egocentric"),
-        ("min_similarity: 0.3", "min_similarity: NaN", "kinds.min_similarity"),
-        ("min_similarity: 0.3", "min_similarity: 2.0", "kinds.min_similarity"),
-        ("min_similarity: 0.3", "min_similarity: inf", "kinds.min_similarity"),
-        ("\"upstairs\": 1", "\"upstairs\": 0", "vocabulary.level_steps"),
+        (
+            "\"east west\": 0.0",
+            "\"east west\": NaN",
+            "vocabulary.orientations",
+        ),
+        (
+            "\"on your left\": 90.0",
+            "\"on your left\": inf",
+            "vocabulary.egocentric",
+        ),
+        (
+            "min_similarity: 0.3",
+            "min_similarity: NaN",
+            "kinds.min_similarity",
+        ),
+        (
+            "min_similarity: 0.3",
+            "min_similarity: 2.0",
+            "kinds.min_similarity",
+        ),
+        (
+            "min_similarity: 0.3",
+            "min_similarity: inf",
+            "kinds.min_similarity",
+        ),
+        (
+            "\"upstairs\": 1",
+            "\"upstairs\": 0",
+            "vocabulary.level_steps",
+        ),
         ("epsilon: 0.001", "epsilon: 1e308", "updates.epsilon"),
         ("epsilon: 0.001", "epsilon: 0.9", "updates.epsilon"),
     ];
@@ -215,7 +259,9 @@ fn rule_values_that_switch_features_off_are_refused() {
             t.replacen(from, to, 1)
         });
         match r {
-            Err(RulesError::Value { name: got, span, .. }) => {
+            Err(RulesError::Value {
+                name: got, span, ..
+            }) => {
                 assert!(got.starts_with(name), "{to}: {got}");
                 assert!(span.is_some(), "{to}: the error points into the file");
             }
@@ -227,7 +273,13 @@ fn rule_values_that_switch_features_off_are_refused() {
 
 #[test]
 fn a_duplicated_vocabulary_key_is_refused_with_its_place() {
-    let r = rules_with(|t| t.replacen("\"east west\": 0.0", "\"east west\": 0.0, \"east west\": 45.0", 1));
+    let r = rules_with(|t| {
+        t.replacen(
+            "\"east west\": 0.0",
+            "\"east west\": 0.0, \"east west\": 45.0",
+            1,
+        )
+    });
     let Err(RulesError::Syntax { message, .. }) = r else {
         panic!("a duplicated key loads");
     };
@@ -243,11 +295,17 @@ fn a_duplicated_vocabulary_key_is_refused_with_its_place() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("dup.ron");
     let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
-    std::fs::write(&path, text.replacen("\"upstairs\": 1,", "\"upstairs\": 1, \"upstairs\": 2,", 1)).unwrap();
+    std::fs::write(
+        &path,
+        text.replacen("\"upstairs\": 1,", "\"upstairs\": 1, \"upstairs\": 2,", 1),
+    )
+    .unwrap();
     let report = beliefnav_engine::check::check_rules_file(&path);
     let found: Vec<_> = report.errors().collect();
     assert!(
-        found.len() == 1 && found[0].message.contains("`upstairs` appears twice") && found[0].span.is_some(),
+        found.len() == 1
+            && found[0].message.contains("`upstairs` appears twice")
+            && found[0].span.is_some(),
         "{found:?}"
     );
 }
@@ -278,7 +336,11 @@ fn raw_of(areas: Vec<RawArea>) -> RawMap {
 fn areas_drawn_on_top_of_one_another_are_refused_not_paired() {
     use beliefnav_engine::check::{check_raw_map, known_categories};
     use beliefnav_engine::rules::MapParams;
-    let raw = raw_of((0..2000).map(|i| square(&format!("a{i}"), "room", 0.0, 0.0, 1.0)).collect());
+    let raw = raw_of(
+        (0..2000)
+            .map(|i| square(&format!("a{i}"), "room", 0.0, 0.0, 1.0))
+            .collect(),
+    );
     let params = MapParams::default();
     let e = Map::from_raw(raw.clone(), &params).err().expect("refused");
     assert!(e.to_string().contains("drawn on top of one another"), "{e}");
@@ -286,10 +348,22 @@ fn areas_drawn_on_top_of_one_another_are_refused_not_paired() {
     let errors: Vec<_> = report.errors().collect();
     assert_eq!(errors.len(), 1, "{}", report.summary());
     assert_eq!(errors[0].code, "beliefnav::check::stacked");
-    assert!(report.findings.len() < 10, "{} findings", report.findings.len());
+    assert!(
+        report.findings.len() < 10,
+        "{} findings",
+        report.findings.len()
+    );
     // A floor of 60 x 60 squares side by side is far from the bound and loads.
     let grid: Vec<RawArea> = (0..3600)
-        .map(|k| square(&format!("s{k}"), "room", (k % 60) as f64, (k / 60) as f64, 1.0))
+        .map(|k| {
+            square(
+                &format!("s{k}"),
+                "room",
+                (k % 60) as f64,
+                (k / 60) as f64,
+                1.0,
+            )
+        })
         .collect();
     assert!(Map::from_raw(raw_of(grid), &params).is_ok());
 }
@@ -362,18 +436,28 @@ fn osm_level_ranges_and_lists_are_bounded_and_said() {
         )
     };
     let (raw, warnings) = parse_osm_with_warnings(
-        &way(&format!(r#"<tag k="level" v="{huge}"/><tag k="repeat_on" v="{huge}"/>"#)),
+        &way(&format!(
+            r#"<tag k="level" v="{huge}"/><tag k="repeat_on" v="{huge}"/>"#
+        )),
         "t",
     )
     .unwrap();
     assert_eq!(raw.areas.len(), 2);
-    assert!(warnings.iter().any(|w| w.contains("two ends")), "{warnings:?}");
+    assert!(
+        warnings.iter().any(|w| w.contains("two ends")),
+        "{warnings:?}"
+    );
     let list: Vec<String> = (0..200).map(|i| i.to_string()).collect();
-    let (raw, warnings) =
-        parse_osm_with_warnings(&way(&format!(r#"<tag k="level" v="{}"/>"#, list.join(";"))), "t")
-            .unwrap();
+    let (raw, warnings) = parse_osm_with_warnings(
+        &way(&format!(r#"<tag k="level" v="{}"/>"#, list.join(";"))),
+        "t",
+    )
+    .unwrap();
     assert_eq!(raw.areas.len(), 64);
-    assert!(warnings.iter().any(|w| w.contains("136 more left out")), "{warnings:?}");
+    assert!(
+        warnings.iter().any(|w| w.contains("136 more left out")),
+        "{warnings:?}"
+    );
 }
 
 /// Every unit on a level `level.geojson` does not have: the error says that, not that the map
@@ -393,7 +477,12 @@ fn imdf_units_all_on_unknown_levels_say_so() {
         f["properties"]["level_id"] = "no-such-level".into();
     }
     std::fs::write(&unit, doc.to_string()).unwrap();
-    let e = Map::load(dir.path(), &rules().file.map).err().expect("refused");
+    let e = Map::load(dir.path(), &rules().file.map)
+        .err()
+        .expect("refused");
     let text = e.to_string();
-    assert!(text.contains("is on a level of `level.geojson`") && text.contains("no-such-level"), "{text}");
+    assert!(
+        text.contains("is on a level of `level.geojson`") && text.contains("no-such-level"),
+        "{text}"
+    );
 }

@@ -73,7 +73,9 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             let why = "it has no geometry".to_string();
             warnings.push(format!("{what}: skipped, {why}"));
             if let Some(id) = id_of(feature) {
-                skipped.entry(id).or_insert(format!("{what} was skipped: {why}"));
+                skipped
+                    .entry(id)
+                    .or_insert(format!("{what} was skipped: {why}"));
             }
             continue;
         };
@@ -84,7 +86,9 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             );
             warnings.push(format!("{what}: skipped {why}"));
             if let Some(id) = id_of(feature) {
-                skipped.entry(id).or_insert(format!("{what} was skipped: it has {why}"));
+                skipped
+                    .entry(id)
+                    .or_insert(format!("{what} was skipped: it has {why}"));
             }
             continue;
         };

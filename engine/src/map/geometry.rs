@@ -309,7 +309,10 @@ pub fn interior_point(shapes: &[Shape], centroid: &P2, north: &Vector2<f64>) -> 
                 .map(|h| h.iter().map(|p| frame.to_local(p)).collect())
                 .collect(),
         };
-        let mine = turned.scan_midpoints().into_iter().map(|p| frame.to_map(&p));
+        let mine = turned
+            .scan_midpoints()
+            .into_iter()
+            .map(|p| frame.to_map(&p));
         if few {
             candidates.extend(mine);
         } else {

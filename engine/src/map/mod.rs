@@ -93,6 +93,9 @@ pub struct Door {
     pub cost: f64,
 }
 
+/// For each area, the areas sharing a wall with it: `(other, shared length, wall midpoint)`.
+pub type Touching = Vec<Vec<(usize, f64, P2)>>;
+
 /// A validated map.
 pub struct Map {
     pub name: String,
@@ -360,7 +363,7 @@ impl Map {
     /// areas side by side on a floor share walls with a few neighbours each (a plan is a
     /// planar map), so only areas drawn on top of one another get there, and storing every
     /// pair of them (and a door per pair) grows with the square of their number.
-    fn compute_touching(&self, params: &MapParams) -> Result<Vec<Vec<(usize, f64, P2)>>, MapError> {
+    fn compute_touching(&self, params: &MapParams) -> Result<Touching, MapError> {
         let tol = params.adjacency_tolerance;
         let limit = max_wall_pairs(self.areas.len());
         let mut pairs = 0usize;
@@ -415,7 +418,10 @@ impl Map {
     /// Whether two areas share a level; an area on several levels (`"-1;0"`, a stair or a
     /// ramp as OSM tags them) shares each of them.
     pub fn same_level(&self, a: usize, b: usize) -> bool {
-        same_level_labels(self.areas[a].level.as_deref(), self.areas[b].level.as_deref())
+        same_level_labels(
+            self.areas[a].level.as_deref(),
+            self.areas[b].level.as_deref(),
+        )
     }
 
     /// Areas whose bounding boxes meet the box `[lo, hi]` grown by `margin`.
@@ -627,10 +633,17 @@ pub fn max_wall_pairs(areas: usize) -> usize {
 }
 
 fn check_text_lengths(i: usize, a: &RawArea) -> Result<(), MapError> {
-    let fields = [("id", Some(&a.id)), ("name", a.name.as_ref()), ("category", Some(&a.category))]
-        .into_iter()
-        .chain([("subcategory", a.subcategory.as_ref()), ("level", a.level.as_ref())])
-        .chain(a.aliases.iter().map(|x| ("alias", Some(x))));
+    let fields = [
+        ("id", Some(&a.id)),
+        ("name", a.name.as_ref()),
+        ("category", Some(&a.category)),
+    ]
+    .into_iter()
+    .chain([
+        ("subcategory", a.subcategory.as_ref()),
+        ("level", a.level.as_ref()),
+    ])
+    .chain(a.aliases.iter().map(|x| ("alias", Some(x))));
     for (what, text) in fields {
         let Some(text) = text else { continue };
         if text.len() > MAX_NAME_CHARS && text.chars().count() > MAX_NAME_CHARS {

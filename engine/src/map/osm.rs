@@ -785,7 +785,10 @@ fn building_name(
 
 /// Why an outline with a place tag was not loaded, for the skip warning.
 fn reason_of(tags: &Tags, table: &OsmTags) -> &'static str {
-    match (tags.get("indoor").map(String::as_str), known_place(tags, table)) {
+    match (
+        tags.get("indoor").map(String::as_str),
+        known_place(tags, table),
+    ) {
         (Some("yes"), _) => "`indoor=yes` with no kind for that tag in the tag table",
         (_, true) => "no `indoor=room|area|corridor` (or `indoor=yes`) tag",
         (_, false) => "no `indoor` area tag and no kind for that tag in the tag table",

@@ -344,7 +344,10 @@ mod tests {
             );
         }
         let (got, notes) = noted(&[("level", "0-51")]);
-        assert_eq!((got, notes.len()), (vec!["0".to_string(), "51".to_string()], 1));
+        assert_eq!(
+            (got, notes.len()),
+            (vec!["0".to_string(), "51".to_string()], 1)
+        );
         let (got, notes) = noted(&[("level", "0-50")]);
         assert_eq!((got.len(), notes.len()), (51, 0));
         let list: Vec<String> = (0..200).map(|i| i.to_string()).collect();

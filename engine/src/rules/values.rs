@@ -27,7 +27,10 @@ impl RuleFile {
             span: None,
         };
         let v = &self.vocabulary;
-        let angles = [("orientations", &v.orientations), ("egocentric", &v.egocentric)];
+        let angles = [
+            ("orientations", &v.orientations),
+            ("egocentric", &v.egocentric),
+        ];
         for (class, map) in angles {
             for (field, angle) in map {
                 if !angle.is_finite() {
@@ -93,7 +96,9 @@ pub(super) fn duplicate_keys(text: &str, name: &str) -> Result<(), RulesError> {
         last_field: None,
     }];
     for (i, t) in toks.iter().enumerate() {
-        let colon_next = toks.get(i + 1).is_some_and(|n| matches!(n.kind, Kind::Punct(':')));
+        let colon_next = toks
+            .get(i + 1)
+            .is_some_and(|n| matches!(n.kind, Kind::Punct(':')));
         match &t.kind {
             Kind::Punct(c @ ('{' | '(' | '[')) => {
                 let field = stack.last().and_then(|f| f.last_field.clone());
@@ -119,7 +124,9 @@ pub(super) fn duplicate_keys(text: &str, name: &str) -> Result<(), RulesError> {
                 }
             }
             Kind::Str(k) | Kind::Num(k) | Kind::Ident(k) => {
-                let Some(top) = stack.last_mut() else { continue };
+                let Some(top) = stack.last_mut() else {
+                    continue;
+                };
                 let (true, Some(keys)) = (top.expect_key && colon_next, top.keys.as_mut()) else {
                     continue;
                 };
@@ -165,11 +172,15 @@ mod tests {
 
     #[test]
     fn a_key_twice_in_one_map_is_refused_with_both_places() {
-        let text = "(vocabulary: (orientations: {\n  \"a\": 1.0,\n  \"b\": 2.0,\n  \"a\": 3.0,\n}))";
+        let text =
+            "(vocabulary: (orientations: {\n  \"a\": 1.0,\n  \"b\": 2.0,\n  \"a\": 3.0,\n}))";
         let Err(RulesError::Syntax { message, span, .. }) = duplicate_keys(text, "r.ron") else {
             panic!("a duplicated key loads");
         };
-        assert!(message.contains("`a` appears twice") && message.contains("2:3"), "{message}");
+        assert!(
+            message.contains("`a` appears twice") && message.contains("2:3"),
+            "{message}"
+        );
         assert!(message.contains("`orientations`"), "{message}");
         assert_eq!(&text[span.offset()..span.offset() + span.len()], "\"a\"");
     }
