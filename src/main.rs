@@ -340,12 +340,13 @@ fn engine(
 }
 
 fn engine_with(
-    rules: Rules,
+    rules: impl Into<std::sync::Arc<Rules>>,
     map: &std::path::Path,
     args: MapArgs,
     m: MatcherArgs,
     max_bytes: Option<u64>,
 ) -> Result<Engine> {
+    let rules = rules.into();
     let opts = beliefnav_engine::map::LoadOptions {
         level: args.level,
         language: args.lang,
@@ -369,6 +370,30 @@ fn engine_with(
         MatcherChoice::Lexical => MatcherChoice::Lexical,
     };
     Ok(Engine::build(map, rules, choice)?)
+}
+
+/// The rules of the last build with the text they were compiled from: every engine `serve`
+/// builds while the rule file's text stays the same shares one compiled rule set.
+#[derive(Default)]
+struct RulesCache(std::sync::Mutex<Option<(String, std::sync::Arc<Rules>)>>);
+
+impl RulesCache {
+    fn get(&self, path: &std::path::Path, max_bytes: Option<u64>) -> Result<std::sync::Arc<Rules>> {
+        let max = max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES);
+        let text = Rules::read_text(path, max)?;
+        let mut slot = self
+            .0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((seen, rules)) = slot.as_ref() {
+            if *seen == text {
+                return Ok(rules.clone());
+            }
+        }
+        let rules = std::sync::Arc::new(Rules::from_str(&text, &path.display().to_string())?);
+        *slot = Some((text, rules.clone()));
+        Ok(rules)
+    }
 }
 
 fn load_rules(path: &std::path::Path, max_bytes: Option<u64>) -> Result<Rules> {
@@ -673,7 +698,9 @@ fn run(cli: Cli) -> Result<i32> {
                 embedder,
                 model_dir,
             } = matcher;
-            // Called again on every reload, with the same matcher flags.
+            // Called again on every reload, with the same matcher flags; rules whose text did
+            // not change are not compiled again (a reload of the map alone).
+            let cache = RulesCache::default();
             serve::run(
                 args,
                 Box::new(move |s: &serve::Source| {
@@ -686,7 +713,8 @@ fn run(cli: Cli) -> Result<i32> {
                         lang: s.lang.as_deref(),
                         osm_tags: None,
                     };
-                    engine(&s.rules, &s.map, args, m, max_bytes)
+                    let rules = cache.get(&s.rules, max_bytes)?;
+                    engine_with(rules, &s.map, args, m, max_bytes)
                 }),
                 max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES),
             )?;
@@ -793,4 +821,36 @@ pub fn emit_err(line: &str) {
         .write_all(line.as_bytes())
         .and_then(|_| err.write_all(b"\n"))
         .and_then(|_| err.flush());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RulesCache;
+
+    #[test]
+    fn unchanged_rules_are_shared_and_an_edit_compiles_anew() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rules.ron");
+        let text = std::fs::read_to_string("rules/default.ron").unwrap();
+        std::fs::write(&path, &text).unwrap();
+        let cache = RulesCache::default();
+        let a = cache.get(&path, None).unwrap();
+        let b = cache.get(&path, None).unwrap();
+        assert!(
+            std::sync::Arc::ptr_eq(&a, &b),
+            "a reload of the map alone keeps the rules"
+        );
+        std::fs::write(&path, text.replacen("\"near\": 1.0", "\"near\": 0.9", 1)).unwrap();
+        let c = cache.get(&path, None).unwrap();
+        assert!(!std::sync::Arc::ptr_eq(&a, &c), "an edit is compiled");
+        assert_eq!(c.file.vocabulary.proximity["near"], 0.9);
+        // A broken edit is an error, and the good text after it is compiled again.
+        std::fs::write(&path, "(").unwrap();
+        assert!(cache.get(&path, None).is_err());
+        std::fs::write(&path, &text).unwrap();
+        assert_eq!(
+            cache.get(&path, None).unwrap().file.vocabulary.proximity["near"],
+            1.0
+        );
+    }
 }

@@ -361,13 +361,19 @@ impl Rules {
 
     /// [`Rules::load`] for a file of at most `max_bytes`.
     pub fn load_limited(path: &Path, max_bytes: u64) -> Result<Rules, RulesError> {
-        crate::limits::check_file(path, max_bytes, "rule file", "`--max-file-bytes`")?;
-        let text =
-            crate::limits::read_regular_text(path, max_bytes).map_err(|source| RulesError::Io {
-                path: path.display().to_string(),
-                source,
-            })?;
+        let text = Rules::read_text(path, max_bytes)?;
         Rules::from_str(&text, &path.display().to_string())
+    }
+
+    /// The text of a rule file of at most `max_bytes` (a regular file, read without blocking),
+    /// for [`Rules::from_str`]; a caller that keeps compiled rules compares it to decide whether
+    /// they are still current.
+    pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, RulesError> {
+        crate::limits::check_file(path, max_bytes, "rule file", "`--max-file-bytes`")?;
+        crate::limits::read_regular_text(path, max_bytes).map_err(|source| RulesError::Io {
+            path: path.display().to_string(),
+            source,
+        })
     }
 
     /// The rule file shipped with this build (`rules/default.ron`).

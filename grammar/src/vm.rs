@@ -117,6 +117,8 @@ impl<'i> Run<'i, '_> {
         })
     }
 
+    // pest's `match_range` includes both ends, so `'0'..'9'` is every digit.
+    #[allow(clippy::almost_complete_range)]
     fn builtin(&self, b: Builtin, state: State<'i>) -> ParseResult<State<'i>> {
         match b {
             Builtin::ANY => state.skip(1),
