@@ -25,41 +25,13 @@ use std::path::PathBuf;
 use beliefnav_engine::check;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
-use beliefnav_engine::result::Grounding;
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::{Engine, MatcherChoice};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
-use serde::Serialize;
 
-/// The version of `schema/grounding.v1.json` that `eval --format json` and `POST /v1/ground`
-/// follow. Bump it (and add `schema/grounding.vN.json`) when a field changes meaning or goes away.
-pub const SCHEMA_VERSION: u32 = 1;
-
-/// A grounding as `eval --format json` prints it: `schema_version` first, then its fields,
-/// then the `--explain` text when asked for.
-#[derive(Serialize)]
-pub struct Versioned<'a> {
-    schema_version: u32,
-    #[serde(flatten)]
-    grounding: &'a Grounding,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    explanation: Option<&'a str>,
-    /// The goal as a nav2 pose in the map frame, facing in from the door the plan enters by.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pose: Option<beliefnav_engine::pose::GoalPose>,
-}
-
-impl<'a> Versioned<'a> {
-    pub fn new(grounding: &'a Grounding, explanation: Option<&'a str>) -> Self {
-        Versioned {
-            schema_version: SCHEMA_VERSION,
-            grounding,
-            explanation,
-            pose: None,
-        }
-    }
-}
+/// The JSON answer of `eval --format json` lives in the engine, shared with the Python package.
+pub use beliefnav_engine::result::{Versioned, SCHEMA_VERSION};
 
 #[derive(Parser)]
 #[command(

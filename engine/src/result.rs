@@ -187,3 +187,33 @@ pub struct Grounding {
     #[serde(skip)]
     pub belief: Vec<(usize, f64)>,
 }
+
+/// The version of `schema/grounding.v1.json` that `eval --format json`, `POST /v1/ground` and the
+/// Python package follow. Bump it (and add `schema/grounding.vN.json`) when a field changes
+/// meaning or goes away.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A grounding as `eval --format json` prints it (and the Python package returns it):
+/// `schema_version` first, then its fields, then the `--explain` text when asked for.
+#[derive(Serialize)]
+pub struct Versioned<'a> {
+    pub schema_version: u32,
+    #[serde(flatten)]
+    pub grounding: &'a Grounding,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub explanation: Option<&'a str>,
+    /// The goal as a nav2 pose in the map frame, facing in from the door the plan enters by.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pose: Option<crate::pose::GoalPose>,
+}
+
+impl<'a> Versioned<'a> {
+    pub fn new(grounding: &'a Grounding, explanation: Option<&'a str>) -> Self {
+        Versioned {
+            schema_version: SCHEMA_VERSION,
+            grounding,
+            explanation,
+            pose: None,
+        }
+    }
+}
