@@ -418,14 +418,14 @@ impl PyEngine {
 
     /// The rule file path given.
     #[getter]
-    fn rules_path(&self) -> PathBuf {
-        self.config.rules.clone()
+    fn rules_path(&self) -> String {
+        self.config.rules.display().to_string()
     }
 
     /// The map path given.
     #[getter]
-    fn map_path(&self) -> PathBuf {
-        self.config.map.clone()
+    fn map_path(&self) -> String {
+        self.config.map.display().to_string()
     }
 
     fn __repr__(&self) -> String {
