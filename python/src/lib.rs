@@ -142,23 +142,21 @@ fn guarded<T>(f: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
 }
 
 /// Releases the GIL, runs `f` guarded, and raises its failure.
-fn detached<T: Send>(
-    py: Python<'_>,
-    f: impl FnOnce() -> Result<T, Failure> + Send,
-) -> PyResult<T> {
+fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Failure> + Send) -> PyResult<T> {
     py.allow_threads(|| guarded(f)).map_err(|e| e.into_py(py))
 }
 
 fn from_json(py: Python<'_>, text: &str) -> PyResult<PyObject> {
-    Ok(py
-        .import("json")?
-        .call_method1("loads", (text,))?
-        .unbind())
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
-    serde_json::to_string(value)
-        .map_err(|e| Failure::plain(Kind::Other, format!("internal error: cannot serialise: {e}")))
+    serde_json::to_string(value).map_err(|e| {
+        Failure::plain(
+            Kind::Other,
+            format!("internal error: cannot serialise: {e}"),
+        )
+    })
 }
 
 /// What an engine is built from; kept to rebuild it on `reload()`.
@@ -343,12 +341,7 @@ impl PyEngine {
     /// as the `plan` of a grounding (`planner`, `from`, `areas`, `waypoints`, `length`), or
     /// None when no door path joins them. Raises `MapError` for an unknown id.
     #[pyo3(signature = (from_area, to_area))]
-    fn plan(
-        &self,
-        py: Python<'_>,
-        from_area: Option<&str>,
-        to_area: &str,
-    ) -> PyResult<PyObject> {
+    fn plan(&self, py: Python<'_>, from_area: Option<&str>, to_area: &str) -> PyResult<PyObject> {
         let engine = self.engine();
         let json = detached(py, || {
             let map_err = |e: beliefnav_engine::map::MapError| Failure::of(Kind::Map, &e);
@@ -372,11 +365,12 @@ impl PyEngine {
         let config = self.config.clone();
         let json = detached(py, move || {
             let max = limits::DEFAULT_MAX_FILE_BYTES;
-            let mut findings: Vec<serde_json::Value> = check::check_rules_file_with(&config.rules, max)
-                .findings
-                .iter()
-                .map(finding_json)
-                .collect();
+            let mut findings: Vec<serde_json::Value> =
+                check::check_rules_file_with(&config.rules, max)
+                    .findings
+                    .iter()
+                    .map(finding_json)
+                    .collect();
             let loaded = Rules::load_limited(&config.rules, max).ok();
             let params = loaded
                 .as_ref()
@@ -413,7 +407,12 @@ impl PyEngine {
     /// The ids of the map's areas, in map order.
     #[getter]
     fn areas(&self) -> Vec<String> {
-        self.engine().map.areas.iter().map(|a| a.id.clone()).collect()
+        self.engine()
+            .map
+            .areas
+            .iter()
+            .map(|a| a.id.clone())
+            .collect()
     }
 
     /// The rule file path given.

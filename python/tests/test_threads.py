@@ -1,5 +1,6 @@
 """One Engine shared by many threads: the same answers, and the GIL released while grounding."""
 
+import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -50,7 +51,11 @@ def test_reload_while_grounding(rules, office):
 
 
 def test_gil_is_released_while_grounding(engine):
-    """A pure-Python thread keeps running while other threads ground."""
+    """A pure-Python thread runs while the main thread does nothing but ground.
+
+    With a switch interval of 10 s the interpreter never takes the GIL from the main thread by
+    itself, so the ticker only gets to count when `ground` releases the GIL.
+    """
     ticks = 0
     stop = threading.Event()
 
@@ -60,13 +65,19 @@ def test_gil_is_released_while_grounding(engine):
             ticks += 1
             time.sleep(0)
 
+    interval = sys.getswitchinterval()
     t = threading.Thread(target=ticker)
     t.start()
     try:
+        time.sleep(0.05)
+        sys.setswitchinterval(10.0)
         before = ticks
         for _ in range(20):
             engine.ground("the meeting room near the north exit")
-        assert ticks > before
+        during = ticks - before
     finally:
+        sys.setswitchinterval(interval)
         stop.set()
         t.join()
+    # (holding the GIL, e.g. 20 pure-Python loops, lets it count about once; grounding, hundreds)
+    assert during >= 20, during
