@@ -70,7 +70,7 @@ impl Grammar {
         let err =
             |message: String, span: (usize, usize), label: &str, help: Option<String>| ParseError {
                 message,
-                src: NamedSource::new("phrase", input.to_string()),
+                src: NamedSource::new("phrase", shown(input)),
                 span: span.into(),
                 label: label.to_string(),
                 help,
@@ -299,17 +299,17 @@ impl Grammar {
             (
                 format!(
                     "the phrase ends after `{}` but a place was expected",
-                    last_word
+                    shown(last_word)
                 ),
                 "a place is missing here".to_string(),
                 Some(format!(
                     "finish the description, e.g. `{} the kitchen`",
-                    before.rsplit(',').next().unwrap_or(before).trim()
+                    shown(before.rsplit(',').next().unwrap_or(before).trim())
                 )),
             )
         } else {
             (
-                format!("cannot read `{word}` here"),
+                format!("cannot read `{}` here", shown(&word)),
                 "unexpected word".to_string(),
                 Some("a destination is a place (`the kitchen`), optionally followed by relations such as `near X`, `north of X`, `between X and Y`".into()),
             )
@@ -321,7 +321,7 @@ impl Grammar {
         };
         ParseError {
             message,
-            src: NamedSource::new("phrase", input.to_string()),
+            src: NamedSource::new("phrase", shown(input)),
             span: (at, end.saturating_sub(at)).into(),
             label,
             help,
@@ -1013,4 +1013,24 @@ impl<'a> Builder<'a> {
         let dir = dir.expect("grammar: a direction phrase holds a direction");
         (dir, mode, rule.join(" + "))
     }
+}
+
+/// The phrase as an error shows it under its labels: control and bidi characters become `?`,
+/// one per byte, so that nothing typed can drive the terminal and every span still points at
+/// the same bytes.
+fn shown(input: &str) -> String {
+    let hidden = |c: char| {
+        (c.is_control() && c != '\t' && c != '\n')
+            || matches!(c, '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    };
+    input
+        .chars()
+        .map(|c| {
+            if hidden(c) {
+                "?".repeat(c.len_utf8())
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }

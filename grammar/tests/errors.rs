@@ -298,3 +298,24 @@ fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
     let e = fail("the office next to the kitchen and north of the");
     assert!(e.message.contains("a place was expected"), "{}", e.message);
 }
+
+#[test]
+fn an_error_shows_no_terminal_escape_that_was_typed() {
+    use miette::{GraphicalReportHandler, GraphicalTheme};
+    let input = "the \u{202e}room \u{1b}[31m next to";
+    let e = fail(input);
+    let mut out = String::new();
+    GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
+        .render_report(&mut out, &e)
+        .unwrap();
+    assert!(
+        !out.contains('\u{1b}') && !out.contains('\u{202e}'),
+        "{out:?}"
+    );
+    // The label still points at the same bytes of what was typed.
+    let (start, end) = span_of(&e);
+    assert!(
+        input.is_char_boundary(start) && input.is_char_boundary(end),
+        "{start}..{end}"
+    );
+}
