@@ -502,7 +502,7 @@ impl RuleFile {
             return Err(bad("updates.sigma_max", &u.sigma_max, &problem, help));
         }
         let l = &self.limits;
-        let counts: [(&str, u64, u64, u64); 9] = [
+        let counts: [(&str, u64, u64, u64); 10] = [
             ("updates.max_support", u.max_support as u64, 1, u64::MAX),
             ("result.top_k", self.result.top_k as u64, 1, u64::MAX),
             // A 1-letter word has no typo; 0 or 1 would let "k" match any short id.
@@ -517,6 +517,12 @@ impl RuleFile {
                 self.vocabulary.max_phrase_chars as u64,
                 1,
                 10_000,
+            ),
+            (
+                "vocabulary.max_parse_calls",
+                self.vocabulary.max_parse_calls as u64,
+                1_000,
+                100_000_000,
             ),
             ("map.max_areas", self.map.max_areas as u64, 1, u64::MAX),
             (

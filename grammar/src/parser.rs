@@ -47,6 +47,9 @@ impl Grammar {
         static COMMAND: OnceLock<usize> = OnceLock::new();
         let start =
             *COMMAND.get_or_init(|| rule_index("command").expect("phrase.pest has `command`"));
+        // pest reads the limit when a parse starts; it is one setting for the process, and every
+        // grammar sets its own before each parse.
+        pest::set_call_limit(std::num::NonZeroUsize::new(self.vocab.max_parse_calls));
         let lattice = self.lexicon.lattice(text);
         Run {
             text,
@@ -112,6 +115,18 @@ impl Grammar {
         }
         let (pairs, unread) = match self.run(&norm.text) {
             Ok(p) => (p, None),
+            Err(e) if matches!(e.variant, pest::error::ErrorVariant::CustomError { .. }) => {
+                // The call limit: no reading is tried again, each would hit it too.
+                return Err(err(
+                    format!(
+                        "the phrase is too tangled to read: it took more than {} steps",
+                        self.vocab.max_parse_calls
+                    ),
+                    (0, input.len()),
+                    "this phrase",
+                    Some("say the destination more simply (a place, then a few relations), or raise `vocabulary.max_parse_calls` in the rule file".into()),
+                ));
+            }
             Err(e) => match self.readable_beginning(&norm, &e) {
                 Some((pairs, rest)) => {
                     let span = Span::new(norm.original(rest), input.len());

@@ -213,12 +213,20 @@ pub struct Vocabulary {
     /// linear time, and no destination needs dozens.
     #[serde(default = "default_max_relations")]
     pub max_relations: usize,
+    /// Most rule calls one parse may make. Some tangles of short words ("to to kin to...")
+    /// make a PEG try reading after reading; a phrase people say needs a few thousand.
+    #[serde(default = "default_max_parse_calls")]
+    pub max_parse_calls: usize,
     #[serde(skip)]
     cache: WordCache,
 }
 
 fn default_max_relations() -> usize {
     12
+}
+
+fn default_max_parse_calls() -> usize {
+    200_000
 }
 
 /// Word sets derived from the phrases once, on first use.

@@ -79,10 +79,10 @@ fn every_terminal_of_the_structure_is_one_class() {
 
 #[test]
 fn every_phrase_list_of_the_vocabulary_is_one_class() {
-    // The two limits are numbers, not phrase lists.
+    // The limits are numbers, not phrase lists.
     let lists: BTreeSet<&str> = vocabulary_fields()
         .into_iter()
-        .filter(|f| !matches!(*f, "max_phrase_chars" | "max_relations"))
+        .filter(|f| !matches!(*f, "max_phrase_chars" | "max_relations" | "max_parse_calls"))
         .collect();
     assert!(lists.len() > 50, "the fields were read: {lists:?}");
     let table: BTreeSet<&str> = CLASSES.iter().map(|c| c.field).collect();

@@ -319,3 +319,22 @@ fn an_error_shows_no_terminal_escape_that_was_typed() {
         "{start}..{end}"
     );
 }
+
+#[test]
+fn a_tangle_of_short_words_is_refused_within_a_bounded_number_of_steps() {
+    // Found by the grammar fuzzer: each added "to" multiplied the readings tried (0.18 s for
+    // these 158 bytes in a release build, 15 s under the fuzzer). The parse stops at
+    // `vocabulary.max_parse_calls` and says so.
+    let input = ";e-u--53333\u{3},------\u{b}\u{0}\u{0}  in\t\u{0}[\u{0}\u{0}eae g ro o\u{0}\u{0}\u{0}te pr to! to\rkin\r\r\r\r\r\rto  to\r\r\r\r\r\r\ryo  to\r\r\r\r\r\rto  to\r\r\r\r\r\r\ryo  to\r\r\r\rw the of to\rkin\r\r\r\r\r\rtg  to\u{0}em near, t\u{fffd}\u{fffd}\u{fffd}\u{5}\u{fffd}e";
+    let e = fail(input);
+    assert!(e.message.contains("too tangled"), "{}", e.message);
+    assert!(
+        e.help
+            .as_deref()
+            .is_some_and(|h| h.contains("max_parse_calls")),
+        "{:?}",
+        e.help
+    );
+    // A long phrase people say stays far below the limit.
+    parse("could you please head over to the small phone booth right next to the kitchen on the north side of the main corridor, the one across from the lobby and not far from the west exit");
+}
