@@ -280,9 +280,16 @@ impl Vocabulary {
 
     /// The words of the phrases of every class with `roles`, normalised by [`phrase_key`].
     pub fn words_of(&self, roles: Roles) -> impl Iterator<Item = String> + '_ {
+        self.class_words(move |c| c.roles.has(roles))
+    }
+
+    fn class_words<'a>(
+        &'a self,
+        keep: impl Fn(&Class) -> bool + 'a,
+    ) -> impl Iterator<Item = String> + 'a {
         CLASSES
             .iter()
-            .filter(move |c| c.roles.has(roles))
+            .filter(move |c| keep(c))
             .flat_map(|c| (c.phrases)(self))
             .flat_map(|p| {
                 phrase_key(p)
@@ -298,19 +305,9 @@ impl Vocabulary {
     }
 
     fn words(&self) -> &std::collections::HashSet<String> {
-        self.cache.words.get_or_init(|| {
-            CLASSES
-                .iter()
-                .filter(|c| c.rule.is_some())
-                .flat_map(|c| (c.phrases)(self))
-                .flat_map(|p| {
-                    phrase_key(p)
-                        .split(' ')
-                        .map(str::to_string)
-                        .collect::<Vec<_>>()
-                })
-                .collect()
-        })
+        self.cache
+            .words
+            .get_or_init(|| self.class_words(|c| c.rule.is_some()).collect())
     }
 
     /// The first words of relation phrases ("between", "next", "across"...).
