@@ -214,7 +214,8 @@ pub struct Vocabulary {
     #[serde(default = "default_max_relations")]
     pub max_relations: usize,
     /// Most rule calls one parse may make. Some tangles of short words ("to to kin to...")
-    /// make a PEG try reading after reading; a phrase people say needs a few thousand.
+    /// make a PEG try reading after reading; every phrase of the differential record
+    /// (grammar/tests/fixtures) parses within 20,000.
     #[serde(default = "default_max_parse_calls")]
     pub max_parse_calls: usize,
     #[serde(skip)]
