@@ -4,10 +4,9 @@
 
 use std::path::Path;
 
-use beliefnav_engine::check::{check_raw_map, known_categories};
 use beliefnav_engine::map::geometry::P2;
 use beliefnav_engine::map::{Map, RawMap};
-use beliefnav_engine::rules::{MapParams, Rules};
+use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -32,38 +31,14 @@ fn corpus(target: &str) -> Vec<(String, String)> {
     out
 }
 
-/// `beliefnav_fuzz::check_map`: load and check agree; a loaded map's geometry is sound.
+// The fuzz targets' own map check, so that the replay and the fuzzer cannot drift apart.
+#[path = "../../fuzz/src/check_map.rs"]
+mod fuzz_check;
+
+/// `fuzz_check::check_map`, naming the corpus file when an invariant fails.
 fn check_map(name: &str, raw: RawMap) {
-    let params = MapParams::default();
-    let report = check_raw_map(&raw, &params, &known_categories(None));
-    let loaded = Map::from_raw(raw, &params);
-    assert_eq!(
-        loaded.is_ok(),
-        !report.has_errors(),
-        "{name}: load and check disagree: load {:?}, check {}",
-        loaded.as_ref().err(),
-        report.summary()
-    );
-    let Ok(map) = loaded else { return };
-    for (i, a) in map.areas.iter().enumerate() {
-        assert!(
-            a.size.is_finite() && a.size > 0.0,
-            "{name}: {}: size {}",
-            a.id,
-            a.size
-        );
-        assert!(
-            a.centroid.x.is_finite() && a.centroid.y.is_finite(),
-            "{name}: {}",
-            a.id
-        );
-        assert!(map.contains(i, &a.goal), "{name}: {}: goal outside", a.id);
-    }
-    for d in &map.doors {
-        assert!(d.a < map.len() && d.b < map.len() && d.a != d.b, "{name}");
-        assert!(d.point.x.is_finite() && d.point.y.is_finite(), "{name}");
-        assert!(d.cost.is_finite() && d.cost >= 0.0, "{name}");
-    }
+    eprintln!("checking {name}");
+    fuzz_check::check_map(raw);
 }
 
 #[test]
