@@ -23,7 +23,7 @@ fn is_sep(c: char) -> bool {
 }
 
 /// Characters of a word: anything but a separator, a comma or a semicolon.
-fn is_word_char(c: char) -> bool {
+pub(crate) fn is_word_char(c: char) -> bool {
     !(is_sep(c) || matches!(c, ',' | ';'))
 }
 

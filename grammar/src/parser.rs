@@ -9,7 +9,7 @@ use pest::iterators::Pair;
 
 use crate::ast::*;
 use crate::error::{GrammarError, ParseError};
-use crate::lexer::Lexicon;
+use crate::lexer::{is_word_char, Lexicon};
 use crate::normalize::Normalized;
 use crate::vm::{rule_index, Run};
 use crate::vocabulary::{phrase_key, Vocabulary};
@@ -181,7 +181,8 @@ impl Grammar {
             pest::error::InputLocation::Span((s, _)) => s,
         }
         .min(text.len());
-        let is_break = |c: char| c.is_whitespace() || matches!(c, ',' | ';' | '-');
+        // The lexer's word boundary: normalised text has no other whitespace than spaces.
+        let is_break = |c: char| !is_word_char(c);
         // Ends of words at or before the stop, nearest first.
         let ends = text[..stop]
             .char_indices()
