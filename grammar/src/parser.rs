@@ -127,17 +127,31 @@ impl Grammar {
                     Some("say the destination more simply (a place, then a few relations), or raise `vocabulary.max_parse_calls` in the rule file".into()),
                 ));
             }
-            Err(e) => match self.readable_beginning(&norm, &e) {
-                Some((pairs, rest)) => {
-                    let span = Span::new(norm.original(rest), input.len());
-                    let token = Token {
-                        text: span.text(input).trim().to_string(),
-                        span,
-                    };
-                    (pairs, Some(token))
+            Err(e) => {
+                // Where reading stopped, and whether a place is all that is missing at the end:
+                // both the fallback and the error need them.
+                let stop = match e.location {
+                    pest::error::InputLocation::Pos(p) => p,
+                    pest::error::InputLocation::Span((s, _)) => s,
+                };
+                let missing_place = self.missing_place(&norm);
+                let beginning = if missing_place {
+                    None
+                } else {
+                    self.readable_beginning(&norm, stop)
+                };
+                match beginning {
+                    Some((pairs, rest)) => {
+                        let span = Span::new(norm.original(rest), input.len());
+                        let token = Token {
+                            text: span.text(input).trim().to_string(),
+                            span,
+                        };
+                        (pairs, Some(token))
+                    }
+                    None => return Err(self.explain(input, &norm, stop, missing_place)),
                 }
-                None => return Err(self.explain(input, &norm, e)),
-            },
+            }
         };
         let b = Builder {
             vocab: &self.vocab,
@@ -167,20 +181,13 @@ impl Grammar {
     fn readable_beginning<'n>(
         &self,
         norm: &'n Normalized,
-        e: &pest::error::Error<&'static str>,
+        stop: usize,
     ) -> Option<(pest::iterators::Pairs<'n, &'static str>, usize)> {
         // Each try is one parse; a handful of words back from the failure is where the
         // readable part ends, if anywhere.
         const TRIES: usize = 8;
-        if self.missing_place(norm) {
-            return None;
-        }
         let text = &norm.text;
-        let stop = match e.location {
-            pest::error::InputLocation::Pos(p) => p,
-            pest::error::InputLocation::Span((s, _)) => s,
-        }
-        .min(text.len());
+        let stop = stop.min(text.len());
         // The lexer's word boundary: normalised text has no other whitespace than spaces.
         let is_break = |c: char| !is_word_char(c);
         // Ends of words at or before the stop, nearest first.
@@ -276,12 +283,9 @@ impl Grammar {
         &self,
         input: &str,
         norm: &Normalized,
-        e: pest::error::Error<&'static str>,
+        pos: usize,
+        missing_place: bool,
     ) -> ParseError {
-        let pos = match e.location {
-            pest::error::InputLocation::Pos(p) => p,
-            pest::error::InputLocation::Span((s, _)) => s,
-        };
         let at = norm.original(pos);
         // The word at the failure point and the vocabulary phrase just before it tell the user
         // the most: "`next to` needs a place after it".
@@ -294,7 +298,6 @@ impl Grammar {
             .to_string();
         let before = norm.text[..pos.min(norm.text.len())].trim_end();
         let last_word = before.rsplit([' ', ',', ';']).next().unwrap_or("");
-        let missing_place = self.missing_place(norm);
         let (word, pos, before) = if missing_place {
             (String::new(), norm.text.len(), norm.text.trim_end())
         } else {
