@@ -188,18 +188,16 @@ pub fn run(
         }
         let q = query(engine, path, no + 1, line)?;
         let t0 = std::time::Instant::now();
-        let grounded = engine.ground_from(&q.text, q.from.as_deref());
+        let mut asked = beliefnav_engine::Query::new(&q.text).from_opt(q.from.as_deref());
+        if q.from.is_some() {
+            asked = asked.plan(Default::default());
+        }
+        let grounded = engine.ground(asked);
         cold.push(t0.elapsed().as_secs_f64());
         texts.push(q.text.clone());
         // `None`: the phrase did not parse (counted apart from the answers).
         let (status, top, steps, error) = match grounded {
-            Ok(mut g) => {
-                if q.from.is_some() {
-                    g.plan = engine
-                        .plan(&g, q.from.as_deref(), Default::default())
-                        .ok()
-                        .flatten();
-                }
+            Ok(g) => {
                 let name = serde_json::to_value(g.status).into_diagnostic()?;
                 let name = name.as_str().unwrap_or("unknown").to_string();
                 *statuses.entry(name.clone()).or_default() += 1;
@@ -207,7 +205,7 @@ pub fn run(
             }
             Err(e) => {
                 errors += 1;
-                let message = beliefnav_engine::limits::clip(&e.message, 200).into_owned();
+                let message = beliefnav_engine::limits::clip(&e.to_string(), 200).into_owned();
                 ("parse_error".to_string(), Vec::new(), 0, Some(message))
             }
         };

@@ -6,35 +6,23 @@
 use std::io::{BufRead, Write};
 
 use beliefnav_engine::result::{Grounding, Status};
-use beliefnav_engine::Engine;
+use beliefnav_engine::{Engine, Query};
 use miette::{IntoDiagnostic, Result};
 
 /// At most this many questions per phrase: a user who keeps adding words gets the best answer.
 const MAX_ROUNDS: usize = 5;
 
-/// Grounds `phrase`, asking on `out` and reading replies from `input` until the answer is `ok`,
-/// the user stops (an empty line or end of input) or `MAX_ROUNDS` questions were asked.
+/// Grounds the query's phrase, asking on `out` and reading replies from `input` until the
+/// answer is `ok`, the user stops (an empty line or end of input) or `MAX_ROUNDS` questions
+/// were asked. Every turn keeps the query's start, pose, previous answer and plan.
 pub fn ground(
     engine: &Engine,
-    phrase: &str,
-    from: Option<&str>,
+    query: Query<'_>,
     input: &mut dyn BufRead,
     out: &mut dyn Write,
 ) -> Result<Grounding> {
-    ground_after(engine, phrase, from, None, input, out)
-}
-
-/// [`ground`] with the area `previous` in play (the last answer of the repl).
-fn ground_after(
-    engine: &Engine,
-    phrase: &str,
-    from: Option<&str>,
-    previous: Option<&str>,
-    input: &mut dyn BufRead,
-    out: &mut dyn Write,
-) -> Result<Grounding> {
-    let mut text = phrase.to_string();
-    let mut g = engine.ground_after(&text, from, previous)?;
+    let mut text = query.text().unwrap_or_default().to_string();
+    let mut g = engine.ground(query)?;
     for _ in 0..MAX_ROUNDS {
         if matches!(g.status, Status::Ok) {
             break;
@@ -73,13 +61,13 @@ fn ground_after(
         match picked {
             // The user named the area: ground its id, which picks exactly it.
             Some(id) => {
-                g = engine.ground_from(&id, from)?;
+                g = engine.ground(query.with_text(&id).previous(None))?;
                 g.input = format!("{text} -> {id}");
                 break;
             }
             None => {
                 text = format!("{text}, {reply}");
-                g = engine.ground_after(&text, from, previous)?;
+                g = engine.ground(query.with_text(&text))?;
             }
         }
     }
@@ -102,7 +90,10 @@ pub fn repl(
         if input.read_line(&mut line).into_diagnostic()? == 0 || line.trim().is_empty() {
             return Ok(());
         }
-        let answer = ground_after(engine, line.trim(), from, previous.as_deref(), input, out);
+        let query = Query::new(line.trim())
+            .from_opt(from)
+            .previous(previous.as_deref());
+        let answer = ground(engine, query, input, out);
         if let Ok(Grounding {
             goal: Some(goal), ..
         }) = &answer

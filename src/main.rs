@@ -26,7 +26,7 @@ use beliefnav_engine::check;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::rules::Rules;
-use beliefnav_engine::{Engine, MatcherChoice};
+use beliefnav_engine::{Engine, MatcherChoice, Query};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
 
@@ -482,27 +482,30 @@ fn run(cli: Cli) -> Result<i32> {
                 Some(f) => Some(areas::resolve_id(&engine.map, f, "--from")?),
                 None => None,
             };
-            // Each step's full belief is kept only for the SVG's panels and the explanation.
-            let (mut g, steps) = if interactive {
-                let stdin = std::io::stdin();
-                let mut input = stdin.lock();
-                let mut err = QuietPipe(std::io::stderr());
-                let g =
-                    interactive::ground(&engine, &phrase, from.as_deref(), &mut input, &mut err)?;
-                (g, Vec::new())
-            } else if svg.is_some() || explain {
-                engine.ground_traced(&phrase, from.as_deref())?
-            } else {
-                (engine.ground_at(&phrase, from.as_deref(), at)?, Vec::new())
-            };
-            matcher_failure(&engine)?;
             let planner = match planner {
                 PlannerArg::Shortest => Planner::Shortest,
                 PlannerArg::Dfs => Planner::Dfs,
             };
-            g.plan = engine.plan(&g, from.as_deref(), planner)?;
+            let mut query = Query::new(&phrase)
+                .from_opt(from.as_deref())
+                .at_opt(at)
+                .plan(planner);
+            // Each step's full belief is kept only for the SVG's panels and the explanation.
+            if svg.is_some() || explain {
+                query = query.keep_steps();
+            }
+            let g = if interactive {
+                let stdin = std::io::stdin();
+                let mut input = stdin.lock();
+                let mut err = QuietPipe(std::io::stderr());
+                interactive::ground(&engine, query, &mut input, &mut err)?
+            } else {
+                engine.ground(query)?
+            };
+            matcher_failure(&engine)?;
+            let steps = &g.step_beliefs;
             if let Some(path) = &svg {
-                let picture = beliefnav_engine::render::svg_steps(&engine.map, &g, &steps, 1200.0);
+                let picture = beliefnav_engine::render::svg_steps(&engine.map, &g, steps, 1200.0);
                 std::fs::write(path, picture).map_err(|e| {
                     miette::miette!(
                         code = "beliefnav::io",
@@ -512,7 +515,7 @@ fn run(cli: Cli) -> Result<i32> {
                     )
                 })?;
             }
-            let why = explain.then(|| beliefnav_engine::explain::explain(&engine.map, &g, &steps));
+            let why = explain.then(|| beliefnav_engine::explain::explain(&engine.map, &g, steps));
             match format {
                 Format::Json => {
                     let mut out = Versioned::new(&g, why.as_deref());

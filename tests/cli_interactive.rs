@@ -132,6 +132,61 @@ fn at_takes_the_robot_pose() {
     assert!(err.contains("X,Y,HEADING"), "{err}");
 }
 
+/// `eval --format json` on the spine map with `--at X,Y,HEADING` and `extra`.
+fn at_json(heading: &str, extra: &[&str], stdin: &str) -> Value {
+    let at = format!("8,1.5,{heading}");
+    let out = beliefnav()
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the conference room on your left",
+        ])
+        .args(["--map", "maps/spine.geojson", "--format", "json"])
+        .args(["--at", &at])
+        .args(extra)
+        .write_stdin(stdin)
+        .output()
+        .expect("runs");
+    let text = String::from_utf8(out.stdout).unwrap();
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+#[test]
+fn at_counts_under_explain_svg_and_interactive() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("steps.svg");
+    let svg = svg.to_str().unwrap();
+    let modes: [&[&str]; 3] = [&["--explain"], &["--svg", svg], &["--interactive"]];
+    let plain: Vec<Value> = ["0", "-180"].iter().map(|h| at_json(h, &[], "")).collect();
+    assert_ne!(
+        plain[0]["goal"]["id"], plain[1]["goal"]["id"],
+        "facing east and west put different rooms on the left"
+    );
+    for mode in modes {
+        for (h, want) in ["0", "-180"].iter().zip(&plain) {
+            let got = at_json(h, mode, "\n");
+            assert_eq!(got["goal"], want["goal"], "{mode:?} heading {h}");
+            assert_eq!(got["plan"], want["plan"], "{mode:?} heading {h}");
+        }
+    }
+}
+
+#[test]
+fn at_without_from_plans_from_the_pose_area() {
+    use beliefnav_engine::map::geometry::P2;
+    let root = std::path::Path::new(common::ROOT);
+    let rules = beliefnav_engine::rules::Rules::load(&root.join("rules/default.ron")).unwrap();
+    let map = beliefnav_engine::map::Map::load(&root.join("maps/spine.geojson"), &rules.file.map)
+        .unwrap();
+    let here = beliefnav_engine::pose::area_at(&map, P2::new(8.0, 1.5)).unwrap();
+    let g = at_json("0", &[], "");
+    let areas = g["plan"]["areas"]
+        .as_array()
+        .expect("a plan from the pose's area");
+    assert_eq!(areas[0], map.areas[here].id.as_str(), "{g}");
+    assert_eq!(areas.last().unwrap(), &g["goal"]["id"], "{g}");
+}
+
 #[test]
 fn eval_json_carries_the_goal_as_a_nav2_pose() {
     let (code, out, err) = run(beliefnav()

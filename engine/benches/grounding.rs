@@ -95,7 +95,9 @@ fn office(c: &mut Criterion) {
     let mut g = c.benchmark_group("office-updates");
     for &(kind, phrase) in OFFICE {
         let cmd = engine.rules.grammar.parse(phrase).expect("parses");
-        g.bench_function(kind, |b| b.iter(|| engine.ground_command(black_box(&cmd))));
+        g.bench_function(kind, |b| {
+            b.iter(|| engine.ground(black_box(&cmd)).expect("grounds"))
+        });
     }
     g.finish();
 }

@@ -22,6 +22,69 @@ mod place;
 mod robot;
 mod whole;
 
+/// Where a phrase is said: the inputs of an evaluation besides the phrase.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Situation {
+    /// The robot's area: where "the nearest" counts from.
+    pub start: Option<usize>,
+    /// The robot's pose: the frame of "on your left".
+    pub pose: Option<crate::Pose>,
+    /// The last answer of a dialogue: what "the other" excludes.
+    pub in_play: Option<usize>,
+    /// Whether to keep every trace step's full belief.
+    pub keep_steps: bool,
+}
+
+/// What an evaluation found: the belief, the chain and trace that led to it, and what it could
+/// not use. [`crate::decide`] turns it into an answer.
+pub(crate) struct Evaluated {
+    /// The final belief, when it says anything (not uniform).
+    pub belief: Option<Belief>,
+    pub chain: Vec<ChainStep>,
+    pub trace: Vec<TraceStep>,
+    pub unmatched: Vec<String>,
+    pub heads: HeadWords,
+    pub ignored: Vec<Ignored>,
+    pub contradicted: Vec<(Span, String)>,
+    pub nearest_kinds: Vec<String>,
+    /// Each trace step's full belief, when kept (else empty).
+    pub step_beliefs: Vec<crate::StepBelief>,
+}
+
+/// Evaluates `cmd` on the engine's map in `situation`.
+pub(crate) fn evaluate(e: &Engine, cmd: &Command, situation: Situation) -> Evaluated {
+    let mut ev = Eval::new(e, &cmd.input, situation.start);
+    if let Some(rest) = &cmd.unread {
+        ev.ignored.push(Ignored {
+            text: rest.text.clone(),
+            span: [rest.span.start, rest.span.end],
+            reason: "the phrase could not be read on from here".into(),
+        });
+    }
+    ev.pose = situation.pose;
+    ev.in_play = situation.in_play;
+    ev.step_beliefs = situation.keep_steps.then(Vec::new);
+    let belief = ev.run(cmd).filter(|b| b.informative);
+    let step_beliefs = ev
+        .step_beliefs
+        .take()
+        .unwrap_or_default()
+        .into_iter()
+        .map(|b| b.map(|b| crate::decide::with_mass(&b)))
+        .collect();
+    Evaluated {
+        belief,
+        chain: ev.chain,
+        trace: ev.trace,
+        unmatched: ev.unmatched,
+        heads: ev.heads,
+        ignored: ev.ignored,
+        contradicted: ev.contradicted,
+        nearest_kinds: ev.nearest_kinds,
+        step_beliefs,
+    }
+}
+
 #[derive(Clone)]
 struct Node {
     b: Belief,

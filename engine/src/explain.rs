@@ -13,7 +13,7 @@ use crate::StepBelief;
 const KEPT: f64 = 1e-4;
 
 /// The explanation of `g` on `map`, one sentence a line. `steps` are the full beliefs from
-/// [`crate::Engine::ground_traced`]; without them (empty) counts of candidates are left out.
+/// a query with [`crate::Query::keep_steps`]; without them (empty) counts of candidates are left out.
 pub fn explain(map: &Map, g: &Grounding, steps: &[StepBelief]) -> String {
     let mut s = String::new();
     for t in &g.typos {

@@ -45,7 +45,7 @@ pub fn svg(map: &Map, g: Option<&Grounding>, width: f64) -> String {
     s
 }
 
-/// Renders every update of `g` (its `steps`, from [`crate::Engine::ground_traced`]): a grid of
+/// Renders every update of `g` (its `steps`, from a query with [`crate::Query::keep_steps`]): a grid of
 /// panels, one per trace step that produced a belief, each with the belief before the update
 /// (the uniform prior, or its input steps' beliefs added up) and after it, captioned with the
 /// step's number, type and text; then one wide panel with the final belief, the goal and the

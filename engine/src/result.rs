@@ -186,6 +186,10 @@ pub struct Grounding {
     /// The final belief, `(area index, p)` for every area with mass: for heatmaps.
     #[serde(skip)]
     pub belief: Vec<(usize, f64)>,
+    /// Each trace step's full belief (indexed like `trace`), kept only when the query asked
+    /// ([`crate::Query::keep_steps`]): for pictures of every update and explanations.
+    #[serde(skip)]
+    pub step_beliefs: Vec<crate::StepBelief>,
 }
 
 /// The version of `schema/grounding.v1.json` that `eval --format json`, `POST /v1/ground` and the

@@ -162,7 +162,7 @@ pub fn run(engine: &Engine, k: usize, seed: u64) -> SynthReport {
                 let (w, _) = nearest_word(&mut rng, beta);
                 format!("{w} of {key_id}")
             };
-            let Ok(pg) = engine.ground_top(&prior, 50) else {
+            let Ok(pg) = engine.ground(crate::Query::new(&prior).top(50)) else {
                 continue;
             };
             let Some(top1) = pg.top.first() else { continue };

@@ -13,7 +13,10 @@ fn before_a_landmark_is_its_near_side_from_the_robot() {
     let e = engine("maps/spine.geojson");
     for (from, want) in [("WW", "106"), ("EW", "111")] {
         let g = e
-            .ground_from("the last room before you reach the lobby", Some(from))
+            .ground(
+                beliefnav_engine::Query::new("the last room before you reach the lobby")
+                    .from_opt(Some(from)),
+            )
             .unwrap();
         assert_eq!(goal(&g), want, "from {from}: {:?}", g.top);
         assert_eq!(g.status, Status::Ok);
@@ -21,7 +24,10 @@ fn before_a_landmark_is_its_near_side_from_the_robot() {
     }
     // "the next-to-last" is the second before it; the ordinal is not also read as a group pick.
     let g = e
-        .ground_from("the next to last room before the lobby", Some("WW"))
+        .ground(
+            beliefnav_engine::Query::new("the next to last room before the lobby")
+                .from_opt(Some("WW")),
+        )
         .unwrap();
     assert_eq!(goal(&g), "105", "{:?}", g.top);
     assert!(g.ignored.is_empty(), "{:?}", g.ignored);
@@ -68,9 +74,11 @@ fn coming_from_a_place_measures_from_it() {
     }
     // The phrase's origin wins over --from.
     let g = e
-        .ground_from(
-            "coming from the east wing, go to the last room before you reach the lobby",
-            Some("WW"),
+        .ground(
+            beliefnav_engine::Query::new(
+                "coming from the east wing, go to the last room before you reach the lobby",
+            )
+            .from_opt(Some("WW")),
         )
         .unwrap();
     assert_eq!(goal(&g), "111", "{:?}", g.top);

@@ -26,7 +26,9 @@ fn size(e: &Engine, id: &str) -> f64 {
 #[test]
 fn a_comparative_picks_between_the_two_best_fits_a_superlative_over_all() {
     let e = polymap();
-    let east = e.ground_top("the auditorium just east of 109", 10).unwrap();
+    let east = e
+        .ground(beliefnav_engine::Query::new("the auditorium just east of 109").top(10))
+        .unwrap();
     let (a, b) = (&east.top[0].id, &east.top[1].id);
     let smaller = if size(&e, a) < size(&e, b) { a } else { b };
     let g = e.ground("the smaller auditorium just east of 109").unwrap();

@@ -13,7 +13,10 @@ fn engine(map: &str) -> Engine {
 }
 
 fn why(e: &Engine, phrase: &str) -> String {
-    let (g, steps) = e.ground_traced(phrase, None).unwrap();
+    let g = e
+        .ground(beliefnav_engine::Query::new(phrase).keep_steps())
+        .unwrap();
+    let steps = g.step_beliefs.clone();
     let text = explain(&e.map, &g, &steps);
     // Every update is told, and the decision comes last.
     assert!(text.lines().count() >= g.trace.len().min(1), "{text}");
@@ -53,9 +56,10 @@ fn explains_spine_phrases() {
 #[test]
 fn counts_need_the_kept_beliefs() {
     let e = engine("office.ron");
-    let (g, steps) = e
-        .ground_traced("the meeting room near the north exit", None)
+    let g = e
+        .ground(beliefnav_engine::Query::new("the meeting room near the north exit").keep_steps())
         .unwrap();
+    let steps = g.step_beliefs.clone();
     let with = explain(&e.map, &g, &steps);
     let without = explain(&e.map, &g, &[]);
     // The 4 exits of the office and the 6 other areas named "north ...": a count only the full

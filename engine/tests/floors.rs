@@ -45,7 +45,9 @@ fn a_level_label_keeps_the_areas_on_that_level() {
 fn named_and_relative_floors() {
     let e = engine("tests/fixtures/basement.ron");
     let goal = |phrase: &str, from: Option<&str>| {
-        let g = e.ground_from(phrase, from).unwrap();
+        let g = e
+            .ground(beliefnav_engine::Query::new(phrase).from_opt(from))
+            .unwrap();
         (g.goal.map(|g| g.id), g.status)
     };
     assert_eq!(
@@ -97,7 +99,11 @@ fn egocentric_directions_turn_with_the_robot() {
     };
     let side = |heading| {
         let g = e
-            .ground_at("the conference room on your left", None, at(heading))
+            .ground(
+                beliefnav_engine::Query::new("the conference room on your left")
+                    .from_opt(None)
+                    .at_opt(at(heading)),
+            )
             .unwrap();
         let step = g
             .trace
@@ -138,7 +144,9 @@ fn egocentric_directions_turn_with_the_robot() {
 fn an_area_on_two_levels_joins_them() {
     // The stairs S1 are tagged on levels "-1;0" (as OSM does): they open onto both floors.
     let e = engine("tests/fixtures/basement.ron");
-    let g = e.ground_from("the kitchen", Some("B01")).unwrap();
+    let g = e
+        .ground(beliefnav_engine::Query::new("the kitchen").from_opt(Some("B01")))
+        .unwrap();
     let plan = e
         .plan(&g, Some("B01"), beliefnav_engine::plan::Planner::Shortest)
         .unwrap()

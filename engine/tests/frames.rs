@@ -19,7 +19,13 @@ fn on_your_left_is_the_room_beside_the_robot_in_a_long_corridor() {
                 y,
                 heading_deg: heading,
             });
-            let g = e.ground_at("the room on your left", None, at).unwrap();
+            let g = e
+                .ground(
+                    beliefnav_engine::Query::new("the room on your left")
+                        .from_opt(None)
+                        .at_opt(at),
+                )
+                .unwrap();
             let id = goal(&g);
             let a = &e.map.areas[e.map.index_of(&id).unwrap()];
             assert!(
@@ -52,23 +58,40 @@ fn behind_you_and_in_front_of_you_follow_the_heading() {
         })
     };
     let ahead = e
-        .ground_at("the open workspace in front of you", None, at(180.0))
+        .ground(
+            beliefnav_engine::Query::new("the open workspace in front of you")
+                .from_opt(None)
+                .at_opt(at(180.0)),
+        )
         .unwrap();
     assert_eq!(goal(&ahead), "WW", "{:?}", ahead.top);
     let behind = e
-        .ground_at("the open workspace behind you", None, at(0.0))
+        .ground(
+            beliefnav_engine::Query::new("the open workspace behind you")
+                .from_opt(None)
+                .at_opt(at(0.0)),
+        )
         .unwrap();
     assert_eq!(goal(&behind), "WW", "{:?}", behind.top);
-    // A pose outside every area is reported, not guessed.
+    // A pose outside every area is reported, not guessed: with no start area given it cannot
+    // be the start, and with one it is still no frame for "on your left".
+    let lost = Pose {
+        x: 500.0,
+        y: 500.0,
+        heading_deg: 0.0,
+    };
+    let err = e
+        .ground(beliefnav_engine::Query::new("the room on your left").at(lost))
+        .unwrap_err();
+    assert!(
+        matches!(err, beliefnav_engine::GroundError::Outside { .. }),
+        "{err:?}"
+    );
     let out = e
-        .ground_at(
-            "the room on your left",
-            None,
-            Some(Pose {
-                x: 500.0,
-                y: 500.0,
-                heading_deg: 0.0,
-            }),
+        .ground(
+            beliefnav_engine::Query::new("the room on your left")
+                .from("WW")
+                .at(lost),
         )
         .unwrap();
     assert!(
@@ -165,7 +188,13 @@ fn a_landmark_without_a_door_is_seen_from_the_robot_or_reported() {
             y,
             heading_deg: heading,
         });
-        let g = e.ground_at(phrase, None, at).unwrap();
+        let g = e
+            .ground(
+                beliefnav_engine::Query::new(phrase)
+                    .from_opt(None)
+                    .at_opt(at),
+            )
+            .unwrap();
         assert_eq!(goal(&g), want, "from y {y}: {:?}", g.top);
         assert!(
             note(&g, "landmark_frame").starts_with("frame: robot"),
@@ -192,7 +221,13 @@ fn to_the_right_with_no_landmark_is_the_robots_right() {
         ("the room on the left", false),
         ("the office to the left", false),
     ] {
-        let g = e.ground_at(phrase, None, at).unwrap();
+        let g = e
+            .ground(
+                beliefnav_engine::Query::new(phrase)
+                    .from_opt(None)
+                    .at_opt(at),
+            )
+            .unwrap();
         let id = goal(&g);
         let a = &e.map.areas[e.map.index_of(&id).unwrap()];
         assert_eq!(a.centroid.y < y, south, "{phrase}: {id}");
@@ -203,7 +238,11 @@ fn to_the_right_with_no_landmark_is_the_robots_right() {
     }
     // "to the right of X" is still X's own frame.
     let g = e
-        .ground_at("the phone booth to the right of the kitchen", None, at)
+        .ground(
+            beliefnav_engine::Query::new("the phone booth to the right of the kitchen")
+                .from_opt(None)
+                .at_opt(at),
+        )
         .unwrap();
     assert!(
         g.chain.iter().any(|c| c.rule.starts_with("landmark_frame")),

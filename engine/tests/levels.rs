@@ -41,7 +41,9 @@ fn plans_cross_levels_through_stairs_on_the_real_imdf_venue() {
         .unwrap()
         .id
         .clone();
-    let g = engine.ground_from("room 205", Some(&start)).unwrap();
+    let g = engine
+        .ground(beliefnav_engine::Query::new("room 205").from_opt(Some(&start)))
+        .unwrap();
     let goal = g.goal.clone().unwrap().id;
     assert_ne!(
         level(&goal),

@@ -166,7 +166,9 @@ fn apb_stairs_and_lifts_span_their_level_ranges_and_join_them() {
 #[test]
 fn apb_plans_between_floors() {
     let e = engine("tud-apb.osm");
-    let g = e.ground_from("room 3058", Some("E004")).unwrap();
+    let g = e
+        .ground(beliefnav_engine::Query::new("room 3058").from_opt(Some("E004")))
+        .unwrap();
     assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some("3058"));
     let plan = e
         .plan(&g, Some("E004"), Planner::Shortest)

@@ -49,7 +49,10 @@ fn step_panels_show_every_update() {
         ),
         ("room 124 toward the lobby", true),
     ] {
-        let (mut g, steps) = engine.ground_traced(phrase, None).unwrap();
+        let mut g = engine
+            .ground(beliefnav_engine::Query::new(phrase).keep_steps())
+            .unwrap();
+        let steps = g.step_beliefs.clone();
         assert_eq!(!g.ignored.is_empty(), ignores, "{phrase}: {:?}", g.ignored);
         assert_eq!(steps.len(), g.trace.len(), "one kept belief per trace step");
         g.plan = engine.plan(&g, None, Planner::Shortest).unwrap();

@@ -258,7 +258,13 @@ fn a_side_named_by_a_place_is_the_candidate_closest_to_it() {
 fn the_other_one_is_not_the_one_in_play() {
     let e = engine("maps/spine.geojson");
     // After an answer (a dialogue), and where the robot stands.
-    let g = e.ground_after("the other lab", None, Some("111")).unwrap();
+    let g = e
+        .ground(
+            beliefnav_engine::Query::new("the other lab")
+                .from_opt(None)
+                .previous(Some("111")),
+        )
+        .unwrap();
     assert_eq!(
         (g.status, g.goal.as_ref().unwrap().id.as_str()),
         (Status::Ok, "112")
@@ -267,13 +273,25 @@ fn the_other_one_is_not_the_one_in_play() {
         .chain
         .iter()
         .any(|c| c.kind == StepKind::Exclusion && c.rule == "others[\"other\"]"));
-    let g = e.ground_after("the other lab", Some("112"), None).unwrap();
+    let g = e
+        .ground(
+            beliefnav_engine::Query::new("the other lab")
+                .from_opt(Some("112"))
+                .previous(None),
+        )
+        .unwrap();
     assert_eq!(
         (g.status, g.goal.as_ref().unwrap().id.as_str()),
         (Status::Ok, "111")
     );
     // Nothing of the kind in play: "other" is reported, not guessed.
-    let g = e.ground_after("the other lab", Some("LB"), None).unwrap();
+    let g = e
+        .ground(
+            beliefnav_engine::Query::new("the other lab")
+                .from_opt(Some("LB"))
+                .previous(None),
+        )
+        .unwrap();
     assert_ne!(g.status, Status::Ok);
     assert!(
         g.ignored.iter().any(|i| i.text == "other"),
@@ -311,10 +329,10 @@ fn past_a_landmark_is_its_far_side_from_the_robot() {
     // South row: ... 114 115 (elbert) 116; the wings WW (west) and EW (east).
     let e = engine("maps/spine.geojson");
     let from_west = e
-        .ground_from("the room just past elbert", Some("WW"))
+        .ground(beliefnav_engine::Query::new("the room just past elbert").from_opt(Some("WW")))
         .unwrap();
     let from_east = e
-        .ground_from("the room just past elbert", Some("EW"))
+        .ground(beliefnav_engine::Query::new("the room just past elbert").from_opt(Some("EW")))
         .unwrap();
     assert_eq!(
         from_west.goal.as_ref().unwrap().id,

@@ -25,7 +25,10 @@ fn engine(map: &str) -> Engine {
 fn a_level_with_nothing_of_the_kind_is_not_answered_ok_elsewhere() {
     let e = engine("berlin-hbf.osm");
     for phrase in ["the toilets on level 1", "McDonald's on level 1"] {
-        let (g, steps) = e.ground_traced(phrase, None).unwrap();
+        let g = e
+            .ground(beliefnav_engine::Query::new(phrase).keep_steps())
+            .unwrap();
+        let steps = g.step_beliefs.clone();
         assert_ne!(g.status, Status::Ok, "{phrase}: {:?}", g.goal);
         assert!(
             g.ignored

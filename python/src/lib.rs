@@ -15,7 +15,7 @@ use beliefnav_engine::plan::Planner;
 use beliefnav_engine::pose::{self, Frame};
 use beliefnav_engine::result::{Versioned, SCHEMA_VERSION};
 use beliefnav_engine::rules::Rules;
-use beliefnav_engine::{limits, Engine, MatcherChoice, Pose};
+use beliefnav_engine::{limits, Engine, GroundError, MatcherChoice, Pose, Query};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -233,15 +233,18 @@ fn ground_json(
             .require(f, "from_area")
             .map_err(|e| Failure::of(Kind::Map, &e))?;
     }
-    let mut g = engine
-        .ground_at(phrase, from, pose)
-        .map_err(|e| Failure::of(Kind::Parse, &e))?;
+    let query = Query::new(phrase)
+        .from_opt(from)
+        .at_opt(pose)
+        .plan(Planner::Shortest);
+    let g = engine.ground(query).map_err(|e| match &e {
+        GroundError::Parse(p) => Failure::of(Kind::Parse, p),
+        GroundError::Start(m) => Failure::of(Kind::Map, m),
+        GroundError::Outside { .. } => Failure::of(Kind::Value, &e),
+    })?;
     if let Some(e) = engine.matcher.take_failure() {
         return Err(Failure::of(Kind::Other, &*e));
     }
-    g.plan = engine
-        .plan(&g, from, Planner::Shortest)
-        .map_err(|e| Failure::of(Kind::Map, &e))?;
     let mut out = Versioned::new(&g, None);
     out.pose = pose::goal_pose(&engine.map, &g, &Frame::default());
     to_json(&out)

@@ -17,6 +17,7 @@ use beliefnav_engine::map::geometry::P2;
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::pose::{self, GoalPose};
 use beliefnav_engine::result::{Grounding, Plan};
+use beliefnav_engine::GroundError;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use tokio::sync::Semaphore;
@@ -480,17 +481,22 @@ fn ground_in(
             heading_deg: h - loaded.frame.transform.rotation_deg,
         })
     });
-    let mut g = engine
-        .ground_at_top(&req.text, from.as_deref(), robot, k)
-        .map_err(|e| {
+    let query = beliefnav_engine::Query::new(&req.text)
+        .from_opt(from.as_deref())
+        .at_opt(robot)
+        .top(k)
+        .plan(req.planner.into());
+    let g = engine.ground(query).map_err(|e| match e {
+        GroundError::Parse(e) => {
             let s = e.span;
             ApiError::unprocessable("parse_error", e.message.clone())
                 .help(e.help.clone().unwrap_or_else(|| e.label.clone()))
                 .span([s.offset(), s.offset() + s.len()])
-        })?;
-    g.plan = engine
-        .plan(&g, from.as_deref(), req.planner.into())
-        .map_err(ApiError::from_map)?;
+        }
+        GroundError::Start(e) => ApiError::from_map(e),
+        // `from` is always resolved above (given, or the area `at` is in).
+        e @ GroundError::Outside { .. } => ApiError::unprocessable("at_outside_map", e.to_string()),
+    })?;
     Ok((g, at_echo))
 }
 
