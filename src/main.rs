@@ -31,7 +31,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use miette::{IntoDiagnostic, Report, Result};
 
 /// The JSON answer of `eval --format json` lives in the engine, shared with the Python package.
-pub use beliefnav_engine::result::{Versioned, SCHEMA_VERSION};
+pub use beliefnav_engine::pose::Versioned;
+pub use beliefnav_engine::result::SCHEMA_VERSION;
 
 #[derive(Parser)]
 #[command(

@@ -9,9 +9,10 @@
 use beliefnav_grammar::Command;
 
 use crate::belief::Belief;
+use crate::ctx::Ctx;
 use crate::eval::Evaluated;
 use crate::result::*;
-use crate::{plan, question, round6, Engine};
+use crate::{plan, question, round6};
 
 /// The most options a question names: more than a person can take in is no question.
 pub const MAX_OPTIONS: usize = 5;
@@ -19,7 +20,7 @@ pub const MAX_OPTIONS: usize = 5;
 /// The grounding of `cmd` from what the evaluator found, ranking `k` areas; `start` is the
 /// area the robot starts from (for a door goal and the reason there is no plan).
 pub(crate) fn decide(
-    e: &Engine,
+    e: &Ctx,
     cmd: &Command,
     ev: Evaluated,
     k: usize,
@@ -114,7 +115,7 @@ impl Verdict {
     }
 }
 
-fn verdict(e: &Engine, cmd: &Command, ev: &Evaluated, unmatched: &[String], k: usize) -> Verdict {
+fn verdict(e: &Ctx, cmd: &Command, ev: &Evaluated, unmatched: &[String], k: usize) -> Verdict {
     let r = &e.rules.file.result;
     let Some(b) = &ev.belief else {
         let q = if unmatched.is_empty() {
@@ -164,7 +165,7 @@ fn verdict(e: &Engine, cmd: &Command, ev: &Evaluated, unmatched: &[String], k: u
 
 /// An answer, or a question when several areas fit about equally or parts of the phrase were
 /// not understood.
-fn ask_or_answer(e: &Engine, ev: &Evaluated, b: &Belief, k: usize, n_close: usize) -> Verdict {
+fn ask_or_answer(e: &Ctx, ev: &Evaluated, b: &Belief, k: usize, n_close: usize) -> Verdict {
     let top = e.ranked(b, k);
     // The options come from the whole belief, not from the top `k`: a tie wider than `k` must
     // not leave out the area meant. A question names at most MAX_OPTIONS of them and says how
@@ -248,7 +249,7 @@ fn not_understood(ev: &Evaluated) -> String {
 
 /// The goal for the top area `t`: its interior point, or the door the robot enters it by when
 /// the phrase asks for its door.
-fn goal(e: &Engine, cmd: &Command, t: &Ranked, start: Option<usize>) -> Goal {
+fn goal(e: &Ctx, cmd: &Command, t: &Ranked, start: Option<usize>) -> Goal {
     let i = e.map.index_of(&t.id).expect("ranked ids exist");
     let door = e
         .asks_for_door(cmd)

@@ -11,13 +11,13 @@
 
 use beliefnav_grammar::Command;
 
+use crate::ctx::Ctx;
 use crate::map::geometry::P2;
 use crate::plan::Planner;
 use crate::result::Plan;
 use crate::text::normalize_word;
-use crate::Engine;
 
-impl Engine {
+impl Ctx<'_> {
     /// Whether the destination's own head names a door ("the kitchen door").
     pub(crate) fn asks_for_door(&self, cmd: &Command) -> bool {
         let words = &self.rules.file.vocabulary.door_words;

@@ -11,10 +11,10 @@ use beliefnav_grammar::{
 };
 
 use crate::belief::Belief;
+use crate::ctx::Ctx;
 use crate::relations::{self, Outcome, Selector, Spatial};
 use crate::result::*;
 use crate::spatial::{projection, rank_by};
-use crate::Engine;
 
 mod context;
 mod named;
@@ -52,7 +52,7 @@ pub(crate) struct Evaluated {
 }
 
 /// Evaluates `cmd` on the engine's map in `situation`.
-pub(crate) fn evaluate(e: &Engine, cmd: &Command, situation: Situation) -> Evaluated {
+pub(crate) fn evaluate(e: Ctx<'_>, cmd: &Command, situation: Situation) -> Evaluated {
     let mut ev = Eval::new(e, &cmd.input, situation.start);
     if let Some(rest) = &cmd.unread {
         ev.ignored.push(Ignored {
@@ -92,7 +92,7 @@ struct Node {
 }
 
 pub(crate) struct Eval<'a> {
-    e: &'a Engine,
+    e: Ctx<'a>,
     input: &'a str,
     pub chain: Vec<ChainStep>,
     pub trace: Vec<TraceStep>,
@@ -169,7 +169,7 @@ impl StepInfo {
 }
 
 impl<'a> Eval<'a> {
-    pub fn new(e: &'a Engine, input: &'a str, from: Option<usize>) -> Self {
+    pub fn new(e: Ctx<'a>, input: &'a str, from: Option<usize>) -> Self {
         Eval {
             e,
             input,
@@ -314,10 +314,10 @@ impl<'a> Eval<'a> {
     /// What the relations see.
     fn cx(&self) -> relations::Context<'a> {
         relations::Context {
-            map: &self.e.map,
-            graph: &self.e.graph,
+            map: &self.e.world.map,
+            graph: &self.e.world.graph,
             p: &self.e.rules.file.updates,
-            outline: &self.e.outline,
+            outline: &self.e.world.outline,
         }
     }
 

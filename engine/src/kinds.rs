@@ -25,11 +25,11 @@ use std::sync::OnceLock;
 use beliefnav_grammar::{Description, NounPhrase, Relation, Span};
 use serde::Deserialize;
 
+use crate::ctx::Ctx;
 use crate::map::Map;
 use crate::matcher::{is_numeric, Matcher};
 use crate::result::{Ignored, StepKind, TraceStep, WordMatch};
 use crate::text::{normalize_word, words, Concepts};
-use crate::Engine;
 
 /// The rule file's `kinds:` section.
 #[derive(Debug, Clone, Deserialize)]
@@ -267,7 +267,7 @@ fn shared_aliases(map: &Map, k: &Kind) -> Vec<String> {
     out
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// The spans of a description's unknown relations ("with the microwaves"), whose words
     /// join the head's phrase; none when the matcher reads no phrases (lexical), so the
     /// evaluation is then exactly what it was without phrase matching.
@@ -330,7 +330,7 @@ pub(crate) struct Fill {
     kind: String,
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// The phrase match of a head whose required words `unmatched` (at `spans`) matched
     /// nothing, with the unknown relations `relations` of its description. `None` when there
     /// is nothing to read, a word is an id, number or synonym concept, or the matcher has no
@@ -361,7 +361,7 @@ impl Engine {
             return None;
         }
         let p = &self.rules.file.kinds;
-        let m = self.kinds.rank(&phrase, &among, self.matcher.as_ref(), p)?;
+        let m = self.kinds.rank(&phrase, &among, self.matcher, p)?;
         let (first, c1, p1) = m.ranked[0];
         // Only a decided kind counts: an unclear phrase keeps its words unmatched (the answer
         // is then partial or no_match, as without the phrase), with the nearest kinds in the
@@ -441,7 +441,7 @@ impl Engine {
     }
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// The kinds the head's matched words leave possible: those inside the areas that every
     /// matched kind word names ("room" of "the rack room" leaves the kinds of rooms); every
     /// kind when no word names one. Generic heads ("spot", "area") name no kind.

@@ -21,6 +21,7 @@
 
 pub mod belief;
 pub mod check;
+mod ctx;
 mod decide;
 mod door;
 mod eval;
@@ -44,21 +45,20 @@ pub mod spatial;
 pub mod synth;
 mod terms;
 pub mod text;
+pub mod world;
 
 use std::path::PathBuf;
 
 use beliefnav_grammar::{Command, ParseError};
 
-use belief::Belief;
-use index::TermIndex;
 use map::Map;
 use matcher::{Lexical, Matcher};
-use plan::{DoorGraph, Planner};
+use plan::Planner;
 use result::*;
 use rules::Rules;
-use text::Concepts;
 
-pub use query::{GroundError, Pose, Query};
+pub use query::{GroundError, Query};
+pub use world::{Pose, World};
 
 /// Which [`Matcher`] [`Engine::build`] sets up.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -95,9 +95,7 @@ impl MatcherChoice {
     }
 }
 
-/// One trace step's full belief, `(area index, p)` for every area with mass, or `None` for a
-/// step that produced no belief (an ignored part). Indexed like [`Grounding::trace`].
-pub type StepBelief = Option<Vec<(usize, f64)>>;
+pub use result::StepBelief;
 
 /// Why [`Engine::build`] failed.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -114,22 +112,22 @@ pub enum EngineError {
 }
 
 /// A map and a rule set, ready to ground phrases. Build once, ground many.
+///
+/// The engine is its [`World`] (the map and what is derived from it, shared behind an `Arc`),
+/// its rules (shared too: one compiled rule set serves every engine built from it) and its
+/// matcher; it derefs to the world, so `engine.map` reads the map.
 pub struct Engine {
-    pub map: Map,
-    /// Shared: one compiled rule set serves every engine built from it (reloads of the map,
-    /// tests, several maps).
     pub rules: std::sync::Arc<Rules>,
-    pub index: TermIndex,
-    pub concepts: Concepts,
+    pub world: std::sync::Arc<World>,
     pub matcher: Box<dyn Matcher>,
-    /// The map's kinds of place, described for phrase-level matching.
-    pub kinds: kinds::MapKinds,
-    pub(crate) graph: DoorGraph,
-    /// The building's outline (relations/outline.rs), found the first time a phrase needs it.
-    pub(crate) outline: std::sync::OnceLock<Vec<relations::outline::Piece>>,
-    /// The words of the rules' relation phrases ("halfway", "between"): a word the rules know
-    /// as such is no misspelling of a map term ("halfway" is not "hallway").
-    pub(crate) relation_words: std::collections::HashSet<String>,
+}
+
+impl std::ops::Deref for Engine {
+    type Target = World;
+
+    fn deref(&self) -> &World {
+        &self.world
+    }
 }
 
 impl Engine {
@@ -146,9 +144,12 @@ impl Engine {
         matcher: Box<dyn Matcher>,
     ) -> Self {
         let rules = rules.into();
-        let concepts = Concepts::new(&rules.file.synonyms);
-        let index = TermIndex::build(&map, &concepts);
-        Engine::assemble(map, rules, concepts, index, matcher)
+        let world = World::new(map, &rules).into();
+        Engine {
+            rules,
+            world,
+            matcher,
+        }
     }
 
     /// An engine with the chosen matcher. The minilm matcher embeds the map's words here (or
@@ -159,8 +160,18 @@ impl Engine {
         choice: MatcherChoice,
     ) -> Result<Self, EngineError> {
         let rules = rules.into();
-        let concepts = Concepts::new(&rules.file.synonyms);
-        let index = TermIndex::build(&map, &concepts);
+        let world = std::sync::Arc::new(World::new(map, &rules));
+        Engine::on(world, rules, choice)
+    }
+
+    /// An engine on an already built world (shared with other engines: another matcher, a
+    /// reload of the rules that kept the map).
+    pub fn on(
+        world: std::sync::Arc<World>,
+        rules: impl Into<std::sync::Arc<Rules>>,
+        choice: MatcherChoice,
+    ) -> Result<Self, EngineError> {
+        let rules = rules.into();
         let matcher: Box<dyn Matcher> = match choice {
             MatcherChoice::Lexical => Box::new(Lexical::new(&rules.file.matching)),
             #[cfg(feature = "minilm")]
@@ -169,37 +180,26 @@ impl Engine {
                 cache_dir,
             } => Box::new(matcher::MiniLmMatcher::open(
                 &rules.file.matching,
-                &index,
+                &world.index,
                 model_dir.as_deref(),
                 cache_dir.as_deref(),
             )?),
             #[cfg(not(feature = "minilm"))]
             MatcherChoice::MiniLm { .. } => return Err(EngineError::MatcherDisabled),
         };
-        Ok(Engine::assemble(map, rules, concepts, index, matcher))
+        Ok(Engine {
+            rules,
+            world,
+            matcher,
+        })
     }
 
-    fn assemble(
-        map: Map,
-        rules: std::sync::Arc<Rules>,
-        concepts: Concepts,
-        index: TermIndex,
-        matcher: Box<dyn Matcher>,
-    ) -> Self {
-        let graph = DoorGraph::new(&map);
-        let kinds =
-            kinds::MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
-        let relation_words = rules::relation_words(&rules.file.vocabulary);
-        Engine {
-            map,
-            rules,
-            index,
-            concepts,
-            matcher,
-            kinds,
-            graph,
-            outline: std::sync::OnceLock::new(),
-            relation_words,
+    /// What the layers below read: the rules, the world and the matcher, borrowed.
+    pub(crate) fn ctx(&self) -> ctx::Ctx<'_> {
+        ctx::Ctx {
+            rules: &self.rules,
+            world: &self.world,
+            matcher: &*self.matcher,
         }
     }
 
@@ -230,8 +230,8 @@ impl Engine {
             in_play: previous,
             keep_steps: q.keep_steps,
         };
-        let evaluated = eval::evaluate(self, cmd, situation);
-        let mut g = decide::decide(self, cmd, evaluated, k, start);
+        let evaluated = eval::evaluate(self.ctx(), cmd, situation);
+        let mut g = decide::decide(&self.ctx(), cmd, evaluated, k, start);
         if let Some(planner) = q.planner {
             g.plan = self.plan_from(&g, start, planner);
         }
@@ -274,69 +274,6 @@ impl Engine {
         } else {
             plan
         }
-    }
-
-    /// Why no plan can reach the goal `to` (an id) from `from`, or `None` when one can: no
-    /// start area is known, or no door path joins them (another level with no stairs or
-    /// elevator linked, an area drawn with no door). An `ok` answer without a plan says why.
-    pub fn no_plan_reason(&self, from: Option<usize>, to: &str) -> Option<String> {
-        let to_i = self.map.index_of(to)?;
-        let Some(from) = from else {
-            return Some(
-                "no plan: the map names no start area; give the robot's area (--from AREA, or `from`)"
-                    .into(),
-            );
-        };
-        if self.graph.joined(from, to_i) {
-            return None;
-        }
-        let (a, b) = (&self.map.areas[from], &self.map.areas[to_i]);
-        let levels = match (&a.level, &b.level) {
-            (Some(x), Some(y)) if x != y => format!(
-                " (`{}` is on level `{x}`, `{}` on level `{y}`, and no stairs or elevator joins them)",
-                a.id, b.id
-            ),
-            _ => String::new(),
-        };
-        Some(format!(
-            "no plan: no door path leads from `{}` to `{}`{levels}",
-            a.id, b.id
-        ))
-    }
-
-    /// Plans between two area indices; `None` when no door path joins them.
-    pub fn plan_between(&self, from: usize, to: usize, planner: Planner) -> Option<Plan> {
-        self.graph.plan(&self.map, from, to, planner)
-    }
-
-    pub(crate) fn similar(&self, word: &str) -> Vec<(usize, f64)> {
-        if word.starts_with('@') || word.starts_with(crate::index::NAME_PREFIX) {
-            return self
-                .index
-                .get(word)
-                .map(|t| vec![(t, 1.0)])
-                .unwrap_or_default();
-        }
-        if self.relation_words.contains(word) {
-            // Only the exact term: a relation word that also names an area still does.
-            return self
-                .index
-                .get(word)
-                .map(|t| vec![(t, 1.0)])
-                .unwrap_or_default();
-        }
-        self.matcher.similar(word, &self.index)
-    }
-
-    pub(crate) fn ranked(&self, b: &Belief, k: usize) -> Vec<Ranked> {
-        b.ranked(k)
-            .into_iter()
-            .map(|(i, p)| Ranked {
-                id: self.map.areas[i].id.clone(),
-                label: self.map.areas[i].label(),
-                p: round6(p),
-            })
-            .collect()
     }
 }
 

@@ -9,20 +9,7 @@ use beliefnav_grammar::{Command, ParseError};
 use crate::map::{Map, MapError};
 use crate::plan::Planner;
 
-/// Where the robot is and where it faces, in map metres and degrees counter-clockwise from the
-/// map's +x axis: the frame of "on your left" and "in front of you".
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Pose {
-    pub x: f64,
-    pub y: f64,
-    pub heading_deg: f64,
-}
-
-impl Pose {
-    pub fn point(&self) -> crate::map::geometry::P2 {
-        crate::map::geometry::P2::new(self.x, self.y)
-    }
-}
+pub use crate::world::Pose;
 
 /// The phrase itself, as text or already parsed (benchmarks of the evaluator alone).
 #[derive(Debug, Clone, Copy)]
@@ -157,7 +144,7 @@ impl<'a> Query<'a> {
             return Ok(Some(map.require(id, "the start area")?));
         }
         match self.at {
-            Some(pose) => match crate::pose::area_at(map, pose.point()) {
+            Some(pose) => match crate::map::area_at(map, pose.point()) {
                 Some(i) => Ok(Some(i)),
                 None => Err(GroundError::Outside {
                     x: pose.x,

@@ -151,6 +151,10 @@ pub struct Plan {
     pub length: f64,
 }
 
+/// One trace step's full belief, `(area index, p)` for every area with mass, or `None` for a
+/// step that produced no belief (an ignored part). Indexed like [`Grounding::trace`].
+pub type StepBelief = Option<Vec<(usize, f64)>>;
+
 /// The full answer to one phrase.
 #[derive(Debug, Clone, Serialize)]
 pub struct Grounding {
@@ -189,35 +193,10 @@ pub struct Grounding {
     /// Each trace step's full belief (indexed like `trace`), kept only when the query asked
     /// ([`crate::Query::keep_steps`]): for pictures of every update and explanations.
     #[serde(skip)]
-    pub step_beliefs: Vec<crate::StepBelief>,
+    pub step_beliefs: Vec<StepBelief>,
 }
 
 /// The version of `schema/grounding.v1.json` that `eval --format json`, `POST /v1/ground` and the
 /// Python package follow. Bump it (and add `schema/grounding.vN.json`) when a field changes
 /// meaning or goes away.
 pub const SCHEMA_VERSION: u32 = 1;
-
-/// A grounding as `eval --format json` prints it (and the Python package returns it):
-/// `schema_version` first, then its fields, then the `--explain` text when asked for.
-#[derive(Serialize)]
-pub struct Versioned<'a> {
-    pub schema_version: u32,
-    #[serde(flatten)]
-    pub grounding: &'a Grounding,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub explanation: Option<&'a str>,
-    /// The goal as a nav2 pose in the map frame, facing in from the door the plan enters by.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pose: Option<crate::pose::GoalPose>,
-}
-
-impl<'a> Versioned<'a> {
-    pub fn new(grounding: &'a Grounding, explanation: Option<&'a str>) -> Self {
-        Versioned {
-            schema_version: SCHEMA_VERSION,
-            grounding,
-            explanation,
-            pose: None,
-        }
-    }
-}

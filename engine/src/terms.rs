@@ -4,8 +4,8 @@
 
 use beliefnav_grammar::{NounPhrase, Span};
 
+use crate::ctx::Ctx;
 use crate::text::words;
-use crate::Engine;
 
 /// A query term: a word, or a synonym concept covering several words.
 pub(crate) struct Term {
@@ -13,7 +13,7 @@ pub(crate) struct Term {
     pub span: Span,
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// Required terms (content words, concepts) and optional ones (direction and size words
     /// that some area is named with, such as "west" in "west wing").
     pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {

@@ -12,8 +12,8 @@
 
 use beliefnav_grammar::{Description, NounPhrase, Token};
 
+use crate::ctx::Ctx;
 use crate::text::words;
-use crate::Engine;
 
 /// Which list of the noun phrase an adjective came from.
 #[derive(Clone, Copy, PartialEq)]
@@ -27,7 +27,7 @@ enum Slot {
     Ordinal,
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// `d` with every adjective that is a word of a name moved into its noun phrase's words;
     /// `None`, and no copy, when no noun phrase has one.
     pub(super) fn with_names(&self, d: &Description) -> Option<Description> {
@@ -101,7 +101,7 @@ fn items(np: &NounPhrase) -> Vec<(Slot, &Token, usize)> {
 }
 
 /// Whether any noun phrase of `d` holds a name-starting adjective (no copy made to find out).
-fn mentions_name(e: &Engine, d: &Description) -> bool {
+fn mentions_name(e: &Ctx, d: &Description) -> bool {
     e.name_start(&d.head).is_some()
         || d.constraints
             .iter()
@@ -110,7 +110,7 @@ fn mentions_name(e: &Engine, d: &Description) -> bool {
             .any(|l| mentions_name(e, l))
 }
 
-fn fold(e: &Engine, d: &mut Description) {
+fn fold(e: &Ctx, d: &mut Description) {
     if let Some(moved) = e.name_start(&d.head) {
         fold_np(&mut d.head, &moved);
     }

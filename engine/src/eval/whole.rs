@@ -18,7 +18,7 @@ use beliefnav_grammar::{
     Command, Constraint, Description, DirMode, DirWord, PlaceRelation, Relation, Span,
 };
 
-use crate::Engine;
+use crate::ctx::Ctx;
 
 /// A part of the phrase the rewrite read as the whole map: its span and its rule, for the chain.
 pub(super) struct WholeNote {
@@ -26,7 +26,7 @@ pub(super) struct WholeNote {
     pub rule: String,
 }
 
-impl Engine {
+impl Ctx<'_> {
     /// The `whole_map` phrase a landmark is, when it is one and no area is named by its words.
     fn whole_map(&self, d: &Description) -> Option<String> {
         let h = &d.head;

@@ -200,7 +200,7 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
     {
         None => None,
         Some(v) => Some(
-            serde_json::from_value::<crate::pose::Transform>(v.clone()).map_err(|e| {
+            serde_json::from_value::<crate::map::frame::Transform>(v.clone()).map_err(|e| {
                 MapError::invalid(
                     format!("`robot_frame`: {e}"),
                     Some(

@@ -5,6 +5,7 @@
 //! never recompute it and every format behaves the same afterwards.
 
 pub mod error;
+pub mod frame;
 pub mod geojson;
 pub mod geometry;
 pub mod imdf;
@@ -107,7 +108,7 @@ pub struct Map {
     /// The WGS84 projection of the map's metres, when the map is georeferenced.
     pub georef: Option<project::Projector>,
     /// Map metres to the robot's own map frame, when the map file gives one.
-    pub robot_frame: Option<crate::pose::Transform>,
+    pub robot_frame: Option<frame::Transform>,
     /// True when `doors` were inferred from shared walls because the map listed none.
     pub doors_inferred: bool,
     /// Areas sharing a wall: `(other, shared length, wall midpoint)`.
@@ -897,4 +898,12 @@ pub fn parse_ron(text: &str, name: &str) -> Result<RawMap, MapError> {
             help: Some("see maps/office.ron for the format: (name: \"...\", areas: [(id: \"...\", category: \"...\", polygon: [(x, y), ...])])".into()),
         }
     })
+}
+
+/// The area a robot standing at `p` (map metres) is in: the smallest containing it.
+pub fn area_at(map: &Map, p: P2) -> Option<usize> {
+    map.within_box(p, p, 0.0)
+        .into_iter()
+        .filter(|&i| map.contains(i, &p))
+        .min_by(|&a, &b| map.areas[a].size.total_cmp(&map.areas[b].size))
 }

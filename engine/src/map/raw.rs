@@ -25,7 +25,7 @@ pub struct RawMap {
     /// Map metres to the robot's own (SLAM) map frame, for the poses `serve` returns; the
     /// `--robot-frame` flag overrides it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub robot_frame: Option<crate::pose::Transform>,
+    pub robot_frame: Option<crate::map::frame::Transform>,
     /// Area id the robot starts from when `--from` is not given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<String>,

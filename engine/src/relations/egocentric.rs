@@ -51,7 +51,7 @@ impl Spatial for Egocentric {
     fn apply(&self, cx: &Context, _: &[&Belief]) -> Result<Spread, String> {
         let map = cx.map;
         let p = self.pose.point();
-        let Some(here) = crate::pose::area_at(map, p) else {
+        let Some(here) = crate::map::area_at(map, p) else {
             return Err(
                 "frame: robot; the robot's position is outside every area of the map".into(),
             );
