@@ -18,6 +18,16 @@ pub struct Belief {
 }
 
 impl Belief {
+    /// `(area index, p)` of every area with mass.
+    pub fn with_mass(&self) -> Vec<(usize, f64)> {
+        self.w
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|x| x.1 > 0.0)
+            .collect()
+    }
+
     /// The paper's dummy prior b0: every area equally likely.
     pub fn uniform(n: usize) -> Self {
         Belief {

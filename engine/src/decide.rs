@@ -91,7 +91,11 @@ pub(crate) fn decide(
         trace: ev.trace,
         plan: None,
         no_plan,
-        belief: ev.belief.as_ref().map(with_mass).unwrap_or_default(),
+        belief: ev
+            .belief
+            .as_ref()
+            .map(Belief::with_mass)
+            .unwrap_or_default(),
         step_beliefs: ev.step_beliefs,
     }
 }
@@ -300,13 +304,4 @@ fn or_list(names: &[String]) -> String {
         " or "
     };
     names.join(sep)
-}
-
-/// `(area index, p)` of every area with mass.
-pub(crate) fn with_mass(b: &Belief) -> Vec<(usize, f64)> {
-    b.w.iter()
-        .copied()
-        .enumerate()
-        .filter(|x| x.1 > 0.0)
-        .collect()
 }

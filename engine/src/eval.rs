@@ -18,6 +18,7 @@ use crate::spatial::{projection, rank_by};
 
 mod context;
 mod named;
+mod phrase;
 mod place;
 mod robot;
 mod whole;
@@ -70,7 +71,7 @@ pub(crate) fn evaluate(e: Ctx<'_>, cmd: &Command, situation: Situation) -> Evalu
         .take()
         .unwrap_or_default()
         .into_iter()
-        .map(|b| b.map(|b| crate::decide::with_mass(&b)))
+        .map(|b| b.map(|b| b.with_mass()))
         .collect();
     Evaluated {
         belief,
@@ -149,6 +150,33 @@ pub(crate) struct Eval<'a> {
 pub(crate) struct HeadWords {
     pub matched: bool,
     pub unmatched: Vec<Span>,
+}
+
+/// What a phrase's words matched ([`Eval::match_words`]): per-area weighted coverage by
+/// required and optional words, their total weights, and the words that matched nothing.
+struct Words {
+    req_score: Vec<f64>,
+    opt_score: Vec<f64>,
+    req_weight: f64,
+    opt_weight: f64,
+    unmatched_spans: Vec<Span>,
+    /// The index's own terms (`@cafe`), for the phrase-level kind match; `info.unmatched`
+    /// holds what the person wrote, for questions and the trace.
+    unmatched_terms: Vec<String>,
+    info: StepInfo,
+}
+
+/// A description's constraints, sorted by when they apply ([`Eval::sort_constraints`]).
+#[derive(Default)]
+struct Sorted<'d> {
+    /// Regions ("on the north side"): read by the head's precise update.
+    regions: Vec<(&'d Constraint, &'d DirWord)>,
+    /// Constraints handed back to the enclosing head.
+    floated: Vec<&'d Constraint>,
+    /// Constraints applied before the head, with whether a landmark handed them back.
+    pending: Vec<(&'d Constraint, bool)>,
+    /// Selectors: pick among what the head and its constraints leave, applied after them.
+    post: Vec<&'d Constraint>,
 }
 
 struct StepInfo {
@@ -382,87 +410,131 @@ impl<'a> Eval<'a> {
         outer: Option<Node>,
         nested: bool,
     ) -> (Option<Node>, Vec<&'d Constraint>) {
-        // "the third room on the north side of the hallway from the west exit": a count from a
-        // reference after a landmark with no ordinal of its own counts the enclosing head's.
-        let counts_for_head = nested && self.head_rank.is_some() && d.head.ordinal.is_none();
         // "..., the one that faces the lobby": a description with no head of its own restricts
         // the head's candidates; it brings in no area of another kind than the head names.
         let within = (outer.is_some() && d.head.is_empty())
             .then(|| self.head_kind.clone())
             .flatten();
         let mut factors: Vec<Node> = outer.into_iter().collect();
-        let mut regions: Vec<(&Constraint, &DirWord)> = Vec::new();
-        let float =
-            nested && !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head);
-        let mut floated: Vec<&'d Constraint> = Vec::new();
-        let mut pending: Vec<(&'d Constraint, bool)> = Vec::new();
-        // Selectors pick among what the head and its constraints leave: applied after them.
-        let mut post: Vec<&'d Constraint> = Vec::new();
-        for c in &d.constraints {
-            match &c.relation {
-                // "from the west wing on the north side": the wing is unique, so its side
-                // belongs to the head.
-                Relation::Region { .. } if float => floated.push(c),
-                Relation::Region { direction } => {
-                    self.dummies(&c.dummies, "dummies");
-                    regions.push((c, direction));
-                }
-                Relation::Unknown { .. } => {
-                    self.dummies(&c.dummies, "dummies");
-                    let reason = if c.rule.starts_with("adjacency[") {
-                        format!("`{}` with no place: say what it is", c.phrase.text)
-                    } else {
-                        format!("no rule for the relation `{}`", c.phrase.text)
-                    };
-                    self.ignore(c.span, reason.clone());
-                    let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
-                    let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
-                    self.push(chain, vec![], None, info);
-                }
-                // "as you go east" orders the head's count (`counting_end`); alone it says
-                // nothing about where the place is.
-                Relation::Travel { .. } => {
-                    self.dummies(&c.dummies, "dummies");
-                    // Written after a landmark ("the last office on the south corridor going
-                    // east"), it orders the enclosing head's count.
-                    let heads_count = nested && self.head_rank.is_some();
-                    if d.head.ordinal.is_none() && !heads_count {
-                        let reason = format!(
-                            "`{}` orders a count, and there is none (\"the second room {}\")",
-                            self.text(c.span),
-                            self.text(c.span)
-                        );
-                        self.ignore(c.span, reason.clone());
-                        let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
-                        let info = StepInfo::note(Some(format!("{reason}: ignored")));
-                        self.push(chain, vec![], None, info);
-                    }
-                }
-                // Grounded before the rest of the phrase (`origin`).
-                Relation::Origin { .. } => self.dummies(&c.dummies, "dummies"),
-                Relation::Order { .. } if counts_for_head => floated.push(c),
-                Relation::Exclusion { .. }
-                | Relation::Superlative { .. }
-                | Relation::Order { .. } => post.push(c),
-                _ if float => floated.push(c),
-                _ => pending.push((c, false)),
-            }
-        }
-        // A landmark that is only a region ("the east end") has no sides of its own: a second
-        // region after it ("from the east end on the north side") belongs to the head.
-        if nested && d.head.is_empty() && regions.len() > 1 {
-            let rest: Vec<(&Constraint, &DirWord)> = regions.drain(1..).collect();
-            floated.extend(rest.into_iter().map(|r| r.0));
-        }
+        let mut sorted = self.sort_constraints(d, nested);
         let counts_from_reference = if nested {
-            post.iter()
+            sorted
+                .post
+                .iter()
                 .any(|c| matches!(c.relation, Relation::Order { .. }))
         } else {
             self.dest_has_order
         };
-        // "the second office east of X": the ordinal counts, along the direction, only areas
-        // that match the head.
-        let ordinal = match &d.head.ordinal {
+        let ordinal = self.head_ordinal(d, counts_from_reference);
+        self.ordinal_used = false;
+        let hard = self.apply_constraints(d, &mut sorted, ordinal, &mut factors);
+        let prior = self.combine(d, factors, within);
+        self.dummies(&d.head.dummies, "articles/fillers/dummies");
+        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
+        self.relation_words = self.e.phrase_relations(d);
+        let phrase = !self.relation_words.is_empty();
+        let mut node = if !d.head.is_empty() || !sorted.regions.is_empty() || phrase {
+            self.head(d, &sorted.regions, prior, &hard, nested)
+        } else {
+            prior
+        };
+        if !nested {
+            self.note_kind(d);
+        }
+        self.last_kind.clear();
+        let ordinal_used = std::mem::take(&mut self.ordinal_used);
+        node = self.selectors(d, &sorted.post, node, ordinal_used, counts_from_reference);
+        for a in &d.appositions {
+            let (n, up) = self.description(a, node.clone(), false);
+            debug_assert!(up.is_empty(), "top-level descriptions float nothing");
+            node = n.or(node);
+        }
+        (node, sorted.floated)
+    }
+
+    /// Sorts a description's constraints by when they apply: regions go to the head's precise
+    /// update, selectors after it, the rest first; what floats to the enclosing head is set
+    /// apart, and relations with no rule or no count to order are reported.
+    fn sort_constraints<'d>(&mut self, d: &'d Description, nested: bool) -> Sorted<'d> {
+        // "the third room on the north side of the hallway from the west exit": a count from a
+        // reference after a landmark with no ordinal of its own counts the enclosing head's.
+        let counts_for_head = nested && self.head_rank.is_some() && d.head.ordinal.is_none();
+        let float =
+            nested && !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head);
+        let mut sorted = Sorted::default();
+        for c in &d.constraints {
+            match &c.relation {
+                // "from the west wing on the north side": the wing is unique, so its side
+                // belongs to the head.
+                Relation::Region { .. } if float => sorted.floated.push(c),
+                Relation::Region { direction } => {
+                    self.dummies(&c.dummies, "dummies");
+                    sorted.regions.push((c, direction));
+                }
+                Relation::Unknown { .. } => self.unknown_relation(c),
+                // "as you go east" orders the head's count (`counting_end`); alone it says
+                // nothing about where the place is.
+                Relation::Travel { .. } => self.travel(c, d, nested),
+                // Grounded before the rest of the phrase (`origin`).
+                Relation::Origin { .. } => self.dummies(&c.dummies, "dummies"),
+                Relation::Order { .. } if counts_for_head => sorted.floated.push(c),
+                Relation::Exclusion { .. }
+                | Relation::Superlative { .. }
+                | Relation::Order { .. } => sorted.post.push(c),
+                _ if float => sorted.floated.push(c),
+                _ => sorted.pending.push((c, false)),
+            }
+        }
+        // A landmark that is only a region ("the east end") has no sides of its own: a second
+        // region after it ("from the east end on the north side") belongs to the head.
+        if nested && d.head.is_empty() && sorted.regions.len() > 1 {
+            let rest: Vec<(&Constraint, &DirWord)> = sorted.regions.drain(1..).collect();
+            sorted.floated.extend(rest.into_iter().map(|r| r.0));
+        }
+        sorted
+    }
+
+    /// A relation the rules have no update for: reported, and it changes nothing.
+    fn unknown_relation(&mut self, c: &Constraint) {
+        self.dummies(&c.dummies, "dummies");
+        let reason = if c.rule.starts_with("adjacency[") {
+            format!("`{}` with no place: say what it is", c.phrase.text)
+        } else {
+            format!("no rule for the relation `{}`", c.phrase.text)
+        };
+        self.ignore(c.span, reason.clone());
+        let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
+        let info = StepInfo::note(Some(format!("{reason}: this part changed nothing")));
+        self.push(chain, vec![], None, info);
+    }
+
+    /// "as you go east": it orders a count, and is reported when there is none to order.
+    fn travel(&mut self, c: &Constraint, d: &Description, nested: bool) {
+        self.dummies(&c.dummies, "dummies");
+        // Written after a landmark ("the last office on the south corridor going east"), it
+        // orders the enclosing head's count.
+        let heads_count = nested && self.head_rank.is_some();
+        if d.head.ordinal.is_none() && !heads_count {
+            let reason = format!(
+                "`{}` orders a count, and there is none (\"the second room {}\")",
+                self.text(c.span),
+                self.text(c.span)
+            );
+            self.ignore(c.span, reason.clone());
+            let chain = self.chain_step(StepKind::Ignored, c.span, c.rule.clone());
+            let info = StepInfo::note(Some(format!("{reason}: ignored")));
+            self.push(chain, vec![], None, info);
+        }
+    }
+
+    /// "the second office east of X": the ordinal counts, along the direction, only areas that
+    /// match the head; `None` when the head has no ordinal or it counts from a reference.
+    fn head_ordinal(
+        &mut self,
+        d: &Description,
+        counts_from_reference: bool,
+    ) -> Option<(usize, Vec<bool>)> {
+        match &d.head.ordinal {
             Some((_, n)) if *n > 0 && !counts_from_reference => {
                 let kind = NounPhrase {
                     ordinal: None,
@@ -481,20 +553,30 @@ impl<'a> Eval<'a> {
                 })
             }
             _ => None,
-        };
-        self.ordinal_used = false;
+        }
+    }
+
+    /// Grounds the pending constraints into `factors`, last written first; constraints a
+    /// unique landmark hands back join them. Returns the beliefs of those with a hard edge.
+    fn apply_constraints<'d>(
+        &mut self,
+        d: &'d Description,
+        sorted: &mut Sorted<'d>,
+        ordinal: Option<(usize, Vec<bool>)>,
+        factors: &mut Vec<Node>,
+    ) -> Vec<(Belief, Span, bool)> {
         // Constraints with a hard edge (a side of a landmark, the far side of a corridor): one
         // can exclude every area the head names, and that is reported (see `contradictions`).
         // "between" and "at the end of" are left out: their bands are narrower than people
         // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
         let mut hard: Vec<(Belief, Span, bool)> = Vec::new();
-        while let Some((c, moved)) = pending.pop() {
+        while let Some((c, moved)) = sorted.pending.pop() {
             if let Relation::Region { direction } = &c.relation {
-                regions.push((c, direction));
+                sorted.regions.push((c, direction));
                 continue;
             }
             if matches!(c.relation, Relation::Order { .. }) {
-                post.push(c);
+                sorted.post.push(c);
                 continue;
             }
             self.dummies(&c.dummies, "dummies");
@@ -522,9 +604,20 @@ impl<'a> Eval<'a> {
                 }
             }
             factors.extend(node);
-            pending.extend(up.into_iter().map(|c| (c, true)));
+            sorted.pending.extend(up.into_iter().map(|c| (c, true)));
         }
-        let prior = match factors.len() {
+        hard
+    }
+
+    /// The product of the constraints' beliefs (kept to the head's kind for a description
+    /// with no head of its own): the prior of the head's precise update.
+    fn combine(
+        &mut self,
+        d: &Description,
+        mut factors: Vec<Node>,
+        within: Option<Vec<bool>>,
+    ) -> Option<Node> {
+        match factors.len() {
             0 => None,
             1 => factors.pop(),
             _ => {
@@ -542,53 +635,49 @@ impl<'a> Eval<'a> {
                 let step = self.push(chain, inputs, b.as_ref(), info);
                 b.map(|b| Node { b, step })
             }
-        };
-        self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
-        self.relation_words = self.e.phrase_relations(d);
-        let phrase = !self.relation_words.is_empty();
-        let mut node = if !d.head.is_empty() || !regions.is_empty() || phrase {
-            let node = self.precise(&d.head, &regions, prior, true);
-            if d.head.ordinal.is_none() && d.head.count.is_none() {
-                self.contradictions(&d.head, &hard);
+        }
+    }
+
+    /// The head's precise update within `prior`, its contradictions, and (for the
+    /// destination's own heads) which of its words named anything.
+    fn head(
+        &mut self,
+        d: &Description,
+        regions: &[(&Constraint, &DirWord)],
+        prior: Option<Node>,
+        hard: &[(Belief, Span, bool)],
+        nested: bool,
+    ) -> Option<Node> {
+        let node = self.precise(&d.head, regions, prior, true);
+        if d.head.ordinal.is_none() && d.head.count.is_none() {
+            self.contradictions(&d.head, hard);
+        }
+        if !nested {
+            // A head of the destination itself (or of an apposition): did its words name
+            // anything on the map? Words that name nothing were not used (when no head names
+            // anything, the answer is `no_match` instead).
+            let (matched, unmatched) = std::mem::take(&mut self.last_words);
+            for span in &unmatched {
+                self.ignore(*span, "matches nothing on the map".to_string());
             }
-            if !nested {
-                // A head of the destination itself (or of an apposition): did its words name
-                // anything on the map?
-                let (matched, unmatched) = std::mem::take(&mut self.last_words);
-                {
-                    // Words of the destination's own heads that name nothing were not used
-                    // (when no head names anything, the answer is `no_match` instead).
-                    for span in &unmatched {
-                        let reason = "matches nothing on the map".to_string();
-                        self.ignore(*span, reason);
-                    }
-                }
-                self.heads.matched |= matched;
-                self.heads.unmatched.extend(unmatched);
-            }
-            node
-        } else {
-            prior
-        };
-        if !nested && self.head_kind.is_none() {
+            self.heads.matched |= matched;
+            self.heads.unmatched.extend(unmatched);
+        }
+        node
+    }
+
+    /// The kind of place the destination's head names, for the kind step and for clauses with
+    /// no head of their own.
+    fn note_kind(&mut self, d: &Description) {
+        if self.head_kind.is_none() {
             self.head_kind =
                 relations::named_kind(&self.e.index, self.e.map.len(), &self.last_kind);
         }
-        if !nested && self.kind.is_none() && !self.last_kind.is_empty() {
+        if self.kind.is_none() && !self.last_kind.is_empty() {
             let mask = relations::kind_mask(&self.e.index, self.e.map.len(), &self.last_kind);
             let span = d.head.span.unwrap_or(d.span);
             self.kind = mask.map(|m| (m, span));
         }
-        self.last_kind.clear();
-        let ordinal_used = std::mem::take(&mut self.ordinal_used);
-        node = self.selectors(d, &post, node, ordinal_used, counts_from_reference);
-        for a in &d.appositions {
-            let (n, up) = self.description(a, node.clone(), false);
-            debug_assert!(up.is_empty(), "top-level descriptions float nothing");
-            node = n.or(node);
-        }
-        (node, floated)
     }
 
     /// "nearest the kitchen" with nothing to rank: a proximity update around the landmark.
@@ -909,223 +998,13 @@ impl<'a> Eval<'a> {
         prior: Option<Node>,
         record: bool,
     ) -> Option<Node> {
-        let e = self.e;
-        let n = e.map.len();
-        let m = &e.rules.file.matching;
-        let (required, optional) = self.e.terms(np);
-        let mut info = StepInfo {
-            words: Vec::new(),
-            unmatched: Vec::new(),
-            note: None,
-        };
-        // attention: weighted word coverage per area
-        let mut req_score = vec![0.0; n];
-        let mut opt_score = vec![0.0; n];
-        let mut req_weight = 0.0;
-        let mut unmatched_spans: Vec<Span> = Vec::new();
-        // The index's own terms (`@cafe`), for the phrase-level kind match; `info.unmatched`
-        // holds what the person wrote, for questions and the trace.
-        let mut unmatched_terms: Vec<String> = Vec::new();
-        let mut opt_weight = 0.0;
-        for (term, is_opt) in required
-            .iter()
-            .map(|t| (t, false))
-            .chain(optional.iter().map(|t| (t, true)))
-        {
-            let matches = e.similar(&term.text);
-            if matches.is_empty() {
-                if !is_opt {
-                    unmatched_terms.push(term.text.clone());
-                    info.unmatched
-                        .push(written(self.input, &term.text, term.span));
-                    unmatched_spans.push(term.span);
-                }
-                continue;
-            }
-            let (best_t, _) = matches
-                .iter()
-                .copied()
-                .max_by(|a, b| {
-                    a.1.total_cmp(&b.1)
-                        .then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))
-                })
-                .unwrap_or(matches[0]);
-            if !is_opt
-                && record
-                && !self.is_generic(&term.text)
-                && matches
-                    .iter()
-                    .any(|&(t, _)| !e.index.kind_postings[t].is_empty())
-            {
-                self.last_kind.push(matches.clone());
-            }
-            let weight = e.index.idf[best_t];
-            // Only the areas in the matched terms' postings: the cost follows the matches.
-            let mut best_area: std::collections::HashMap<usize, f64> =
-                std::collections::HashMap::new();
-            for &(t, sim) in &matches {
-                for &a in &e.index.postings[t] {
-                    let b = best_area.entry(a).or_insert(0.0);
-                    *b = b.max(sim);
-                }
-            }
-            let (score, total) = if is_opt {
-                (&mut opt_score, &mut opt_weight)
-            } else {
-                (&mut req_score, &mut req_weight)
-            };
-            *total += weight;
-            for (a, b) in best_area {
-                score[a] += weight * b;
-            }
-            let mut shown: Vec<(String, f64)> = matches
-                .iter()
-                .map(|&(t, s)| (shown_term(&e.index.terms[t]), round3(s)))
-                .collect();
-            shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-            shown.truncate(4);
-            info.words.push(WordMatch {
-                word: written(self.input, &term.text, term.span),
-                term: term.text.clone(),
-                span: [term.span.start, term.span.end],
-                weight: round3(weight),
-                matched: shown,
-                optional: is_opt,
-            });
-        }
-        // Phrase-level kind matching (engine/src/kinds.rs): head words that match nothing are
-        // read, with the description's unknown relations, as one phrase against the map's
-        // described kinds; a decided kind is one more required term and covers those words.
-        let relations = std::mem::take(&mut self.relation_words);
-        let (words, spans) = (&unmatched_terms, &unmatched_spans);
-        if let Some(fill) = e.phrase_fill(self.input, np, &relations, words, spans) {
-            req_weight += fill.weight;
-            for &(a, s) in &fill.areas {
-                req_score[a] += fill.weight * s;
-            }
-            if fill.decided {
-                info.unmatched.clear();
-                unmatched_terms.clear();
-                unmatched_spans.clear();
-                if record {
-                    fill.forgive(&mut self.ignored, &mut self.trace);
-                }
-            }
-            if !fill.decided && record {
-                // An unclear phrase: the question names the kinds it comes closest to.
-                let near: Vec<String> = fill
-                    .word
-                    .matched
-                    .iter()
-                    .take(3)
-                    .map(|m| m.0.clone())
-                    .collect();
-                self.nearest_kinds = near;
-            }
-            info.note = Some(fill.note.clone());
-            info.words.push(fill.word);
-        }
-        let matched_any = req_weight > 0.0 || opt_weight > 0.0;
-        let denom = if req_weight > 0.0 {
-            req_weight
-        } else {
-            opt_weight
-        };
-        let bonus = if req_weight > 0.0 {
-            m.adjective_word_bonus
-        } else {
-            1.0
-        };
-        let mut w: Vec<f64> = match &prior {
-            Some(p) => {
-                let floor = e.rules.file.updates.epsilon * p.b.max();
-                p.b.w.iter().map(|x| x + floor).collect()
-            }
-            None => vec![1.0; n],
-        };
-        if matched_any {
-            // Required words decide; optional ones (a direction word that also names areas, the
-            // "west" of "west wing") only boost areas the required words already cover.
-            let s: Vec<f64> = if req_weight > 0.0 {
-                (0..n)
-                    .map(|i| {
-                        req_score[i] / req_weight
-                            * (1.0 + bonus * opt_score[i] / opt_weight.max(1e-12))
-                    })
-                    .collect()
-            } else {
-                (0..n).map(|i| opt_score[i] / denom).collect()
-            };
-            let best = s.iter().copied().fold(0.0, f64::max);
-            for (x, si) in w.iter_mut().zip(&s) {
-                *x *= if *si > 0.0 {
-                    ((si - best) / m.temperature).exp()
-                } else {
-                    0.0
-                };
-            }
-        }
-        // Eq. 9: direction and size adjectives rank what is left.
-        let u = &e.rules.file.updates;
-        let mut rules: Vec<String> = vec![format!("precise[{}]", e.matcher.name())];
-        let mut ranked = false;
-        let (region_dirs, dirs): (Vec<&DirWord>, Vec<&DirWord>) = (
-            regions.iter().map(|r| r.1).collect(),
-            np.directions.iter().collect(),
-        );
-        for (k, d) in region_dirs.iter().chain(&dirs).enumerate() {
-            if k == region_dirs.len() {
-                self.together(np, &mut w, &mut rules);
-                self.check_group(np, record, &w);
-            }
-            let v = e.map.direction(d.angle);
-            rank_by(
-                &mut w,
-                |j| projection(&e.map, j, &v),
-                u.beta,
-                u.candidate_fraction,
-                Some(&e.map),
-            );
-            rules.push(format!("directions[{:?}]", d.token.text));
-            ranked = true;
-        }
-        if dirs.is_empty() {
-            self.together(np, &mut w, &mut rules);
-            self.check_group(np, record, &w);
-        }
-        let comparatives = &e.rules.file.vocabulary.comparatives;
-        let shaped = crate::spatial::rank_by_shape(&e.map, u, np, comparatives, &mut w);
-        ranked |= !shaped.is_empty();
-        rules.extend(shaped);
-        if let Some(near) = &np.nearest {
-            match self.from {
-                Some(start) => {
-                    // Walking distance through doors; areas no door path reaches rank last.
-                    let d = e.graph.distances(&e.map, start);
-                    let sign = if np.farthest { 1.0 } else { -1.0 };
-                    rank_by(
-                        &mut w,
-                        |j| if d[j].is_finite() { sign * d[j] } else { -1e9 },
-                        u.beta,
-                        u.candidate_fraction,
-                        Some(&e.map),
-                    );
-                    let class = if np.farthest { "farthest" } else { "nearest" };
-                    rules.push(format!(
-                        "{class}[{:?}] from {}",
-                        near.text, e.map.areas[start].id
-                    ));
-                    ranked = true;
-                }
-                None => {
-                    info.note = Some(format!(
-                        "`{}`: {} to where? give --from (this map has no start area)",
-                        near.text,
-                        if np.farthest { "farthest" } else { "nearest" }
-                    ))
-                }
-            }
-        }
+        let mut words = self.match_words(np, record);
+        self.fill_phrase(np, &mut words, record);
+        let matched_any = words.req_weight > 0.0 || words.opt_weight > 0.0;
+        let mut w = self.word_weights(&words, prior.as_ref());
+        let mut rules: Vec<String> = vec![format!("precise[{}]", self.e.matcher.name())];
+        let mut info = std::mem::replace(&mut words.info, StepInfo::note(None));
+        let ranked = self.rank_adjectives(np, regions, record, &mut w, &mut rules, &mut info);
         let span = np
             .span
             .into_iter()
@@ -1163,12 +1042,253 @@ impl<'a> Eval<'a> {
                 step: usize::MAX,
             });
         }
-        self.last_words = (req_weight > 0.0, unmatched_spans);
+        self.last_words = (words.req_weight > 0.0, words.unmatched_spans);
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
         let step = self.push(chain, inputs, b.as_ref(), info);
         match b {
             Some(b) if b.informative => Some(Node { b, step }),
             _ => prior,
+        }
+    }
+
+    /// Attention (paper Eq. 7): each area's weighted coverage by the phrase's required and
+    /// optional words, with what each word matched for the trace.
+    fn match_words(&mut self, np: &NounPhrase, record: bool) -> Words {
+        let e = self.e;
+        let n = e.map.len();
+        let (required, optional) = self.e.terms(np);
+        let mut words = Words {
+            req_score: vec![0.0; n],
+            opt_score: vec![0.0; n],
+            req_weight: 0.0,
+            opt_weight: 0.0,
+            unmatched_spans: Vec::new(),
+            unmatched_terms: Vec::new(),
+            info: StepInfo::note(None),
+        };
+        for (term, is_opt) in required
+            .iter()
+            .map(|t| (t, false))
+            .chain(optional.iter().map(|t| (t, true)))
+        {
+            let matches = e.similar(&term.text);
+            if matches.is_empty() {
+                if !is_opt {
+                    words.unmatched_terms.push(term.text.clone());
+                    words
+                        .info
+                        .unmatched
+                        .push(written(self.input, &term.text, term.span));
+                    words.unmatched_spans.push(term.span);
+                }
+                continue;
+            }
+            let (best_t, _) = matches
+                .iter()
+                .copied()
+                .max_by(|a, b| {
+                    a.1.total_cmp(&b.1)
+                        .then(e.index.idf[a.0].total_cmp(&e.index.idf[b.0]))
+                })
+                .unwrap_or(matches[0]);
+            if !is_opt
+                && record
+                && !self.is_generic(&term.text)
+                && matches
+                    .iter()
+                    .any(|&(t, _)| !e.index.kind_postings[t].is_empty())
+            {
+                self.last_kind.push(matches.clone());
+            }
+            let weight = e.index.idf[best_t];
+            // Only the areas in the matched terms' postings: the cost follows the matches.
+            let mut best_area: std::collections::HashMap<usize, f64> =
+                std::collections::HashMap::new();
+            for &(t, sim) in &matches {
+                for &a in &e.index.postings[t] {
+                    let b = best_area.entry(a).or_insert(0.0);
+                    *b = b.max(sim);
+                }
+            }
+            let (score, total) = if is_opt {
+                (&mut words.opt_score, &mut words.opt_weight)
+            } else {
+                (&mut words.req_score, &mut words.req_weight)
+            };
+            *total += weight;
+            for (a, b) in best_area {
+                score[a] += weight * b;
+            }
+            let mut shown: Vec<(String, f64)> = matches
+                .iter()
+                .map(|&(t, s)| (shown_term(&e.index.terms[t]), round3(s)))
+                .collect();
+            shown.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            shown.truncate(4);
+            words.info.words.push(WordMatch {
+                word: written(self.input, &term.text, term.span),
+                term: term.text.clone(),
+                span: [term.span.start, term.span.end],
+                weight: round3(weight),
+                matched: shown,
+                optional: is_opt,
+            });
+        }
+        words
+    }
+
+    /// Phrase-level kind matching (engine/src/kinds.rs): head words that match nothing are
+    /// read, with the description's unknown relations, as one phrase against the map's
+    /// described kinds; a decided kind is one more required term and covers those words.
+    fn fill_phrase(&mut self, np: &NounPhrase, words: &mut Words, record: bool) {
+        let relations = std::mem::take(&mut self.relation_words);
+        let (terms, spans) = (&words.unmatched_terms, &words.unmatched_spans);
+        let Some(fill) = self.e.phrase_fill(self.input, np, &relations, terms, spans) else {
+            return;
+        };
+        words.req_weight += fill.weight;
+        for &(a, s) in &fill.areas {
+            words.req_score[a] += fill.weight * s;
+        }
+        if fill.decided {
+            words.info.unmatched.clear();
+            words.unmatched_terms.clear();
+            words.unmatched_spans.clear();
+            if record {
+                fill.forgive(&mut self.ignored, &mut self.trace);
+            }
+        }
+        if !fill.decided && record {
+            // An unclear phrase: the question names the kinds it comes closest to.
+            let near: Vec<String> = fill
+                .word
+                .matched
+                .iter()
+                .take(3)
+                .map(|m| m.0.clone())
+                .collect();
+            self.nearest_kinds = near;
+        }
+        words.info.note = Some(fill.note.clone());
+        words.info.words.push(fill.word);
+    }
+
+    /// The precise update's weights before adjectives: the prior (with its floor) times the
+    /// softmax of the word coverage; the prior alone when no word matched.
+    fn word_weights(&self, words: &Words, prior: Option<&Node>) -> Vec<f64> {
+        let e = self.e;
+        let n = e.map.len();
+        let m = &e.rules.file.matching;
+        let (req_weight, opt_weight) = (words.req_weight, words.opt_weight);
+        let mut w: Vec<f64> = match prior {
+            Some(p) => {
+                let floor = e.rules.file.updates.epsilon * p.b.max();
+                p.b.w.iter().map(|x| x + floor).collect()
+            }
+            None => vec![1.0; n],
+        };
+        if req_weight <= 0.0 && opt_weight <= 0.0 {
+            return w;
+        }
+        let bonus = if req_weight > 0.0 {
+            m.adjective_word_bonus
+        } else {
+            1.0
+        };
+        // Required words decide; optional ones (a direction word that also names areas, the
+        // "west" of "west wing") only boost areas the required words already cover.
+        let s: Vec<f64> = if req_weight > 0.0 {
+            (0..n)
+                .map(|i| {
+                    words.req_score[i] / req_weight
+                        * (1.0 + bonus * words.opt_score[i] / opt_weight.max(1e-12))
+                })
+                .collect()
+        } else {
+            (0..n).map(|i| words.opt_score[i] / opt_weight).collect()
+        };
+        let best = s.iter().copied().fold(0.0, f64::max);
+        for (x, si) in w.iter_mut().zip(&s) {
+            *x *= if *si > 0.0 {
+                ((si - best) / m.temperature).exp()
+            } else {
+                0.0
+            };
+        }
+        w
+    }
+
+    /// Eq. 9: direction, size and shape adjectives and "nearest"/"farthest" rank what the
+    /// words left. Returns whether anything ranked.
+    fn rank_adjectives(
+        &mut self,
+        np: &NounPhrase,
+        regions: &[(&Constraint, &DirWord)],
+        record: bool,
+        w: &mut [f64],
+        rules: &mut Vec<String>,
+        info: &mut StepInfo,
+    ) -> bool {
+        let e = self.e;
+        let u = &e.rules.file.updates;
+        let mut ranked = false;
+        let (region_dirs, dirs): (Vec<&DirWord>, Vec<&DirWord>) = (
+            regions.iter().map(|r| r.1).collect(),
+            np.directions.iter().collect(),
+        );
+        for (k, d) in region_dirs.iter().chain(&dirs).enumerate() {
+            if k == region_dirs.len() {
+                self.together(np, w, rules);
+                self.check_group(np, record, w);
+            }
+            let v = e.map.direction(d.angle);
+            rank_by(
+                w,
+                |j| projection(&e.map, j, &v),
+                u.beta,
+                u.candidate_fraction,
+                Some(&e.map),
+            );
+            rules.push(format!("directions[{:?}]", d.token.text));
+            ranked = true;
+        }
+        if dirs.is_empty() {
+            self.together(np, w, rules);
+            self.check_group(np, record, w);
+        }
+        let comparatives = &e.rules.file.vocabulary.comparatives;
+        let shaped = crate::spatial::rank_by_shape(&e.map, u, np, comparatives, w);
+        ranked |= !shaped.is_empty();
+        rules.extend(shaped);
+        let Some(near) = &np.nearest else {
+            return ranked;
+        };
+        let class = if np.farthest { "farthest" } else { "nearest" };
+        match self.from {
+            Some(start) => {
+                // Walking distance through doors; areas no door path reaches rank last.
+                let d = e.graph.distances(&e.map, start);
+                let sign = if np.farthest { 1.0 } else { -1.0 };
+                rank_by(
+                    w,
+                    |j| if d[j].is_finite() { sign * d[j] } else { -1e9 },
+                    u.beta,
+                    u.candidate_fraction,
+                    Some(&e.map),
+                );
+                rules.push(format!(
+                    "{class}[{:?}] from {}",
+                    near.text, e.map.areas[start].id
+                ));
+                true
+            }
+            None => {
+                info.note = Some(format!(
+                    "`{}`: {class} to where? give --from (this map has no start area)",
+                    near.text
+                ));
+                ranked
+            }
         }
     }
 }

@@ -40,7 +40,7 @@ pub struct World {
     pub kinds: MapKinds,
     pub(crate) graph: DoorGraph,
     /// The building's outline (relations/outline.rs), found the first time a phrase needs it.
-    pub(crate) outline: OnceLock<Vec<crate::relations::outline::Piece>>,
+    pub(crate) outline: OnceLock<Vec<crate::map::outline::Piece>>,
     /// The words of the rules' relation phrases ("halfway", "between"): a word the rules know
     /// as such is no misspelling of a map term ("halfway" is not "hallway").
     pub(crate) relation_words: HashSet<String>,

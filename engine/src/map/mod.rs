@@ -12,6 +12,7 @@ pub mod imdf;
 mod imdf_places;
 pub mod osm;
 pub mod osm_tags;
+pub(crate) mod outline;
 pub mod project;
 pub mod raw;
 pub(crate) mod validate;

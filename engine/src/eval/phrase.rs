@@ -1,0 +1,249 @@
+//! The evaluator's side of phrase-level kind matching (the kinds themselves, their
+//! descriptions and the ranking are [`crate::kinds`]): which words of a description go to the
+//! phrase match, which of the map's kinds it may pick from, and how a decided kind covers the
+//! words and relations it explains.
+
+use beliefnav_grammar::{Description, NounPhrase, Relation, Span};
+
+use crate::ctx::Ctx;
+use crate::matcher::is_numeric;
+use crate::result::{Ignored, StepKind, TraceStep, WordMatch};
+use crate::text::{normalize_word, words};
+
+impl Ctx<'_> {
+    /// The spans of a description's unknown relations ("with the microwaves"), whose words
+    /// join the head's phrase; none when the matcher reads no phrases (lexical), so the
+    /// evaluation is then exactly what it was without phrase matching.
+    pub(crate) fn phrase_relations(&self, d: &Description) -> Vec<Span> {
+        if !self.matcher.embeds_phrases() {
+            return Vec::new();
+        }
+        // A relation whose place is only the whole map ("through the middle of the building")
+        // says where, not what kind: its words would only pull towards kinds whose glosses
+        // mention a building (an exit).
+        let whole: Vec<String> = self
+            .rules
+            .file
+            .vocabulary
+            .whole_map
+            .iter()
+            .flat_map(|w| words(w))
+            .collect();
+        d.constraints
+            .iter()
+            .filter(|c| match &c.relation {
+                Relation::Unknown { landmark: Some(l) } => {
+                    let mut said = Vec::new();
+                    content_words(l, &mut said);
+                    !said.iter().all(|w| whole.contains(w))
+                }
+                Relation::Unknown { landmark: None } => true,
+                _ => false,
+            })
+            .map(|c| c.span)
+            .collect()
+    }
+}
+
+/// The content words of a description and of the places its relations name.
+fn content_words(d: &Description, out: &mut Vec<String>) {
+    out.extend(d.head.words.iter().flat_map(|t| words(&t.text)));
+    for c in &d.constraints {
+        for l in c.relation.landmarks() {
+            content_words(l, out);
+        }
+    }
+    for a in &d.appositions {
+        content_words(a, out);
+    }
+}
+
+/// What a phrase match adds to one precise update (paper Eq. 7): one more required term.
+pub(crate) struct Fill {
+    /// The term's weight in the coverage sum (an IDF over the areas it covers).
+    pub weight: f64,
+    /// `(area, similarity)`: 1 for each area of the decided kind; none when undecided.
+    pub areas: Vec<(usize, f64)>,
+    /// The trace entry: the phrase and its best kinds with their cosines.
+    pub word: WordMatch,
+    pub note: String,
+    pub decided: bool,
+    /// The unknown relations the phrase read, to forgive when decided.
+    relations: Vec<Span>,
+    kind: String,
+}
+
+impl Ctx<'_> {
+    /// The phrase match of a head whose required words `unmatched` (at `spans`) matched
+    /// nothing, with the unknown relations `relations` of its description. `None` when there
+    /// is nothing to read, a word is an id, number or synonym concept, or the matcher has no
+    /// model.
+    pub(crate) fn phrase_fill(
+        &self,
+        input: &str,
+        np: &NounPhrase,
+        relations: &[Span],
+        unmatched: &[String],
+        spans: &[Span],
+    ) -> Option<Fill> {
+        // A head with no words ("the one with the pool table") is read from its relations.
+        let reads = !spans.is_empty() || (np.words.is_empty() && !relations.is_empty());
+        if !reads
+            || unmatched
+                .iter()
+                .any(|w| w.starts_with('@') || is_numeric(w))
+        {
+            return None;
+        }
+        let mut parts: Vec<&str> = np.words.iter().map(|t| t.text.as_str()).collect();
+        parts.extend(relations.iter().map(|s| s.text(input).trim()));
+        let phrase = parts.join(" ");
+        let among = self.phrase_candidates(np);
+        if among.len() < 2 {
+            // The head's own words already name the one kind left: nothing to choose.
+            return None;
+        }
+        let p = &self.rules.file.kinds;
+        let m = self.kinds.rank(&phrase, &among, self.matcher, p)?;
+        let (first, c1, p1) = m.ranked[0];
+        // Only a decided kind counts: an unclear phrase keeps its words unmatched (the answer
+        // is then partial or no_match, as without the phrase), with the nearest kinds in the
+        // trace; spreading it over several kinds would turn "the building" into exits.
+        let areas: Vec<(usize, f64)> = if m.decided {
+            self.kinds.kinds[first]
+                .areas
+                .iter()
+                .map(|&a| (a, 1.0))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let n = self.map.len() as f64;
+        let weight = if areas.is_empty() {
+            0.0
+        } else {
+            (1.0 + n / areas.len() as f64).ln()
+        };
+        let label = |k: usize| self.kinds.kinds[k].label.clone();
+        let start = np
+            .span
+            .or(spans.first().copied())
+            .or(relations.first().copied())?;
+        let span = relations.iter().fold(start, |a, r| {
+            Span::new(a.start.min(r.start), a.end.max(r.end))
+        });
+        let note = if m.decided {
+            let runner = m
+                .ranked
+                .get(1)
+                .map(|r| format!(" over `{}`", label(r.0)))
+                .unwrap_or_default();
+            format!(
+                "phrase `{phrase}` read as the kind `{}` (cosine {:.3}, p {:.3}, margin {:.3}{runner})",
+                label(first),
+                c1,
+                p1,
+                m.margin
+            )
+        } else {
+            let near: Vec<String> = m
+                .ranked
+                .iter()
+                .take(3)
+                .map(|r| format!("`{}` (cosine {:.3}, p {:.3})", label(r.0), r.1, r.2))
+                .collect();
+            format!(
+                "phrase `{phrase}` names no kind clearly (p {p1:.3}, margin {:.3}): its words stay \
+                 unmatched; nearest kinds: {}",
+                m.margin,
+                near.join(", ")
+            )
+        };
+        let matched = m
+            .ranked
+            .iter()
+            .take(4)
+            .map(|r| (label(r.0), round3(r.1)))
+            .collect();
+        Some(Fill {
+            weight,
+            areas,
+            word: WordMatch {
+                term: phrase.clone(),
+                word: phrase,
+                span: [span.start, span.end],
+                weight: round3(weight),
+                matched,
+                optional: false,
+            },
+            note,
+            decided: m.decided,
+            relations: relations.to_vec(),
+            kind: label(first),
+        })
+    }
+}
+
+impl Ctx<'_> {
+    /// The kinds the head's matched words leave possible: those inside the areas that every
+    /// matched kind word names ("room" of "the rack room" leaves the kinds of rooms); every
+    /// kind when no word names one. Generic heads ("spot", "area") name no kind.
+    fn phrase_candidates(&self, np: &NounPhrase) -> Vec<usize> {
+        let n = self.map.len();
+        let mut allowed = vec![true; n];
+        let generic: Vec<String> = self
+            .rules
+            .file
+            .matching
+            .generic_heads
+            .iter()
+            .map(|g| normalize_word(g))
+            .collect();
+        for term in self.terms(np).0 {
+            if generic.contains(&term.text) {
+                continue;
+            }
+            let mut named = vec![false; n];
+            // Confident matches only, as for the head's kind (relations/kind.rs).
+            for (t, _) in self.similar(&term.text).into_iter().filter(|m| m.1 >= 0.8) {
+                for &a in &self.index.kind_postings[t] {
+                    named[a] = true;
+                }
+            }
+            if named.contains(&true) {
+                allowed.iter_mut().zip(&named).for_each(|(x, y)| *x &= *y);
+            }
+        }
+        (0..self.kinds.kinds.len())
+            .filter(|&k| self.kinds.kinds[k].areas.iter().all(|&a| allowed[a]))
+            .collect()
+    }
+}
+
+impl Fill {
+    /// The unknown relations the decided phrase read were used: they leave `ignored`, and
+    /// their trace steps say where they went.
+    pub(crate) fn forgive(&self, ignored: &mut Vec<Ignored>, trace: &mut [TraceStep]) {
+        if !self.decided {
+            return;
+        }
+        let inside = |span: [usize; 2]| {
+            self.relations
+                .iter()
+                .any(|r| r.start <= span[0] && span[1] <= r.end)
+        };
+        ignored.retain(|i| !inside(i.span));
+        for t in trace.iter_mut() {
+            if t.chain.kind == StepKind::Ignored && inside(t.chain.span) {
+                t.note = Some(format!(
+                    "read with the head as one phrase: the kind `{}`",
+                    self.kind
+                ));
+            }
+        }
+    }
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
