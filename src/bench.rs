@@ -8,7 +8,7 @@ use miette::{miette, IntoDiagnostic, Result};
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::Format;
+use crate::cli::Format;
 
 #[derive(Deserialize)]
 struct Query {
