@@ -6,8 +6,8 @@
 
 use crate::belief::Belief;
 use crate::matcher::Matcher;
+use crate::result::round6;
 use crate::result::Ranked;
-use crate::round6;
 use crate::rules::Rules;
 use crate::world::World;
 

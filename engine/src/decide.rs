@@ -11,8 +11,9 @@ use beliefnav_grammar::Command;
 use crate::belief::Belief;
 use crate::ctx::Ctx;
 use crate::eval::Evaluated;
+use crate::result::round6;
 use crate::result::*;
-use crate::{plan, question, round6};
+use crate::{plan, question};
 
 /// The most options a question names: more than a person can take in is no question.
 pub const MAX_OPTIONS: usize = 5;

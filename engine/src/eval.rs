@@ -29,7 +29,7 @@ pub(crate) struct Situation {
     /// The robot's area: where "the nearest" counts from.
     pub start: Option<usize>,
     /// The robot's pose: the frame of "on your left".
-    pub pose: Option<crate::Pose>,
+    pub pose: Option<crate::world::Pose>,
     /// The last answer of a dialogue: what "the other" excludes.
     pub in_play: Option<usize>,
     /// Whether to keep every trace step's full belief.
@@ -49,7 +49,7 @@ pub(crate) struct Evaluated {
     pub contradicted: Vec<(Span, String)>,
     pub nearest_kinds: Vec<String>,
     /// Each trace step's full belief, when kept (else empty).
-    pub step_beliefs: Vec<crate::StepBelief>,
+    pub step_beliefs: Vec<crate::result::StepBelief>,
 }
 
 /// Evaluates `cmd` on the engine's map in `situation`.
@@ -126,7 +126,7 @@ pub(crate) struct Eval<'a> {
     pub nearest_kinds: Vec<String>,
     /// The robot's pose (map metres, heading in degrees counter-clockwise from the map's +x):
     /// the frame of "on your left".
-    pub pose: Option<crate::Pose>,
+    pub pose: Option<crate::world::Pose>,
     /// Each trace step's full belief, kept only when `Some` (for the SVG's step panels).
     pub step_beliefs: Option<Vec<Option<Belief>>>,
     /// Unknown relations of the description whose head is evaluated next (kinds.rs).

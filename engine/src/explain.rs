@@ -6,8 +6,8 @@
 use std::fmt::Write;
 
 use crate::map::Map;
+use crate::result::StepBelief;
 use crate::result::{Grounding, Ranked, Status, StepKind, TraceStep};
-use crate::StepBelief;
 
 /// Below this an area's mass counts as gone: updates floor rather than zero what they rule out.
 const KEPT: f64 = 1e-4;

@@ -278,7 +278,3 @@ impl Engine {
 }
 
 pub use decide::MAX_OPTIONS;
-
-pub(crate) fn round6(x: f64) -> f64 {
-    (x * 1e6).round() / 1e6
-}

@@ -10,8 +10,8 @@ use std::fmt::Write;
 
 use crate::explain::pct;
 use crate::map::{geometry::P2, Map};
+use crate::result::StepBelief;
 use crate::result::{Grounding, StepKind, TraceStep};
-use crate::StepBelief;
 
 /// Renders `g` on `map` (or just the map when `g` is `None`), `width` pixels wide.
 pub fn svg(map: &Map, g: Option<&Grounding>, width: f64) -> String {

@@ -200,3 +200,8 @@ pub struct Grounding {
 /// Python package follow. Bump it (and add `schema/grounding.vN.json`) when a field changes
 /// meaning or goes away.
 pub const SCHEMA_VERSION: u32 = 1;
+
+/// Probabilities as answers carry them: rounded to six decimals.
+pub(crate) fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}

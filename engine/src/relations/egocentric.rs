@@ -19,7 +19,7 @@ use nalgebra::Vector2;
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
 use crate::result::StepKind;
-use crate::Pose;
+use crate::world::Pose;
 
 pub(crate) struct Egocentric {
     pub pose: Pose,

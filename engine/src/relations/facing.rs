@@ -20,7 +20,7 @@ use crate::belief::Belief;
 use crate::map::Map;
 use crate::result::StepKind;
 use crate::rules::UpdateParams;
-use crate::Pose;
+use crate::world::Pose;
 
 /// How closely the directions to a landmark's doors must agree for it to face one way: two doors
 /// at right angles (a lobby on a corner) do not (`|sum| = 0.71 n`); two on one wall do.

@@ -319,7 +319,7 @@ pub(crate) fn of(
 
 /// The spatial relation of a [`Relation::Place`](beliefnav_grammar::Relation::Place) or
 /// [`Relation::Egocentric`] constraint (`None` for others); `pose` is the robot's, when known.
-pub(crate) fn placed(c: &Constraint, pose: Option<crate::Pose>) -> Option<Box<dyn Spatial>> {
+pub(crate) fn placed(c: &Constraint, pose: Option<crate::world::Pose>) -> Option<Box<dyn Spatial>> {
     let tight = c.tight;
     Some(match &c.relation {
         Relation::Egocentric { angle } => Box::new(Egocentric {
@@ -605,7 +605,7 @@ mod tests {
             (
                 "egocentric",
                 Box::new(Egocentric {
-                    pose: crate::Pose {
+                    pose: crate::world::Pose {
                         x: 0.0,
                         y: 0.0,
                         heading_deg: 0.0,
