@@ -22,7 +22,7 @@
 //! ```
 
 mod links;
-pub(crate) mod locate;
+mod locate;
 mod map;
 mod names;
 mod overlap;
@@ -34,7 +34,6 @@ use std::sync::Arc;
 use miette::{Diagnostic, LabeledSpan, NamedSource, SourceCode, SourceSpan};
 
 pub use map::{check_map_file, check_map_file_with, check_raw_map};
-pub(crate) use rules::value_span;
 pub use rules::{check_rules_file, check_rules_file_with};
 
 use crate::rules::RuleFile;

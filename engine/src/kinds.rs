@@ -19,42 +19,12 @@
 //! Words that are ids, numbers or synonym concepts never go to the phrase match: an unknown
 //! number is unknown, and "the lift" on a map without elevators names a kind the map lacks.
 
-use std::collections::BTreeMap;
 use std::sync::OnceLock;
-
-use serde::Deserialize;
 
 use crate::map::Map;
 use crate::matcher::Matcher;
+use crate::rules::KindParams;
 use crate::text::{words, Concepts};
-
-/// The rule file's `kinds:` section.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct KindParams {
-    /// Softmax temperature over the cosines of a phrase with each kind of the map.
-    pub temperature: f64,
-    /// Probability the first kind needs to be decided.
-    pub min_probability: f64,
-    /// Lead in probability over the runner-up the first kind needs to be decided.
-    pub min_margin: f64,
-    /// Cosine the first kind needs at least (phrases about no place at all stay unmatched).
-    pub min_similarity: f64,
-    /// Kind name -> a short description of that kind of place, in everyday words.
-    pub glosses: BTreeMap<String, String>,
-}
-
-impl Default for KindParams {
-    fn default() -> Self {
-        KindParams {
-            temperature: 0.05,
-            min_probability: 0.5,
-            min_margin: 0.3,
-            min_similarity: 0.3,
-            glosses: BTreeMap::new(),
-        }
-    }
-}
 
 /// One kind of place on a map.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,8 +1,11 @@
 //! Upper bounds on input, so that a hostile or broken file gets a clear error instead of
-//! exhausting memory or time. Map bounds are `map.max_*` in the rule file
-//! ([`crate::rules::MapParams`]); vocabulary bounds are the rule file's `limits` section
-//! ([`crate::rules::Limits`]); the size of the rule file itself is bounded by
-//! [`DEFAULT_MAX_FILE_BYTES`] unless the caller says otherwise ([`crate::rules::Rules::load_limited`]).
+//! exhausting memory or time. Map bounds are `map.max_*` in the rule file (`MapParams`);
+//! vocabulary bounds are the rule file's `limits` section (`rules::Limits`); the size of the
+//! rule file itself is bounded by [`DEFAULT_MAX_FILE_BYTES`] unless the caller says otherwise
+//! (`Rules::load_limited`).
+//!
+//! The lowest layer of the lexicon: the rule file's loader (`rules`) reads through it, and it
+//! knows nothing of the rule file.
 
 use std::path::Path;
 

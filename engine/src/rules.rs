@@ -3,6 +3,7 @@
 //! Loading compiles the grammar for the file's vocabulary, so a rule file that loads is a rule
 //! file that parses phrases. Errors point at `line:col` in the file and say how to fix them.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use beliefnav_grammar::{Grammar, GrammarError, Vocabulary};
@@ -10,6 +11,7 @@ use miette::{Diagnostic, NamedSource, SourceSpan};
 use serde::Deserialize;
 use thiserror::Error;
 
+pub(crate) mod spans;
 mod values;
 pub use values::MAX_EPSILON;
 
@@ -30,7 +32,7 @@ pub struct RuleFile {
     /// Descriptions of kinds of place for phrase-level matching (`kinds:`; optional, so rule
     /// files written before it still load).
     #[serde(default)]
-    pub kinds: crate::kinds::KindParams,
+    pub kinds: KindParams,
 }
 
 /// Bounds on the rule file's vocabulary: every phrase becomes part of the grammar, and very
@@ -55,6 +57,38 @@ impl Default for Limits {
         }
     }
 }
+
+/// The rule file's `kinds:` section: phrase-level kind matching (see `kinds.rs`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct KindParams {
+    /// Softmax temperature over the cosines of a phrase with each kind of the map.
+    pub temperature: f64,
+    /// Probability the first kind needs to be decided.
+    pub min_probability: f64,
+    /// Lead in probability over the runner-up the first kind needs to be decided.
+    pub min_margin: f64,
+    /// Cosine the first kind needs at least (phrases about no place at all stay unmatched).
+    pub min_similarity: f64,
+    /// Kind name -> a short description of that kind of place, in everyday words.
+    pub glosses: BTreeMap<String, String>,
+}
+
+impl Default for KindParams {
+    fn default() -> Self {
+        KindParams {
+            temperature: 0.05,
+            min_probability: 0.5,
+            min_margin: 0.3,
+            min_similarity: 0.3,
+            glosses: BTreeMap::new(),
+        }
+    }
+}
+
+/// The matcher names `matching.default_matcher` and `--embedder` accept (the matchers
+/// themselves live above the lexicon, in the engine's `matcher` module).
+pub const MATCHERS: [&str; 2] = ["lexical", "minilm"];
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -165,7 +199,7 @@ pub struct ResultParams {
 }
 
 /// The keys of a vocabulary class.
-fn keys<T>(m: &std::collections::BTreeMap<String, T>) -> Vec<String> {
+fn keys<T>(m: &BTreeMap<String, T>) -> Vec<String> {
     m.keys().cloned().collect()
 }
 
@@ -396,9 +430,9 @@ impl Rules {
 impl RuleFile {
     fn validate(&self, path: &str) -> Result<(), RulesError> {
         let name = self.matching.default_matcher.as_str();
-        if !crate::matcher::MATCHERS.contains(&name) {
-            let known = crate::matcher::MATCHERS.join(", ");
-            let best = crate::matcher::MATCHERS
+        if !MATCHERS.contains(&name) {
+            let known = MATCHERS.join(", ");
+            let best = MATCHERS
                 .iter()
                 .map(|c| (strsim::levenshtein(c, &name.to_lowercase()), *c))
                 .min()
@@ -726,7 +760,8 @@ impl RuleFile {
 }
 
 /// The normalised words of the vocabulary's relation phrases (not its fillers, articles, verbs
-/// or adjectives), for [`crate::Engine`]: such a word is matched to map terms only exactly.
+/// or adjectives), for the engine's term matching: such a word is matched to map terms only
+/// exactly.
 pub(crate) fn relation_words(v: &Vocabulary) -> std::collections::HashSet<String> {
     beliefnav_grammar::CLASSES
         .iter()
@@ -762,7 +797,7 @@ fn locate_value(mut e: RulesError, text: &str, name: &str) -> RulesError {
         ..
     } = &mut e
     {
-        *span = crate::check::value_span(text, key);
+        *span = spans::value_span(text, key);
         *src = span.map(|_| NamedSource::new(name, text.to_string()));
     }
     e

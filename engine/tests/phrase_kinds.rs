@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use beliefnav_engine::kinds::KindParams;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::rules::KindParams;
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::{Engine, MatcherChoice};
 

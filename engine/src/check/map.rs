@@ -8,12 +8,13 @@ use std::sync::Arc;
 
 use miette::{NamedSource, SourceSpan};
 
-use super::locate::{has_long_lines, reindent, token_at, MapSpans};
+use super::locate::{has_long_lines, reindent, MapSpans};
 use super::overlap::overlap_area;
 use super::{links, names, Finding, Report, OVERLAP_MIN_FRACTION, OVERLAP_MIN_M2};
 use crate::map::geojson::did_you_mean;
 use crate::map::geometry::{Shape, P2};
 use crate::map::{self, validate, MapError, RawMap};
+use crate::rules::spans::token_at;
 use crate::rules::MapParams;
 
 /// Checks a map file (`.ron`, `.geojson`/`.json`, `.osm` or an IMDF folder, with `level` for

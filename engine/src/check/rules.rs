@@ -6,10 +6,12 @@ use std::path::Path;
 use std::sync::Arc;
 
 use beliefnav_grammar::{phrase_key, GrammarError};
-use miette::{NamedSource, SourceSpan};
+use miette::NamedSource;
 
-use super::locate::{outline, span, token_at, Item, Kind};
 use super::{Finding, Report};
+use crate::rules::spans::{
+    item_span, key_span, literal_span, outline, token_at, value_span_in, Item, Kind,
+};
 use crate::rules::{Rules, RulesError};
 use crate::text::words;
 
@@ -50,39 +52,6 @@ pub fn check_rules_file_with(path: &Path, max_bytes: u64) -> Report {
     }
     report.fold(super::MAX_FINDINGS_PER_KIND);
     report
-}
-
-fn item_span(i: &Item) -> SourceSpan {
-    span(i.tok.start, i.end)
-}
-
-/// The key `path` (`updates.rho`), through the end of its value.
-fn key_span(items: &[Item], path: &str) -> Option<SourceSpan> {
-    items
-        .iter()
-        .find(|i| i.key && i.path == path)
-        .map(item_span)
-}
-
-/// The string literal `text` under `path`.
-fn literal_span(items: &[Item], path: &str, text: &str) -> Option<SourceSpan> {
-    items
-        .iter()
-        .find(|i| !i.key && i.path == path && i.tok.kind == Kind::Str(text.to_string()))
-        .map(item_span)
-}
-
-/// Where the parameter `name` is set: `updates.rho`, or `vocabulary.proximity["near"]` for an
-/// entry of a map (its key literal).
-pub(crate) fn value_span(text: &str, name: &str) -> Option<SourceSpan> {
-    value_span_in(&outline(text), name)
-}
-
-fn value_span_in(items: &[Item], name: &str) -> Option<SourceSpan> {
-    match name.split_once('[') {
-        Some((base, key)) => literal_span(items, base, key.trim_end_matches(']').trim_matches('"')),
-        None => key_span(items, name),
-    }
 }
 
 fn load_error(e: RulesError, text: &str, items: &[Item]) -> Finding {

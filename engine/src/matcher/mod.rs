@@ -14,8 +14,8 @@ pub use minilm::MiniLmMatcher;
 
 use crate::index::TermIndex;
 
-/// The matcher names `matching.default_matcher` and `--embedder` accept.
-pub const MATCHERS: [&str; 2] = ["lexical", "minilm"];
+/// The matcher names `matching.default_matcher` and `--embedder` accept (the rule file's list).
+pub use crate::rules::MATCHERS;
 
 /// An error a matcher met after it was built (e.g. the model failed to load on the first
 /// word that needed it); the words concerned were matched lexically.

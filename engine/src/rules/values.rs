@@ -7,8 +7,8 @@ use std::collections::HashMap;
 
 use miette::NamedSource;
 
+use super::spans::{tokens, Kind};
 use super::{RuleFile, RulesError, MAX_RANK};
-use crate::check::locate::{tokens, Kind};
 
 /// The largest `updates.epsilon`: it is the weight an area a constraint rules out keeps,
 /// relative to the best; at 0.5 and above a constraint no longer tells its areas apart.
