@@ -604,6 +604,87 @@ impl<'a> Builder<'a> {
 
     fn build_constraint(&self, span: Span, dummies: Vec<Token>, tight: f64, rel: P) -> Constraint {
         let kind = rel.as_rule();
+        let (phrase, parts, mut lm) = self.relation_parts(rel);
+        let (relation, rule) = match kind {
+            "proximity" | "end" | "containment" | "exclusion" | "superlative" | "place_side"
+            | "order" | "origin" | "before" => {
+                self.landmark_relation(kind, &parts, lm.next().expect("landmark"))
+            }
+            "floor_of" | "wall" | "outside" | "on_place" | "middle" | "passes"
+            | "landmark_frame" => self.place_relation(kind, &parts, lm.map(|l| *l).collect()),
+            "across" => {
+                // Written first, the corridor crossed: "across the main corridor from X".
+                let (crossed, landmark) = match (lm.next(), lm.next()) {
+                    (Some(c), Some(l)) => (Some(c), l),
+                    (Some(l), None) => (None, l),
+                    _ => unreachable!("grammar: across holds a landmark"),
+                };
+                self.across(&parts, crossed, landmark)
+            }
+            "adjacency" => {
+                let key = phrase_key(parts[0].as_str());
+                let rule = format!("adjacency[{key:?}]");
+                match (lm.next(), self.vocab.adjacency.get(&key)) {
+                    (Some(landmark), Some(&kind)) => (Relation::Adjacency { kind, landmark }, rule),
+                    // No place after it: the clause's own noun phrase may be its landmark
+                    // (`clause_landmark`); anywhere else it is not understood.
+                    (landmark, _) => (Relation::Unknown { landmark }, rule),
+                }
+            }
+            "between" => {
+                let key = phrase_key(parts[0].as_str());
+                let first = lm.next().expect("landmark");
+                // One plural landmark ("between the stairs"): pairs are drawn from it alone. Not
+                // a copy of it: nested, copies would double the tree at each "between".
+                let second = lm.next();
+                (
+                    Relation::Between { first, second },
+                    format!("between[{key:?}]"),
+                )
+            }
+            "prep_directional" => self.prep_directional(&parts, lm.next().expect("landmark")),
+            "directional" => self.directional(&parts, lm.next().expect("landmark")),
+            "travel" => self.travel(&parts),
+            "egocentric" => {
+                let key = phrase_key(parts[0].as_str());
+                let angle = self.vocab.egocentric.get(&key).copied().unwrap_or(0.0);
+                (
+                    Relation::Egocentric { angle },
+                    format!("egocentric[{key:?}]"),
+                )
+            }
+            "floor" => self.floor(&parts),
+            "unknown" => {
+                let key = phrase_key(parts[0].as_str());
+                (
+                    Relation::Unknown {
+                        landmark: lm.next(),
+                    },
+                    format!("unknown_relations[{key:?}]"),
+                )
+            }
+            _ => {
+                // region: same parts as a dir_phrase, with no landmark
+                let (dir, _, rule) = self.dir_phrase_parts(parts);
+                (Relation::Region { direction: dir }, rule)
+            }
+        };
+        Constraint {
+            span,
+            phrase,
+            rule,
+            relation,
+            dummies,
+            tight,
+        }
+    }
+
+    /// A relation's phrase (from its start to the start of its first landmark), its parts other
+    /// than landmarks, and its landmarks in order.
+    fn relation_parts<'i>(
+        &self,
+        rel: P<'i>,
+    ) -> (Token, Vec<P<'i>>, std::vec::IntoIter<Box<Description>>) {
         let rel_span = rel.as_span();
         let mut parts: Vec<P> = rel.into_inner().collect();
         let is_landmark = |c: &P| {
@@ -640,148 +721,39 @@ impl<'a> Builder<'a> {
             text: phrase_key(&phrase_text),
             span: Span::new(phrase_start, phrase_end),
         };
-        let mut lm = landmarks.into_iter();
-        let (relation, rule) = match kind {
+        (phrase, parts, landmarks.into_iter())
+    }
+
+    /// A relation of `kind` to one landmark, named by its first word (or, for `place_side`, its
+    /// side word) in the vocabulary class the rule records.
+    fn landmark_relation(
+        &self,
+        kind: &str,
+        parts: &[P],
+        landmark: Box<Description>,
+    ) -> (Relation, String) {
+        let key = first_key(parts);
+        match kind {
             "proximity" => {
-                let key = phrase_key(parts[0].as_str());
                 let spread = self.vocab.proximity.get(&key).copied().unwrap_or(1.0);
                 (
-                    Relation::Proximity {
-                        spread,
-                        landmark: lm.next().expect("landmark"),
-                    },
+                    Relation::Proximity { spread, landmark },
                     format!("proximity[{key:?}]"),
                 )
             }
-            "across" => {
-                let key = phrase_key(parts[0].as_str());
-                // Written first, the corridor crossed: "across the main corridor from X".
-                let (crossed, landmark) = match (lm.next(), lm.next()) {
-                    (Some(c), Some(l)) => (Some(c), l),
-                    (Some(l), None) => (None, l),
-                    _ => unreachable!("grammar: across holds a landmark"),
-                };
-                let rule = match parts.get(1) {
-                    Some(link) if crossed.is_some() => format!(
-                        "across[{key:?}] + across_links[{:?}]",
-                        phrase_key(link.as_str())
-                    ),
-                    _ => format!("across[{key:?}]"),
-                };
-                (Relation::Across { landmark, crossed }, rule)
-            }
-            "adjacency" => {
-                let key = phrase_key(parts[0].as_str());
-                let rule = format!("adjacency[{key:?}]");
-                match (lm.next(), self.vocab.adjacency.get(&key)) {
-                    (Some(landmark), Some(&kind)) => (Relation::Adjacency { kind, landmark }, rule),
-                    // No place after it: the clause's own noun phrase may be its landmark
-                    // (`clause_landmark`); anywhere else it is not understood.
-                    (landmark, _) => (Relation::Unknown { landmark }, rule),
-                }
-            }
             "end" => {
-                let key = phrase_key(parts[0].as_str());
                 let far = self.vocab.ends.get(&key).copied().unwrap_or(false);
-                (
-                    Relation::End {
-                        far,
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("ends[{key:?}]"),
-                )
+                (Relation::End { far, landmark }, format!("ends[{key:?}]"))
             }
-            "containment" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Containment {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("containment[{key:?}]"),
-                )
-            }
-            "between" => {
-                let key = phrase_key(parts[0].as_str());
-                let first = lm.next().expect("landmark");
-                // One plural landmark ("between the stairs"): pairs are drawn from it alone. Not
-                // a copy of it: nested, copies would double the tree at each "between".
-                let second = lm.next();
-                (
-                    Relation::Between { first, second },
-                    format!("between[{key:?}]"),
-                )
-            }
-            "prep_directional" => {
-                let key = phrase_key(parts[0].as_str());
-                let angle = self
-                    .vocab
-                    .directional_prepositions
-                    .get(&key)
-                    .copied()
-                    .unwrap_or(0.0);
-                let landmark = lm.next().expect("landmark");
-                match self.vocab.vertical_prepositions.get(&key) {
-                    Some(&step) if step != 0 => (
-                        Relation::Place {
-                            relation: PlaceRelation::Vertical { step, angle },
-                            landmarks: vec![*landmark],
-                        },
-                        format!("vertical_prepositions[{key:?}]"),
-                    ),
-                    _ => (
-                        Relation::Directional {
-                            angle,
-                            mode: DirMode::Outside,
-                            count: None,
-                            landmark,
-                        },
-                        format!("directional_prepositions[{key:?}]"),
-                    ),
-                }
-            }
-            "directional" => {
-                let dp = parts
-                    .iter()
-                    .find(|c| c.as_rule() == "dir_phrase")
-                    .cloned()
-                    .expect("dir_phrase");
-                let (dir, mode, rule) = self.dir_phrase(dp);
-                let link = parts
-                    .iter()
-                    .find(|c| c.as_rule() == "K_LINK")
-                    .map(|c| phrase_key(c.as_str()))
-                    .unwrap_or_default();
-                let count_key = parts
-                    .iter()
-                    .find(|c| c.as_rule() == "K_COUNT")
-                    .map(|c| phrase_key(c.as_str()));
-                let count = count_key
-                    .as_ref()
-                    .and_then(|k| self.vocab.counts.get(k).copied());
-                let counted = count_key
-                    .map(|k| format!("counts[{k:?}] + "))
-                    .unwrap_or_default();
-                (
-                    Relation::Directional {
-                        angle: dir.angle,
-                        mode,
-                        count,
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("{counted}{rule} + direction_links[{link:?}]"),
-                )
-            }
-            "exclusion" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Exclusion {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("negations[{key:?}]"),
-                )
-            }
+            "containment" => (
+                Relation::Containment { landmark },
+                format!("containment[{key:?}]"),
+            ),
+            "exclusion" => (
+                Relation::Exclusion { landmark },
+                format!("negations[{key:?}]"),
+            ),
             "superlative" => {
-                let key = phrase_key(parts[0].as_str());
                 let extreme = self
                     .vocab
                     .superlatives
@@ -789,10 +761,7 @@ impl<'a> Builder<'a> {
                     .copied()
                     .unwrap_or(Extreme::Nearest);
                 (
-                    Relation::Superlative {
-                        extreme,
-                        landmark: lm.next().expect("landmark"),
-                    },
+                    Relation::Superlative { extreme, landmark },
                     format!("superlatives[{key:?}]"),
                 )
             }
@@ -805,88 +774,34 @@ impl<'a> Builder<'a> {
                 (
                     Relation::Superlative {
                         extreme: Extreme::Nearest,
-                        landmark: lm.next().expect("landmark"),
+                        landmark,
                     },
                     format!("place_sides[{key:?}]"),
                 )
             }
-            "order" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Order {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("orders[{key:?}]"),
-                )
-            }
-            "origin" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Origin {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("origins[{key:?}]"),
-                )
-            }
-            "before" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Before {
-                        landmark: lm.next().expect("landmark"),
-                    },
-                    format!("before[{key:?}]"),
-                )
-            }
-            "travel" => {
-                let key = phrase_key(parts[0].as_str());
-                let dir = parts
-                    .iter()
-                    .find(|c| c.as_rule() == "K_DIR")
-                    .expect("grammar: travel has a direction");
-                let direction = self.dir_word(dir);
-                let rule = format!("travel[{key:?}] + directions[{:?}]", direction.token.text);
-                (Relation::Travel { direction }, rule)
-            }
-            "egocentric" => {
-                let key = phrase_key(parts[0].as_str());
-                let angle = self.vocab.egocentric.get(&key).copied().unwrap_or(0.0);
-                (
-                    Relation::Egocentric { angle },
-                    format!("egocentric[{key:?}]"),
-                )
-            }
+            "order" => (Relation::Order { landmark }, format!("orders[{key:?}]")),
+            "origin" => (Relation::Origin { landmark }, format!("origins[{key:?}]")),
+            "before" => (Relation::Before { landmark }, format!("before[{key:?}]")),
+            _ => unreachable!("grammar: `{kind}` is not a relation to one landmark"),
+        }
+    }
+
+    /// A place relation of `kind` ([`Relation::Place`]) to its landmarks: the floor of, a wall,
+    /// outside, on, the middle, passing, a side as the landmark faces it.
+    fn place_relation(
+        &self,
+        kind: &str,
+        parts: &[P],
+        landmarks: Vec<Description>,
+    ) -> (Relation, String) {
+        let key = first_key(parts);
+        let (relation, rule) = match kind {
             "floor_of" => {
-                let key = phrase_key(parts[0].as_str());
                 let step = self.vocab.level_steps.get(&key).copied().unwrap_or(0);
                 (
-                    Relation::Place {
-                        relation: PlaceRelation::Floor { step },
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
+                    PlaceRelation::Floor { step },
                     format!("level_steps[{key:?}]"),
                 )
-            }
-            "floor" => {
-                let mut label = None;
-                let mut step = None;
-                let mut key = String::new();
-                for c in &parts {
-                    match c.as_rule() {
-                        "K_FLOOR" => {
-                            key = phrase_key(c.as_str());
-                            label = self.vocab.floors.get(&key).cloned();
-                        }
-                        "K_LEVELPREFIX" => key = phrase_key(c.as_str()),
-                        // A hyphen before a digit was kept as a non-breaking one: "-1" again.
-                        "level_label" => label = Some(c.as_str().replace('\u{2011}', "-")),
-                        "K_LEVELSTEP" => {
-                            key = phrase_key(c.as_str());
-                            step = self.vocab.level_steps.get(&key).copied();
-                        }
-                        _ => {}
-                    }
-                }
-                (Relation::Level { label, step }, format!("levels[{key:?}]"))
             }
             "wall" => {
                 let angle = parts
@@ -899,60 +814,25 @@ impl<'a> Builder<'a> {
                     .map(|c| phrase_key(c.as_str()))
                     .collect();
                 (
-                    Relation::Place {
-                        relation: PlaceRelation::Wall { angle },
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
+                    PlaceRelation::Wall { angle },
                     format!("walls[{:?}]", words.join(" ")),
                 )
             }
-            "outside" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Place {
-                        relation: PlaceRelation::Outside,
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
-                    format!("outside[{key:?}]"),
-                )
-            }
-            "on_place" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Place {
-                        relation: PlaceRelation::On,
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
-                    format!("on_corridor[{key:?}]"),
-                )
-            }
+            "outside" => (PlaceRelation::Outside, format!("outside[{key:?}]")),
+            "on_place" => (PlaceRelation::On, format!("on_corridor[{key:?}]")),
             "middle" => {
-                let key = phrase_key(parts[0].as_str());
-                let class = if parts[0].as_rule() == "K_MIDDLEALONE" {
+                let class = if parts
+                    .first()
+                    .is_some_and(|p| p.as_rule() == "K_MIDDLEALONE")
+                {
                     "middles_alone"
                 } else {
                     "middles"
                 };
-                (
-                    Relation::Place {
-                        relation: PlaceRelation::Middle,
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
-                    format!("{class}[{key:?}]"),
-                )
+                (PlaceRelation::Middle, format!("{class}[{key:?}]"))
             }
-            "passes" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Place {
-                        relation: PlaceRelation::Passes,
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
-                    format!("passes[{key:?}]"),
-                )
-            }
+            "passes" => (PlaceRelation::Passes, format!("passes[{key:?}]")),
             "landmark_frame" => {
-                let key = phrase_key(parts[0].as_str());
                 let angle = self.vocab.landmark_frame.get(&key).copied().unwrap_or(0.0);
                 let hint = parts
                     .iter()
@@ -960,36 +840,137 @@ impl<'a> Builder<'a> {
                     .map(|c| format!(" + facing_hints[{:?}]", phrase_key(c.as_str())))
                     .unwrap_or_default();
                 (
-                    Relation::Place {
-                        relation: PlaceRelation::LandmarkFrame { angle },
-                        landmarks: lm.map(|l| *l).collect(),
-                    },
+                    PlaceRelation::LandmarkFrame { angle },
                     format!("landmark_frame[{key:?}]{hint}"),
                 )
             }
-            "unknown" => {
-                let key = phrase_key(parts[0].as_str());
-                (
-                    Relation::Unknown {
-                        landmark: lm.next(),
-                    },
-                    format!("unknown_relations[{key:?}]"),
-                )
-            }
-            _ => {
-                // region: same parts as a dir_phrase, with no landmark
-                let (dir, _, rule) = self.dir_phrase_parts(parts);
-                (Relation::Region { direction: dir }, rule)
-            }
+            _ => unreachable!("grammar: `{kind}` is not a place relation"),
         };
-        Constraint {
-            span,
-            phrase,
+        (
+            Relation::Place {
+                relation,
+                landmarks,
+            },
             rule,
-            relation,
-            dummies,
-            tight,
+        )
+    }
+
+    /// "across (the corridor) from X": the landmark and, when written, the corridor crossed.
+    fn across(
+        &self,
+        parts: &[P],
+        crossed: Option<Box<Description>>,
+        landmark: Box<Description>,
+    ) -> (Relation, String) {
+        let key = phrase_key(parts[0].as_str());
+        let rule = match parts.get(1) {
+            Some(link) if crossed.is_some() => format!(
+                "across[{key:?}] + across_links[{:?}]",
+                phrase_key(link.as_str())
+            ),
+            _ => format!("across[{key:?}]"),
+        };
+        (Relation::Across { landmark, crossed }, rule)
+    }
+
+    /// A directional preposition ("above", "behind"): a floor up or down when the rule file
+    /// gives it a level step, else a direction outside the landmark.
+    fn prep_directional(&self, parts: &[P], landmark: Box<Description>) -> (Relation, String) {
+        let key = phrase_key(parts[0].as_str());
+        let angle = self
+            .vocab
+            .directional_prepositions
+            .get(&key)
+            .copied()
+            .unwrap_or(0.0);
+        match self.vocab.vertical_prepositions.get(&key) {
+            Some(&step) if step != 0 => (
+                Relation::Place {
+                    relation: PlaceRelation::Vertical { step, angle },
+                    landmarks: vec![*landmark],
+                },
+                format!("vertical_prepositions[{key:?}]"),
+            ),
+            _ => (
+                Relation::Directional {
+                    angle,
+                    mode: DirMode::Outside,
+                    count: None,
+                    landmark,
+                },
+                format!("directional_prepositions[{key:?}]"),
+            ),
         }
+    }
+
+    /// "(the second) north of X": a direction phrase, its link word and an optional count.
+    fn directional(&self, parts: &[P], landmark: Box<Description>) -> (Relation, String) {
+        let dp = parts
+            .iter()
+            .find(|c| c.as_rule() == "dir_phrase")
+            .cloned()
+            .expect("dir_phrase");
+        let (dir, mode, rule) = self.dir_phrase(dp);
+        let link = parts
+            .iter()
+            .find(|c| c.as_rule() == "K_LINK")
+            .map(|c| phrase_key(c.as_str()))
+            .unwrap_or_default();
+        let count_key = parts
+            .iter()
+            .find(|c| c.as_rule() == "K_COUNT")
+            .map(|c| phrase_key(c.as_str()));
+        let count = count_key
+            .as_ref()
+            .and_then(|k| self.vocab.counts.get(k).copied());
+        let counted = count_key
+            .map(|k| format!("counts[{k:?}] + "))
+            .unwrap_or_default();
+        (
+            Relation::Directional {
+                angle: dir.angle,
+                mode,
+                count,
+                landmark,
+            },
+            format!("{counted}{rule} + direction_links[{link:?}]"),
+        )
+    }
+
+    /// "heading north": a direction of travel, with no landmark.
+    fn travel(&self, parts: &[P]) -> (Relation, String) {
+        let key = phrase_key(parts[0].as_str());
+        let dir = parts
+            .iter()
+            .find(|c| c.as_rule() == "K_DIR")
+            .expect("grammar: travel has a direction");
+        let direction = self.dir_word(dir);
+        let rule = format!("travel[{key:?}] + directions[{:?}]", direction.token.text);
+        (Relation::Travel { direction }, rule)
+    }
+
+    /// "on the second floor", "upstairs", "on level -1": a level by its label or by a step.
+    fn floor(&self, parts: &[P]) -> (Relation, String) {
+        let mut label = None;
+        let mut step = None;
+        let mut key = String::new();
+        for c in parts {
+            match c.as_rule() {
+                "K_FLOOR" => {
+                    key = phrase_key(c.as_str());
+                    label = self.vocab.floors.get(&key).cloned();
+                }
+                "K_LEVELPREFIX" => key = phrase_key(c.as_str()),
+                // A hyphen before a digit was kept as a non-breaking one: "-1" again.
+                "level_label" => label = Some(c.as_str().replace('\u{2011}', "-")),
+                "K_LEVELSTEP" => {
+                    key = phrase_key(c.as_str());
+                    step = self.vocab.level_steps.get(&key).copied();
+                }
+                _ => {}
+            }
+        }
+        (Relation::Level { label, step }, format!("levels[{key:?}]"))
     }
 
     fn dir_phrase(&self, p: P) -> (DirWord, DirMode, String) {
@@ -1052,4 +1033,12 @@ fn shown(input: &str) -> String {
             }
         })
         .collect()
+}
+
+/// The phrase key of a relation's first word (empty for a relation without words).
+fn first_key(parts: &[P]) -> String {
+    parts
+        .first()
+        .map(|p| phrase_key(p.as_str()))
+        .unwrap_or_default()
 }
