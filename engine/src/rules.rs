@@ -428,7 +428,21 @@ impl Rules {
 }
 
 impl RuleFile {
+    /// Refuses what serde accepts but the engine cannot use, one kind of value at a time, and
+    /// stops at the first problem: this order decides which one a file with several reports.
     fn validate(&self, path: &str) -> Result<(), RulesError> {
+        self.check_matcher(path)?;
+        self.check_reals(path)?;
+        self.check_counts(path)?;
+        // Before any check of what a list holds: a list too long is refused as such.
+        self.check_vocabulary_size(path)?;
+        self.check_vocabulary_values(path)?;
+        self.check_vocabulary_words(path)?;
+        self.validate_values(path)
+    }
+
+    /// `matching.default_matcher` names one of [`MATCHERS`], or the error suggests the nearest.
+    fn check_matcher(&self, path: &str) -> Result<(), RulesError> {
         let name = self.matching.default_matcher.as_str();
         if !MATCHERS.contains(&name) {
             let known = MATCHERS.join(", ");
@@ -446,16 +460,13 @@ impl RuleFile {
                 },
             });
         }
+        Ok(())
+    }
+
+    /// The real-valued parameters: positive, fractions, non-negative, and `sigma_min <= sigma_max`.
+    fn check_reals(&self, path: &str) -> Result<(), RulesError> {
         let bad = |name: &str, value: &dyn std::fmt::Display, problem: &str, help: String| {
-            RulesError::Value {
-                path: path.into(),
-                name: name.into(),
-                value: crate::limits::clip(&value.to_string(), 80).into_owned(),
-                problem: problem.into(),
-                help,
-                src: None,
-                span: None,
-            }
+            value_error(path, name, value, problem, help)
         };
         let u = &self.updates;
         let positive = [
@@ -535,6 +546,15 @@ impl RuleFile {
             let help = "make sigma_max at least sigma_min".to_string();
             return Err(bad("updates.sigma_max", &u.sigma_max, &problem, help));
         }
+        Ok(())
+    }
+
+    /// The whole-number parameters, each within its range.
+    fn check_counts(&self, path: &str) -> Result<(), RulesError> {
+        let bad = |name: &str, value: &dyn std::fmt::Display, problem: &str, help: String| {
+            value_error(path, name, value, problem, help)
+        };
+        let u = &self.updates;
         let l = &self.limits;
         let counts: [(&str, u64, u64, u64); 10] = [
             ("updates.max_support", u.max_support as u64, 1, u64::MAX),
@@ -585,8 +605,15 @@ impl RuleFile {
                 return Err(bad(name, &value, &problem, help));
             }
         }
-        // Before any check of what a list holds: a list too long is refused as such.
-        self.check_vocabulary_size(path)?;
+        Ok(())
+    }
+
+    /// The numbers vocabulary entries carry: spreads, tightening factors, angles, ranks, level
+    /// steps and ordinals.
+    fn check_vocabulary_values(&self, path: &str) -> Result<(), RulesError> {
+        let bad = |name: &str, value: &dyn std::fmt::Display, problem: &str, help: String| {
+            value_error(path, name, value, problem, help)
+        };
         for (field, spread) in &self.vocabulary.proximity {
             if !(spread.is_finite() && *spread > 0.0) {
                 let name = format!("vocabulary.proximity[{field:?}]");
@@ -654,6 +681,14 @@ impl RuleFile {
                 return Err(bad(&name, rank, "is out of range", help));
             }
         }
+        Ok(())
+    }
+
+    /// Vocabulary lists that name words of another class, and words two classes must not share.
+    fn check_vocabulary_words(&self, path: &str) -> Result<(), RulesError> {
+        let bad = |name: &str, value: &dyn std::fmt::Display, problem: &str, help: String| {
+            value_error(path, name, value, problem, help)
+        };
         // Lists that name words of another class: each word must be in that class too.
         let v = &self.vocabulary;
         let subsets = [
@@ -701,7 +736,7 @@ impl RuleFile {
                 format!("remove `{w}` from `vocabulary.together` or from `vocabulary.proximity`"),
             ));
         }
-        self.validate_values(path)
+        Ok(())
     }
 
     /// Refuses vocabularies too large to compile quickly (see [`Limits`]), pointing at the list
@@ -773,6 +808,25 @@ pub(crate) fn relation_words(v: &Vocabulary) -> std::collections::HashSet<String
 
 /// Largest ordinal or count a vocabulary word may name ("the 1000th office" is no description).
 pub const MAX_RANK: usize = 1000;
+
+/// A [`RulesError::Value`] for parameter `name` (its span is added by [`locate_value`]).
+fn value_error(
+    path: &str,
+    name: &str,
+    value: &dyn std::fmt::Display,
+    problem: &str,
+    help: String,
+) -> RulesError {
+    RulesError::Value {
+        path: path.into(),
+        name: name.into(),
+        value: crate::limits::clip(&value.to_string(), 80).into_owned(),
+        problem: problem.into(),
+        help,
+        src: None,
+        span: None,
+    }
+}
 
 fn range_text(lo: u64, hi: u64) -> (String, String) {
     if hi == u64::MAX {
