@@ -138,6 +138,56 @@ fn parse(
     opts: &OsmOptions,
 ) -> Result<(RawMap, Vec<String>), MapError> {
     let src = Source { path, text };
+    let doc = read_document(&src)?;
+    let file = Elements::read(&src, doc.root_element())?;
+    let mut warnings = Vec::new();
+    let mut skipped = Skipped::default();
+    let way_index: HashMap<i64, &Way> = file.ways.iter().map(|w| (w.id, w)).collect();
+    let mut candidates = way_candidates(&file.ways, opts, &mut warnings, &mut skipped);
+    candidates.extend(relation_candidates(
+        &file.relations,
+        &way_index,
+        opts,
+        &mut warnings,
+        &mut skipped,
+    ));
+    let polygons = lon_lat_polygons(&candidates, &file.coords, path)?;
+    let projector = Projector::from_points(polygons.iter().flatten().flatten().flatten().copied())?;
+    let mut placed = Placed::indoor(&candidates, &polygons, projector, opts, &mut warnings)?;
+    let door_nodes = placed.node_doors(&file.node_tags, &mut warnings);
+    let with_node_doors: HashSet<String> = placed.doors.ids();
+    placed.entrances(&door_nodes, &file, opts, &mut warnings);
+    placed.points_of_interest(&file, opts, &mut warnings, &mut skipped);
+    warnings.extend(skipped.warnings());
+    let georef = Some(placed.projector.origin());
+    let (areas, mut doors) = (placed.areas, placed.doors.list);
+    doors.extend(inferred_doors(&areas, &doors, &with_node_doors));
+
+    let name = building_name(
+        &file.ways,
+        &file.relations,
+        &way_index,
+        &file.coords,
+        &candidates,
+    )
+    .unwrap_or_else(|| fallback_name.to_string());
+    Ok((
+        RawMap {
+            robot_frame: None,
+            name,
+            north: 90.0,
+            georef,
+            start: None,
+            areas,
+            doors,
+        },
+        warnings,
+    ))
+}
+
+/// The XML document, if it is well-formed and its root is `<osm>`.
+fn read_document<'t>(src: &Source<'t>) -> Result<roxmltree::Document<'t>, MapError> {
+    let (text, path) = (src.text, src.path);
     let doc = roxmltree::Document::parse(text).map_err(|e| {
         let (row, col) = (e.pos().row as usize, e.pos().col as usize);
         let span = line_col_offset(text, row, col, true).map(|at| SourceSpan::from((at, 0)));
@@ -154,72 +204,110 @@ fn parse(
             "export the map as `.osm` XML (JOSM: File > Save As, or the OSM API `map` call)",
         ));
     }
+    Ok(doc)
+}
 
-    let mut coords: HashMap<i64, (f64, f64)> = HashMap::new();
-    let mut node_tags: HashMap<i64, Tags> = HashMap::new();
-    let (mut ways, mut relations) = (Vec::new(), Vec::new());
-    for el in root.children().filter(|n| n.is_element()) {
-        // JOSM keeps deleted objects in saved files until upload.
-        if el.attribute("action") == Some("delete") || el.attribute("visible") == Some("false") {
-            continue;
-        }
-        let kind = el.tag_name().name();
-        if !matches!(kind, "node" | "way" | "relation") {
-            continue;
-        }
-        let id = number::<i64>(&src, el, "id")?;
-        let tags = tags_of(el);
-        match kind {
-            "node" => {
-                let (lat, lon) = (
-                    number::<f64>(&src, el, "lat")?,
-                    number::<f64>(&src, el, "lon")?,
-                );
-                check_lon_lat(lon, lat, &format!("node {id}")).map_err(|e| {
-                    src.at(
-                        el,
-                        e.to_string(),
-                        "OSM nodes carry WGS84 `lat` and `lon` in degrees",
-                    )
-                })?;
-                coords.insert(id, (lon, lat));
-                if !tags.is_empty() {
-                    node_tags.insert(id, tags);
+/// The nodes, ways and relations of a file, deleted ones left out.
+struct Elements {
+    /// Node id -> `(lon, lat)`.
+    coords: HashMap<i64, (f64, f64)>,
+    /// Node id -> its tags, for nodes that have any.
+    node_tags: HashMap<i64, Tags>,
+    ways: Vec<Way>,
+    relations: Vec<Relation>,
+}
+
+impl Elements {
+    fn read(src: &Source, root: roxmltree::Node) -> Result<Elements, MapError> {
+        let mut file = Elements {
+            coords: HashMap::new(),
+            node_tags: HashMap::new(),
+            ways: Vec::new(),
+            relations: Vec::new(),
+        };
+        for el in root.children().filter(|n| n.is_element()) {
+            // JOSM keeps deleted objects in saved files until upload.
+            if el.attribute("action") == Some("delete") || el.attribute("visible") == Some("false")
+            {
+                continue;
+            }
+            let kind = el.tag_name().name();
+            if !matches!(kind, "node" | "way" | "relation") {
+                continue;
+            }
+            let id = number::<i64>(src, el, "id")?;
+            let tags = tags_of(el);
+            match kind {
+                "node" => file.read_node(src, el, id, tags)?,
+                "way" => {
+                    let nodes = el
+                        .children()
+                        .filter(|c| c.has_tag_name("nd"))
+                        .map(|nd| number::<i64>(src, nd, "ref"))
+                        .collect::<Result<_, _>>()?;
+                    file.ways.push(Way { id, nodes, tags });
                 }
-            }
-            "way" => {
-                let nodes = el
-                    .children()
-                    .filter(|c| c.has_tag_name("nd"))
-                    .map(|nd| number::<i64>(&src, nd, "ref"))
-                    .collect::<Result<_, _>>()?;
-                ways.push(Way { id, nodes, tags });
-            }
-            _ => {
-                let mut members = Vec::new();
-                for m in el.children().filter(|c| c.has_tag_name("member")) {
-                    if m.attribute("type") == Some("way") {
-                        members.push((
-                            number::<i64>(&src, m, "ref")?,
-                            m.attribute("role") == Some("inner"),
-                        ));
+                _ => {
+                    let mut members = Vec::new();
+                    for m in el.children().filter(|c| c.has_tag_name("member")) {
+                        if m.attribute("type") == Some("way") {
+                            members.push((
+                                number::<i64>(src, m, "ref")?,
+                                m.attribute("role") == Some("inner"),
+                            ));
+                        }
                     }
+                    file.relations.push(Relation {
+                        id,
+                        ways: members,
+                        tags,
+                    });
                 }
-                relations.push(Relation {
-                    id,
-                    ways: members,
-                    tags,
-                });
             }
         }
+        Ok(file)
     }
 
-    let mut warnings = Vec::new();
-    let way_index: HashMap<i64, &Way> = ways.iter().map(|w| (w.id, w)).collect();
-    let closed = |w: &Way| w.nodes.len() >= 4 && w.nodes.first() == w.nodes.last();
-    let mut candidates: Vec<Candidate> = Vec::new();
-    let mut skipped = Skipped::default();
-    for w in &ways {
+    fn read_node(
+        &mut self,
+        src: &Source,
+        el: roxmltree::Node,
+        id: i64,
+        tags: Tags,
+    ) -> Result<(), MapError> {
+        let (lat, lon) = (
+            number::<f64>(src, el, "lat")?,
+            number::<f64>(src, el, "lon")?,
+        );
+        check_lon_lat(lon, lat, &format!("node {id}")).map_err(|e| {
+            src.at(
+                el,
+                e.to_string(),
+                "OSM nodes carry WGS84 `lat` and `lon` in degrees",
+            )
+        })?;
+        self.coords.insert(id, (lon, lat));
+        if !tags.is_empty() {
+            self.node_tags.insert(id, tags);
+        }
+        Ok(())
+    }
+}
+
+/// Whether a way is a ring: at least three corners, and back to the first node.
+fn closed(w: &Way) -> bool {
+    w.nodes.len() >= 4 && w.nodes.first() == w.nodes.last()
+}
+
+/// The closed ways the tag table makes areas; the others with a place tag are counted as skipped.
+fn way_candidates<'a>(
+    ways: &'a [Way],
+    opts: &OsmOptions,
+    warnings: &mut Vec<String>,
+    skipped: &mut Skipped,
+) -> Vec<Candidate<'a>> {
+    let mut candidates = Vec::new();
+    for w in ways {
         if area_kind(&w.tags, &opts.tags).is_none() {
             if let Some(tag) = place_tag(&w.tags) {
                 skipped.add("way(s)", tag, reason_of(&w.tags, &opts.tags));
@@ -241,7 +329,19 @@ fn parse(
             inners: vec![],
         });
     }
-    for r in &relations {
+    candidates
+}
+
+/// The multipolygon relations the tag table makes areas, made of closed ways in the file.
+fn relation_candidates<'a>(
+    relations: &'a [Relation],
+    way_index: &HashMap<i64, &'a Way>,
+    opts: &OsmOptions,
+    warnings: &mut Vec<String>,
+    skipped: &mut Skipped,
+) -> Vec<Candidate<'a>> {
+    let mut candidates = Vec::new();
+    for r in relations {
         if area_kind(&r.tags, &opts.tags).is_none() {
             if let Some(tag) = place_tag(&r.tags) {
                 skipped.add("relation(s)", tag, reason_of(&r.tags, &opts.tags));
@@ -276,7 +376,15 @@ fn parse(
             inners: inners.iter().map(|(w, _)| w.nodes.as_slice()).collect(),
         });
     }
+    candidates
+}
 
+/// Each candidate's polygons in `(lon, lat)`: one per outer ring, the holes in the first.
+fn lon_lat_polygons(
+    candidates: &[Candidate],
+    coords: &HashMap<i64, (f64, f64)>,
+    path: &str,
+) -> Result<Vec<Vec<LonLatPolygon>>, MapError> {
     let lon_lat = |element: &str, ring: &[i64]| -> Result<Vec<(f64, f64)>, MapError> {
         ring.iter()
             .map(|id| {
@@ -290,7 +398,7 @@ fn parse(
             .collect()
     };
     let mut polygons: Vec<Vec<LonLatPolygon>> = Vec::with_capacity(candidates.len());
-    for c in &candidates {
+    for c in candidates {
         let mut list: Vec<LonLatPolygon> = Vec::new();
         for ring in &c.outers {
             list.push(vec![lon_lat(&c.element, ring)?]);
@@ -303,244 +411,307 @@ fn parse(
         }
         polygons.push(list);
     }
-    let projector = Projector::from_points(polygons.iter().flatten().flatten().flatten().copied())?;
+    Ok(polygons)
+}
 
-    let mut ids = Ids::default();
-    let mut areas: Vec<RawArea> = Vec::with_capacity(candidates.len());
-    // candidate -> its areas, one per level
-    let mut copies: Vec<Vec<usize>> = Vec::with_capacity(candidates.len());
-    for (c, polys) in candidates.iter().zip(&polygons) {
-        let shape = build_shape(polys, &projector, &c.element)?;
-        let fallback = area_kind(c.tags, &opts.tags).unwrap_or("area");
-        let mut area = describe(c.tags, fallback, opts);
-        area.polygon = shape.polygon;
-        area.holes = shape.holes;
-        area.parts = shape.parts;
-        let base = id_base(c.tags, area.name.as_ref(), &c.fallback_id);
-        let mut notes = Vec::new();
-        let levels = osm_tags::levels_noted(c.tags, &mut notes);
-        warnings.extend(notes.into_iter().map(|n| format!("{}: {n}", c.element)));
-        let mut mine = Vec::new();
-        for (id, level) in ids.per_level(&base, &c.fallback_id, levels) {
-            let mut one = area.clone();
-            (one.id, one.level) = (id, level);
-            // A `ref` that became the id needs no alias; under `ref@level` it does.
-            one.aliases.retain(|a| a != &one.id);
-            mine.push(areas.len());
-            areas.push(one);
-        }
-        copies.push(mine);
-    }
-    let indoor_count = areas.len();
-    // area -> the candidate it is a copy of (`copy_of` was a scan per pair: quadratic on maps
-    // whose level lists multiply the areas).
-    let mut owner = vec![usize::MAX; indoor_count];
-    for (c, list) in copies.iter().enumerate() {
-        for &i in list {
-            owner[i] = c;
-        }
-    }
+/// The areas made so far and the doors between them, with what places nodes on them.
+struct Placed {
+    projector: Projector,
+    areas: Vec<RawArea>,
+    /// Candidate -> its areas, one per level.
+    copies: Vec<Vec<usize>>,
+    /// Indoor area -> the candidate it is a copy of (`copy_of` was a scan per pair: quadratic
+    /// on maps whose level lists multiply the areas).
+    owner: Vec<usize>,
+    /// How many areas come from candidates; exits and points of interest follow them.
+    indoor_count: usize,
+    /// Node -> the candidates whose rings pass through it.
+    on_node: HashMap<i64, Vec<usize>>,
+    ids: Ids,
+    doors: Doors,
+}
 
-    let mut on_node: HashMap<i64, Vec<usize>> = HashMap::new();
-    for (i, c) in candidates.iter().enumerate() {
-        for &node in c.outers.iter().chain(&c.inners).flat_map(|r| r.iter()) {
-            let list = on_node.entry(node).or_default();
-            if !list.contains(&i) {
-                list.push(i);
+impl Placed {
+    /// The indoor areas: each candidate's shape and description, once per level it lies on.
+    fn indoor(
+        candidates: &[Candidate],
+        polygons: &[Vec<LonLatPolygon>],
+        projector: Projector,
+        opts: &OsmOptions,
+        warnings: &mut Vec<String>,
+    ) -> Result<Placed, MapError> {
+        let mut ids = Ids::default();
+        let mut areas: Vec<RawArea> = Vec::with_capacity(candidates.len());
+        let mut copies: Vec<Vec<usize>> = Vec::with_capacity(candidates.len());
+        for (c, polys) in candidates.iter().zip(polygons) {
+            let shape = build_shape(polys, &projector, &c.element)?;
+            let fallback = area_kind(c.tags, &opts.tags).unwrap_or("area");
+            let mut area = describe(c.tags, fallback, opts);
+            area.polygon = shape.polygon;
+            area.holes = shape.holes;
+            area.parts = shape.parts;
+            let base = id_base(c.tags, area.name.as_ref(), &c.fallback_id);
+            let mut notes = Vec::new();
+            let levels = osm_tags::levels_noted(c.tags, &mut notes);
+            warnings.extend(notes.into_iter().map(|n| format!("{}: {n}", c.element)));
+            let mut mine = Vec::new();
+            for (id, level) in ids.per_level(&base, &c.fallback_id, levels) {
+                let mut one = area.clone();
+                (one.id, one.level) = (id, level);
+                // A `ref` that became the id needs no alias; under `ref@level` it does.
+                one.aliases.retain(|a| a != &one.id);
+                mine.push(areas.len());
+                areas.push(one);
+            }
+            copies.push(mine);
+        }
+        let indoor_count = areas.len();
+        let mut owner = vec![usize::MAX; indoor_count];
+        for (c, list) in copies.iter().enumerate() {
+            for &i in list {
+                owner[i] = c;
             }
         }
-    }
-    // The areas (all levels) whose outlines pass through a node, on the node's levels if it says.
-    let areas_on = |areas: &[RawArea], node: i64, levels: &[String]| -> Vec<usize> {
-        let on = on_node.get(&node).map_or(&[][..], Vec::as_slice);
-        let all = on.iter().flat_map(|&c| copies[c].iter().copied());
-        all.filter(|&i| on_levels(&areas[i], levels)).collect()
-    };
-    let mut doors = Doors::default();
-    let mut lone = 0;
-    let mut door_nodes: Vec<i64> = node_tags
-        .iter()
-        .filter(|(_, t)| {
-            ["door", "entrance"]
-                .iter()
-                .any(|k| t.get(*k).is_some_and(|v| v != "no"))
-        })
-        .map(|(id, _)| *id)
-        .collect();
-    door_nodes.sort_unstable();
-    for &node in &door_nodes {
-        let on = areas_on(&areas, node, &osm_tags::levels(&node_tags[&node]));
-        let mut paired = false;
-        for (k, &a) in on.iter().enumerate() {
-            for &b in &on[k + 1..] {
-                // A node reused by outlines on two levels is not a door between them.
-                if areas[a].level == areas[b].level && owner[a] != owner[b] {
-                    paired = true;
-                    doors.add(&areas[a].id, &areas[b].id);
+        let mut on_node: HashMap<i64, Vec<usize>> = HashMap::new();
+        for (i, c) in candidates.iter().enumerate() {
+            for &node in c.outers.iter().chain(&c.inners).flat_map(|r| r.iter()) {
+                let list = on_node.entry(node).or_default();
+                if !list.contains(&i) {
+                    list.push(i);
                 }
             }
         }
-        if !paired && !is_landmark(&node_tags[&node]) {
-            lone += 1;
-        }
-    }
-    if lone > 0 {
-        warnings.push(format!(
-            "{lone} door node(s) are not shared by two indoor areas and were skipped"
-        ));
-    }
-    let with_node_doors: HashSet<String> = doors.ids();
-
-    let entrances = door_nodes
-        .iter()
-        .filter(|n| is_landmark(&node_tags[n]) && coords.contains_key(n));
-    let mut unplaced = 0;
-    for &node in entrances {
-        let tags = &node_tags[&node];
-        let at = coords[&node];
-        let at = projector.project(at.0, at.1);
-        let mut levels = osm_tags::levels(tags);
-        let on = areas_on(&areas, node, &levels);
-        // Into the areas it is drawn on, or else the areas it stands in.
-        let into: Vec<usize> = if on.is_empty() {
-            (0..indoor_count)
-                .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
-                .collect()
-        } else {
-            on
-        };
-        if levels.is_empty() {
-            for l in into.iter().filter_map(|&i| areas[i].level.clone()) {
-                if !levels.contains(&l) {
-                    levels.push(l);
-                }
-            }
-        }
-        if levels.is_empty() && areas.iter().any(|a| a.level.is_some()) {
-            unplaced += 1;
-            continue;
-        }
-        let mut exit = describe(&entrance_tags(tags), "exit", opts);
-        exit.category = "exit".into();
-        let h = ENTRANCE_SIZE_M / 2.0;
-        // A node on an outline gets its square just outside the area it opens into, along the
-        // outward normal of the nearest edge, so the exit does not overlap it (the door joins
-        // them); a node inside an area stays put.
-        let (x, y) = match into.first().and_then(|&i| outward_normal(&areas[i], at)) {
-            Some((nx, ny)) => {
-                let push = h * std::f64::consts::SQRT_2 * 1.05;
-                (at.0 + nx * push, at.1 + ny * push)
-            }
-            None => at,
-        };
-        exit.polygon = vec![
-            (x - h, y - h),
-            (x + h, y - h),
-            (x + h, y + h),
-            (x - h, y + h),
-        ];
-        let fallback = format!("entrance n{node}");
-        // An empty `name` tag is no name: the node id names the exit instead.
-        let base = exit
-            .name
-            .clone()
-            .filter(|n| !n.trim().is_empty())
-            .unwrap_or_else(|| fallback.clone());
-        for (id, level) in ids.per_level(&base, &fallback, levels) {
-            let mut one = exit.clone();
-            (one.id, one.level) = (id, level);
-            for &i in into.iter().filter(|&&i| areas[i].level == one.level) {
-                doors.add(&one.id, &areas[i].id);
-            }
-            areas.push(one);
-        }
-    }
-    if unplaced > 0 {
-        warnings.push(format!(
-            "{unplaced} entrance node(s) have no `level` and are on no indoor area: skipped"
-        ));
-    }
-    // Points of interest drawn as nodes (an ATM, a vending machine, a kiosk) inside an indoor
-    // area become small areas at their point with a door into it, as IMDF amenities do.
-    let mut pois: Vec<i64> = node_tags
-        .iter()
-        .filter(|(_, t)| !t.contains_key("door") && !t.contains_key("entrance"))
-        .filter(|(_, t)| place_tag(t).is_some())
-        .map(|(id, _)| *id)
-        .collect();
-    pois.sort_unstable();
-    for node in pois {
-        let tags = &node_tags[&node];
-        let tag = place_tag(tags).unwrap_or_default();
-        if !known_place(tags, &opts.tags) {
-            skipped.add("node(s)", tag, "no kind for that tag in the tag table");
-            continue;
-        }
-        let Some(&(lon, lat)) = coords.get(&node) else {
-            continue;
-        };
-        let at = projector.project(lon, lat);
-        let mut notes = Vec::new();
-        let mut levels = osm_tags::levels_noted(tags, &mut notes);
-        warnings.extend(notes.into_iter().map(|n| format!("node {node}: {n}")));
-        // The smallest indoor area it stands in, on its level when it gives one.
-        let into = (0..indoor_count)
-            .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
-            .min_by(|&a, &b| ring_size(&areas[a]).total_cmp(&ring_size(&areas[b])));
-        let Some(into) = into else {
-            skipped.add("node(s)", tag, "not inside any indoor area (on its level)");
-            continue;
-        };
-        if levels.is_empty() {
-            levels.extend(areas[into].level.clone());
-        }
-        let mut poi = describe(tags, "area", opts);
-        // A machine against a wall: its square shrinks until it lies inside the area it stands
-        // in, rather than poke into the shop next door.
-        let square = |h: f64| {
-            vec![
-                (at.0 - h, at.1 - h),
-                (at.0 + h, at.1 - h),
-                (at.0 + h, at.1 + h),
-                (at.0 - h, at.1 + h),
-            ]
-        };
-        let mut h = POI_SIZE_M / 2.0;
-        while h > 0.1 && !square(h).iter().all(|&p| inside(&areas[into], p)) {
-            h /= 2.0;
-        }
-        poi.polygon = square(h);
-        let fallback = format!("n{node}");
-        let base = id_base(tags, poi.name.as_ref(), &fallback);
-        let container: Vec<usize> = copies[owner[into]].clone();
-        for (id, level) in ids.per_level(&base, &fallback, levels) {
-            let mut one = poi.clone();
-            (one.id, one.level) = (id, level);
-            one.aliases.retain(|a| a != &one.id);
-            for &i in container.iter().filter(|&&i| areas[i].level == one.level) {
-                doors.add(&one.id, &areas[i].id);
-            }
-            areas.push(one);
-        }
-    }
-    warnings.extend(skipped.warnings());
-    let mut doors = doors.list;
-    doors.extend(inferred_doors(&areas, &doors, &with_node_doors));
-
-    let name = building_name(&ways, &relations, &way_index, &coords, &candidates)
-        .unwrap_or_else(|| fallback_name.to_string());
-    Ok((
-        RawMap {
-            robot_frame: None,
-            name,
-            north: 90.0,
-            georef: Some(projector.origin()),
-            start: None,
+        Ok(Placed {
+            projector,
             areas,
-            doors,
-        },
-        warnings,
-    ))
+            copies,
+            owner,
+            indoor_count,
+            on_node,
+            ids,
+            doors: Doors::default(),
+        })
+    }
+
+    /// The areas (all levels) whose outlines pass through a node, on the node's levels if it says.
+    fn areas_on(&self, node: i64, levels: &[String]) -> Vec<usize> {
+        let on = self.on_node.get(&node).map_or(&[][..], Vec::as_slice);
+        let all = on.iter().flat_map(|&c| self.copies[c].iter().copied());
+        all.filter(|&i| on_levels(&self.areas[i], levels)).collect()
+    }
+
+    /// Doors from `door=*` and `entrance=*` nodes two areas' outlines share; returns those
+    /// nodes, sorted.
+    fn node_doors(
+        &mut self,
+        node_tags: &HashMap<i64, Tags>,
+        warnings: &mut Vec<String>,
+    ) -> Vec<i64> {
+        let mut lone = 0;
+        let mut door_nodes: Vec<i64> = node_tags
+            .iter()
+            .filter(|(_, t)| {
+                ["door", "entrance"]
+                    .iter()
+                    .any(|k| t.get(*k).is_some_and(|v| v != "no"))
+            })
+            .map(|(id, _)| *id)
+            .collect();
+        door_nodes.sort_unstable();
+        let areas = &self.areas;
+        for &node in &door_nodes {
+            let on = self.areas_on(node, &osm_tags::levels(&node_tags[&node]));
+            let mut paired = false;
+            for (k, &a) in on.iter().enumerate() {
+                for &b in &on[k + 1..] {
+                    // A node reused by outlines on two levels is not a door between them.
+                    if areas[a].level == areas[b].level && self.owner[a] != self.owner[b] {
+                        paired = true;
+                        self.doors.add(&areas[a].id, &areas[b].id);
+                    }
+                }
+            }
+            if !paired && !is_landmark(&node_tags[&node]) {
+                lone += 1;
+            }
+        }
+        if lone > 0 {
+            warnings.push(format!(
+                "{lone} door node(s) are not shared by two indoor areas and were skipped"
+            ));
+        }
+        door_nodes
+    }
+
+    /// Named, main and emergency entrances become small exit areas joined to the areas they
+    /// open into.
+    fn entrances(
+        &mut self,
+        door_nodes: &[i64],
+        file: &Elements,
+        opts: &OsmOptions,
+        warnings: &mut Vec<String>,
+    ) {
+        let (coords, node_tags) = (&file.coords, &file.node_tags);
+        let entrances = door_nodes
+            .iter()
+            .filter(|n| is_landmark(&node_tags[n]) && coords.contains_key(n));
+        let mut unplaced = 0;
+        for &node in entrances {
+            let tags = &node_tags[&node];
+            let at = coords[&node];
+            let at = self.projector.project(at.0, at.1);
+            let mut levels = osm_tags::levels(tags);
+            let on = self.areas_on(node, &levels);
+            let areas = &self.areas;
+            // Into the areas it is drawn on, or else the areas it stands in.
+            let into: Vec<usize> = if on.is_empty() {
+                (0..self.indoor_count)
+                    .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
+                    .collect()
+            } else {
+                on
+            };
+            if levels.is_empty() {
+                for l in into.iter().filter_map(|&i| areas[i].level.clone()) {
+                    if !levels.contains(&l) {
+                        levels.push(l);
+                    }
+                }
+            }
+            if levels.is_empty() && areas.iter().any(|a| a.level.is_some()) {
+                unplaced += 1;
+                continue;
+            }
+            let exit = exit_square(tags, opts, at, into.first().map(|&i| &areas[i]));
+            let fallback = format!("entrance n{node}");
+            // An empty `name` tag is no name: the node id names the exit instead.
+            let base = exit
+                .name
+                .clone()
+                .filter(|n| !n.trim().is_empty())
+                .unwrap_or_else(|| fallback.clone());
+            for (id, level) in self.ids.per_level(&base, &fallback, levels) {
+                let mut one = exit.clone();
+                (one.id, one.level) = (id, level);
+                for &i in into.iter().filter(|&&i| self.areas[i].level == one.level) {
+                    self.doors.add(&one.id, &self.areas[i].id);
+                }
+                self.areas.push(one);
+            }
+        }
+        if unplaced > 0 {
+            warnings.push(format!(
+                "{unplaced} entrance node(s) have no `level` and are on no indoor area: skipped"
+            ));
+        }
+    }
+
+    /// Points of interest drawn as nodes (an ATM, a vending machine, a kiosk) inside an indoor
+    /// area become small areas at their point with a door into it, as IMDF amenities do.
+    fn points_of_interest(
+        &mut self,
+        file: &Elements,
+        opts: &OsmOptions,
+        warnings: &mut Vec<String>,
+        skipped: &mut Skipped,
+    ) {
+        let mut pois: Vec<i64> = file
+            .node_tags
+            .iter()
+            .filter(|(_, t)| !t.contains_key("door") && !t.contains_key("entrance"))
+            .filter(|(_, t)| place_tag(t).is_some())
+            .map(|(id, _)| *id)
+            .collect();
+        pois.sort_unstable();
+        for node in pois {
+            let tags = &file.node_tags[&node];
+            let tag = place_tag(tags).unwrap_or_default();
+            if !known_place(tags, &opts.tags) {
+                skipped.add("node(s)", tag, "no kind for that tag in the tag table");
+                continue;
+            }
+            let Some(&(lon, lat)) = file.coords.get(&node) else {
+                continue;
+            };
+            let at = self.projector.project(lon, lat);
+            let mut notes = Vec::new();
+            let mut levels = osm_tags::levels_noted(tags, &mut notes);
+            warnings.extend(notes.into_iter().map(|n| format!("node {node}: {n}")));
+            let areas = &self.areas;
+            // The smallest indoor area it stands in, on its level when it gives one.
+            let into = (0..self.indoor_count)
+                .filter(|&i| on_levels(&areas[i], &levels) && inside(&areas[i], at))
+                .min_by(|&a, &b| ring_size(&areas[a]).total_cmp(&ring_size(&areas[b])));
+            let Some(into) = into else {
+                skipped.add("node(s)", tag, "not inside any indoor area (on its level)");
+                continue;
+            };
+            if levels.is_empty() {
+                levels.extend(areas[into].level.clone());
+            }
+            let mut poi = describe(tags, "area", opts);
+            poi.polygon = poi_square(&areas[into], at);
+            let fallback = format!("n{node}");
+            let base = id_base(tags, poi.name.as_ref(), &fallback);
+            let container: Vec<usize> = self.copies[self.owner[into]].clone();
+            for (id, level) in self.ids.per_level(&base, &fallback, levels) {
+                let mut one = poi.clone();
+                (one.id, one.level) = (id, level);
+                one.aliases.retain(|a| a != &one.id);
+                for &i in container
+                    .iter()
+                    .filter(|&&i| self.areas[i].level == one.level)
+                {
+                    self.doors.add(&one.id, &self.areas[i].id);
+                }
+                self.areas.push(one);
+            }
+        }
+    }
+}
+
+/// The exit area of an entrance node at `at` (map metres), opening into `into` if it is on one.
+fn exit_square(tags: &Tags, opts: &OsmOptions, at: Pt, into: Option<&RawArea>) -> RawArea {
+    let mut exit = describe(&entrance_tags(tags), "exit", opts);
+    exit.category = "exit".into();
+    let h = ENTRANCE_SIZE_M / 2.0;
+    // A node on an outline gets its square just outside the area it opens into, along the
+    // outward normal of the nearest edge, so the exit does not overlap it (the door joins
+    // them); a node inside an area stays put.
+    let (x, y) = match into.and_then(|a| outward_normal(a, at)) {
+        Some((nx, ny)) => {
+            let push = h * std::f64::consts::SQRT_2 * 1.05;
+            (at.0 + nx * push, at.1 + ny * push)
+        }
+        None => at,
+    };
+    exit.polygon = vec![
+        (x - h, y - h),
+        (x + h, y - h),
+        (x + h, y + h),
+        (x - h, y + h),
+    ];
+    exit
+}
+
+/// The square of a point of interest at `at` inside `into`.
+fn poi_square(into: &RawArea, at: Pt) -> Vec<Pt> {
+    // A machine against a wall: its square shrinks until it lies inside the area it stands
+    // in, rather than poke into the shop next door.
+    let square = |h: f64| {
+        vec![
+            (at.0 - h, at.1 - h),
+            (at.0 + h, at.1 - h),
+            (at.0 + h, at.1 + h),
+            (at.0 - h, at.1 + h),
+        ]
+    };
+    let mut h = POI_SIZE_M / 2.0;
+    while h > 0.1 && !square(h).iter().all(|&p| inside(into, p)) {
+        h /= 2.0;
+    }
+    square(h)
 }
 
 fn number<T: std::str::FromStr>(
