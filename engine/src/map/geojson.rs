@@ -50,16 +50,50 @@ struct Pending {
     doors: Vec<String>,
 }
 
+/// What pass one read: the polygon features, and what the doors of pass two are checked against.
+#[derive(Default)]
+struct Features {
+    pending: Vec<Pending>,
+    /// Area id -> the index of the feature that has it.
+    first_index: HashMap<String, usize>,
+    /// Skipped features by id, with why: a door to one of them is dropped with that reason,
+    /// not reported as a door to an area that does not exist.
+    skipped: HashMap<String, String>,
+}
+
 fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<String>), MapError> {
     let doc = parse_json(text, path)?;
     let features = feature_list(&doc, path)?;
     let mut warnings = Vec::new();
-    let mut pending: Vec<Pending> = Vec::new();
-    let mut first_index: HashMap<String, usize> = HashMap::new();
+    let read = read_features(features, &mut warnings)?;
+    let projector = Projector::from_points(
+        read.pending
+            .iter()
+            .flat_map(|p| p.polygons.iter().flatten().flatten().copied()),
+    )?;
+    let (areas, doors) = place_areas(read, &projector, &mut warnings)?;
+    let top = |key: &str| {
+        doc.get(key)
+            .or_else(|| doc.get("properties").and_then(|p| p.get(key)))
+            .and_then(Value::as_str)
+            .map(str::to_string)
+    };
+    let map = RawMap {
+        robot_frame: robot_frame(&doc)?,
+        name: top("name").unwrap_or_else(|| fallback_name.to_string()),
+        north: 90.0,
+        georef: Some(projector.origin()),
+        start: top("start"),
+        areas,
+        doors,
+    };
+    Ok((map, warnings))
+}
 
-    // Skipped features by id, with why: a door to one of them is dropped with that reason,
-    // not reported as a door to an area that does not exist.
-    let mut skipped: HashMap<String, String> = HashMap::new();
+/// Pass one: the polygon features with their properties; features without a polygon are
+/// skipped with a warning.
+fn read_features(features: &[Value], warnings: &mut Vec<String>) -> Result<Features, MapError> {
+    let mut read = Features::default();
     let id_of = |feature: &Value| {
         feature
             .get("properties")
@@ -73,7 +107,7 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             let why = "it has no geometry".to_string();
             warnings.push(format!("{what}: skipped, {why}"));
             if let Some(id) = id_of(feature) {
-                skipped
+                read.skipped
                     .entry(id)
                     .or_insert(format!("{what} was skipped: {why}"));
             }
@@ -86,69 +120,92 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
             );
             warnings.push(format!("{what}: skipped {why}"));
             if let Some(id) = id_of(feature) {
-                skipped
+                read.skipped
                     .entry(id)
                     .or_insert(format!("{what} was skipped: it has {why}"));
             }
             continue;
         };
-        let empty = JsonMap::new();
-        let props = match feature.get("properties") {
-            None | Some(Value::Null) => &empty,
-            Some(Value::Object(map)) => map,
-            Some(other) => {
-                let found = found(other);
-                let help = "write `\"properties\": {\"id\": ..., \"category\": ...}`";
-                let message = format!("{what}: `properties` must be an object, found {found}");
-                return Err(MapError::invalid(message, Some(help.into())));
-            }
-        };
-        let id = match prop_string(props, "id", &what)? {
-            Some(id) => id,
-            None => feature.get("id").and_then(scalar_text).ok_or_else(|| {
-                MapError::invalid(
-                    format!("{what} has no `id` property"),
-                    Some("give every area a unique `properties.id`, e.g. its room number".into()),
-                )
-            })?,
-        };
-        let what = format!("feature {index} (`{id}`)");
-        if let Some(previous) = first_index.insert(id.clone(), index) {
-            return Err(MapError::invalid(
-                format!("{what} reuses the id of feature {previous}"),
-                Some("area ids must be unique: rename one of the two".into()),
-            ));
-        }
-        let category = prop_string(props, "category", &what)?.ok_or_else(|| {
-            MapError::invalid(
-                format!("{what} has no `category` property"),
-                Some("set `properties.category`: room, area, corridor, exit, stairs...".into()),
-            )
-        })?;
-        let mut area = RawArea::new(id, category, Vec::new());
-        area.subcategory = prop_string(props, "subcategory", &what)?;
-        area.name = prop_string(props, "name", &what)?;
-        area.aliases = prop_list(props, "aliases", &what)?;
-        area.level = prop_string(props, "level", &what)?;
-        let doors = prop_list(props, "doors", &what)?;
-        pending.push(Pending {
+        let (area, what, doors) = read_area(feature, index, &mut read.first_index)?;
+        read.pending.push(Pending {
             area,
             what,
             polygons,
             doors,
         });
     }
+    Ok(read)
+}
 
-    let projector = Projector::from_points(
-        pending
-            .iter()
-            .flat_map(|p| p.polygons.iter().flatten().flatten().copied()),
-    )?;
+/// The area fields of feature `index` (its id recorded in `first_index`, which refuses a
+/// repeated one), its name in messages, and the ids its `doors` list.
+fn read_area(
+    feature: &Value,
+    index: usize,
+    first_index: &mut HashMap<String, usize>,
+) -> Result<(RawArea, String, Vec<String>), MapError> {
+    let what = format!("feature {index}");
+    let empty = JsonMap::new();
+    let props = match feature.get("properties") {
+        None | Some(Value::Null) => &empty,
+        Some(Value::Object(map)) => map,
+        Some(other) => {
+            let found = found(other);
+            let help = "write `\"properties\": {\"id\": ..., \"category\": ...}`";
+            let message = format!("{what}: `properties` must be an object, found {found}");
+            return Err(MapError::invalid(message, Some(help.into())));
+        }
+    };
+    let id = match prop_string(props, "id", &what)? {
+        Some(id) => id,
+        None => feature.get("id").and_then(scalar_text).ok_or_else(|| {
+            MapError::invalid(
+                format!("{what} has no `id` property"),
+                Some("give every area a unique `properties.id`, e.g. its room number".into()),
+            )
+        })?,
+    };
+    let what = format!("feature {index} (`{id}`)");
+    if let Some(previous) = first_index.insert(id.clone(), index) {
+        return Err(MapError::invalid(
+            format!("{what} reuses the id of feature {previous}"),
+            Some("area ids must be unique: rename one of the two".into()),
+        ));
+    }
+    let category = prop_string(props, "category", &what)?.ok_or_else(|| {
+        MapError::invalid(
+            format!("{what} has no `category` property"),
+            Some("set `properties.category`: room, area, corridor, exit, stairs...".into()),
+        )
+    })?;
+    let mut area = RawArea::new(id, category, Vec::new());
+    area.subcategory = prop_string(props, "subcategory", &what)?;
+    area.name = prop_string(props, "name", &what)?;
+    area.aliases = prop_list(props, "aliases", &what)?;
+    area.level = prop_string(props, "level", &what)?;
+    let doors = prop_list(props, "doors", &what)?;
+    Ok((area, what, doors))
+}
+
+/// A door: the ids of the two areas it joins.
+type Door = (String, String);
+
+/// Pass two: each area's shape in map metres, and the doors its feature lists, each once.
+fn place_areas(
+    read: Features,
+    projector: &Projector,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<RawArea>, Vec<Door>), MapError> {
+    let Features {
+        pending,
+        first_index,
+        skipped,
+    } = read;
     let mut doors = Vec::new();
     let mut seen_doors = HashSet::new();
     let mut areas = Vec::with_capacity(pending.len());
     for p in pending {
-        let shape = build_shape(&p.polygons, &projector, &p.what)?;
+        let shape = build_shape(&p.polygons, projector, &p.what)?;
         if shape.dropped_holes > 0 {
             warnings.push(format!(
                 "{}: dropped {} hole(s) of secondary MultiPolygon parts",
@@ -186,42 +243,30 @@ fn parse(text: &str, path: &str, fallback_name: &str) -> Result<(RawMap, Vec<Str
         area.parts = shape.parts;
         areas.push(area);
     }
+    Ok((areas, doors))
+}
 
-    let top = |key: &str| {
-        doc.get(key)
-            .or_else(|| doc.get("properties").and_then(|p| p.get(key)))
-            .and_then(Value::as_str)
-            .map(str::to_string)
-    };
-    // A foreign member of the FeatureCollection (RFC 7946 sec. 6.1), like `name` and `start`.
-    let robot_frame = match doc
+/// The collection's `robot_frame`: a foreign member of the FeatureCollection (RFC 7946 sec.
+/// 6.1), like `name` and `start`, or one of its `properties`.
+fn robot_frame(doc: &Value) -> Result<Option<crate::map::frame::Transform>, MapError> {
+    let Some(v) = doc
         .get("robot_frame")
         .or_else(|| doc.get("properties").and_then(|p| p.get("robot_frame")))
-    {
-        None => None,
-        Some(v) => Some(
-            serde_json::from_value::<crate::map::frame::Transform>(v.clone()).map_err(|e| {
-                MapError::invalid(
-                    format!("`robot_frame`: {e}"),
-                    Some(
-                        "give {\"translation\": [TX, TY], \"rotation_deg\": R, \"scale\": S} \
-                         (map metres to the robot's map frame)"
-                            .into(),
-                    ),
-                )
-            })?,
-        ),
+    else {
+        return Ok(None);
     };
-    let map = RawMap {
-        robot_frame,
-        name: top("name").unwrap_or_else(|| fallback_name.to_string()),
-        north: 90.0,
-        georef: Some(projector.origin()),
-        start: top("start"),
-        areas,
-        doors,
-    };
-    Ok((map, warnings))
+    serde_json::from_value::<crate::map::frame::Transform>(v.clone())
+        .map(Some)
+        .map_err(|e| {
+            MapError::invalid(
+                format!("`robot_frame`: {e}"),
+                Some(
+                    "give {\"translation\": [TX, TY], \"rotation_deg\": R, \"scale\": S} \
+                     (map metres to the robot's map frame)"
+                        .into(),
+                ),
+            )
+        })
 }
 
 /// Reads a text file, mapping failures to [`MapError::Io`].
