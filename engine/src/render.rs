@@ -45,30 +45,28 @@ pub fn svg(map: &Map, g: Option<&Grounding>, width: f64) -> String {
     s
 }
 
+/// Panels side by side in [`svg_steps`]' grid.
+const COLS: usize = 2;
+/// Pixels between panels, and around the picture.
+const GAP: f64 = 12.0;
+/// Pixels above a panel's maps for its caption.
+const CAPTION: f64 = 50.0;
+/// Pixels under a panel's maps for their labels.
+const UNDER: f64 = 16.0;
+
 /// Renders every update of `g` (its `steps`, from a query with [`crate::Query::keep_steps`]): a grid of
 /// panels, one per trace step that produced a belief, each with the belief before the update
 /// (the uniform prior, or its input steps' beliefs added up) and after it, captioned with the
 /// step's number, type and text; then one wide panel with the final belief, the goal and the
 /// plan. `width` is the picture's width in pixels.
 pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> String {
-    const COLS: usize = 2;
-    const GAP: f64 = 12.0;
-    const CAPTION: f64 = 50.0;
-    const UNDER: f64 = 16.0;
     let goal = g.goal.as_ref().and_then(|goal| map.index_of(&goal.id));
-    let uniform = vec![1.0 / map.len().max(1) as f64; map.len()];
     let panels: Vec<(&TraceStep, Vec<f64>)> = g
         .trace
         .iter()
         .zip(steps)
         .filter_map(|(t, b)| b.as_ref().map(|b| (t, dense(map, b))))
         .collect();
-    let after_of = |step: usize| {
-        steps
-            .get(step)
-            .and_then(|b| b.as_ref())
-            .map(|b| dense(map, b))
-    };
     // One floor for every panel, the result's, at one scale, so areas line up from panel to
     // panel; a landmark on another floor shows as a panel without mass.
     let final_mass = dense(map, &g.belief);
@@ -76,7 +74,6 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
     let all: Vec<usize> = (0..map.len())
         .filter(|&i| map.areas[i].level == level)
         .collect();
-    let on_level = &all;
     let cell_w = (width - GAP) / COLS as f64 - GAP;
     let map_w = (cell_w - GAP) / 2.0;
     let probe = Frame::fit(map, &all, 0.0, 0.0, map_w, 0.5);
@@ -89,85 +86,143 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
     open_svg(&mut s, width, height);
     let _ = writeln!(s, "<title>{}</title>", escape(&g.input));
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let cell = Cell {
+        on_level: &all,
+        w: cell_w,
+        h: cell_h,
+        map_w,
+    };
     for (k, (t, after)) in panels.iter().enumerate() {
         let x0 = GAP + (k % COLS) as f64 * (cell_w + GAP);
         let y0 = GAP + (k / COLS) as f64 * (cell_h + GAP);
-        let (before, from) = if t.inputs.is_empty() {
-            (uniform.clone(), "b0 (uniform)".to_string())
-        } else {
-            let mut sum = vec![0.0; map.len()];
-            for b in t.inputs.iter().filter_map(|&i| after_of(i)) {
-                sum.iter_mut().zip(&b).for_each(|(s, x)| *s += x);
-            }
-            let names: Vec<String> = t.inputs.iter().map(|i| format!("#{i}")).collect();
-            (sum, names.join(" + "))
-        };
-        let _ = writeln!(
-            s,
-            r##"<g class="panel step" data-step="{}"><rect x="{x0:.1}" y="{y0:.1}" width="{cell_w:.1}" height="{cell_h:.1}" fill="none" stroke="#bbb"/>"##,
-            t.step
-        );
-        let head = format!(
-            "#{} {} \u{201c}{}\u{201d}",
-            t.step,
-            kind(t.chain.kind),
-            t.chain.text
-        );
-        let _ = writeln!(
-            s,
-            r##"<text class="caption" x="{:.1}" y="{:.1}" font-size="13" font-weight="bold" fill="#111">{}</text>"##,
-            x0 + 6.0,
-            y0 + 15.0,
-            escape(&clip(&head, 70))
-        );
-        let tops: Vec<String> = t
-            .top
-            .iter()
-            .map(|r| format!("{} {}", short(&r.id), pct(r.p)))
-            .collect();
-        let summary = if tops.is_empty() {
-            "changed nothing".to_string()
-        } else {
-            format!("after: {}", tops.join(", "))
-        };
-        for (k, line) in std::iter::once(summary).chain(t.note.clone()).enumerate() {
-            let _ = writeln!(
-                s,
-                r##"<text x="{:.1}" y="{:.1}" font-size="11" fill="#444">{}</text>"##,
-                x0 + 6.0,
-                y0 + 30.0 + 13.0 * k as f64,
-                escape(&clip(&line, 95))
-            );
-        }
-        for (j, (mass, label)) in [
-            (&before, format!("before: {from}")),
-            (after, "after".into()),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let mx = x0 + GAP / 2.0 + j as f64 * (map_w + GAP);
-            let my = y0 + CAPTION;
-            let frame = Frame::fit(map, &all, mx, my, map_w, 0.5);
-            let look = Look {
-                goal: None,
-                labels: Labels::Top(4),
-                uniform: j == 0 && t.inputs.is_empty(),
-            };
-            heatmap(&mut s, map, on_level, &frame, mass, &look);
-            let _ = writeln!(
-                s,
-                r##"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="#333">{}</text>"##,
-                mx + map_w / 2.0,
-                my + frame.height() + 12.0,
-                escape(&label)
-            );
-        }
-        s.push_str("</g>\n");
+        let before = before_of(map, t, steps);
+        step_panel(&mut s, map, &cell, (x0, y0), t, &before, after);
     }
+    final_panel(&mut s, map, g, &all, &final_mass, goal, (final_top, width));
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The size of one step's panel and the areas it draws.
+struct Cell<'a> {
+    on_level: &'a [usize],
+    w: f64,
+    h: f64,
+    /// Width of each of its two maps.
+    map_w: f64,
+}
+
+/// The belief before step `t` and what it is: the uniform prior, or the sum of the beliefs its
+/// input steps produced.
+fn before_of(map: &Map, t: &TraceStep, steps: &[StepBelief]) -> (Vec<f64>, String) {
+    if t.inputs.is_empty() {
+        let uniform = vec![1.0 / map.len().max(1) as f64; map.len()];
+        return (uniform, "b0 (uniform)".to_string());
+    }
+    let after_of = |step: usize| {
+        steps
+            .get(step)
+            .and_then(|b| b.as_ref())
+            .map(|b| dense(map, b))
+    };
+    let mut sum = vec![0.0; map.len()];
+    for b in t.inputs.iter().filter_map(|&i| after_of(i)) {
+        sum.iter_mut().zip(&b).for_each(|(s, x)| *s += x);
+    }
+    let names: Vec<String> = t.inputs.iter().map(|i| format!("#{i}")).collect();
+    (sum, names.join(" + "))
+}
+
+/// One step's panel at `(x0, y0)`: its caption, what it left on top, and the belief before and
+/// after it.
+fn step_panel(
+    s: &mut String,
+    map: &Map,
+    cell: &Cell,
+    (x0, y0): (f64, f64),
+    t: &TraceStep,
+    (before, from): &(Vec<f64>, String),
+    after: &[f64],
+) {
+    let (cell_w, cell_h, map_w) = (cell.w, cell.h, cell.map_w);
+    let _ = writeln!(
+        s,
+        r##"<g class="panel step" data-step="{}"><rect x="{x0:.1}" y="{y0:.1}" width="{cell_w:.1}" height="{cell_h:.1}" fill="none" stroke="#bbb"/>"##,
+        t.step
+    );
+    let head = format!(
+        "#{} {} \u{201c}{}\u{201d}",
+        t.step,
+        kind(t.chain.kind),
+        t.chain.text
+    );
+    let _ = writeln!(
+        s,
+        r##"<text class="caption" x="{:.1}" y="{:.1}" font-size="13" font-weight="bold" fill="#111">{}</text>"##,
+        x0 + 6.0,
+        y0 + 15.0,
+        escape(&clip(&head, 70))
+    );
+    let tops: Vec<String> = t
+        .top
+        .iter()
+        .map(|r| format!("{} {}", short(&r.id), pct(r.p)))
+        .collect();
+    let summary = if tops.is_empty() {
+        "changed nothing".to_string()
+    } else {
+        format!("after: {}", tops.join(", "))
+    };
+    for (k, line) in std::iter::once(summary).chain(t.note.clone()).enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" font-size="11" fill="#444">{}</text>"##,
+            x0 + 6.0,
+            y0 + 30.0 + 13.0 * k as f64,
+            escape(&clip(&line, 95))
+        );
+    }
+    for (j, (mass, label)) in [
+        (before.as_slice(), format!("before: {from}")),
+        (after, "after".into()),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mx = x0 + GAP / 2.0 + j as f64 * (map_w + GAP);
+        let my = y0 + CAPTION;
+        let frame = Frame::fit(map, cell.on_level, mx, my, map_w, 0.5);
+        let look = Look {
+            goal: None,
+            labels: Labels::Top(4),
+            uniform: j == 0 && t.inputs.is_empty(),
+        };
+        heatmap(s, map, cell.on_level, &frame, mass, &look);
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="#333">{}</text>"##,
+            mx + map_w / 2.0,
+            my + frame.height() + 12.0,
+            escape(&label)
+        );
+    }
+    s.push_str("</g>\n");
+}
+
+/// The wide last panel, `final_top` pixels down a picture `width` wide: the final belief with
+/// the goal and the plan, captioned with the answer, the plan and what was not understood.
+fn final_panel(
+    s: &mut String,
+    map: &Map,
+    g: &Grounding,
+    on_level: &[usize],
+    final_mass: &[f64],
+    goal: Option<usize>,
+    (final_top, width): (f64, f64),
+) {
     let frame = Frame::fit(
         map,
-        &all,
+        on_level,
         GAP,
         final_top + CAPTION + 6.0,
         width - 2.0 * GAP,
@@ -214,10 +269,9 @@ pub fn svg_steps(map: &Map, g: &Grounding, steps: &[StepBelief], width: f64) -> 
         labels: Labels::All,
         uniform: false,
     };
-    heatmap(&mut s, map, on_level, &frame, &final_mass, &look);
-    plan_and_goal(&mut s, &frame, g);
-    s.push_str("</g>\n</svg>\n");
-    s
+    heatmap(s, map, on_level, &frame, final_mass, &look);
+    plan_and_goal(s, &frame, g);
+    s.push_str("</g>\n");
 }
 
 /// Metres to pixels for one map drawn in a box at (`x0`, `y0`), `width` wide.
