@@ -1,0 +1,429 @@
+//! Corridors drawn as several named pieces (the shipped office): adjectives that are words of a
+//! name ("the middle corridor", eval/named.rs), the corridor crossed ("across the north corridor
+//! from sequoia", relations/across.rs) and what opens onto one end of a corridor ("the meeting
+//! room at the west end of the middle corridor", relations/inside.rs).
+
+use crate::common;
+
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::Engine;
+use common::{engine, engine_of, goal, note, raw_map, rect};
+
+fn office() -> Engine {
+    engine("maps/office.ron")
+}
+
+fn ranked(g: &Grounding) -> Vec<&str> {
+    g.top.iter().map(|t| t.id.as_str()).collect()
+}
+
+/// The two best areas, in id order: a pair the answer cannot tell apart.
+fn top_two(g: &Grounding) -> Vec<&str> {
+    let mut two: Vec<&str> = ranked(g).into_iter().take(2).collect();
+    two.sort();
+    two
+}
+
+#[test]
+fn an_ordinal_that_begins_a_name_is_a_word_of_it() {
+    let e = office();
+    // "middle" would pick the middle one of the corridors; the office names a "middle corridor".
+    let g = e.ground("the west end of the middle corridor").unwrap();
+    assert_eq!(goal(&g), "c-m-1", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        !g.chain.iter().any(|c| c.rule.starts_with("ordinals")),
+        "{:?}",
+        g.chain
+    );
+    // An ordinal that spells no name still selects: a group step, a phone room as the goal.
+    let g = e
+        .ground("the middle one of the three phone rooms on the north corridor")
+        .unwrap();
+    assert!(
+        g.chain.iter().any(|c| c.rule.starts_with("ordinals")),
+        "{:?}",
+        g.chain
+    );
+    let goal = &e.map.areas[e.map.index_of(&goal(&g)).expect("a goal")];
+    assert_eq!(
+        goal.subcategory.as_deref(),
+        Some("phone room"),
+        "{:?}",
+        g.top
+    );
+}
+
+#[test]
+fn a_direction_that_begins_a_name_is_a_word_of_it() {
+    let e = office();
+    // The north entrance hall is a corridor too, and lies farther north: the corridor *named*
+    // "north corridor" is meant, not the northernmost corridor.
+    let g = e.ground("the north corridor").unwrap();
+    assert!(goal(&g).starts_with("c-n-"), "{:?}", g.top);
+    let hall = g.top.iter().find(|t| t.id == "c-nh").map_or(0.0, |t| t.p);
+    assert!(hall < 0.05, "{:?}", g.top);
+    // The whole name is a term of its own in the trace.
+    assert!(g
+        .trace
+        .iter()
+        .any(|t| t.words.iter().any(|w| w.word == "north corridor"
+            && w.term == "=north corridor"
+            && !w.matched.is_empty())));
+}
+
+#[test]
+fn a_name_with_an_adjective_is_found_on_a_hand_built_map() {
+    // No vocabulary of the rules knows "first aid": the map's own name decides.
+    let mut aid = rect("r1", "room", 0.0, 0.0, 4.0, 4.0);
+    aid.name = Some("first aid room".into());
+    let e = engine_of(raw_map(
+        "row",
+        vec![
+            rect("r0", "room", -4.0, 0.0, 0.0, 4.0),
+            aid,
+            rect("r2", "room", 4.0, 0.0, 8.0, 4.0),
+        ],
+    ));
+    let g = e.ground("the first aid room").unwrap();
+    assert_eq!(goal(&g), "r1", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Without the name, "first" counts: the first room from the west is r0.
+    let g = e.ground("the first room from the west").unwrap();
+    assert_eq!(goal(&g), "r0", "{:?}", g.top);
+}
+
+#[test]
+fn the_corridor_named_is_the_one_crossed() {
+    let e = office();
+    // Sequoia lies between the north and the middle corridor's blocks; across the north
+    // corridor from it is acadia, not a room of its own block.
+    let g = e
+        .ground("the room across the north corridor from sequoia")
+        .unwrap();
+    assert_eq!(goal(&g), "112", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "across[\"across\"] + across_links[\"from\"]"),
+        "{:?}",
+        g.chain
+    );
+    let g = e
+        .ground("the phone room across the middle corridor from denali")
+        .unwrap();
+    assert_eq!(goal(&g), "210", "{:?}", g.top);
+    // Denali does not border the north corridor: said so, not guessed.
+    let g = e
+        .ground("the room across the north corridor from denali")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        note(&g, "across").contains("borders none of the corridors named"),
+        "{:?}",
+        g.trace
+    );
+}
+
+#[test]
+fn the_plain_across_phrases_stay() {
+    let e = engine("maps/spine.geojson");
+    for q in [
+        "the room across the hall from the kitchen",
+        "the room across the main hallway from the kitchen",
+    ] {
+        let g = e.ground(q).unwrap();
+        assert_eq!(goal(&g), "111", "{q}: {:?}", g.top);
+    }
+}
+
+#[test]
+fn what_opens_onto_one_end_of_a_corridor_is_at_that_end() {
+    let e = office();
+    let g = e
+        .ground("the meeting room at the west end of the middle corridor")
+        .unwrap();
+    assert_eq!(goal(&g), "204", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Both offices at the east end of the north corridor, one on each side: asked, not guessed.
+    let g = e
+        .ground("the office at the east end of the north corridor")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert_eq!(top_two(&g), ["130", "234"], "{:?}", g.top);
+    // On a one-piece hallway the same: the two rooms at its west end.
+    let g = engine("maps/spine.geojson")
+        .ground("the room at the west end of the hallway")
+        .unwrap();
+    assert_eq!(top_two(&g), ["101", "201"], "{:?}", g.top);
+}
+
+#[test]
+fn the_middle_of_a_corridor_is_the_middle_of_all_its_pieces() {
+    let e = office();
+    let g = e
+        .ground("the phone room in the middle of the middle corridor")
+        .unwrap();
+    assert_eq!(goal(&g), "210", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "middles[\"in the middle of\"]"
+                && c.kind == beliefnav_engine::result::StepKind::Middle),
+        "{:?}",
+        g.chain
+    );
+    // Alone, the middle of the whole floor: of the east-west corridors, the middle one's centre.
+    let g = e.ground("the east-west corridor in the middle").unwrap();
+    assert_eq!(goal(&g), "c-m-3", "{:?}", g.top);
+    // "in the middle of the building" is the same: the building is the whole map.
+    let h = e
+        .ground("the east-west corridor in the middle of the building")
+        .unwrap();
+    assert_eq!(goal(&h), "c-m-3", "{:?}", h.top);
+    // The weight is RON's: with a spread of 10 half-lengths the middle says nothing.
+    let text = std::fs::read_to_string(format!("{}/rules/default.ron", common::ROOT)).unwrap();
+    let wide = text.replace("middle_spread: 0.25", "middle_spread: 10.0");
+    let rules = beliefnav_engine::rules::Rules::from_str(&wide, "wide.ron").unwrap();
+    let map = beliefnav_engine::map::Map::load(
+        format!("{}/maps/office.ron", common::ROOT).as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    let g = Engine::new(map, rules)
+        .ground("the phone room in the middle of the middle corridor")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+#[test]
+fn the_middle_one_of_a_group_stays_a_group() {
+    let e = engine("maps/spine.geojson");
+    // Three rooms between the west wing and office 204 on the north side: 201, 202, 203.
+    let g = e
+        .ground("the middle of the three rooms between the west wing and 204")
+        .unwrap();
+    assert!(
+        g.chain
+            .iter()
+            .all(|c| c.kind != beliefnav_engine::result::StepKind::Middle),
+        "{:?}",
+        g.chain
+    );
+}
+
+#[test]
+fn what_lies_on_a_corridor_opens_onto_it() {
+    let e = office();
+    // Redwood and arches are the meeting rooms with a door onto the south corridor.
+    let g = e.ground("the meeting room on the south corridor").unwrap();
+    assert_eq!(top_two(&g), ["202", "404"], "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule == "on_corridor[\"on\"]"
+                && c.kind == beliefnav_engine::result::StepKind::On),
+        "{:?}",
+        g.chain
+    );
+    // 210 and 252 have doors onto the middle corridor, 203 and 255 onto the south corridor.
+    for (q, want) in [
+        ("the phone room off the middle corridor", ["210", "252"]),
+        ("the phone room off the south corridor", ["203", "255"]),
+    ] {
+        let g = e.ground(q).unwrap();
+        assert_eq!(top_two(&g), want, "{q}: {:?}", g.top);
+    }
+    // A landmark that is no corridor: near it, as before.
+    let g = e.ground("the phone room along the game room").unwrap();
+    assert!(
+        note(&g, "on_corridor").contains("is no corridor"),
+        "{:?}",
+        g.trace
+    );
+    // "on" before a side, the robot's side or a floor keeps those readings.
+    let g = e.ground("the meeting room on the north side").unwrap();
+    assert!(g
+        .chain
+        .iter()
+        .all(|c| c.kind != beliefnav_engine::result::StepKind::On));
+}
+
+#[test]
+fn a_clause_with_no_head_of_its_own_keeps_the_heads_kind() {
+    let e = office();
+    // No meeting room on the south corridor faces the lobby: the answer stays one of the two
+    // meeting rooms (asked about), never the library that does face it.
+    let g = e
+        .ground("the meeting room on the south corridor that faces the lobby")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert_eq!(top_two(&g), ["202", "404"], "{:?}", g.top);
+}
+
+#[test]
+fn an_ordinal_short_of_areas_in_line_counts_along_the_corridor() {
+    let e = engine("maps/spine.geojson");
+    // The lobby's own row has one office east of it (114); along the hallway, both sides, the
+    // offices east of the lobby are 211 (north) then 114.
+    let g = e.ground("the second office east of the lobby").unwrap();
+    assert_eq!(goal(&g), "114", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+    // Phone booths east of the lobby: 210 (north), then 113 (south).
+    let g = e
+        .ground("the second phone booth east of the lobby")
+        .unwrap();
+    assert_eq!(goal(&g), "113", "{:?}", g.top);
+    // In line there are enough: the lobby's own row counts, as before.
+    let g = e.ground("two doors east of the lobby").unwrap();
+    assert_eq!(goal(&g), "112", "{:?}", g.top);
+    // Beyond what the corridor holds, it says nothing.
+    let g = e.ground("the ninth office east of the lobby").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+/// A walkway drawn under two rooms at its west end (as real IMDF levels draw them), with two
+/// rooms bordering it at its east end.
+fn walkway_under_rooms() -> Engine {
+    let mut hall = rect("hall", "corridor", 0.0, 0.0, 30.0, 10.0);
+    hall.name = Some("hall".into());
+    engine_of(raw_map(
+        "walkway",
+        vec![
+            hall,
+            rect("ra", "room", 0.0, 6.0, 6.0, 10.0),
+            rect("rb", "room", 0.0, 0.0, 6.0, 4.0),
+            rect("rc", "room", 24.0, 10.0, 30.0, 16.0),
+            rect("rd", "room", 24.0, -6.0, 30.0, 0.0),
+        ],
+    ))
+}
+
+#[test]
+fn across_a_room_drawn_over_the_walkway_is_its_other_side() {
+    let e = walkway_under_rooms();
+    let g = e.ground("the room opposite ra").unwrap();
+    assert_eq!(goal(&g), "rb", "{:?}", g.top);
+    let g = e.ground("the room across the hall from rb").unwrap();
+    assert_eq!(goal(&g), "ra", "{:?}", g.top);
+}
+
+#[test]
+fn a_corridor_holding_rooms_still_has_what_borders_its_ends() {
+    let e = walkway_under_rooms();
+    // ra and rb lie in the walkway's polygon, at its west end: not at its east end.
+    let g = e.ground("the room at the east end of the hall").unwrap();
+    assert_eq!(top_two(&g), ["rc", "rd"], "{:?}", g.top);
+    let g = e.ground("the room at the west end of the hall").unwrap();
+    assert_eq!(top_two(&g), ["ra", "rb"], "{:?}", g.top);
+}
+
+#[test]
+fn a_relation_word_is_no_misspelling_of_a_map_term() {
+    let e = engine("maps/spine.geojson");
+    // "halfway" is one edit from "hallway", but the rules know it (`middles`: "halfway along").
+    let g = e.ground("halfway").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    // A real misspelling still reads.
+    let g = e.ground("the hallwya").unwrap();
+    assert_eq!(goal(&g), "H1", "{:?}", g.top);
+}
+
+#[test]
+fn a_count_from_a_reference_does_not_order_mirror_images() {
+    let e = office();
+    // Phone rooms 203 and 216 are mirror images across the middle block from the west exit:
+    // equally far, so neither is "the first" or "the second".
+    for q in [
+        "the first phone room from the west exit",
+        "the second phone room from the west exit",
+    ] {
+        let g = e.ground(q).unwrap();
+        assert_ne!(g.status, Status::Ok, "{q}: {:?}", g.top);
+        assert_eq!(top_two(&g), ["203", "216"], "{q}: {:?}", g.top);
+        assert!(
+            note(&g, "orders").contains("as far as"),
+            "{q}: {:?}",
+            g.trace
+        );
+    }
+}
+
+#[test]
+fn but_before_a_place_excludes_it() {
+    let e = office();
+    let g = e
+        .ground("any meeting room but yosemite near the north exit")
+        .unwrap();
+    assert!(g.top.first().is_some_and(|t| t.id != "124"), "{:?}", g.top);
+    assert!(
+        g.top.iter().all(|t| t.id != "124" || t.p < 0.01),
+        "{:?}",
+        g.top
+    );
+}
+
+#[test]
+fn a_landmark_with_doors_on_two_sides_faces_no_one_way() {
+    // The lobby has doors north (south corridor) and west (south entrance hall): "behind" it
+    // is not a side, and with no robot pose the frame is unknown.
+    let g = office().ground("the room behind the lobby").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+#[test]
+fn travel_written_after_a_landmark_orders_the_heads_count() {
+    let e = office();
+    // Offices on the south corridor, west to east: 205, 207, 406, 408.
+    let g = e
+        .ground("the last office on the south corridor going east")
+        .unwrap();
+    assert_eq!(goal(&g), "408", "{:?}", g.top);
+    let g = e
+        .ground("the first office on the south corridor going east")
+        .unwrap();
+    assert_eq!(goal(&g), "205", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}
+
+#[test]
+fn along_a_side_is_on_that_side() {
+    let e = engine("maps/spine.geojson");
+    // The phone booths on the north side of the hallway are 203 and 210; "along" that side is
+    // in it, not near it (which would bring in the south side's booths across the hallway).
+    let along = e
+        .ground("the phone booth along the north side of the hallway")
+        .unwrap();
+    assert_eq!(top_two(&along), ["203", "210"], "{:?}", along.top);
+    assert!(
+        note(&along, "on_corridor").contains("a side"),
+        "{:?}",
+        along.trace
+    );
+}
+
+#[test]
+fn a_side_of_a_part_named_only_by_adjectives_is_within_it() {
+    // A row of rooms and no wing: "the east wing" is the east part of the map, and its east
+    // side lies within it (a side outside would leave its own easternmost rooms out).
+    let rooms: Vec<_> = (0..6)
+        .map(|k| {
+            let x = 4.0 * k as f64;
+            rect(&format!("r{k}"), "room", x, 0.0, x + 4.0, 4.0)
+        })
+        .collect();
+    let e = engine_of(raw_map("row", rooms));
+    let g = e
+        .ground("the room on the east side of the east wing")
+        .unwrap();
+    assert_eq!(goal(&g), "r5", "{:?}", g.top);
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.kind == beliefnav_engine::result::StepKind::Inside),
+        "{:?}",
+        g.chain
+    );
+}

@@ -1,0 +1,339 @@
+//! Parse errors (span, message, help) and properties: the parser never panics and every span
+//! it returns is a slice of the input.
+
+use crate::common;
+
+use std::sync::OnceLock;
+
+use beliefnav_grammar::{Description, Relation};
+use common::*;
+use proptest::prelude::*;
+
+#[test]
+fn empty_phrase_is_an_error_with_help() {
+    for input in ["", "   ", " , "] {
+        let e = fail(input);
+        assert!(e.help.is_some(), "{input:?}: no help");
+        let (s, end) = span_of(&e);
+        assert!(s <= end && end <= input.len(), "{input:?}: span {s}..{end}");
+    }
+}
+
+#[test]
+fn too_long_phrase_is_an_error_with_help() {
+    let max = vocabulary().max_phrase_chars;
+    let input = "the kitchen ".repeat(max / 12 + 2);
+    assert!(input.chars().count() > max);
+    let e = fail(&input);
+    assert!(e.message.contains(&max.to_string()), "{}", e.message);
+    assert!(e.help.is_some());
+    // Exactly at the limit is accepted (if it parses at all it must not be rejected as too long).
+    let ok = format!(
+        "{}{}",
+        "x".repeat(max - "the kitchen".len() - 1),
+        " the kitchen"
+    );
+    assert_eq!(ok.chars().count(), max);
+    if let Err(e) = grammar().parse(&ok) {
+        assert!(!e.message.contains("at most"), "{}", e.message);
+    }
+}
+
+#[test]
+fn dangling_relation_is_an_error_pointing_at_it() {
+    for input in [
+        "the room next to",
+        "the room next to ",
+        "the meeting room near",
+    ] {
+        let e = fail(input);
+        let (s, end) = span_of(&e);
+        let rel = input
+            .rfind(if input.contains("next") {
+                "next"
+            } else {
+                "near"
+            })
+            .unwrap();
+        assert!(
+            s >= rel && end <= input.len(),
+            "{input:?}: span {s}..{end} does not point at the relation or after it"
+        );
+        assert!(e.help.is_some(), "{input:?}: no help");
+    }
+}
+
+#[test]
+
+fn dangling_relation_says_a_place_is_missing() {
+    for input in [
+        "the room next to",
+        "the meeting room near",
+        "the room next to ",
+    ] {
+        let e = fail(input);
+        assert!(
+            e.message.contains("place was expected"),
+            "{input:?}: {}",
+            e.message
+        );
+        assert!(
+            e.help.as_deref().unwrap_or("").contains("the kitchen"),
+            "{input:?}: {:?}",
+            e.help
+        );
+    }
+}
+
+#[test]
+
+fn relation_followed_by_an_article_only_is_an_error() {
+    fail("the kitchen near the");
+}
+
+#[test]
+fn between_with_a_dangling_and_is_an_error() {
+    let input = "the area between yosemite and";
+    let e = fail(input);
+    assert!(
+        span_of(&e).0 >= input.find("and").unwrap(),
+        "{:?}",
+        span_of(&e)
+    );
+    assert!(e.help.is_some());
+}
+
+// ── properties ──────────────────────────────────────────────────────────────────────────────
+
+fn check_spans(input: &str, d: &Description) {
+    at(input, d.span);
+    for w in d.head.words.iter().chain(&d.head.dummies) {
+        at(input, w.span);
+    }
+    for c in &d.constraints {
+        at(input, c.span);
+        at(input, c.phrase.span);
+        match &c.relation {
+            Relation::Between { first, second } => {
+                check_spans(input, first);
+                if let Some(second) = second {
+                    check_spans(input, second);
+                }
+            }
+            Relation::Region { direction } => {
+                at(input, direction.token.span);
+            }
+            Relation::Place { landmarks, .. } => {
+                for l in landmarks {
+                    check_spans(input, l);
+                }
+            }
+            Relation::Unknown { landmark: None }
+            | Relation::Level { .. }
+            | Relation::Egocentric { .. }
+            | Relation::Travel { .. } => {}
+            _ => check_spans(input, landmark(c)),
+        }
+    }
+    for a in &d.appositions {
+        check_spans(input, a);
+    }
+}
+
+fn check(input: &str) {
+    match grammar().parse(input) {
+        Ok(c) => {
+            assert_eq!(c.input, input);
+            check_spans(input, &c.destination);
+        }
+        Err(e) => {
+            let (s, end) = span_of(&e);
+            assert!(
+                s <= end && end <= input.len(),
+                "{input:?}: error span {s}..{end}"
+            );
+            assert!(
+                input.is_char_boundary(s) && input.is_char_boundary(end),
+                "{input:?}: error span {s}..{end} splits a character"
+            );
+        }
+    }
+}
+
+fn vocabulary_words() -> &'static [String] {
+    static W: OnceLock<Vec<String>> = OnceLock::new();
+    W.get_or_init(all_vocabulary_words)
+}
+
+fn all_vocabulary_words() -> Vec<String> {
+    let v = vocabulary();
+    let mut out: Vec<String> = [
+        &v.politeness,
+        &v.verbs,
+        &v.objects,
+        &v.particles,
+        &v.fillers,
+        &v.articles,
+        &v.dummies,
+        &v.clause_openers,
+        &v.conjunctions,
+        &v.across,
+        &v.between,
+        &v.containment,
+        &v.direction_links,
+    ]
+    .into_iter()
+    .flatten()
+    .cloned()
+    .collect();
+    out.extend(
+        v.proximity
+            .keys()
+            .chain(v.directions.keys())
+            .chain(v.direction_prefixes.keys())
+            .chain(v.direction_nouns.keys())
+            .chain(v.directional_prepositions.keys())
+            .chain(v.sizes.keys())
+            .cloned(),
+    );
+    out.extend(
+        [
+            "kitchen", "room", "124", "100.1", "men’s", ",", ";", "-", ".", "«", "é",
+        ]
+        .map(String::from),
+    );
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn never_panics_on_arbitrary_strings(input in "\\PC{0,80}") {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_arbitrary_bytes_as_text(input in any::<String>()) {
+        check(&input);
+    }
+
+    #[test]
+    fn never_panics_on_vocabulary_sequences(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..14), seps in proptest::collection::vec(prop_oneof![Just(" "), Just(", "), Just("-"), Just("  ")], 14)) {
+        let vocab = vocabulary_words();
+        let mut input = String::new();
+        for (k, p) in picks.iter().enumerate() {
+            if k > 0 {
+                input.push_str(seps[k]);
+            }
+            input.push_str(&vocab[p.index(vocab.len())]);
+        }
+        check(&input);
+    }
+}
+
+#[test]
+fn too_many_relations_is_an_error_not_a_slow_parse() {
+    // Nested relations cost the PEG parser more than linear time: refused with a clear limit.
+    let phrase = format!("{}the kitchen", "between ".repeat(40));
+    let e = grammar().parse(&phrase).unwrap_err();
+    assert!(e.message.contains("40 relation words"), "{}", e.message);
+    assert!(e
+        .help
+        .as_deref()
+        .unwrap_or("")
+        .contains("vocabulary.max_relations"));
+    // A long but ordinary phrase is within the limit.
+    let ok = "the meeting room next to the kitchen, south of the lobby, between the lab and the \
+              library, across the hall from 124, not the one by the stairs";
+    assert!(grammar().parse(ok).is_ok());
+}
+
+/// Descriptions in a parsed tree, itself included.
+fn descriptions(d: &beliefnav_grammar::Description) -> usize {
+    let mut n = 1;
+    for c in &d.constraints {
+        n += match &c.relation {
+            Relation::Between { first, second } => {
+                descriptions(first) + second.as_deref().map_or(0, descriptions)
+            }
+            Relation::Proximity { landmark, .. } | Relation::Directional { landmark, .. } => {
+                descriptions(landmark)
+            }
+            _ => 0,
+        };
+    }
+    n + d.appositions.iter().map(descriptions).sum::<usize>()
+}
+
+#[test]
+fn nested_plural_betweens_grow_the_tree_linearly() {
+    // "between between ... the kitchen": one plural landmark per "between", not two copies of
+    // it (which doubled the tree, and the work of grounding it, at each level).
+    for n in [1usize, 6, 11] {
+        let phrase = format!("{}the kitchen", "between ".repeat(n));
+        let d = grammar().parse(&phrase).unwrap().destination;
+        assert_eq!(descriptions(&d), n + 1, "{phrase}");
+    }
+}
+
+#[test]
+fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
+    // A person's sentence is no parse error: what reads is the destination, the rest is
+    // reported (the evaluator lists it as ignored, so the answer is never `ok`).
+    let input = "the office next to the kitchen, not that one but the next";
+    let c = parse(input);
+    assert_eq!(words(&c.destination), ["office"]);
+    assert_eq!(
+        landmark(&c.destination.constraints[0]).head.words[0].text,
+        "kitchen"
+    );
+    let unread = c.unread.expect("the rest is kept");
+    assert_eq!(at(input, unread.span), "not that one but the next");
+    assert_eq!(unread.text, "not that one but the next");
+    // A phrase that reads to its end has nothing unread...
+    assert!(parse("the office next to the kitchen").unread.is_none());
+    // ...and one cut short is still an error that says a place is missing.
+    let e = fail("the office next to the kitchen and north of the");
+    assert!(e.message.contains("a place was expected"), "{}", e.message);
+}
+
+#[test]
+fn an_error_shows_no_terminal_escape_that_was_typed() {
+    use miette::{GraphicalReportHandler, GraphicalTheme};
+    let input = "the \u{202e}room \u{1b}[31m next to";
+    let e = fail(input);
+    let mut out = String::new();
+    GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
+        .render_report(&mut out, &e)
+        .unwrap();
+    assert!(
+        !out.contains('\u{1b}') && !out.contains('\u{202e}'),
+        "{out:?}"
+    );
+    // The label still points at the same bytes of what was typed.
+    let (start, end) = span_of(&e);
+    assert!(
+        input.is_char_boundary(start) && input.is_char_boundary(end),
+        "{start}..{end}"
+    );
+}
+
+#[test]
+fn a_tangle_of_short_words_is_refused_within_a_bounded_number_of_steps() {
+    // Found by the grammar fuzzer: each added "to" multiplied the readings tried (0.18 s for
+    // these 158 bytes in a release build, 15 s under the fuzzer). The parse stops at
+    // `vocabulary.max_parse_calls` and says so.
+    let input = ";e-u--53333\u{3},------\u{b}\u{0}\u{0}  in\t\u{0}[\u{0}\u{0}eae g ro o\u{0}\u{0}\u{0}te pr to! to\rkin\r\r\r\r\r\rto  to\r\r\r\r\r\r\ryo  to\r\r\r\r\r\rto  to\r\r\r\r\r\r\ryo  to\r\r\r\rw the of to\rkin\r\r\r\r\r\rtg  to\u{0}em near, t\u{fffd}\u{fffd}\u{fffd}\u{5}\u{fffd}e";
+    let e = fail(input);
+    assert!(e.message.contains("too tangled"), "{}", e.message);
+    assert!(
+        e.help
+            .as_deref()
+            .is_some_and(|h| h.contains("max_parse_calls")),
+        "{:?}",
+        e.help
+    );
+    // A long phrase people say stays far below the limit.
+    parse("could you please head over to the small phone booth right next to the kitchen on the north side of the main corridor, the one across from the lobby and not far from the west exit");
+}

@@ -1,0 +1,266 @@
+//! The relations of `Relation::Place` (engine/src/relations/): each phrase of the RON class
+//! becomes its relation with its landmarks, and the words around it keep their old readings.
+
+use crate::common;
+use beliefnav_grammar::{PlaceRelation, Relation};
+use common::*;
+
+fn place(input: &str) -> (PlaceRelation, Vec<Vec<String>>, String) {
+    let c = parse(input);
+    let k = &c.destination.constraints[0];
+    match &k.relation {
+        Relation::Place {
+            relation,
+            landmarks,
+        } => (
+            *relation,
+            landmarks
+                .iter()
+                .map(|l| words(l).iter().map(|w| w.to_string()).collect())
+                .collect(),
+            k.rule.clone(),
+        ),
+        r => panic!("{input:?}: not a place relation: {r:?}"),
+    }
+}
+
+#[test]
+fn landmark_frame_phrases_take_the_facing_hint_with_them() {
+    let (rel, lms, rule) = place("the room left of the printer as you face it");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 270.0 });
+    assert_eq!(lms, vec![vec!["printer".to_string()]]);
+    assert_eq!(
+        rule,
+        "landmark_frame[\"left of\"] + facing_hints[\"as you face it\"]"
+    );
+    // "right" is a tightener elsewhere ("right next to"), and a side here.
+    let (rel, _, _) = place("the office right of the kitchen");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 90.0 });
+    let (rel, _, _) = place("the desk in front of the lobby");
+    assert_eq!(rel, PlaceRelation::LandmarkFrame { angle: 0.0 });
+    let c = parse("the room right next to the kitchen");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Proximity { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    // The robot's own frame is still read first.
+    let c = parse("the door in front of you");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Egocentric { angle } if angle == 0.0
+    ));
+    // A hint with no landmark frame before it stays a relation the rules do not know.
+    let c = parse("the room on the north side as you face it");
+    assert!(
+        c.destination
+            .constraints
+            .iter()
+            .any(|k| matches!(k.relation, Relation::Unknown { .. })),
+        "{:#?}",
+        c.destination.constraints
+    );
+}
+
+#[test]
+fn above_and_below_carry_their_floor_step_and_plan_direction() {
+    let (rel, lms, rule) = place("the restroom above the lobby");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: 1,
+            angle: 90.0
+        }
+    );
+    assert_eq!(lms, vec![vec!["lobby".to_string()]]);
+    assert_eq!(rule, "vertical_prepositions[\"above\"]");
+    let (rel, _, _) = place("the room directly below the kitchen");
+    assert_eq!(
+        rel,
+        PlaceRelation::Vertical {
+            step: -1,
+            angle: 270.0
+        }
+    );
+}
+
+#[test]
+fn depth_adjectives_belong_to_the_noun_phrase() {
+    let c = parse("the inner of the two stairs");
+    let h = &c.destination.head;
+    assert_eq!(h.depths.len(), 1, "{h:#?}");
+    assert_eq!(h.depths[0].1, beliefnav_grammar::DepthOrder::Inner);
+    assert_eq!(h.count.as_ref().map(|c| c.1), Some(2));
+    assert_eq!(words(&c.destination), vec!["stairs"]);
+    let c = parse("the outermost office");
+    assert_eq!(
+        c.destination.head.depths[0].1,
+        beliefnav_grammar::DepthOrder::Outer
+    );
+}
+
+#[test]
+fn walls_thresholds_and_corridors_that_run_past() {
+    let (rel, lms, rule) = place("the office along the south wall");
+    assert_eq!(rel, PlaceRelation::Wall { angle: Some(270.0) });
+    assert!(lms.is_empty());
+    assert_eq!(rule, "walls[\"along wall\"]");
+    let (rel, lms, _) = place("the door on the outside wall of the west wing");
+    assert_eq!(rel, PlaceRelation::Wall { angle: None });
+    assert_eq!(lms, vec![vec!["wing".to_string()]]);
+    // A plain wall with a landmark is a side of that landmark, as before.
+    let c = parse("the room on the north wall of the hallway");
+    assert!(
+        matches!(
+            c.destination.constraints[0].relation,
+            Relation::Directional { .. }
+        ),
+        "{:#?}",
+        c.destination.constraints
+    );
+    let (rel, lms, rule) = place("wait right outside the kitchen");
+    assert_eq!(rel, PlaceRelation::Outside);
+    assert_eq!(lms, vec![vec!["kitchen".to_string()]]);
+    assert_eq!(rule, "outside[\"outside\"]");
+    let c = parse("the hallway that runs past the kitchen and the lobby");
+    let d = &c.destination;
+    let Relation::Place {
+        relation: PlaceRelation::Passes,
+        landmarks,
+    } = &d.constraints[0].relation
+    else {
+        panic!("{:#?}", d.constraints);
+    };
+    let words: Vec<Vec<&str>> = landmarks.iter().map(words).collect();
+    assert_eq!(words, vec![vec!["kitchen"], vec!["lobby"]]);
+}
+
+#[test]
+fn wait_opens_a_command() {
+    let c = parse("Wait for me in the lobby");
+    assert_eq!(
+        c.opener.as_ref().map(|o| o.text.as_str()),
+        Some("wait for me in")
+    );
+    assert_eq!(words(&c.destination), vec!["lobby"]);
+}
+
+#[test]
+fn across_names_the_corridor_crossed_before_from() {
+    let c = parse("the room across the main corridor from the kitchen");
+    let k = &c.destination.constraints[0];
+    match &k.relation {
+        Relation::Across { landmark, crossed } => {
+            assert_eq!(words(landmark), ["kitchen"]);
+            let crossed = crossed.as_deref().expect("a corridor crossed");
+            let input = "the room across the main corridor from the kitchen";
+            assert_eq!(
+                &input[crossed.span.start..crossed.span.end],
+                "the main corridor"
+            );
+        }
+        r => panic!("not across: {r:?}"),
+    }
+    assert_eq!(k.rule, "across[\"across\"] + across_links[\"from\"]");
+    // The fixed phrases keep one landmark.
+    for q in [
+        "the room across the hall from the kitchen",
+        "the room across from the kitchen",
+        "the room across the kitchen",
+    ] {
+        match &parse(q).destination.constraints[0].relation {
+            Relation::Across { landmark, crossed } => {
+                assert!(crossed.is_none(), "{q}");
+                assert_eq!(words(landmark), ["kitchen"], "{q}");
+            }
+            r => panic!("{q}: not across: {r:?}"),
+        }
+    }
+}
+
+#[test]
+fn middles_take_a_landmark_or_stand_alone() {
+    let (rel, lms, rule) = place("the phone room in the middle of the corridor");
+    assert_eq!(rel, PlaceRelation::Middle);
+    assert_eq!(lms, vec![vec!["corridor".to_string()]]);
+    assert_eq!(rule, "middles[\"in the middle of\"]");
+    let (rel, lms, rule) = place("the corridor in the middle");
+    assert_eq!(rel, PlaceRelation::Middle);
+    assert!(lms.is_empty());
+    assert_eq!(rule, "middles_alone[\"in the middle\"]");
+    let (_, lms, _) = place("the office halfway down the hallway");
+    assert_eq!(lms, vec![vec!["hallway".to_string()]]);
+    // "the middle of the three offices" picks one of a group: no relation.
+    let c = parse("the middle of the three offices");
+    assert!(
+        c.destination.constraints.is_empty(),
+        "{:#?}",
+        c.destination.constraints
+    );
+    assert_eq!(c.destination.head.ordinal.as_ref().map(|o| o.1), Some(0));
+}
+
+#[test]
+fn farthest_first_in_a_noun_phrase_is_from_the_robot() {
+    let c = parse("the farthest meeting room");
+    assert!(c.destination.head.nearest.is_some());
+    assert!(c.destination.head.farthest);
+    assert!(c.destination.constraints.is_empty());
+    let c = parse("the nearest meeting room");
+    assert!(!c.destination.head.farthest);
+    // With a landmark it stays the superlative relation.
+    let c = parse("the room farthest from the lobby");
+    assert!(matches!(
+        c.destination.constraints[0].relation,
+        Relation::Superlative { .. }
+    ));
+}
+
+#[test]
+fn on_a_place_comes_after_every_reading_of_on() {
+    let (rel, lms, rule) = place("the office on the north corridor");
+    assert_eq!(rel, PlaceRelation::On);
+    assert_eq!(lms, vec![vec!["corridor".to_string()]]);
+    assert_eq!(rule, "on_corridor[\"on\"]");
+    // a side, a side and then a relation, the robot's side, a floor, a depth phrase
+    for q in [
+        "the meeting room on the north side",
+        "the meeting room on the south side west of the lobby",
+        "the room on your left",
+        "the kitchen on the second floor",
+    ] {
+        let c = parse(q);
+        assert!(
+            !c.destination.constraints.iter().any(|k| matches!(
+                k.relation,
+                Relation::Place {
+                    relation: PlaceRelation::On,
+                    ..
+                }
+            )),
+            "{q}: {:#?}",
+            c.destination.constraints
+        );
+    }
+    let c = parse("the room on the corner");
+    assert!(c.destination.constraints.is_empty());
+    assert_eq!(c.destination.head.depths.len(), 1);
+}
+
+#[test]
+fn but_excludes_unless_a_negation_follows() {
+    let c = parse("any meeting room but yosemite");
+    match &c.destination.constraints[0].relation {
+        Relation::Exclusion { landmark } => assert_eq!(words(landmark), ["yosemite"]),
+        r => panic!("not an exclusion: {r:?}"),
+    }
+    assert_eq!(c.destination.constraints[0].rule, "negations[\"but\"]");
+    // "but not yosemite": the link "but", then the exclusion "not yosemite" of the whole place.
+    let c = parse("the meeting room but not yosemite");
+    assert!(c.destination.constraints.is_empty(), "{:#?}", c.destination);
+    let a = &c.destination.appositions[0];
+    assert_eq!(a.constraints[0].rule, "negations[\"not\"]");
+}
