@@ -3,13 +3,12 @@
 
 use beliefnav_engine::map::{load_raw_level, parse_ron, Map, RawMap};
 use beliefnav_engine::result::{Grounding, Status, StepKind};
-use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine_of(raw: RawMap) -> Engine {
-    let rules = Rules::builtin();
+    let rules = crate::common::rules();
     let map = Map::from_raw(raw, &rules.file.map).expect("loads");
     Engine::new(map, rules)
 }

@@ -9,7 +9,7 @@ use beliefnav_engine::{rules::Rules, Engine};
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn polymap() -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let opts = LoadOptions {
         level: Some("Academic building №3:1"),
         ..LoadOptions::default()

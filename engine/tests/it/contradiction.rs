@@ -8,7 +8,16 @@ use beliefnav_engine::{map::Map, rules::Rules, Engine};
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine_with(rules_text: &str) -> Engine {
-    let rules = Rules::from_str(rules_text, "rules.ron").unwrap();
+    spine(Rules::from_str(rules_text, "rules.ron").unwrap())
+}
+
+/// The spine map with the shipped rules, compiled once for the test binary.
+fn engine() -> Engine {
+    spine(crate::common::rules())
+}
+
+fn spine(rules: impl Into<std::sync::Arc<Rules>>) -> Engine {
+    let rules = rules.into();
     let map = Map::load(
         format!("{ROOT}/maps/spine.geojson").as_ref(),
         &rules.file.map,
@@ -31,7 +40,7 @@ fn contradicted(g: &Grounding) -> Vec<&str> {
 
 #[test]
 fn a_side_no_named_area_is_on_is_reported_and_not_ok() {
-    let e = engine_with(&default_rules());
+    let e = engine();
     let g = e.ground("the kitchen south of the lobby").unwrap();
     assert_eq!(contradicted(&g), ["south of the lobby"], "{:?}", g.ignored);
     assert_eq!(g.status, Status::Partial);
@@ -46,7 +55,7 @@ fn a_side_no_named_area_is_on_is_reported_and_not_ok() {
 
 #[test]
 fn a_side_some_named_area_is_on_is_not_contradicted() {
-    let e = engine_with(&default_rules());
+    let e = engine();
     for phrase in [
         "the lab east of the lobby",
         "the kitchen north of the lobby",
@@ -69,7 +78,7 @@ fn the_threshold_comes_from_the_rule_file() {
 #[test]
 fn a_sentence_read_only_in_part_is_answered_partial_with_the_rest_ignored() {
     // On the spine map the kitchen is 208; what follows the comma cannot be read.
-    let e = engine_with(&default_rules());
+    let e = engine();
     let input = "the kitchen next to the lobby, not that one but the next";
     let g = e
         .ground(input)

@@ -2,12 +2,12 @@
 //! per update, typos read, parts ignored, the decision. A change in the evaluator shows up
 //! here as a changed sentence to review.
 
-use beliefnav_engine::{explain::explain, map::Map, rules::Rules, Engine};
+use beliefnav_engine::{explain::explain, map::Map, Engine};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine(map: &str) -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{ROOT}/maps/{map}").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }

@@ -43,7 +43,7 @@ fn check_map(name: &str, raw: RawMap) {
 
 #[test]
 fn grammar_corpus() {
-    let rules = Rules::builtin();
+    let rules = crate::common::rules();
     for (name, phrase) in corpus("grammar") {
         if let Ok(cmd) = rules.grammar.parse(&phrase) {
             assert_eq!(cmd.input, phrase, "{name}");
@@ -62,7 +62,7 @@ fn grammar_corpus() {
 
 #[test]
 fn ground_corpus() {
-    let rules = Rules::builtin();
+    let rules = crate::common::rules();
     let text = std::fs::read_to_string(format!("{ROOT}/maps/office.ron")).unwrap();
     let raw = beliefnav_engine::map::parse_ron(&text, "office.ron").unwrap();
     let e = Engine::new(Map::from_raw(raw, &rules.file.map).unwrap(), rules);

@@ -8,7 +8,6 @@ use std::sync::OnceLock;
 
 use beliefnav_engine::map::{load_raw_level, parse_ron, Map, RawMap};
 use beliefnav_engine::result::Grounding;
-use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 use proptest::prelude::*;
 
@@ -19,7 +18,7 @@ fn office_raw() -> RawMap {
 }
 
 fn engine_of(raw: RawMap) -> Engine {
-    let rules = Rules::builtin();
+    let rules = crate::common::rules();
     let map = Map::from_raw(raw, &rules.file.map).expect("loads");
     Engine::new(map, rules)
 }
@@ -493,7 +492,7 @@ proptest! {
         };
         for m in shipped() {
             let a = &m.engine.map;
-            let b = Map::from_raw(rotated(m.raw.clone(), deg, cx, cy), &Rules::builtin().file.map).unwrap();
+            let b = Map::from_raw(rotated(m.raw.clone(), deg, cx, cy), &crate::common::rules().file.map).unwrap();
             for (x, y) in a.areas.iter().zip(&b.areas) {
                 prop_assert!((turn(&x.goal) - y.goal).norm() < 1e-6, "goal of {} at {deg}", x.id);
             }

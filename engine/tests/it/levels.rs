@@ -1,11 +1,11 @@
 //! Multi-level maps: stairs and elevators whose footprints overlap join their levels.
 
-use beliefnav_engine::{map::Map, plan::Planner, rules::Rules, Engine};
+use beliefnav_engine::{map::Map, plan::Planner, Engine};
 
 #[test]
 fn plans_cross_levels_through_stairs_on_the_real_imdf_venue() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(
         format!("{root}/maps/polymap-imdf").as_ref(),
         &rules.file.map,

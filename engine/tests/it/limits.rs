@@ -83,7 +83,7 @@ fn a_negative_level_cost_built_by_hand_cannot_make_plans_loop() {
         .iter()
         .any(|d| d.a != d.b && !map.same_level(d.a, d.b)));
     assert!(map.doors.iter().all(|d| d.cost >= 0.0), "no negative door");
-    let rules = Rules::builtin();
+    let rules = crate::common::rules();
     let engine = beliefnav_engine::Engine::new(map, rules);
     let from = engine.map.areas[0].id.clone();
     let g = engine
@@ -181,7 +181,7 @@ fn huge_vocabularies_are_refused_before_the_grammar_is_built() {
     );
     let err = Rules::from_str(&text, "rules.ron").err().expect("refused");
     let text = format!("{err} | {}", help(&err));
-    let n = 500 + Rules::builtin().file.vocabulary.dummies.len();
+    let n = 500 + crate::common::rules().file.vocabulary.dummies.len();
     let says = format!("`vocabulary.dummies` = [{n} phrases] is too long: at most 300");
     assert!(text.contains(&says), "{text}");
     assert!(text.contains("limits.max_class_phrases"), "{text}");
@@ -234,7 +234,7 @@ fn with_phrases(field: &str, extra: &[String]) -> String {
 
 #[test]
 fn every_class_of_the_table_is_limited() {
-    let limit = Rules::builtin().file.limits.max_class_phrases;
+    let limit = crate::common::rules().file.limits.max_class_phrases;
     let extra: Vec<String> = (0..=limit).map(|i| format!("zzq{i}")).collect();
     for class in beliefnav_grammar::CLASSES {
         let text = with_phrases(class.field, &extra);
@@ -254,7 +254,7 @@ fn every_class_of_the_table_is_limited() {
 #[test]
 fn ten_times_the_vocabulary_loads_and_reads_the_shipped_phrases_alike() {
     // The input of the rule-load scaling bench (engine/benches/grounding.rs `rules-compile-10x`).
-    let base = Rules::builtin();
+    let base = crate::common::rules();
     let ten = Rules::from_str(
         &scale::scaled(&default_rules(), &base.file.vocabulary, 10),
         "10x",
@@ -287,8 +287,8 @@ fn ten_times_the_vocabulary_loads_and_reads_the_shipped_phrases_alike() {
 #[test]
 fn a_class_at_its_limit_loads_and_its_last_phrase_is_read() {
     // 300 articles took 9-14 s to load when the vocabulary was compiled into the grammar.
-    let limit = Rules::builtin().file.limits.max_class_phrases;
-    let have = Rules::builtin().file.vocabulary.articles.len();
+    let limit = crate::common::rules().file.limits.max_class_phrases;
+    let have = crate::common::rules().file.vocabulary.articles.len();
     let extra: Vec<String> = (0..limit - have).map(|i| format!("zzq{i}")).collect();
     let rules = Rules::from_str(&with_phrases("articles", &extra), "rules.ron").expect("loads");
     assert_eq!(rules.file.vocabulary.articles.len(), limit);
@@ -565,10 +565,10 @@ fn nested_plural_betweens_ground_each_landmark_once() {
     let e = beliefnav_engine::Engine::new(
         beliefnav_engine::map::Map::load(
             concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/spine.geojson").as_ref(),
-            &beliefnav_engine::rules::Rules::builtin().file.map,
+            &crate::common::rules().file.map,
         )
         .unwrap(),
-        beliefnav_engine::rules::Rules::builtin(),
+        crate::common::rules(),
     );
     let steps = |n: usize| {
         let phrase = format!("{}the kitchen", "between ".repeat(n));

@@ -49,8 +49,7 @@ fn invalid(r: Result<Map, MapError>) -> String {
 
 #[test]
 fn office_map_loads() {
-    let rules =
-        beliefnav_engine::rules::Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let m = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map)
         .expect("office.ron loads");
     assert!(m.len() >= 70, "only {} areas", m.len());
@@ -398,8 +397,7 @@ fn geojson_map_loads_through_the_extension_dispatch() {
 #[test]
 
 fn labels_do_not_repeat_the_kind_as_the_name() {
-    let rules =
-        beliefnav_engine::rules::Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let m = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     for a in &m.areas {
         let kind = a.subcategory.as_deref().unwrap_or(&a.category);

@@ -11,8 +11,8 @@ use beliefnav_engine::{Engine, EngineError, MatcherChoice};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
-fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
+fn rules() -> std::sync::Arc<Rules> {
+    crate::common::rules()
 }
 
 fn office(rules: &Rules) -> Map {

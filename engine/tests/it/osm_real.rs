@@ -6,13 +6,12 @@ use beliefnav_engine::map::osm::load_osm_with_warnings;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::result::Status;
-use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine(map: &str) -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{ROOT}/maps/{map}").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }

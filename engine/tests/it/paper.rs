@@ -7,7 +7,6 @@ use std::sync::OnceLock;
 use beliefnav_engine::map::geometry::P2;
 use beliefnav_engine::map::Map;
 use beliefnav_engine::result::{Grounding, Status, StepKind};
-use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -15,8 +14,7 @@ const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 fn engine() -> &'static Engine {
     static E: OnceLock<Engine> = OnceLock::new();
     E.get_or_init(|| {
-        let rules =
-            Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).expect("default rules load");
+        let rules = crate::common::rules();
         let map = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map)
             .expect("office map loads");
         Engine::new(map, rules)

@@ -17,7 +17,8 @@ fn rule_text() -> String {
     std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap()
 }
 
-fn spine(rules: Rules, cache: &Path) -> Engine {
+fn spine(rules: impl Into<std::sync::Arc<Rules>>, cache: &Path) -> Engine {
+    let rules = rules.into();
     let map = Map::load(
         format!("{ROOT}/maps/spine.geojson").as_ref(),
         &rules.file.map,
@@ -32,7 +33,7 @@ fn spine(rules: Rules, cache: &Path) -> Engine {
 }
 
 fn default_spine(cache: &Path) -> Engine {
-    spine(Rules::from_str(&rule_text(), "default.ron").unwrap(), cache)
+    spine(crate::common::rules(), cache)
 }
 
 /// The label of the kind of area `id` on the engine's map.
@@ -53,7 +54,7 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
     let cache = tempfile::tempdir().unwrap();
     let e = default_spine(cache.path());
     let lexical = {
-        let rules = Rules::from_str(&rule_text(), "default.ron").unwrap();
+        let rules = crate::common::rules();
         let map = Map::load(
             format!("{ROOT}/maps/spine.geojson").as_ref(),
             &rules.file.map,

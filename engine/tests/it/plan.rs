@@ -4,7 +4,7 @@
 use beliefnav_engine::map::{Map, RawArea, RawMap};
 use beliefnav_engine::plan::{DoorGraph, Planner};
 use beliefnav_engine::result::Plan;
-use beliefnav_engine::rules::{MapParams, Rules};
+use beliefnav_engine::rules::MapParams;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -183,7 +183,7 @@ fn inferred_doors_are_planned_through() {
 }
 
 fn office() -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{ROOT}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }
@@ -328,7 +328,7 @@ fn walked_with_costs(m: &Map, p: &Plan) -> f64 {
 /// spread of start and goal areas (and no plan exactly where the search finds no path).
 #[test]
 fn shortest_plans_are_shortest_on_every_shipped_map() {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let maps = [
         "office.ron",
         "spine.geojson",

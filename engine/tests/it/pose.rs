@@ -4,7 +4,6 @@
 use beliefnav_engine::map::{Map, RawArea, RawMap};
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::pose::{self, Frame, Heading, Transform};
-use beliefnav_engine::rules::Rules;
 use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -29,7 +28,7 @@ fn map(georef: Option<(f64, f64)>) -> Map {
         ],
         doors: vec![("c".into(), "r".into())],
     };
-    Map::from_raw(raw, &Rules::builtin().file.map).expect("valid map")
+    Map::from_raw(raw, &crate::common::rules().file.map).expect("valid map")
 }
 
 fn yaw(p: &pose::Pose) -> f64 {
@@ -39,7 +38,7 @@ fn yaw(p: &pose::Pose) -> f64 {
 #[test]
 fn faces_from_the_plan_door_to_the_goal() {
     let m = map(None);
-    let engine = Engine::new(m, Rules::builtin());
+    let engine = Engine::new(m, crate::common::rules());
     let (c, r) = (
         engine.map.index_of("c").unwrap(),
         engine.map.index_of("r").unwrap(),
@@ -121,7 +120,7 @@ fn georeferenced_maps_give_lon_lat() {
     assert!(lat > 42.36 && lat < 42.36006, "{lat}");
     let spine = Map::load(
         format!("{ROOT}/maps/spine.geojson").as_ref(),
-        &Rules::builtin().file.map,
+        &crate::common::rules().file.map,
     )
     .expect("spine loads");
     let geo = spine.georef.expect("GeoJSON maps are georeferenced");
@@ -158,7 +157,7 @@ fn transform_files_load_and_point_at_errors() {
 
 #[test]
 fn a_geojson_map_carries_its_robot_frame_as_a_foreign_member() {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let text = std::fs::read_to_string(format!("{ROOT}/maps/spine.geojson")).unwrap();
     let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
     let dir = tempfile::tempdir().unwrap();
@@ -185,7 +184,7 @@ fn a_geojson_map_carries_its_robot_frame_as_a_foreign_member() {
 
 #[test]
 fn a_door_asked_for_is_the_goal_and_the_robot_faces_into_the_area() {
-    let engine = Engine::new(map(None), Rules::builtin());
+    let engine = Engine::new(map(None), crate::common::rules());
     let (c, r) = (
         engine.map.index_of("c").unwrap(),
         engine.map.index_of("r").unwrap(),

@@ -1,10 +1,10 @@
 //! Relations beyond the paper: counted steps, ids written with hyphens, labels for people.
 
-use beliefnav_engine::{map::Map, result::Status, rules::Rules, Engine};
+use beliefnav_engine::{map::Map, result::Status, Engine};
 
 fn office() -> Engine {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }
@@ -203,7 +203,7 @@ fn tighteners_narrow_the_relation_they_precede() {
 #[test]
 fn at_the_end_of_a_hallway_means_near_its_ends() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(
         format!("{root}/maps/spine.geojson").as_ref(),
         &rules.file.map,

@@ -1,12 +1,12 @@
 //! The SVG heatmap: one shape per area of the goal's level, the goal marked, the plan drawn,
 //! and the strongest fill on the goal.
 
-use beliefnav_engine::{map::Map, plan::Planner, render, rules::Rules, Engine};
+use beliefnav_engine::{map::Map, plan::Planner, render, Engine};
 
 #[test]
 fn svg_shows_every_area_the_goal_and_the_plan() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     let engine = Engine::new(map, rules);
     let mut g = engine
@@ -37,7 +37,7 @@ fn svg_shows_every_area_the_goal_and_the_plan() {
 #[test]
 fn step_panels_show_every_update() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     let engine = Engine::new(map, rules);
     // (phrase, whether part of it is not understood)

@@ -1,7 +1,7 @@
 //! Whatever people type, grounding never panics and never returns NaN or an outside goal; the
 //! final belief is a distribution and the JSON output holds numbers where its schema says so.
 
-use beliefnav_engine::{map::geometry::P2, map::Map, rules::Rules, Engine};
+use beliefnav_engine::{map::geometry::P2, map::Map, Engine};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
@@ -9,7 +9,7 @@ fn office() -> &'static Engine {
     static E: OnceLock<Engine> = OnceLock::new();
     E.get_or_init(|| {
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-        let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+        let rules = crate::common::rules();
         let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
         Engine::new(map, rules)
     })

@@ -12,7 +12,7 @@ use beliefnav_engine::{map::Map, rules::Rules, Engine};
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn engine(map: &str) -> Engine {
-    let rules = Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{ROOT}/{map}").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }

@@ -1,11 +1,11 @@
 //! The paper's single-update benchmark: every generated modifier gets its update type, and the
 //! generator is deterministic. (Accuracy figures live in `beliefnav bench synth`, not here.)
 
-use beliefnav_engine::{map::Map, rules::Rules, synth, Engine};
+use beliefnav_engine::{map::Map, synth, Engine};
 
 fn office() -> Engine {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let rules = Rules::load(format!("{root}/rules/default.ron").as_ref()).unwrap();
+    let rules = crate::common::rules();
     let map = Map::load(format!("{root}/maps/office.ron").as_ref(), &rules.file.map).unwrap();
     Engine::new(map, rules)
 }

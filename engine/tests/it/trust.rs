@@ -11,8 +11,8 @@ use beliefnav_engine::Engine;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
-fn rules() -> Rules {
-    Rules::load(format!("{ROOT}/rules/default.ron").as_ref()).unwrap()
+fn rules() -> std::sync::Arc<Rules> {
+    crate::common::rules()
 }
 
 fn engine(map: &str) -> Engine {
@@ -413,7 +413,7 @@ fn an_area_of_thousands_of_parts_gets_a_goal_inside_it() {
 #[test]
 fn names_longer_than_the_limit_are_refused() {
     use beliefnav_engine::map::MAX_NAME_CHARS;
-    let params = rules().file.map;
+    let params = rules().file.map.clone();
     let named = |n: usize| {
         let mut a = square("a", "room", 0.0, 0.0, 1.0);
         a.name = Some("x".repeat(n));

@@ -13,13 +13,13 @@ use common::{goal, raw_map, rect, ROOT};
 /// east wall but its door is the middle of its long corridor wall, 10 m east; office-b is across
 /// the corridor, its door opposite the kitchen's.
 fn floor(walking: bool) -> Engine {
-    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
-    let text = if walking {
-        text
+    let rules = if walking {
+        common::rules()
     } else {
-        text.replace("superlative_walking: true", "superlative_walking: false")
+        let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+        let text = text.replace("superlative_walking: true", "superlative_walking: false");
+        Rules::from_str(&text, "rules.ron").unwrap().into()
     };
-    let rules = Rules::from_str(&text, "rules.ron").unwrap();
     let mut raw = raw_map(
         "walk",
         vec![
