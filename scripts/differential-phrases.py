@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Collects the inputs of the grammar's differential test (grammar/tests/differential.rs).
+"""Collects the inputs of the grammar's differential test (grammar/tests/it/differential.rs).
 
 Every string literal of the test sources (grammar, engine and CLI tests), every dev-set query
 (bench/*.jsonl), the fuzz corpora, and phrases spliced from those (a prefix of one, the suffix of
@@ -17,8 +17,11 @@ import re
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 phrases = set()
 literal = re.compile(r'"((?:[^"\\\n]|\\.)*)"')
-for path in sorted(glob.glob(f"{root}/grammar/tests/*.rs") + glob.glob(f"{root}/engine/tests/*.rs")
-                   + glob.glob(f"{root}/tests/*.rs")):
+# The test files of each crate's test binary (tests/it/), not its shared helpers.
+tests = glob.glob(f"{root}/grammar/tests/it/*.rs") + glob.glob(f"{root}/engine/tests/it/*.rs") \
+    + glob.glob(f"{root}/tests/it/*.rs")
+helpers = ("main.rs", "common.rs", "server.rs")
+for path in sorted(t for t in tests if os.path.basename(t) not in helpers):
     for m in literal.finditer(open(path, encoding="utf-8").read()):
         try:
             s = json.loads('"' + m.group(1) + '"')

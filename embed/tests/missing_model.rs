@@ -1,4 +1,6 @@
 //! Without a model folder every entry point fails with an error that says what to run.
+//! (Its own test binary, not a module of tests/it: one test sets `BELIEFNAV_MODEL_DIR` for the
+//! whole process, and the tests there that load the real model find it through that variable.)
 
 use beliefnav_embed::{EmbedError, ModelDir};
 

@@ -1,6 +1,6 @@
 //! What every map fuzz target checks once a loader produced a raw map: loading never panics,
 //! `check` agrees with the loader, and a loaded map's derived geometry is sound. Also run by
-//! `engine/tests/fuzz_corpus.rs`, which replays the corpora in `cargo test`.
+//! `engine/tests/it/fuzz_corpus.rs`, which replays the corpora in `cargo test`.
 
 use beliefnav_engine::check::{check_raw_map, known_categories};
 use beliefnav_engine::map::{Map, RawMap};

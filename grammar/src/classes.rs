@@ -4,7 +4,7 @@
 //! Everything that needs "the classes" reads this table: the lexer (`lexer.rs`), the conflict
 //! check, the words that count as relations, the typo targets, and the size limits of the rule
 //! file (engine `rules.rs`). A new class is one row here, one field of [`Vocabulary`] and, if the
-//! grammar reads it, one `K_*` name in `phrase.pest`; `tests/classes.rs` checks the three agree.
+//! grammar reads it, one `K_*` name in `phrase.pest`; `tests/it/classes.rs` checks the three agree.
 
 use std::collections::BTreeMap;
 

@@ -51,7 +51,7 @@ impl Lexicon {
         };
         // Phrases are checked in the class table's order, so that the first bad phrase of the
         // file is the one reported. A class the structure does not read is not matched (the
-        // table and phrase.pest agree; tests/classes.rs checks it).
+        // table and phrase.pest agree; tests/it/classes.rs checks it).
         for class in CLASSES {
             let Some(index) = CLASS_RULES.iter().position(|r| Some(*r) == class.rule) else {
                 continue;

@@ -1,5 +1,5 @@
 //! Rule files with more phrases: the vocabulary-scaling bench (`load/rules-compile-10x`) and
-//! the limit tests (engine/tests/limits.rs) put phrases into rules/default.ron's text.
+//! the limit tests (engine/tests/it/limits.rs) put phrases into rules/default.ron's text.
 #![allow(dead_code)]
 
 /// `text` with `extra` phrases put first in the list or map of `vocabulary.field`; a map entry

@@ -5,7 +5,7 @@
 //! The record was made with the grammar compiled by pest_meta and run by pest_vm, before the
 //! vocabulary stopped being compiled into the grammar; a change of parser must not change a
 //! single answer. A deliberate change of the grammar re-records it:
-//! `BELIEFNAV_BLESS=1 cargo test -p beliefnav-grammar --test differential`, and the diff of
+//! `BELIEFNAV_BLESS=1 cargo test -p beliefnav-grammar --test it differential`, and the diff of
 //! `parses.jsonl` goes into the commit with the reason.
 
 use crate::common;
