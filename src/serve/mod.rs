@@ -229,39 +229,61 @@ async fn serve(
             )
         })?;
     let bound = listener.local_addr().into_diagnostic()?;
+    // Before the port is printed: whoever reads it may send SIGTERM at once.
+    let stop = shutdown();
     // Printed on stdout (not only logged) so scripts and tests can read the port chosen.
     crate::emit(&format!("listening on http://{bound}"));
     tracing::info!(%bound, "serving");
     let header_timeout = Duration::from_millis(args.header_timeout_ms);
-    conn::serve(listener, app, header_timeout, shutdown()).await;
+    conn::serve(listener, app, header_timeout, stop).await;
     tracing::info!("stopped");
     Ok(())
 }
 
 /// Resolves on SIGTERM or Ctrl-C; requests in flight are then finished before exiting.
-async fn shutdown() {
-    let ctrl_c = async {
-        let _ = tokio::signal::ctrl_c().await;
-    };
+///
+/// Not an `async fn`: the handlers are installed when this is called, not when the accept loop
+/// first polls the future. Installed lazily, a SIGTERM sent right after the port was printed
+/// could come before them and kill the process without a graceful stop.
+fn shutdown() -> impl std::future::Future<Output = ()> {
     #[cfg(unix)]
-    let term = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut s) => {
-                s.recv().await;
-            }
-            Err(e) => {
-                tracing::warn!(error = %e, "cannot listen for SIGTERM; Ctrl-C still stops");
-                std::future::pending::<()>().await
-            }
-        }
+    let (interrupt, term) = {
+        use tokio::signal::unix::{signal, SignalKind};
+        (
+            signal(SignalKind::interrupt()),
+            signal(SignalKind::terminate()),
+        )
     };
-    #[cfg(not(unix))]
-    let term = std::future::pending::<()>();
-    tokio::select! {
-        _ = ctrl_c => {},
-        _ = term => {},
+    async move {
+        #[cfg(unix)]
+        let (ctrl_c, term) = (wait_for(interrupt, "SIGINT"), wait_for(term, "SIGTERM"));
+        #[cfg(not(unix))]
+        let (ctrl_c, term) = (
+            async {
+                let _ = tokio::signal::ctrl_c().await;
+            },
+            std::future::pending::<()>(),
+        );
+        tokio::select! {
+            _ = ctrl_c => {},
+            _ = term => {},
+        }
+        tracing::info!("shutting down: finishing requests in flight");
     }
-    tracing::info!("shutting down: finishing requests in flight");
+}
+
+/// Waits for a signal whose handler was installed; never resolves when it could not be.
+#[cfg(unix)]
+async fn wait_for(installed: std::io::Result<tokio::signal::unix::Signal>, name: &str) {
+    match installed {
+        Ok(mut s) => {
+            s.recv().await;
+        }
+        Err(e) => {
+            tracing::warn!(error = %e, "cannot listen for {name}; the other signal still stops");
+            std::future::pending::<()>().await
+        }
+    }
 }
 
 fn init_logs(filter: &str, format: LogFormat) {

@@ -437,6 +437,36 @@ fn sigterm_stops_gracefully() {
     );
 }
 
+/// The handlers are in place once the port is printed: a signal sent at once (no request
+/// first) still stops the server gracefully, for SIGTERM and for Ctrl-C's SIGINT alike.
+#[test]
+fn a_signal_right_after_the_port_is_printed_stops_gracefully() {
+    for signal in ["-TERM", "-INT"] {
+        let mut s = office(&[]);
+        let pid = s.child.id().to_string();
+        let killed = std::process::Command::new("kill")
+            .args([signal, &pid])
+            .status()
+            .expect("kill runs");
+        assert!(killed.success());
+        let start = Instant::now();
+        let code = loop {
+            if let Some(code) = s.child.try_wait().expect("wait") {
+                break code;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(10),
+                "{signal}: still running"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert!(code.success(), "{signal}: exit {code:?}");
+        std::thread::sleep(Duration::from_millis(100));
+        let log = s.log();
+        assert!(log.contains("shutting down"), "{signal}: {log}");
+    }
+}
+
 #[test]
 fn edited_files_reload_and_broken_edits_keep_the_last_good_engine() {
     let dir = tempfile::tempdir().expect("temp dir");
