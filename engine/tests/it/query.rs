@@ -1,7 +1,7 @@
 //! `Engine::ground(Query)`: one start for grounding and plan, the pose as the frame of "on your
 //! left", the previous answer in play, the number ranked and the kept step beliefs.
 
-mod common;
+use crate::common;
 
 use beliefnav_engine::plan::Planner;
 use beliefnav_engine::pose::area_at;

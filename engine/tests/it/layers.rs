@@ -1,7 +1,7 @@
 //! The shape of the code, checked: the engine's modules import only downward through its
 //! layers (ARCHITECTURE.md, "Layers"), and no function in the workspace is over 150 lines.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
