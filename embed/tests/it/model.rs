@@ -104,3 +104,74 @@ fn a_damaged_model_file_is_an_error_not_a_panic() {
     }
     assert!(matches!(dir.verify(), Err(EmbedError::HashMismatch { .. })));
 }
+
+#[test]
+fn vectors_are_the_ones_fastembed_gave() {
+    // Vectors recorded from the fastembed-based crate (see the file's "about"). They were
+    // embedded in batches with other words, and padding moves the last bits, so the check is a
+    // tolerance; on the machine that recorded them the new code gave them bit for bit.
+    let text = include_str!("data/fastembed_vectors.json");
+    let json: serde_json::Value = serde_json::from_str(text).expect("fixture is JSON");
+    let recorded = json["vectors"].as_object().expect("vectors");
+    let texts: Vec<&str> = recorded.keys().map(String::as_str).collect();
+    assert!(texts.len() >= 10);
+    let mut model = common::load();
+    let batched = model.embed(&texts).expect("embedding");
+    for (i, text) in texts.iter().enumerate() {
+        let old: Vec<f32> = recorded[*text]
+            .as_array()
+            .expect("array")
+            .iter()
+            .map(|x| x.as_f64().expect("number") as f32)
+            .collect();
+        assert_eq!(old.len(), DIM, "{text:?}");
+        let alone = model.embed(&[text]).expect("embedding").remove(0);
+        for (how, new) in [("in a batch", &batched[i]), ("alone", &alone)] {
+            let diff = old
+                .iter()
+                .zip(new)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0f32, f32::max);
+            assert!(diff <= 1e-5, "{text:?} {how}: components differ by {diff}");
+            let c = cosine(&old, new);
+            assert!(c >= 0.99999, "{text:?} {how}: cosine {c}");
+        }
+    }
+}
+
+#[test]
+fn damaged_tokenizer_files_are_errors_not_panics() {
+    let cases: [(&str, &[u8], &str); 4] = [
+        (
+            "tokenizer.json",
+            b"{\"not\": \"a tokenizer\"}",
+            "tokenizer.json",
+        ),
+        ("tokenizer.json", b"\xff\xfe binary", "tokenizer.json"),
+        (
+            "tokenizer_config.json",
+            b"{\"pad_token\": \"[PAD]\"}",
+            "model_max_length",
+        ),
+        ("config.json", b"[1, 2", "config.json"),
+    ];
+    for (file, bytes, named) in cases {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = common::model_dir_copy(tmp.path(), &[], &[(file, bytes)]);
+        match MiniLm::load(&dir) {
+            Err(
+                err @ EmbedError::Model {
+                    action: "loading", ..
+                },
+            ) => {
+                let message = err.to_string();
+                assert!(message.contains(named), "{file}: {message}");
+                let help = miette::Diagnostic::help(&err)
+                    .map(|h| h.to_string())
+                    .unwrap_or_default();
+                assert!(help.contains("fetch-model.sh"), "{file}: {help}");
+            }
+            other => panic!("{file}: expected a loading error, got {other:?}"),
+        }
+    }
+}
