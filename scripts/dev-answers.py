@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Every dev-set query through `eval --format json` and `eval --format json --explain`, into one file.
+
+Usage: python3 scripts/dev-answers.py BINARY OUT [extra eval flags, e.g. --embedder minilm]
+
+Run it with the binary from before a refactor and after it, and `diff` the two files: a refactor that
+changes no answer gives identical files (issue 24 was checked this way). Run from the repository root.
+"""
+import json
+import subprocess
+import sys
+
+SETS = [
+    ("spine", "maps/spine.geojson", []),
+    ("spine-hard", "maps/spine.geojson", []),
+    ("spine-para", "maps/spine.geojson", []),
+    ("office-probe", "maps/office.ron", []),
+    ("berlin-hbf", "maps/berlin-hbf.osm", []),
+    ("polymap-b3-1", "maps/polymap-imdf", ["--level", "Academic building №3:1"]),
+]
+
+
+def main() -> None:
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    binary, out_path, extra = sys.argv[1], sys.argv[2], sys.argv[3:]
+    with open(out_path, "w", encoding="utf-8") as out:
+        for name, map_path, level in SETS:
+            with open(f"bench/{name}.queries.jsonl", encoding="utf-8") as queries:
+                for line in queries:
+                    if not line.strip():
+                        continue
+                    q = json.loads(line)
+                    cmd = [binary, "eval", "rules/default.ron", q["text"], "--map", map_path,
+                           *level, "--format", "json", *extra]
+                    if q.get("from"):
+                        cmd += ["--from", q["from"]]
+                    for explain in ([], ["--explain"]):
+                        r = subprocess.run(cmd + explain, capture_output=True, text=True)
+                        out.write(f"### {name} {q['qid']} {' '.join(explain)} rc={r.returncode}\n")
+                        out.write(f"{r.stdout}{r.stderr}\n")
+
+
+if __name__ == "__main__":
+    main()
