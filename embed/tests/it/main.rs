@@ -9,3 +9,4 @@ mod common;
 mod cached_embedder;
 mod disk_cache;
 mod model;
+mod optimized_graph;

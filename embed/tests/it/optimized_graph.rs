@@ -1,7 +1,7 @@
 //! The optimized graph a load saves in the model folder: made once, used by later loads, with
 //! the same vectors either way, and never a reason for a load to fail.
 
-mod common;
+use crate::common;
 
 use std::time::{Duration, SystemTime};
 
