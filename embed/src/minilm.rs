@@ -123,7 +123,8 @@ impl MiniLm {
     ///
     /// Texts are run in batches of [`BATCH`]; with this model a string's vector does not
     /// depend on what it is batched with (to 1e-5, checked by the tests), so the caches
-    /// may mix vectors from different calls. About 1 ms per word in batches, 2.5 ms alone.
+    /// may mix vectors from different calls. About 2 ms per word in batches of [`BATCH`] and
+    /// 3-5 ms for one word alone on a busy 2-core machine (`examples/embed_latency.rs`).
     pub fn embed(&mut self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
         let mut out = Vec::with_capacity(texts.len());
         for chunk in texts.chunks(BATCH) {
