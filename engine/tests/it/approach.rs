@@ -14,8 +14,7 @@ fn before_a_landmark_is_its_near_side_from_the_robot() {
     for (from, want) in [("WW", "106"), ("EW", "111")] {
         let g = e
             .ground(
-                beliefnav_engine::Query::new("the last room before you reach the lobby")
-                    .from_opt(Some(from)),
+                beliefnav_engine::Query::new("the last room before you reach the lobby").from(from),
             )
             .unwrap();
         assert_eq!(goal(&g), want, "from {from}: {:?}", g.top);
@@ -24,10 +23,7 @@ fn before_a_landmark_is_its_near_side_from_the_robot() {
     }
     // "the next-to-last" is the second before it; the ordinal is not also read as a group pick.
     let g = e
-        .ground(
-            beliefnav_engine::Query::new("the next to last room before the lobby")
-                .from_opt(Some("WW")),
-        )
+        .ground(beliefnav_engine::Query::new("the next to last room before the lobby").from("WW"))
         .unwrap();
     assert_eq!(goal(&g), "105", "{:?}", g.top);
     assert!(g.ignored.is_empty(), "{:?}", g.ignored);
@@ -78,7 +74,7 @@ fn coming_from_a_place_measures_from_it() {
             beliefnav_engine::Query::new(
                 "coming from the east wing, go to the last room before you reach the lobby",
             )
-            .from_opt(Some("WW")),
+            .from("WW"),
         )
         .unwrap();
     assert_eq!(goal(&g), "111", "{:?}", g.top);

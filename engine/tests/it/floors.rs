@@ -101,7 +101,6 @@ fn egocentric_directions_turn_with_the_robot() {
         let g = e
             .ground(
                 beliefnav_engine::Query::new("the conference room on your left")
-                    .from_opt(None)
                     .at_opt(at(heading)),
             )
             .unwrap();
@@ -145,7 +144,7 @@ fn an_area_on_two_levels_joins_them() {
     // The stairs S1 are tagged on levels "-1;0" (as OSM does): they open onto both floors.
     let e = engine("tests/fixtures/basement.ron");
     let g = e
-        .ground(beliefnav_engine::Query::new("the kitchen").from_opt(Some("B01")))
+        .ground(beliefnav_engine::Query::new("the kitchen").from("B01"))
         .unwrap();
     let plan = e
         .plan(&g, Some("B01"), beliefnav_engine::plan::Planner::Shortest)

@@ -20,11 +20,7 @@ fn on_your_left_is_the_room_beside_the_robot_in_a_long_corridor() {
                 heading_deg: heading,
             });
             let g = e
-                .ground(
-                    beliefnav_engine::Query::new("the room on your left")
-                        .from_opt(None)
-                        .at_opt(at),
-                )
+                .ground(beliefnav_engine::Query::new("the room on your left").at_opt(at))
                 .unwrap();
             let id = goal(&g);
             let a = &e.map.areas[e.map.index_of(&id).unwrap()];
@@ -59,18 +55,12 @@ fn behind_you_and_in_front_of_you_follow_the_heading() {
     };
     let ahead = e
         .ground(
-            beliefnav_engine::Query::new("the open workspace in front of you")
-                .from_opt(None)
-                .at_opt(at(180.0)),
+            beliefnav_engine::Query::new("the open workspace in front of you").at_opt(at(180.0)),
         )
         .unwrap();
     assert_eq!(goal(&ahead), "WW", "{:?}", ahead.top);
     let behind = e
-        .ground(
-            beliefnav_engine::Query::new("the open workspace behind you")
-                .from_opt(None)
-                .at_opt(at(0.0)),
-        )
+        .ground(beliefnav_engine::Query::new("the open workspace behind you").at_opt(at(0.0)))
         .unwrap();
     assert_eq!(goal(&behind), "WW", "{:?}", behind.top);
     // A pose outside every area is reported, not guessed: with no start area given it cannot
@@ -189,11 +179,7 @@ fn a_landmark_without_a_door_is_seen_from_the_robot_or_reported() {
             heading_deg: heading,
         });
         let g = e
-            .ground(
-                beliefnav_engine::Query::new(phrase)
-                    .from_opt(None)
-                    .at_opt(at),
-            )
+            .ground(beliefnav_engine::Query::new(phrase).at_opt(at))
             .unwrap();
         assert_eq!(goal(&g), want, "from y {y}: {:?}", g.top);
         assert!(
@@ -222,11 +208,7 @@ fn to_the_right_with_no_landmark_is_the_robots_right() {
         ("the office to the left", false),
     ] {
         let g = e
-            .ground(
-                beliefnav_engine::Query::new(phrase)
-                    .from_opt(None)
-                    .at_opt(at),
-            )
+            .ground(beliefnav_engine::Query::new(phrase).at_opt(at))
             .unwrap();
         let id = goal(&g);
         let a = &e.map.areas[e.map.index_of(&id).unwrap()];
@@ -239,9 +221,7 @@ fn to_the_right_with_no_landmark_is_the_robots_right() {
     // "to the right of X" is still X's own frame.
     let g = e
         .ground(
-            beliefnav_engine::Query::new("the phone booth to the right of the kitchen")
-                .from_opt(None)
-                .at_opt(at),
+            beliefnav_engine::Query::new("the phone booth to the right of the kitchen").at_opt(at),
         )
         .unwrap();
     assert!(

@@ -42,7 +42,7 @@ fn plans_cross_levels_through_stairs_on_the_real_imdf_venue() {
         .id
         .clone();
     let g = engine
-        .ground(beliefnav_engine::Query::new("room 205").from_opt(Some(&start)))
+        .ground(beliefnav_engine::Query::new("room 205").from(&start))
         .unwrap();
     let goal = g.goal.clone().unwrap().id;
     assert_ne!(

@@ -87,7 +87,7 @@ fn a_negative_level_cost_built_by_hand_cannot_make_plans_loop() {
     let engine = beliefnav_engine::Engine::new(map, rules);
     let from = engine.map.areas[0].id.clone();
     let g = engine
-        .ground(beliefnav_engine::Query::new("the restroom").from_opt(Some(&from)))
+        .ground(beliefnav_engine::Query::new("the restroom").from(&from))
         .expect("parses");
     // A plan, finite, with no level visited twice in a row (a loop through the stairs would
     // not end; a path returned means it did).

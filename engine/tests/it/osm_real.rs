@@ -166,7 +166,7 @@ fn apb_stairs_and_lifts_span_their_level_ranges_and_join_them() {
 fn apb_plans_between_floors() {
     let e = engine("tud-apb.osm");
     let g = e
-        .ground(beliefnav_engine::Query::new("room 3058").from_opt(Some("E004")))
+        .ground(beliefnav_engine::Query::new("room 3058").from("E004"))
         .unwrap();
     assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some("3058"));
     let plan = e

@@ -109,7 +109,7 @@ fn a_bare_direction_after_in_is_a_region_not_a_place() {
 fn nearest_first_in_a_noun_phrase_means_nearest_to_the_robot() {
     let e = office();
     let from = |phrase: &str, at: &str| {
-        e.ground(beliefnav_engine::Query::new(phrase).from_opt(Some(at)))
+        e.ground(beliefnav_engine::Query::new(phrase).from(at))
             .unwrap()
             .goal
             .unwrap()
@@ -119,7 +119,7 @@ fn nearest_first_in_a_noun_phrase_means_nearest_to_the_robot() {
     assert_eq!(from("the nearest printer", "lobby"), "p-3");
     assert_eq!(from("the nearest printer", "130"), "p-2");
     let g = e
-        .ground(beliefnav_engine::Query::new("the closest printer").from_opt(Some("130")))
+        .ground(beliefnav_engine::Query::new("the closest printer").from("130"))
         .unwrap();
     assert!(
         g.chain
@@ -221,10 +221,7 @@ fn at_the_end_of_a_hallway_means_near_its_ends() {
         .any(|c| c.kind == beliefnav_engine::result::StepKind::End));
     // "the far end" from the west wing is the east end.
     let far = e
-        .ground(
-            beliefnav_engine::Query::new("the room at the far end of the hallway")
-                .from_opt(Some("WW")),
-        )
+        .ground(beliefnav_engine::Query::new("the room at the far end of the hallway").from("WW"))
         .unwrap();
     assert!(
         ["116", "214"].contains(&far.top[0].id.as_str()),
@@ -245,7 +242,7 @@ fn at_the_end_of_a_hallway_means_near_its_ends() {
 fn farthest_first_in_a_noun_phrase_means_farthest_from_the_robot() {
     let e = office();
     let g = e
-        .ground(beliefnav_engine::Query::new("the farthest printer").from_opt(Some("lobby")))
+        .ground(beliefnav_engine::Query::new("the farthest printer").from("lobby"))
         .unwrap();
     // From the lobby, p-3 is the nearest printer: the farthest is another one.
     assert_ne!(g.goal.as_ref().unwrap().id, "p-3", "{:?}", g.top);
@@ -257,10 +254,10 @@ fn farthest_first_in_a_noun_phrase_means_farthest_from_the_robot() {
         g.chain
     );
     let near = e
-        .ground(beliefnav_engine::Query::new("the nearest printer").from_opt(Some("130")))
+        .ground(beliefnav_engine::Query::new("the nearest printer").from("130"))
         .unwrap();
     let far = e
-        .ground(beliefnav_engine::Query::new("the furthest printer").from_opt(Some("130")))
+        .ground(beliefnav_engine::Query::new("the furthest printer").from("130"))
         .unwrap();
     assert_ne!(near.goal.unwrap().id, far.goal.unwrap().id);
 }

@@ -259,11 +259,7 @@ fn the_other_one_is_not_the_one_in_play() {
     let e = engine("maps/spine.geojson");
     // After an answer (a dialogue), and where the robot stands.
     let g = e
-        .ground(
-            beliefnav_engine::Query::new("the other lab")
-                .from_opt(None)
-                .previous(Some("111")),
-        )
+        .ground(beliefnav_engine::Query::new("the other lab").previous(Some("111")))
         .unwrap();
     assert_eq!(
         (g.status, g.goal.as_ref().unwrap().id.as_str()),
@@ -276,7 +272,7 @@ fn the_other_one_is_not_the_one_in_play() {
     let g = e
         .ground(
             beliefnav_engine::Query::new("the other lab")
-                .from_opt(Some("112"))
+                .from("112")
                 .previous(None),
         )
         .unwrap();
@@ -288,7 +284,7 @@ fn the_other_one_is_not_the_one_in_play() {
     let g = e
         .ground(
             beliefnav_engine::Query::new("the other lab")
-                .from_opt(Some("LB"))
+                .from("LB")
                 .previous(None),
         )
         .unwrap();
@@ -329,10 +325,10 @@ fn past_a_landmark_is_its_far_side_from_the_robot() {
     // South row: ... 114 115 (elbert) 116; the wings WW (west) and EW (east).
     let e = engine("maps/spine.geojson");
     let from_west = e
-        .ground(beliefnav_engine::Query::new("the room just past elbert").from_opt(Some("WW")))
+        .ground(beliefnav_engine::Query::new("the room just past elbert").from("WW"))
         .unwrap();
     let from_east = e
-        .ground(beliefnav_engine::Query::new("the room just past elbert").from_opt(Some("EW")))
+        .ground(beliefnav_engine::Query::new("the room just past elbert").from("EW"))
         .unwrap();
     assert_eq!(
         from_west.goal.as_ref().unwrap().id,

@@ -22,7 +22,7 @@ fn above_and_below_are_the_floors_over_and_under_the_footprint() {
         ("the office under R2", "O2"),
     ] {
         let g = e
-            .ground(beliefnav_engine::Query::new(phrase).from_opt(Some("K0")))
+            .ground(beliefnav_engine::Query::new(phrase).from("K0"))
             .unwrap();
         assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
         let n = vertical_note(&g);
@@ -30,7 +30,7 @@ fn above_and_below_are_the_floors_over_and_under_the_footprint() {
     }
     // The plan changes floor by the stairs.
     let g = e
-        .ground(beliefnav_engine::Query::new("the restroom above the lobby").from_opt(Some("K0")))
+        .ground(beliefnav_engine::Query::new("the restroom above the lobby").from("K0"))
         .unwrap();
     let plan = e
         .plan(&g, Some("K0"), beliefnav_engine::plan::Planner::Shortest)
@@ -139,7 +139,7 @@ fn a_level_step_is_not_eaten_as_a_dummy() {
     // "one" is a dummy word, but "one floor up" is a level step as a whole.
     let e = engine("tests/fixtures/two_storeys.ron");
     let g = e
-        .ground(beliefnav_engine::Query::new("the restroom one floor up").from_opt(Some("L0")))
+        .ground(beliefnav_engine::Query::new("the restroom one floor up").from("L0"))
         .unwrap();
     assert!(
         g.chain.iter().any(|c| c.rule == "levels[\"one floor up\"]"),

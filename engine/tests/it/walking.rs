@@ -104,17 +104,11 @@ fn the_far_side_of_a_landmark_is_beyond_it_from_the_robot() {
     // Spine's north row: ... 207 (restroom), 208 (kitchen), 209 (whitney) ...
     let e = common::engine("maps/spine.geojson");
     let from_east = e
-        .ground(
-            beliefnav_engine::Query::new("the room on the far side of the kitchen")
-                .from_opt(Some("EW")),
-        )
+        .ground(beliefnav_engine::Query::new("the room on the far side of the kitchen").from("EW"))
         .unwrap();
     assert_eq!(goal(&from_east), "207", "{:?}", from_east.top);
     let from_west = e
-        .ground(
-            beliefnav_engine::Query::new("the room on the far side of the kitchen")
-                .from_opt(Some("WW")),
-        )
+        .ground(beliefnav_engine::Query::new("the room on the far side of the kitchen").from("WW"))
         .unwrap();
     assert_eq!(goal(&from_west), "209", "{:?}", from_west.top);
     assert!(from_west
