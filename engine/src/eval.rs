@@ -58,6 +58,13 @@ pub(crate) struct Evaluated {
 /// Evaluates `cmd` on the engine's map in `situation`.
 pub(crate) fn evaluate(e: Ctx<'_>, cmd: &Command, situation: Situation) -> Evaluated {
     let mut ev = Eval::new(e, &cmd.input, situation);
+    if let Some(first) = &cmd.skipped {
+        ev.rec.ignored.push(Ignored {
+            text: first.text.clone(),
+            span: [first.span.start, first.span.end],
+            reason: "the phrase is read from the word after this".into(),
+        });
+    }
     if let Some(rest) = &cmd.unread {
         ev.rec.ignored.push(Ignored {
             text: rest.text.clone(),
@@ -526,11 +533,15 @@ impl<'a> Eval<'a> {
                 continue;
             }
             self.dummies(&c.dummies, "dummies");
-            self.ordinal = ordinal.clone().filter(|_| !moved);
-            self.head_rank = d.head.ordinal.as_ref().map(|o| o.1);
+            // Saved and restored, not reset: a landmark with constraints of its own sets its
+            // own head's while it is grounded, and the relation reads this head's after that.
+            let outer_ordinal =
+                std::mem::replace(&mut self.ordinal, ordinal.clone().filter(|_| !moved));
+            let outer_rank =
+                std::mem::replace(&mut self.head_rank, d.head.ordinal.as_ref().map(|o| o.1));
             let (node, up) = self.relation(c);
-            self.ordinal = None;
-            self.head_rank = None;
+            self.ordinal = outer_ordinal;
+            self.head_rank = outer_rank;
             if moved {
                 self.rec
                     .note_last("attached to this head: the landmark before it was already unique");

@@ -531,6 +531,10 @@ pub struct Command {
     /// yesterday"). The evaluator reports it as not understood, so the answer is never `ok`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub unread: Option<Token>,
+    /// The first words, when no reading takes them and the rest reads without them ("where
+    /// are the gents' toilets at ..."): reported as not understood, like [`Command::unread`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<Token>,
     /// The destination's own head (or a dummy in front of its relations) holds a word of RON
     /// `door_words` ("the kitchen door"): the goal is the door into the area.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]

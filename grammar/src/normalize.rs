@@ -65,6 +65,18 @@ impl Normalized {
     }
 
     /// Maps a byte offset of the normalised text back to the input.
+    /// The same text with everything before `upto` (a char boundary) blanked to spaces, byte
+    /// for byte, so every offset and its origin stay as they were.
+    pub fn blanked(&self, upto: usize) -> Normalized {
+        let upto = upto.min(self.text.len());
+        let mut text = " ".repeat(upto);
+        text.push_str(&self.text[upto..]);
+        Normalized {
+            text,
+            origin: self.origin.clone(),
+        }
+    }
+
     pub fn original(&self, offset: usize) -> usize {
         self.origin
             .get(offset)

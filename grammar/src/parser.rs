@@ -115,6 +115,10 @@ impl Grammar {
                 Some("describe the destination with fewer relations, or raise `vocabulary.max_relations` in the rule file".into()),
             ));
         }
+        // A beginning no reading takes ("where are the gents' at the west end"): what follows
+        // it is read, and the beginning is reported (see `readable_after_skipping`).
+        let mut skipped: Option<Token> = None;
+        let blank: Normalized;
         let (pairs, unread) = match self.run(&norm.text) {
             Ok(p) => (p, None),
             Err(e) if matches!(e.variant, pest::error::ErrorVariant::CustomError { .. }) => {
@@ -151,7 +155,23 @@ impl Grammar {
                         };
                         (pairs, Some(token))
                     }
-                    None => return Err(self.explain(input, &norm, stop, missing_place)),
+                    None if missing_place => {
+                        return Err(self.explain(input, &norm, stop, missing_place))
+                    }
+                    None => match self.readable_after_skipping(&norm) {
+                        Some((upto, rest)) => {
+                            skipped = Some(token_of(input, 0, norm.original(upto)));
+                            blank = norm.blanked(upto);
+                            let end = rest.unwrap_or(blank.text.len());
+                            let unread =
+                                rest.map(|r| token_of(input, norm.original(r), input.len()));
+                            match self.run(&blank.text[..end]) {
+                                Ok(pairs) => (pairs, unread),
+                                Err(_) => return Err(self.explain(input, &norm, stop, false)),
+                            }
+                        }
+                        None => return Err(self.explain(input, &norm, stop, missing_place)),
+                    },
                 }
             }
         };
@@ -172,7 +192,44 @@ impl Grammar {
         crate::resolve::resolve(&mut command, &self.vocab, &self.normalised);
         command.corrections = corrections;
         command.unread = unread;
+        command.skipped = skipped;
         Ok(command)
+    }
+
+    /// A sentence whose first words no reading takes ("where are the gents' toilets at the
+    /// west end", "right, so, the kitchen") is not an error either: the first word from which
+    /// the rest reads (whole, or its readable beginning) starts the destination, and the words
+    /// before it are reported as not understood. At most a few words are skipped, so a phrase
+    /// that reads nowhere stays the error that names what was expected. Returns where the
+    /// reading starts and, when the end is not read either, where the unread rest starts.
+    fn readable_after_skipping(&self, norm: &Normalized) -> Option<(usize, Option<usize>)> {
+        const SKIPS: usize = 6;
+        let text = &norm.text;
+        let is_break = |c: char| !is_word_char(c);
+        // Starts of words after the first, in order.
+        let starts = text
+            .char_indices()
+            .filter(|&(i, c)| !is_break(c) && i > 0 && text[..i].ends_with(is_break))
+            .map(|(i, _)| i)
+            .take(SKIPS);
+        for start in starts {
+            let blank = norm.blanked(start);
+            match self.run(&blank.text) {
+                Ok(_) => return Some((start, None)),
+                Err(e) => {
+                    let stop = match e.location {
+                        pest::error::InputLocation::Pos(p) => p,
+                        pest::error::InputLocation::Span((s, _)) => s,
+                    };
+                    if stop > start {
+                        if let Some((_, rest)) = self.readable_beginning(&blank, stop) {
+                            return Some((start, Some(rest)));
+                        }
+                    }
+                }
+            }
+        }
+        None
     }
 
     /// A sentence that reads well up to a point and then goes on in words the structure does
@@ -406,6 +463,7 @@ impl<'a> Builder<'a> {
             opener,
             destination,
             unread: None,
+            skipped: None,
             door: false,
             whole_map: false,
         }
@@ -1176,4 +1234,16 @@ fn first_key(parts: &[P]) -> String {
         .first()
         .map(|p| phrase_key(p.as_str()))
         .unwrap_or_default()
+}
+
+/// The token of `input[start..end]` (input byte offsets), without the spaces around it.
+fn token_of(input: &str, start: usize, end: usize) -> Token {
+    let raw = &input[start..end];
+    let lead = raw.len() - raw.trim_start().len();
+    let text = raw.trim();
+    let span = Span::new(start + lead, start + lead + text.len());
+    Token {
+        text: text.to_string(),
+        span,
+    }
 }

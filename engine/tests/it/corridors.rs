@@ -284,6 +284,20 @@ fn an_ordinal_short_of_areas_in_line_counts_along_the_corridor() {
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
 }
 
+#[test]
+fn a_landmark_with_constraints_of_its_own_keeps_the_heads_count() {
+    let e = office();
+    // "the west hallway on the north corridor's south side" is grounded with a constraint of its
+    // own; the head's ordinal must still count east of it: 220, 222, 224 along that row. (Before,
+    // grounding the landmark reset the head's ordinal and the count was lost.)
+    let said = "room east of the west hallway on the north corridor's south side";
+    for (nth, want) in [("first", "220"), ("second", "222"), ("third", "224")] {
+        let g = e.ground(format!("the {nth} {said}").as_str()).unwrap();
+        assert_eq!(goal(&g), want, "{nth}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{nth}: {:?}", g.top);
+    }
+}
+
 /// A walkway drawn under two rooms at its west end (as real IMDF levels draw them), with two
 /// rooms bordering it at its east end.
 fn walkway_under_rooms() -> Engine {

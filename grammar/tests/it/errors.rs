@@ -299,6 +299,29 @@ fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
 }
 
 #[test]
+fn a_sentence_whose_first_words_cannot_be_read_is_read_from_the_next_word() {
+    // "where are" is no opener of the rules: the rest reads, and the first word is kept to be
+    // reported (the evaluator lists it as ignored, so the answer is never `ok`).
+    let input = "where are the toilets at the west end of the hallway";
+    let c = parse(input);
+    let skipped = c.skipped.expect("the beginning is kept");
+    assert_eq!(at(input, skipped.span), "where");
+    assert_eq!(skipped.text, "where");
+    assert_eq!(words(&c.destination), ["toilets"]);
+    // Both ends at once: a beginning and an end that do not read.
+    let input = "and the office next to the kitchen, not that one but the next";
+    let c = parse(input);
+    assert_eq!(at(input, c.skipped.expect("beginning").span), "and");
+    assert_eq!(c.unread.expect("end").text, "not that one but the next");
+    assert_eq!(words(&c.destination), ["office"]);
+    // A phrase that reads from its first word skips nothing...
+    assert!(parse("the toilets at the west end").skipped.is_none());
+    // ...and a phrase cut short stays the error that says a place is missing.
+    let e = fail("where is the room next to");
+    assert!(e.message.contains("a place was expected"), "{}", e.message);
+}
+
+#[test]
 fn an_error_shows_no_terminal_escape_that_was_typed() {
     use miette::{GraphicalReportHandler, GraphicalTheme};
     let input = "the \u{202e}room \u{1b}[31m next to";
