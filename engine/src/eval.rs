@@ -726,6 +726,37 @@ impl<'a> Eval<'a> {
                     let sel = relations::Superlative(*extreme);
                     self.select(&sel, StepKind::Superlative, c.span, c.rule.clone(), n, l)
                 }
+                Relation::Order { landmark } if bare_end(landmark).is_some() => {
+                    let (angle, rest) = bare_end(landmark).expect("checked");
+                    // "from the east end on the south side of F10": the sides and places written
+                    // after the end describe the row counted, so they restrict the head.
+                    let n = if rest.is_empty() {
+                        n
+                    } else {
+                        let clause = Description {
+                            span: landmark.span,
+                            head: NounPhrase::default(),
+                            constraints: rest.to_vec(),
+                            appositions: vec![],
+                        };
+                        self.description(&clause, Some(n.clone()), false)
+                            .0
+                            .unwrap_or(n)
+                    };
+                    let k = d
+                        .head
+                        .ordinal
+                        .as_ref()
+                        .map(|o| o.1)
+                        .or(self.dest_ordinal)
+                        .unwrap_or(1);
+                    let sel = relations::Order {
+                        n: k,
+                        side: true,
+                        end: Some(angle),
+                    };
+                    self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, None)
+                }
                 Relation::Order { landmark } => {
                     let (l, up) = self.description(landmark, None, true);
                     let n = self.attach(n, &up);
@@ -740,7 +771,11 @@ impl<'a> Eval<'a> {
                     let side = landmark.head.words.is_empty()
                         && landmark.constraints.is_empty()
                         && !landmark.head.directions.is_empty();
-                    let sel = relations::Order { n: k, side };
+                    let sel = relations::Order {
+                        n: k,
+                        side,
+                        end: None,
+                    };
                     self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
                 }
                 Relation::Exclusion { landmark } => {
@@ -1335,4 +1370,28 @@ fn written(input: &str, term: &str, span: Span) -> String {
 pub(crate) fn shown_term(term: &str) -> String {
     term.trim_start_matches(['@', crate::index::NAME_PREFIX])
         .to_string()
+}
+
+/// A reference that is only a direction ("from the east", "from the north end", "counting
+/// from the west end on the south side of the corridor"): an end of the candidates' own line.
+/// Returns its direction and the constraints written after it, which describe the line.
+fn bare_end(landmark: &Description) -> Option<(f64, &[Constraint])> {
+    let h = &landmark.head;
+    if !h.words.is_empty() || h.ordinal.is_some() || !landmark.appositions.is_empty() {
+        return None;
+    }
+    match (h.directions.as_slice(), landmark.constraints.split_first()) {
+        ([one], _) => Some((one.angle, &landmark.constraints[..])),
+        (
+            [],
+            Some((
+                Constraint {
+                    relation: Relation::Region { direction, .. },
+                    ..
+                },
+                rest,
+            )),
+        ) => Some((direction.angle, rest)),
+        _ => None,
+    }
 }

@@ -74,6 +74,7 @@ mod facing;
 pub(crate) mod group;
 mod inside;
 mod kind;
+mod lining;
 mod middle;
 mod offset;
 mod on;
@@ -104,6 +105,7 @@ pub(crate) use facing::{compass, LandmarkFrame};
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::{kind_mask, named_kind};
+pub(crate) use lining::Lining;
 pub(crate) use middle::Middle;
 pub(crate) use offset::{Offset, Placed};
 
@@ -326,6 +328,11 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             };
             if inside {
                 plain(Box::new(Inside { angle: *angle }))
+            } else if *mode == DirMode::Auto && lines_a_corridor(cx, b.l[0]) {
+                plain(Box::new(Lining {
+                    angle: *angle,
+                    tight,
+                }))
             } else {
                 plain(Box::new(Directional {
                     angle: *angle,
@@ -471,6 +478,14 @@ pub(crate) fn tied_positions(line: &[(f64, usize)]) -> Vec<f64> {
 pub(crate) fn sort_line(line: &mut [(f64, usize)]) {
     let key = |x: f64| (x / crate::map::TIE_METRES).round();
     line.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.1.cmp(&b.1)));
+}
+
+/// "on the south side of corridor F10": the landmark's best area is a corridor, so its side is
+/// the row that lines it ([`Lining`]).
+fn lines_a_corridor(cx: &Context, landmark: &Belief) -> bool {
+    cx.support(landmark)
+        .first()
+        .is_some_and(|&(i, _)| cx.is_corridor(i))
 }
 
 impl Context<'_> {

@@ -12,6 +12,10 @@ pub(crate) struct Order {
     pub n: i64,
     /// The reference is a side ("from the west"), a spread region whose areas may be counted.
     pub side: bool,
+    /// The reference is only a direction ("from the east end", "counting from the north"): the
+    /// candidates are counted from their own end on that side, by how far they lie that way
+    /// (compass degrees, north 90), not from the areas at that edge of the whole map.
+    pub end: Option<f64>,
 }
 
 /// The 0-based index an ordinal names among `len` ranked areas.
@@ -35,6 +39,23 @@ impl Selector for Order {
     }
 
     fn select(&self, cx: &Context, candidates: &Belief, landmark: Option<&Belief>) -> Outcome {
+        if let Some(angle) = self.end {
+            let e = cx.map.direction(angle);
+            let all = cx.candidates(candidates);
+            let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
+            let far = |j: usize| {
+                let c = cx.map.areas[j].centroid;
+                -(c.x * e.x + c.y * e.y)
+            };
+            let line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
+                .into_iter()
+                .map(|j| (far(j), j))
+                .collect();
+            // Shifted so the first lies at 0: ties are measured in metres along the way.
+            let first = line.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+            let line = line.into_iter().map(|(d, j)| (d - first, j)).collect();
+            return self.count(cx, candidates, line);
+        }
         let Some(l) = landmark else {
             return Outcome::Ignored("counted from where? the reference matched nothing".into());
         };
@@ -46,11 +67,18 @@ impl Selector for Order {
             .filter(|&j| self.side || l.w[j] < 0.5)
             .collect();
         let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
-        let mut line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
+        let line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
             .into_iter()
             .map(|j| (cx.distance(l, j), j))
             .filter(|x| x.0.is_finite())
             .collect();
+        self.count(cx, candidates, line)
+    }
+}
+
+impl Order {
+    /// The n-th of `line` (distance from where the count starts, area), reweighted.
+    fn count(&self, cx: &Context, candidates: &Belief, mut line: Vec<(f64, usize)>) -> Outcome {
         super::sort_line(&mut line);
         let ranked: Vec<usize> = line.iter().map(|x| x.1).collect();
         let target = match target_index(self.n, ranked.len()) {

@@ -298,6 +298,55 @@ fn a_landmark_with_constraints_of_its_own_keeps_the_heads_count() {
     }
 }
 
+#[test]
+fn a_side_of_a_corridor_is_the_row_that_lines_it() {
+    let e = office();
+    // Meeting rooms north of the south corridor: redwood (202) lines it; golden gate (204) and
+    // olympic (208) lie further north, in the row that lines the middle corridor.
+    let g = e
+        .ground("the meeting room on the north side of the south corridor")
+        .unwrap();
+    assert_eq!(goal(&g), "202", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        g.trace.iter().any(|t| t
+            .note
+            .as_deref()
+            .unwrap_or("")
+            .contains("lines the corridor")),
+        "the trace says why"
+    );
+}
+
+#[test]
+fn a_count_from_an_end_counts_the_row_from_its_own_end() {
+    let e = office();
+    // The offices lining the south corridor's north side: 205 (x 23), 207 (x 29). "From the
+    // east" is the row's own east end, not the areas at the east edge of the map.
+    for (said, want) in [
+        (
+            "the second office on the north side of the south corridor counting from the west",
+            "207",
+        ),
+        (
+            "the second office on the north side of the south corridor counting from the east",
+            "205",
+        ),
+        (
+            "the first office from the east end on the north side of the south corridor",
+            "207",
+        ),
+        (
+            "the first office from the west end on the north side of the south corridor",
+            "205",
+        ),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(goal(&g), want, "{said}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{said}: {:?}", g.top);
+    }
+}
+
 /// A walkway drawn under two rooms at its west end (as real IMDF levels draw them), with two
 /// rooms bordering it at its east end.
 fn walkway_under_rooms() -> Engine {
