@@ -65,6 +65,41 @@ impl Normalized {
     }
 
     /// Maps a byte offset of the normalised text back to the input.
+    /// Splits a number written against its unit ("3m", "1.5m", "2ft") into two words, for
+    /// the units `is_unit` knows, unless `keep` says the word is a name on the map. The space
+    /// inserted maps to the unit's first byte, so spans still point at what was typed.
+    pub fn split_units(&mut self, is_unit: &dyn Fn(&str) -> bool, keep: &dyn Fn(&str) -> bool) {
+        let mut at = Vec::new();
+        let bytes = self.text.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            let start = i;
+            while i < bytes.len() && !bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            let word = &self.text[start..i];
+            let digits = word
+                .char_indices()
+                .find(|&(_, c)| !(c.is_ascii_digit() || c == '.'))
+                .map_or(word.len(), |(k, _)| k);
+            let (number, rest) = word.split_at(digits);
+            let unit = rest.trim_end_matches([',', '.', ';', '?', '!']);
+            if digits > 0
+                && number.chars().next().is_some_and(|c| c.is_ascii_digit())
+                && !unit.is_empty()
+                && is_unit(&unit.to_lowercase())
+                && !keep(&word.to_lowercase())
+            {
+                at.push(start + digits);
+            }
+            i += 1;
+        }
+        for &k in at.iter().rev() {
+            self.text.insert(k, ' ');
+            self.origin.insert(k, self.origin[k]);
+        }
+    }
+
     /// The same text with everything before `upto` (a char boundary) blanked to spaces, byte
     /// for byte, so every offset and its origin stay as they were.
     pub fn blanked(&self, upto: usize) -> Normalized {

@@ -284,6 +284,10 @@ fn a_distance_before_a_direction_is_an_offset_in_metres() {
         ("half a metre south of the printer", (0.5, 270.0)),
         ("10 ft west of the lobby", (3.048, 180.0)),
         ("go to the spot 2 meters north of the kitchen", (2.0, 90.0)),
+        // A number written against its unit is the number and the unit.
+        ("wait 3m north of the main entrance", (3.0, 90.0)),
+        ("stop 1.5m east of the kitchen", (1.5, 0.0)),
+        ("10ft west of the lobby", (3.048, 180.0)),
     ] {
         let c = parse(input);
         let got = offset(&c).unwrap_or_else(|| panic!("{input:?}: no offset: {c:#?}"));
@@ -298,6 +302,25 @@ fn a_distance_before_a_direction_is_an_offset_in_metres() {
     // A count before a direction stays a counted step.
     let c = parse("two doors east of the kitchen");
     assert!(offset(&c).is_none(), "{c:#?}");
+    // A glued unit keeps the spans of what was typed: the head after it starts where typed.
+    let input = "wait 3m north of the kitchen";
+    let c = parse(input);
+    let head = &landmark_of_offset(&c).head.words[0];
+    assert_eq!(&input[head.span.start..head.span.end], "kitchen");
+    // A number followed by letters that are no unit stays one word (an id such as "2b").
+    let c = parse("room 2b");
+    assert_eq!(words(&c.destination), ["room", "2b"]);
+}
+
+fn landmark_of_offset(c: &beliefnav_grammar::Command) -> &beliefnav_grammar::Description {
+    c.destination
+        .constraints
+        .iter()
+        .find_map(|k| match &k.relation {
+            beliefnav_grammar::Relation::Offset { landmark, .. } => Some(&**landmark),
+            _ => None,
+        })
+        .expect("an offset")
 }
 
 #[test]
