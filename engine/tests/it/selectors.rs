@@ -463,3 +463,31 @@ fn a_together_word_that_is_a_proximity_phrase_is_refused() {
     assert!(shown.contains("vocabulary.together"), "{shown}");
     assert!(shown.contains("neighbouring"), "{shown}");
 }
+
+/// Two rows of three offices either side of a corridor, north up.
+fn two_rows() -> Engine {
+    use crate::common::{engine_of, raw_map, rect};
+    let mut areas = vec![rect("hall", "corridor", 0.0, 5.0, 30.0, 8.0)];
+    for (k, x) in [0.0, 10.0, 20.0].into_iter().enumerate() {
+        areas.push(rect(&format!("s{k}"), "office", x, 0.0, x + 10.0, 5.0));
+        areas.push(rect(&format!("n{k}"), "office", x, 8.0, x + 10.0, 13.0));
+    }
+    engine_of(raw_map("two rows", areas))
+}
+
+#[test]
+fn plan_words_name_the_sides_of_the_drawing() {
+    let e = two_rows();
+    // A person reading the plan (north up): bottom is south, left is west.
+    for (said, want) in [
+        ("the bottom left office", "s0"),
+        ("the top right office", "n2"),
+        ("the upper left office", "n0"),
+        ("the lower right office", "s2"),
+        ("the leftmost office in the top row", "n0"),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
+    }
+}
