@@ -377,7 +377,9 @@ impl<'a> Eval<'a> {
             self.dest_has_order
         };
         let ordinal = self.head_ordinal(d, counts_from_reference);
-        self.ordinal_used = false;
+        // Saved and restored: a landmark grounded later must not clear what this head's
+        // counted step said (nor this head's flag leak into the enclosing one).
+        let outer_used = std::mem::replace(&mut self.ordinal_used, false);
         let hard = self.apply_constraints(d, &mut sorted, ordinal, &mut factors);
         let prior = self.combine(d, factors, within);
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
@@ -393,7 +395,7 @@ impl<'a> Eval<'a> {
             self.note_kind(d);
         }
         self.last_kind.clear();
-        let ordinal_used = std::mem::take(&mut self.ordinal_used);
+        let ordinal_used = std::mem::replace(&mut self.ordinal_used, outer_used);
         node = self.selectors(d, &sorted.post, node, ordinal_used, counts_from_reference);
         for a in &d.appositions {
             let (n, up) = self.description(a, node.clone(), false);
@@ -523,6 +525,15 @@ impl<'a> Eval<'a> {
         // "between" and "at the end of" are left out: their bands are narrower than people
         // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
         let mut hard: Vec<(Belief, Span, bool)> = Vec::new();
+        if ordinal.is_some() && sorted.pending.len() > 1 {
+            // A step the ordinal may count along goes after the others (the stack pops from the
+            // end), so it counts within what they leave.
+            let (counted, rest): (Vec<_>, Vec<_>) = sorted
+                .pending
+                .drain(..)
+                .partition(|(c, _)| relations::may_count(c));
+            sorted.pending = counted.into_iter().chain(rest).collect();
+        }
         while let Some((c, moved)) = sorted.pending.pop() {
             if let Relation::Region { direction, .. } = &c.relation {
                 sorted.regions.push((c, direction));
@@ -535,8 +546,11 @@ impl<'a> Eval<'a> {
             self.dummies(&c.dummies, "dummies");
             // Saved and restored, not reset: a landmark with constraints of its own sets its
             // own head's while it is grounded, and the relation reads this head's after that.
-            let outer_ordinal =
-                std::mem::replace(&mut self.ordinal, ordinal.clone().filter(|_| !moved));
+            let mut own = ordinal.clone().filter(|_| !moved);
+            if let Some((_, like)) = own.as_mut().filter(|_| relations::may_count(c)) {
+                within_factors(like, factors, self.e.rules.file.updates.candidate_fraction);
+            }
+            let outer_ordinal = std::mem::replace(&mut self.ordinal, own);
             let outer_rank =
                 std::mem::replace(&mut self.head_rank, d.head.ordinal.as_ref().map(|o| o.1));
             let (node, up) = self.relation(c);
@@ -1393,5 +1407,32 @@ fn bare_end(landmark: &Description) -> Option<(f64, &[Constraint])> {
             )),
         ) => Some((direction.angle, rest)),
         _ => None,
+    }
+}
+
+/// Keeps to the areas the factors grounded so far leave (their product within `fraction` of its
+/// best): "the second room above TR02 on the west side of F05" counts the west side's row only.
+/// Unchanged when no factor is grounded yet or the product leaves nothing like the head.
+fn within_factors(like: &mut [bool], factors: &[Node], fraction: f64) {
+    if factors.is_empty() {
+        return;
+    }
+    let mut w = vec![1.0; like.len()];
+    for f in factors {
+        for (x, y) in w.iter_mut().zip(&f.b.w) {
+            *x *= y;
+        }
+    }
+    let top = w.iter().copied().fold(0.0, f64::max);
+    if top <= 0.0 {
+        return;
+    }
+    let kept: Vec<bool> = like
+        .iter()
+        .zip(&w)
+        .map(|(&l, &x)| l && x >= fraction * top)
+        .collect();
+    if kept.iter().any(|&k| k) {
+        like.copy_from_slice(&kept);
     }
 }

@@ -35,9 +35,19 @@ impl Eval<'_> {
             }
         }
         let ls: Vec<&Belief> = nodes.iter().map(|n| &n.b).collect();
-        let Some(built) = relations::build(c, &self.cx(), &self.build(&ls)) else {
+        // The head's ordinal, for a relation that may count ("the second room above X" on a
+        // plan of one level); the others are built without one.
+        let build = relations::Build {
+            ordinal: self.ordinal.as_ref(),
+            ..self.build(&ls)
+        };
+        let Some(built) = relations::build(c, &self.cx(), &build) else {
             return (None, floated);
         };
+        if built.counted {
+            self.ordinal = None;
+            self.ordinal_used = true;
+        }
         (
             self.place(built.rel.as_ref(), c, c.phrase.span, nodes),
             floated,

@@ -388,6 +388,25 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             angle: *angle,
             tight,
         })),
+        // "the second room above stairs TR02" on a map of one level: a plan side, counted as
+        // "the second room north of" is.
+        Relation::Place {
+            relation: PlaceRelation::Vertical { angle, .. },
+            ..
+        } if b.ordinal.is_some()
+            && crate::map::levels(cx.map).len() < 2
+            && !is_container(cx, b.l[0]) =>
+        {
+            let (n, like) = b.ordinal.cloned().expect("checked");
+            Some(Built {
+                rel: Box::new(Counted {
+                    angle: *angle,
+                    n,
+                    like: Some(like),
+                }),
+                counted: true,
+            })
+        }
         Relation::Place { relation, .. } => plain(placed(c, *relation, b.pose)),
         _ => None,
     }
@@ -775,4 +794,22 @@ mod tests {
             }
         }
     }
+}
+
+/// Whether the head's ordinal may count along constraint `c` ("the second office east of X",
+/// "the third room above X" on a plan of one level): the evaluator grounds these after the
+/// head's other constraints, so the count runs within what those leave (the row on one side of
+/// a corridor, not both sides).
+pub(crate) fn may_count(c: &Constraint) -> bool {
+    matches!(
+        c.relation,
+        Relation::Directional {
+            count: None,
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } | Relation::Place {
+            relation: PlaceRelation::Vertical { .. },
+            ..
+        }
+    )
 }

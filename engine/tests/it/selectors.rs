@@ -491,3 +491,49 @@ fn plan_words_name_the_sides_of_the_drawing() {
         assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
     }
 }
+
+/// A north-south corridor with rooms either side, stairs at the south-west, on one level.
+fn column() -> Engine {
+    use crate::common::{engine_of, raw_map, rect};
+    let mut areas = vec![
+        rect("hall", "corridor", 10.0, 0.0, 13.0, 40.0),
+        rect("st", "stairs", 0.0, 0.0, 10.0, 10.0),
+        rect("e0", "office", 13.0, 0.0, 23.0, 10.0),
+    ];
+    for (k, y) in [10.0, 20.0, 30.0].into_iter().enumerate() {
+        areas.push(rect(
+            &format!("w{}", k + 1),
+            "office",
+            0.0,
+            y,
+            10.0,
+            y + 10.0,
+        ));
+        areas.push(rect(
+            &format!("e{}", k + 1),
+            "office",
+            13.0,
+            y,
+            23.0,
+            y + 10.0,
+        ));
+    }
+    engine_of(raw_map("column", areas))
+}
+
+#[test]
+fn a_count_above_a_place_on_a_plan_of_one_level_counts_north() {
+    let e = column();
+    // "above" on a map of one level is the plan's north; the head's ordinal counts along it,
+    // and the side written after the (unique) landmark keeps the row; the count is not
+    // reported as unread.
+    let g = e
+        .ground("the second office above the stairs on the west side of the corridor")
+        .unwrap();
+    assert_eq!(crate::common::goal(&g), "w2", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.ignored);
+    let g = e
+        .ground("the third office above the stairs on the west side of the corridor")
+        .unwrap();
+    assert_eq!(crate::common::goal(&g), "w3", "{:?}", g.top);
+}
