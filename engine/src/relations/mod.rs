@@ -662,6 +662,24 @@ impl Context<'_> {
     }
 }
 
+/// Whether the head's ordinal may count along constraint `c` ("the second office east of X",
+/// "the third room above X" on a plan of one level): the evaluator grounds these after the
+/// head's other constraints, so the count runs within what those leave (the row on one side of
+/// a corridor, not both sides).
+pub(crate) fn may_count(c: &Constraint) -> bool {
+    matches!(
+        c.relation,
+        Relation::Directional {
+            count: None,
+            mode: DirMode::Outside | DirMode::Auto,
+            ..
+        } | Relation::Place {
+            relation: PlaceRelation::Vertical { .. },
+            ..
+        }
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -794,22 +812,4 @@ mod tests {
             }
         }
     }
-}
-
-/// Whether the head's ordinal may count along constraint `c` ("the second office east of X",
-/// "the third room above X" on a plan of one level): the evaluator grounds these after the
-/// head's other constraints, so the count runs within what those leave (the row on one side of
-/// a corridor, not both sides).
-pub(crate) fn may_count(c: &Constraint) -> bool {
-    matches!(
-        c.relation,
-        Relation::Directional {
-            count: None,
-            mode: DirMode::Outside | DirMode::Auto,
-            ..
-        } | Relation::Place {
-            relation: PlaceRelation::Vertical { .. },
-            ..
-        }
-    )
 }
