@@ -118,6 +118,11 @@ fn the_hallway_that_runs_past_two_places_is_a_corridor_near_both() {
             "the corridor passing redwood and the library",
             "south corridor",
         ),
+        // A corridor named by what it serves.
+        (
+            "the hallway serving redwood and the library",
+            "south corridor",
+        ),
     ] {
         let g = e.ground(phrase).unwrap();
         assert_eq!(name(&g), corridor, "{phrase}: {:?}", g.top);
