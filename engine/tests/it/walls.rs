@@ -142,3 +142,29 @@ fn the_hallway_that_runs_past_two_places_is_a_corridor_near_both() {
         g.top
     );
 }
+
+#[test]
+fn up_against_and_either_side_of_are_touching_it() {
+    let e = engine("maps/spine.geojson");
+    let ids = |g: &Grounding| {
+        g.top
+            .iter()
+            .take(3)
+            .map(|t| t.id.clone())
+            .collect::<Vec<_>>()
+    };
+    let next = e.ground("the office next to the kitchen").unwrap();
+    for said in [
+        "the office up against the kitchen",
+        "the office right up against the kitchen",
+        "the office against the kitchen",
+    ] {
+        let g = e.ground(said).unwrap();
+        assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
+        assert_eq!(ids(&g), ids(&next), "{said}");
+    }
+    // Whitney (209) has phone booth 210 on one side.
+    let g = e.ground("the phone booth either side of whitney").unwrap();
+    assert_eq!(goal(&g), "210", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}
