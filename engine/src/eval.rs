@@ -281,6 +281,37 @@ impl<'a> Eval<'a> {
         }
     }
 
+    /// An apposition with a head of its own names the same place ("Leto, the coffee place"); one
+    /// whose best area the description before it all but excludes ("the stairs ..., right above
+    /// 1011 and 1012" read as "... and 1012") names another: it is reported as contradicted, and
+    /// the description before it stands.
+    fn names_another_place(&mut self, a: &Description, before: &Node, after: &Node) -> bool {
+        if a.head.words.is_empty() || !before.b.informative {
+            return false;
+        }
+        let (Some(&(best, _)), top) = (after.b.ranked(1).first(), before.b.max()) else {
+            return false;
+        };
+        if top <= 0.0 || before.b.w[best] >= self.e.rules.file.result.contradiction * top {
+            return false;
+        }
+        let what = a
+            .head
+            .words
+            .iter()
+            .map(|t| t.text.as_str())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let reason = format!(
+            "contradicted: `{what}` names another place than what comes before it ({} holds {:.1} % of the weight of the best there)",
+            self.e.map.areas[best].label(),
+            100.0 * before.b.w[best] / top
+        );
+        self.ignore(a.span, reason);
+        self.rec.contradicted.push((a.span, what));
+        true
+    }
+
     fn ignore(&mut self, span: Span, reason: String) {
         self.rec.ignore(span, reason);
     }
@@ -400,6 +431,11 @@ impl<'a> Eval<'a> {
         for a in &d.appositions {
             let (n, up) = self.description(a, node.clone(), false);
             debug_assert!(up.is_empty(), "top-level descriptions float nothing");
+            if let (Some(before), Some(after)) = (&node, &n) {
+                if self.names_another_place(a, before, after) {
+                    continue;
+                }
+            }
             node = n.or(node);
         }
         (node, sorted.floated)

@@ -101,3 +101,33 @@ fn a_sentence_read_only_in_part_is_answered_partial_with_the_rest_ignored() {
         "the readable beginning is grounded as it would be alone"
     );
 }
+
+#[test]
+fn an_apposition_that_names_another_place_is_contradicted_not_the_answer() {
+    let e = engine();
+    // "the phone booth next to whitney and room 101": the apposition "room 101" names another
+    // place than the one before it; the answer stays the phone booth, and is not `ok`.
+    for said in [
+        "the kitchen, room 101",
+        "the phone booth next to whitney and room 101",
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_ne!(goal_id(&g), "101", "{said}: {:?}", g.top);
+        assert_ne!(g.status, Status::Ok, "{said}");
+        assert!(
+            g.ignored
+                .iter()
+                .any(|i| i.text == "room 101" && i.reason.starts_with("contradicted: ")),
+            "{said}: {:?}",
+            g.ignored
+        );
+    }
+    // One that names the same place ("whitney, the meeting room") still describes it.
+    let g = e.ground("whitney, the meeting room").unwrap();
+    assert_eq!(goal_id(&g), "209", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok);
+}
+
+fn goal_id(g: &Grounding) -> String {
+    g.goal.as_ref().map(|g| g.id.clone()).unwrap_or_default()
+}
