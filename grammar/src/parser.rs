@@ -147,8 +147,30 @@ impl Grammar {
                 } else {
                     self.readable_beginning(&norm, stop)
                 };
-                match beginning {
-                    Some((pairs, rest)) => {
+                // A beginning of nothing but vocabulary ("please" of "please that's the
+                // kitchen") names no place: reading on after a skipped word is tried first.
+                let skipping = match &beginning {
+                    Some((_, end, _)) if !self.names_something(&norm.text[..*end]) => {
+                        self.readable_after_skipping(&norm)
+                    }
+                    Some(_) => None,
+                    None if missing_place => {
+                        return Err(self.explain(input, &norm, stop, missing_place))
+                    }
+                    None => self.readable_after_skipping(&norm),
+                };
+                match (skipping, beginning) {
+                    (Some((upto, tail)), _) => {
+                        skipped = Some(token_of(input, 0, norm.original(upto)));
+                        blank = norm.blanked(upto);
+                        let end = tail.map_or(blank.text.len(), |t| t.0);
+                        let unread = tail.map(|t| token_of(input, norm.original(t.1), input.len()));
+                        match self.run(&blank.text[..end]) {
+                            Ok(pairs) => (pairs, unread),
+                            Err(_) => return Err(self.explain(input, &norm, stop, false)),
+                        }
+                    }
+                    (None, Some((pairs, _, rest))) => {
                         let span = Span::new(norm.original(rest), input.len());
                         let token = Token {
                             text: span.text(input).trim().to_string(),
@@ -156,23 +178,7 @@ impl Grammar {
                         };
                         (pairs, Some(token))
                     }
-                    None if missing_place => {
-                        return Err(self.explain(input, &norm, stop, missing_place))
-                    }
-                    None => match self.readable_after_skipping(&norm) {
-                        Some((upto, rest)) => {
-                            skipped = Some(token_of(input, 0, norm.original(upto)));
-                            blank = norm.blanked(upto);
-                            let end = rest.unwrap_or(blank.text.len());
-                            let unread =
-                                rest.map(|r| token_of(input, norm.original(r), input.len()));
-                            match self.run(&blank.text[..end]) {
-                                Ok(pairs) => (pairs, unread),
-                                Err(_) => return Err(self.explain(input, &norm, stop, false)),
-                            }
-                        }
-                        None => return Err(self.explain(input, &norm, stop, missing_place)),
-                    },
+                    (None, None) => return Err(self.explain(input, &norm, stop, missing_place)),
                 }
             }
         };
@@ -203,8 +209,15 @@ impl Grammar {
     /// before it are reported as not understood. At most a few words are skipped, so a phrase
     /// that reads nowhere stays the error that names what was expected. Returns where the
     /// reading starts and, when the end is not read either, where the unread rest starts.
-    fn readable_after_skipping(&self, norm: &Normalized) -> Option<(usize, Option<usize>)> {
-        const SKIPS: usize = 6;
+    fn readable_after_skipping(
+        &self,
+        norm: &Normalized,
+    ) -> Option<(usize, Option<(usize, usize)>)> {
+        // Each try is one parse: a reading of the whole rest after each of up to `SKIPS`
+        // words, and after the first `BEGINNINGS` also a readable beginning of the rest (up to
+        // eight parses more each). A phrase that reads nowhere costs a bounded number of parses.
+        const SKIPS: usize = 16;
+        const BEGINNINGS: usize = 6;
         let text = &norm.text;
         let is_break = |c: char| !is_word_char(c);
         // Starts of words after the first, in order.
@@ -213,19 +226,20 @@ impl Grammar {
             .filter(|&(i, c)| !is_break(c) && i > 0 && text[..i].ends_with(is_break))
             .map(|(i, _)| i)
             .take(SKIPS);
-        for start in starts {
+        // The earliest start that reads wins, so the most of the sentence is kept.
+        for (k, start) in starts.enumerate() {
             let blank = norm.blanked(start);
-            match self.run(&blank.text) {
+            let stop = match self.run(&blank.text) {
                 Ok(_) => return Some((start, None)),
-                Err(e) => {
-                    let stop = match e.location {
-                        pest::error::InputLocation::Pos(p) => p,
-                        pest::error::InputLocation::Span((s, _)) => s,
-                    };
-                    if stop > start {
-                        if let Some((_, rest)) = self.readable_beginning(&blank, stop) {
-                            return Some((start, Some(rest)));
-                        }
+                Err(e) => match e.location {
+                    pest::error::InputLocation::Pos(p) => p,
+                    pest::error::InputLocation::Span((s, _)) => s,
+                },
+            };
+            if k < BEGINNINGS && stop > start {
+                if let Some((_, end, rest)) = self.readable_beginning(&blank, stop) {
+                    if self.names_something(&blank.text[..end]) {
+                        return Some((start, Some((end, rest))));
                     }
                 }
             }
@@ -238,12 +252,13 @@ impl Grammar {
     /// longest readable beginning, ending on a word before the point where reading stopped, is
     /// the destination, and the rest is reported as not understood. A phrase cut short ("the
     /// room next to") stays an error: what is missing is a place, and saying so helps more.
-    /// Returns the pairs and where the unread rest starts in the normalised text.
+    /// Returns the pairs, where the readable part ends and where the unread rest starts, in the
+    /// normalised text.
     fn readable_beginning<'n>(
         &self,
         norm: &'n Normalized,
         stop: usize,
-    ) -> Option<(pest::iterators::Pairs<'n, &'static str>, usize)> {
+    ) -> Option<(pest::iterators::Pairs<'n, &'static str>, usize, usize)> {
         // Each try is one parse; a handful of words back from the failure is where the
         // readable part ends, if anywhere.
         const TRIES: usize = 8;
@@ -260,10 +275,18 @@ impl Grammar {
         for end in ends.take(TRIES) {
             if let Ok(pairs) = self.run(&text[..end]) {
                 let rest = end + text[end..].len() - text[end..].trim_start_matches(is_break).len();
-                return Some((pairs, rest));
+                return Some((pairs, end, rest));
             }
         }
         None
+    }
+
+    /// Whether `text` holds a word that does more than open the sentence ("please", "that's",
+    /// "go to the"): something that may name or place a place.
+    fn names_something(&self, text: &str) -> bool {
+        text.split(|c: char| !is_word_char(c))
+            .filter(|w| !w.is_empty())
+            .any(|w| !self.vocab.is_opener_word(&w.to_lowercase()))
     }
 
     /// Whether appending a place makes the phrase parse: then a place is what is missing at

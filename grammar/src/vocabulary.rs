@@ -253,6 +253,7 @@ struct WordCache {
     words: std::sync::OnceLock<std::collections::HashSet<String>>,
     typo_targets: std::sync::OnceLock<Vec<String>>,
     relation_starts: std::sync::OnceLock<std::collections::HashSet<String>>,
+    opener_words: std::sync::OnceLock<std::collections::HashSet<String>>,
 }
 
 fn default_max_chars() -> usize {
@@ -320,6 +321,26 @@ impl Vocabulary {
     /// Whether `word` is a word of some phrase the grammar reads.
     pub fn is_word(&self, word: &str) -> bool {
         self.words().contains(word)
+    }
+
+    /// Whether `word` only opens or joins a sentence (a word of `politeness`, `verbs`,
+    /// `objects`, `particles`, `fillers`, `articles`, `clause_openers` or `conjunctions`): a
+    /// reading made of such words alone names no place.
+    pub fn is_opener_word(&self, word: &str) -> bool {
+        const OPENING: &[&str] = &[
+            "politeness",
+            "verbs",
+            "objects",
+            "particles",
+            "fillers",
+            "articles",
+            "clause_openers",
+            "conjunctions",
+        ];
+        self.cache
+            .opener_words
+            .get_or_init(|| self.class_words(|c| OPENING.contains(&c.field)).collect())
+            .contains(word)
     }
 
     fn words(&self) -> &std::collections::HashSet<String> {

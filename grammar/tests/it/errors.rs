@@ -230,6 +230,33 @@ proptest! {
         }
         check(&input);
     }
+
+    /// A person's sentence is never a parse error: any words of the vocabulary and of English,
+    /// in any order, that end on a place parse to a command (what does not read is kept as an
+    /// unread beginning or end, reported as not understood). Only a phrase over a limit is
+    /// refused.
+    #[test]
+    fn words_that_end_on_a_place_always_parse(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..10), english in proptest::collection::vec(any::<proptest::sample::Index>(), 10), mix in proptest::collection::vec(any::<bool>(), 10)) {
+        const ENGLISH: &[&str] = &["sitting", "by", "itself", "my", "colleague", "said", "yesterday",
+            "parcels", "quickly", "hmm", "so", "well", "there", "thing", "we", "talked", "about",
+            "and", "the", "a", "of", "which", "is", "really", "nice", "i", "think", "yes", "no", "why"];
+        let vocab = vocabulary_words();
+        let mut words: Vec<&str> = picks
+            .iter()
+            .zip(&english)
+            .zip(&mix)
+            .map(|((p, e), &m)| if m { vocab[p.index(vocab.len())].as_str() } else { ENGLISH[e.index(ENGLISH.len())] })
+            .collect();
+        words.push("the kitchen");
+        let input = words.join(" ");
+        match grammar().parse(&input) {
+            Ok(c) => check_spans(&input, &c.destination),
+            Err(e) => prop_assert!(
+                e.message.contains("at most") || e.message.contains("too tangled"),
+                "{input:?}: {}", e.message
+            ),
+        }
+    }
 }
 
 #[test]
