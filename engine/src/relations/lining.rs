@@ -9,9 +9,10 @@ use super::{Context, Declared, Directional, On, Spatial, Spread};
 use crate::belief::Belief;
 use crate::result::StepKind;
 
-/// The weight, relative to the row, of what lies on the side without lining the corridor: low
-/// enough that a count along the row never counts it, high enough to answer when no row exists.
-const LINING_FLOOR: f64 = 0.05;
+/// The weight, relative to the row, of what lies on the side without lining the corridor: below
+/// `support_cutoff` (0.02), so no later step spreads from it or counts it ("the last room at the
+/// east end of the row on the south side of F10"), and above 0, to answer when no row exists.
+const LINING_FLOOR: f64 = 0.01;
 
 pub(crate) struct Lining {
     /// Compass degrees counter-clockwise from east, north at 90.
