@@ -15,6 +15,9 @@ pub struct Belief {
     /// A part of the map named only by adjectives ("the east wing" where no area is a wing):
     /// a side of it is within it.
     pub region: bool,
+    /// A group the rest of the phrase described, named by a group word ("the row on the south
+    /// side of F10"): its ends are its own areas, not what borders it.
+    pub group: bool,
 }
 
 impl Belief {
@@ -34,6 +37,7 @@ impl Belief {
             w: vec![1.0 / n.max(1) as f64; n],
             informative: false,
             region: false,
+            group: false,
         }
     }
 
@@ -53,6 +57,7 @@ impl Belief {
             w,
             informative: true,
             region: false,
+            group: false,
         })
     }
 

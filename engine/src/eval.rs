@@ -863,6 +863,16 @@ impl<'a> Eval<'a> {
         node
     }
 
+    fn is_group_word(&self, word: &str) -> bool {
+        self.e
+            .rules
+            .file
+            .matching
+            .group_heads
+            .iter()
+            .any(|g| crate::text::normalize_word(g) == word)
+    }
+
     fn is_generic(&self, word: &str) -> bool {
         self.e
             .rules
@@ -1078,10 +1088,17 @@ impl<'a> Eval<'a> {
             info.note =
                 Some("no area both matches these words and satisfies the constraints".into());
         }
-        let region = !matched_any && ranked && !np.words.is_empty();
+        let group = !matched_any
+            && !np.words.is_empty()
+            && np
+                .words
+                .iter()
+                .all(|w| self.is_group_word(&crate::text::normalize_word(&w.text)));
+        let region = (!matched_any && ranked && !np.words.is_empty()) || group;
         let b = b.map(|mut b| {
             b.informative = informative;
             b.region = region;
+            b.group = group;
             b
         });
         if !record {

@@ -103,6 +103,11 @@ pub struct MatchParams {
     /// Head words that name no kind ("area", "place"): a head made of them keeps any kind.
     #[serde(default)]
     pub generic_heads: Vec<String>,
+    /// Head words that name a group of the places already described ("the row on the south
+    /// side of F10", "that block"): a head made only of them is those places, a part of the map
+    /// whose ends are its own (no area bordering it is at its end).
+    #[serde(default)]
+    pub group_heads: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -71,8 +71,11 @@ impl Spatial for Inside {
         // A corridor is read as its own areas and what borders it, with whatever its polygon
         // holds (real maps draw rooms over the walkway): "the classroom at the east end of the
         // corridor" may open onto its east end.
-        let open = !contained || support.first().is_some_and(|&(i, _)| cx.is_corridor(i));
-        if open {
+        // A group ("the row on the south side of F10") has its ends within it: what borders
+        // it is not at its end.
+        let open = !landmark.group
+            && (!contained || support.first().is_some_and(|&(i, _)| cx.is_corridor(i)));
+        if open || landmark.group {
             for &(i, li) in &support {
                 base[i] += li;
             }

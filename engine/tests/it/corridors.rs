@@ -347,6 +347,27 @@ fn a_count_from_an_end_counts_the_row_from_its_own_end() {
     }
 }
 
+#[test]
+fn the_end_of_a_row_is_within_the_row() {
+    let e = office();
+    // "the row" is the group the rest describes (RON `matching.group_heads`): its east end is
+    // its own last office (207), not an office bordering the row further east.
+    for (said, want) in [
+        (
+            "the last office at the east end of the row on the north side of the south corridor",
+            "207",
+        ),
+        (
+            "the last office at the west end of the row on the north side of the south corridor",
+            "205",
+        ),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(goal(&g), want, "{said}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{said}");
+    }
+}
+
 /// A walkway drawn under two rooms at its west end (as real IMDF levels draw them), with two
 /// rooms bordering it at its east end.
 fn walkway_under_rooms() -> Engine {
