@@ -34,6 +34,8 @@ pub struct Query<'a> {
     pub(crate) said: Said<'a>,
     pub(crate) from: Option<&'a str>,
     pub(crate) at: Option<Pose>,
+    /// Where the robot stands when its heading is not known: the start, never a frame.
+    pub(crate) standing: Option<(f64, f64)>,
     pub(crate) previous: Option<&'a str>,
     pub(crate) top: Option<usize>,
     pub(crate) keep_steps: bool,
@@ -75,6 +77,7 @@ impl<'a> Query<'a> {
             said,
             from: None,
             at: None,
+            standing: None,
             previous: None,
             top: None,
             keep_steps: false,
@@ -105,6 +108,14 @@ impl<'a> Query<'a> {
     /// [`Query::at`] when `pose` is `Some`.
     pub fn at_opt(mut self, pose: Option<Pose>) -> Self {
         self.at = pose.or(self.at);
+        self
+    }
+
+    /// Where the robot stands (map metres) when its heading is not known: without
+    /// [`Query::from`] or [`Query::at`], its area is the start; "on your left" still needs a
+    /// pose. A point in no area is an error, as for [`Query::at`].
+    pub fn standing(mut self, x: f64, y: f64) -> Self {
+        self.standing = Some((x, y));
         self
     }
 
@@ -140,7 +151,12 @@ impl<'a> Query<'a> {
     /// An unknown `from` id, or a pose in no area of the map, is an error: grounding "the
     /// nearest" from somewhere else would be a confident wrong answer.
     pub fn start(&self, map: &Map) -> Result<Option<usize>, GroundError> {
-        start_of(map, self.from, self.at)
+        let at = self.at.or(self.standing.map(|(x, y)| Pose {
+            x,
+            y,
+            heading_deg: 0.0,
+        }));
+        start_of(map, self.from, at)
     }
 }
 

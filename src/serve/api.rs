@@ -513,58 +513,70 @@ fn check_ground(req: &GroundRequest, limits: &Limits) -> Result<(), ApiError> {
     Ok(())
 }
 
-/// Grounds and plans one request: the start is `from`, else the area containing `at`, else
-/// the map's start. Also returns `at` echoed with its area.
+/// Grounds and plans one request. The start is resolved by the query, as for every front end
+/// ([`beliefnav_engine::Query::start`]): `from`, else the area containing `at`, else the map's
+/// start. Also returns `at` echoed with its area.
 fn ground_in(
     loaded: &Loaded,
     req: &GroundRequest,
 ) -> Result<(Grounding, Option<AtEcho>), ApiError> {
     let engine = &loaded.engine;
-    let mut at_echo = None;
-    let from = match (&req.from, &req.at) {
-        (Some(given), _) => Some(
-            crate::areas::resolve_id(&engine.map, given, "`from`").map_err(ApiError::from_map)?,
-        ),
-        (None, Some(at)) => {
-            let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
-            let i = pose::area_at(&engine.map, p).ok_or_else(|| {
-                ApiError::unprocessable(
-                    "at_outside_map",
-                    format!(
-                        "`at` ({}, {}) is in no area of the map (map metres ({:.2}, {:.2}))",
-                        at.x, at.y, p.x, p.y
-                    ),
-                )
-                .help("give `from` with the id of the area the robot is in, or check --robot-frame")
-            })?;
-            let id = engine.map.areas[i].id.clone();
-            at_echo = Some(AtEcho {
-                at: *at,
-                area: id.clone(),
-            });
-            Some(id)
-        }
-        (None, None) => None,
-    };
     let k = match req.top {
         Some(k) if k > 0 => k,
         _ => engine.rules.file.result.top_k,
     };
-    // With a heading, `at` is also the frame of "on your left": in map metres and degrees.
-    let robot = req.at.as_ref().and_then(|at| {
-        let h = at.heading_deg?;
-        let p = loaded.frame.transform.invert(P2::new(at.x, at.y));
+    // `at` in map metres; with a heading it is also the frame of "on your left".
+    let point = req
+        .at
+        .as_ref()
+        .map(|at| loaded.frame.transform.invert(P2::new(at.x, at.y)));
+    let robot = req.at.as_ref().zip(point).and_then(|(at, p)| {
         Some(beliefnav_engine::Pose {
             x: p.x,
             y: p.y,
-            heading_deg: h - loaded.frame.transform.rotation_deg,
+            heading_deg: at.heading_deg? - loaded.frame.transform.rotation_deg,
         })
     });
-    let query = beliefnav_engine::Query::new(&req.text)
+    let from = req
+        .from
+        .as_deref()
+        .map(|given| crate::areas::resolve_id(&engine.map, given, "`from`"))
+        .transpose()
+        .map_err(ApiError::from_map)?;
+    let mut query = beliefnav_engine::Query::new(&req.text)
         .from_opt(from.as_deref())
         .at_opt(robot)
         .top(k)
         .plan(req.planner.into());
+    if let Some(p) = point {
+        query = query.standing(p.x, p.y);
+    }
+    let outside = |x: f64, y: f64| {
+        let at = req.at.as_ref().expect("only a pose can be outside");
+        ApiError::unprocessable(
+            "at_outside_map",
+            format!(
+                "`at` ({}, {}) is in no area of the map (map metres ({x:.2}, {y:.2}))",
+                at.x, at.y
+            ),
+        )
+        .help("give `from` with the id of the area the robot is in, or check --robot-frame")
+    };
+    // The area `at` stands in, echoed when it is the start (no `from`).
+    let at_echo = match (&req.from, &req.at) {
+        (None, Some(at)) => {
+            let start = query.start(&engine.map).map_err(|e| match e {
+                GroundError::Outside { x, y } => outside(x, y),
+                GroundError::Start(e) => ApiError::from_map(e),
+                e @ GroundError::Parse(_) => ApiError::unprocessable("parse_error", e.to_string()),
+            })?;
+            start.map(|i| AtEcho {
+                at: *at,
+                area: engine.map.areas[i].id.clone(),
+            })
+        }
+        _ => None,
+    };
     let g = engine.ground(query).map_err(|e| match e {
         GroundError::Parse(e) => {
             let s = e.span;
@@ -573,8 +585,7 @@ fn ground_in(
                 .span([s.offset(), s.offset() + s.len()])
         }
         GroundError::Start(e) => ApiError::from_map(e),
-        // `from` is always resolved above (given, or the area `at` is in).
-        e @ GroundError::Outside { .. } => ApiError::unprocessable("at_outside_map", e.to_string()),
+        GroundError::Outside { x, y } => outside(x, y),
     })?;
     Ok((g, at_echo))
 }

@@ -141,6 +141,14 @@ fn robot_frame_moves_the_pose_and_at_picks_the_start() {
             .any(|n| n.starts_with("frame: robot, in 124 facing 0 deg")),
         "{notes:?}"
     );
+    // Without a heading `at` is still the start, resolved by the query as everywhere.
+    let (status, g) = s.post(
+        "/v1/ground",
+        &json!({"text": "the kitchen", "at": {"x": -35.0, "y": 50.0}, "planner": "shortest"}),
+    );
+    assert_eq!(status, 200, "{g}");
+    assert_eq!(g["at"]["area"], "124", "{}", g["at"]);
+    assert_eq!(g["plan"]["from"], "124", "{}", g["plan"]);
     let (status, e) = s.post(
         "/v1/ground",
         &json!({"text": "the kitchen", "at": {"x": 5000.0, "y": 0.0}}),

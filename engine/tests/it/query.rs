@@ -48,6 +48,34 @@ fn the_pose_area_is_the_start_of_grounding_and_plan() {
 }
 
 #[test]
+fn standing_without_a_heading_is_the_start_and_no_frame() {
+    let e = engine("maps/spine.geojson");
+    let here = area_at(&e.map, WEST.point()).expect("the pose is on the map");
+    let q = Query::new("the nearest phone booth")
+        .standing(WEST.x, WEST.y)
+        .plan(Planner::Shortest);
+    assert_eq!(q.start(&e.map).unwrap(), Some(here));
+    let g = e.ground(q).unwrap();
+    assert_eq!(
+        g.plan.as_ref().expect("a plan").areas[0],
+        e.map.areas[here].id
+    );
+    // No heading, no frame: "on your left" still asks for the pose.
+    let g = e
+        .ground(Query::new("the room on your left").standing(WEST.x, WEST.y))
+        .unwrap();
+    assert!(
+        g.ignored.iter().any(|i| i.reason.contains("facing")),
+        "{:?}",
+        g.ignored
+    );
+    // Off the map it is an error, as for a pose.
+    assert!(e
+        .ground(Query::new("the kitchen").standing(5000.0, 0.0))
+        .is_err());
+}
+
+#[test]
 fn from_wins_over_the_pose_area_and_the_pose_stays_the_frame() {
     let e = engine("maps/spine.geojson");
     let here = area_at(&e.map, WEST.point()).unwrap();
