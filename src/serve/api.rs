@@ -537,12 +537,12 @@ fn ground_in(
             heading_deg: at.heading_deg? - loaded.frame.transform.rotation_deg,
         })
     });
-    let from = req
-        .from
-        .as_deref()
-        .map(|given| crate::areas::resolve_id(&engine.map, given, "`from`"))
-        .transpose()
-        .map_err(ApiError::from_map)?;
+    let from = match req.from.as_deref() {
+        Some(given) => Some(
+            crate::areas::resolve_id(&engine.map, given, "`from`").map_err(ApiError::from_map)?,
+        ),
+        None => None,
+    };
     let mut query = beliefnav_engine::Query::new(&req.text)
         .from_opt(from.as_deref())
         .at_opt(robot)
