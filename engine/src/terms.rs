@@ -36,6 +36,23 @@ impl Ctx<'_> {
                 .iter_mut()
                 .for_each(|c| *c = true);
         }
+        // "aufzug 1", "tr 03": a word and the number after it that an id or name writes as
+        // one token ("Aufzug1", "TR03") are that token.
+        for k in 0..ws.len().saturating_sub(1) {
+            let (a, b) = (&ws[k].0, &ws[k + 1].0);
+            if covered[k] || covered[k + 1] || !b.chars().all(|c| c.is_ascii_digit()) {
+                continue;
+            }
+            let joined = format!("{a}{b}");
+            if a.chars().any(char::is_alphabetic) && self.index.get(&joined).is_some() {
+                required.push(Term {
+                    text: joined,
+                    span: Span::new(ws[k].1.start, ws[k + 1].1.end),
+                });
+                covered[k] = true;
+                covered[k + 1] = true;
+            }
+        }
         for (k, (w, span)) in ws.iter().enumerate() {
             if !covered[k] {
                 required.push(Term {

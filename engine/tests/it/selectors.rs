@@ -537,3 +537,26 @@ fn a_count_above_a_place_on_a_plan_of_one_level_counts_north() {
         .unwrap();
     assert_eq!(crate::common::goal(&g), "w3", "{:?}", g.top);
 }
+
+#[test]
+fn a_word_and_its_number_are_the_id_written_as_one_token() {
+    use crate::common::{engine_of, goal, raw_map, rect};
+    let e = engine_of(raw_map(
+        "ids",
+        vec![
+            rect("hall", "corridor", 0.0, 0.0, 30.0, 3.0),
+            rect("TR03", "stairs", 0.0, 3.0, 10.0, 10.0),
+            rect("TR04", "stairs", 10.0, 3.0, 20.0, 10.0),
+            rect("Aufzug1", "elevator", 20.0, 3.0, 30.0, 10.0),
+        ],
+    ));
+    for (said, want) in [
+        ("stairs TR 03", "TR03"),
+        ("tr 04", "TR04"),
+        ("Aufzug 1, please", "Aufzug1"),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(goal(&g), want, "{said}: {:?}", g.top);
+        assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
+    }
+}
