@@ -20,7 +20,7 @@ fn a_phrase_in_two_competing_classes_is_reported() {
 fn an_unusable_phrase_does_not_compile() {
     let mut v = vocabulary();
     v.proximity.insert("near!".into(), 1.0);
-    let e = Grammar::compile(v).err().expect("`near!` is rejected");
+    let e = Grammar::compile(v).expect_err("`near!` is rejected");
     let msg = e.to_string();
     assert!(msg.contains("near!") && msg.contains("proximity"), "{msg}");
     let mut v = vocabulary();
