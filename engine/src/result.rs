@@ -48,13 +48,18 @@ pub struct Goal {
     /// 124"): `point` is the middle of the gap between these two areas.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub between: Option<[String; 2]>,
+    /// The phrase asked for the middle of a place itself ("the middle of working area 303",
+    /// "halfway up the west hallway"): `point` is the middle of the whole place (all of its
+    /// pieces), in `id`, one of its own areas.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub middle: bool,
 }
 
 impl Goal {
-    /// Whether the phrase asked for a point in the area (an offset, a part, a midpoint), so the
-    /// plan ends at `point` rather than at the area's interior point.
+    /// Whether the phrase asked for a point in the area (an offset, a part, a midpoint, a
+    /// middle), so the plan ends at `point` rather than at the area's interior point.
     pub fn is_point(&self) -> bool {
-        self.offset.is_some() || self.towards.is_some() || self.between.is_some()
+        self.offset.is_some() || self.towards.is_some() || self.between.is_some() || self.middle
     }
 }
 
@@ -68,7 +73,9 @@ pub struct PointGoal {
     /// The direction as said: degrees counter-clockwise from east in the map's compass (frame
     /// `map`), from the side the landmark faces (`landmark`: "a metre in front of the printer"),
     /// or from the robot's heading (`robot`: "two metres to your left", measured from its pose,
-    /// `landmark` then being the area it is in).
+    /// `landmark` then being the area it is in), or along a way (`path`: "three metres past the
+    /// kitchen along the corridor", the direction of travel along the corridor's axis, `edge`
+    /// the landmark's far edge projected on it).
     pub direction_deg: f64,
     pub frame: String,
     pub metres: f64,

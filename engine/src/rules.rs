@@ -167,6 +167,10 @@ pub struct UpdateParams {
     /// (relations/middle.rs).
     #[serde(default = "default_middle_spread")]
     pub middle_spread: f64,
+    /// "just past the kitchen down the hallway": how far past (metres) with no distance said,
+    /// times the tighteners' factor (relations/past.rs).
+    #[serde(default = "default_past_metres")]
+    pub past_metres: f64,
     /// "the office farthest from the entrance": rank by walking distance through doors (else by
     /// the plan's polygon gaps), relations/superlative.rs.
     #[serde(default = "default_true")]
@@ -289,6 +293,10 @@ fn default_on_wall_weight() -> f64 {
 
 fn default_middle_spread() -> f64 {
     0.25
+}
+
+fn default_past_metres() -> f64 {
+    2.0
 }
 
 fn default_two() -> f64 {
@@ -491,6 +499,7 @@ impl RuleFile {
             ("updates.wall_sigma", u.wall_sigma),
             ("updates.passes_sigma", u.passes_sigma),
             ("updates.backs_min_wall", u.backs_min_wall),
+            ("updates.past_metres", u.past_metres),
             ("matching.temperature", self.matching.temperature),
             (
                 "matching.adjective_word_bonus",

@@ -481,6 +481,15 @@ pub enum PlaceRelation {
     /// "the room diagonally across from the kitchen": across the corridor from the landmark,
     /// one place along.
     Diagonal,
+    /// "three metres past the kitchen along the north corridor", "just past X down the
+    /// hallway": a point `metres` beyond the first landmark on the way, the second (when named),
+    /// as the robot comes. With no distance ("just past"), the rule file's `past_metres`.
+    Past {
+        metres: Option<f64>,
+        /// "about three metres past": the spread of the distance, a fraction of it.
+        #[serde(default)]
+        spread: f64,
+    },
 }
 
 /// A relation with the phrase that introduced it.
@@ -496,6 +505,12 @@ pub struct Constraint {
     pub dummies: Vec<Token>,
     /// Product of the tighteners in front of it ("just", "right", "directly"): scales the spread.
     pub tight: f64,
+    /// The destination is only this relation, with no head nor a word standing for a place of
+    /// its own ("the middle of the lobby", "halfway between A and B", "the spot between A and
+    /// B"; not "the one between A and B"): it asks for the point the relation names, in the
+    /// place named itself rather than in what lies in it (resolve.rs).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub point: bool,
 }
 
 /// A description of a place: head, constraints, appositions.

@@ -205,13 +205,17 @@ pub static CLASSES: &[Class] = &[
     class!(level_prefixes, Some("K_LEVELPREFIX"), REL, list),
     class!(level_steps, Some("K_LEVELSTEP"), REL, keys),
     class!(unknown_relations, Some("K_UNKNOWN"), REL.and(START), list),
+    // "three metres past the kitchen along the corridor": a point on a way (grammar `past`); the
+    // phrases are also proximity phrases, and the way words are read only after such a phrase.
+    class!(beyond, Some("K_BEYOND"), NONE, list),
+    class!(past_ways, Some("K_WAY"), EXACT, list),
     // Lists that qualify or are read beside the grammar's classes.
     class!(vertical_prepositions, None, NONE, keys),
     class!(comparatives, None, NONE, list),
     class!(end_nouns, None, NONE, list),
-    class!(beyond, None, NONE, list),
     class!(whole_map, None, NONE, list),
     class!(door_words, None, NONE, list),
+    class!(place_pronouns, None, NONE, list),
 ];
 
 /// The class whose grammar terminal is `rule`.

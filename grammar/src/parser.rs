@@ -14,6 +14,8 @@ use crate::normalize::Normalized;
 use crate::vm::{rule_index, Run};
 use crate::vocabulary::{phrase_key, Vocabulary};
 
+mod past;
+
 /// The structural grammar, as written; build.rs compiles it into the tables `vm.rs` runs.
 pub const STRUCTURE: &str = include_str!("phrase.pest");
 
@@ -518,7 +520,7 @@ impl<'a> Builder<'a> {
         let mut constraints = Vec::new();
         for c in p.into_inner() {
             match c.as_rule() {
-                "np" | "side_np" => head = self.np(c),
+                "np" | "side_np" | "way_np" => head = self.np(c),
                 "constraint" => constraints.push(self.constraint(c)),
                 _ => {}
             }
@@ -756,6 +758,7 @@ impl<'a> Builder<'a> {
             "prep_directional" => self.prep_directional(&parts, lm.next().expect("landmark")),
             "directional" => self.directional(&parts, lm.next().expect("landmark")),
             "offset" => self.offset(&parts, lm.next().expect("landmark")),
+            "past" => self.past(&parts, lm.map(|l| *l).collect()),
             "travel" => self.travel(&parts),
             "egocentric" => {
                 let ego = parts.iter().find(|c| c.as_rule() == "K_EGO");
@@ -803,6 +806,7 @@ impl<'a> Builder<'a> {
             relation,
             dummies,
             tight,
+            point: false,
         }
     }
 
@@ -817,7 +821,7 @@ impl<'a> Builder<'a> {
         let is_landmark = |c: &P| {
             matches!(
                 c.as_rule(),
-                "landmark" | "side_landmark" | "framed_landmark" | "crossed"
+                "landmark" | "side_landmark" | "framed_landmark" | "crossed" | "way_landmark"
             )
         };
         let landmarks: Vec<Box<Description>> = parts
@@ -834,7 +838,7 @@ impl<'a> Builder<'a> {
         let phrase_start = self.norm.original(rel_span.start());
         let phrase_text = parts
             .iter()
-            .filter(|c| !matches!(c.as_rule(), "K_AND"))
+            .filter(|c| !matches!(c.as_rule(), "K_AND" | "K_WAY"))
             .map(|c| c.as_str())
             .collect::<Vec<_>>()
             .join(" ");

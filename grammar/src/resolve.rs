@@ -1,14 +1,16 @@
 //! RON meanings the structure alone does not give, resolved once after parsing, so that the
 //! evaluator reads the tree and never the vocabulary: "past" is a proximity phrase that means
 //! beyond, "end" makes a side an end, "smaller" compares two, "the building" is the whole map,
-//! "door" asks for the door into the area, "along the south wall of" names a wall.
+//! "door" asks for the door into the area, "along the south wall of" names a wall, and a
+//! destination that is one relation and nothing else ("the middle of the lobby", "halfway
+//! between A and B") asks for the point it names.
 //!
 //! Each is a flag on the node it qualifies; the tests that set them are the ones the evaluator
 //! applied to the text before, word for word.
 
 use std::collections::HashSet;
 
-use crate::ast::{Command, Description, NounPhrase, PlaceRelation, Relation};
+use crate::ast::{Command, Description, DirMode, NounPhrase, PlaceRelation, Relation};
 use crate::vocabulary::Vocabulary;
 use crate::words::{normalize_word, words};
 
@@ -20,6 +22,7 @@ pub(crate) struct Normalised {
     whole_map: HashSet<String>,
     door_words: HashSet<String>,
     walls: HashSet<String>,
+    place_pronouns: HashSet<String>,
 }
 
 impl Normalised {
@@ -28,6 +31,7 @@ impl Normalised {
             whole_map: v.whole_map.iter().map(|w| words(w).join(" ")).collect(),
             door_words: v.door_words.iter().map(|d| normalize_word(d)).collect(),
             walls: v.walls.iter().map(|w| normalize_word(w)).collect(),
+            place_pronouns: v.place_pronouns.iter().map(|w| normalize_word(w)).collect(),
         }
     }
 }
@@ -43,6 +47,9 @@ pub(crate) fn resolve(cmd: &mut Command, v: &Vocabulary, n: &Normalised) {
     r.description(&mut cmd.destination, &mut whole);
     cmd.door = r.asks_for_door(&cmd.destination);
     cmd.whole_map = whole;
+    if !cmd.door {
+        r.mark_point(&mut cmd.destination);
+    }
 }
 
 struct Resolver<'a> {
@@ -117,6 +124,32 @@ impl Resolver<'_> {
         }
     }
 
+    /// "the middle of working area 303", "halfway between A and B", "the spot between A and B":
+    /// a destination that is one relation with a point reading ([`names_a_point`]), with no
+    /// head of its own, no description after it and no word standing for a place of its own
+    /// (RON `place_pronouns`: "the one between A and B" is a room there), asks for that point.
+    /// The door case is the caller's.
+    fn mark_point(&self, d: &mut Description) {
+        let h = &d.head;
+        let headless = h.is_empty() && h.count.is_none() && h.other.is_none() && !h.whole_map;
+        if !headless || !d.appositions.is_empty() {
+            return;
+        }
+        let [c] = d.constraints.as_mut_slice() else {
+            return;
+        };
+        if !names_a_point(&c.relation) {
+            return;
+        }
+        let pronoun = h
+            .dummies
+            .iter()
+            .chain(&c.dummies)
+            .flat_map(|t| words(&t.text))
+            .any(|w| self.n.place_pronouns.contains(&w));
+        c.point = !pronoun;
+    }
+
     /// Whether the destination's own head names a door ("the kitchen door"). A dummy word may
     /// also open the head's first relation ("the third door on the north side": `door` is read
     /// in front of "on").
@@ -128,5 +161,21 @@ impl Resolver<'_> {
             .chain(d.constraints.iter().flat_map(|c| &c.dummies))
             .flat_map(|t| words(&t.text))
             .any(|w| self.n.door_words.contains(&w))
+    }
+}
+
+/// Whether a relation has a point reading: the middle of the gap between two places, an end, a
+/// side or corner within a place, its middle, a distance past it along a way. ("three metres
+/// east of X" is a point whatever it stands in.)
+fn names_a_point(r: &Relation) -> bool {
+    match r {
+        Relation::Between { .. } | Relation::End { .. } => true,
+        Relation::Directional {
+            mode, count: None, ..
+        } => *mode != DirMode::Outside,
+        Relation::Place { relation, .. } => {
+            matches!(relation, PlaceRelation::Middle | PlaceRelation::Past { .. })
+        }
+        _ => false,
     }
 }

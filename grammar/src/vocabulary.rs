@@ -122,6 +122,15 @@ pub struct Vocabulary {
     /// landmark from it: "the first room past the kitchen". Each must also be in `proximity`.
     #[serde(default)]
     pub beyond: Vec<String>,
+    /// "three metres past the kitchen along the north corridor", "just past X down the hallway":
+    /// after a `beyond` phrase and its landmark, the word that names the way the point lies on.
+    #[serde(default)]
+    pub past_ways: Vec<String>,
+    /// Words standing for a place of its own ("the one between A and B", "the ones by the
+    /// kitchen"): a destination with no head but one of them asks for an area, not for the point
+    /// its one relation names ("the spot between A and B", "the middle of the lobby").
+    #[serde(default)]
+    pub place_pronouns: Vec<String>,
     /// "the other phone room": the one of the kind that is not the place already in play (the
     /// last answer in a dialogue, else the robot's own area).
     #[serde(default)]

@@ -117,6 +117,21 @@ fn eval_json_follows_the_schema_for_every_status() {
 }
 
 #[test]
+fn point_goals_along_a_way_and_in_the_middle_of_a_place_follow_the_schema() {
+    let v = validators();
+    let args = ["--from", "c-n-1", "--explain"];
+    let g = eval_json(
+        "three metres past the kitchen along the north corridor",
+        &args,
+    );
+    assert_eq!(g["goal"]["offset"]["frame"], "path", "{g:#}");
+    check(&v, "#", &g, "past a place along a way");
+    let g = eval_json("halfway up the west hallway", &[]);
+    assert_eq!(g["goal"]["middle"], true, "{g:#}");
+    check(&v, "#", &g, "the middle of a place");
+}
+
+#[test]
 fn the_schema_rejects_fields_it_does_not_list() {
     let v = validators();
     let g = eval_json("the meeting room near the north exit", &[]);

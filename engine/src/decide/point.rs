@@ -6,11 +6,13 @@
 //! | the destination | the point | goal field |
 //! |---|---|---|
 //! | "three metres east of the kitchen", "two metres to your left", "a metre in front of X" | the offset's | `offset` |
-//! | "halfway between A and B" (no head, one between) | the middle of the gap | `between` |
+//! | "three metres past the kitchen along the north corridor" | on the corridor's axis (past.rs) | `offset` (frame `path`) |
+//! | "halfway between A and B" (no head, one between, nothing more) | the middle of the gap | `between` |
+//! | "the middle of working area 303", "halfway up the west hallway" (the point itself) | the middle of the whole place (middle.rs) | `middle` |
 //! | "the far end of the north corridor" (no head, one end) | 1 m inside that end | `towards` |
 //! | "the west end of the south corridor" (no head, one direction within) | inside, towards that side | `towards` |
 
-use beliefnav_grammar::{Command, Constraint, DirMode, Relation, Span};
+use beliefnav_grammar::{Command, Constraint, DirMode, PlaceRelation, Relation, Span};
 
 use crate::ctx::Ctx;
 use crate::map::geometry::P2;
@@ -29,6 +31,7 @@ pub(super) fn goal(
 ) -> Option<Goal> {
     offset(e, cmd, t, i, points)
         .or_else(|| midpoint(e, cmd, t, i, points))
+        .or_else(|| middle(cmd, t, i, points))
         .or_else(|| end(e, cmd, t, i, points))
         .or_else(|| part(e, cmd, t, i))
 }
@@ -44,6 +47,7 @@ pub(super) fn at(t: &Ranked, p: P2) -> Goal {
         offset: None,
         towards: None,
         between: None,
+        middle: false,
     }
 }
 
@@ -80,8 +84,10 @@ fn sole(cmd: &Command) -> Option<&Constraint> {
     }
 }
 
-/// "three metres east of the kitchen": the offset of the destination itself (or of an
-/// apposition of it), at its heaviest point in area `i`.
+/// "three metres east of the kitchen", "three metres past the kitchen along the corridor": the
+/// offset of the destination itself (or of an apposition of it), at its heaviest point in area
+/// `i`. Along a way the direction is the one of travel, from the landmark's far edge to the
+/// point.
 fn offset(
     e: &Ctx,
     cmd: &Command,
@@ -90,6 +96,7 @@ fn offset(
     points: &[(Span, Vec<Placed>)],
 ) -> Option<Goal> {
     let own = std::iter::once(&cmd.destination).chain(&cmd.destination.appositions);
+    let past_metres = e.rules.file.updates.past_metres;
     let (c, metres, angle, frame) =
         own.flat_map(|d| &d.constraints)
             .find_map(|c| match c.relation {
@@ -98,14 +105,28 @@ fn offset(
                     angle,
                     framed,
                     ..
-                } => Some((c, metres, angle, if framed { "landmark" } else { "map" })),
+                } => Some((
+                    c,
+                    metres,
+                    Some(angle),
+                    if framed { "landmark" } else { "map" },
+                )),
                 Relation::Egocentric {
                     angle,
                     metres: Some(metres),
-                } => Some((c, metres, angle, "robot")),
+                } => Some((c, metres, Some(angle), "robot")),
+                Relation::Place {
+                    relation: PlaceRelation::Past { metres, .. },
+                    ..
+                } => Some((c, metres.unwrap_or(past_metres * c.tight), None, "path")),
                 _ => None,
             })?;
     let best = heaviest(placed_in(points, c, i))?;
+    let angle = angle.unwrap_or_else(|| {
+        let v = best.point - best.edge;
+        let map_deg = v.y.atan2(v.x).to_degrees();
+        round6(crate::relations::compass(&e.map, map_deg).rem_euclid(360.0))
+    });
     Some(Goal {
         offset: Some(PointGoal {
             landmark: e.map.areas[best.landmark].id.clone(),
@@ -120,7 +141,7 @@ fn offset(
 }
 
 /// "halfway between the kitchen and 124": the middle of the gap between the pair, when it is in
-/// area `i`.
+/// area `i` and the destination is that point (not "the one between A and B", a room there).
 fn midpoint(
     e: &Ctx,
     cmd: &Command,
@@ -128,12 +149,32 @@ fn midpoint(
     i: usize,
     points: &[(Span, Vec<Placed>)],
 ) -> Option<Goal> {
-    let c = sole(cmd).filter(|c| matches!(c.relation, Relation::Between { .. }))?;
+    let c = sole(cmd).filter(|c| c.point && matches!(c.relation, Relation::Between { .. }))?;
     let best = heaviest(placed_in(points, c, i))?;
     let second = best.second?;
     let id = |j: usize| e.map.areas[j].id.clone();
     Some(Goal {
         between: Some([id(best.landmark), id(second)]),
+        ..at(t, best.point)
+    })
+}
+
+/// "the middle of working area 303", "halfway up the west hallway": the middle of the place
+/// itself, when it is in area `i` (middle.rs put it in one of the place's own areas).
+fn middle(cmd: &Command, t: &Ranked, i: usize, points: &[(Span, Vec<Placed>)]) -> Option<Goal> {
+    let c = sole(cmd).filter(|c| {
+        c.point
+            && matches!(
+                c.relation,
+                Relation::Place {
+                    relation: PlaceRelation::Middle,
+                    ..
+                }
+            )
+    })?;
+    let best = heaviest(placed_in(points, c, i))?;
+    Some(Goal {
+        middle: true,
         ..at(t, best.point)
     })
 }

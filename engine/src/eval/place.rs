@@ -54,15 +54,24 @@ impl Eval<'_> {
         )
     }
 
-    /// What a relation of the robot's or of a place is built with: the pose, no ordinal.
+    /// What a relation of the robot's or of a place is built with: the pose, where the robot
+    /// is seen from ("three metres past X along the corridor"), no ordinal.
     pub(super) fn build<'b>(&self, l: &'b [&'b Belief]) -> relations::Build<'b> {
         relations::Build {
             l,
             pose: self.at.pose,
-            robot: None,
+            robot: self.robot_point(),
             ordinal: None,
             last: None,
         }
+    }
+
+    /// Where "past X" is seen from: where the phrase says the robot comes from, else its pose,
+    /// else the centre of its area (`--from`, or the map's start). The same order as for the
+    /// beyond relation of a proximity phrase.
+    pub(super) fn robot_point(&self) -> Option<crate::map::geometry::P2> {
+        let far_from = self.at.start.map(|f| self.e.map.areas[f].centroid);
+        self.origin.or(self.at.pose.map(|p| p.point())).or(far_from)
     }
 
     /// Runs a placing relation on its grounded landmarks and records its step; one that cannot

@@ -7,10 +7,15 @@
 //! office between 113 and 115") concentrates while a far pair spreads thin, and of an ambiguous
 //! landmark ("between 108 and the stairs") the pair closest together weighs most.
 //!
-//! Each pair also gives a point, for "halfway between A and B" (a destination with no head of
-//! its own): the middle of the gap between them, `(q_i + q_k) / 2` with `q_i` the point of `i`
-//! nearest `c_k` and `q_k` the point of `k` nearest `c_i`, in the area holding it (or moved to the
-//! nearest walkable one, as offset.rs does), weighted like the pair.
+//! When the destination is the point between them ("halfway between A and B", "the spot
+//! between A and B", "stop between A and B": `Constraint::point`), each pair gives instead the
+//! middle of the gap between them: of the closest pairs of points of the two outlines (each
+//! corner of one with its nearest point of the other, those within [`BAND_TIE`] of the least
+//! gap), the middle of the band their midpoints form (walls facing each other across a
+//! corridor: the middle of the stretch where they face), in the area holding it (or moved to the
+//! nearest walkable one, as offset.rs does). The belief is over the areas holding those points,
+//! each with its pair's mass: the areas the band of `c_i c_k` crosses are not other answers (a
+//! corridor and the room it passes both lie between two rooms facing each other).
 
 use super::{Context, Declared, Spatial, Spread};
 use crate::belief::Belief;
@@ -28,7 +33,13 @@ pub(crate) const RON: Declared = Declared {
     ],
 };
 
-pub(crate) struct Between;
+pub(crate) struct Between {
+    /// The destination is the middle of the gap, not an area between.
+    pub point: bool,
+}
+
+/// Closest pairs of points this close to the least gap (metres) are one band.
+const BAND_TIE: f64 = 0.01;
 
 impl Spatial for Between {
     fn kind(&self) -> StepKind {
@@ -57,6 +68,14 @@ impl Spatial for Between {
                 if len < 1e-6 {
                     continue;
                 }
+                let pair = li * lk / (len * len + cx.p.between_sigma_min * cx.p.between_sigma_min);
+                if self.point {
+                    if let Some(m) = midpoint(cx, i, k, pair) {
+                        out[m.area] += pair;
+                        points.push(m);
+                    }
+                    continue;
+                }
                 let sigma = (cx.p.between_width * len).max(cx.p.between_sigma_min);
                 // The band is the areas within `2 sigma` of the segment: a distance, so the same
                 // areas whichever way the map is turned (the box query only narrows the search).
@@ -82,8 +101,6 @@ impl Spatial for Between {
                     band.push((j, (-d2 / (2.0 * sigma * sigma)).exp()));
                 }
                 let total: f64 = band.iter().map(|x| x.1).sum();
-                let pair = li * lk / (len * len + cx.p.between_sigma_min * cx.p.between_sigma_min);
-                points.extend(midpoint(cx, i, k, pair));
                 if total > 0.0 {
                     for (j, v) in band {
                         out[j] += pair * v / total;
@@ -99,12 +116,37 @@ impl Spatial for Between {
 
 /// The middle of the gap between areas `i` and `k`, where a robot can stand.
 fn midpoint(cx: &Context, i: usize, k: usize, weight: f64) -> Option<super::Placed> {
-    let (ci, ck) = (cx.map.areas[i].centroid, cx.map.areas[k].centroid);
-    let (_, vi) = cx.map.offset_from(i, &ck);
-    let (_, vk) = cx.map.offset_from(k, &ci);
-    let mid = geometry::P2::from(((ck - vi).coords + (ci - vk).coords) / 2.0);
+    let mid = gap_middle(cx.map, i, k)?;
     Some(super::Placed {
         second: Some(k),
         ..super::Placed::walkable(cx, i, mid, mid, weight)?
     })
+}
+
+/// The middle of the band of closest points between areas `i` and `k`: each corner of one
+/// outline with its nearest point of the other, those within [`BAND_TIE`] of the least gap, and
+/// the middle of their midpoints' extent along the band (their own principal axis).
+fn gap_middle(map: &crate::map::Map, i: usize, k: usize) -> Option<geometry::P2> {
+    let mut pairs: Vec<(f64, geometry::P2)> = Vec::new();
+    for (a, b) in [(i, k), (k, i)] {
+        for s in &map.areas[a].shapes {
+            for &v in &s.outer {
+                let (gap, off) = map.offset_from(b, &v);
+                pairs.push((gap, v - off / 2.0));
+            }
+        }
+    }
+    let least = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    if !least.is_finite() {
+        return None;
+    }
+    let band: Vec<geometry::P2> = pairs
+        .into_iter()
+        .filter(|p| p.0 <= least + BAND_TIE)
+        .map(|p| p.1)
+        .collect();
+    match band.as_slice() {
+        [one] => Some(*one),
+        _ => super::middle::outline_middle(&band).map(|m| m.0),
+    }
 }

@@ -8,7 +8,9 @@
 //!
 //! Each end also gives a point, for "the far end of the north corridor" with no head of its own:
 //! the end moved `END_INSIDE` metres (or a quarter of the way) towards the middle of X's
-//! support, in the area holding it (as offset.rs finds it).
+//! support, in the area holding it (as offset.rs finds it). When the destination is that point
+//! (`Constraint::point`), it stands in one of X's own areas and the belief is over the areas
+//! holding the points: what lies near the end is not the end of X.
 
 use nalgebra::Vector2;
 
@@ -32,6 +34,8 @@ pub(crate) struct End {
     /// "The far end" said with the robot's position unknown: the end away from the middle of
     /// the level, when the landmark has one ("the far end of the west wing"); else both ends.
     pub far: bool,
+    /// The destination is the point at the end of the landmark itself.
+    pub point: bool,
 }
 
 /// The far end of a landmark from the middle of its level (the mean of its areas' centres):
@@ -109,11 +113,21 @@ impl Spatial for End {
         let sigma = cx.p.sigma_min;
         let mut out = vec![0.0; cx.map.len()];
         let mut points = Vec::new();
+        let own: Vec<usize> = support.iter().map(|s| s.0).collect();
         for e in &ends {
             let inward = mean - e;
             let step = (inward.norm() / 4.0).min(END_INSIDE);
-            if let Some(dir) = inward.try_normalize(1e-9) {
-                let at = *e + dir * step;
+            let at = inward.try_normalize(1e-9).map(|dir| *e + dir * step);
+            if self.point {
+                let placed =
+                    at.and_then(|at| super::Placed::within(cx, &own, at, (support[0].0, *e, 1.0)));
+                if let Some(p) = placed {
+                    out[p.area] += 1.0;
+                    points.push(p);
+                }
+                continue;
+            }
+            if let Some(at) = at {
                 points.extend(super::Placed::walkable(cx, support[0].0, at, *e, 1.0));
             }
             let level = cx.map.areas[support[0].0].level.clone();

@@ -14,6 +14,10 @@
 //! a phrase with no head of another kind ("the north end of the west wing"). A corridor is read
 //! so even when its polygon holds areas (real maps draw rooms over the walkway): those areas,
 //! its own and what borders it are all in play.
+//!
+//! When the destination is a point of X itself ("the north-west corner of the game room",
+//! `Constraint::point`), only X's own areas are ranked: a phone room set into that corner of the
+//! game room is not the corner of the game room.
 
 use nalgebra::Vector2;
 
@@ -38,6 +42,8 @@ pub(crate) const RON: Declared = Declared {
 pub(crate) struct Inside {
     /// Compass degrees counter-clockwise from east, north at 90.
     pub angle: f64,
+    /// The destination is a point of the landmark itself (a corner, an end).
+    pub point: bool,
 }
 
 /// Whether "on the west side of X" means inside X: X (its top area) contains other areas.
@@ -62,7 +68,7 @@ impl Spatial for Inside {
         let mut base = vec![0.0; cx.map.len()];
         let support = cx.support(landmark);
         let mut contained = false;
-        for &(i, li) in &support {
+        for &(i, li) in support.iter().filter(|_| !self.point) {
             for j in cx.map.inside(i) {
                 base[j] += li;
                 contained = true;
@@ -87,7 +93,7 @@ impl Spatial for Inside {
             0.0,
             None,
         );
-        if open {
+        if open && !self.point {
             let top = base.iter().copied().fold(0.0, f64::max);
             let beside = bordering(cx, &support, &e);
             for (b, x) in base.iter_mut().zip(beside) {

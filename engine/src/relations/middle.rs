@@ -11,12 +11,20 @@
 //! of that wall: "the phone room in the middle of the middle corridor" opens onto it there (a
 //! corridor is read so even when its polygon holds areas, as in inside.rs). With
 //! no landmark, every area of the map is the support: the middle of the whole floor.
+//!
+//! When the destination is the middle of X itself ("the middle of working area 303", "halfway
+//! up the west hallway": `Constraint::point`), each place of the support (its pieces joined,
+//! pieces.rs, so a hallway interrupted by a crossing corridor is one) gives a point: the
+//! interior point of a place of one area, where its area goal stands, and the middle of the
+//! outline of a place of several. The point is in one of the place's own areas (moved to the
+//! nearest one when the middle falls between them), which gets the place's weight: a printer
+//! nook set into the working area is not its middle.
 
 use std::collections::HashMap;
 
 use nalgebra::Vector2;
 
-use super::{Context, Declared, Spatial, Spread};
+use super::{Context, Declared, Placed, Spatial, Spread};
 use crate::belief::Belief;
 use crate::map::geometry::P2;
 use crate::result::StepKind;
@@ -33,7 +41,10 @@ pub(crate) const RON: Declared = Declared {
     ],
 };
 
-pub(crate) struct Middle;
+pub(crate) struct Middle {
+    /// The destination is the middle of the landmark itself.
+    pub point: bool,
+}
 
 /// The centre of `pts` in their principal frame and half their length along the major axis.
 pub(super) fn outline_middle(pts: &[P2]) -> Option<(P2, f64)> {
@@ -70,6 +81,9 @@ impl Spatial for Middle {
             return Spread::of(base);
         };
         let support = cx.support(landmark);
+        if self.point {
+            return middles(cx, &support);
+        }
         // Each connected part of the support has its own middle: "the corridor" on a map with
         // several is the middle of each, not of their union.
         let mut bells: HashMap<usize, Bell> = HashMap::new();
@@ -109,6 +123,45 @@ impl Spatial for Middle {
         }
         Spread::of(base)
     }
+}
+
+/// The middle of each place of `support` as a point in one of its areas, each with the place's
+/// weight.
+fn middles(cx: &Context, support: &[(usize, f64)]) -> Result<Spread, String> {
+    let mut w = vec![0.0; cx.map.len()];
+    let mut points: Vec<Placed> = Vec::new();
+    for part in super::pieces::parts(cx, support) {
+        let ids: Vec<usize> = part.iter().map(|s| s.0).collect();
+        let weight = part.iter().map(|s| s.1).fold(0.0, f64::max);
+        let middle = match ids.as_slice() {
+            [i] => Some(cx.map.areas[*i].goal),
+            _ => outline_middle(&super::pieces::corners(cx.map, &ids)).map(|m| m.0),
+        };
+        let Some(m) = middle else { continue };
+        if let Some(p) = Placed::within(cx, &ids, m, (ids[0], m, weight)) {
+            w[p.area] += weight;
+            points.push(p);
+        }
+    }
+    let best = points
+        .iter()
+        .max_by(|a, b| a.weight.total_cmp(&b.weight))
+        .ok_or(super::NO_AREA)?;
+    let moved = if best.snapped {
+        " (between its pieces: moved into the nearest)"
+    } else {
+        ""
+    };
+    let note = format!(
+        "the middle of {} itself: ({:.2}, {:.2}) in {}{moved}",
+        cx.label(best.landmark),
+        best.point.x,
+        best.point.y,
+        cx.label(best.area)
+    );
+    let mut s = Spread::noted(w, note)?;
+    s.points = points;
+    Ok(s)
 }
 
 /// `g(p) = exp(-|p - m|^2 / (2 sigma^2))` around the middle `m` of an outline.

@@ -40,6 +40,7 @@
 //! | passes | "the hallway that runs past A and B" | `passes` | `Spatial` | `passes.rs` |
 //! | depth | "the inner of the two stairs", "the outermost office" | `depths` | `Selector` | `outline.rs` |
 //! | offset | "three metres east of the kitchen" (a point) | `amounts`, `units`, `directions` | `Spatial` | `offset.rs` |
+//! | past | "three metres past the kitchen along the north corridor" (a point on a way) | `beyond`, `past_ways`, `amounts`, `units` | `Spatial` | `past.rs` |
 //! | diagonal | "the room diagonally across from the kitchen" | `relations` (`Diagonal`) | `Spatial` | `diagonal.rs` |
 //!
 //! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
@@ -83,6 +84,8 @@ mod order;
 pub(crate) mod outline;
 mod outside;
 mod passes;
+mod past;
+mod pieces;
 mod proximity;
 mod superlative;
 mod vertical;
@@ -120,6 +123,7 @@ pub(crate) use order::Order;
 pub(crate) use outline::Depth;
 pub(crate) use outside::Outside;
 pub(crate) use passes::Passes;
+pub(crate) use past::Past;
 pub(crate) use proximity::Proximity;
 pub(crate) use superlative::Superlative;
 pub(crate) use vertical::{Floor, Vertical};
@@ -327,7 +331,10 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
                 DirMode::Auto => is_container(cx, b.l[0]) || b.l[0].region,
             };
             if inside {
-                plain(Box::new(Inside { angle: *angle }))
+                plain(Box::new(Inside {
+                    angle: *angle,
+                    point: c.point,
+                }))
             } else if *mode == DirMode::Auto && lines_a_corridor(cx, b.l[0]) {
                 plain(Box::new(Lining {
                     angle: *angle,
@@ -365,8 +372,9 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         Relation::End { far, .. } => plain(Box::new(End {
             away_from: b.robot.filter(|_| *far),
             far: *far,
+            point: c.point,
         })),
-        Relation::Between { .. } => plain(Box::new(Between)),
+        Relation::Between { .. } => plain(Box::new(Between { point: c.point })),
         // "the last room before the lobby": the head's "last" counts from the landmark.
         Relation::Before { .. } => Some(Built {
             rel: Box::new(Before {
@@ -407,18 +415,14 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
                 counted: true,
             })
         }
-        Relation::Place { relation, .. } => plain(placed(c, *relation, b.pose)),
+        Relation::Place { relation, .. } => plain(placed(c, *relation, b)),
         _ => None,
     }
 }
 
 /// The relation a [`Relation::Place`] names.
-fn placed(
-    c: &Constraint,
-    relation: PlaceRelation,
-    pose: Option<crate::world::Pose>,
-) -> Box<dyn Spatial> {
-    let tight = c.tight;
+fn placed(c: &Constraint, relation: PlaceRelation, b: &Build) -> Box<dyn Spatial> {
+    let (tight, pose) = (c.tight, b.pose);
     match relation {
         PlaceRelation::LandmarkFrame { angle } => Box::new(LandmarkFrame { angle, tight, pose }),
         PlaceRelation::Vertical { step, angle } => Box::new(Vertical { step, angle, tight }),
@@ -426,7 +430,14 @@ fn placed(
         PlaceRelation::Wall { angle } => Box::new(Wall { angle, tight }),
         PlaceRelation::Outside => Box::new(Outside),
         PlaceRelation::Passes => Box::new(Passes { tight }),
-        PlaceRelation::Middle => Box::new(Middle),
+        PlaceRelation::Middle => Box::new(Middle { point: c.point }),
+        PlaceRelation::Past { metres, spread } => Box::new(Past {
+            metres,
+            spread,
+            tight,
+            point: c.point,
+            from: b.robot,
+        }),
         PlaceRelation::Diagonal => Box::new(Diagonal { tight }),
         PlaceRelation::On => Box::new(On {
             tight,
@@ -695,7 +706,13 @@ mod tests {
                     tight: 1.0,
                 }),
             ),
-            ("inside", Box::new(Inside { angle: 90.0 })),
+            (
+                "inside",
+                Box::new(Inside {
+                    angle: 90.0,
+                    point: false,
+                }),
+            ),
             (
                 "counted",
                 Box::new(Counted {
@@ -704,7 +721,7 @@ mod tests {
                     like: None,
                 }),
             ),
-            ("between", Box::new(Between)),
+            ("between", Box::new(Between { point: false })),
             ("across", Box::new(Across { crossed: false })),
             ("containment", Box::new(Containment { tight: 1.0 })),
             (
@@ -712,6 +729,7 @@ mod tests {
                 Box::new(End {
                     away_from: None,
                     far: true,
+                    point: false,
                 }),
             ),
             ("opens", Box::new(Opens)),
@@ -756,7 +774,17 @@ mod tests {
             ("before", Box::new(Before { from: None, n: 1 })),
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
-            ("middle", Box::new(Middle)),
+            ("middle", Box::new(Middle { point: false })),
+            (
+                "past",
+                Box::new(Past {
+                    metres: Some(3.0),
+                    spread: 0.0,
+                    tight: 1.0,
+                    point: true,
+                    from: None,
+                }),
+            ),
             ("diagonal", Box::new(Diagonal { tight: 1.0 })),
             (
                 "offset",

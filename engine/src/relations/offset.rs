@@ -210,7 +210,49 @@ impl Placed {
         weight: f64,
     ) -> Option<Placed> {
         let (area, point, snapped) = walkable(cx, landmark, p)?;
-        Some(Placed {
+        Some(Placed::at(area, point, snapped, landmark, edge, weight))
+    }
+
+    /// The point for `p` in one of `areas` (the place a point was asked in: "the middle of
+    /// the west hallway" is in the hallway, not in the corridor crossing it): the smallest of
+    /// them holding it, else the nearest, at its closest point moved inside as [`walkable`]
+    /// does; `None` when `areas` is empty.
+    pub(crate) fn within(
+        cx: &Context,
+        areas: &[usize],
+        p: P2,
+        (landmark, edge, weight): (usize, P2, f64),
+    ) -> Option<Placed> {
+        let map = cx.map;
+        let holding = areas
+            .iter()
+            .copied()
+            .filter(|&j| map.contains(j, &p))
+            .min_by(|&a, &b| {
+                map.areas[a]
+                    .size
+                    .total_cmp(&map.areas[b].size)
+                    .then(a.cmp(&b))
+            });
+        if let Some(j) = holding {
+            return Some(Placed::at(j, p, false, landmark, edge, weight));
+        }
+        let (j, (_, v)) = areas
+            .iter()
+            .map(|&j| (j, map.offset_from(j, &p)))
+            .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0).then(a.0.cmp(&b.0)))?;
+        Some(Placed::at(
+            j,
+            inside(map, j, p - v),
+            true,
+            landmark,
+            edge,
+            weight,
+        ))
+    }
+
+    fn at(area: usize, point: P2, snapped: bool, landmark: usize, edge: P2, weight: f64) -> Self {
+        Placed {
             area,
             point,
             landmark,
@@ -218,7 +260,7 @@ impl Placed {
             weight,
             snapped,
             second: None,
-        })
+        }
     }
 }
 
@@ -271,13 +313,17 @@ fn walkable(cx: &Context, i: usize, p: P2) -> Option<(usize, P2, bool)> {
     if !gap.is_finite() {
         return None;
     }
-    let on_wall = p - v;
+    Some((j, inside(map, j, p - v), true))
+}
+
+/// A point on area `j`'s wall moved [`SNAP_INSIDE`] towards its interior point: where a robot
+/// can stand.
+fn inside(map: &crate::map::Map, j: usize, on_wall: P2) -> P2 {
     let to_inside = map.areas[j].goal - on_wall;
     let step = to_inside.norm().min(SNAP_INSIDE);
-    let point = if to_inside.norm() > 1e-9 {
+    if to_inside.norm() > 1e-9 {
         on_wall + to_inside.normalize() * step
     } else {
         on_wall
-    };
-    Some((j, point, true))
+    }
 }

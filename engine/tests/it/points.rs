@@ -266,3 +266,194 @@ fn a_vague_distance_spreads_the_belief_along_the_way() {
         step.rule
     );
 }
+
+fn ground_from(e: &beliefnav_engine::Engine, phrase: &str, from: &str) -> Grounding {
+    e.ground(Query::new(phrase).from(from).plan(Default::default()))
+        .unwrap_or_else(|err| panic!("{phrase}: {err}"))
+}
+
+fn near(a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() <= tol
+}
+
+#[test]
+fn a_distance_past_a_place_is_along_the_corridor_beyond_it_as_the_robot_comes() {
+    let e = office();
+    // The north corridor is y 37.5-40 (axis y = 38.75), five pieces over x 0-80; the kitchen
+    // above it spans x 31-38. Coming from the west (c-n-1) "past" is east of x = 38.
+    let g = ground_from(
+        &e,
+        "go three metres past the kitchen along the north corridor",
+        "c-n-1",
+    );
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.question);
+    let goal = g.goal.as_ref().unwrap();
+    assert!(close(goal.point, [41.0, 38.75]), "{:?}", goal.point);
+    assert_eq!(goal.id, "c-n-3");
+    let off = goal.offset.as_ref().expect("a point goal");
+    assert_eq!(
+        (off.frame.as_str(), off.landmark.as_str(), off.metres),
+        ("path", "kitchen", 3.0)
+    );
+    assert!(close(off.edge, [38.0, 38.75]), "{:?}", off.edge);
+    assert_eq!(off.direction_deg, 0.0);
+    assert_eq!(
+        *g.plan.as_ref().unwrap().waypoints.last().unwrap(),
+        goal.point
+    );
+    // From the lobby (x 36-48 in the south: its middle is east of the kitchen's), past is west.
+    let g = ground_from(
+        &e,
+        "stop 3 m past the kitchen in the north corridor",
+        "lobby",
+    );
+    let goal = g.goal.as_ref().unwrap();
+    assert!(close(goal.point, [28.0, 38.75]), "{:?}", goal.point);
+    assert_eq!(goal.offset.as_ref().unwrap().direction_deg, 180.0);
+    // The far end of the way is as far as the point goes.
+    let g = ground_from(
+        &e,
+        "go 60 metres past the kitchen down the north corridor",
+        "c-n-1",
+    );
+    let p = point(&g);
+    assert!(p[0] <= 80.0 && p[0] > 79.0, "{p:?}");
+}
+
+#[test]
+fn past_a_place_with_no_way_named_is_along_the_corridor_it_opens_onto() {
+    let e = office();
+    // The kitchen shares walls with the north corridor (below it) and the north entrance hall
+    // (east of it); coming along the corridor from the west, the corridor is the way.
+    let g = ground_from(&e, "a few metres past the kitchen", "c-n-1");
+    assert_eq!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(close(point(&g), [41.0, 38.75]), "{:?}", point(&g));
+    // With no distance the rule file's `past_metres` (2 m) times the tightener ("just": 0.6).
+    let g = ground_from(&e, "just past the kitchen down the north corridor", "c-n-1");
+    assert!(close(point(&g), [39.2, 38.75]), "{:?}", point(&g));
+    assert_eq!(
+        g.goal.as_ref().unwrap().offset.as_ref().unwrap().metres,
+        1.2
+    );
+}
+
+#[test]
+fn past_a_place_with_a_head_of_its_own_is_an_area_on_the_way() {
+    let e = office();
+    // "the office just past the kitchen down the north corridor": an office, east of the
+    // kitchen coming from the west, on the corridor; no point.
+    let g = ground_from(
+        &e,
+        "the office just past the kitchen down the north corridor",
+        "c-n-1",
+    );
+    let goal = g.goal.as_ref().expect("a goal");
+    assert!(goal.offset.is_none(), "{goal:?}");
+    let area = &e.map.areas[e.map.index_of(&goal.id).unwrap()];
+    assert_eq!(area.subcategory.as_deref(), Some("office"), "{:?}", g.top);
+    assert!(area.centroid.x > 38.0, "{}", goal.id);
+    // "just past elbert" with no way stays the area beyond the landmark (proximity).
+    let parsed = e.rules.grammar.parse("just past the kitchen").unwrap();
+    assert_eq!(
+        parsed.destination.constraints[0].relation.name(),
+        "proximity"
+    );
+}
+
+#[test]
+fn past_a_place_needs_to_know_where_the_robot_comes_from() {
+    // The spine map names no start area: with neither --from nor a pose there is no far side.
+    let e = crate::common::engine("maps/spine.geojson");
+    let g = e
+        .ground(Query::new(
+            "three metres past the kitchen along the hallway",
+        ))
+        .unwrap();
+    assert_ne!(g.status, Status::Ok);
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.reason.contains("coming from where")),
+        "{:?}",
+        g.ignored
+    );
+    let g = e
+        .ground(Query::new("three metres past the kitchen along the hallway").from("201"))
+        .unwrap();
+    assert_eq!(g.status, Status::Ok, "{:?}", g.top);
+    assert_eq!(g.goal.unwrap().offset.unwrap().frame, "path");
+}
+
+#[test]
+fn the_point_between_two_places_is_the_middle_of_the_stretch_where_they_face() {
+    let e = office();
+    // The library (x 36.5-52.5, y 12.5-18) faces the lobby (x 38-46, y 0-10) across the south
+    // corridor over x 38-46: the middle of the gap is (42, 11.25), not nearer either centre.
+    let g = ground(&e, "go to the spot between the library and the lobby");
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.question);
+    let goal = g.goal.as_ref().unwrap();
+    assert!(close(goal.point, [42.0, 11.25]), "{:?}", goal.point);
+    assert_eq!(goal.id, "c-s-3");
+    // The corridor and the rooms beside the gap share the band between the centres, but the
+    // point is in one area: no question.
+    let g = ground(&e, "stop between the women's room and joshua tree");
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.question);
+    let p = point(&g);
+    let at = area_at(&e.map, P2::new(p[0], p[1])).unwrap();
+    assert_eq!(g.goal.as_ref().unwrap().id, e.map.areas[at].id);
+    // "the one between A and B" is a place there, at its own point: no midpoint.
+    let g = ground(&e, "the one between the kitchen and 124");
+    let goal = g.goal.unwrap();
+    assert!(goal.between.is_none(), "{goal:?}");
+    let i = e.map.index_of(&goal.id).unwrap();
+    assert_eq!(goal.point, [e.map.areas[i].goal.x, e.map.areas[i].goal.y]);
+}
+
+#[test]
+fn the_middle_or_a_corner_of_a_place_with_a_nook_is_in_the_place_itself() {
+    let e = office();
+    // Working area 303 (x 55-67, y 31.5-37.5) has printer p-2 set into its north wall (x 59-61,
+    // y 35.5-37.5); the game room 250 has phone room 252 set into its north side.
+    let g = ground(&e, "the middle of working area 303");
+    assert_eq!(g.status, Status::Ok, "{:?}", g.top);
+    let goal = g.goal.as_ref().unwrap();
+    assert_eq!(goal.id, "303");
+    let i = e.map.index_of("303").unwrap();
+    assert!(e.map.contains(i, &P2::new(goal.point[0], goal.point[1])));
+    assert!(goal.middle, "{goal:?}");
+    let g = ground(&e, "go to the north-west corner of the game room");
+    let goal = g.goal.as_ref().unwrap();
+    assert_eq!(
+        (g.status, goal.id.as_str()),
+        (Status::Ok, "250"),
+        "{:?}",
+        g.top
+    );
+    let i = e.map.index_of("250").unwrap();
+    let p = P2::new(goal.point[0], goal.point[1]);
+    assert!(e.map.contains(i, &p) && p.x < 57.0 && p.y > 22.0, "{p:?}");
+    // A place with a head of its own still finds what is in the middle.
+    let g = ground(&e, "the printer in the middle of working area 303");
+    assert_eq!(g.goal.unwrap().id, "p-2");
+}
+
+#[test]
+fn halfway_along_a_corridor_of_several_pieces_is_halfway_along_the_whole() {
+    let e = office();
+    // The west hallway is two pieces, y 12.5-23.5 and 26-37.5 (x 25-27.5), either side of the
+    // middle corridor: halfway (y 25) falls between them, and the point is moved into the
+    // nearer piece, c-w-2.
+    let g = ground(&e, "halfway up the west hallway");
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.question);
+    let goal = g.goal.as_ref().unwrap();
+    assert_eq!(goal.id, "c-w-2");
+    assert!(near(goal.point, [26.25, 26.0], 0.5), "{:?}", goal.point);
+    assert!(goal.middle);
+    // The middle corridor's five pieces run x 1-79: halfway is x 40, not the middle of a piece.
+    let g = ground(&e, "stop halfway along the middle corridor");
+    assert!(close(point(&g), [40.0, 24.75]), "{:?}", point(&g));
+    assert_eq!(
+        *g.plan.as_ref().unwrap().waypoints.last().unwrap(),
+        point(&g)
+    );
+}

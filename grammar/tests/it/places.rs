@@ -353,3 +353,59 @@ fn an_approximation_word_makes_a_distance_vague() {
     assert_eq!(spread("roughly 2 m north of 212"), 0.25);
     assert_eq!(spread("three metres east of the kitchen"), 0.0);
 }
+
+#[test]
+fn a_distance_past_a_landmark_along_a_way_is_a_point_on_the_way() {
+    let (rel, lms, rule) = place("three metres past the kitchen along the north corridor");
+    assert_eq!(
+        rel,
+        PlaceRelation::Past {
+            metres: Some(3.0),
+            spread: 0.0
+        }
+    );
+    assert_eq!(lms, vec![vec!["kitchen"], vec!["corridor"]]);
+    assert_eq!(
+        rule,
+        "amounts[\"three\"] + units[\"metres\"] + beyond[\"past\"] + past_ways[\"along\"]"
+    );
+    // "down" ends the landmark only here: it is no relation of its own.
+    let (_, lms, _) = place("2 metres past the lobby down the hallway");
+    assert_eq!(lms, vec![vec!["lobby"], vec!["hallway"]]);
+    let c = parse("the room down the hall");
+    assert_eq!(words(&c.destination), ["room", "down", "hall"]);
+    // With no way named, the corridor is found on the map; a vague distance keeps its spread.
+    let (rel, lms, _) = place("about a few metres past the kitchen");
+    assert_eq!(
+        rel,
+        PlaceRelation::Past {
+            metres: Some(3.0),
+            spread: 0.25
+        }
+    );
+    assert_eq!(lms.len(), 1);
+    // No distance: a way must be named ("just past X" alone is the area beyond X).
+    let (rel, lms, _) = place("just past the kitchen down the hallway");
+    assert_eq!(
+        rel,
+        PlaceRelation::Past {
+            metres: None,
+            spread: 0.0
+        }
+    );
+    assert_eq!(lms.len(), 2);
+    assert!(matches!(
+        parse("just past elbert").destination.constraints[0].relation,
+        Relation::Proximity { beyond: true, .. }
+    ));
+}
+
+#[test]
+fn a_middle_phrase_may_begin_with_an_ordinal_word() {
+    let (rel, lms, _) = place("middle of the west wing");
+    assert_eq!(rel, PlaceRelation::Middle);
+    assert_eq!(lms, vec![vec!["wing"]]);
+    // "the middle of the three offices" is still the middle one of a group.
+    let c = parse("the middle of the three offices");
+    assert_eq!(c.destination.head.ordinal.as_ref().map(|o| o.1), Some(0));
+}

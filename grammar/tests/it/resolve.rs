@@ -96,3 +96,34 @@ fn a_side_named_by_a_wall_word_after_a_wall_preposition_is_a_wall() {
     assert!(wall("the offices along the south wall of the building"));
     assert!(!wall("the offices along the south side of the building"));
 }
+
+#[test]
+fn a_destination_that_is_one_relation_naming_a_point_asks_for_that_point() {
+    let point = |input: &str| {
+        let c = parse(input);
+        c.destination.constraints.len() == 1 && c.destination.constraints[0].point
+    };
+    for input in [
+        "halfway between the kitchen and 124",
+        "the spot between the kitchen and 124",
+        "stop between the women's room and joshua tree",
+        "the middle of the lobby",
+        "go to the north-west corner of the game room",
+        "the far end of the north corridor",
+        "three metres past the kitchen along the north corridor",
+    ] {
+        assert!(point(input), "{input:?}");
+    }
+    for input in [
+        // A word standing for a place of its own, a head, a description after it, a door.
+        "the one between the kitchen and 124",
+        "the room between the kitchen and 124",
+        "on the west side of the west wing, the classroom between 212 and 210",
+        "the door at the far end of the corridor",
+        // Relations with no point reading.
+        "next to the kitchen",
+        "north of the lobby",
+    ] {
+        assert!(!point(input), "{input:?}");
+    }
+}

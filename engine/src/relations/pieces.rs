@@ -1,0 +1,146 @@
+//! A place drawn as several areas: the pieces of one corridor. Two areas are pieces of one place
+//! when they share a wall, or when they bear the same name and share a neighbour: the west
+//! hallway drawn as two pieces either side of the corridor crossing it is one hallway. What the
+//! point of "halfway up the west hallway" and "three metres past X along the corridor" are
+//! measured on is the whole place, along its long axis ([`Axis`]).
+
+use nalgebra::Vector2;
+
+use super::Context;
+use crate::map::geometry::P2;
+use crate::map::Map;
+
+/// Whether `a` and `b` bear the same (non-empty) name, case aside.
+fn same_name(map: &Map, a: usize, b: usize) -> bool {
+    match (&map.areas[a].name, &map.areas[b].name) {
+        (Some(x), Some(y)) => !x.trim().is_empty() && x.trim().eq_ignore_ascii_case(y.trim()),
+        _ => false,
+    }
+}
+
+/// Whether `a` and `b` are pieces of one place: they share a wall, or a name and a neighbour.
+fn joined(map: &Map, a: usize, b: usize) -> bool {
+    let touching = |x: usize, y: usize| map.touching[x].iter().any(|t| t.0 == y);
+    touching(a, b)
+        || (same_name(map, a, b) && map.touching[a].iter().any(|t| t.0 != b && touching(b, t.0)))
+}
+
+/// The support split into places ([`joined`] pieces), each in support order.
+pub(crate) fn parts(cx: &Context, support: &[(usize, f64)]) -> Vec<Vec<(usize, f64)>> {
+    let mut part = vec![usize::MAX; support.len()];
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for start in 0..support.len() {
+        if part[start] != usize::MAX {
+            continue;
+        }
+        let id = out.len();
+        part[start] = id;
+        let mut stack = vec![start];
+        let mut members = Vec::new();
+        while let Some(k) = stack.pop() {
+            members.push(k);
+            for m in 0..support.len() {
+                if part[m] == usize::MAX && joined(cx.map, support[k].0, support[m].0) {
+                    part[m] = id;
+                    stack.push(m);
+                }
+            }
+        }
+        members.sort_unstable();
+        out.push(members);
+    }
+    out.into_iter()
+        .map(|ks| ks.into_iter().map(|k| support[k]).collect())
+        .collect()
+}
+
+/// Area `j` and the areas of its name joined to it, piece by piece: the whole corridor `j` is a
+/// piece of. An area with no name is a place of its own.
+pub(crate) fn whole(map: &Map, j: usize) -> Vec<usize> {
+    let mut out = vec![j];
+    let mut k = 0;
+    while k < out.len() {
+        let here = out[k];
+        // Pieces share a wall or a neighbour: the areas within two walls of `here`.
+        let near = map.touching[here]
+            .iter()
+            .flat_map(|t| std::iter::once(t.0).chain(map.touching[t.0].iter().map(|u| u.0)));
+        let new: Vec<usize> = near
+            .filter(|&m| !out.contains(&m) && same_name(map, j, m) && joined(map, here, m))
+            .collect();
+        for m in new {
+            if !out.contains(&m) {
+                out.push(m);
+            }
+        }
+        k += 1;
+    }
+    out.sort_unstable();
+    out
+}
+
+/// The long axis of a place: the principal axis `u` of its outline's corners, through the
+/// middle of its extent across `u`, and the extent `[lo, hi]` along `u`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axis {
+    origin: P2,
+    pub u: Vector2<f64>,
+    across: Vector2<f64>,
+    middle_across: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Axis {
+    /// The axis of the areas `areas`; `None` for fewer than two corners.
+    pub fn of(map: &Map, areas: &[usize]) -> Option<Axis> {
+        let pts = corners(map, areas);
+        let (origin, u) = super::principal_axis(&pts)?;
+        let across = Vector2::new(-u.y, u.x);
+        let extent = |v: &Vector2<f64>| {
+            pts.iter()
+                .map(|p| (p - origin).dot(v))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x), hi.max(x))
+                })
+        };
+        let ((lo, hi), (b0, b1)) = (extent(&u), extent(&across));
+        Some(Axis {
+            origin,
+            u,
+            across,
+            middle_across: (b0 + b1) / 2.0,
+            lo,
+            hi,
+        })
+    }
+
+    /// The position of `p` along the axis.
+    pub fn t(&self, p: &P2) -> f64 {
+        (p - self.origin).dot(&self.u)
+    }
+
+    /// The point of the axis at position `t`.
+    pub fn at(&self, t: f64) -> P2 {
+        self.origin + self.u * t + self.across * self.middle_across
+    }
+
+    /// The extent of area `i`'s outline along the axis.
+    pub fn extent_of(&self, map: &Map, i: usize) -> (f64, f64) {
+        corners(map, &[i])
+            .iter()
+            .map(|p| self.t(p))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    }
+}
+
+/// The outline corners of `areas`.
+pub(crate) fn corners(map: &Map, areas: &[usize]) -> Vec<P2> {
+    areas
+        .iter()
+        .flat_map(|&i| map.areas[i].shapes.iter())
+        .flat_map(|s| s.outer.iter().copied())
+        .collect()
+}
