@@ -138,6 +138,27 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
     Ok(lines)
 }
 
+/// The phrase-level kind matches of one answer, each with every kind it was ranked among.
+fn readings_json(read: &[beliefnav_engine::result::PhraseReading]) -> serde_json::Value {
+    read.iter()
+        .map(|r| {
+            json!({"text": r.text, "span": r.span, "destination": r.destination,
+                   "decided": r.decided, "sure": r.sure, "ranked": r.ranked})
+        })
+        .collect()
+}
+
+/// The kind of place (phrase-level matching's label) of area `id`.
+fn kind_of(engine: &Engine, id: &str) -> Option<String> {
+    let i = engine.map.index_of(id)?;
+    engine
+        .kinds
+        .kinds
+        .iter()
+        .find(|k| k.areas.contains(&i))
+        .map(|k| k.label.clone())
+}
+
 /// Reads the query on line `no`, checking that its `target` and `from` are areas of the map.
 fn query(engine: &Engine, path: &Path, no: usize, line: &str) -> Result<Query> {
     let q: Query = serde_json::from_str(line).map_err(|e| {
@@ -164,6 +185,7 @@ pub fn run(
     path: &Path,
     format: Format,
     timing: bool,
+    readings: bool,
     limits: &Limits,
 ) -> Result<()> {
     let lines = read_lines(path, limits)?;
@@ -196,17 +218,18 @@ pub fn run(
         cold.push(t0.elapsed().as_secs_f64());
         texts.push(q.text.clone());
         // `None`: the phrase did not parse (counted apart from the answers).
-        let (status, top, steps, error) = match grounded {
+        let (status, top, steps, error, read) = match grounded {
             Ok(g) => {
                 let name = serde_json::to_value(g.status).into_diagnostic()?;
                 let name = name.as_str().unwrap_or("unknown").to_string();
                 *statuses.entry(name.clone()).or_default() += 1;
-                (name, g.top, g.steps, None)
+                (name, g.top, g.steps, None, g.readings)
             }
             Err(e) => {
                 errors += 1;
                 let message = beliefnav_engine::limits::clip(&e.to_string(), 200).into_owned();
-                ("parse_error".to_string(), Vec::new(), 0, Some(message))
+                let parse_error = "parse_error".to_string();
+                (parse_error, Vec::new(), 0, Some(message), Vec::new())
             }
         };
         let hit1 = q
@@ -237,6 +260,10 @@ pub fn run(
             let mut line = json!({"qid": q.qid, "status": status, "top": top, "steps": steps});
             if let Some(e) = error {
                 line["error"] = json!(e);
+            }
+            if readings {
+                line["readings"] = readings_json(&read);
+                line["target_kind"] = json!(q.target.as_deref().and_then(|t| kind_of(engine, t)));
             }
             outln!("{line}");
         }

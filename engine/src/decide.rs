@@ -79,6 +79,8 @@ pub(crate) fn decide(
         question,
         unmatched,
         ignored: ev.ignored,
+        unsure: ev.unsure,
+        readings: ev.readings,
         options,
         typos: cmd
             .corrections
@@ -211,7 +213,9 @@ fn ask_or_answer(e: &Ctx, ev: &Evaluated, b: &Belief, k: usize, n_close: usize) 
             question: Some(q),
             options,
         }
-    } else if !ev.ignored.is_empty() {
+    } else if !ev.ignored.is_empty() || !ev.unsure.is_empty() {
+        // A part not understood, or a kind the sentence model read without being sure: a
+        // best guess to confirm, not an answer to drive to.
         let q = format!("{not_understood}is it {}?", top[0].label);
         Verdict {
             status: Status::Partial,
@@ -229,8 +233,9 @@ fn ask_or_answer(e: &Ctx, ev: &Evaluated, b: &Belief, k: usize, n_close: usize) 
     }
 }
 
-/// "I did not understand `x`; no `office` is `on the roof`; ": the start of a question about
-/// the parts of the phrase that changed nothing.
+/// "I did not understand `x`; no `office` is `on the roof`; I read `y` as `kitchen` but am not
+/// sure; ": the start of a question about the parts of the phrase that changed nothing and the
+/// readings of the sentence model that are not sure.
 fn not_understood(ev: &Evaluated) -> String {
     let contradicted = |i: &Ignored| {
         ev.contradicted
@@ -251,6 +256,9 @@ fn not_understood(ev: &Evaluated) -> String {
         if let Some((_, head)) = contradicted(i) {
             said += &format!("no `{head}` is `{}`; ", i.text);
         }
+    }
+    for u in &ev.unsure {
+        said += &format!("I read `{}` as `{}` but am not sure; ", u.text, u.read_as);
     }
     said
 }

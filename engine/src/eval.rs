@@ -49,6 +49,9 @@ pub(crate) struct Evaluated {
     pub ignored: Vec<Ignored>,
     pub contradicted: Vec<(Span, String)>,
     pub nearest_kinds: Vec<String>,
+    /// Phrase-level kind matches, and those not sure enough for `ok`.
+    pub readings: Vec<crate::result::PhraseReading>,
+    pub unsure: Vec<crate::result::Unsure>,
     /// Each trace step's full belief, when kept (else empty).
     pub step_beliefs: Vec<crate::result::StepBelief>,
     /// The points of point relations, by the span of their constraint.
@@ -90,6 +93,8 @@ pub(crate) fn evaluate(e: Ctx<'_>, cmd: &Command, situation: Situation) -> Evalu
         ignored: rec.ignored,
         contradicted: rec.contradicted,
         nearest_kinds: rec.nearest_kinds,
+        readings: rec.readings,
+        unsure: rec.unsure,
         step_beliefs,
         points: rec.points,
     }
@@ -652,6 +657,7 @@ impl<'a> Eval<'a> {
         hard: &[(Belief, Span, bool)],
         nested: bool,
     ) -> Option<Node> {
+        let read = self.rec.readings.len();
         let node = self.precise(&d.head, regions, prior, true);
         if d.head.ordinal.is_none() && d.head.count.is_none() {
             self.contradictions(&d.head, hard);
@@ -660,6 +666,7 @@ impl<'a> Eval<'a> {
             // A head of the destination itself (or of an apposition): did its words name
             // anything on the map? Words that name nothing were not used (when no head names
             // anything, the answer is `no_match` instead).
+            self.rec.destination_readings(read);
             let (matched, unmatched) = std::mem::take(&mut self.last_words);
             for span in &unmatched {
                 self.ignore(*span, "matches nothing on the map".to_string());
@@ -1214,6 +1221,9 @@ impl<'a> Eval<'a> {
         else {
             return;
         };
+        if record {
+            self.rec.read_phrase(&fill);
+        }
         words.req_weight += fill.weight;
         for &(a, s) in &fill.areas {
             words.req_score[a] += fill.weight * s;
@@ -1225,17 +1235,6 @@ impl<'a> Eval<'a> {
             if record {
                 self.rec.forgive(&fill);
             }
-        }
-        if !fill.decided && record {
-            // An unclear phrase: the question names the kinds it comes closest to.
-            let near: Vec<String> = fill
-                .word
-                .matched
-                .iter()
-                .take(3)
-                .map(|m| m.0.clone())
-                .collect();
-            self.rec.nearest_kinds = near;
         }
         words.info.note = Some(fill.note.clone());
         words.info.words.push(fill.word);

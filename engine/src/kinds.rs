@@ -23,7 +23,7 @@ use std::sync::OnceLock;
 
 use crate::map::Map;
 use crate::matcher::Matcher;
-use crate::rules::KindParams;
+use crate::rules::{Calibration, KindParams};
 use crate::text::{words, Concepts};
 
 /// One kind of place on a map.
@@ -55,6 +55,9 @@ pub struct PhraseMatch {
     pub margin: f64,
     /// Whether the first kind is clear enough to stand for the phrase's words.
     pub decided: bool,
+    /// Whether it is also sure enough for an answer resting on it to be `ok`
+    /// (`ok_probability`, `ok_similarity`); never without `decided`.
+    pub sure: bool,
 }
 
 impl MapKinds {
@@ -113,14 +116,15 @@ impl MapKinds {
             .as_deref()
     }
 
-    /// Ranks the kinds `among` (indices into [`MapKinds::kinds`]) for `phrase`; `None` without
-    /// an embedding matcher or candidates.
+    /// Ranks the kinds `among` (indices into [`MapKinds::kinds`]) for `phrase`, judged with
+    /// the calibration `params` (the matcher's model's: [`KindParams::calibration`]); `None`
+    /// without an embedding matcher or candidates.
     pub fn rank(
         &self,
         phrase: &str,
         among: &[usize],
         matcher: &dyn Matcher,
-        params: &KindParams,
+        params: &Calibration,
     ) -> Option<PhraseMatch> {
         if among.is_empty() || phrase.trim().is_empty() {
             return None;
@@ -142,14 +146,17 @@ impl MapKinds {
             .collect();
         ranked.sort_by(|a, b| b.2.total_cmp(&a.2).then(a.0.cmp(&b.0)));
         let margin = ranked[0].2 - ranked.get(1).map_or(0.0, |r| r.2);
-        let decided = ranked[0].2 >= params.min_probability
+        let (p1, c1) = (ranked[0].2, ranked[0].1);
+        let decided = p1 >= params.min_probability
             && margin >= params.min_margin
-            && ranked[0].1 >= params.min_similarity;
+            && c1 >= params.min_similarity;
+        let sure = decided && p1 >= params.ok_probability && c1 >= params.ok_similarity;
         Some(PhraseMatch {
             text: phrase.to_string(),
             ranked,
             margin,
             decided,
+            sure,
         })
     }
 }

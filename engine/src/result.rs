@@ -194,6 +194,37 @@ pub struct Ignored {
     pub reason: String,
 }
 
+/// A part of the phrase the sentence model read as a kind of place, but not surely enough for
+/// an answer resting on it to be `ok` (below the model's `kinds.ok_probability` or
+/// `kinds.ok_similarity`): the reading is used, and the answer asks.
+#[derive(Debug, Clone, Serialize)]
+pub struct Unsure {
+    pub text: String,
+    pub span: [usize; 2],
+    /// The kind it was read as.
+    pub read_as: String,
+    /// That kind's calibrated probability among the map's kinds.
+    pub p: f64,
+    /// The cosine of the phrase with that kind's description.
+    pub cosine: f64,
+}
+
+/// One phrase-level kind match of a grounding, with every kind it was ranked against: what
+/// `bench --kinds` writes for fitting the calibration (`bench/calibrate.py`). Not part of the
+/// JSON answer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhraseReading {
+    pub text: String,
+    pub span: [usize; 2],
+    /// Whether the phrase is the head of the destination (or of an apposition of it), not of
+    /// a landmark.
+    pub destination: bool,
+    /// `(kind, cosine)` of every kind it was ranked among, most probable first.
+    pub ranked: Vec<(String, f64)>,
+    pub decided: bool,
+    pub sure: bool,
+}
+
 /// A word read as the vocabulary word it is one edit away from.
 #[derive(Debug, Clone, Serialize)]
 pub struct TypoFix {
@@ -272,6 +303,10 @@ pub struct Grounding {
     /// Parts of the phrase that changed nothing: unknown relations, landmarks that matched
     /// nothing, constraints no area satisfies. An answer that ignored any is not `ok`.
     pub ignored: Vec<Ignored>,
+    /// Parts read by the sentence model as a kind, not surely enough for `ok` (`partial` or
+    /// `ambiguous` then, with a question).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unsure: Vec<Unsure>,
     /// Relation and filler words read through a typo ("betwen" as "between").
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub typos: Vec<TypoFix>,
@@ -292,6 +327,9 @@ pub struct Grounding {
     /// ([`crate::Query::keep_steps`]): for pictures of every update and explanations.
     #[serde(skip)]
     pub step_beliefs: Vec<StepBelief>,
+    /// Every phrase-level kind match, for calibration (`bench --kinds`).
+    #[serde(skip)]
+    pub readings: Vec<PhraseReading>,
 }
 
 /// The version of `schema/grounding.v1.json` that `eval --format json`, `POST /v1/ground` and the

@@ -59,6 +59,10 @@ impl Default for Limits {
 }
 
 /// The rule file's `kinds:` section: phrase-level kind matching (see `kinds.rs`).
+///
+/// The six numbers at the top are the calibration of a model with no entry in `models`; an
+/// entry (keyed by the model's name, see [`KindParams::calibration`]) gives that model its own,
+/// since each sentence model has its own scale of cosines.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct KindParams {
@@ -70,19 +74,82 @@ pub struct KindParams {
     pub min_margin: f64,
     /// Cosine the first kind needs at least (phrases about no place at all stay unmatched).
     pub min_similarity: f64,
+    /// Probability a decided kind needs for the answer to be `ok`; below it the answer is at
+    /// most `partial` and asks (the reading is listed in `unsure`).
+    pub ok_probability: f64,
+    /// Cosine a decided kind needs for the answer to be `ok` (as `ok_probability`).
+    pub ok_similarity: f64,
+    /// Per-model calibration, by model name: the six numbers above for that model.
+    pub models: BTreeMap<String, Calibration>,
     /// Kind name -> a short description of that kind of place, in everyday words.
     pub glosses: BTreeMap<String, String>,
 }
 
 impl Default for KindParams {
     fn default() -> Self {
+        let c = Calibration::default();
         KindParams {
+            temperature: c.temperature,
+            min_probability: c.min_probability,
+            min_margin: c.min_margin,
+            min_similarity: c.min_similarity,
+            ok_probability: c.ok_probability,
+            ok_similarity: c.ok_similarity,
+            models: BTreeMap::new(),
+            glosses: BTreeMap::new(),
+        }
+    }
+}
+
+/// How one model's cosines become a decision (`kinds.rs`): the softmax temperature, the gates
+/// a kind passes to be used at all, and the gates it passes for the answer to be `ok`. An entry
+/// of `kinds.models` gives all six (`bench/calibrate.py` fits and prints them).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Calibration {
+    pub temperature: f64,
+    pub min_probability: f64,
+    pub min_margin: f64,
+    pub min_similarity: f64,
+    pub ok_probability: f64,
+    pub ok_similarity: f64,
+}
+
+impl Default for Calibration {
+    /// The values a rule file without a `kinds` section gets; `ok_*` at 1 mean that a learned
+    /// reading never makes an answer `ok` unless the rule file says how sure is sure.
+    fn default() -> Self {
+        Calibration {
             temperature: 0.05,
             min_probability: 0.5,
             min_margin: 0.3,
             min_similarity: 0.3,
-            glosses: BTreeMap::new(),
+            ok_probability: 1.0,
+            ok_similarity: 1.0,
         }
+    }
+}
+
+impl KindParams {
+    /// The calibration of the model named `model` (a matcher's [`crate::matcher::Matcher::model`]):
+    /// its entry in `models`, looked up by the whole name and then by the name without a
+    /// parenthesised note (`"all-MiniLM-L6-v2 (int8)"` -> `"all-MiniLM-L6-v2"`); the section's
+    /// own numbers for a model without an entry.
+    pub fn calibration(&self, model: Option<&str>) -> Calibration {
+        let entry = model.and_then(|m| {
+            self.models.get(m.trim()).or_else(|| {
+                let bare = m.split(" (").next().unwrap_or(m).trim();
+                self.models.get(bare)
+            })
+        });
+        entry.copied().unwrap_or(Calibration {
+            temperature: self.temperature,
+            min_probability: self.min_probability,
+            min_margin: self.min_margin,
+            min_similarity: self.min_similarity,
+            ok_probability: self.ok_probability,
+            ok_similarity: self.ok_similarity,
+        })
     }
 }
 
@@ -506,7 +573,6 @@ impl RuleFile {
                 self.matching.adjective_word_bonus,
             ),
             ("map.adjacency_tolerance", self.map.adjacency_tolerance),
-            ("kinds.temperature", self.kinds.temperature),
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -523,8 +589,6 @@ impl RuleFile {
             ("result.ambiguity_ratio", self.result.ambiguity_ratio),
             ("result.unique_landmark", self.result.unique_landmark),
             ("result.contradiction", self.result.contradiction),
-            ("kinds.min_probability", self.kinds.min_probability),
-            ("kinds.min_margin", self.kinds.min_margin),
         ];
         for (name, value) in fractions {
             if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
@@ -927,4 +991,40 @@ pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
         offset += l.len();
     }
     text.len().saturating_sub(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Calibration, KindParams};
+
+    fn entry(t: f64) -> Calibration {
+        Calibration {
+            temperature: t,
+            ..Calibration::default()
+        }
+    }
+
+    #[test]
+    fn a_model_finds_its_calibration_by_name_with_or_without_its_note() {
+        let mut k = KindParams::default();
+        k.models.insert("all-MiniLM-L6-v2".into(), entry(0.09));
+        k.models.insert("e5-small (int8)".into(), entry(0.02));
+        let t = |m: Option<&str>| k.calibration(m).temperature;
+        assert_eq!(t(Some("all-MiniLM-L6-v2")), 0.09);
+        assert_eq!(t(Some("all-MiniLM-L6-v2 (int8)")), 0.09);
+        // A whole name is matched first: the entry may carry the note too.
+        assert_eq!(t(Some("e5-small (int8)")), 0.02);
+        // Any other model, or none, gets the section's numbers.
+        assert_eq!(t(Some("paraphrase-MiniLM-L3-v2 (fp32)")), k.temperature);
+        assert_eq!(t(None), k.temperature);
+        assert_eq!(k.calibration(Some("other")).ok_similarity, k.ok_similarity);
+    }
+
+    #[test]
+    fn without_calibration_a_reading_is_never_sure() {
+        // A rule file with no `kinds` section, or a model with no entry and the section's
+        // `ok_*` left out: no cosine reaches 1 and no probability exceeds it in practice.
+        let c = KindParams::default().calibration(Some("anything"));
+        assert_eq!((c.ok_probability, c.ok_similarity), (1.0, 1.0));
+    }
 }

@@ -35,6 +35,10 @@ pub(super) struct BenchArgs {
     /// Also report per-query latency (p50/p99) and queries/s, cold (first run) and warm
     #[arg(long)]
     timing: bool,
+    /// With --format json, also list each query's phrase-level kind matches, with every kind's
+    /// cosine, and the target's kind (what bench/calibrate.py fits the calibration on)
+    #[arg(long)]
+    phrase_readings: bool,
     /// Longest line of the query file, in bytes
     #[arg(long, default_value_t = 65_536, value_name = "BYTES")]
     max_line_bytes: usize,
@@ -90,6 +94,7 @@ pub(super) fn run(args: BenchArgs, max_bytes: Option<u64>) -> Result<i32> {
         format,
         matcher,
         timing,
+        phrase_readings,
         max_line_bytes,
         ..
     } = args;
@@ -111,7 +116,7 @@ pub(super) fn run(args: BenchArgs, max_bytes: Option<u64>) -> Result<i32> {
         max_file_bytes: max_bytes.unwrap_or(beliefnav_engine::limits::DEFAULT_MAX_FILE_BYTES),
         max_line_bytes,
     };
-    crate::bench::run(&engine, &queries, format, timing, &limits)?;
+    crate::bench::run(&engine, &queries, format, timing, phrase_readings, &limits)?;
     matcher_failure(&engine)?;
     Ok(0)
 }

@@ -6,9 +6,10 @@
 use beliefnav_grammar::{Description, NounPhrase, Relation, Span};
 
 use crate::ctx::Ctx;
+use crate::kinds::PhraseMatch;
 use crate::matcher::is_numeric;
-use crate::result::{Ignored, StepKind, TraceStep, WordMatch};
-use crate::text::normalize_word;
+use crate::result::{Ignored, PhraseReading, StepKind, TraceStep, Unsure, WordMatch};
+use crate::text::{normalize_word, words};
 
 impl Ctx<'_> {
     /// The spans of a description's unknown relations ("with the microwaves"), whose words
@@ -56,6 +57,13 @@ pub(crate) struct Fill {
     pub word: WordMatch,
     pub note: String,
     pub decided: bool,
+    /// No kind stood out (not merely one its words already name): the question names the
+    /// nearest kinds.
+    pub unclear: bool,
+    /// The phrase with every kind it was ranked among, for calibration.
+    pub reading: PhraseReading,
+    /// Decided, but not surely enough for `ok`: the reading the answer must ask about.
+    pub unsure: Option<Unsure>,
     /// The unknown relations the phrase read, to forgive when decided.
     relations: Vec<Span>,
     kind: String,
@@ -91,8 +99,14 @@ impl Ctx<'_> {
             // The head's own words already name the one kind left: nothing to choose.
             return None;
         }
-        let p = &self.rules.file.kinds;
-        let m = self.kinds.rank(&phrase, &among, self.matcher, p)?;
+        let p = self.rules.file.kinds.calibration(self.matcher.model());
+        let mut m = self.kinds.rank(&phrase, &among, self.matcher, &p)?;
+        let doubt = self.doubt(np, relations, unmatched, &m);
+        match doubt {
+            Some(Doubt::Redundant) => (m.decided, m.sure) = (false, false),
+            Some(Doubt::Generic) => m.sure = false,
+            None => {}
+        }
         let (first, c1, p1) = m.ranked[0];
         // Only a decided kind counts: an unclear phrase keeps its words unmatched (the answer
         // is then partial or no_match, as without the phrase), with the nearest kinds in the
@@ -120,40 +134,31 @@ impl Ctx<'_> {
         let span = relations.iter().fold(start, |a, r| {
             Span::new(a.start.min(r.start), a.end.max(r.end))
         });
-        let note = if m.decided {
-            let runner = m
-                .ranked
-                .get(1)
-                .map(|r| format!(" over `{}`", label(r.0)))
-                .unwrap_or_default();
-            format!(
-                "phrase `{phrase}` read as the kind `{}` (cosine {:.3}, p {:.3}, margin {:.3}{runner})",
-                label(first),
-                c1,
-                p1,
-                m.margin
-            )
-        } else {
-            let near: Vec<String> = m
-                .ranked
-                .iter()
-                .take(3)
-                .map(|r| format!("`{}` (cosine {:.3}, p {:.3})", label(r.0), r.1, r.2))
-                .collect();
-            format!(
-                "phrase `{phrase}` names no kind clearly (p {p1:.3}, margin {:.3}): its words stay \
-                 unmatched; nearest kinds: {}",
-                m.margin,
-                near.join(", ")
-            )
-        };
+        let note = self.phrase_note(&phrase, &m, doubt);
         let matched = m
             .ranked
             .iter()
             .take(4)
             .map(|r| (label(r.0), round3(r.1)))
             .collect();
+        let reading = PhraseReading {
+            text: phrase.clone(),
+            span: [span.start, span.end],
+            destination: false,
+            ranked: m.ranked.iter().map(|r| (label(r.0), r.1)).collect(),
+            decided: m.decided,
+            sure: m.sure,
+        };
+        let unsure = (m.decided && !m.sure).then(|| Unsure {
+            text: span.text(input).trim().to_string(),
+            span: [span.start, span.end],
+            read_as: label(first),
+            p: round3(p1),
+            cosine: round3(c1),
+        });
         Some(Fill {
+            reading,
+            unsure,
             weight,
             areas,
             word: WordMatch {
@@ -166,10 +171,103 @@ impl Ctx<'_> {
             },
             note,
             decided: m.decided,
+            unclear: !m.decided && doubt.is_none(),
             relations: relations.to_vec(),
             kind: label(first),
         })
     }
+
+    /// Why a reading the calibration would accept says less than it seems: its kind is the one
+    /// the head's matched words already name (it explains none of the other words), or its
+    /// words are only generic heads (the model's kind is then a guess).
+    fn doubt(
+        &self,
+        np: &NounPhrase,
+        relations: &[Span],
+        unmatched: &[String],
+        m: &PhraseMatch,
+    ) -> Option<Doubt> {
+        if !m.decided {
+            return None;
+        }
+        let (required, _) = self.terms(np);
+        let said: Vec<&str> = required
+            .iter()
+            .map(|t| t.text.as_str())
+            .filter(|t| !unmatched.iter().any(|u| u == t))
+            .collect();
+        let label = &self.kinds.kinds[m.ranked[0].0].label;
+        let kind_words = words(label);
+        let concept = self.concepts.find(&kind_words);
+        let named = match concept.as_slice() {
+            [hit] if hit.start == 0 && hit.len == kind_words.len() => {
+                said.contains(&hit.concept.as_str())
+            }
+            _ => false,
+        };
+        if !said.is_empty() && (named || kind_words.iter().all(|w| said.contains(&w.as_str()))) {
+            return Some(Doubt::Redundant);
+        }
+        let generic = &self.rules.file.matching.generic_heads;
+        let only_generic = relations.is_empty()
+            && np
+                .words
+                .iter()
+                .flat_map(|t| words(&t.text))
+                .all(|w| generic.iter().any(|g| normalize_word(g) == w));
+        only_generic.then_some(Doubt::Generic)
+    }
+
+    /// The trace note of a phrase match: the kind it was read as, or why not.
+    fn phrase_note(&self, phrase: &str, m: &PhraseMatch, doubt: Option<Doubt>) -> String {
+        let label = |k: usize| self.kinds.kinds[k].label.clone();
+        let (first, c1, p1) = m.ranked[0];
+        if doubt == Some(Doubt::Redundant) {
+            return format!(
+                "phrase `{phrase}` reads as the kind `{}` (cosine {c1:.3}, p {p1:.3}) that its \
+                 matched words already name: the other words stay unmatched",
+                label(first)
+            );
+        }
+        if !m.decided {
+            let near: Vec<String> = m
+                .ranked
+                .iter()
+                .take(3)
+                .map(|r| format!("`{}` (cosine {:.3}, p {:.3})", label(r.0), r.1, r.2))
+                .collect();
+            return format!(
+                "phrase `{phrase}` names no kind clearly (p {p1:.3}, margin {:.3}): its words stay \
+                 unmatched; nearest kinds: {}",
+                m.margin,
+                near.join(", ")
+            );
+        }
+        let runner = m
+            .ranked
+            .get(1)
+            .map(|r| format!(" over `{}`", label(r.0)))
+            .unwrap_or_default();
+        let unsure = match (m.sure, doubt) {
+            (true, _) => "",
+            (false, Some(Doubt::Generic)) => {
+                "; its words are generic, so the kind is a guess: not sure enough to answer `ok` on"
+            }
+            (false, _) => "; not sure enough to answer `ok` on",
+        };
+        format!(
+            "phrase `{phrase}` read as the kind `{}` (cosine {c1:.3}, p {p1:.3}, margin {:.3}{runner}){unsure}",
+            label(first),
+            m.margin
+        )
+    }
+}
+
+/// See [`Ctx::doubt`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Doubt {
+    Redundant,
+    Generic,
 }
 
 impl Ctx<'_> {

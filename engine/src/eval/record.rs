@@ -7,13 +7,14 @@
 //! [`Recorder::ignore`]; a step's note is written when it is recorded. Two later passes are named
 //! operations here, so the trace is never rewritten behind the recorder's back: a head's landmark
 //! that was already unique ([`Recorder::note_last`]), and unknown relations that a phrase-level
-//! match read after all (`phrase::Fill::forgive`, through [`Recorder::forgive`]).
+//! match read after all (`phrase::Fill::forgive`, through [`Recorder::forgive`]), and the phrase
+//! readings of the destination's own head ([`Recorder::destination_readings`]).
 
 use beliefnav_grammar::{Span, Token};
 
 use super::{HeadWords, StepInfo};
 use crate::belief::Belief;
-use crate::result::{ChainStep, Ignored, Ranked, StepKind, TraceStep};
+use crate::result::{ChainStep, Ignored, PhraseReading, Ranked, StepKind, TraceStep, Unsure};
 
 pub(super) struct Recorder<'a> {
     input: &'a str,
@@ -28,6 +29,10 @@ pub(super) struct Recorder<'a> {
     pub contradicted: Vec<(Span, String)>,
     /// The kinds an unclear phrase came closest to (phrase-level matching), for the question.
     pub nearest_kinds: Vec<String>,
+    /// Every phrase-level kind match, in order (for calibration).
+    pub readings: Vec<PhraseReading>,
+    /// The decided phrase matches that are not sure enough for `ok`.
+    pub unsure: Vec<Unsure>,
     /// Each trace step's full belief, kept only when `Some` (for the SVG's step panels).
     pub step_beliefs: Option<Vec<Option<Belief>>>,
     /// The points of point relations ("three metres east of X"), by the span of their constraint.
@@ -45,6 +50,8 @@ impl<'a> Recorder<'a> {
             ignored: Vec::new(),
             contradicted: Vec::new(),
             nearest_kinds: Vec::new(),
+            readings: Vec::new(),
+            unsure: Vec::new(),
             step_beliefs: keep_steps.then(Vec::new),
             points: Vec::new(),
         }
@@ -135,5 +142,28 @@ impl<'a> Recorder<'a> {
     /// steps say where they went.
     pub fn forgive(&mut self, fill: &super::phrase::Fill) {
         fill.forgive(&mut self.ignored, &mut self.trace);
+    }
+
+    /// A phrase-level match: its reading, the answer's doubt when it was decided but not sure,
+    /// and for an unclear phrase the kinds it came closest to (the question names them).
+    pub fn read_phrase(&mut self, fill: &super::phrase::Fill) {
+        self.readings.push(fill.reading.clone());
+        self.unsure.extend(fill.unsure.clone());
+        if fill.unclear {
+            self.nearest_kinds = fill
+                .word
+                .matched
+                .iter()
+                .take(3)
+                .map(|m| m.0.clone())
+                .collect();
+        }
+    }
+
+    /// The readings from the `from`-th on were of the destination's own head.
+    pub fn destination_readings(&mut self, from: usize) {
+        for r in self.readings.iter_mut().skip(from) {
+            r.destination = true;
+        }
     }
 }

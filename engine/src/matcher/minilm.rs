@@ -12,7 +12,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Mutex, PoisonError};
 
-use beliefnav_embed::{cosine, CachedEmbedder, DiskCache, EmbedError, ModelDir};
+use beliefnav_embed::{cosine, CachedEmbedder, DiskCache, EmbedError, ModelDir, ModelSpec};
 
 use super::{is_numeric, EmbedStats, Lexical, Matcher, MatcherFailure};
 use crate::index::TermIndex;
@@ -23,6 +23,8 @@ use crate::text::words;
 pub struct MiniLmMatcher {
     lexical: Lexical,
     lambda: f64,
+    /// The model's name, for its calibration (`kinds.models` of the rule file).
+    model: String,
     /// Vector of every map term compared by embedding.
     terms: HashMap<String, Vec<f32>>,
     map_embedded: usize,
@@ -62,6 +64,7 @@ impl MiniLmMatcher {
             Some(d) => ModelDir::open(d)?,
             None => ModelDir::locate()?,
         };
+        let model = dir.spec().name.clone();
         let mut embedder = CachedEmbedder::new(dir);
         let cache = match cache_dir {
             Some(d) => Some(DiskCache::new(d)),
@@ -70,10 +73,13 @@ impl MiniLmMatcher {
         if let Some(cache) = cache {
             embedder = embedder.with_disk_cache(cache);
         }
-        MiniLmMatcher::with_embedder(p, index, embedder)
+        let mut matcher = MiniLmMatcher::with_embedder(p, index, embedder)?;
+        matcher.model = model;
+        Ok(matcher)
     }
 
-    /// As [`MiniLmMatcher::open`], with an embedder set up by the caller.
+    /// As [`MiniLmMatcher::open`], with an embedder set up by the caller (taken to run
+    /// all-MiniLM-L6-v2, [`ModelSpec::default`]'s model, for the calibration).
     pub fn with_embedder(
         p: &MatchParams,
         index: &TermIndex,
@@ -95,6 +101,7 @@ impl MiniLmMatcher {
         Ok(MiniLmMatcher {
             lexical: Lexical::new(p),
             lambda: p.lambda,
+            model: ModelSpec::default().name,
             terms,
             map_embedded: sent_after_map - before,
             sent_after_map,
@@ -166,6 +173,10 @@ impl Matcher for MiniLmMatcher {
 
     fn embeds_phrases(&self) -> bool {
         true
+    }
+
+    fn model(&self) -> Option<&str> {
+        Some(&self.model)
     }
 
     fn embed_phrases(&self, texts: &[&str], set: bool) -> Option<Vec<Vec<f32>>> {

@@ -58,6 +58,11 @@ pub trait Matcher: Send + Sync {
     fn embeds_phrases(&self) -> bool {
         false
     }
+    /// The name of the sentence model behind the matcher (`beliefnav-model.json`'s `name`),
+    /// which picks its calibration in the rule file's `kinds.models`; `None` without a model.
+    fn model(&self) -> Option<&str> {
+        None
+    }
 }
 
 /// True for words that name ids or numbers, which only match exactly.

@@ -1,5 +1,5 @@
 //! Checks of rule-file values that serde accepts but the engine cannot use: angles that are not
-//! finite, a kind-matching floor no cosine can reach, a level step of 0, a belief floor so high
+//! finite, a kind-matching calibration no cosine or probability can meet (per model too), a level step of 0, a belief floor so high
 //! that constraints stop constraining; and keys written twice in one map, which RON reads as the
 //! last one without a word.
 
@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use miette::NamedSource;
 
 use super::spans::{tokens, Kind};
-use super::{RuleFile, RulesError, MAX_RANK};
+use super::{Calibration, RuleFile, RulesError, MAX_RANK};
 
 /// The largest `updates.epsilon`: it is the weight an area a constraint rules out keeps,
 /// relative to the best; at 0.5 and above a constraint no longer tells its areas apart.
@@ -53,16 +53,7 @@ impl RuleFile {
                 ));
             }
         }
-        let floor = self.kinds.min_similarity;
-        // A cosine lies in [-1, 1]: a floor above 1 (or NaN) silently turns kind matching off.
-        if !(floor.is_finite() && (-1.0..=1.0).contains(&floor)) {
-            return Err(bad(
-                "kinds.min_similarity".into(),
-                floor.to_string(),
-                "must be a cosine between -1 and 1",
-                "0.3 is the default; raise it towards 1 to decide kinds more rarely".into(),
-            ));
-        }
+        self.check_calibrations(path)?;
         let eps = self.updates.epsilon;
         if eps > MAX_EPSILON {
             return Err(bad(
@@ -74,6 +65,70 @@ impl RuleFile {
         }
         Ok(())
     }
+}
+
+impl RuleFile {
+    /// The kinds section's calibration and each model's entry: a temperature above 0,
+    /// probabilities and margins that are fractions, cosines in [-1, 1] (a floor above 1, or
+    /// NaN, silently turns kind matching off).
+    fn check_calibrations(&self, path: &str) -> Result<(), RulesError> {
+        let k = &self.kinds;
+        check_calibration(path, None, &k.calibration(None))?;
+        for (model, c) in &k.models {
+            check_calibration(path, Some(model), c)?;
+        }
+        Ok(())
+    }
+}
+
+/// One calibration, of the section (`model` `None`, named `kinds.FIELD`) or of a model's entry
+/// (named `kinds.models["MODEL"]`, whose key the error points at).
+fn check_calibration(path: &str, model: Option<&str>, c: &Calibration) -> Result<(), RulesError> {
+    let fields = [
+        ("temperature", c.temperature),
+        ("min_probability", c.min_probability),
+        ("min_margin", c.min_margin),
+        ("min_similarity", c.min_similarity),
+        ("ok_probability", c.ok_probability),
+        ("ok_similarity", c.ok_similarity),
+    ];
+    for (field, x) in fields {
+        let (problem, help) = match field {
+            "temperature" if !(x.is_finite() && x > 0.0) => (
+                "must be a positive number",
+                "the softmax temperature over cosines; 0.05 is the default",
+            ),
+            "min_similarity" | "ok_similarity" if !(x.is_finite() && (-1.0..=1.0).contains(&x)) => {
+                (
+                    "must be a cosine between -1 and 1",
+                    "raise it towards 1 to decide kinds (or answer `ok` on them) more rarely",
+                )
+            }
+            "min_probability" | "min_margin" | "ok_probability"
+                if !(x.is_finite() && (0.0..=1.0).contains(&x)) =>
+            {
+                ("must be between 0 and 1", "use a fraction such as 0.5")
+            }
+            _ => continue,
+        };
+        let (name, problem) = match model {
+            None => (format!("kinds.{field}"), problem.to_string()),
+            Some(m) => (
+                format!("kinds.models[{m:?}]"),
+                format!("`{field}` {problem}"),
+            ),
+        };
+        return Err(RulesError::Value {
+            path: path.into(),
+            name,
+            value: crate::limits::clip(&x.to_string(), 80).into_owned(),
+            problem,
+            help: help.into(),
+            src: None,
+            span: None,
+        });
+    }
+    Ok(())
 }
 
 /// Refuses a key written twice in one `{...}` map of a RON file: serde keeps the last value

@@ -222,7 +222,7 @@ fn rules_with(edit: impl Fn(&str) -> String) -> Result<Rules, RulesError> {
 
 #[test]
 fn rule_values_that_switch_features_off_are_refused() {
-    let cases: [(&str, &str, &str); 8] = [
+    let cases: [(&str, &str, &str); 12] = [
         (
             "\"east west\": 0.0",
             "\"east west\": NaN",
@@ -255,6 +255,28 @@ fn rule_values_that_switch_features_off_are_refused() {
         ),
         ("epsilon: 0.001", "epsilon: 1e308", "updates.epsilon"),
         ("epsilon: 0.001", "epsilon: 0.9", "updates.epsilon"),
+        // The `ok` gates of phrase-level matching, and a model's own calibration (the error
+        // points at the model's key).
+        (
+            "ok_similarity: 1.0",
+            "ok_similarity: 1.5",
+            "kinds.ok_similarity",
+        ),
+        (
+            "ok_probability: 1.0",
+            "ok_probability: -0.1",
+            "kinds.ok_probability",
+        ),
+        (
+            "(temperature: 0.092",
+            "(temperature: 0.0",
+            "kinds.models[\"all-MiniLM-L6-v2\"]",
+        ),
+        (
+            "ok_similarity: 0.598",
+            "ok_similarity: NaN",
+            "kinds.models[\"all-MiniLM-L6-v2\"]",
+        ),
     ];
     for (from, to, name) in cases {
         let r = rules_with(|t| {
