@@ -207,6 +207,22 @@ def gated(rows, t, s, q):
     return out
 
 
+def sensitivity(rows, t, q, fitted):
+    """Coverage / confident-wrong per set for cosine floors around the fitted one."""
+    floors = sorted({-1.0, 0.4, 0.5, 0.55, fitted, round(fitted + 0.02, 3)})
+    print("\nCoverage / confident-wrong (%) by `ok_similarity`:\n")
+    print("| ok_similarity | " + " | ".join(n for n, _, _ in SETS) + " |")
+    print("| --- " * (len(SETS) + 1) + "|")
+    for s in floors:
+        g = gated(rows, t, s, q)
+        cells = []
+        for name, _, _ in SETS:
+            r = [o for o in g if o["set"] == name]
+            ok = [o for o in r if o["status"] == "ok"]
+            cells.append(f"{100 * len(ok) / len(r):.0f} / {100 * sum(not o['hit1'] for o in ok) / len(r):.1f}")
+        print(f"| {s:g} | " + " | ".join(cells) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", default="target/release/beliefnav")
@@ -275,6 +291,7 @@ def main():
     # 5: what they do to the answers, and the entry.
     table(rows, "Answers with the decision gates, no `ok` gate:")
     table(gated(rows, t, s, q), "Answers with the `ok` gates as well:")
+    sensitivity(rows, t, q, s)
     values = dict(temperature=t, min_probability=mp, min_margin=mm, min_similarity=ms, ok_probability=q, ok_similarity=s)
     entry = f'"{name}": (' + ", ".join(f"{k}: {num(values[k])}" for k in FIELDS) + "),"
     print(f"\nkinds.models entry:\n    {entry}")

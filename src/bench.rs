@@ -138,14 +138,23 @@ fn read_lines(path: &Path, limits: &Limits) -> Result<Vec<String>> {
     Ok(lines)
 }
 
-/// The phrase-level kind matches of one answer, each with every kind it was ranked among.
-fn readings_json(read: &[beliefnav_engine::result::PhraseReading]) -> serde_json::Value {
-    read.iter()
+/// Adds to a query's line its phrase-level kind matches, each with every kind it was ranked
+/// among, and the kind of its target (`--phrase-readings`).
+fn add_readings(
+    line: &mut serde_json::Value,
+    engine: &Engine,
+    read: &[beliefnav_engine::result::PhraseReading],
+    target: Option<&str>,
+) {
+    let read: Vec<_> = read
+        .iter()
         .map(|r| {
             json!({"text": r.text, "span": r.span, "destination": r.destination,
                    "decided": r.decided, "sure": r.sure, "ranked": r.ranked})
         })
-        .collect()
+        .collect();
+    line["readings"] = json!(read);
+    line["target_kind"] = json!(target.and_then(|t| kind_of(engine, t)));
 }
 
 /// The kind of place (phrase-level matching's label) of area `id`.
@@ -262,8 +271,7 @@ pub fn run(
                 line["error"] = json!(e);
             }
             if readings {
-                line["readings"] = readings_json(&read);
-                line["target_kind"] = json!(q.target.as_deref().and_then(|t| kind_of(engine, t)));
+                add_readings(&mut line, engine, &read, q.target.as_deref());
             }
             outln!("{line}");
         }

@@ -10,12 +10,19 @@
 //! kinds, model) through the matcher's disk cache, on the first phrase that needs them.
 //!
 //! The decision is a ranking among the map's own kinds, not an absolute cosine: with `c_k` the
-//! cosine of the phrase and kind `k`, `p_k = softmax(c_k / kinds.temperature)`, and the first
-//! kind is decided when `p_1 >= kinds.min_probability`, `p_1 - p_2 >= kinds.min_margin` and
-//! `c_1 >= kinds.min_similarity` (a floor against phrases unrelated to any place). A decided
-//! kind covers the head's unmatched words and the words of its unknown relations: they are
-//! used, no longer ignored. An undecided phrase adds nothing: its words stay reported as not
-//! understood (`partial` or `no_match`), with the nearest kinds named in the trace.
+//! cosine of the phrase and kind `k`, `p_k = softmax(c_k / T)`, and the first kind is decided
+//! when `p_1 >= min_probability`, `p_1 - p_2 >= min_margin` and `c_1 >= min_similarity` (a floor
+//! against phrases unrelated to any place). A decided kind covers the head's unmatched words and
+//! the words of its unknown relations: they are used, no longer ignored. It is also *sure* when
+//! `p_1 >= ok_probability` and `c_1 >= ok_similarity`; a decided reading that is not sure is a
+//! best guess, and the answer resting on it is at most `partial` (the evaluator lists it in
+//! `unsure`). The six numbers are one model's calibration ([`Calibration`], from
+//! `kinds.models` by the matcher's model name, [`KindParams::calibration`]): `bench/calibrate.py`
+//! fits T by the likelihood of the intended kind on the dev sets, so `p` says how often such a
+//! reading is right, the decision gates by Top-1, and the `ok` gates by the share of sure
+//! readings that name the intended kind. An undecided phrase adds nothing: its words stay
+//! reported as not understood (`partial` or `no_match`), with the nearest kinds named in the
+//! trace.
 //! Words that are ids, numbers or synonym concepts never go to the phrase match: an unknown
 //! number is unknown, and "the lift" on a map without elevators names a kind the map lacks.
 

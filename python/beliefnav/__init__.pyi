@@ -31,7 +31,7 @@ class RulesError(Error):
 
 Grounding = Dict[str, Any]
 """`beliefnav eval --format json`: schema_version, input, status ("ok", "ambiguous",
-"no_match", "partial"), goal, top, margin, question, unmatched, ignored, options, typos, steps,
+"no_match", "partial"), goal, top, margin, question, unmatched, ignored, unsure, options, typos, steps,
 matcher, chain, trace, plan, belief, pose."""
 
 Plan = Dict[str, Any]

@@ -8,7 +8,7 @@ use assert_cmd::Command;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// The folder fetch-model.sh fills by default (the same rule as `ModelDir::default_path`).
-fn model_dir() -> PathBuf {
+pub(crate) fn model_dir() -> PathBuf {
     let var = |n: &str| {
         std::env::var_os(n)
             .filter(|v| !v.is_empty())
@@ -106,4 +106,82 @@ fn minilm_without_the_model_names_the_fetch_command() {
         .clone();
     let err = String::from_utf8_lossy(&out);
     assert!(err.contains("scripts/fetch-model.sh"), "{err}");
+}
+
+#[test]
+fn bench_phrase_readings_list_every_kind_for_calibration() {
+    let cache = tempfile::tempdir().unwrap();
+    let queries = cache.path().join("q.jsonl");
+    std::fs::write(
+        &queries,
+        concat!(
+            r#"{"qid": "a", "text": "the machine room with the network switches", "target": "116"}"#,
+            "\n",
+            r#"{"qid": "b", "text": "the conference room next to the photocopier", "target": "210"}"#,
+            "\n",
+            r#"{"qid": "c", "text": "the kitchen"}"#,
+            "\n"
+        ),
+    )
+    .unwrap();
+    let bench = |extra: &[&str]| {
+        let out = beliefnav(cache.path())
+            .args([
+                "bench",
+                "--rules",
+                "rules/default.ron",
+                "--map",
+                "maps/spine.geojson",
+                "--format",
+                "json",
+                "--embedder",
+                "minilm",
+                "--model-dir",
+            ])
+            .arg(model_dir())
+            .arg(&queries)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| l.starts_with("{\"qid\""))
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        lines
+    };
+    // Without the flag the lines are as before.
+    assert!(bench(&[]).iter().all(|l| l.get("readings").is_none()));
+    let lines = bench(&["--phrase-readings"]);
+    assert_eq!(lines.len(), 3);
+    let (a, b, c) = (&lines[0], &lines[1], &lines[2]);
+    // The destination's own head, ranked against every kind its word "room" leaves (the trace
+    // shows four).
+    let r = &a["readings"][0];
+    assert_eq!(r["destination"], true, "{a:#}");
+    assert_eq!(r["text"], "machine room with the network switches");
+    let ranked = r["ranked"].as_array().unwrap();
+    assert!(ranked.len() > 4, "{r:#}");
+    assert_eq!(ranked[0][0], "server room");
+    assert!(ranked
+        .windows(2)
+        .all(|w| w[0][1].as_f64() >= w[1][1].as_f64()));
+    assert_eq!(
+        (r["decided"].as_bool(), r["sure"].as_bool()),
+        (Some(true), Some(true))
+    );
+    assert_eq!(a["target_kind"], "server room");
+    // A landmark's reading is not the destination's.
+    let r = &b["readings"][0];
+    assert_eq!(r["text"], "photocopier", "{b:#}");
+    assert_eq!(r["destination"], false);
+    assert_eq!(b["target_kind"], "phone booth");
+    // Exact words need no reading; a query without a target has no target kind.
+    assert_eq!(c["readings"], serde_json::json!([]));
+    assert!(c["target_kind"].is_null());
 }

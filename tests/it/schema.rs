@@ -103,6 +103,33 @@ fn eval_json_follows_the_schema_for_every_status() {
     );
     check(&v, "#", &g, "no plan");
     seen.extend(g.as_object().expect("an object").keys().cloned());
+    // A reading of the sentence model too weak for `ok` (run `scripts/fetch-model.sh` once):
+    // the ok cosine floor set above any cosine, so the answer lists it in `unsure`.
+    let dir = tempfile::tempdir().unwrap();
+    let rules = dir.path().join("unsure.ron");
+    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+    let calibrated = replace_once(&text, "ok_similarity: 0.598", "ok_similarity: 1.0");
+    std::fs::write(&rules, calibrated).unwrap();
+    let g = eval_json_checked(
+        beliefnav()
+            .env("XDG_CACHE_HOME", dir.path())
+            .args(["eval"])
+            .arg(&rules)
+            .args([
+                "the machine room with the network switches",
+                "--map",
+                "maps/spine.geojson",
+                "--embedder",
+                "minilm",
+                "--format",
+                "json",
+                "--model-dir",
+            ])
+            .arg(crate::cli_minilm::model_dir()),
+    );
+    assert_eq!(g["unsure"][0]["read_as"], "server room", "{g:#}");
+    check(&v, "#", &g, "unsure");
+    seen.extend(g.as_object().expect("an object").keys().cloned());
     assert!(seen.contains("plan") && seen.contains("typos") && seen.contains("explanation"));
     // Every top-level field the schema documents shows up in real output.
     let s = schema();
@@ -114,6 +141,16 @@ fn eval_json_follows_the_schema_for_every_status() {
     for k in documented {
         assert!(seen.contains(k), "`{k}` is in the schema but in no output");
     }
+}
+
+/// `text` with its one `from` replaced by `to`.
+fn replace_once(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(
+        text.matches(from).count(),
+        1,
+        "rules/default.ron has one `{from}`"
+    );
+    text.replacen(from, to, 1)
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! The evaluator's side of phrase-level kind matching (the kinds themselves, their
 //! descriptions and the ranking are [`crate::kinds`]): which words of a description go to the
-//! phrase match, which of the map's kinds it may pick from, and how a decided kind covers the
-//! words and relations it explains.
+//! phrase match, which of the map's kinds it may pick from, how a decided kind covers the
+//! words and relations it explains, and when a reading says less than its numbers: one whose
+//! kind the head's matched words already name explains none of the others (it is not decided),
+//! and one of generic heads only ("the space") is a guess (never sure, so never `ok`).
 
 use beliefnav_grammar::{Description, NounPhrase, Relation, Span};
 

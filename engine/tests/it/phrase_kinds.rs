@@ -7,8 +7,7 @@ use std::path::Path;
 
 use beliefnav_engine::map::Map;
 use beliefnav_engine::result::{Grounding, Status};
-use beliefnav_engine::rules::KindParams;
-use beliefnav_engine::rules::Rules;
+use beliefnav_engine::rules::{Calibration, Rules};
 use beliefnav_engine::{Engine, MatcherChoice};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -62,11 +61,17 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         .unwrap();
         Engine::new(map, rules)
     };
+    let sure = e
+        .rules
+        .file
+        .kinds
+        .calibration(e.matcher.model())
+        .ok_similarity;
     for (phrase, kind) in [
         ("the photocopier", "print station"),
         ("the cupboard for spare supplies", "storage"),
         ("the machine room with the network switches", "server room"),
-        ("a place to heat up my lunch", "kitchen"),
+        ("the refrigerator", "kitchen"),
     ] {
         // Without the phrase match no word of these names a kind of the map.
         let before = lexical.ground(phrase).unwrap();
@@ -75,9 +80,183 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         let goal = g.goal.as_ref().unwrap_or_else(|| panic!("{phrase}: {g:?}"));
         assert_eq!(kind_of(&e, &goal.id), kind, "{phrase}: {:?}", g.trace);
         // The words the phrase explained are used: nothing is reported as not understood.
-        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.ignored);
         assert!(g.ignored.is_empty() && g.unmatched.is_empty(), "{phrase}");
+        // `ok` exactly when the reading is sure: else the answer asks, naming the reading.
+        let cosine = reading(&g, kind).0;
+        if cosine >= sure {
+            assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.unsure);
+            assert!(g.unsure.is_empty(), "{phrase}");
+        } else {
+            assert_ne!(g.status, Status::Ok, "{phrase}");
+            assert_eq!(g.unsure.len(), 1, "{phrase}: {:?}", g.unsure);
+            assert_eq!(g.unsure[0].read_as, kind);
+        }
     }
+}
+
+/// The cosine and probability of the phrase match that read `kind`, from its trace note
+/// ("phrase `...` read as the kind `K` (cosine C, p P, margin ...").
+fn reading(g: &Grounding, kind: &str) -> (f64, f64) {
+    let note = phrase_note(g).unwrap_or_else(|| panic!("no phrase match: {:?}", g.trace));
+    let after = note
+        .split_once(&format!("read as the kind `{kind}` (cosine "))
+        .unwrap_or_else(|| panic!("not read as `{kind}`: {note}"))
+        .1;
+    let number = |t: &str| -> f64 {
+        let end = t.find([',', ')']).unwrap_or(t.len());
+        t[..end].parse().unwrap_or_else(|_| panic!("{note}"))
+    };
+    let p = after.split_once(", p ").map(|x| x.1).unwrap_or_default();
+    (number(after), number(p))
+}
+
+/// The shipped rules with the all-MiniLM-L6-v2 entry of `kinds.models` replaced by `entry`
+/// (the six numbers, in RON), or removed when `entry` is empty.
+fn with_minilm_entry(entry: &str) -> Rules {
+    let text = rule_text();
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("\"all-MiniLM-L6-v2\": ("))
+        .expect("rules/default.ron calibrates all-MiniLM-L6-v2");
+    let new = if entry.is_empty() {
+        String::new()
+    } else {
+        format!("            \"all-MiniLM-L6-v2\": ({entry}),")
+    };
+    Rules::from_str(&text.replacen(line, &new, 1), "calibrated.ron").unwrap()
+}
+
+/// The shipped entry with the `ok` gates at `ok_probability` and `ok_similarity`.
+fn ok_gates(ok_probability: f64, ok_similarity: f64) -> String {
+    format!(
+        "temperature: 0.092, min_probability: 0.2, min_margin: 0.1, min_similarity: 0.35, \
+         ok_probability: {ok_probability:?}, ok_similarity: {ok_similarity:?}"
+    )
+}
+
+#[test]
+fn a_reading_under_the_ok_cosine_or_probability_asks_instead_of_answering_ok() {
+    let phrase = "the machine room with the network switches";
+    let cache = tempfile::tempdir().unwrap();
+    let open = spine(with_minilm_entry(&ok_gates(0.0, -1.0)), cache.path());
+    let g = open.ground(phrase).unwrap();
+    assert_eq!(g.status, Status::Ok, "{:?}", g.trace);
+    let goal = g.goal.clone().unwrap().id;
+    let (cosine, p) = reading(&g, "server room");
+    for (gates, sure) in [
+        (ok_gates(0.0, cosine - 0.005), true),
+        (ok_gates(0.0, cosine + 0.005), false),
+        (ok_gates(p - 0.005, -1.0), true),
+        (ok_gates(p + 0.005, -1.0), false),
+    ] {
+        let e = spine(with_minilm_entry(&gates), cache.path());
+        let g = e.ground(phrase).unwrap();
+        // The gates change the status, never the ranking: the goal is the same best guess.
+        assert_eq!(g.goal.as_ref().unwrap().id, goal, "{gates}");
+        if sure {
+            assert_eq!(g.status, Status::Ok, "{gates}: {:?}", g.unsure);
+            assert!(g.unsure.is_empty() && g.question.is_none(), "{gates}");
+            continue;
+        }
+        assert_eq!(g.status, Status::Partial, "{gates}: {:?}", g.trace);
+        assert_eq!(g.unsure.len(), 1, "{gates}");
+        let u = &g.unsure[0];
+        assert_eq!(
+            (u.text.as_str(), u.read_as.as_str()),
+            (phrase, "server room")
+        );
+        assert!(
+            (u.cosine - cosine).abs() < 1e-3 && (u.p - p).abs() < 1e-3,
+            "{u:?}"
+        );
+        let q = g.question.as_deref().unwrap_or_default();
+        assert!(
+            q.starts_with(&format!(
+                "I read `{phrase}` as `server room` but am not sure; is it"
+            )),
+            "{q}"
+        );
+        assert!(
+            phrase_note(&g).unwrap().contains("not sure enough"),
+            "{:?}",
+            g.trace
+        );
+        assert!(
+            g.ignored.is_empty(),
+            "a reading not sure is used, not ignored"
+        );
+    }
+}
+
+#[test]
+fn a_model_without_calibration_never_answers_ok_on_a_reading() {
+    // The section's own numbers apply to a model without an entry: its readings are best
+    // guesses (the section's decision gates), and `ok` needs cosine 1.
+    let cache = tempfile::tempdir().unwrap();
+    let e = spine(with_minilm_entry(""), cache.path());
+    assert!(e.rules.file.kinds.models.is_empty());
+    let g = e
+        .ground("the machine room with the network switches")
+        .unwrap();
+    assert_eq!(kind_of(&e, &g.goal.as_ref().unwrap().id), "server room");
+    assert_eq!(g.status, Status::Partial, "{:?}", g.trace);
+    assert_eq!(g.unsure.len(), 1);
+    // The shipped rules calibrate the installed model (its name carries " (int8)" or not).
+    let shipped = default_spine(cache.path());
+    let model = shipped.matcher.model().expect("a sentence model");
+    assert!(model.starts_with("all-MiniLM-L6-v2"), "{model}");
+    let c = shipped.rules.file.kinds.calibration(Some(model));
+    assert_eq!(c, shipped.rules.file.kinds.models["all-MiniLM-L6-v2"]);
+}
+
+#[test]
+fn a_phrase_of_generic_words_is_a_guess_never_sure() {
+    // Every gate open: only the words can make the reading unsure.
+    let cache = tempfile::tempdir().unwrap();
+    let e = spine(
+        with_minilm_entry(
+            "temperature: 0.092, min_probability: 0.0, min_margin: 0.0, min_similarity: -1.0, \
+             ok_probability: 0.0, ok_similarity: -1.0",
+        ),
+        cache.path(),
+    );
+    let g = e.ground("the space").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.trace);
+    assert_eq!(g.unsure.len(), 1, "{:?}", g.trace);
+    assert!(
+        phrase_note(&g).unwrap().contains("its words are generic"),
+        "{:?}",
+        g.trace
+    );
+    // A content word with it is read as surely as the gates allow.
+    let g = e.ground("the spot with the microwaves").unwrap();
+    assert!(g.unsure.is_empty(), "{:?}", g.unsure);
+    assert_eq!(kind_of(&e, &g.goal.as_ref().unwrap().id), "kitchen");
+}
+
+#[test]
+fn a_reading_of_the_kind_the_head_already_names_explains_no_other_word() {
+    // On this floor "room" names the kind `room` (and rooms of other kinds): a phrase reading
+    // of "room glorp" as `room` says nothing of "glorp", which stays not understood.
+    let cache = tempfile::tempdir().unwrap();
+    let rules = crate::common::rules();
+    let map = Map::load_level(
+        format!("{ROOT}/maps/tud-apb.osm").as_ref(),
+        Some("1"),
+        &rules.file.map,
+    )
+    .unwrap();
+    let choice = MatcherChoice::MiniLm {
+        model_dir: None,
+        cache_dir: Some(cache.path().to_path_buf()),
+    };
+    let e = Engine::build(map, rules, choice).unwrap();
+    let g = e.ground("the room glorp").unwrap();
+    let note = phrase_note(&g).unwrap_or_else(|| panic!("{:?}", g.trace));
+    assert!(note.contains("already name"), "{note}");
+    assert_eq!(g.unmatched, ["glorp"], "{:?}", g.trace);
+    assert_ne!(g.status, Status::Ok);
+    assert!(g.unsure.is_empty(), "not read, so not a doubt either");
 }
 
 #[test]
@@ -156,32 +335,37 @@ fn the_decision_is_a_softmax_ranking_with_a_margin() {
     let cache = tempfile::tempdir().unwrap();
     let e = default_spine(cache.path());
     let all: Vec<usize> = (0..e.kinds.kinds.len()).collect();
-    let p = KindParams {
-        glosses: Default::default(),
-        ..e.rules.file.kinds.clone()
-    };
-    let rank = |among: &[usize], params: &KindParams| {
+    let p = e.rules.file.kinds.calibration(e.matcher.model());
+    let rank = |among: &[usize], params: &Calibration| {
         e.kinds
             .rank("the photocopier", among, e.matcher.as_ref(), params)
             .unwrap()
     };
-    let m = rank(&all, &e.rules.file.kinds);
+    let m = rank(&all, &p);
     let total: f64 = m.ranked.iter().map(|r| r.2).sum();
     assert!((total - 1.0).abs() < 1e-9, "{m:?}");
     assert!(m.ranked.windows(2).all(|w| w[0].2 >= w[1].2), "{m:?}");
     assert_eq!(e.kinds.kinds[m.ranked[0].0].label, "print station");
     assert!((m.margin - (m.ranked[0].2 - m.ranked[1].2)).abs() < 1e-12);
     assert!(m.decided, "{m:?}");
-    // The same cosines, judged with a margin above the one found: not decided.
-    let strict = KindParams {
+    // The same cosines, judged with a margin above the one found: not decided, so not sure.
+    let strict = Calibration {
         min_margin: (m.margin + 0.01).min(1.0),
-        ..p.clone()
+        ok_similarity: -1.0,
+        ..p
     };
     let m2 = rank(&all, &strict);
     assert_eq!(m2.ranked[0].1, m.ranked[0].1);
-    assert!(!m2.decided, "{m2:?}");
+    assert!(!m2.decided && !m2.sure, "{m2:?}");
+    // Decided and sure are two gates: a cosine floor for `ok` above the first kind's.
+    let doubtful = Calibration {
+        ok_similarity: m.ranked[0].1 + 0.01,
+        ..p
+    };
+    let m5 = rank(&all, &doubtful);
+    assert!(m5.decided && !m5.sure, "{m5:?}");
     // A higher temperature flattens the softmax: the first kind's probability drops.
-    let warm = KindParams {
+    let warm = Calibration {
         temperature: p.temperature * 4.0,
         ..p
     };
@@ -189,7 +373,7 @@ fn the_decision_is_a_softmax_ranking_with_a_margin() {
     assert!(m3.ranked[0].2 < m.ranked[0].2, "{m3:?} vs {m:?}");
     // Ranking only among some kinds renormalises over those.
     let two: Vec<usize> = m.ranked.iter().skip(1).take(2).map(|r| r.0).collect();
-    let m4 = rank(&two, &e.rules.file.kinds);
+    let m4 = rank(&two, &p);
     assert_eq!(m4.ranked.len(), 2);
     assert!(m4.ranked.iter().all(|r| two.contains(&r.0)));
 }

@@ -268,13 +268,14 @@ fn rule_values_that_switch_features_off_are_refused() {
             "kinds.ok_probability",
         ),
         (
-            "(temperature: 0.092",
-            "(temperature: 0.0",
+            "\"all-MiniLM-L6-v2\": (temperature: 0.",
+            "\"all-MiniLM-L6-v2\": (temperature: -0.",
             "kinds.models[\"all-MiniLM-L6-v2\"]",
         ),
         (
-            "ok_similarity: 0.598",
-            "ok_similarity: NaN",
+            // The section's is 1.0: the first `0.` is the model's.
+            "ok_similarity: 0.",
+            "ok_similarity: 9.",
             "kinds.models[\"all-MiniLM-L6-v2\"]",
         ),
     ];
