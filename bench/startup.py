@@ -37,7 +37,9 @@ def main():
             t = time.perf_counter()
             r = subprocess.run([args.bin] + argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
             times.append(time.perf_counter() - t)
-            if r.returncode not in (0, 1):
+            # 3, 4 and 5 are answers too (no_match, ambiguous, partial: README's exit codes),
+            # timed like an `ok`; anything else is a failure to report.
+            if r.returncode not in (0, 1, 3, 4, 5):
                 sys.exit(f"{name}: exit {r.returncode}: {r.stderr.decode()[-400:]}")
         ms = [1000 * x for x in times]
         print(f"| {name} | {statistics.median(ms):.1f} ms | {min(ms):.1f} ms | {max(ms):.1f} ms | {len(ms)} |")
