@@ -783,58 +783,7 @@ impl<'a> Eval<'a> {
                     let sel = relations::Superlative(*extreme);
                     self.select(&sel, StepKind::Superlative, c.span, c.rule.clone(), n, l)
                 }
-                Relation::Order { landmark } if bare_end(landmark).is_some() => {
-                    let (angle, rest) = bare_end(landmark).expect("checked");
-                    // "from the east end on the south side of F10": the sides and places written
-                    // after the end describe the row counted, so they restrict the head.
-                    let n = if rest.is_empty() {
-                        n
-                    } else {
-                        let clause = Description {
-                            span: landmark.span,
-                            head: NounPhrase::default(),
-                            constraints: rest.to_vec(),
-                            appositions: vec![],
-                        };
-                        self.description(&clause, Some(n.clone()), false)
-                            .0
-                            .unwrap_or(n)
-                    };
-                    let k = d
-                        .head
-                        .ordinal
-                        .as_ref()
-                        .map(|o| o.1)
-                        .or(self.dest_ordinal)
-                        .unwrap_or(1);
-                    let sel = relations::Order {
-                        n: k,
-                        side: true,
-                        end: Some(angle),
-                    };
-                    self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, None)
-                }
-                Relation::Order { landmark } => {
-                    let (l, up) = self.description(landmark, None, true);
-                    let n = self.attach(n, &up);
-                    let k = d
-                        .head
-                        .ordinal
-                        .as_ref()
-                        .map(|o| o.1)
-                        .or(self.dest_ordinal)
-                        .unwrap_or(1);
-                    // "from the west": a side, not a place; its first areas are counted.
-                    let side = landmark.head.words.is_empty()
-                        && landmark.constraints.is_empty()
-                        && !landmark.head.directions.is_empty();
-                    let sel = relations::Order {
-                        n: k,
-                        side,
-                        end: None,
-                    };
-                    self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
-                }
+                Relation::Order { landmark } => self.order(d, c, landmark, n),
                 Relation::Exclusion { landmark } => {
                     // A place named by its own words ("not the west wing") is found on the whole
                     // map; one described only relative to the candidates ("not the big one",
@@ -870,24 +819,60 @@ impl<'a> Eval<'a> {
         node
     }
 
+    /// "the third room from the west exit", "counting from the east end on the south side of
+    /// F10": the head's ordinal (1 when it has none) counted from the reference, or from the
+    /// candidates' own end when the reference is only a direction ([`bare_end`]).
+    fn order(&mut self, d: &Description, c: &Constraint, landmark: &Description, n: Node) -> Node {
+        let k = d
+            .head
+            .ordinal
+            .as_ref()
+            .map(|o| o.1)
+            .or(self.dest_ordinal)
+            .unwrap_or(1);
+        if let Some((angle, rest)) = bare_end(landmark) {
+            // "from the east end on the south side of F10": the sides and places written after
+            // the end describe the row counted, so they restrict the head.
+            let n = if rest.is_empty() {
+                n
+            } else {
+                let clause = Description {
+                    span: landmark.span,
+                    head: NounPhrase::default(),
+                    constraints: rest.to_vec(),
+                    appositions: vec![],
+                };
+                self.description(&clause, Some(n.clone()), false)
+                    .0
+                    .unwrap_or(n)
+            };
+            let sel = relations::Order {
+                n: k,
+                side: true,
+                end: Some(angle),
+            };
+            return self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, None);
+        }
+        let (l, up) = self.description(landmark, None, true);
+        let n = self.attach(n, &up);
+        // "from the west": a side, not a place; its first areas are counted.
+        let side = landmark.head.words.is_empty()
+            && landmark.constraints.is_empty()
+            && !landmark.head.directions.is_empty();
+        let sel = relations::Order {
+            n: k,
+            side,
+            end: None,
+        };
+        self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
+    }
+
     fn is_group_word(&self, word: &str) -> bool {
-        self.e
-            .rules
-            .file
-            .matching
-            .group_heads
-            .iter()
-            .any(|g| crate::text::normalize_word(g) == word)
+        listed(&self.e.rules.file.matching.group_heads, word)
     }
 
     fn is_generic(&self, word: &str) -> bool {
-        self.e
-            .rules
-            .file
-            .matching
-            .generic_heads
-            .iter()
-            .any(|g| crate::text::normalize_word(g) == word)
+        listed(&self.e.rules.file.matching.generic_heads, word)
     }
 
     /// Whether a head alone already picks one area with confidence.
@@ -1487,4 +1472,9 @@ fn within_factors(like: &mut [bool], factors: &[Node], fraction: f64) {
     if kept.iter().any(|&k| k) {
         like.copy_from_slice(&kept);
     }
+}
+
+/// Whether the normalised `word` is one of the RON words `list`.
+fn listed(list: &[String], word: &str) -> bool {
+    list.iter().any(|g| crate::text::normalize_word(g) == word)
 }

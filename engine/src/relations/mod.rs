@@ -312,17 +312,7 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             count: None,
             mode: DirMode::Outside | DirMode::Auto,
             ..
-        } if b.ordinal.is_some() && !is_container(cx, b.l[0]) => {
-            let (n, like) = b.ordinal.cloned().expect("checked");
-            Some(Built {
-                rel: Box::new(Counted {
-                    angle: *angle,
-                    n,
-                    like: Some(like),
-                }),
-                counted: true,
-            })
-        }
+        } if b.ordinal.is_some() && !is_container(cx, b.l[0]) => counted_by_ordinal(*angle, b),
         Relation::Directional { angle, mode, .. } => {
             let inside = match mode {
                 DirMode::Inside => true,
@@ -405,19 +395,25 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             && crate::map::levels(cx.map).len() < 2
             && !is_container(cx, b.l[0]) =>
         {
-            let (n, like) = b.ordinal.cloned().expect("checked");
-            Some(Built {
-                rel: Box::new(Counted {
-                    angle: *angle,
-                    n,
-                    like: Some(like),
-                }),
-                counted: true,
-            })
+            counted_by_ordinal(*angle, b)
         }
         Relation::Place { relation, .. } => plain(placed(c, *relation, b)),
         _ => None,
     }
+}
+
+/// "the second office east of X": the head's ordinal counts, along `angle`, the areas like
+/// the head; `None` without an ordinal.
+fn counted_by_ordinal(angle: f64, b: &Build) -> Option<Built> {
+    let (n, like) = b.ordinal.cloned()?;
+    Some(Built {
+        rel: Box::new(Counted {
+            angle,
+            n,
+            like: Some(like),
+        }),
+        counted: true,
+    })
 }
 
 /// The relation a [`Relation::Place`] names.
