@@ -432,8 +432,16 @@ impl<'a> Eval<'a> {
         }
         self.last_kind.clear();
         let ordinal_used = std::mem::replace(&mut self.ordinal_used, outer_used);
+        // "the third room from the east end, not counting the stairs": an apposition that only
+        // excludes restricts this head's candidates before they are counted or ranked.
+        sorted.post.extend(
+            d.appositions
+                .iter()
+                .filter(|a| only_excludes(a))
+                .flat_map(|a| &a.constraints),
+        );
         node = self.selectors(d, &sorted.post, node, ordinal_used, counts_from_reference);
-        for a in &d.appositions {
+        for a in d.appositions.iter().filter(|a| !only_excludes(a)) {
             let (n, up) = self.description(a, node.clone(), false);
             debug_assert!(up.is_empty(), "top-level descriptions float nothing");
             if let (Some(before), Some(after)) = (&node, &n) {
@@ -566,6 +574,10 @@ impl<'a> Eval<'a> {
         // "between" and "at the end of" are left out: their bands are narrower than people
         // mean (the lobby "between" two rooms at its ends; the entrance "at the end" of a hall).
         let mut hard: Vec<(Belief, Span, bool)> = Vec::new();
+        let early = match ordinal {
+            Some(_) => self.float_early(sorted),
+            None => Vec::new(),
+        };
         if ordinal.is_some() && sorted.pending.len() > 1 {
             // A step the ordinal may count along goes after the others (the stack pops from the
             // end), so it counts within what they leave.
@@ -613,9 +625,49 @@ impl<'a> Eval<'a> {
                 }
             }
             factors.extend(node);
-            sorted.pending.extend(up.into_iter().map(|c| (c, true)));
+            let up = up
+                .into_iter()
+                .filter(|c| !early.iter().any(|e| std::ptr::eq(*e, *c)));
+            sorted.pending.extend(up.map(|c| (c, true)));
         }
         hard
+    }
+
+    /// "the fourth room west of stairs TR03 along the top corridor": the stairs are unique, so
+    /// "along the top corridor" is handed back to the head, but only once the stairs are
+    /// grounded, after the count west of them ran on both sides of every corridor. Constraints
+    /// a landmark of a counted relation will hand back are pending before it instead, so the
+    /// count runs within them; they are returned, to be dropped when they float up again.
+    fn float_early<'d>(&mut self, sorted: &mut Sorted<'d>) -> Vec<&'d Constraint> {
+        let counted: Vec<&'d Constraint> = sorted
+            .pending
+            .iter()
+            .map(|(c, _)| *c)
+            .filter(|c| relations::may_count(c))
+            .collect();
+        let mut early = Vec::new();
+        for c in counted {
+            for l in c.relation.landmarks() {
+                if l.head.is_empty() || l.constraints.is_empty() || !self.unique(&l.head) {
+                    continue;
+                }
+                // The constraints `sort_constraints` floats to be grounded as the head's.
+                early.extend(l.constraints.iter().filter(|lc| {
+                    !matches!(
+                        lc.relation,
+                        Relation::Region { .. }
+                            | Relation::Unknown { .. }
+                            | Relation::Travel { .. }
+                            | Relation::Origin { .. }
+                            | Relation::Order { .. }
+                            | Relation::Exclusion { .. }
+                            | Relation::Superlative { .. }
+                    )
+                }));
+            }
+        }
+        sorted.pending.extend(early.iter().map(|c| (*c, true)));
+        early
     }
 
     /// The product of the constraints' beliefs (kept to the head's kind for a description
@@ -760,7 +812,12 @@ impl<'a> Eval<'a> {
                 node = Some(self.select(&sel, StepKind::Superlative, tok.span, rule, n, None));
             }
         }
-        for c in post {
+        // "the third room from the east end, not counting the stairs": what is excluded is
+        // out of the candidates before any of them is counted or ranked.
+        let (excluded, picks): (Vec<&Constraint>, Vec<&Constraint>) = post
+            .iter()
+            .partition(|c| matches!(c.relation, Relation::Exclusion { .. }));
+        for c in excluded.into_iter().chain(picks) {
             self.dummies(&c.dummies, "dummies");
             let Some(n) = node.clone() else {
                 // "closest to the kitchen" with no head: the place next to it (Eq. 12).
@@ -1098,6 +1155,17 @@ impl<'a> Eval<'a> {
                 b,
                 step: usize::MAX,
             });
+        }
+        if region && !group {
+            // "the west wing" where no area is a wing is read as the west part of the map: a
+            // guess, to be confirmed before the robot drives to what it picks.
+            let (first, last) = (&np.words[0], &np.words[np.words.len() - 1]);
+            let what = Span::new(first.span.start, last.span.end);
+            let reason = format!(
+                "no area is a `{}`: read as the part of the map its adjectives name",
+                self.text(what)
+            );
+            self.ignore(what, reason);
         }
         self.last_words = (words.req_weight > 0.0, words.unmatched_spans);
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
@@ -1445,6 +1513,17 @@ fn bare_end(landmark: &Description) -> Option<(f64, &[Constraint])> {
         ) => Some((direction.angle, rest)),
         _ => None,
     }
+}
+
+/// An apposition with no head of its own that only excludes ("..., not counting the stairs",
+/// "..., except the lab").
+fn only_excludes(a: &Description) -> bool {
+    a.head.is_empty()
+        && a.appositions.is_empty()
+        && !a.constraints.is_empty()
+        && a.constraints
+            .iter()
+            .all(|c| matches!(c.relation, Relation::Exclusion { .. }))
 }
 
 /// Keeps to the areas the factors grounded so far leave (their product within `fraction` of its

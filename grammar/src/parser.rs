@@ -14,6 +14,7 @@ use crate::normalize::Normalized;
 use crate::vm::{rule_index, Run};
 use crate::vocabulary::{phrase_key, Vocabulary};
 
+mod coordinate;
 mod past;
 
 /// The structural grammar, as written; build.rs compiles it into the tables `vm.rs` runs.
@@ -497,13 +498,27 @@ impl<'a> Builder<'a> {
 
     fn destination(&self, p: P) -> Description {
         let mut head: Option<Description> = None;
-        let mut appositions = Vec::new();
+        let mut appositions: Vec<Description> = Vec::new();
+        let mut last_end = p.as_span().start();
         for c in p.into_inner() {
+            // The link's words (the conjunction, a clause opener) are pairs of their own.
+            let (start, end) = (c.as_span().start(), c.as_span().end());
+            let link = c.as_span().get_input().get(last_end..start).unwrap_or("");
+            if matches!(c.as_rule(), "description" | "attachment") {
+                last_end = end;
+            }
             match c.as_rule() {
                 "description" => head = Some(self.description(c)),
                 "attachment" => {
                     if let Some(d) = c.into_inner().next() {
-                        appositions.push(self.clause_landmark(self.description(d)));
+                        let a = self.clause_landmark(self.description(d));
+                        let a = match appositions.last_mut().or(head.as_mut()) {
+                            Some(part) if self.only_conjunction(link) => {
+                                coordinate::coordinate(part, a).err()
+                            }
+                            _ => Some(a),
+                        };
+                        appositions.extend(a);
                     }
                 }
                 _ => {}
@@ -531,6 +546,15 @@ impl<'a> Builder<'a> {
             constraints,
             appositions: vec![],
         }
+    }
+
+    /// The words between two parts of a destination are one conjunction ("1086 and 1087",
+    /// not "1086, the one that" nor "1086, and that").
+    fn only_conjunction(&self, link: &str) -> bool {
+        let mut words = link
+            .split(|ch: char| !is_word_char(ch))
+            .filter(|w| !w.is_empty());
+        matches!((words.next(), words.next()), (Some(w), None) if self.vocab.conjunctions.iter().any(|c| c == w))
     }
 
     /// "(the space) that the main entrance opens into": a clause that is a noun phrase and an

@@ -560,3 +560,72 @@ fn a_word_and_its_number_are_the_id_written_as_one_token() {
         assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
     }
 }
+
+/// A row of three offices, and above it a narrow one, a wide one over the first two and one
+/// over the last two (north up).
+fn stacked() -> Engine {
+    use crate::common::{engine_of, raw_map, rect};
+    engine_of(raw_map(
+        "stacked",
+        vec![
+            rect("a1", "office", 0.0, 0.0, 4.0, 4.0),
+            rect("a2", "office", 4.0, 0.0, 8.0, 4.0),
+            rect("a3", "office", 8.0, 0.0, 12.0, 4.0),
+            rect("b1", "office", 0.0, 4.0, 1.5, 8.0),
+            rect("b2", "office", 1.5, 4.0, 7.0, 8.0),
+            rect("b3", "office", 7.0, 4.0, 12.0, 8.0),
+        ],
+    ))
+}
+
+#[test]
+fn landmarks_joined_by_and_are_both_landmarks_of_the_relation() {
+    let e = stacked();
+    // Read as "the office above a1, which is a2", the answer was the landmark a2 itself.
+    for (said, want) in [
+        ("the office above a1 and a2", "b2"),
+        ("the office right above the pair a2 and a3", "b3"),
+        ("the office below b2 and b3", "a2"),
+    ] {
+        let g = ground(&e, said);
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        let relations = g
+            .chain
+            .iter()
+            .filter(|c| c.kind == StepKind::Directional)
+            .count();
+        assert_eq!(relations, 2, "{said}: one step per landmark: {:?}", g.chain);
+        assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
+    }
+}
+
+#[test]
+fn what_is_excluded_is_out_before_the_count() {
+    let e = two_rows();
+    let g = ground(&e, "the second office from the west in the top row, not n0");
+    assert_eq!(crate::common::goal(&g), "n2", "{:?}", g.top);
+    let g = ground(&e, "the second office from the west in the top row");
+    assert_eq!(crate::common::goal(&g), "n1", "{:?}", g.top);
+}
+
+#[test]
+fn a_place_read_only_from_its_adjectives_is_a_guess_to_confirm() {
+    let e = two_rows();
+    // No area is a wing: "the north wing" is read as the north part of the map, and the
+    // answer, though it is the best guess, asks before the robot drives there.
+    let g = ground(&e, "the west office in the north wing");
+    assert_eq!(crate::common::goal(&g), "n0", "{:?}", g.top);
+    assert_eq!(g.status, Status::Partial, "{:?}", g.question);
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.text == "wing" && i.reason.contains("no area is")),
+        "{:?}",
+        g.ignored
+    );
+    let q = g.question.unwrap_or_default();
+    assert!(q.contains("`wing`") && q.contains("n0"), "{q}");
+    // Words that name a group ("row") describe the areas, and are not a guess.
+    let g = ground(&e, "the west office in the top row");
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+}

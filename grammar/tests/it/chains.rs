@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use beliefnav_grammar::{Constraint, DirMode, Grammar, Relation, SizeOrder, Unknown};
+use beliefnav_grammar::{Constraint, Description, DirMode, Grammar, Relation, SizeOrder, Unknown};
 use common::*;
 
 #[test]
@@ -518,4 +518,89 @@ fn a_wish_with_a_particle_opens_the_command() {
         c.opener.as_ref().map(|o| o.text.as_str()),
         Some("i'd like you to go to")
     );
+}
+
+/// The relation's phrase and the landmark words of each of `d`'s constraints.
+fn relations_of<'a>(input: &'a str, d: &'a Description) -> Vec<(&'a str, Vec<&'a str>)> {
+    d.constraints
+        .iter()
+        .map(|c| (at(input, c.phrase.span).trim(), words(landmark(c))))
+        .collect()
+}
+
+#[test]
+fn a_bare_name_after_and_is_a_second_landmark_of_the_relation() {
+    for (input, phrase) in [
+        ("the hallway outside 1050 and 1049", "outside"),
+        (
+            "the larger room just above the little pair 1086 and 1087",
+            "above",
+        ),
+        ("the corridor next to 1086 and 1087", "next to"),
+        ("the printer near the kitchen and the lobby", "near"),
+    ] {
+        let d = parse(input).destination;
+        assert!(d.appositions.is_empty(), "{input:?}: {d:#?}");
+        let rel = relations_of(input, &d);
+        assert_eq!(rel.len(), 2, "{input:?}: {rel:?}");
+        assert!(rel.iter().all(|(p, _)| *p == phrase), "{input:?}: {rel:?}");
+        assert_eq!(d.span.end, input.len(), "{input:?}");
+        assert_eq!(
+            at(input, d.constraints[1].span),
+            input.rsplit(" and ").next().unwrap()
+        );
+    }
+    // Three of them, and the deepest relation that ends before the "and": "next to the
+    // kitchen, which is above 1086 and above 1087".
+    let input = "the room next to the kitchen above 1086 and 1087 and 1088";
+    let d = parse(input).destination;
+    assert_eq!(d.constraints.len(), 1, "{d:#?}");
+    let kitchen = landmark(&d.constraints[0]);
+    let rel = relations_of(input, kitchen);
+    assert_eq!(
+        rel,
+        [
+            ("above", vec!["1086"]),
+            ("above", vec!["1087"]),
+            ("above", vec!["1088"])
+        ]
+    );
+    assert_eq!(at(input, d.constraints[0].span), &input[9..]);
+}
+
+#[test]
+fn what_is_more_than_a_name_after_and_stays_the_same_place() {
+    for input in [
+        // a clause, a pick, a relation of its own, and no relation before it
+        "the room near the kitchen, and the one with a window",
+        "the room near the kitchen and the second one",
+        "the room near the kitchen and next to the lobby",
+        "the kitchen and the lobby",
+        // "in" two rooms at once is no place; "between" has its own "and"
+        "the printer in the kitchen and the lobby",
+    ] {
+        let d = parse(input).destination;
+        let landmarks = d.constraints.len();
+        assert!(
+            landmarks <= 1 && (!d.appositions.is_empty() || input.contains(" and next")),
+            "{input:?}: {d:#?}"
+        );
+    }
+    let input = "the room between 1086 and 1087";
+    let d = parse(input).destination;
+    assert!(matches!(&d.constraints[..], [c] if matches!(c.relation, Relation::Between { .. })));
+}
+
+#[test]
+fn on_top_of_is_above() {
+    let input = "the room that sits right on top of restroom 1006";
+    let d = parse(input).destination;
+    let c = d
+        .constraints
+        .iter()
+        .chain(d.appositions.iter().flat_map(|a| &a.constraints))
+        .next()
+        .expect("a relation");
+    assert_eq!(c.rule, "vertical_prepositions[\"on top of\"]", "{c:#?}");
+    assert_eq!(words(landmark(c)), ["restroom", "1006"]);
 }
