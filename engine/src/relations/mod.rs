@@ -310,9 +310,17 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         Relation::Directional {
             angle,
             count: None,
-            mode: DirMode::Outside | DirMode::Auto,
+            mode: mode @ (DirMode::Outside | DirMode::Auto),
             ..
-        } if b.ordinal.is_some() && !is_container(cx, b.l[0]) => counted_by_ordinal(*angle, b),
+        } if b.ordinal.is_some()
+            && !is_container(cx, b.l[0])
+            && !(*mode == DirMode::Auto && lines_a_corridor(cx, b.l[0])) =>
+        {
+            // "the second room on the east side of F07" counts along the row that lines the
+            // corridor, from an end the phrase must name (the head's group pick or order),
+            // not away from the corridor.
+            counted_by_ordinal(*angle, b)
+        }
         Relation::Directional { angle, mode, .. } => {
             let inside = match mode {
                 DirMode::Inside => true,

@@ -629,3 +629,22 @@ fn a_place_read_only_from_its_adjectives_is_a_guess_to_confirm() {
     let g = ground(&e, "the west office in the top row");
     assert_eq!(g.status, Status::Ok, "{:?}", g.question);
 }
+
+#[test]
+fn a_count_on_the_side_of_a_corridor_needs_the_end_it_counts_from() {
+    let e = column();
+    // Along the row that lines the corridor, not away from it; from an end that is said.
+    let g = ground(&e, "the second office on the east side of the hall");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        crate::common::note(&g, "ordinals").contains("counted from where"),
+        "{:?}",
+        g.trace
+    );
+    let g = ground(
+        &e,
+        "the second office on the east side of the hall from the north",
+    );
+    assert_eq!(crate::common::goal(&g), "e2", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+}
