@@ -2,7 +2,7 @@
 //! of it) is reported as contradicted, never answered `ok`. On `maps/spine.geojson`: the labs
 //! 111 and 112 and the kitchen 208 are east and north of the lobby LB.
 
-use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::result::{Grounding, Status, StepKind};
 use beliefnav_engine::{map::Map, rules::Rules, Engine};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
@@ -105,12 +105,9 @@ fn a_sentence_read_only_in_part_is_answered_partial_with_the_rest_ignored() {
 #[test]
 fn an_apposition_that_names_another_place_is_contradicted_not_the_answer() {
     let e = engine();
-    // "the phone booth next to whitney and room 101": the apposition "room 101" names another
-    // place than the one before it; the answer stays the phone booth, and is not `ok`.
-    for said in [
-        "the kitchen, room 101",
-        "the phone booth next to whitney and room 101",
-    ] {
+    // "the kitchen, room 101": the apposition "room 101" names another place than the one
+    // before it; the answer stays the kitchen, and is not `ok`.
+    for said in ["the kitchen, room 101", "the kitchen and room 101"] {
         let g = e.ground(said).unwrap();
         assert_ne!(goal_id(&g), "101", "{said}: {:?}", g.top);
         assert_ne!(g.status, Status::Ok, "{said}");
@@ -122,6 +119,19 @@ fn an_apposition_that_names_another_place_is_contradicted_not_the_answer() {
             g.ignored
         );
     }
+    // After a relation, a name joined by "and" is its second landmark: no phone booth is next
+    // to both whitney and room 101 (they are on opposite sides of the hallway), so it asks.
+    let g = e
+        .ground("the phone booth next to whitney and room 101")
+        .unwrap();
+    assert_ne!(goal_id(&g), "101", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.question);
+    let proximity = g
+        .chain
+        .iter()
+        .filter(|c| c.kind == StepKind::Proximity)
+        .count();
+    assert_eq!(proximity, 2, "{:?}", g.chain);
     // One that names the same place ("whitney, the meeting room") still describes it.
     let g = e.ground("whitney, the meeting room").unwrap();
     assert_eq!(goal_id(&g), "209", "{:?}", g.top);

@@ -375,12 +375,13 @@ fn ties_are_decided_alike_at_any_angle() {
             "the conference room at the west end of the south side, right by the west wing",
             "Ok 101",
         ),
-        // The north row is equally far north of the hallway: counted in index order.
+        // The north row is equally far north of the hallway, and "first" says no end to count
+        // along it from: a question, whose best guess is the same at any angle.
         (
             spine,
             200.0,
             "first room on the north side of the hall",
-            "Ok 201",
+            "Ambiguous 201",
         ),
         // The main entrance's centre is level with the lobby's: not between it and a lab.
         (
