@@ -16,6 +16,8 @@ use crate::relations::{self, Outcome, Selector, Spatial};
 use crate::result::*;
 use crate::spatial::{projection, rank_by};
 
+mod contents;
+pub use contents::CONTENTS_TERM;
 mod context;
 mod named;
 mod phrase;
@@ -135,6 +137,8 @@ pub(crate) struct Eval<'a> {
     head_kind: Option<Vec<bool>>,
     /// Unknown relations of the description whose head is evaluated next (kinds.rs).
     relation_words: Vec<Span>,
+    /// Contents clauses of the description whose head is evaluated next (eval/contents.rs).
+    contents: Vec<contents::Clause>,
     /// Whether the destination excludes a place somewhere ("not the one by lassen").
     dest_excludes: bool,
     /// The rank of the ordinal of the head whose constraint is being evaluated (negative: from
@@ -211,6 +215,7 @@ impl<'a> Eval<'a> {
             head_kind: None,
             kind: None,
             relation_words: Vec::new(),
+            contents: Vec::new(),
             dest_excludes: false,
             head_rank: None,
             origin: None,
@@ -404,6 +409,7 @@ impl<'a> Eval<'a> {
             .flatten();
         let mut factors: Vec<Node> = outer.into_iter().collect();
         let mut sorted = self.sort_constraints(d, nested);
+        let clauses = std::mem::take(&mut self.contents);
         let counts_from_reference = if nested {
             sorted
                 .post
@@ -419,9 +425,9 @@ impl<'a> Eval<'a> {
         let hard = self.apply_constraints(d, &mut sorted, ordinal, &mut factors);
         let prior = self.combine(d, factors, within);
         self.dummies(&d.head.dummies, "articles/fillers/dummies");
-        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs).
-        self.relation_words = self.e.phrase_relations(d);
-        let phrase = !self.relation_words.is_empty();
+        // Unknown relations ("the spot with the microwaves") join the head's phrase (kinds.rs),
+        // contents clauses its precise update (eval/contents.rs).
+        let phrase = self.head_clauses(d, clauses);
         let mut node = if !d.head.is_empty() || !sorted.regions.is_empty() || phrase {
             self.head(d, &sorted.regions, prior, &hard, nested)
         } else {
@@ -473,7 +479,7 @@ impl<'a> Eval<'a> {
                     self.dummies(&c.dummies, "dummies");
                     sorted.regions.push((c, direction));
                 }
-                Relation::Unknown { .. } => self.unknown_relation(c),
+                Relation::Unknown { .. } => self.clause_or_unknown(c),
                 // "as you go east" orders the head's count (`counting_end`); alone it says
                 // nothing about where the place is.
                 Relation::Travel { .. } => self.travel(c, d, nested),
@@ -1106,6 +1112,7 @@ impl<'a> Eval<'a> {
         record: bool,
     ) -> Option<Node> {
         let mut words = self.match_words(np, record);
+        self.fill_contents(np, &mut words, record);
         self.fill_phrase(np, &mut words, record);
         let matched_any = words.req_weight > 0.0 || words.opt_weight > 0.0;
         let mut w = self.word_weights(&words, prior.as_ref());
@@ -1116,6 +1123,7 @@ impl<'a> Eval<'a> {
             .span
             .into_iter()
             .chain(regions.iter().map(|r| r.0.span))
+            .chain(contents::spans(&info.words))
             .reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end)))
             .unwrap_or(Span::new(0, 0));
         let inputs: Vec<usize> = prior.iter().map(|p| p.step).collect();
@@ -1289,7 +1297,10 @@ impl<'a> Eval<'a> {
                 self.rec.forgive(&fill);
             }
         }
-        words.info.note = Some(fill.note.clone());
+        words.info.note = Some(match words.info.note.take() {
+            Some(n) => format!("{}; {n}", fill.note),
+            None => fill.note.clone(),
+        });
         words.info.words.push(fill.word);
     }
 

@@ -77,7 +77,16 @@ fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> Stri
         .words
         .iter()
         .filter(|w| !w.matched.is_empty() && !w.term.starts_with(crate::index::NAME_PREFIX))
-        .map(|w| format!("`{}`", written(w)))
+        .map(|w| match w.term.starts_with(crate::eval::CONTENTS_TERM) {
+            // A contents clause: which kinds' lists held its words ("listed for `kitchen`
+            // (`microwave`)").
+            true => {
+                let best = w.matched.iter().filter(|m| m.1 >= 1.0).take(3);
+                let kinds: Vec<String> = best.map(|m| format!("`{}`", m.0)).collect();
+                format!("`{}` as listed for {}", written(w), kinds.join(" or "))
+            }
+            false => format!("`{}`", written(w)),
+        })
         .collect();
     let ranked: Vec<String> = t
         .words

@@ -31,7 +31,7 @@ use std::sync::OnceLock;
 use crate::map::Map;
 use crate::matcher::Matcher;
 use crate::rules::{Calibration, KindParams};
-use crate::text::{words, Concepts};
+use crate::text::{stems, words, Concepts};
 
 /// One kind of place on a map.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,12 +42,25 @@ pub struct Kind {
     pub areas: Vec<usize>,
     /// The text that is embedded: name, gloss, shared alias words.
     pub description: String,
+    /// What such a place holds or is for (the rule file's `kinds.contents`), each phrase with
+    /// its tokens ([`crate::text::stems`]), for contents clauses ("the room with the fridge").
+    pub contents: Vec<Listed>,
+}
+
+/// One phrase of a kind's contents list and the tokens it is matched by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Listed {
+    pub text: String,
+    pub tokens: Vec<String>,
 }
 
 /// The kinds of one map and, once a phrase needed them, their embeddings.
 #[derive(Debug, Default)]
 pub struct MapKinds {
     pub kinds: Vec<Kind>,
+    /// The normalised words of every kind's contents list: words the typo correction of
+    /// relation words leaves alone ("racks" is not "backs" in "full of computer racks").
+    pub content_words: std::collections::HashSet<String>,
     vectors: OnceLock<Option<Vec<Vec<f32>>>>,
 }
 
@@ -87,6 +100,7 @@ impl MapKinds {
                     label: label.to_string(),
                     areas: vec![i],
                     description: String::new(),
+                    contents: Vec::new(),
                 }),
             }
         }
@@ -104,9 +118,24 @@ impl MapKinds {
                 text = format!("{text}; also called {}", shared.join(", "));
             }
             k.description = text;
+            k.contents = listed(&k.label, &params.contents, concepts)
+                .into_iter()
+                .flatten()
+                .map(|p| Listed {
+                    text: p.trim().to_string(),
+                    tokens: stems(p, concepts),
+                })
+                .filter(|l| !l.tokens.is_empty())
+                .collect();
         }
+        let content_words = kinds
+            .iter()
+            .flat_map(|k| &k.contents)
+            .flat_map(|l| words(&l.text))
+            .collect();
         MapKinds {
             kinds,
+            content_words,
             vectors: OnceLock::new(),
         }
     }
@@ -181,21 +210,30 @@ fn beliefnav_embed_cosine(a: &[f32], b: &[f32]) -> f32 {
 
 /// The gloss of a kind: under its own name, or under a phrase of the same synonym group.
 fn gloss<'p>(label: &str, params: &'p KindParams, concepts: &Concepts) -> Option<&'p str> {
+    listed(label, &params.glosses, concepts)
+        .map(|g| g.trim())
+        .filter(|g| !g.is_empty())
+}
+
+/// The entry of a table keyed by kind (`kinds.glosses`, `kinds.contents`) for a kind: under
+/// its own name, or under a phrase of the same synonym group.
+fn listed<'p, V>(
+    label: &str,
+    table: &'p std::collections::BTreeMap<String, V>,
+    concepts: &Concepts,
+) -> Option<&'p V> {
     let ws = words(label);
     let concept = whole_concept(&ws, concepts);
-    params
-        .glosses
+    table
         .iter()
         .find(|(key, _)| words(key) == ws)
         .or_else(|| {
             let c = concept.as_ref()?;
-            params
-                .glosses
+            table
                 .iter()
                 .find(|(key, _)| whole_concept(&words(key), concepts).as_ref() == Some(c))
         })
-        .map(|(_, g)| g.trim())
-        .filter(|g| !g.is_empty())
+        .map(|(_, v)| v)
 }
 
 /// The other phrases of the synonym group `label` belongs to, as the rule file writes them.

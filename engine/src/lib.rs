@@ -238,10 +238,13 @@ impl Engine {
         Ok(g)
     }
 
-    /// Parses a phrase with this map's words protected from typo correction of relation
-    /// words ("hood" is a room here, not "hold").
+    /// Parses a phrase with this map's words, and those its kinds' contents lists hold,
+    /// protected from typo correction of relation words ("hood" is a room here, not "hold").
     pub fn parse(&self, phrase: &str) -> Result<Command, ParseError> {
-        let known = |w: &str| self.index.get(&text::normalize_word(w)).is_some();
+        let known = |w: &str| {
+            let w = text::normalize_word(w);
+            self.index.get(&w).is_some() || self.kinds.content_words.contains(&w)
+        };
         self.rules.grammar.parse_with(phrase, &known)
     }
 

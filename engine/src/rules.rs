@@ -83,6 +83,13 @@ pub struct KindParams {
     pub models: BTreeMap<String, Calibration>,
     /// Kind name -> a short description of that kind of place, in everyday words.
     pub glosses: BTreeMap<String, String>,
+    /// The openers of a clause that says what a place holds or is for ("with", "full of",
+    /// "where people", "for"): each one of `vocabulary.unknown_relations` (see
+    /// `eval/contents.rs`).
+    pub clauses: Vec<String>,
+    /// Kind name -> what a place of that kind typically holds and what is done there, as
+    /// everyday phrases ("microwave", "heat up"): matched against the words of a clause.
+    pub contents: BTreeMap<String, Vec<String>>,
 }
 
 impl Default for KindParams {
@@ -97,6 +104,8 @@ impl Default for KindParams {
             ok_similarity: c.ok_similarity,
             models: BTreeMap::new(),
             glosses: BTreeMap::new(),
+            clauses: Vec::new(),
+            contents: BTreeMap::new(),
         }
     }
 }
@@ -791,17 +800,25 @@ impl RuleFile {
                 keys(&v.direction_nouns),
                 "direction noun",
             ),
+            // A contents clause is read from an unknown relation: an opener that is not one
+            // never reaches the evaluator as a clause.
+            (
+                "kinds.clauses",
+                &self.kinds.clauses,
+                "unknown_relations",
+                v.unknown_relations.clone(),
+                "relation with no rule",
+            ),
         ];
         for (field, words, class, known, what) in subsets {
             if let Some(w) = words.iter().find(|w| !known.contains(w)) {
                 let help = format!("add `{w}` to `vocabulary.{class}` too, or remove it here");
                 let problem = format!("names a word that is not a {what}");
-                return Err(bad(
-                    &format!("vocabulary.{field}"),
-                    &format!("`{w}`"),
-                    &problem,
-                    help,
-                ));
+                let field = match field.strip_prefix("kinds.") {
+                    Some(_) => field.to_string(),
+                    None => format!("vocabulary.{field}"),
+                };
+                return Err(bad(&field, &format!("`{w}`"), &problem, help));
             }
         }
         // "neighbouring X" is proximity: a noun-phrase word tried before the relations would

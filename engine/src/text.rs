@@ -71,3 +71,73 @@ impl Concepts {
         hits
     }
 }
+
+/// A rough stem of a normalised word, so that the forms of one word meet: "making" and "make",
+/// "heating" and "heat", "printing" and "printer", "copies" and "copy". It strips one ending
+/// ("ing", "ed", "es", "er", "e") when at least three letters stay, undoubles a final consonant
+/// ("sitting" -> "sit") and writes a final "y" as "i". Crude on purpose: both sides of a match
+/// go through it, and it only ever compares a clause with the rule file's own lists.
+pub fn stem(word: &str) -> String {
+    let mut w = word.to_string();
+    if w.chars().any(|c| !c.is_ascii_alphabetic()) {
+        return w;
+    }
+    for end in ["ing", "ed", "es", "er", "e"] {
+        if w.len() >= end.len() + 3 && w.ends_with(end) {
+            w.truncate(w.len() - end.len());
+            break;
+        }
+    }
+    let b = w.as_bytes();
+    if b.len() >= 4 && b[b.len() - 1] == b[b.len() - 2] && !b"aeiouls".contains(&b[b.len() - 1]) {
+        w.pop();
+    }
+    if w.len() >= 3 && w.ends_with('y') {
+        w.pop();
+        w.push('i');
+    }
+    w
+}
+
+/// The tokens a phrase is compared by in lists of words (a kind's contents): its normalised
+/// words, each phrase of a synonym group as its concept (`@elevator`), the rest as [`stem`]s.
+pub fn stems(text: &str, concepts: &Concepts) -> Vec<String> {
+    let ws = words(text);
+    let hits = concepts.find(&ws);
+    let mut out = Vec::with_capacity(ws.len());
+    let mut i = 0;
+    for h in &hits {
+        out.extend(ws[i..h.start].iter().map(|w| stem(w)));
+        out.push(h.concept.clone());
+        i = h.start + h.len;
+    }
+    out.extend(ws[i..].iter().map(|w| stem(w)));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{stem, stems, Concepts};
+
+    #[test]
+    fn forms_of_one_word_share_a_stem() {
+        for (a, b) in [
+            ("making", "make"),
+            ("heating", "heat"),
+            ("printing", "printer"),
+            ("copying", "copy"),
+            ("sitting", "sit"),
+            ("stored", "store"),
+        ] {
+            assert_eq!(stem(a), stem(b), "{a} / {b}");
+        }
+        assert_ne!(stem("sink"), stem("sing"));
+        assert_eq!(stem("b3-117"), "b3-117");
+    }
+
+    #[test]
+    fn synonym_phrases_become_their_concept() {
+        let c = Concepts::new(&[vec!["elevator".into(), "lift".into()]]);
+        assert_eq!(stems("the lift doors", &c), ["the", "@elevator", "door"]);
+    }
+}

@@ -276,7 +276,7 @@ impl Ctx<'_> {
     /// The kinds the head's matched words leave possible: those inside the areas that every
     /// matched kind word names ("room" of "the rack room" leaves the kinds of rooms); every
     /// kind when no word names one. Generic heads ("spot", "area") name no kind.
-    fn phrase_candidates(&self, np: &NounPhrase) -> Vec<usize> {
+    pub(super) fn phrase_candidates(&self, np: &NounPhrase) -> Vec<usize> {
         let n = self.map.len();
         let mut allowed = vec![true; n];
         let generic: Vec<String> = self

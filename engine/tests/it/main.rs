@@ -13,6 +13,7 @@ mod adjacency;
 mod approach;
 mod check;
 mod comparative;
+mod contents;
 mod contradiction;
 mod corridors;
 mod explain;

@@ -47,6 +47,11 @@ fn shared(r: &Relation) -> bool {
         | Relation::Adjacency { .. }
         | Relation::Across { crossed: None, .. } => true,
         Relation::Directional { count, .. } => count.is_none(),
+        // "with the microwaves and the fridge": both are what the place holds (or, for a
+        // relation with no rule, both go unread together).
+        Relation::Unknown {
+            landmark: Some(_), ..
+        } => true,
         Relation::Place {
             relation,
             landmarks,

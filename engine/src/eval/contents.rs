@@ -1,0 +1,309 @@
+//! Places described by what is in them or what is done there: "the room with the foosball
+//! table", "the room full of computer racks", "where people heat up their lunch", "somewhere
+//! for making coffee".
+//!
+//! Such a clause is an unknown relation (RON `vocabulary.unknown_relations`) whose opener is one
+//! of RON `kinds.clauses`. Its words are matched, lexically, against each kind's list in RON
+//! `kinds.contents` (what such a place holds and what is done there): a listed phrase matches
+//! when each of its tokens is among the clause's ([`crate::text::stems`]: normalised words,
+//! synonym concepts, rough stems, so "making coffee" meets "make coffee"). A kind's score is how
+//! many of the clause's tokens its matched phrases cover; the areas of the kinds the head allows
+//! get one more required term in the head's precise update (paper Eq. 7), weighted like a
+//! word by the IDF of the best kinds' areas, each area by its kind's score over the best. So the
+//! clause restricts (a head with no words, or a generic one) or ranks (a head naming several
+//! kinds) the head's candidates; a head naming an area by its own name or id keeps it: the
+//! clause then only ranks among what those words matched. A clause matched this way is
+//! understood (not `ignored`) and leaves the sentence model's phrase (`phrase.rs`), so the two
+//! never count the same words twice; a clause no list matches, or only lists of kinds the head
+//! excludes, stays an unknown relation, reported as not understood.
+
+use beliefnav_grammar::{Constraint, Description, NounPhrase, Relation, Span};
+
+use super::{Eval, Words};
+use crate::ctx::Ctx;
+use crate::result::WordMatch;
+use crate::text::{stems, words};
+
+/// The prefix of a contents clause's term in the trace (`contents[with]`).
+pub const CONTENTS_TERM: &str = "contents[";
+
+/// A contents clause some kind's list matched, waiting for its head's precise update.
+#[derive(Debug, Clone)]
+pub(crate) struct Clause {
+    /// The unknown relation it came from (reported as such when no allowed kind matched).
+    constraint: Constraint,
+    /// The clause's words as written ("the foosball table").
+    text: String,
+    /// `(kind, score, listed phrases it matched)`, by kind index.
+    kinds: Vec<(usize, f64, Vec<String>)>,
+}
+
+impl Ctx<'_> {
+    /// The clause `c` when it is a contents clause (its opener in RON `kinds.clauses`, with a
+    /// place) whose words some kind's list of this map holds.
+    pub(crate) fn contents_clause(&self, input: &str, c: &Constraint) -> Option<Clause> {
+        let Relation::Unknown {
+            landmark: Some(l), ..
+        } = &c.relation
+        else {
+            return None;
+        };
+        let opener = words(&c.phrase.text);
+        if !self
+            .rules
+            .file
+            .kinds
+            .clauses
+            .iter()
+            .any(|o| words(o) == opener)
+        {
+            return None;
+        }
+        let text = clause_text(input, l);
+        let tokens = stems(&text, &self.concepts);
+        let mut kinds = Vec::new();
+        for (k, kind) in self.kinds.kinds.iter().enumerate() {
+            let mut covered = vec![false; tokens.len()];
+            let mut hits = Vec::new();
+            for listed in &kind.contents {
+                let at: Option<Vec<usize>> = listed
+                    .tokens
+                    .iter()
+                    .map(|t| tokens.iter().position(|x| x == t))
+                    .collect();
+                if let Some(at) = at {
+                    at.into_iter().for_each(|i| covered[i] = true);
+                    hits.push(listed.text.clone());
+                }
+            }
+            let score = covered.iter().filter(|&&x| x).count();
+            if score > 0 {
+                kinds.push((k, score as f64, hits));
+            }
+        }
+        (!kinds.is_empty()).then(|| Clause {
+            constraint: c.clone(),
+            text,
+            kinds,
+        })
+    }
+}
+
+/// The words of a clause's place as written, trimmed.
+fn clause_text(input: &str, l: &Description) -> String {
+    l.span.text(input).trim().to_string()
+}
+
+impl Eval<'_> {
+    /// An unknown relation of a description being sorted: a contents clause waits for the
+    /// head's precise update, any other is reported as not understood.
+    pub(super) fn clause_or_unknown(&mut self, c: &Constraint) {
+        match self.e.contents_clause(self.rec.input(), c) {
+            Some(clause) => {
+                self.dummies(&c.dummies, "dummies");
+                self.contents.push(clause);
+            }
+            None => self.unknown_relation(c),
+        }
+    }
+
+    /// Before a description's head: its contents clauses wait for the head's precise update,
+    /// and its other unknown relations go to the sentence model's phrase (none with the lexical
+    /// matcher). Whether the head has anything to read even without words of its own.
+    pub(super) fn head_clauses(&mut self, d: &Description, clauses: Vec<Clause>) -> bool {
+        // A clause no head read (none should be left) is reported, not carried to another head.
+        for left in std::mem::replace(&mut self.contents, clauses) {
+            self.unknown_relation(&left.constraint);
+        }
+        let mut relations = self.e.phrase_relations(d);
+        relations.retain(|s| !self.contents.iter().any(|c| c.constraint.span == *s));
+        self.relation_words = relations;
+        !self.relation_words.is_empty() || !self.contents.is_empty()
+    }
+
+    /// The head's contents clauses as required terms of its precise update: the areas of the
+    /// kinds whose lists hold the clause's words, among the kinds the head allows.
+    pub(super) fn fill_contents(&mut self, np: &NounPhrase, words: &mut Words, record: bool) {
+        if !record || self.contents.is_empty() {
+            return;
+        }
+        let clauses = std::mem::take(&mut self.contents);
+        let n = self.e.map.len();
+        let allowed = self.e.phrase_candidates(np);
+        // Areas the head's words matched (a kind named loosely, "the room" for a game room
+        // named so), and whether a word among them is a name or an id, which then decides.
+        let matched: Vec<bool> = words.req_score.iter().map(|&s| s > 0.0).collect();
+        let by_name = words
+            .info
+            .words
+            .iter()
+            .filter(|w| !w.optional && !w.matched.is_empty())
+            .any(|w| self.names_areas(&w.term));
+        let mut notes = Vec::new();
+        let mut used = false;
+        for clause in clauses {
+            let scores = self.clause_scores(&clause, &allowed, &matched, by_name);
+            let best = scores.iter().copied().fold(0.0, f64::max);
+            if best <= 0.0 {
+                self.unknown_relation(&clause.constraint);
+                continue;
+            }
+            used = true;
+            let top = scores.iter().filter(|&&s| s >= best).count();
+            let weight = (1.0 + n as f64 / top as f64).ln();
+            words.req_weight += weight;
+            for (a, s) in scores.iter().enumerate() {
+                words.req_score[a] += weight * s / best;
+            }
+            let (shown, note) = self.clause_note(&clause, &scores, best);
+            notes.push(note);
+            // From the opener: a dummy before it ("the spot with ...") is the head's.
+            let c = &clause.constraint;
+            let from = if c.span.start <= c.phrase.span.start && c.phrase.span.end <= c.span.end {
+                c.phrase.span.start
+            } else {
+                c.span.start
+            };
+            let span = Span::new(from, c.span.end);
+            let opener = clause.constraint.phrase.text.trim().to_lowercase();
+            words.info.words.push(WordMatch {
+                word: self.text(span),
+                term: format!("{CONTENTS_TERM}{opener}]"),
+                span: [span.start, span.end],
+                weight: round3(weight),
+                matched: shown,
+                optional: false,
+            });
+        }
+        if used {
+            // A generic head ("the spot", "somewhere") says a place; the clause says which.
+            let generic: Vec<bool> = words
+                .unmatched_terms
+                .iter()
+                .map(|t| self.is_generic(t))
+                .collect();
+            let mut keep = generic.iter().map(|g| !g);
+            words
+                .unmatched_spans
+                .retain(|_| keep.next().unwrap_or(true));
+            let mut keep = generic.iter().map(|g| !g);
+            words.info.unmatched.retain(|_| keep.next().unwrap_or(true));
+            let mut keep = generic.iter().map(|g| !g);
+            words
+                .unmatched_terms
+                .retain(|_| keep.next().unwrap_or(true));
+        }
+        if !notes.is_empty() {
+            let note = notes.join("; ");
+            words.info.note = Some(match words.info.note.take() {
+                Some(n) => format!("{n}; {note}"),
+                None => note,
+            });
+        }
+    }
+
+    /// Per area, the score of its kind for the clause (0 outside the kinds it matched), kept
+    /// to the kinds the head allows or the areas its words matched, and to the latter alone
+    /// when the head names a place by name or id.
+    fn clause_scores(
+        &self,
+        clause: &Clause,
+        allowed: &[usize],
+        matched: &[bool],
+        by_name: bool,
+    ) -> Vec<f64> {
+        let mut scores = vec![0.0; self.e.map.len()];
+        for &(k, score, _) in &clause.kinds {
+            let kind_allowed = allowed.contains(&k) && !by_name;
+            for &a in &self.e.kinds.kinds[k].areas {
+                if kind_allowed || matched[a] {
+                    scores[a] = f64::max(scores[a], score);
+                }
+            }
+        }
+        scores
+    }
+
+    /// What the trace shows for a clause: the kinds it matched with their listed phrases, and
+    /// the note naming the clause, each kind and what its list held.
+    fn clause_note(
+        &self,
+        clause: &Clause,
+        scores: &[f64],
+        best: f64,
+    ) -> (Vec<(String, f64)>, String) {
+        let mut kinds: Vec<&(usize, f64, Vec<String>)> = clause
+            .kinds
+            .iter()
+            .filter(|(k, _, _)| {
+                self.e.kinds.kinds[*k]
+                    .areas
+                    .iter()
+                    .any(|&a| scores[a] > 0.0)
+            })
+            .collect();
+        kinds.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let label = |k: usize| self.e.kinds.kinds[k].label.clone();
+        let shown = kinds
+            .iter()
+            .take(4)
+            .map(|(k, s, hits)| {
+                (
+                    format!("{} ({})", label(*k), hits.join(", ")),
+                    round3(s / best),
+                )
+            })
+            .collect();
+        let said: Vec<String> = kinds
+            .iter()
+            .map(|(k, _, hits)| {
+                let hits: Vec<String> = hits.iter().map(|h| format!("`{h}`")).collect();
+                format!("`{}` ({})", label(*k), hits.join(", "))
+            })
+            .collect();
+        let note = format!(
+            "`{} {}` says what the place holds or is for: listed for {}",
+            clause.constraint.phrase.text.trim(),
+            clause.text,
+            said.join(", ")
+        );
+        (shown, note)
+    }
+
+    /// Whether a head word names a few areas by their own names or ids (at most
+    /// [`NAMED_AREAS`]), not a kind of place (a confident match of an area's category or
+    /// subcategory) nor a word many names share ("room" of "team room", "game room").
+    fn names_areas(&self, term: &str) -> bool {
+        if self.is_generic(term) {
+            return false;
+        }
+        let idx = &self.e.index;
+        let matches = self.e.similar(term);
+        let kind = matches
+            .iter()
+            .any(|&(t, s)| s >= 0.8 && !idx.kind_postings[t].is_empty());
+        let mut areas: Vec<usize> = matches
+            .iter()
+            .flat_map(|&(t, _)| idx.postings[t].iter().copied())
+            .collect();
+        areas.sort_unstable();
+        areas.dedup();
+        !kind && !areas.is_empty() && areas.len() <= NAMED_AREAS
+    }
+}
+
+/// A head word matching at most this many areas, and no kind, names them (an id, a name):
+/// a contents clause then only ranks among them.
+const NAMED_AREAS: usize = 3;
+
+/// The spans of the contents clauses among a precise step's words: the step covers them.
+pub(super) fn spans(words: &[WordMatch]) -> impl Iterator<Item = Span> + '_ {
+    words
+        .iter()
+        .filter(|w| w.term.starts_with(CONTENTS_TERM))
+        .map(|w| Span::new(w.span[0], w.span[1]))
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}

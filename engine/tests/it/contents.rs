@@ -1,0 +1,223 @@
+//! Places described by what is in them or what is done there (engine/src/eval/contents.rs):
+//! a clause opened by a RON `kinds.clauses` word is matched, lexically, against the RON
+//! `kinds.contents` lists, on a small hand-built map and on maps/office.ron.
+
+use beliefnav_engine::map::{Map, RawArea};
+use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::rules::Rules;
+use beliefnav_engine::{explain::explain, Engine, Query};
+
+use crate::common::{engine, engine_of, goal, raw_map, rect, ROOT};
+
+fn room(id: &str, kind: &str, x0: f64, x1: f64) -> RawArea {
+    let mut a = rect(id, "room", x0, 0.0, x1, 6.0);
+    a.subcategory = Some(kind.into());
+    a
+}
+
+/// A row of rooms of different kinds on a corridor, none named after what it holds.
+fn floor() -> Vec<RawArea> {
+    let mut corridor = rect("c", "corridor", 0.0, 6.0, 48.0, 8.0);
+    corridor.subcategory = Some("corridor".into());
+    vec![
+        corridor,
+        room("k", "kitchen", 0.0, 6.0),
+        room("g", "entertainment area", 6.0, 12.0),
+        room("s", "server room", 12.0, 18.0),
+        room("m1", "meeting room", 18.0, 24.0),
+        room("m2", "meeting room", 24.0, 30.0),
+        room("o1", "office", 30.0, 36.0),
+        room("204", "office", 36.0, 42.0),
+        room("st", "storage", 42.0, 48.0),
+    ]
+}
+
+fn ground(e: &Engine, phrase: &str) -> Grounding {
+    e.ground(Query::new(phrase)).unwrap()
+}
+
+/// The notes of the trace that name a contents clause.
+fn contents_note(g: &Grounding) -> String {
+    g.trace
+        .iter()
+        .filter_map(|t| t.note.as_deref())
+        .filter(|n| n.contains("says what the place holds"))
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
+#[test]
+fn a_clause_of_contents_or_activities_picks_the_kind_that_holds_it() {
+    let e = engine_of(raw_map("contents", floor()));
+    for (phrase, want, kind, listed) in [
+        (
+            "the room with the foosball table",
+            "g",
+            "entertainment area",
+            "foosball table",
+        ),
+        (
+            "the room full of computer racks",
+            "s",
+            "server room",
+            "computer rack",
+        ),
+        (
+            "where people heat up their lunch",
+            "k",
+            "kitchen",
+            "heat up",
+        ),
+        ("somewhere for making coffee", "k", "kitchen", "make coffee"),
+        (
+            "the room that holds the spare boxes",
+            "st",
+            "storage",
+            "box",
+        ),
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.ignored);
+        let note = contents_note(&g);
+        assert!(
+            note.contains(&format!("`{kind}`")) && note.contains(&format!("`{listed}`")),
+            "{phrase}: {note}"
+        );
+        // The listed phrase is said in the trace, not taken as a typo of a relation word.
+        assert!(g.typos.is_empty(), "{phrase}: {:?}", g.typos);
+    }
+}
+
+#[test]
+fn without_the_clause_the_same_heads_do_not_decide() {
+    let e = engine_of(raw_map("contents", floor()));
+    let g = ground(&e, "the room");
+    assert_ne!(g.status, Status::Ok);
+}
+
+#[test]
+fn a_clause_no_list_holds_stays_not_understood() {
+    let e = engine_of(raw_map("contents", floor()));
+    let g = ground(&e, "the room with the glorp");
+    assert_ne!(g.status, Status::Ok);
+    assert!(
+        g.ignored.iter().any(|i| i.text == "with the glorp"),
+        "{:?}",
+        g.ignored
+    );
+    assert!(contents_note(&g).is_empty());
+}
+
+#[test]
+fn an_id_and_a_kind_the_head_names_still_win() {
+    let e = engine_of(raw_map("contents", floor()));
+    // 204 is an office: the microwave is no reason to go to the kitchen instead.
+    let g = ground(&e, "204 with the microwave");
+    assert_eq!(goal(&g), "204", "{:?}", g.top);
+    assert_eq!(g.status, Status::Partial);
+    assert!(g.ignored.iter().any(|i| i.text == "with the microwave"));
+    // "the office" keeps to offices: the clause names no office here.
+    let g = ground(&e, "the office with the microwave");
+    assert!(
+        goal(&g).starts_with('o') || goal(&g) == "204",
+        "{:?}",
+        g.top
+    );
+    assert_ne!(g.status, Status::Ok);
+    // A clause that fits the kind the head names ranks nothing away from it.
+    let g = ground(&e, "the meeting room with the whiteboard");
+    assert!(goal(&g).starts_with('m'), "{:?}", g.top);
+    assert!(contents_note(&g).contains("`meeting room`"));
+}
+
+#[test]
+fn things_joined_by_and_are_both_what_the_place_holds() {
+    let e = engine_of(raw_map("contents", floor()));
+    let g = ground(&e, "the spot with the microwaves and the fridge");
+    assert_eq!(goal(&g), "k", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.ignored);
+    let note = contents_note(&g);
+    assert!(
+        note.contains("`microwave`") && note.contains("`fridge`"),
+        "{note}"
+    );
+}
+
+#[test]
+fn a_thing_two_kinds_hold_leaves_both() {
+    let e = engine_of(raw_map("contents", floor()));
+    // Both meeting rooms list a whiteboard, and nothing tells them apart.
+    let g = ground(&e, "the spot with the whiteboard");
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
+    let ids: Vec<&str> = g.top.iter().take(2).map(|t| t.id.as_str()).collect();
+    assert!(ids.contains(&"m1") && ids.contains(&"m2"), "{ids:?}");
+}
+
+#[test]
+fn on_the_office_map() {
+    let e = engine("maps/office.ron");
+    for (phrase, want) in [
+        ("the room with the foosball table", "250"),
+        ("the room full of computer racks", "226"),
+        ("where people heat up their lunch", "kitchen"),
+        ("somewhere for making coffee", "kitchen"),
+        ("the one with the shelves of books", "213"),
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.ignored);
+    }
+}
+
+#[test]
+fn explains_a_contents_clause() {
+    let e = engine("maps/office.ron");
+    let g = e
+        .ground(Query::new("the room full of computer racks").keep_steps())
+        .unwrap();
+    let steps = g.step_beliefs.clone();
+    let text = explain(&e.map, &g, &steps);
+    assert!(text.contains("as listed for `server room"), "{text}");
+    insta::assert_snapshot!("office_contents", text);
+}
+
+fn rules_with(edit: impl Fn(String) -> String) -> Result<Rules, String> {
+    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+    Rules::from_str(&edit(text), "edited.ron").map_err(|e| format!("{e:?}"))
+}
+
+#[test]
+fn the_lists_are_read_from_the_rule_file() {
+    let phrase = "the room with the trampoline";
+    let before = engine_of(raw_map("contents", floor()));
+    assert_ne!(goal(&ground(&before, phrase)), "g");
+    let rules = rules_with(|t| {
+        t.replacen(
+            "\"entertainment area\": [\"foosball\",",
+            "\"entertainment area\": [\"trampoline\", \"foosball\",",
+            1,
+        )
+    })
+    .unwrap();
+    let rules = std::sync::Arc::new(rules);
+    let map = Map::from_raw(raw_map("contents", floor()), &rules.file.map).unwrap();
+    let after = Engine::new(map, rules);
+    let g = ground(&after, phrase);
+    assert_eq!(goal(&g), "g", "{:?}", g.top);
+    assert!(contents_note(&g).contains("`trampoline`"));
+}
+
+#[test]
+fn a_clause_opener_that_is_no_relation_is_refused() {
+    let Err(err) =
+        rules_with(|t| t.replacen("clauses: [\"with\",", "clauses: [\"amid\", \"with\",", 1))
+    else {
+        panic!("a clause opener that is no relation loaded");
+    };
+    assert!(
+        err.contains("kinds.clauses") && err.contains("amid"),
+        "{err}"
+    );
+    assert!(err.contains("unknown_relations"), "{err}");
+}
