@@ -69,8 +69,8 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         .ok_similarity;
     for (phrase, kind) in [
         ("the photocopier", "print station"),
-        ("the cupboard for spare supplies", "storage"),
-        ("the machine room with the network switches", "server room"),
+        ("the supply cupboard", "storage"),
+        ("the machine room with the blinking lights", "server room"),
         ("the refrigerator", "kitchen"),
     ] {
         // Without the phrase match no word of these names a kind of the map.
@@ -136,7 +136,7 @@ fn ok_gates(ok_probability: f64, ok_similarity: f64) -> String {
 
 #[test]
 fn a_reading_under_the_ok_cosine_or_probability_asks_instead_of_answering_ok() {
-    let phrase = "the machine room with the network switches";
+    let phrase = "the machine room with the blinking lights";
     let cache = tempfile::tempdir().unwrap();
     let open = spine(with_minilm_entry(&ok_gates(0.0, -1.0)), cache.path());
     let g = open.ground(phrase).unwrap();
@@ -196,7 +196,7 @@ fn a_model_without_calibration_never_answers_ok_on_a_reading() {
     let e = spine(with_minilm_entry(""), cache.path());
     assert!(e.rules.file.kinds.models.is_empty());
     let g = e
-        .ground("the machine room with the network switches")
+        .ground("the machine room with the blinking lights")
         .unwrap();
     assert_eq!(kind_of(&e, &g.goal.as_ref().unwrap().id), "server room");
     assert_eq!(g.status, Status::Partial, "{:?}", g.trace);
@@ -228,7 +228,8 @@ fn a_phrase_of_generic_words_is_a_guess_never_sure() {
         "{:?}",
         g.trace
     );
-    // A content word with it is read as surely as the gates allow.
+    // A content word with it is read as surely as the gates allow (here through the kitchen's
+    // contents list, eval/contents.rs).
     let g = e.ground("the spot with the microwaves").unwrap();
     assert!(g.unsure.is_empty(), "{:?}", g.unsure);
     assert_eq!(kind_of(&e, &g.goal.as_ref().unwrap().id), "kitchen");
@@ -264,7 +265,7 @@ fn the_trace_names_the_kind_with_its_similarity_and_margin() {
     let cache = tempfile::tempdir().unwrap();
     let e = default_spine(cache.path());
     let g = e
-        .ground("the machine room with the network switches")
+        .ground("the machine room with the blinking lights")
         .unwrap();
     let note = phrase_note(&g).unwrap_or_else(|| panic!("{:?}", g.trace));
     assert!(
@@ -278,7 +279,7 @@ fn the_trace_names_the_kind_with_its_similarity_and_margin() {
         .trace
         .iter()
         .flat_map(|t| &t.words)
-        .find(|w| w.word == "machine room with the network switches")
+        .find(|w| w.word == "machine room with the blinking lights")
         .unwrap_or_else(|| panic!("{:?}", g.trace));
     assert_eq!(w.matched[0].0, "server room");
     assert!(
@@ -290,7 +291,7 @@ fn the_trace_names_the_kind_with_its_similarity_and_margin() {
     let with = g
         .trace
         .iter()
-        .find(|t| t.chain.text == "with the network switches")
+        .find(|t| t.chain.text == "with the blinking lights")
         .unwrap_or_else(|| panic!("{:?}", g.trace));
     assert!(
         with.note.as_deref().unwrap_or("").contains("one phrase"),
@@ -451,7 +452,9 @@ fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
     first.ground("the kitchen").unwrap();
     assert_eq!(first.matcher.embed_stats().words_embedded, 0);
     assert_eq!(files(), map_files);
-    first.ground("the cupboard for spare supplies").unwrap();
+    first
+        .ground("the cupboard toward the spare supplies")
+        .unwrap();
     let kinds = first.kinds.kinds.len();
     let sent_first = first.matcher.embed_stats().words_embedded;
     assert_eq!(
@@ -461,7 +464,9 @@ fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
     );
     // A second engine on the same map and rules finds them on disk: only the query is embedded.
     let second = default_spine(cache.path());
-    second.ground("the cupboard for spare supplies").unwrap();
+    second
+        .ground("the cupboard toward the spare supplies")
+        .unwrap();
     let sent_second = second.matcher.embed_stats().words_embedded;
     assert_eq!(
         sent_first - sent_second,
@@ -488,8 +493,8 @@ fn a_relation_to_the_whole_map_says_nothing_of_the_kind() {
         g.status,
         g.top
     );
-    // A relation to a real place still joins the phrase: "the spot with the microwaves".
-    let g = e.ground("the spot with the microwaves").unwrap();
+    // A relation to a real place still joins the phrase: "the spot toward the microwaves".
+    let g = e.ground("the spot toward the microwaves").unwrap();
     let note = phrase_note(&g).unwrap_or_default();
     assert!(note.contains("microwaves"), "{note}");
 }

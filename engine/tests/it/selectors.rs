@@ -125,15 +125,15 @@ fn generic_heads_keep_any_kind() {
 #[test]
 fn a_relation_without_a_rule_is_reported_and_the_answer_is_not_ok() {
     let e = engine("maps/spine.geojson");
-    let g = ground(&e, "the kitchen with the coffee machine");
+    let g = ground(&e, "the kitchen without the coffee machine");
     assert_eq!(g.status, Status::Partial, "{:?}", g.question);
     assert_eq!(g.goal.as_ref().map(|g| g.id.as_str()), Some("208"));
     assert_eq!(g.ignored.len(), 1, "{:?}", g.ignored);
-    assert_eq!(g.ignored[0].text, "with the coffee machine");
-    assert!(g.ignored[0].reason.contains("`with`"), "{:?}", g.ignored);
+    assert_eq!(g.ignored[0].text, "without the coffee machine");
+    assert!(g.ignored[0].reason.contains("`without`"), "{:?}", g.ignored);
     let q = g.question.unwrap();
     assert!(
-        q.contains("`with the coffee machine`") && q.contains("208"),
+        q.contains("`without the coffee machine`") && q.contains("208"),
         "{q}"
     );
     assert!(g.chain.iter().any(|c| c.kind == StepKind::Ignored));
