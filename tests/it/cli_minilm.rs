@@ -115,7 +115,7 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
     std::fs::write(
         &queries,
         concat!(
-            r#"{"qid": "a", "text": "the machine room with the network switches", "target": "116"}"#,
+            r#"{"qid": "a", "text": "the machine room", "target": "116"}"#,
             "\n",
             r#"{"qid": "b", "text": "the conference room next to the photocopier", "target": "210"}"#,
             "\n",
@@ -164,7 +164,9 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
     // shows four).
     let r = &a["readings"][0];
     assert_eq!(r["destination"], true, "{a:#}");
-    assert_eq!(r["text"], "machine room with the network switches");
+    // (A clause a kind's contents list holds, "with the network switches", is matched by the
+    // list, not read by the model: contents.rs.)
+    assert_eq!(r["text"], "machine room");
     let ranked = r["ranked"].as_array().unwrap();
     assert!(ranked.len() > 4, "{r:#}");
     assert_eq!(ranked[0][0], "server room");

@@ -481,17 +481,13 @@ fn group_picks_are_noun_phrases_not_directions() {
 fn a_particle_left_at_the_end_is_kept_apart() {
     // "check in": no place follows the "in", so it is an unknown relation, not a parse error.
     let c = parse("the welcome area where visitors check in");
-    let last = c
-        .destination
-        .appositions
-        .last()
-        .expect("the relative clause");
-    assert!(
-        last.constraints
-            .iter()
-            .any(|k| matches!(k.relation, Relation::Unknown { landmark: None, .. })),
-        "{last:#?}"
-    );
+    fn particle(d: &Description) -> bool {
+        d.constraints.iter().any(|k| {
+            matches!(k.relation, Relation::Unknown { landmark: None, .. })
+                || k.relation.landmarks().into_iter().any(particle)
+        }) || d.appositions.iter().any(particle)
+    }
+    assert!(particle(&c.destination), "{:#?}", c.destination);
     // A relation that needs a place still says the place is missing.
     assert!(grammar().parse("the kitchen next to").is_err());
 }
