@@ -83,7 +83,7 @@ impl Grammar {
                 label: label.to_string(),
                 help,
             };
-        if input.trim().is_empty() {
+        if !input.chars().any(is_word_char) {
             return Err(err(
                 "the destination phrase is empty".into(),
                 (0, input.len()),
@@ -145,11 +145,7 @@ impl Grammar {
                     pest::error::InputLocation::Span((s, _)) => s,
                 };
                 let missing_place = self.missing_place(&norm);
-                let beginning = if missing_place {
-                    None
-                } else {
-                    self.readable_beginning(&norm, stop)
-                };
+                let beginning = self.readable_beginning(&norm, stop);
                 // A beginning of nothing but vocabulary ("please" of "please that's the
                 // kitchen") names no place: reading on after a skipped word is tried first.
                 let skipping = match &beginning {
@@ -179,7 +175,9 @@ impl Grammar {
                             text: span.text(input).trim().to_string(),
                             span,
                         };
-                        (pairs, Some(token))
+                        // Only punctuation after the readable part: nothing was left unread.
+                        let read_on = token.text.chars().any(is_word_char);
+                        (pairs, read_on.then_some(token))
                     }
                     (None, None) => return Err(self.explain(input, &norm, stop, missing_place)),
                 }
@@ -253,9 +251,9 @@ impl Grammar {
     /// A sentence that reads well up to a point and then goes on in words the structure does
     /// not know ("the printer, the one my colleague mentioned yesterday") is not an error: its
     /// longest readable beginning, ending on a word before the point where reading stopped, is
-    /// the destination, and the rest is reported as not understood. A phrase cut short ("the
-    /// room next to") stays an error: what is missing is a place, and saying so helps more.
-    /// Returns the pairs, where the readable part ends and where the unread rest starts, in the
+    /// the destination, and the rest is reported as not understood. So is a phrase cut short
+    /// after a word that is no relation ("the kitchen that's"; a relation cut short is a
+    /// relation with no place, grammar `dangling`). Returns the pairs, where the readable part ends and where the unread rest starts, in the
     /// normalised text.
     fn readable_beginning<'n>(
         &self,
@@ -801,6 +799,25 @@ impl<'a> Builder<'a> {
                 (Relation::Egocentric { angle, metres }, rule.join(" + "))
             }
             "floor" => self.floor(&parts),
+            "dangling" => {
+                // Named after the first word class of the relation it begins ("next to" is a
+                // proximity phrase, "north of" a direction).
+                let class = parts
+                    .iter()
+                    .flat_map(|p| {
+                        std::iter::once(p.clone()).chain(p.clone().into_inner().flatten())
+                    })
+                    .find_map(|p| crate::classes::by_rule(p.as_rule()))
+                    .map_or("relation", |c| c.field);
+                let key = phrase_key(&phrase.text);
+                (
+                    Relation::Unknown {
+                        landmark: None,
+                        why: Unknown::NoPlace,
+                    },
+                    format!("{class}[{key:?}]"),
+                )
+            }
             "unknown" => {
                 let key = phrase_key(parts[0].as_str());
                 (

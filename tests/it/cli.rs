@@ -376,13 +376,27 @@ fn missing_rules_file() {
 }
 
 #[test]
-fn bad_phrase_dangling_relation() {
-    let err = fails(beliefnav().args(["parse", "rules/default.ron", "the room next to "]));
+fn a_phrase_cut_short_is_answered_and_asks_for_the_place() {
+    // A person's sentence is no parse error (issue 23): "next to" with no place after it is
+    // kept, reported, and the answer asks.
+    let (code, out, err) = run(&mut eval("the kitchen next to ", &["--format", "json"]));
+    assert_eq!(code, 5, "partial: {out}{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON printed");
+    assert_eq!(v["goal"]["label"], "kitchen", "{v:#}");
+    let ignored = v["ignored"].as_array().expect("ignored");
     assert!(
-        err.contains("the room next to"),
-        "the phrase is shown: {err}"
+        ignored.iter().any(|i| i["text"] == "next to"
+            && i["reason"].as_str().unwrap_or("").contains("with no place")),
+        "{v:#}"
     );
-    insta::assert_snapshot!("err_phrase_dangling", err);
+}
+
+#[test]
+fn bad_phrase_too_tangled() {
+    let phrase = format!("{}the kitchen", "between ".repeat(40));
+    let err = fails(beliefnav().args(["parse", "rules/default.ron", &phrase]));
+    assert!(err.contains("40 relation words"), "{err}");
+    insta::assert_snapshot!("err_phrase_relations", err);
 }
 
 #[test]

@@ -44,7 +44,8 @@ fn exit_codes_are_the_ones_readme_documents() {
     assert_eq!(code, 1, "{err}");
     let (code, _, err) = run(beliefnav().args(["eval", "rules/default.ron"]));
     assert_eq!(code, 2, "clap's usage error: {err}");
-    let (code, _, err) = run(beliefnav().args(["parse", "rules/default.ron", "the room next to"]));
+    let phrase = format!("{}the kitchen", "between ".repeat(40));
+    let (code, _, err) = run(beliefnav().args(["parse", "rules/default.ron", &phrase]));
     assert_eq!(code, 1, "a phrase that does not parse: {err}");
     // no_match and ambiguous still print their answer (JSON here) before exiting.
     let (code, out, _) = run(&mut eval("the flux capacitor", &["--format", "json"]));
@@ -159,7 +160,7 @@ fn bench_names_the_line_of_an_unknown_target_or_from() {
 
 #[test]
 fn bench_counts_a_phrase_that_does_not_parse_once() {
-    let q = b"{\"qid\": 1, \"text\": \"the room next to\", \"target\": \"124\"}\n{\"qid\": 2, \"text\": \"room 124\", \"target\": \"124\"}\n";
+    let q = b"{\"qid\": 1, \"text\": \", ,\", \"target\": \"124\"}\n{\"qid\": 2, \"text\": \"room 124\", \"target\": \"124\"}\n";
     let (code, out, err) = bench_with(q);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<serde_json::Value> = out

@@ -302,8 +302,9 @@ fn georeferenced_map_answers_in_wgs84() {
 #[test]
 fn bad_input_is_a_json_4xx_with_the_place() {
     let s = office(&[]);
+    let tangled = json!({"text": format!("{}the kitchen", "between ".repeat(40))}).to_string();
     let cases: [(&str, u16, &str); 6] = [
-        (r#"{"text": "the room near"}"#, 422, "parse_error"),
+        (tangled.as_str(), 422, "parse_error"),
         (r#"{"txt": "room 124"}"#, 422, "bad_json"),
         (r#"{"text": "room 124", "#, 422, "bad_json"),
         (
@@ -324,8 +325,8 @@ fn bad_input_is_a_json_4xx_with_the_place() {
         );
         assert!(!e["message"].as_str().unwrap().is_empty());
     }
-    let (_, e) = s.post("/v1/ground", &json!({"text": "the room near"}));
-    assert_eq!(e["span"], json!([13, 13]), "points after `near`: {e}");
+    let (_, e) = s.post("/v1/ground", &json!({"text": ", ,"}));
+    assert_eq!(e["span"], json!([0, 3]), "points at what was sent: {e}");
     let (_, text) = s.post_raw("/v1/ground", r#"{"txt": 1}"#);
     assert_eq!(server::json(&text)["span"], json!([5, 6]));
     let (_, e) = s.post("/v1/ground", &json!({"text": "room 124", "from": "lobbby"}));

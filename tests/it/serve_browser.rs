@@ -265,9 +265,9 @@ fn a_person_types_a_phrase_and_sees_the_goal() {
         b.screenshot("office-ambiguous.png").display()
     );
 
-    b.ask("the room near", 3);
+    b.ask(", ,", 3);
     assert!(
-        b.text("error").contains("a place was expected"),
+        b.text("error").contains("the destination phrase is empty"),
         "{}",
         b.text("error")
     );
@@ -302,9 +302,9 @@ fn a_failed_phrase_clears_the_answer_and_every_status_has_a_badge() {
         json!(true)
     );
 
-    b.ask("the room near", 2);
+    b.ask(", ,", 2);
     assert!(
-        b.text("error").contains("a place was expected"),
+        b.text("error").contains("the destination phrase is empty"),
         "{}",
         b.text("error")
     );

@@ -488,8 +488,18 @@ fn a_particle_left_at_the_end_is_kept_apart() {
         }) || d.appositions.iter().any(particle)
     }
     assert!(particle(&c.destination), "{:#?}", c.destination);
-    // A relation that needs a place still says the place is missing.
-    assert!(grammar().parse("the kitchen next to").is_err());
+    // A relation that needs a place and has none is kept too, as a relation with no place.
+    let c = parse("the kitchen next to");
+    assert!(matches!(
+        c.destination.constraints[..],
+        [Constraint {
+            relation: Relation::Unknown {
+                landmark: None,
+                why: Unknown::NoPlace
+            },
+            ..
+        }]
+    ));
 }
 
 #[test]

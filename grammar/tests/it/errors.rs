@@ -5,7 +5,7 @@ use crate::common;
 
 use std::sync::OnceLock;
 
-use beliefnav_grammar::{Description, Relation};
+use beliefnav_grammar::{Constraint, Description, Relation, Unknown};
 use common::*;
 use proptest::prelude::*;
 
@@ -39,68 +39,70 @@ fn too_long_phrase_is_an_error_with_help() {
     }
 }
 
-#[test]
-fn dangling_relation_is_an_error_pointing_at_it() {
-    for input in [
-        "the room next to",
-        "the room next to ",
-        "the meeting room near",
-    ] {
-        let e = fail(input);
-        let (s, end) = span_of(&e);
-        let rel = input
-            .rfind(if input.contains("next") {
-                "next"
-            } else {
-                "near"
-            })
-            .unwrap();
-        assert!(
-            s >= rel && end <= input.len(),
-            "{input:?}: span {s}..{end} does not point at the relation or after it"
-        );
-        assert!(e.help.is_some(), "{input:?}: no help");
-    }
-}
-
-#[test]
-
-fn dangling_relation_says_a_place_is_missing() {
-    for input in [
-        "the room next to",
-        "the meeting room near",
-        "the room next to ",
-    ] {
-        let e = fail(input);
-        assert!(
-            e.message.contains("place was expected"),
-            "{input:?}: {}",
-            e.message
-        );
-        assert!(
-            e.help.as_deref().unwrap_or("").contains("the kitchen"),
-            "{input:?}: {:?}",
-            e.help
-        );
-    }
-}
-
-#[test]
-
-fn relation_followed_by_an_article_only_is_an_error() {
-    fail("the kitchen near the");
-}
-
-#[test]
-fn between_with_a_dangling_and_is_an_error() {
-    let input = "the area between yosemite and";
-    let e = fail(input);
-    assert!(
-        span_of(&e).0 >= input.find("and").unwrap(),
-        "{:?}",
-        span_of(&e)
+/// The relation a phrase cut short ends with: no place, reported, its words kept.
+fn cut_short(input: &str) -> Constraint {
+    let c = parse(input);
+    let mut all: Vec<&Constraint> = c.destination.constraints.iter().collect();
+    all.extend(
+        c.destination
+            .appositions
+            .iter()
+            .flat_map(|a| &a.constraints),
     );
-    assert!(e.help.is_some());
+    let last = all
+        .last()
+        .copied()
+        .unwrap_or_else(|| panic!("{input:?}: no relation"));
+    assert!(
+        matches!(
+            last.relation,
+            Relation::Unknown {
+                landmark: None,
+                why: Unknown::NoPlace
+            }
+        ),
+        "{input:?}: {last:#?}"
+    );
+    last.clone()
+}
+
+#[test]
+fn a_relation_cut_short_is_a_relation_with_no_place_not_an_error() {
+    // A person's sentence is no parse error (issue 23): the words before it read, and the
+    // relation is reported as having no place (the answer asks, `partial`).
+    for (input, phrase, rule) in [
+        ("the room next to", "next to", "proximity[\"next to\"]"),
+        ("the room next to ", "next to", "proximity[\"next to\"]"),
+        ("the meeting room near", "near", "proximity[\"near\"]"),
+        (
+            "the kitchen near the",
+            "near the",
+            "proximity[\"near the\"]",
+        ),
+        (
+            "the room north of the",
+            "north of the",
+            "directions[\"north of the\"]",
+        ),
+        (
+            "the office farthest from",
+            "farthest from",
+            "superlatives[\"farthest from\"]",
+        ),
+    ] {
+        let c = cut_short(input);
+        assert_eq!(at(input, c.phrase.span), phrase, "{input:?}");
+        assert_eq!(c.rule, rule, "{input:?}");
+        assert!(!words(&parse(input).destination).is_empty(), "{input:?}");
+    }
+}
+
+#[test]
+fn between_with_a_dangling_and_is_cut_short() {
+    let input = "the area between yosemite and";
+    let c = cut_short(input);
+    assert_eq!(at(input, c.span), "between yosemite and");
+    assert_eq!(words(&parse(input).destination), ["area"]);
 }
 
 // ── properties ──────────────────────────────────────────────────────────────────────────────
@@ -257,6 +259,30 @@ proptest! {
             ),
         }
     }
+
+    /// ...nor is one cut short, whatever its last word: a relation with no place after it is
+    /// kept as such (and reported). Words that hold no place at all are no command either.
+    #[test]
+    fn words_cut_short_anywhere_parse(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..10), english in proptest::collection::vec(any::<proptest::sample::Index>(), 10), mix in proptest::collection::vec(any::<bool>(), 10)) {
+        const ENGLISH: &[&str] = &["sitting", "by", "itself", "my", "colleague", "said", "yesterday",
+            "parcels", "quickly", "hmm", "so", "well", "there", "thing", "we", "talked", "about",
+            "and", "the", "a", "of", "which", "is", "really", "nice", "i", "think", "yes", "no", "why"];
+        let vocab = vocabulary_words();
+        let words: Vec<&str> = picks
+            .iter()
+            .zip(&english)
+            .zip(&mix)
+            .map(|((p, e), &m)| if m { vocab[p.index(vocab.len())].as_str() } else { ENGLISH[e.index(ENGLISH.len())] })
+            .collect();
+        let input = format!("the kitchen {}", words.join(" "));
+        match grammar().parse(&input) {
+            Ok(c) => check_spans(&input, &c.destination),
+            Err(e) => prop_assert!(
+                e.message.contains("at most") || e.message.contains("too tangled"),
+                "{input:?}: {}", e.message
+            ),
+        }
+    }
 }
 
 #[test]
@@ -320,9 +346,8 @@ fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
     assert_eq!(unread.text, "not that one but the next");
     // A phrase that reads to its end has nothing unread...
     assert!(parse("the office next to the kitchen").unread.is_none());
-    // ...and one cut short is still an error that says a place is missing.
-    let e = fail("the office next to the kitchen and north of the");
-    assert!(e.message.contains("a place was expected"), "{}", e.message);
+    // ...and one cut short ends in a relation with no place.
+    cut_short("the office next to the kitchen and north of the");
 }
 
 #[test]
@@ -343,15 +368,16 @@ fn a_sentence_whose_first_words_cannot_be_read_is_read_from_the_next_word() {
     assert_eq!(words(&c.destination), ["office"]);
     // A phrase that reads from its first word skips nothing...
     assert!(parse("the toilets at the west end").skipped.is_none());
-    // ...and a phrase cut short stays the error that says a place is missing.
-    let e = fail("where is the room next to");
-    assert!(e.message.contains("a place was expected"), "{}", e.message);
+    // ...and a phrase cut short ends in a relation with no place.
+    cut_short("where is the room next to");
 }
 
 #[test]
 fn an_error_shows_no_terminal_escape_that_was_typed() {
     use miette::{GraphicalReportHandler, GraphicalTheme};
-    let input = "the \u{202e}room \u{1b}[31m next to";
+    let max = vocabulary().max_phrase_chars;
+    let input = format!("the \u{202e}room \u{1b}[31m {}", "x".repeat(max));
+    let input = input.as_str();
     let e = fail(input);
     let mut out = String::new();
     GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
