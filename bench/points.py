@@ -13,22 +13,32 @@ not inherit the engine's idea of a corner or an end.
 
 What each kind of spec means (the rules the writer of the set had in mind, made exact):
 
-- offset {landmark, dir, metres}: `metres` beyond the landmark's extent on side `dir` (cardinal, map frame,
-  y north), on the landmark's interior point in the other axis; "2 m north of X" is 2 m past X's northern
-  extent.
+- offset {landmark, dir, metres}: `metres` beyond the landmark's wall on side `dir` (cardinal, map frame,
+  y north), on the landmark's interior point in the other axis; "2 m north of X" is 2 m past where a ray
+  north from X's interior point leaves X (its northern extent for a room drawn square to the axes; short of
+  it for one drawn askew).
 - middle {area}: the area's interior point: its centroid if that lies inside, else the inside point
   farthest from the boundary.
 - corner {area, corner}: the polygon's vertex farthest in that diagonal direction, moved 1 m in along both
   axes (1 m from each wall of a square corner; at most half the area's width or depth), snapped into the
   area if that leaves it.
 - end {area, end}: on the area's long (principal) axis through its centroid, 1 m in from the end whose
-  direction is nearest the named one; "far" is the end farther from the robot's start.
+  direction is nearest the named one; "far" is the end farther from the robot's start. Where the long axis
+  runs more than 60 degrees off a cardinal end (a corridor with arms: an H, an L), the end is the arm that
+  reaches farthest that way: the middle of the boundary within 1.5 m of the extent, 1 m back in.
 - halfway {area}: the middle of the long axis (halfway between its two ends), on the axis.
 - between {a, b}: the midpoint of the closest points of A and B; where the closest pairs form a band
   (walls facing each other across a corridor) the middle of that band.
 - past {landmark, corridor, metres}: on the corridor's long axis, `metres` beyond the far edge of the
   landmark's projection onto it, far as seen from the robot's start (the line's "from" area, else the
-  map's start) projected onto the same axis; clamped to the corridor's ends.
+  map's start) projected onto the same axis; clamped to the corridor's ends. In a corridor with arms (its
+  area under half its long-axis box) the axis is the wall the landmark shares with the corridor (the
+  corridor's boundary within 0.5 m of it), so "past X" runs along the arm X lines; the point is the middle
+  of the corridor's cross-section there.
+
+A line may also carry `"level"` (a map of several levels, e.g. `maps/tud-apb.osm` level `1`): it is passed
+as `--level` both to the `serve` that gives the polygons and to every `eval`, so the ids are the ones that
+level's load gives. Lines without it load the map as before.
 
 `area`, `corridor`, `landmark`, `a` and `b` are an area id or a list of ids taken as one region (a corridor
 drawn as several pieces of the same name). Every target is then made walkable: a point outside every area
@@ -56,6 +66,8 @@ DIRS = {
     "north-east": (1.0, 1.0), "north-west": (-1.0, 1.0), "south-east": (1.0, -1.0), "south-west": (-1.0, -1.0),
 }
 INSET = 1.0  # metres in from a corner or an end
+END_BAND = 1.5  # metres: how far short of a region's extent its end wall may reach (extreme_end)
+STRAIGHT = 0.5  # area / long-axis box below which a corridor has arms (past_point takes the local axis)
 EPS = 1e-6
 
 
@@ -189,10 +201,22 @@ def interior_point(polys):
 def offset_point(polys, direction, metres):
     if direction not in ("north", "south", "east", "west"):
         raise SpecError(f"offset direction must be cardinal, not {direction!r}")
-    x0, y0, x1, y1 = bbox(polys)
     ix, iy = interior_point(polys)
-    return {"north": (ix, y1 + metres), "south": (ix, y0 - metres),
-            "east": (x1 + metres, iy), "west": (x0 - metres, iy)}[direction]
+    dx, dy = DIRS[direction]
+    # Where a ray from the interior point leaves the landmark for the last time: its wall on that side at
+    # that height, which in a building drawn askew lies short of the box around it.
+    exits = []
+    for (ax, ay), (bx, by) in (e for p in polys for e in edges(p)):
+        ex, ey = bx - ax, by - ay
+        den = dx * ey - dy * ex
+        if abs(den) < EPS:
+            continue
+        t = ((ax - ix) * ey - (ay - iy) * ex) / den
+        s = ((ax - ix) * dy - (ay - iy) * dx) / den
+        if t >= 0 and -EPS <= s <= 1 + EPS:
+            exits.append(t)
+    t = max(exits, default=0.0) + metres
+    return (ix + t * dx, iy + t * dy)
 
 
 def corner_point(polys, corner):
@@ -218,10 +242,78 @@ def end_point(polys, end, start=None):
         d = DIRS[end]
         side = 1 if u[0] * d[0] + u[1] * d[1] > 0 else -1
         if abs(u[0] * d[0] + u[1] * d[1]) < 0.5 * math.hypot(*d):
-            raise SpecError(f"the long axis does not run {end!r}")
+            if "-" in end or straightness(polys) >= STRAIGHT:
+                raise SpecError(f"the long axis does not run {end!r}")
+            # A region with arms (an H- or L-shaped corridor) has no one long axis along the named
+            # direction: its end that way is the arm that reaches farthest that way.
+            return extreme_end(polys, d)
     else:
         raise SpecError(f"unknown end {end!r}")
     return snap(ends[side], polys)
+
+
+def extreme_end(polys, d):
+    """The end of a region farthest in cardinal direction d: across d, the middle of its boundary within
+    END_BAND of its extent that way (the end wall, also when it is drawn a little slanted); along d, that
+    wall where it crosses the middle, INSET back in."""
+    n = math.hypot(*d)
+    dx, dy = d[0] / n, d[1] / n
+    along = lambda q: q[0] * dx + q[1] * dy
+    across = lambda q: -q[0] * dy + q[1] * dx
+    samples = [s for p in polys for s in boundary_samples(p)]
+    top = max(along(q) for q in samples)
+    wall = [q for q in samples if along(q) >= top - END_BAND]
+    mid = sum(across(q) for q in wall) / len(wall)
+    at = max(along(q) for q in wall if abs(across(q) - mid) <= 0.25) - INSET
+    return snap((at * dx - mid * dy, at * dy + mid * dx), polys)
+
+
+def straightness(polys):
+    """Area over the area of the region's box along its long axis: near 1 for a straight corridor, small for
+    one with arms (an H, an L)."""
+    (cx, cy), u, tmin, tmax = long_axis(polys)
+    ss = [-(x - cx) * u[1] + (y - cy) * u[0] for p in polys for x, y in p]
+    box = (tmax - tmin) * (max(ss) - min(ss))
+    return region_moments(polys)[0] / box if box > 0 else 1.0
+
+
+def cross_section(base, u, polys, cap=30.0):
+    """The middle of the region's cross-section through `base` (a point on or near one wall) square to u,
+    at most `cap` wide, and its width (None where the region is not there)."""
+    for sign in (1, -1):
+        nx, ny = -u[1] * sign, u[0] * sign
+        if in_region((base[0] + 0.3 * nx, base[1] + 0.3 * ny), polys):
+            w = 0.3
+            while w < cap and in_region((base[0] + (w + 0.1) * nx, base[1] + (w + 0.1) * ny), polys):
+                w += 0.1
+            return (base[0] + w / 2 * nx, base[1] + w / 2 * ny), w
+    return snap(base, polys), None
+
+
+def past_along_arm(landmark, corridor, metres, start):
+    """"past X" in a corridor with arms: along the wall X shares with the corridor (the corridor's boundary
+    within 0.5 m of X), on the middle of the corridor's cross-section there."""
+    lm = [q for p in landmark for q in boundary_samples(p, 0.1)]
+    wall = [q for p in corridor for q in boundary_samples(p, 0.1) if min(dist(q, r) for r in lm) <= 0.5]
+    if len(wall) < 3:
+        raise SpecError("the landmark does not line the corridor")
+    n = len(wall)
+    cx, cy = sum(x for x, _ in wall) / n, sum(y for _, y in wall) / n
+    cxx = sum((x - cx) ** 2 for x, _ in wall) / n
+    cyy = sum((y - cy) ** 2 for _, y in wall) / n
+    cxy = sum((x - cx) * (y - cy) for x, y in wall) / n
+    th = 0.5 * math.atan2(2 * cxy, cxx - cyy)
+    u = (math.cos(th), math.sin(th))
+    proj = [(x - cx) * u[0] + (y - cy) * u[1] for p in landmark for x, y in p]
+    l0, l1 = min(proj), max(proj)
+    ts = (start[0] - cx) * u[0] + (start[1] - cy) * u[1]
+    if abs(ts - (l0 + l1) / 2) < EPS:
+        raise SpecError("the start is level with the landmark: no far side")
+    t = l1 + metres if ts < (l0 + l1) / 2 else l0 - metres
+    # As wide as the arm is beside X: where the point falls in a crossing, keep to the arm's middle line.
+    mid = (l0 + l1) / 2
+    _, width = cross_section((cx + mid * u[0], cy + mid * u[1]), u, corridor)
+    return cross_section((cx + t * u[0], cy + t * u[1]), u, corridor, width or 30.0)[0]
 
 
 def halfway_point(polys):
@@ -252,6 +344,9 @@ def between_point(pa, pb):
 
 def past_point(landmark, corridor, metres, start):
     (cx, cy), u, tmin, tmax = long_axis(corridor)
+    if straightness(corridor) < STRAIGHT:
+        # A corridor with arms: "past X" runs along the arm X lines, not along the whole region's axis.
+        return past_along_arm(landmark, corridor, metres, start)
     proj = [(x - cx) * u[0] + (y - cy) * u[1] for p in landmark for x, y in p]
     l0, l1 = min(proj), max(proj)
     ts = (start[0] - cx) * u[0] + (start[1] - cy) * u[1]
@@ -315,17 +410,25 @@ class Geometry:
         return snap(p, self.everything)
 
 
-def load_geometry(binary, rules, map_path):
+def load_geometry(binary, rules, map_path, level=None):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from plan import fetch_map  # the same /v1/map?frame=map read as the plan pictures
 
-    return Geometry(fetch_map(binary, rules, map_path, None))
+    return Geometry(fetch_map(binary, rules, map_path, level))
+
+
+def eval_command(binary, rules, q):
+    """The `beliefnav eval` call for one line: its map, its level if it names one, its start if it has one."""
+    cmd = [binary, "eval", rules, q["text"], "--map", q["map"], "--format", "json"]
+    if q.get("level") is not None:
+        cmd += ["--level", q["level"]]
+    if q.get("from"):
+        cmd += ["--from", q["from"]]
+    return cmd
 
 
 def run_eval(binary, rules, q):
-    cmd = [binary, "eval", rules, q["text"], "--map", q["map"], "--format", "json"]
-    if q.get("from"):
-        cmd += ["--from", q["from"]]
+    cmd = eval_command(binary, rules, q)
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     try:
         return json.loads(r.stdout)
@@ -360,6 +463,14 @@ def self_test():
         fails.append(f"interior point of a U: {ip}, centroid {centroid(u_shape)}")
     check("offset north", offset_point(room, "north", 2), (5, 6))
     check("offset west", offset_point(room, "west", 1.5), (-1.5, 2))
+    # A room drawn askew (a diamond about (5, 5)): east of it is measured from its wall at the centre's
+    # height (x = 10), not from its box.
+    check("offset of a room drawn askew", offset_point([[(5, 0), (10, 5), (5, 10), (0, 5)]], "east", 2), (12, 5))
+    tilted = [[(0, 0), (10, 2), (9, 7), (-1, 5)]]  # a 10 x 5 room turned by about 11 degrees
+    ix, iy = interior_point(tilted)
+    got = offset_point(tilted, "east", 2)
+    if not (abs(got[1] - iy) < 1e-9 and got[0] < 10 + 2 - 0.1):
+        fails.append(f"east of a tilted room measured from its box: {got}")
     check("corner sw", corner_point(room, "south-west"), (1, 1))
     check("corner ne", corner_point(room, "north-east"), (9, 3))
     check("corner of a 0.8 m booth", corner_point([sq(0, 0, 0.8, 0.8)], "north-west"), (0.4, 0.4))
@@ -403,6 +514,26 @@ def self_test():
         fails.append("unknown id accepted")
     except SpecError:
         pass
+    # An H of corridors (two north-south arms, a crossbar): its long axis runs east-west, so its north end is
+    # the top of the arm reaching farthest north, and "past" a room on an arm runs along that arm.
+    h = [[(0, 0), (2, 0), (2, 9), (20, 9), (20, -6), (22, -6), (22, 14), (20, 14), (20, 11), (2, 11), (2, 20),
+          (0, 20)]]
+    if straightness(h) >= STRAIGHT:
+        fails.append(f"an H counted straight: {straightness(h)}")
+    if straightness(corridor) < STRAIGHT:
+        fails.append(f"a straight corridor counted as having arms: {straightness(corridor)}")
+    check("north end of an H", end_point(h, "north"), (1, 19), 0.1)
+    check("south end of an H", end_point(h, "south"), (21, -5), 0.1)
+    arm_room = [sq(-4, 12, 0, 15)]  # on the west arm, west of it
+    check("past along an arm, southwards", past_point(arm_room, h, 2, start=(1, 19.5)), (1, 10), 0.3)
+    check("past along an arm, northwards", past_point(arm_room, h, 2, start=(1, 0.5)), (1, 17), 0.3)
+    # The eval call: a line's level and start reach the binary; a line without them adds neither flag.
+    base = {"text": "t", "map": "m"}
+    if eval_command("b", "r", base) != ["b", "eval", "r", "t", "--map", "m", "--format", "json"]:
+        fails.append(f"eval of a plain line: {eval_command('b', 'r', base)}")
+    full = eval_command("b", "r", {**base, "level": "Main:1", "from": "s"})
+    if full[-4:] != ["--level", "Main:1", "--from", "s"]:
+        fails.append(f"eval with level and start: {full}")
     for f in fails:
         print("FAIL", f, file=sys.stderr)
     print(f"points.py self-test: {'ok' if not fails else f'{len(fails)} failed'}")
@@ -426,9 +557,10 @@ def main():
     geo = {}
     rows = []
     for q in queries:
-        if q["map"] not in geo:
-            geo[q["map"]] = load_geometry(a.bin, a.rules, q["map"])
-        g = geo[q["map"]]
+        key = (q["map"], q.get("level"))  # one load per map and level
+        if key not in geo:
+            geo[key] = load_geometry(a.bin, a.rules, q["map"], q.get("level"))
+        g = geo[key]
         try:
             t = g.target(q["kind"], q["spec"], q.get("from"))
         except (SpecError, KeyError) as e:
