@@ -23,9 +23,9 @@ What each kind of spec means (the rules the writer of the set had in mind, made 
   axes (1 m from each wall of a square corner; at most half the area's width or depth), snapped into the
   area if that leaves it.
 - end {area, end}: on the area's long (principal) axis through its centroid, 1 m in from the end whose
-  direction is nearest the named one; "far" is the end farther from the robot's start. Where the long axis
-  runs more than 60 degrees off a cardinal end (a corridor with arms: an H, an L), the end is the arm that
-  reaches farthest that way: the middle of the boundary within 1.5 m of the extent, 1 m back in.
+  direction is nearest the named one; "far" is the end farther from the robot's start. In a corridor with
+  arms (an H, an L, a corridor with a side branch: its area under half its long-axis box) a cardinal end is
+  the arm that reaches farthest that way: the middle of the boundary within 1.5 m of the extent, 1 m back in.
 - halfway {area}: the middle of the long axis (halfway between its two ends), on the axis.
 - between {a, b}: the midpoint of the closest points of A and B; where the closest pairs form a band
   (walls facing each other across a corridor) the middle of that band.
@@ -241,12 +241,13 @@ def end_point(polys, end, start=None):
     elif end in DIRS:
         d = DIRS[end]
         side = 1 if u[0] * d[0] + u[1] * d[1] > 0 else -1
-        if abs(u[0] * d[0] + u[1] * d[1]) < 0.5 * math.hypot(*d):
-            if "-" in end or straightness(polys) >= STRAIGHT:
-                raise SpecError(f"the long axis does not run {end!r}")
-            # A region with arms (an H- or L-shaped corridor) has no one long axis along the named
-            # direction: its end that way is the arm that reaches farthest that way.
+        if "-" not in end and straightness(polys) < STRAIGHT:
+            # A region with arms (an H- or L-shaped corridor): its long axis is no one arm's, and an arm
+            # reaching sideways drags the axis's end off the corridor's end; the end that way is the
+            # arm that reaches farthest that way.
             return extreme_end(polys, d)
+        if abs(u[0] * d[0] + u[1] * d[1]) < 0.5 * math.hypot(*d):
+            raise SpecError(f"the long axis does not run {end!r}")
     else:
         raise SpecError(f"unknown end {end!r}")
     return snap(ends[side], polys)
@@ -524,6 +525,10 @@ def self_test():
         fails.append(f"a straight corridor counted as having arms: {straightness(corridor)}")
     check("north end of an H", end_point(h, "north"), (1, 19), 0.1)
     check("south end of an H", end_point(h, "south"), (21, -5), 0.1)
+    # A north-south corridor with a long branch east near its top: the north end is the corridor's top, not
+    # where the long axis (pulled east by the branch) ends.
+    branch = [[(0, 0), (2, 0), (2, 14), (12, 14), (12, 16), (2, 16), (2, 20), (0, 20)]]
+    check("north end of a corridor with a branch", end_point(branch, "north"), (1, 19), 0.6)
     arm_room = [sq(-4, 12, 0, 15)]  # on the west arm, west of it
     check("past along an arm, southwards", past_point(arm_room, h, 2, start=(1, 19.5)), (1, 10), 0.3)
     check("past along an arm, northwards", past_point(arm_room, h, 2, start=(1, 0.5)), (1, 17), 0.3)
