@@ -13,16 +13,22 @@ def test_exception_hierarchy():
 
 
 def test_bad_phrase_is_a_parse_error_with_span(engine):
-    phrase = "the room next to"
+    phrase = "between " * 40 + "the kitchen"
     with pytest.raises(beliefnav.ParseError) as info:
         engine.ground(phrase)
     err = info.value
-    assert "place was expected" in err.message
+    assert "40 relation words" in err.message
     assert str(err) == err.message
-    assert err.help and "the room next to" in err.help
+    assert err.help and "max_relations" in err.help
     assert err.code == "beliefnav::parse"
     start, end = err.span
     assert 0 <= start <= end <= len(phrase.encode())
+
+
+def test_a_phrase_cut_short_is_answered_and_asks(engine):
+    g = engine.ground("the room next to")
+    assert g["status"] != "ok"
+    assert any(i["text"] == "next to" for i in g["ignored"])
 
 
 def test_missing_map_is_a_map_error(rules, tmp_path):
