@@ -610,3 +610,47 @@ fn on_top_of_is_above() {
     assert_eq!(c.rule, "vertical_prepositions[\"on top of\"]", "{c:#?}");
     assert_eq!(words(landmark(c)), ["restroom", "1006"]);
 }
+
+#[test]
+fn what_a_person_says_around_the_place_is_no_place() {
+    // Hesitations before the verb, what is carried up to a particle or to a place that takes
+    // none, and what to do once there: none of it is a place word.
+    for (input, opener, place) in [
+        ("uh, go to the kitchen", "uh, go to", "the kitchen"),
+        (
+            "okay so just head to the kitchen",
+            "okay so just head to",
+            "the kitchen",
+        ),
+        (
+            "drop the boxes in the kitchen",
+            "drop the boxes in",
+            "the kitchen",
+        ),
+        (
+            "take the letters 2 m past the kitchen",
+            "take the letters",
+            "2 m past the kitchen",
+        ),
+        (
+            "bring the cart halfway between the kitchen and the lobby",
+            "bring the cart",
+            "halfway between the kitchen and the lobby",
+        ),
+    ] {
+        let c = parse(input);
+        let o = c.opener.as_ref().map(|o| at(input, o.span)).unwrap_or("");
+        assert_eq!(o, opener, "{input:?}: {c:#?}");
+        assert_eq!(at(input, c.destination.span).trim(), place, "{input:?}");
+    }
+    for input in [
+        "go to the kitchen and wait there",
+        "go to the kitchen and wait",
+        "go to the kitchen and stop, thanks",
+    ] {
+        let c = parse(input);
+        assert_eq!(words(&c.destination), ["kitchen"], "{input:?}: {c:#?}");
+        assert!(c.destination.appositions.is_empty(), "{input:?}");
+        assert!(c.unread.is_none(), "{input:?}: {:?}", c.unread);
+    }
+}
