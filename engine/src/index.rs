@@ -61,6 +61,11 @@ impl TermIndex {
             for w in words(&a.id) {
                 add(w, &mut mine);
             }
+            // An id the importer gave a level ("w870541268@1": an OSM way on level 1) is said
+            // without it, as the plan labels the way.
+            if let Some((base, _)) = a.id.split_once('@').filter(|(b, _)| !b.is_empty()) {
+                add(normalize_word(base), &mut mine);
+            }
             let mut kinds: Vec<usize> = Vec::new();
             let fields = std::iter::once(a.category.as_str())
                 .chain(a.subcategory.as_deref())

@@ -648,3 +648,19 @@ fn a_count_on_the_side_of_a_corridor_needs_the_end_it_counts_from() {
     assert_eq!(crate::common::goal(&g), "e2", "{:?}", g.top);
     assert_eq!(g.status, Status::Ok, "{:?}", g.question);
 }
+
+#[test]
+fn an_id_the_importer_gave_a_level_is_said_without_it() {
+    use crate::common::{engine_of, raw_map, rect};
+    // OSM ways on a level are imported as `w123@1`; the plan shows `w123`.
+    let e = engine_of(raw_map(
+        "osm ids",
+        vec![
+            rect("w870541268@1", "corridor", 0.0, 0.0, 20.0, 3.0),
+            rect("w870541269@1", "corridor", 0.0, 3.0, 20.0, 6.0),
+        ],
+    ));
+    let g = ground(&e, "halfway along corridor w870541268");
+    assert_eq!(crate::common::goal(&g), "w870541268@1", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}
