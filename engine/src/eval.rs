@@ -1175,6 +1175,14 @@ impl<'a> Eval<'a> {
             );
             self.ignore(what, reason);
         }
+        // "along corridor w999999": a number or id no area has is a name the map lacks, and
+        // what the other words pick without it is a guess.
+        for &u in &words.unmatched_spans {
+            let said = self.text(u);
+            if said.chars().any(|c| c.is_ascii_digit()) {
+                self.ignore(u, format!("no area is named `{said}`"));
+            }
+        }
         self.last_words = (words.req_weight > 0.0, words.unmatched_spans);
         let chain = self.chain_step(StepKind::Precise, span, rules.join(" + "));
         let step = self.push(chain, inputs, b.as_ref(), info);

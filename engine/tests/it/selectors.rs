@@ -663,4 +663,14 @@ fn an_id_the_importer_gave_a_level_is_said_without_it() {
     let g = ground(&e, "halfway along corridor w870541268");
     assert_eq!(crate::common::goal(&g), "w870541268@1", "{:?}", g.top);
     assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+    // A number no area has is a name the map lacks: what "corridor" picks alone is a guess.
+    let g = ground(&e, "halfway along corridor w999");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.text == "w999" && i.reason.contains("no area is named")),
+        "{:?}",
+        g.ignored
+    );
 }
