@@ -1182,6 +1182,10 @@ impl<'a> Builder<'a> {
                     unit = self.vocab.units.get(&key).copied().unwrap_or(0.0);
                     out.rule.push(format!("units[{key:?}]"));
                 }
+                "and_amount" => {
+                    amount += self.vocab.amounts.get(&key).copied().unwrap_or(0.0);
+                    out.rule.push(format!("amounts[{key:?}]"));
+                }
                 _ => {}
             }
         }

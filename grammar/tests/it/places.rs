@@ -288,6 +288,9 @@ fn a_distance_before_a_direction_is_an_offset_in_metres() {
         ("wait 3m north of the main entrance", (3.0, 90.0)),
         ("stop 1.5m east of the kitchen", (1.5, 0.0)),
         ("10ft west of the lobby", (3.048, 180.0)),
+        // An amount after the unit adds to the one before it.
+        ("a metre and a half east of stairs TR05", (1.5, 0.0)),
+        ("two metres and a half north of the kitchen", (2.5, 90.0)),
     ] {
         let c = parse(input);
         let got = offset(&c).unwrap_or_else(|| panic!("{input:?}: no offset: {c:#?}"));
