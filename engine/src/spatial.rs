@@ -144,8 +144,9 @@ const PART_INSIDE: f64 = 1.0;
 
 /// The point of area `j` towards the direction `angle` (compass degrees): its outline's vertices
 /// farthest that way (within 0.5 m of the farthest: a whole wall for a side, one vertex for a
-/// corner), their mean, moved towards the centroid by [`PART_INSIDE`] or a quarter of the way.
-/// `None` when that point is not inside `j` (a ring shape, a very concave area).
+/// corner), their mean, moved towards the centroid by [`PART_INSIDE`] or a quarter of the way;
+/// when that is not inside `j` (a notch at the corner), the farthest of those vertices moved so.
+/// `None` when none is inside (a ring shape, a very concave area).
 pub fn towards(map: &Map, j: usize, angle: f64) -> Option<P2> {
     let d = map.direction(angle);
     let a = &map.areas[j];
@@ -166,8 +167,17 @@ pub fn towards(map: &Map, j: usize, angle: f64) -> Option<P2> {
         return None;
     }
     let mean = tied.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / tied.len() as f64;
-    let to_centre = a.centroid.coords - mean;
-    let step = (to_centre.norm() / 4.0).min(PART_INSIDE);
-    let p = P2::from(mean + to_centre.try_normalize(1e-12)? * step);
-    map.contains(j, &p).then_some(p)
+    let inward = |c: Vector2<f64>| {
+        let to_centre = a.centroid.coords - c;
+        let step = (to_centre.norm() / 4.0).min(PART_INSIDE);
+        Some(P2::from(c + to_centre.try_normalize(1e-12)? * step))
+    };
+    // The mean of a notched corner's vertices can fall in the notch, outside the area: then
+    // the vertex farthest that way whose inward point is inside stands for the corner.
+    let mut tied = tied;
+    tied.sort_by(|p, q| q.coords.dot(&d).total_cmp(&p.coords.dot(&d)));
+    std::iter::once(mean)
+        .chain(tied.iter().map(|p| p.coords))
+        .filter_map(inward)
+        .find(|p| map.contains(j, p))
 }

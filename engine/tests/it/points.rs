@@ -457,3 +457,32 @@ fn halfway_along_a_corridor_of_several_pieces_is_halfway_along_the_whole() {
         point(&g)
     );
 }
+
+#[test]
+fn the_corner_of_a_notched_room_is_by_its_corner_not_its_centre() {
+    use crate::common::{engine_of, raw_map};
+    use beliefnav_engine::map::RawArea;
+    // A 10 m room with a 3 m notch at its south-east corner: the mean of the corner's
+    // vertices, (8.5, 1.5), falls in the notch, outside the room.
+    let room = RawArea::new(
+        "lab",
+        "lab",
+        vec![
+            (0.0, 0.0),
+            (7.0, 0.0),
+            (7.0, 3.0),
+            (10.0, 3.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+        ],
+    );
+    let e = engine_of(raw_map("notched", vec![room]));
+    let g = e.ground("the south east corner of the lab").unwrap();
+    let p = point(&g);
+    let by = |c: [f64; 2]| (p[0] - c[0]).hypot(p[1] - c[1]) < 1.6;
+    assert!(
+        by([7.0, 0.0]) || by([10.0, 3.0]),
+        "{p:?} is not by the corner: {:?}",
+        g.trace.iter().map(|t| &t.note).collect::<Vec<_>>()
+    );
+}
