@@ -305,12 +305,7 @@ def past_along_arm(landmark, corridor, metres, start):
     cxy = sum((x - cx) * (y - cy) for x, y in wall) / n
     th = 0.5 * math.atan2(2 * cxy, cxx - cyy)
     u = (math.cos(th), math.sin(th))
-    proj = [(x - cx) * u[0] + (y - cy) * u[1] for p in landmark for x, y in p]
-    l0, l1 = min(proj), max(proj)
-    ts = (start[0] - cx) * u[0] + (start[1] - cy) * u[1]
-    if abs(ts - (l0 + l1) / 2) < EPS:
-        raise SpecError("the start is level with the landmark: no far side")
-    t = l1 + metres if ts < (l0 + l1) / 2 else l0 - metres
+    t, l0, l1 = far_side(landmark, start, (cx, cy), u, metres)
     # As wide as the arm is beside X: where the point falls in a crossing, keep to the arm's middle line.
     mid = (l0 + l1) / 2
     _, width = cross_section((cx + mid * u[0], cy + mid * u[1]), u, corridor)
@@ -343,17 +338,24 @@ def between_point(pa, pb):
     return (sum(m[0] for m in mids) / len(mids), sum(m[1] for m in mids) / len(mids))
 
 
-def past_point(landmark, corridor, metres, start):
-    (cx, cy), u, tmin, tmax = long_axis(corridor)
-    if straightness(corridor) < STRAIGHT:
-        # A corridor with arms: "past X" runs along the arm X lines, not along the whole region's axis.
-        return past_along_arm(landmark, corridor, metres, start)
+def far_side(landmark, start, c, u, metres):
+    """`metres` beyond the landmark's extent along `u` (through `c`), on its far side from `start`:
+    the position on the axis, and the landmark's extent [l0, l1]."""
+    cx, cy = c
     proj = [(x - cx) * u[0] + (y - cy) * u[1] for p in landmark for x, y in p]
     l0, l1 = min(proj), max(proj)
     ts = (start[0] - cx) * u[0] + (start[1] - cy) * u[1]
     if abs(ts - (l0 + l1) / 2) < EPS:
         raise SpecError("the start is level with the landmark: no far side")
-    t = l1 + metres if ts < (l0 + l1) / 2 else l0 - metres
+    return (l1 + metres if ts < (l0 + l1) / 2 else l0 - metres), l0, l1
+
+
+def past_point(landmark, corridor, metres, start):
+    (cx, cy), u, tmin, tmax = long_axis(corridor)
+    if straightness(corridor) < STRAIGHT:
+        # A corridor with arms: "past X" runs along the arm X lines, not along the whole region's axis.
+        return past_along_arm(landmark, corridor, metres, start)
+    t, l0, l1 = far_side(landmark, start, (cx, cy), u, metres)
     t = max(tmin, min(tmax, t))
     return snap((cx + t * u[0], cy + t * u[1]), corridor)
 

@@ -239,50 +239,83 @@ proptest! {
     /// refused.
     #[test]
     fn words_that_end_on_a_place_always_parse(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..10), english in proptest::collection::vec(any::<proptest::sample::Index>(), 10), mix in proptest::collection::vec(any::<bool>(), 10)) {
-        const ENGLISH: &[&str] = &["sitting", "by", "itself", "my", "colleague", "said", "yesterday",
-            "parcels", "quickly", "hmm", "so", "well", "there", "thing", "we", "talked", "about",
-            "and", "the", "a", "of", "which", "is", "really", "nice", "i", "think", "yes", "no", "why"];
-        let vocab = vocabulary_words();
-        let mut words: Vec<&str> = picks
-            .iter()
-            .zip(&english)
-            .zip(&mix)
-            .map(|((p, e), &m)| if m { vocab[p.index(vocab.len())].as_str() } else { ENGLISH[e.index(ENGLISH.len())] })
-            .collect();
-        words.push("the kitchen");
-        let input = words.join(" ");
-        match grammar().parse(&input) {
-            Ok(c) => check_spans(&input, &c.destination),
-            Err(e) => prop_assert!(
-                e.message.contains("at most") || e.message.contains("too tangled"),
-                "{input:?}: {}", e.message
-            ),
-        }
+        let input = format!("{} the kitchen", sentence(&picks, &english, &mix));
+        only_limits_refuse(input.trim_start())?;
     }
 
     /// ...nor is one cut short, whatever its last word: a relation with no place after it is
-    /// kept as such (and reported). Words that hold no place at all are no command either.
+    /// kept as such (and reported).
     #[test]
     fn words_cut_short_anywhere_parse(picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..10), english in proptest::collection::vec(any::<proptest::sample::Index>(), 10), mix in proptest::collection::vec(any::<bool>(), 10)) {
-        const ENGLISH: &[&str] = &["sitting", "by", "itself", "my", "colleague", "said", "yesterday",
-            "parcels", "quickly", "hmm", "so", "well", "there", "thing", "we", "talked", "about",
-            "and", "the", "a", "of", "which", "is", "really", "nice", "i", "think", "yes", "no", "why"];
-        let vocab = vocabulary_words();
-        let words: Vec<&str> = picks
-            .iter()
-            .zip(&english)
-            .zip(&mix)
-            .map(|((p, e), &m)| if m { vocab[p.index(vocab.len())].as_str() } else { ENGLISH[e.index(ENGLISH.len())] })
-            .collect();
-        let input = format!("the kitchen {}", words.join(" "));
-        match grammar().parse(&input) {
-            Ok(c) => check_spans(&input, &c.destination),
-            Err(e) => prop_assert!(
-                e.message.contains("at most") || e.message.contains("too tangled"),
-                "{input:?}: {}", e.message
-            ),
-        }
+        only_limits_refuse(&format!("the kitchen {}", sentence(&picks, &english, &mix)))?;
     }
+}
+
+/// Words of the vocabulary (`mix` true) and of English, one per pick, joined by spaces.
+fn sentence(
+    picks: &[proptest::sample::Index],
+    english: &[proptest::sample::Index],
+    mix: &[bool],
+) -> String {
+    const ENGLISH: &[&str] = &[
+        "sitting",
+        "by",
+        "itself",
+        "my",
+        "colleague",
+        "said",
+        "yesterday",
+        "parcels",
+        "quickly",
+        "hmm",
+        "so",
+        "well",
+        "there",
+        "thing",
+        "we",
+        "talked",
+        "about",
+        "and",
+        "the",
+        "a",
+        "of",
+        "which",
+        "is",
+        "really",
+        "nice",
+        "i",
+        "think",
+        "yes",
+        "no",
+        "why",
+    ];
+    let vocab = vocabulary_words();
+    let words: Vec<&str> = picks
+        .iter()
+        .zip(english)
+        .zip(mix)
+        .map(|((p, e), &m)| {
+            if m {
+                vocab[p.index(vocab.len())].as_str()
+            } else {
+                ENGLISH[e.index(ENGLISH.len())]
+            }
+        })
+        .collect();
+    words.join(" ")
+}
+
+/// `input` parses, or is refused only for a limit (its length, its tangle).
+fn only_limits_refuse(input: &str) -> Result<(), TestCaseError> {
+    match grammar().parse(input) {
+        Ok(c) => check_spans(input, &c.destination),
+        Err(e) => prop_assert!(
+            e.message.contains("at most") || e.message.contains("too tangled"),
+            "{input:?}: {}",
+            e.message
+        ),
+    }
+    Ok(())
 }
 
 #[test]
