@@ -1042,6 +1042,9 @@ impl<'a> Eval<'a> {
                 if !s.points.is_empty() {
                     self.rec.points.push((c.span, s.points));
                 }
+                if let Some(why) = s.doubt {
+                    self.ignore(c.span, why);
+                }
                 (Some(s.b), s.note)
             }
             Err(why) => {

@@ -93,6 +93,9 @@ impl Eval<'_> {
                 if !s.points.is_empty() {
                     self.rec.points.push((c.span, s.points));
                 }
+                if let Some(why) = s.doubt {
+                    self.ignore(c.span, why);
+                }
                 let step = self.push(chain, inputs, Some(&s.b), StepInfo::note(s.note));
                 Some(Node { b: s.b, step })
             }

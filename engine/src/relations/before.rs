@@ -64,6 +64,7 @@ impl Spatial for Before {
             b: s.b,
             note: Some(s.note.map_or(seen.clone(), |n| format!("{seen}; {n}"))),
             points: s.points,
+            doubt: s.doubt,
         })
     }
 }

@@ -59,6 +59,7 @@ impl Spatial for Beyond {
                 None => seen,
             }),
             points: s.points,
+            doubt: s.doubt,
         })
     }
 }

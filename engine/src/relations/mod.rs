@@ -164,6 +164,9 @@ pub(crate) struct Spread {
     pub note: Option<String>,
     /// The points a point relation ("three metres east of X") put in the areas of `b`.
     pub points: Vec<Placed>,
+    /// Why the relation's own reading is a guess ("past X" along a way with arms): the
+    /// evaluator reports it, so the answer asks.
+    pub doubt: Option<String>,
 }
 
 /// The reason a spatial relation gives when it could not apply, unless it says more.
@@ -177,6 +180,7 @@ impl Spread {
                 b,
                 note: None,
                 points: Vec::new(),
+                doubt: None,
             })
             .ok_or_else(|| NO_AREA.to_string())
     }
@@ -187,6 +191,7 @@ impl Spread {
             b,
             note: Some(note),
             points: Vec::new(),
+            doubt: None,
         })
     }
 

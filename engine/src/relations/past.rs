@@ -28,6 +28,10 @@ use crate::result::{RelationStep, StepKind};
 /// named: a wall's thickness, as real maps leave between a room and its corridor.
 const BESIDE: f64 = 1.0;
 
+/// A way filling less of its axis's box than this has arms (bench/points.py's `STRAIGHT`): the
+/// point along its one long axis may lie in the wrong arm, so it is a guess to confirm.
+const ARMS: f64 = 0.5;
+
 pub(crate) static STEP: RelationStep = RelationStep {
     name: "past",
     did: "put the point that far past {} along the way",
@@ -94,15 +98,16 @@ impl Spatial for Past {
                 }
             };
             for (way, wl) in ways {
+                let arms = way.axis.fill(cx.map, &way.areas) < ARMS;
                 for p in self.points(cx, i, li * wl, way, &from, metres) {
                     w[p.area] += p.weight;
-                    placed.push(p);
+                    placed.push((p, arms));
                 }
             }
         }
         let best = placed
             .iter()
-            .max_by(|a, b| a.weight.total_cmp(&b.weight))
+            .max_by(|a, b| a.0.weight.total_cmp(&b.0.weight))
             .cloned()
             .ok_or_else(|| {
                 let way = if named.is_some() {
@@ -112,6 +117,7 @@ impl Spatial for Past {
                 };
                 format!("no point lies past the landmark along {way} as the robot comes")
             })?;
+        let (best, arms) = best;
         let moved = if best.snapped {
             " (off the way's axis: moved into it)"
         } else {
@@ -129,7 +135,13 @@ impl Spatial for Past {
             cx.label(best.area),
         );
         let mut s = Spread::noted(w, note)?;
-        s.points = placed;
+        s.points = placed.into_iter().map(|(p, _)| p).collect();
+        if arms {
+            s.doubt = Some(format!(
+                "the way past {} has arms (a hall drawn as one H- or L-shaped area): along which of them is a guess",
+                cx.label(best.landmark)
+            ));
+        }
         Ok(s)
     }
 }

@@ -87,6 +87,8 @@ pub(crate) struct Axis {
     pub u: Vector2<f64>,
     across: Vector2<f64>,
     middle_across: f64,
+    /// The extent across `u`.
+    width: f64,
     pub lo: f64,
     pub hi: f64,
 }
@@ -110,9 +112,26 @@ impl Axis {
             u,
             across,
             middle_across: (b0 + b1) / 2.0,
+            width: b1 - b0,
             lo,
             hi,
         })
+    }
+
+    /// How much of the box the axis spans (its extent along and across) the places fill: near
+    /// 1 for a straight corridor, under a half for a hall drawn with arms (an H or an L), whose
+    /// long axis is no one arm's.
+    pub fn fill(&self, map: &Map, areas: &[usize]) -> f64 {
+        let boxed = (self.hi - self.lo) * self.width;
+        if boxed <= 0.0 {
+            return 1.0;
+        }
+        let area: f64 = areas
+            .iter()
+            .flat_map(|&i| map.areas[i].shapes.iter())
+            .map(|s| s.area())
+            .sum();
+        area / boxed
     }
 
     /// The position of `p` along the axis.

@@ -23,7 +23,13 @@ fn corpus(target: &str) -> Vec<(String, String)> {
     let out: Vec<(String, String)> = files
         .iter()
         .filter_map(|f| {
-            let text = String::from_utf8(std::fs::read(f).unwrap()).ok()?;
+            // A fuzzer running on the same folder replaces its own finds as it goes: one gone
+            // since the listing is skipped.
+            let bytes = match std::fs::read(f) {
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => return None,
+                read => read.unwrap(),
+            };
+            let text = String::from_utf8(bytes).ok()?;
             Some((f.display().to_string(), text))
         })
         .collect();
