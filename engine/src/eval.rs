@@ -322,6 +322,22 @@ impl<'a> Eval<'a> {
         true
     }
 
+    /// What an applied relation brings besides its belief: the points it put (for the goal)
+    /// and why its reading is a guess (reported, so the answer asks).
+    fn keep_points_and_doubt(
+        &mut self,
+        span: Span,
+        points: Vec<relations::Placed>,
+        doubt: Option<String>,
+    ) {
+        if !points.is_empty() {
+            self.rec.points.push((span, points));
+        }
+        if let Some(why) = doubt {
+            self.ignore(span, why);
+        }
+    }
+
     fn ignore(&mut self, span: Span, reason: String) {
         self.rec.ignore(span, reason);
     }
@@ -467,8 +483,7 @@ impl<'a> Eval<'a> {
         // "the third room on the north side of the hallway from the west exit": a count from a
         // reference after a landmark with no ordinal of its own counts the enclosing head's.
         let counts_for_head = nested && self.head_rank.is_some() && d.head.ordinal.is_none();
-        let float =
-            nested && !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head);
+        let float = nested && self.hands_back(d);
         let mut sorted = Sorted::default();
         for c in &d.constraints {
             match &c.relation {
@@ -489,7 +504,10 @@ impl<'a> Eval<'a> {
                 Relation::Exclusion { .. }
                 | Relation::Superlative { .. }
                 | Relation::Order { .. } => sorted.post.push(c),
-                _ if float => sorted.floated.push(c),
+                _ if float => {
+                    debug_assert!(handed_back(c), "`handed_back` lists what floats here");
+                    sorted.floated.push(c)
+                }
                 _ => sorted.pending.push((c, false)),
             }
         }
@@ -654,22 +672,9 @@ impl<'a> Eval<'a> {
         let mut early = Vec::new();
         for c in counted {
             for l in c.relation.landmarks() {
-                if l.head.is_empty() || l.constraints.is_empty() || !self.unique(&l.head) {
-                    continue;
+                if self.hands_back(l) {
+                    early.extend(l.constraints.iter().filter(|lc| handed_back(lc)));
                 }
-                // The constraints `sort_constraints` floats to be grounded as the head's.
-                early.extend(l.constraints.iter().filter(|lc| {
-                    !matches!(
-                        lc.relation,
-                        Relation::Region { .. }
-                            | Relation::Unknown { .. }
-                            | Relation::Travel { .. }
-                            | Relation::Origin { .. }
-                            | Relation::Order { .. }
-                            | Relation::Exclusion { .. }
-                            | Relation::Superlative { .. }
-                    )
-                }));
             }
         }
         sorted.pending.extend(early.iter().map(|c| (*c, true)));
@@ -939,6 +944,12 @@ impl<'a> Eval<'a> {
     }
 
     /// Whether a head alone already picks one area with confidence.
+    /// Whether a landmark hands its constraints back to the enclosing head: its head is unique
+    /// on its own ("south of the main hallway between A and B": the hallway needs no help).
+    fn hands_back(&mut self, d: &Description) -> bool {
+        !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head)
+    }
+
     fn unique(&mut self, np: &NounPhrase) -> bool {
         let threshold = self.e.rules.file.result.unique_landmark;
         self.precise(np, &[], None, false)
@@ -1039,12 +1050,7 @@ impl<'a> Eval<'a> {
         let kind = rel.kind();
         let (b, note) = match rel.apply(&cx, &l) {
             Ok(s) => {
-                if !s.points.is_empty() {
-                    self.rec.points.push((c.span, s.points));
-                }
-                if let Some(why) = s.doubt {
-                    self.ignore(c.span, why);
-                }
+                self.keep_points_and_doubt(c.span, s.points, s.doubt);
                 (Some(s.b), s.note)
             }
             Err(why) => {
@@ -1535,6 +1541,22 @@ fn bare_end(landmark: &Description) -> Option<(f64, &[Constraint])> {
         ) => Some((direction.angle, rest)),
         _ => None,
     }
+}
+
+/// The constraints a landmark that [`Eval::hands_back`] gives to the enclosing head to be
+/// grounded there as relations of its own (the last arm of `sort_constraints`); a region or an
+/// order that floats joins the head's regions or count instead, and the rest stay where written.
+fn handed_back(c: &Constraint) -> bool {
+    !matches!(
+        c.relation,
+        Relation::Region { .. }
+            | Relation::Unknown { .. }
+            | Relation::Travel { .. }
+            | Relation::Origin { .. }
+            | Relation::Order { .. }
+            | Relation::Exclusion { .. }
+            | Relation::Superlative { .. }
+    )
 }
 
 /// An apposition with no head of its own that only excludes ("..., not counting the stairs",

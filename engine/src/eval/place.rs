@@ -90,12 +90,7 @@ impl Eval<'_> {
         let chain = self.chain_step(rel.kind(), span, c.rule.clone());
         match outcome {
             Ok(s) => {
-                if !s.points.is_empty() {
-                    self.rec.points.push((c.span, s.points));
-                }
-                if let Some(why) = s.doubt {
-                    self.ignore(c.span, why);
-                }
+                self.keep_points_and_doubt(c.span, s.points, s.doubt);
                 let step = self.push(chain, inputs, Some(&s.b), StepInfo::note(s.note));
                 Some(Node { b: s.b, step })
             }
