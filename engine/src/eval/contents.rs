@@ -19,7 +19,8 @@
 
 use beliefnav_grammar::{Constraint, Description, NounPhrase, Relation, Span};
 
-use super::{Eval, Words};
+use super::words::Words;
+use super::Eval;
 use crate::ctx::Ctx;
 use crate::result::WordMatch;
 use crate::text::{stems, words};
@@ -95,39 +96,41 @@ fn clause_text(input: &str, l: &Description) -> String {
 }
 
 impl Eval<'_> {
-    /// An unknown relation of a description being sorted: a contents clause waits for the
-    /// head's precise update, any other is reported as not understood.
-    pub(super) fn clause_or_unknown(&mut self, c: &Constraint) {
+    /// An unknown relation of a description being sorted: a contents clause, returned, waits
+    /// for the head's precise update; any other is reported as not understood.
+    pub(super) fn clause_or_unknown(&mut self, c: &Constraint) -> Option<Clause> {
         match self.e.contents_clause(self.rec.input(), c) {
             Some(clause) => {
                 self.dummies(&c.dummies, "dummies");
-                self.contents.push(clause);
+                Some(clause)
             }
-            None => self.unknown_relation(c),
+            None => {
+                self.unknown_relation(c);
+                None
+            }
         }
     }
 
-    /// Before a description's head: its contents clauses wait for the head's precise update,
-    /// and its other unknown relations go to the sentence model's phrase (none with the lexical
-    /// matcher). Whether the head has anything to read even without words of its own.
-    pub(super) fn head_clauses(&mut self, d: &Description, clauses: Vec<Clause>) -> bool {
-        // A clause no head read (none should be left) is reported, not carried to another head.
-        for left in std::mem::replace(&mut self.contents, clauses) {
-            self.unknown_relation(&left.constraint);
-        }
+    /// The unknown relations of a description that are not contents clauses: they go with the
+    /// head's words to the sentence model's phrase (none with the lexical matcher).
+    pub(super) fn head_relations(&self, d: &Description, clauses: &[Clause]) -> Vec<Span> {
         let mut relations = self.e.phrase_relations(d);
-        relations.retain(|s| !self.contents.iter().any(|c| c.constraint.span == *s));
-        self.relation_words = relations;
-        !self.relation_words.is_empty() || !self.contents.is_empty()
+        relations.retain(|s| !clauses.iter().any(|c| c.constraint.span == *s));
+        relations
     }
 
     /// The head's contents clauses as required terms of its precise update: the areas of the
     /// kinds whose lists hold the clause's words, among the kinds the head allows.
-    pub(super) fn fill_contents(&mut self, np: &NounPhrase, words: &mut Words, record: bool) {
-        if !record || self.contents.is_empty() {
+    pub(super) fn fill_contents(
+        &mut self,
+        np: &NounPhrase,
+        words: &mut Words,
+        record: bool,
+        clauses: Vec<Clause>,
+    ) {
+        if !record || clauses.is_empty() {
             return;
         }
-        let clauses = std::mem::take(&mut self.contents);
         let n = self.e.map.len();
         let allowed = self.e.phrase_candidates(np);
         // Areas the head's words matched (a kind named loosely, "the room" for a game room

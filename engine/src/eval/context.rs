@@ -71,7 +71,7 @@ impl Eval<'_> {
             .into_iter()
             .flatten()
             .find(|a| cands.contains(a));
-        if played.is_none() && self.dest_excludes {
+        if played.is_none() && self.dest.excludes {
             // "the other phone booth, not the one by whitney": the phrase says which one is
             // the first; its exclusion does the work.
             let chain = self.chain_step(StepKind::Dummy, tok.span, rule);

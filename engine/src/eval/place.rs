@@ -38,15 +38,15 @@ impl Eval<'_> {
         // The head's ordinal, for a relation that may count ("the second room above X" on a
         // plan of one level); the others are built without one.
         let build = relations::Build {
-            ordinal: self.ordinal.as_ref(),
+            ordinal: self.scope.ordinal.as_ref(),
             ..self.build(&ls)
         };
         let Some(built) = relations::build(c, &self.cx(), &build) else {
             return (None, floated);
         };
         if built.counted {
-            self.ordinal = None;
-            self.ordinal_used = true;
+            self.scope.ordinal = None;
+            self.scope.used = true;
         }
         (
             self.place(built.rel.as_ref(), c, c.phrase.span, nodes),
@@ -71,7 +71,10 @@ impl Eval<'_> {
     /// beyond relation of a proximity phrase.
     pub(super) fn robot_point(&self) -> Option<crate::map::geometry::P2> {
         let far_from = self.at.start.map(|f| self.e.map.areas[f].centroid);
-        self.origin.or(self.at.pose.map(|p| p.point())).or(far_from)
+        self.dest
+            .origin
+            .or(self.at.pose.map(|p| p.point()))
+            .or(far_from)
     }
 
     /// Runs a placing relation on its grounded landmarks and records its step; one that cannot

@@ -78,8 +78,13 @@ impl Eval<'_> {
 
 impl Eval<'_> {
     /// "coming from the west wing": grounds the place the robot comes from and keeps the centre
-    /// of its strong support as the robot's position for this phrase.
-    pub(super) fn origin(&mut self, c: &Constraint, landmark: &beliefnav_grammar::Description) {
+    /// of its strong support as the robot's position for this phrase (`None`, reported, when it
+    /// names nothing).
+    pub(super) fn origin(
+        &mut self,
+        c: &Constraint,
+        landmark: &beliefnav_grammar::Description,
+    ) -> Option<crate::map::geometry::P2> {
         let node = self.description(landmark, None, true).0;
         let Some(n) = node.filter(|n| n.b.informative) else {
             let reason = "the place the robot comes from matched nothing on the map".to_string();
@@ -87,18 +92,16 @@ impl Eval<'_> {
             let chain = self.chain_step(StepKind::Ignored, c.phrase.span, c.rule.clone());
             let info = StepInfo::note(Some(format!("{reason}: ignored")));
             self.push(chain, vec![], None, info);
-            return;
+            return None;
         };
         let max_support = self.e.rules.file.updates.max_support;
-        let Some(at) = relations::support_centre(&self.e.map, max_support, &n.b) else {
-            return;
-        };
-        self.origin = Some(at);
+        let at = relations::support_centre(&self.e.map, max_support, &n.b)?;
         let chain = self.chain_step(StepKind::Dummy, c.phrase.span, c.rule.clone());
         let note = format!(
             "frame: robot; it comes from ({:.1}, {:.1}): \"before\", \"past\" and \"the far end\" are measured from there",
             at.x, at.y
         );
         self.push(chain, vec![n.step], None, StepInfo::note(Some(note)));
+        Some(at)
     }
 }
