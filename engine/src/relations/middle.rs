@@ -143,15 +143,8 @@ fn middles(cx: &Context, support: &[(usize, f64)]) -> Result<Spread, String> {
             points.push(p);
         }
     }
-    let best = points
-        .iter()
-        .max_by(|a, b| a.weight.total_cmp(&b.weight))
-        .ok_or(super::NO_AREA)?;
-    let moved = if best.snapped {
-        " (between its pieces: moved into the nearest)"
-    } else {
-        ""
-    };
+    let best = Placed::best(&points).ok_or(super::NO_AREA)?;
+    let moved = best.moved("between its pieces: moved into the nearest");
     let note = format!(
         "the middle of {} itself: ({:.2}, {:.2}) in {}{moved}",
         cx.label(best.landmark),

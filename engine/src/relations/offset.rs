@@ -21,6 +21,9 @@ pub(crate) static STEP: RelationStep = RelationStep {
     did: "put the point at that distance from {}",
 };
 
+/// What the trace says of a point that fell in no area.
+const SNAPPED: &str = "in no area: moved to the nearest walkable point";
+
 /// How far into an area a point outside every area is moved when it is snapped to it (metres):
 /// off its wall, where a robot can stand.
 const SNAP_INSIDE: f64 = 0.3;
@@ -74,11 +77,7 @@ impl Spatial for FromRobot {
         let (area, point) = (placed.area, placed.point);
         let mut w = vec![0.0; cx.map.len()];
         w[area] = 1.0;
-        let moved = if placed.snapped {
-            " (in no area: moved to the nearest walkable point)"
-        } else {
-            ""
-        };
+        let moved = placed.moved(SNAPPED);
         let note = format!(
             "frame: robot; {:.1} m from the robot at ({:.2}, {:.2}) facing {:.0} deg: the point ({:.2}, {:.2}) in {}{moved}",
             self.metres,
@@ -152,16 +151,9 @@ impl Spatial for Offset {
                 placed.push(p);
             }
         }
-        let best = placed
-            .iter()
-            .max_by(|a, b| a.weight.total_cmp(&b.weight))
-            .cloned()
+        let best = Placed::best(&placed)
             .ok_or_else(|| "no walkable point lies that way from the landmark (or it has no side to face it by)".to_string())?;
-        let moved = if best.snapped {
-            " (in no area: moved to the nearest walkable point)"
-        } else {
-            ""
-        };
+        let moved = best.moved(SNAPPED);
         let frame = if self.framed { "landmark" } else { "map" };
         let note = format!(
             "frame: {frame}; {:.1} m from {}'s wall at ({:.2}, {:.2}): the point ({:.2}, {:.2}) in {}{moved}",
@@ -200,6 +192,19 @@ impl Offset {
 }
 
 impl Placed {
+    /// The likeliest of several placed points (the last of equals, as written).
+    pub(crate) fn best(points: &[Placed]) -> Option<&Placed> {
+        points.iter().max_by(|a, b| a.weight.total_cmp(&b.weight))
+    }
+
+    /// What the trace adds to the point when it was moved (` (how)`), else nothing.
+    pub(crate) fn moved(&self, how: &str) -> String {
+        match self.snapped {
+            true => format!(" ({how})"),
+            false => String::new(),
+        }
+    }
+
     /// The walkable point for `p` ([`walkable`]), measured from landmark area `landmark` at
     /// `edge`, with `weight`; `None` when no area of the landmark's level is near.
     pub(crate) fn walkable(

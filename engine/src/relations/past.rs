@@ -118,11 +118,7 @@ impl Spatial for Past {
                 format!("no point lies past the landmark along {way} as the robot comes")
             })?;
         let (best, arms) = best;
-        let moved = if best.snapped {
-            " (off the way's axis: moved into it)"
-        } else {
-            ""
-        };
+        let moved = best.moved("off the way's axis: moved into it");
         let note = format!(
             "frame: robot approach; {metres:.1} m past {}'s far edge at ({:.2}, {:.2}) as seen from ({:.1}, {:.1}), along the way: the point ({:.2}, {:.2}) in {}{moved}",
             cx.label(best.landmark),
