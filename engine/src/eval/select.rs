@@ -70,8 +70,29 @@ impl Eval<'_> {
         ordinal_used: bool,
         counts_from_reference: bool,
     ) -> Option<Node> {
-        // "the inner of the two stairs": depth adjectives rank the head's candidates first.
+        // "the inner of the two stairs": depth adjectives rank the head's candidates first. On
+        // a side with no head word ("the outer (west) side of the corridor") they say which
+        // side it is, which the side's own direction already does: nothing to rank.
+        let names_a_side = d.head.words.is_empty()
+            && d.constraints.iter().any(|c| {
+                matches!(
+                    c.relation,
+                    Relation::Directional {
+                        mode: beliefnav_grammar::DirMode::Auto,
+                        end: false,
+                        count: None,
+                        ..
+                    }
+                )
+            });
         for (tok, order) in &d.head.depths {
+            if names_a_side {
+                self.rec.dummy(
+                    tok.span,
+                    format!("depths[{:?}] (of the side named)", tok.text),
+                );
+                continue;
+            }
             if let Some(n) = node.clone() {
                 let sel = relations::Depth { order: *order };
                 let rule = format!("depths[{:?}]", tok.text);

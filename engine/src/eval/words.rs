@@ -136,9 +136,12 @@ impl Eval<'_> {
             });
             return (node, Said::default());
         }
-        if region && !group {
+        let loose_group = group && ranked && prior.is_none() && !clear_band(&self.e.map, np);
+        if region && (!group || loose_group) {
             // "the west wing" where no area is a wing is read as the west part of the map: a
-            // guess, to be confirmed before the robot drives to what it picks.
+            // guess, to be confirmed before the robot drives to what it picks. So is a group
+            // placed only by its adjectives ("the top row") when no band of areas lies clearly
+            // farthest that way (a building drawn askew).
             let (first, last) = (&np.words[0], &np.words[np.words.len() - 1]);
             let what = Span::new(first.span.start, last.span.end);
             let reason = format!(
@@ -429,4 +432,26 @@ pub(super) struct Words {
     /// updates only): the kind of place the head names.
     pub(super) kinds: Vec<Vec<(usize, f64)>>,
     pub(super) info: StepInfo,
+}
+
+/// Least gap (metres) between a band of areas and the rest for the band to stand apart.
+const BAND_GAP: f64 = 1.0;
+
+/// Whether the areas farthest along the phrase's direction adjectives ("top", "bottom left")
+/// form a band that stands apart: three or more areas (a row, not a corner) whose centres lie
+/// closer together that way than the gap to the next area (and at least [`BAND_GAP`]). On a
+/// plan drawn square the top row is such a band; on a building drawn askew the areas step down
+/// evenly and none is.
+fn clear_band(map: &crate::map::Map, np: &NounPhrase) -> bool {
+    let v: nalgebra::Vector2<f64> = np.directions.iter().map(|d| map.direction(d.angle)).sum();
+    if v.norm() < 1e-9 || map.len() < 3 {
+        return false;
+    }
+    let v = v.normalize();
+    let mut p: Vec<f64> = (0..map.len()).map(|j| projection(map, j, &v)).collect();
+    p.sort_by(|a, b| b.total_cmp(a));
+    (3..p.len()).any(|k| {
+        let (spread, gap) = (p[0] - p[k - 1], p[k - 1] - p[k]);
+        gap >= BAND_GAP && gap > spread
+    })
 }

@@ -50,7 +50,7 @@ impl Spatial for Diagonal {
             // One place along is the next area, not one beyond it: half the across tolerance.
             let spread = sigma(cx, i) / 2.0 * self.tight;
             let weight = |j: usize, u: Vector2<f64>| {
-                let (a, b) = (extent(cx, i, &u), extent(cx, j, &u));
+                let (a, b) = (cx.extent(i, &u), cx.extent(j, &u));
                 let shorter = (a.1 - a.0).min(b.1 - b.0);
                 let shared = a.1.min(b.1) - a.0.max(b.0);
                 let overlap = if shorter > 0.0 {
@@ -71,16 +71,4 @@ impl Spatial for Diagonal {
         let note = "frame: map; across the corridor from the landmark, one place along it".into();
         Spread::noted(out, note)
     }
-}
-
-/// The interval area `j`'s outline covers along the unit vector `u`.
-fn extent(cx: &Context, j: usize, u: &Vector2<f64>) -> (f64, f64) {
-    cx.map.areas[j]
-        .shapes
-        .iter()
-        .flat_map(|s| &s.outer)
-        .map(|p| p.coords.dot(u))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        })
 }

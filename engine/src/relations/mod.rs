@@ -15,6 +15,7 @@
 //! | directional | "north of the lobby" | `directions`, `direction_prefixes` | `Spatial` | `directional.rs` |
 //! | inside | "at the north end of the west wing" | `direction_prefixes`, `direction_nouns` | `Spatial` | `inside.rs` |
 //! | counted | "two doors east of X", "the second office east of X" | `counts`, `ordinals` | `Spatial` | `counted.rs` |
+//! | from end | "the third room from the east end of the top row" (counted within the place, row by row) | `direction_prefixes`, `direction_nouns`, `ordinals` | `Spatial` | `from_end.rs` |
 //! | between | "between 113 and 115" | `between` | `Spatial` | `between.rs` |
 //! | across | "across the hall from the kitchen", "across the main corridor from X" | `across`, `across_links` | `Spatial` | `across.rs` |
 //! | opens onto | "the room that opens onto the main corridor" | `adjacency` (`Opens`) | `Spatial` | `opens.rs` |
@@ -72,6 +73,7 @@ mod end;
 mod exclusion;
 mod faces;
 mod facing;
+mod from_end;
 pub(crate) mod group;
 mod inside;
 mod kind;
@@ -105,6 +107,7 @@ pub(crate) use end::End;
 pub(crate) use exclusion::Exclusion;
 pub(crate) use faces::Faces;
 pub(crate) use facing::{compass, LandmarkFrame};
+pub(crate) use from_end::FromEnd;
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
 pub(crate) use kind::{kind_mask, named_kind};
@@ -325,6 +328,25 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             // corridor, from an end the phrase must name (the head's group pick or order),
             // not away from the corridor.
             counted_by_ordinal(*angle, b)
+        }
+        // "the third room from the east end of the top row": counted within the place from
+        // that end, not within the few areas at the end (from_end.rs).
+        Relation::Directional {
+            angle,
+            mode: DirMode::Inside,
+            count: None,
+            end: true,
+            ..
+        } if b.ordinal.is_some() => {
+            let (n, like) = b.ordinal.cloned()?;
+            Some(Built {
+                rel: Box::new(FromEnd {
+                    angle: *angle,
+                    n: n as i64,
+                    like,
+                }),
+                counted: true,
+            })
         }
         Relation::Directional { angle, mode, .. } => {
             let inside = match mode {
@@ -623,6 +645,18 @@ impl Context<'_> {
         self.map.areas[j].label()
     }
 
+    /// The interval area `j`'s outline covers along the unit vector `u`.
+    pub fn extent(&self, j: usize, u: &nalgebra::Vector2<f64>) -> (f64, f64) {
+        self.map.areas[j]
+            .shapes
+            .iter()
+            .flat_map(|s| &s.outer)
+            .map(|p| p.coords.dot(u))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    }
+
     /// Eq. 12's width around area `i`: `clamp(sqrt(rho |B_i|), sigma_min, sigma_max) * spread`.
     pub fn sigma(&self, i: usize, spread: f64) -> f64 {
         (self.p.rho * self.map.areas[i].size)
@@ -728,6 +762,14 @@ mod tests {
                     angle: 0.0,
                     n: 2,
                     like: None,
+                }),
+            ),
+            (
+                "from end",
+                Box::new(FromEnd {
+                    angle: 0.0,
+                    n: 2,
+                    like: Vec::new(),
                 }),
             ),
             ("between", Box::new(Between { point: false })),

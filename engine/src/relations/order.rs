@@ -4,6 +4,8 @@
 //! `exp(-(rank - n)^2 / 0.5)`. Negative ordinals count from the far end (-1 the last), 0 is
 //! the middle one.
 
+use nalgebra::Vector2;
+
 use super::{Context, Outcome, Selector};
 use crate::belief::Belief;
 
@@ -53,8 +55,12 @@ impl Selector for Order {
                 .collect();
             // Shifted so the first lies at 0: ties are measured in metres along the way.
             let first = line.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
-            let line = line.into_iter().map(|(d, j)| (d - first, j)).collect();
-            return self.count(cx, candidates, line);
+            let line: Vec<(f64, usize)> = line.into_iter().map(|(d, j)| (d - first, j)).collect();
+            let rows = rows(cx, line, &e);
+            return match <[_; 1]>::try_from(rows) {
+                Ok([row]) => self.count(cx, candidates, row),
+                Err(rows) => self.count_rows(cx, candidates, rows),
+            };
         }
         let Some(l) = landmark else {
             return Outcome::Ignored("counted from where? the reference matched nothing".into());
@@ -76,7 +82,59 @@ impl Selector for Order {
     }
 }
 
+/// How much two areas' outlines must overlap across the direction of a count to stand in one
+/// row (metres): rows back to back share a wall and overlap by nothing.
+const ROW_OVERLAP: f64 = 0.05;
+
+/// The rows of a line counted from a bare end along `e`: areas whose outlines overlap across
+/// that direction stand one behind another in a row; rows on the two sides of a corridor, or
+/// back to back, do not overlap. A person counts "the second office from the east" along one
+/// row, not across both.
+pub(super) fn rows(
+    cx: &Context,
+    line: Vec<(f64, usize)>,
+    e: &Vector2<f64>,
+) -> Vec<Vec<(f64, usize)>> {
+    let across = Vector2::new(-e.y, e.x);
+    let mut spans: Vec<((f64, f64), (f64, usize))> = line
+        .into_iter()
+        .map(|x| (cx.extent(x.1, &across), x))
+        .collect();
+    spans.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0).then(a.1 .1.cmp(&b.1 .1)));
+    let mut rows: Vec<Vec<(f64, usize)>> = Vec::new();
+    let mut reach = f64::NEG_INFINITY;
+    for ((lo, hi), x) in spans {
+        match rows.last_mut() {
+            Some(row) if lo < reach - ROW_OVERLAP => {
+                row.push(x);
+                reach = reach.max(hi);
+            }
+            _ => {
+                rows.push(vec![x]);
+                reach = hi;
+            }
+        }
+    }
+    if rows.is_empty() {
+        rows.push(Vec::new());
+    }
+    rows
+}
+
 impl Order {
+    /// The n-th of each row ([`count_in_rows`]).
+    fn count_rows(
+        &self,
+        cx: &Context,
+        candidates: &Belief,
+        rows: Vec<Vec<(f64, usize)>>,
+    ) -> Outcome {
+        match count_in_rows(cx, candidates, rows, self.n) {
+            Ok((b, note)) => Outcome::Applied(b, note),
+            Err(why) => Outcome::Ignored(why),
+        }
+    }
+
     /// The n-th of `line` (distance from where the count starts, area), reweighted.
     fn count(&self, cx: &Context, candidates: &Belief, mut line: Vec<(f64, usize)>) -> Outcome {
         super::sort_line(&mut line);
@@ -111,6 +169,74 @@ impl Order {
                 ),
             ),
             None => Outcome::Ignored("no candidate left to count".into()),
+        }
+    }
+}
+
+/// The `n`-th of each of `rows` (`(position from the end, area)`), with what the trace says:
+/// one row's n-th is counted as a line; several rows' are equally likely, so the answer asks
+/// which. An error when no row is that long.
+pub(super) fn count_in_rows(
+    cx: &Context,
+    candidates: &Belief,
+    rows: Vec<Vec<(f64, usize)>>,
+    n: i64,
+) -> Result<(Belief, String), String> {
+    let several = rows.len() > 1;
+    let mut picked: Vec<(Vec<usize>, Vec<f64>, f64)> = Vec::new();
+    let mut longest = 0;
+    for mut row in rows {
+        super::sort_line(&mut row);
+        longest = longest.max(row.len());
+        if let Ok(target) = target_index(n, row.len()) {
+            let positions = super::tied_positions(&row);
+            picked.push((row.iter().map(|x| x.1).collect(), positions, target));
+        }
+    }
+    let left = || "no candidate left to count".to_string();
+    match picked.len() {
+        0 if several => Err(format!(
+            "the phrase counts to {} but the longest row has {longest} candidates",
+            n.abs()
+        )),
+        0 => Err(format!(
+            "the phrase counts to {} but only {longest} candidates are in line",
+            n.abs()
+        )),
+        1 => {
+            let (ranked, positions, target) = picked.remove(0);
+            let pick = cx.label(ranked[target as usize]);
+            let b = cx
+                .reweight_at(candidates, &ranked, &positions, target)
+                .ok_or_else(left)?;
+            let what = match several {
+                true => "the one row long enough",
+                false => "one row",
+            };
+            let k = target as usize + 1;
+            let note = format!(
+                "counted {what}, {} candidates, from that end: number {k} is {pick}",
+                ranked.len()
+            );
+            Ok((b, note))
+        }
+        count => {
+            let bump = |rank: f64, target: f64| (-(rank - target).powi(2) / 0.5).exp();
+            let outside = bump(longest as f64 + 1.0, 0.0);
+            let mut w: Vec<f64> = candidates.w.iter().map(|x| x * outside).collect();
+            let mut picks = Vec::new();
+            for (ranked, positions, target) in &picked {
+                for (&j, &pos) in ranked.iter().zip(positions) {
+                    w[j] = candidates.w[j] * bump(pos, *target);
+                }
+                picks.push(cx.label(ranked[*target as usize]));
+            }
+            let b = Belief::from_weights(w).ok_or_else(left)?;
+            let note = format!(
+                "counted each of {count} rows from that end: the count is {}",
+                picks.join(" in one row, ")
+            );
+            Ok((b, note))
         }
     }
 }

@@ -631,6 +631,97 @@ fn a_place_read_only_from_its_adjectives_is_a_guess_to_confirm() {
 }
 
 #[test]
+fn a_row_placed_only_by_its_adjectives_on_a_building_drawn_askew_is_a_guess() {
+    // The two rows turned by 20 degrees, north still up: the offices step down evenly, and no
+    // band of them is clearly the top row.
+    let (s, c) = 20f64.to_radians().sin_cos();
+    let turn = |(x, y): (f64, f64)| (c * x - s * y, s * x + c * y);
+    let mut areas = Vec::new();
+    for (k, x) in [0.0, 10.0, 20.0].into_iter().enumerate() {
+        for (id, y0, y1) in [(format!("s{k}"), 0.0, 5.0), (format!("n{k}"), 8.0, 13.0)] {
+            let corners = [(x, y0), (x + 10.0, y0), (x + 10.0, y1), (x, y1)];
+            let polygon = corners.into_iter().map(turn).collect();
+            areas.push(beliefnav_engine::map::RawArea::new(&id, "office", polygon));
+        }
+    }
+    let raw = crate::common::raw_map("askew rows", areas);
+    let e = crate::common::engine_of(raw);
+    let g = ground(&e, "the third office from the east end of the top row");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    assert!(
+        g.ignored
+            .iter()
+            .any(|i| i.text == "row" && i.reason.contains("no area is")),
+        "{:?}",
+        g.ignored
+    );
+    // Drawn square, the top row stands apart: the same count is an answer.
+    let g = ground(
+        &two_rows(),
+        "the third office from the east end of the top row",
+    );
+    assert_eq!(crate::common::goal(&g), "n0", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}
+
+#[test]
+fn a_count_from_an_end_runs_along_each_row_and_asks_which() {
+    let e = two_rows();
+    // Offices on both sides of the hall: the second from the east is s1 or n1, not the other
+    // office level with the first.
+    for (said, want) in [
+        ("the second office from the east", ["s1", "n1"]),
+        (
+            "the third office from the east end of the hall",
+            ["s0", "n0"],
+        ),
+        (
+            "the first office from the west along the hall",
+            ["s0", "n0"],
+        ),
+    ] {
+        let g = ground(&e, said);
+        assert_eq!(g.status, Status::Ambiguous, "{said}: {:?}", g.top);
+        let top: Vec<&str> = g.top.iter().take(2).map(|r| r.id.as_str()).collect();
+        assert!(want.iter().all(|w| top.contains(w)), "{said}: {:?}", g.top);
+        let q = g.question.unwrap_or_default();
+        assert!(want.iter().all(|w| q.contains(w)), "{said}: {q}");
+    }
+    // One side named: one row, one answer.
+    let g = ground(
+        &e,
+        "the second office from the east on the north side of the hall",
+    );
+    assert_eq!(crate::common::goal(&g), "n1", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+    // A row too short for the count is no row to count in.
+    let g = ground(&e, "the fourth office from the east");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+#[test]
+fn a_depth_word_on_a_side_names_the_side_and_ranks_nothing() {
+    let e = two_rows();
+    let g = ground(
+        &e,
+        "the second office from the east on the outer (north) side of the hall",
+    );
+    assert_eq!(crate::common::goal(&g), "n1", "{:?}", g.top);
+    let outer = |k: StepKind| g.chain.iter().any(|c| c.kind == k && c.text == "outer");
+    assert!(outer(StepKind::Dummy), "{:?}", g.chain);
+    assert!(!outer(StepKind::Superlative), "{:?}", g.chain);
+    // With a head word it still ranks: "the outer office".
+    let g = ground(&e, "the outer office on the north side of the hall");
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.kind == StepKind::Superlative && c.text == "outer"),
+        "{:?}",
+        g.chain
+    );
+}
+
+#[test]
 fn a_count_on_the_side_of_a_corridor_needs_the_end_it_counts_from() {
     let e = column();
     // Along the row that lines the corridor, not away from it; from an end that is said.
