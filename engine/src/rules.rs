@@ -633,6 +633,7 @@ pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
     text.len().saturating_sub(1)
 }
 
+/// The keys of a vocabulary class.
 fn keys<T>(m: &BTreeMap<String, T>) -> Vec<String> {
     m.keys().cloned().collect()
 }

@@ -253,8 +253,6 @@ pub struct ResultParams {
     pub contradiction: f64,
 }
 
-/// The keys of a vocabulary class.
-
 fn default_contradiction() -> f64 {
     1e-6
 }
