@@ -134,7 +134,8 @@ fn middles(cx: &Context, support: &[(usize, f64)]) -> Result<Spread, String> {
         let ids: Vec<usize> = part.iter().map(|s| s.0).collect();
         let weight = part.iter().map(|s| s.1).fold(0.0, f64::max);
         let middle = match ids.as_slice() {
-            [i] => Some(cx.map.areas[*i].goal),
+            // Its centre, where the robot can stand there; else the interior point it is sent to.
+            [i] => Some(centre(cx, *i)),
             _ => outline_middle(&super::pieces::corners(cx.map, &ids)).map(|m| m.0),
         };
         let Some(m) = middle else { continue };
@@ -155,6 +156,28 @@ fn middles(cx: &Context, support: &[(usize, f64)]) -> Result<Spread, String> {
     let mut s = Spread::noted(w, note)?;
     s.points = points;
     Ok(s)
+}
+
+/// How far from every wall the centre of an area must be for the robot to be sent there
+/// (metres): half a robot's width and a margin. Closer, it goes to the area's interior point.
+const CENTRE_CLEARANCE: f64 = 0.5;
+
+/// The middle of one area as a person means it, its centroid, when it lies inside the area and
+/// clear of its walls; else the area's interior point (where its goal is).
+fn centre(cx: &Context, i: usize) -> P2 {
+    let a = &cx.map.areas[i];
+    let c = a.centroid;
+    let inside = a.shapes.iter().any(|s| s.contains(&c));
+    let clear = a
+        .shapes
+        .iter()
+        .map(|s| s.boundary_distance(&c))
+        .fold(f64::INFINITY, f64::min);
+    if inside && clear >= CENTRE_CLEARANCE {
+        c
+    } else {
+        a.goal
+    }
 }
 
 /// `g(p) = exp(-|p - m|^2 / (2 sigma^2))` around the middle `m` of an outline.

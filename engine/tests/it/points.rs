@@ -438,6 +438,40 @@ fn the_middle_or_a_corner_of_a_place_with_a_nook_is_in_the_place_itself() {
 }
 
 #[test]
+fn the_middle_of_a_place_is_its_centre_where_the_robot_fits() {
+    use crate::common::{engine_of, raw_map, rect};
+    use beliefnav_engine::map::RawArea;
+    // A corridor 1.6 m wide, widening to 3 m over its last 4 m: its centre (11.2, 1.0) is in
+    // the narrow part, 0.58 m from the wall; the interior point it is sent to as an area is in
+    // the wide part, where there is most room.
+    let hall = RawArea::new(
+        "hall",
+        "corridor",
+        vec![
+            (0.0, 0.0),
+            (20.0, 0.0),
+            (20.0, 3.0),
+            (16.0, 3.0),
+            (16.0, 1.6),
+            (0.0, 1.6),
+        ],
+    );
+    let e = engine_of(raw_map(
+        "widening hall",
+        vec![hall, rect("r1", "office", 0.0, 1.6, 8.0, 6.0)],
+    ));
+    let g = e.ground("the middle of the corridor").unwrap();
+    assert_eq!(g.status, Status::Ok, "{:?}", g.top);
+    let c = e.map.areas[e.map.index_of("hall").unwrap()].centroid;
+    assert!(
+        near(point(&g), [c.x, c.y], 0.01),
+        "{:?} vs {c:?}",
+        point(&g)
+    );
+    assert!(c.x < 16.0, "{c:?}");
+}
+
+#[test]
 fn halfway_along_a_corridor_of_several_pieces_is_halfway_along_the_whole() {
     let e = office();
     // The west hallway is two pieces, y 12.5-23.5 and 26-37.5 (x 25-27.5), either side of the
