@@ -6,7 +6,9 @@
 //! precise update then picks areas whose words match, within that prior (paper Eq. 7), ranked
 //! by direction and size adjectives (Eq. 9); appositions refine the result further.
 
-use beliefnav_grammar::{Command, Constraint, Description, DirWord, Relation, Span, Token};
+use beliefnav_grammar::{
+    Command, Constraint, Description, DirMode, DirWord, Relation, Span, Token,
+};
 
 use crate::belief::Belief;
 use crate::ctx::Ctx;
@@ -304,6 +306,48 @@ impl<'a> Eval<'a> {
         }
     }
 
+    /// "the restroom next to E001, on its west side": an apposition that is only a side, said
+    /// with a pronoun (RON `matching.landmark_pronouns`), is that side of the landmark `d` named
+    /// last, as "west of E001"; `None` for any other apposition.
+    fn side_of_landmark(&self, d: &Description, a: &Description) -> Option<Description> {
+        let [c] = a.constraints.as_slice() else {
+            return None;
+        };
+        let Relation::Region { direction, end } = &c.relation else {
+            return None;
+        };
+        let pronouns = &self.e.rules.file.matching.landmark_pronouns;
+        let said = crate::text::words(&c.phrase.text);
+        if !a.head.is_empty()
+            || !a.appositions.is_empty()
+            || !said.iter().any(|w| listed(pronouns, w))
+        {
+            return None;
+        }
+        let landmark = d
+            .constraints
+            .iter()
+            .flat_map(|c| c.relation.landmarks())
+            .max_by_key(|l| l.span.end)?;
+        let relation = Relation::Directional {
+            angle: direction.angle,
+            mode: if *end { DirMode::Inside } else { DirMode::Auto },
+            count: None,
+            landmark: Box::new(landmark.clone()),
+            end: *end,
+            wall: false,
+        };
+        let c = Constraint {
+            relation,
+            rule: format!("{} + matching.landmark_pronouns", c.rule),
+            ..c.clone()
+        };
+        Some(Description {
+            constraints: vec![c],
+            ..a.clone()
+        })
+    }
+
     /// An apposition with a head of its own names the same place ("Leto, the coffee place"); one
     /// whose best area the description before it all but excludes ("the stairs ..., right above
     /// 1011 and 1012" read as "... and 1012") names another: it is reported as contradicted, and
@@ -476,6 +520,8 @@ impl<'a> Eval<'a> {
         );
         node = self.selectors(d, &sorted.post, node, ordinal_used, counts_from_reference);
         for a in d.appositions.iter().filter(|a| !only_excludes(a)) {
+            let of_landmark = self.side_of_landmark(d, a);
+            let a = of_landmark.as_ref().unwrap_or(a);
             let (n, up) = self.description(a, node.clone(), false);
             debug_assert!(up.is_empty(), "top-level descriptions float nothing");
             if let (Some(before), Some(after)) = (&node, &n) {

@@ -700,6 +700,32 @@ fn a_count_from_an_end_runs_along_each_row_and_asks_which() {
 }
 
 #[test]
+fn a_side_said_with_its_after_a_comma_is_the_side_of_the_landmark() {
+    use crate::common::{engine_of, raw_map, rect};
+    // Offices w, b west of lab c (b next to it, w beyond b), n north of it, e east of it.
+    let e = engine_of(raw_map(
+        "its",
+        vec![
+            rect("w", "office", 0.0, 0.0, 4.0, 4.0),
+            rect("b", "office", 4.0, 0.0, 8.0, 4.0),
+            rect("c", "lab", 8.0, 0.0, 12.0, 4.0),
+            rect("n", "office", 8.0, 4.0, 12.0, 8.0),
+            rect("e", "office", 12.0, 0.0, 16.0, 4.0),
+        ],
+    ));
+    // West of the lab, near it: b; read as the west one of the offices near the lab, it was w.
+    for (said, want) in [
+        ("the office near the lab, on its west side", "b"),
+        ("the office near the lab, on its north side", "n"),
+        ("the office near the lab, on its east side", "e"),
+    ] {
+        let g = ground(&e, said);
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{said}: {:?}", g.question);
+    }
+}
+
+#[test]
 fn a_depth_word_on_a_side_names_the_side_and_ranks_nothing() {
     let e = two_rows();
     let g = ground(
