@@ -193,6 +193,29 @@ fn shape_and_orientation_come_from_the_principal_axes() {
 }
 
 #[test]
+fn a_narrow_room_is_a_long_thin_one_not_the_smallest() {
+    use crate::common::{engine_of, raw_map, rect};
+    // A strip 2 m by 8 m between a 2 m by 2 m nook and a big room: the strip is narrow, the
+    // nook is small.
+    let e = engine_of(raw_map(
+        "strip",
+        vec![
+            rect("nook", "room", 0.0, 6.0, 2.0, 8.0),
+            rect("strip", "room", 2.0, 0.0, 4.0, 8.0),
+            rect("big", "room", 4.0, 0.0, 12.0, 8.0),
+        ],
+    ));
+    for (said, want) in [
+        ("the narrow room", "strip"),
+        ("the skinny room", "strip"),
+        ("the small room", "nook"),
+    ] {
+        let g = ground(&e, said);
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+    }
+}
+
+#[test]
 fn inside_an_exit_is_the_area_it_opens_into() {
     let e = engine("maps/spine.geojson");
     is!(e, "the open workspace just inside the west exit" => "WW", StepKind::Containment);
