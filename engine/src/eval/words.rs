@@ -123,9 +123,12 @@ impl Eval<'_> {
                 .iter()
                 .all(|w| self.is_group_word(&crate::text::normalize_word(&w.text)));
         let region = (!matched_any && ranked && !np.words.is_empty()) || group;
+        // "the north side", only a direction: a part of the map too (one place, not a set of
+        // alternatives), though no word of it went unmatched.
+        let part = region || (ranked && !matched_any && np.words.is_empty());
         let b = b.map(|mut b| {
             b.informative = informative;
-            b.region = region;
+            b.region = part;
             b.group = group;
             b
         });

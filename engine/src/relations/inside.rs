@@ -15,6 +15,11 @@
 //! so even when its polygon holds areas (real maps draw rooms over the walkway): those areas,
 //! its own and what borders it are all in play.
 //!
+//! Each place of the support is ranked on its own (the pieces one name joins are one place; a
+//! group or a part of the map named by its adjectives is one place): the support of "the bottom
+//! corridor" holds the readings of that phrase, and the west end of it is the west end of the
+//! likeliest reading, not the reading that lies farthest west.
+//!
 //! When the destination is a point of X itself ("the north-west corner of the game room",
 //! `Constraint::point`), only X's own areas are ranked: a phone room set into that corner of the
 //! game room is not the corner of the game room.
@@ -65,8 +70,36 @@ impl Spatial for Inside {
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
         let e = cx.map.direction(self.angle);
-        let mut base = vec![0.0; cx.map.len()];
         let support = cx.support(landmark);
+        // Each place of the support is ranked on its own: "the west end of the bottom corridor"
+        // is the west end of whichever corridor is the bottom one, not the corridor farthest
+        // west among the readings of "the bottom corridor". A group or a region is one place.
+        let places = if landmark.group || landmark.region {
+            vec![support.clone()]
+        } else {
+            places(cx, &support)
+        };
+        let mut base = vec![0.0; cx.map.len()];
+        for place in &places {
+            for (b, x) in base.iter_mut().zip(self.end_of(cx, landmark, place, &e)) {
+                *b += x;
+            }
+        }
+        Spread::of(base)
+    }
+}
+
+impl Inside {
+    /// The areas of one place of the landmark's support (its areas, what is inside them, what
+    /// borders them), ranked by how far they lie along `e`.
+    fn end_of(
+        &self,
+        cx: &Context,
+        landmark: &Belief,
+        support: &[(usize, f64)],
+        e: &Vector2<f64>,
+    ) -> Vec<f64> {
+        let mut base = vec![0.0; cx.map.len()];
         let mut contained = false;
         for &(i, li) in support.iter().filter(|_| !self.point) {
             for j in cx.map.inside(i) {
@@ -82,26 +115,49 @@ impl Spatial for Inside {
         let open = !landmark.group
             && (!contained || support.first().is_some_and(|&(i, _)| cx.is_corridor(i)));
         if open || landmark.group {
-            for &(i, li) in &support {
+            for &(i, li) in support {
                 base[i] += li;
             }
         }
         rank_by(
             &mut base,
-            |j| cx.map.areas[j].centroid.coords.dot(&e),
+            |j| cx.map.areas[j].centroid.coords.dot(e),
             cx.p.inside_beta,
             0.0,
             None,
         );
         if open && !self.point {
             let top = base.iter().copied().fold(0.0, f64::max);
-            let beside = bordering(cx, &support, &e);
+            let beside = bordering(cx, support, e);
             for (b, x) in base.iter_mut().zip(beside) {
                 *b += top * cx.p.end_neighbour_weight * x;
             }
         }
-        Spread::of(base)
+        base
     }
+}
+
+/// The support split into places: the areas one name joins (the pieces of one corridor,
+/// [`super::pieces::whole`]) are one place, each other area its own.
+fn places(cx: &Context, support: &[(usize, f64)]) -> Vec<Vec<(usize, f64)>> {
+    let mut place_of: Vec<Option<usize>> = vec![None; support.len()];
+    let mut out: Vec<Vec<(usize, f64)>> = Vec::new();
+    for k in 0..support.len() {
+        if place_of[k].is_some() {
+            continue;
+        }
+        let whole = super::pieces::whole(cx.map, support[k].0);
+        let id = out.len();
+        let mut members = Vec::new();
+        for m in k..support.len() {
+            if place_of[m].is_none() && whole.contains(&support[m].0) {
+                place_of[m] = Some(id);
+                members.push(support[m]);
+            }
+        }
+        out.push(members);
+    }
+    out
 }
 
 /// For each area sharing a wall with the support (not in it), `max_i L(i)/max L exp(inside_beta

@@ -511,3 +511,28 @@ fn a_side_of_a_part_named_only_by_adjectives_is_within_it() {
         g.chain
     );
 }
+
+#[test]
+fn the_end_of_a_place_is_the_end_of_the_place_its_words_name_best() {
+    use crate::common::{engine_of, raw_map, rect};
+    // "the bottom corridor" is B (y 0-2); W, short and far west, is a weaker reading of it. The
+    // west end of the bottom corridor is B's west end, not W for lying farthest west.
+    let e = engine_of(raw_map(
+        "two corridors",
+        vec![
+            rect("B", "corridor", 0.0, 0.0, 30.0, 2.0),
+            rect("W", "corridor", -20.0, 0.0, -18.0, 6.0),
+            rect("bw", "office", 0.0, 2.0, 4.0, 6.0),
+            rect("be", "office", 26.0, 2.0, 30.0, 6.0),
+            rect("w1", "office", -18.0, 0.0, -14.0, 4.0),
+        ],
+    ));
+    let g = e.ground("the west end of the bottom corridor").unwrap();
+    let goal = g.goal.as_ref().unwrap();
+    assert_eq!(goal.id, "B", "{:?}", g.top);
+    assert!(goal.point[0] < 4.0, "{:?}", goal.point);
+    let g = e
+        .ground("the office at the west end of the bottom corridor")
+        .unwrap();
+    assert_eq!(crate::common::goal(&g), "bw", "{:?}", g.top);
+}
