@@ -143,8 +143,8 @@ pub fn projection(map: &Map, j: usize, e: &Vector2<f64>) -> f64 {
 const PART_INSIDE: f64 = 1.0;
 
 /// The point of area `j` towards the direction `angle` (compass degrees): its outline's vertices
-/// farthest that way (within 0.5 m of the farthest: a whole wall for a side, one vertex for a
-/// corner), their mean, moved towards the centroid by [`PART_INSIDE`] or a quarter of the way;
+/// farthest that way (within a fifth of its depth that way of the farthest, 0.5 to 1.5 m: a
+/// whole wall for a side, one vertex for a corner), their mean, moved towards the centroid by [`PART_INSIDE`] or a quarter of the way;
 /// when that is not inside `j` (a notch at the corner), the farthest of those vertices moved so.
 /// `None` when none is inside (a ring shape, a very concave area).
 pub fn towards(map: &Map, j: usize, angle: f64) -> Option<P2> {
@@ -155,13 +155,19 @@ pub fn towards(map: &Map, j: usize, angle: f64) -> Option<P2> {
         .iter()
         .flat_map(|s| s.outer.iter().copied())
         .collect();
-    let far = vertices
+    let (near, far) = vertices
         .iter()
         .map(|p| p.coords.dot(&d))
-        .fold(f64::NEG_INFINITY, f64::max);
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    // A wall drawn a little askew is still the wall at that end: the band scales with the
+    // area (a fifth of its depth that way, 0.5 to 1.5 m), so a small room's corner stays one
+    // vertex.
+    let band = (0.2 * (far - near)).clamp(0.5, 1.5);
     let tied: Vec<&P2> = vertices
         .iter()
-        .filter(|p| p.coords.dot(&d) >= far - 0.5)
+        .filter(|p| p.coords.dot(&d) >= far - band)
         .collect();
     if tied.is_empty() {
         return None;

@@ -472,6 +472,23 @@ fn the_middle_of_a_place_is_its_centre_where_the_robot_fits() {
 }
 
 #[test]
+fn the_end_of_a_hall_with_a_wall_drawn_askew_is_the_middle_of_that_wall() {
+    use crate::common::{engine_of, raw_map};
+    use beliefnav_engine::map::RawArea;
+    // The west wall runs from (0, 0) to (0.8, 10): 0.8 m askew over 10 m. Its end is the
+    // middle of that wall, not the corner that happens to lie farthest west.
+    let hall = RawArea::new(
+        "hall",
+        "hall",
+        vec![(0.0, 0.0), (20.0, 0.0), (20.0, 10.0), (0.8, 10.0)],
+    );
+    let e = engine_of(raw_map("askew hall", vec![hall]));
+    let g = e.ground("the west end of the hall").unwrap();
+    let p = point(&g);
+    assert!(near(p, [1.4, 5.0], 1.0), "{p:?}");
+}
+
+#[test]
 fn halfway_along_a_corridor_of_several_pieces_is_halfway_along_the_whole() {
     let e = office();
     // The west hallway is two pieces, y 12.5-23.5 and 26-37.5 (x 25-27.5), either side of the
