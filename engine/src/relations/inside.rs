@@ -15,6 +15,10 @@
 //! so even when its polygon holds areas (real maps draw rooms over the walkway): those areas,
 //! its own and what borders it are all in play.
 //!
+//! A side ("on the north-east side of the foyer"; `Auto` phrases, `beside`) has what borders the
+//! landmark there even when the landmark holds areas: the restrooms off the foyer's north-east
+//! side are on that side of it, though the foyer holds an information desk.
+//!
 //! Each place of the support is ranked on its own (the pieces one name joins are one place; a
 //! group or a part of the map named by its adjectives is one place): the support of "the bottom
 //! corridor" holds the readings of that phrase, and the west end of it is the west end of the
@@ -49,6 +53,9 @@ pub(crate) struct Inside {
     pub angle: f64,
     /// The destination is a point of the landmark itself (a corner, an end).
     pub point: bool,
+    /// A side ("on the north-east side of the foyer"), not an end or a part: what borders the
+    /// landmark there is in play even when the landmark holds areas of its own.
+    pub beside: bool,
 }
 
 /// Whether "on the west side of X" means inside X: X (its top area) contains other areas.
@@ -126,7 +133,7 @@ impl Inside {
             0.0,
             None,
         );
-        if open && !self.point {
+        if (open || self.beside) && !self.point {
             let top = base.iter().copied().fold(0.0, f64::max);
             let beside = bordering(cx, support, e);
             for (b, x) in base.iter_mut().zip(beside) {

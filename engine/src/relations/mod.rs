@@ -359,6 +359,9 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
                 plain(Box::new(Inside {
                     angle: *angle,
                     point: c.point,
+                    // "the restrooms on the north-east side of the foyer": a side of a place
+                    // that holds others is also what borders it there.
+                    beside: *mode == DirMode::Auto,
                 }))
             } else if *mode == DirMode::Auto && lines_a_corridor(cx, b.l[0]) {
                 plain(Box::new(Lining {
@@ -754,6 +757,7 @@ mod tests {
                 Box::new(Inside {
                     angle: 90.0,
                     point: false,
+                    beside: false,
                 }),
             ),
             (

@@ -330,3 +330,33 @@ fn a_bit_and_slightly_say_nothing_a_relation_does_not() {
     let g = e.ground("a bit east of the kitchen").unwrap();
     assert_ne!(g.status, Status::NoMatch, "{:?}", g.top);
 }
+
+#[test]
+fn a_side_of_a_place_that_holds_others_includes_what_borders_it_there() {
+    use crate::common::{engine_of, goal, raw_map, rect};
+    // The foyer holds an information desk, so it is a container; the restrooms border it.
+    let e = engine_of(raw_map(
+        "foyer",
+        vec![
+            rect("foyer", "foyer", 0.0, 0.0, 20.0, 20.0),
+            rect("desk", "information", 10.0, 10.0, 11.0, 11.0),
+            rect("r-ne", "restroom", 20.0, 14.0, 24.0, 20.0),
+            rect("r-sw", "restroom", -4.0, 0.0, 0.0, 4.0),
+            rect("r-far", "restroom", -30.0, 0.0, -26.0, 4.0),
+        ],
+    ));
+    let g = e
+        .ground("the restroom on the north-east side of the foyer")
+        .unwrap();
+    assert_eq!(goal(&g), "r-ne", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+    let g = e
+        .ground("the restroom on the south-west side of the foyer")
+        .unwrap();
+    assert_eq!(goal(&g), "r-sw", "{:?}", g.top);
+    // What lies inside still comes first for a head of its kind.
+    let g = e
+        .ground("the information desk on the north-east side of the foyer")
+        .unwrap();
+    assert_eq!(goal(&g), "desk", "{:?}", g.top);
+}
