@@ -337,17 +337,7 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             count: None,
             end: true,
             ..
-        } if b.ordinal.is_some() => {
-            let (n, like) = b.ordinal.cloned()?;
-            Some(Built {
-                rel: Box::new(FromEnd {
-                    angle: *angle,
-                    n: n as i64,
-                    like,
-                }),
-                counted: true,
-            })
-        }
+        } if b.ordinal.is_some() => from_end(*angle, b),
         Relation::Directional { angle, mode, .. } => {
             let inside = match mode {
                 DirMode::Inside => true,
@@ -438,6 +428,19 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         Relation::Place { relation, .. } => plain(placed(c, *relation, b)),
         _ => None,
     }
+}
+
+/// The head's ordinal counted within the landmark from one of its ends (from_end.rs).
+fn from_end(angle: f64, b: &Build) -> Option<Built> {
+    let (n, like) = b.ordinal.cloned()?;
+    Some(Built {
+        rel: Box::new(FromEnd {
+            angle,
+            n: n as i64,
+            like,
+        }),
+        counted: true,
+    })
 }
 
 /// "the second office east of X": the head's ordinal counts, along `angle`, the areas like
