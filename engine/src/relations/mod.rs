@@ -524,6 +524,12 @@ pub(crate) fn principal_axis(pts: &[P2]) -> Option<(P2, Vector2<f64>)> {
 /// images across a corridor, which no person would put in an order.
 pub(crate) const TIE_COUNT_METRES: f64 = 0.05;
 
+/// The weight a count gives the candidate at position `rank` when it asks for position `target`:
+/// `exp(-(rank - target)^2 / 0.5)`, the n-th 1 and its neighbours a little.
+pub(crate) fn rank_bump(rank: f64, target: f64) -> f64 {
+    (-(rank - target).powi(2) / 0.5).exp()
+}
+
 /// The rank of each entry of a sorted line, entries within [`TIE_COUNT_METRES`] of the one
 /// before sharing the mean rank of their run.
 pub(crate) fn tied_positions(line: &[(f64, usize)]) -> Vec<f64> {
@@ -638,11 +644,24 @@ impl Context<'_> {
         positions: &[f64],
         target: f64,
     ) -> Option<Belief> {
-        let bump = |rank: f64| (-(rank - target).powi(2) / 0.5).exp();
-        let outside = bump(ranked.len() as f64);
+        let outside = rank_bump(ranked.len() as f64, target);
+        self.reweight_lines(b, &[(ranked, positions, target)], outside)
+    }
+
+    /// [`Context::reweight_at`] over several lines at once, each with its own target ("the
+    /// second from the east" in each row): the areas of a line get the bump of their position
+    /// about its target, every other area `outside`.
+    pub fn reweight_lines(
+        &self,
+        b: &Belief,
+        lines: &[(&[usize], &[f64], f64)],
+        outside: f64,
+    ) -> Option<Belief> {
         let mut w: Vec<f64> = b.w.iter().map(|x| x * outside).collect();
-        for (&j, &pos) in ranked.iter().zip(positions) {
-            w[j] = b.w[j] * bump(pos);
+        for &(ranked, positions, target) in lines {
+            for (&j, &pos) in ranked.iter().zip(positions) {
+                w[j] = b.w[j] * rank_bump(pos, target);
+            }
         }
         Belief::from_weights(w)
     }

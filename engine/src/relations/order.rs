@@ -221,17 +221,18 @@ pub(super) fn count_in_rows(
             Ok((b, note))
         }
         count => {
-            let bump = |rank: f64, target: f64| (-(rank - target).powi(2) / 0.5).exp();
-            let outside = bump(longest as f64 + 1.0, 0.0);
-            let mut w: Vec<f64> = candidates.w.iter().map(|x| x * outside).collect();
-            let mut picks = Vec::new();
-            for (ranked, positions, target) in &picked {
-                for (&j, &pos) in ranked.iter().zip(positions) {
-                    w[j] = candidates.w[j] * bump(pos, *target);
-                }
-                picks.push(cx.label(ranked[*target as usize]));
-            }
-            let b = Belief::from_weights(w).ok_or_else(left)?;
+            let outside = super::rank_bump(longest as f64 + 1.0, 0.0);
+            let lines: Vec<(&[usize], &[f64], f64)> = picked
+                .iter()
+                .map(|(ranked, positions, target)| (&ranked[..], &positions[..], *target))
+                .collect();
+            let b = cx
+                .reweight_lines(candidates, &lines, outside)
+                .ok_or_else(left)?;
+            let picks: Vec<String> = picked
+                .iter()
+                .map(|(ranked, _, target)| cx.label(ranked[*target as usize]))
+                .collect();
             let note = format!(
                 "counted each of {count} rows from that end: the count is {}",
                 picks.join(" in one row, ")
