@@ -32,6 +32,10 @@ const BESIDE: f64 = 1.0;
 /// point along its one long axis may lie in the wrong arm, so it is a guess to confirm.
 const ARMS: f64 = 0.5;
 
+/// How far beyond the landmark's reach and the distance (metres) the arm of a way it is measured
+/// on runs: a corridor's width, so the arm's axis is the corridor's and not the room's wall.
+const ARM_MARGIN: f64 = 3.0;
+
 pub(crate) static STEP: RelationStep = RelationStep {
     name: "past",
     did: "put the point that far past {} along the way",
@@ -98,8 +102,8 @@ impl Spatial for Past {
                 }
             };
             for (way, wl) in ways {
-                let arms = way.axis.fill(cx.map, &way.areas) < ARMS;
-                for p in self.points(cx, i, li * wl, way, &from, metres) {
+                let (axis, arms) = arm(cx, i, way, metres);
+                for p in self.points(cx, i, li * wl, (&way.areas, &axis), &from, metres) {
                     w[p.area] += p.weight;
                     placed.push((p, arms));
                 }
@@ -143,18 +147,17 @@ impl Spatial for Past {
 }
 
 impl Past {
-    /// The points `metres` (spread as said) past landmark area `i` along `way`, away from
-    /// `from`; none when the robot is level with the landmark along the way.
+    /// The points `metres` (spread as said) past landmark area `i` along the way (its areas and
+    /// the axis by `i`), away from `from`; none when the robot is level with the landmark.
     fn points(
         &self,
         cx: &Context,
         i: usize,
         weight: f64,
-        way: &Way,
+        (areas, a): (&[usize], &Axis),
         from: &P2,
         metres: f64,
     ) -> Vec<Placed> {
-        let a = &way.axis;
         let (l0, l1) = a.extent_of(cx.map, i);
         let r = a.t(from);
         let mid = (l0 + l1) / 2.0;
@@ -175,7 +178,7 @@ impl Past {
                 let along = (metres + k * s).max(0.0);
                 let t = (start + sign * along).clamp(a.lo, a.hi);
                 let wk = weight * (-(k * k) / 2.0).exp();
-                Placed::within(cx, &way.areas, a.at(t), (i, edge, wk))
+                Placed::within(cx, areas, a.at(t), (i, edge, wk))
             })
             .collect()
     }
@@ -202,6 +205,34 @@ impl Past {
             b,
             format!("no distance: past it and on the way; {}", notes.join("; ")),
         )
+    }
+}
+
+/// The axis the point past landmark area `i` is measured on, and whether it is a guess. A way
+/// with arms (a hall drawn as one H- or L-shaped area) is measured along the arm by the landmark:
+/// the part of the way within the landmark's reach, the distance and [`ARM_MARGIN`] of its
+/// centre. That is a guess only when the part has arms itself (the landmark by a junction).
+fn arm(cx: &Context, i: usize, way: &Way, metres: f64) -> (Axis, bool) {
+    if way.axis.fill(cx.map, &way.areas) >= ARMS {
+        return (way.axis, false);
+    }
+    let area = &cx.map.areas[i];
+    let reach = pieces::corners(cx.map, &[i])
+        .iter()
+        .map(|p| (p - area.centroid).norm())
+        .fold(0.0, f64::max);
+    // The arm is of the way's areas the landmark borders: a side corridor joined to the hall by
+    // the landmark would bend the arm's axis.
+    let by: Vec<usize> = way
+        .areas
+        .iter()
+        .copied()
+        .filter(|&j| cx.map.gap(i, j) <= BESIDE)
+        .collect();
+    let areas = if by.is_empty() { &way.areas } else { &by };
+    match Axis::local(cx.map, areas, area.centroid, reach + metres + ARM_MARGIN) {
+        Some((local, fill)) => (local, fill < ARMS),
+        None => (way.axis, true),
     }
 }
 

@@ -79,6 +79,12 @@ pub(crate) fn whole(map: &Map, j: usize) -> Vec<usize> {
     out
 }
 
+/// The grid [`Axis::local`] samples has this many points from the centre to the edge of its disk.
+const LOCAL_STEPS: f64 = 12.0;
+
+/// Fewer grid points than this in the disk: too little of the place to give it an axis.
+const LOCAL_MIN: usize = 12;
+
 /// The long axis of a place: the principal axis `u` of its outline's corners, through the
 /// middle of its extent across `u`, and the extent `[lo, hi]` along `u`.
 #[derive(Debug, Clone, Copy)]
@@ -96,8 +102,36 @@ pub(crate) struct Axis {
 impl Axis {
     /// The axis of the areas `areas`; `None` for fewer than two corners.
     pub fn of(map: &Map, areas: &[usize]) -> Option<Axis> {
-        let pts = corners(map, areas);
-        let (origin, u) = super::principal_axis(&pts)?;
+        Axis::through(&corners(map, areas))
+    }
+
+    /// The axis of the part of `areas` within `radius` of `near`, from a grid of points inside
+    /// them: the arm `near` lies by of a hall drawn as one H- or L-shaped area, whose own long
+    /// axis is no arm's. `None` when fewer than [`LOCAL_MIN`] grid points fall in that part.
+    /// With it, its fill: the share of the axis's box the part fills.
+    pub fn local(map: &Map, areas: &[usize], near: P2, radius: f64) -> Option<(Axis, f64)> {
+        let step = radius / LOCAL_STEPS;
+        let n = (2.0 * LOCAL_STEPS) as i32;
+        let pts: Vec<P2> = (0..=n)
+            .flat_map(|a| (0..=n).map(move |b| (a, b)))
+            .map(|(a, b)| {
+                near + Vector2::new(f64::from(a) * step - radius, f64::from(b) * step - radius)
+            })
+            .filter(|p| (p - near).norm() <= radius && areas.iter().any(|&j| map.contains(j, p)))
+            .collect();
+        if pts.len() < LOCAL_MIN {
+            return None;
+        }
+        let axis = Axis::through(&pts)?;
+        // Each point stands for a cell of the grid; half a cell more either way for the edges.
+        let boxed = (axis.hi - axis.lo + step) * (axis.width + step);
+        let fill = pts.len() as f64 * step * step / boxed;
+        Some((axis, fill))
+    }
+
+    /// The principal axis of `pts`, their extent along it and across.
+    fn through(pts: &[P2]) -> Option<Axis> {
+        let (origin, u) = super::principal_axis(pts)?;
         let across = Vector2::new(-u.y, u.x);
         let extent = |v: &Vector2<f64>| {
             pts.iter()

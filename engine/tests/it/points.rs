@@ -539,39 +539,41 @@ fn the_corner_of_a_notched_room_is_by_its_corner_not_its_centre() {
 }
 
 #[test]
-fn past_a_place_along_a_hall_with_arms_is_a_guess_to_confirm() {
+fn past_a_place_along_a_hall_with_arms_is_along_its_arm_and_a_guess_by_the_bend() {
     use crate::common::{engine_of, raw_map, rect};
     use beliefnav_engine::map::RawArea;
-    // The same two rooms on a straight corridor and on an L-shaped hall drawn as one area:
-    // along the hall's one long axis (its diagonal) the point may lie in the wrong arm.
-    let rooms = || {
-        vec![
-            rect("r1", "office", 10.0, 3.0, 15.0, 8.0),
-            rect("a", "office", 25.0, 3.0, 30.0, 8.0),
-        ]
+    // An L-shaped hall drawn as one area, whose one long axis (its diagonal) is no arm's: past
+    // a room on one arm is along that arm; past the room in the bend, along which arm is a
+    // guess to confirm.
+    let hall = || {
+        RawArea::new(
+            "hall",
+            "corridor",
+            vec![
+                (0.0, 0.0),
+                (30.0, 0.0),
+                (30.0, 3.0),
+                (3.0, 3.0),
+                (3.0, 30.0),
+                (0.0, 30.0),
+            ],
+        )
     };
-    let mut straight = rooms();
-    straight.push(rect("hall", "corridor", 0.0, 0.0, 30.0, 3.0));
-    let mut bent = rooms();
-    bent.push(RawArea::new(
-        "hall",
-        "corridor",
-        vec![
-            (0.0, 0.0),
-            (30.0, 0.0),
-            (30.0, 3.0),
-            (3.0, 3.0),
-            (3.0, 30.0),
-            (0.0, 30.0),
-        ],
-    ));
-    let phrase = "2 m past r1 along the hall";
-    let g = engine_of(raw_map("straight", straight))
-        .ground(Query::new(phrase).from("a"))
+    let map = vec![
+        rect("r1", "office", 10.0, 3.0, 15.0, 8.0),
+        rect("a", "office", 25.0, 3.0, 30.0, 8.0),
+        rect("c", "office", 3.0, 3.0, 8.0, 8.0),
+        hall(),
+    ];
+    let e = engine_of(raw_map("bent", map));
+    let g = e
+        .ground(Query::new("2 m past r1 along the hall").from("a"))
         .unwrap();
     assert_eq!(g.status, Status::Ok, "{:?}", g.ignored);
-    let g = engine_of(raw_map("bent", bent))
-        .ground(Query::new(phrase).from("a"))
+    let p = point(&g);
+    assert!(near(p, [8.0, 1.5], 1.0), "{p:?}");
+    let g = e
+        .ground(Query::new("2 m past c along the hall").from("a"))
         .unwrap();
     assert_eq!(g.status, Status::Partial, "{:?}", g.top);
     assert!(
