@@ -228,6 +228,32 @@ async fn method_not_allowed(req: axum::extract::Request) -> ApiError {
     .help("POST /v1/ground, /v1/plan, /v1/svg and /v1/maps/{id}/ground, /plan, /svg take a JSON body; GET /v1/map, /v1/maps, /v1/maps/{id}, /v1/health, /metrics and / take none")
 }
 
+/// The most bytes the headers of one request may take (names and values).
+pub const MAX_HEAD_BYTES: usize = 64 * 1024;
+
+/// Refuses a request whose headers are larger than [`MAX_HEAD_BYTES`], as JSON 431. hyper's own
+/// bound (its read buffer, about 400 KB) holds only when the head arrives in pieces: one that
+/// arrives whole is parsed whatever its size.
+pub async fn head_limit(req: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let bytes: usize = req
+        .headers()
+        .iter()
+        .map(|(name, value)| name.as_str().len() + value.len() + 4)
+        .sum();
+    if bytes > MAX_HEAD_BYTES {
+        return ApiError::new(
+            StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+            "headers_too_large",
+            format!(
+                "the request's headers are too large ({bytes} bytes, at most {MAX_HEAD_BYTES})"
+            ),
+        )
+        .help("send smaller headers; the query goes in the JSON body")
+        .into_response();
+    }
+    next.run(req).await
+}
+
 /// Any error answer that is not JSON (one a layer or extractor of axum or tower-http made) as
 /// the JSON `{code, message}` of every other error, keeping its status and headers.
 pub async fn json_errors(req: axum::extract::Request, next: axum::middleware::Next) -> Response {

@@ -230,7 +230,8 @@ async fn serve(
             .on_response(DefaultOnResponse::new().level(tracing::Level::INFO).latency_unit(LatencyUnit::Micros)),
         )
         .layer(SetRequestIdLayer::new(x_request_id, Counter::default()))
-        .layer(axum::middleware::map_request(bound_request_id));
+        .layer(axum::middleware::map_request(bound_request_id))
+        .layer(axum::middleware::from_fn(api::head_limit));
     let listener = tokio::net::TcpListener::bind(args.addr)
         .await
         .map_err(|e| {
