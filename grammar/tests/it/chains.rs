@@ -478,6 +478,30 @@ fn group_picks_are_noun_phrases_not_directions() {
 }
 
 #[test]
+fn after_a_head_word_a_direction_of_a_counted_group_is_a_relation_to_it() {
+    // The group pick reads before the first head word only: after one, "north of the two
+    // phone booths" places the head relative to the pair.
+    let c = parse("the storeroom just north of the two little phone booths");
+    assert_eq!(words(&c.destination), ["storeroom"]);
+    match &c.destination.constraints[..] {
+        [k] => match &k.relation {
+            Relation::Directional {
+                angle, landmark, ..
+            } => {
+                assert_eq!(*angle, 90.0);
+                assert_eq!(words(landmark), ["phone", "booths"]);
+                assert_eq!(landmark.head.count.as_ref().map(|x| x.1), Some(2));
+            }
+            r => panic!("{r:?}"),
+        },
+        ks => panic!("{ks:?}"),
+    }
+    let c = parse("the northern of the two offices next to the kitchen");
+    assert_eq!(c.destination.head.directions[0].angle, 90.0);
+    assert_eq!(c.destination.head.count.as_ref().map(|x| x.1), Some(2));
+}
+
+#[test]
 fn a_particle_left_at_the_end_is_kept_apart() {
     // "check in": no place follows the "in", so it is an unknown relation, not a parse error.
     let c = parse("the welcome area where visitors check in");
