@@ -75,7 +75,12 @@ impl Eval<'_> {
         // Written after a landmark ("the last office on the south corridor going east"), it
         // orders the enclosing head's count.
         let heads_count = nested && self.scope.rank.is_some();
-        if d.head.ordinal.is_none() && !heads_count {
+        // "..., counting east from the admin office": it orders the count from the reference.
+        let orders = d
+            .constraints
+            .iter()
+            .any(|k| matches!(k.relation, Relation::Order { .. }));
+        if d.head.ordinal.is_none() && !heads_count && !orders {
             let reason = format!(
                 "`{}` orders a count, and there is none (\"the second room {}\")",
                 self.text(c.span),

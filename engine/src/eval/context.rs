@@ -137,7 +137,7 @@ impl Eval<'_> {
 
 /// The direction of travel a description or one of its landmarks names ("the last office on the
 /// south corridor going east": written after the landmark, it orders the head's count).
-fn travel_in(d: &Description) -> Option<f64> {
+pub(super) fn travel_in(d: &Description) -> Option<f64> {
     d.constraints.iter().find_map(|c| match &c.relation {
         Relation::Travel { direction } => Some(direction.angle),
         r => r.landmarks().into_iter().find_map(travel_in),

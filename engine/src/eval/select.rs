@@ -200,6 +200,7 @@ impl Eval<'_> {
                 n: k,
                 side: true,
                 end: Some(angle),
+                travel: None,
             };
             return self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, None);
         }
@@ -213,6 +214,8 @@ impl Eval<'_> {
             n: k,
             side,
             end: None,
+            // "counting east from the admin office": only what lies beyond it that way.
+            travel: super::context::travel_in(d),
         };
         self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
     }

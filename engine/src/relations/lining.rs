@@ -5,6 +5,7 @@
 //! (behind the row, or past the corridor's end) keep a small share, `LINING_FLOOR`, so a place
 //! that only lies that way is still found when nothing lines the corridor there.
 
+use super::pieces::Axis;
 use super::{Context, Declared, Directional, On, Spatial, Spread};
 use crate::belief::Belief;
 use crate::result::StepKind;
@@ -13,6 +14,21 @@ use crate::result::StepKind;
 /// `support_cutoff` (0.02), so no later step spreads from it or counts it ("the last room at the
 /// east end of the row on the south side of F10"), and above 0, to answer when no row exists.
 const LINING_FLOOR: f64 = 0.01;
+
+/// How far (metres) a lining area lies from its corridor at most: a wall's thickness.
+const BESIDE: f64 = 1.0;
+
+/// A corridor filling less of its axis's box than this has arms (past.rs): its sides are read
+/// along the arm by each area ([`Axis::local`]).
+const ARMS: f64 = 0.5;
+
+/// The radius (metres) of the part of a corridor with arms whose axis sides an area by it.
+const LOCAL_REACH: f64 = 8.0;
+
+/// The cosine between the direction named and a corridor's side under which the direction runs
+/// along the corridor (more than 60 degrees off its sides): "the east side" of a corridor running
+/// east is not one of its sides.
+const ACROSS: f64 = 0.5;
 
 pub(crate) struct Lining {
     /// Compass degrees counter-clockwise from east, north at 90.
@@ -45,16 +61,91 @@ impl Spatial for Lining {
         if top <= 0.0 {
             return Ok(side);
         }
+        let sides = self.sides(cx, super::first(landmarks)?, &on.b);
+        let s_top = side.b.max();
         let w: Vec<f64> = side
             .b
             .w
             .iter()
             .zip(&on.b.w)
-            .map(|(&s, &o)| s * (LINING_FLOOR + (1.0 - LINING_FLOOR) * o / top))
+            .zip(&sides)
+            .map(|((&s, &o), crisp)| match crisp {
+                // Lining the corridor where its sides run across the direction named: on that
+                // side of its axis or not, wherever the half-plane beyond the corridor falls.
+                Some(c) if o > 0.0 => {
+                    s_top * o / top * (LINING_FLOOR * LINING_FLOOR + (1.0 - LINING_FLOOR) * c)
+                }
+                _ => s * (LINING_FLOOR + (1.0 - LINING_FLOOR) * o / top),
+            })
             .collect();
         let mut out = Spread::of(w)?;
         let note = side.note.map_or_else(String::new, |n| format!("{n}; "));
-        out.note = Some(format!("{note}kept to the row that lines the corridor"));
+        let by_axis = if sides.iter().any(Option::is_some) {
+            ", on that side of its axis"
+        } else {
+            ""
+        };
+        out.note = Some(format!(
+            "{note}kept to the row that lines the corridor{by_axis}"
+        ));
         Ok(out)
+    }
+}
+
+impl Lining {
+    /// For each area lining a corridor of the landmark's support, the share of those corridors'
+    /// weight on whose named side it lies, by the corridor's own axis there: a corridor drawn
+    /// askew has its rooms on the north side partly south of those on the south side. `None`
+    /// for an area no corridor's axis sides: not lining one, past its ends, by a junction of a
+    /// corridor drawn with arms, or where the direction named runs along the corridor (more
+    /// than [`ACROSS`] off its sides).
+    fn sides(&self, cx: &Context, landmark: &Belief, on: &Belief) -> Vec<Option<f64>> {
+        let map = cx.map;
+        let e = map.direction(self.angle);
+        let mut on_side = vec![0.0; map.len()];
+        let mut lined = vec![0.0; map.len()];
+        for (j, lj) in cx.support(landmark) {
+            if !cx.is_corridor(j) {
+                continue;
+            }
+            let Some(whole) = Axis::of(map, &[j]) else {
+                continue;
+            };
+            let straight = whole.fill(map, &[j]) >= ARMS;
+            for i in (0..map.len()).filter(|&i| i != j && on.w[i] > 0.0) {
+                if map.gap_within(i, j, BESIDE).is_none() {
+                    continue;
+                }
+                let c = map.areas[i].centroid;
+                let axis = if straight {
+                    whole
+                } else {
+                    // By a junction the part has arms too: which arm's side is a guess.
+                    match Axis::local(map, &[j], c, LOCAL_REACH) {
+                        Some((a, fill)) if fill >= ARMS => a,
+                        _ => continue,
+                    }
+                };
+                let t = axis.t(&c);
+                if t < axis.lo || t > axis.hi {
+                    continue;
+                }
+                let n = axis.across();
+                let cos = n.dot(&e);
+                if cos.abs() < ACROSS {
+                    continue;
+                }
+                let off = axis.off(&c);
+                lined[i] += lj;
+                if off * cos > 0.0 {
+                    on_side[i] += lj;
+                }
+            }
+        }
+        lined
+            .iter()
+            .zip(&on_side)
+            .map(|(&l, &s)| (l > 0.0).then(|| s / l))
+            .collect()
     }
 }

@@ -343,7 +343,10 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
                 DirMode::Inside => true,
                 DirMode::Outside => false,
                 // "the east side of the east wing" where no area is a wing: within that part.
-                DirMode::Auto => is_container(cx, b.l[0]) || b.l[0].region,
+                // A corridor's side is the row lining it, even where rooms are drawn inside it.
+                DirMode::Auto => {
+                    (is_container(cx, b.l[0]) && !lines_a_corridor(cx, b.l[0])) || b.l[0].region
+                }
             };
             if inside {
                 plain(Box::new(Inside {

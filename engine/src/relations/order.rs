@@ -18,6 +18,9 @@ pub(crate) struct Order {
     /// candidates are counted from their own end on that side, by how far they lie that way
     /// (compass degrees, north 90), not from the areas at that edge of the whole map.
     pub end: Option<f64>,
+    /// "counting east from the admin office": the direction the count goes from the reference
+    /// (compass degrees); only what lies beyond the reference that way is counted, by how far.
+    pub travel: Option<f64>,
 }
 
 /// The 0-based index an ordinal names among `len` ranked areas.
@@ -73,11 +76,26 @@ impl Selector for Order {
             .filter(|&j| self.side || l.w[j] < 0.5)
             .collect();
         let counted: Vec<usize> = all.iter().copied().filter(|&j| !cx.uncounted(j)).collect();
-        let line: Vec<(f64, usize)> = if counted.is_empty() { all } else { counted }
-            .into_iter()
-            .map(|j| (cx.distance(l, j), j))
-            .filter(|x| x.0.is_finite())
-            .collect();
+        let pool = if counted.is_empty() { all } else { counted };
+        let line: Vec<(f64, usize)> = match self.travel {
+            Some(angle) => {
+                let Some(from) = super::support_centre(cx.map, cx.p.max_support, l) else {
+                    return Outcome::Ignored(
+                        "counted from where? the reference has no place".into(),
+                    );
+                };
+                let e = cx.map.direction(angle);
+                pool.into_iter()
+                    .map(|j| ((cx.map.areas[j].centroid - from).dot(&e), j))
+                    .filter(|x| x.0 > 0.0)
+                    .collect()
+            }
+            None => pool
+                .into_iter()
+                .map(|j| (cx.distance(l, j), j))
+                .filter(|x| x.0.is_finite())
+                .collect(),
+        };
         self.count(cx, candidates, line)
     }
 }

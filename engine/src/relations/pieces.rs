@@ -173,6 +173,16 @@ impl Axis {
         (p - self.origin).dot(&self.u)
     }
 
+    /// The unit vector across the axis.
+    pub fn across(&self) -> Vector2<f64> {
+        self.across
+    }
+
+    /// How far `p` lies across the axis from its middle line, along [`Axis::across`].
+    pub fn off(&self, p: &P2) -> f64 {
+        (p - self.origin).dot(&self.across) - self.middle_across
+    }
+
     /// The point of the axis at position `t`.
     pub fn at(&self, t: f64) -> P2 {
         self.origin + self.u * t + self.across * self.middle_across

@@ -405,6 +405,72 @@ fn a_corridor_holding_rooms_still_has_what_borders_its_ends() {
 }
 
 #[test]
+fn a_side_of_a_corridor_holding_rooms_is_still_the_row_that_lines_it() {
+    let e = walkway_under_rooms();
+    // ra lies in the walkway's polygon, in its north half; rc borders it on the north. The
+    // north side of the hall is the row along it there, not only what its polygon holds.
+    let g = e.ground("the room on the north side of the hall").unwrap();
+    let p = |id: &str| g.top.iter().find(|t| t.id == id).map_or(0.0, |t| t.p);
+    assert!(p("rc") > 0.3, "{:?}", g.top);
+    assert!(p("rb") < 0.05 && p("rd") < 0.05, "{:?}", g.top);
+}
+
+/// A hall running 20 degrees south of east with five rooms on each side, 6 m apart: its far
+/// rooms on the north side lie south of its near rooms on the south side, and one room on the
+/// south side is much deeper than the others.
+fn askew_hall() -> Engine {
+    let (c, s) = (20f64.to_radians().cos(), -(20f64.to_radians().sin()));
+    let at = |t: f64, a: f64| (t * c - a * s, t * s + a * c);
+    let quad = |id: &str, cat: &str, t0: f64, t1: f64, a0: f64, a1: f64| {
+        beliefnav_engine::map::RawArea::new(
+            id,
+            cat,
+            vec![at(t0, a0), at(t1, a0), at(t1, a1), at(t0, a1)],
+        )
+    };
+    let mut areas = vec![quad("hall", "corridor", 0.0, 32.0, -1.5, 1.5)];
+    for k in 0..5 {
+        let t = 1.0 + 6.0 * f64::from(k);
+        areas.push(quad(&format!("n{k}"), "office", t, t + 6.0, 1.5, 6.5));
+        // s2 is three times as deep as the others.
+        let deep = if k == 2 { -16.5 } else { -6.5 };
+        areas.push(quad(&format!("s{k}"), "office", t, t + 6.0, deep, -1.5));
+    }
+    engine_of(raw_map("askew", areas))
+}
+
+#[test]
+fn a_side_of_a_corridor_drawn_askew_is_its_row_by_the_corridors_axis() {
+    let e = askew_hall();
+    let g = e
+        .ground("the office on the south side of the hall")
+        .unwrap();
+    let south: Vec<f64> = g
+        .top
+        .iter()
+        .filter(|t| t.id.starts_with('s'))
+        .map(|t| t.p)
+        .collect();
+    assert!(south.iter().sum::<f64>() > 0.99, "{:?}", g.top);
+    // The row is the row: the deep office lines the hall as the others do, no less likely.
+    let (lo, hi) = south
+        .iter()
+        .fold((1.0f64, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    assert!(hi - lo < 1e-3, "{:?}", g.top);
+    // Counted east from the first office on that side: the third beyond it.
+    let g = e
+        .ground("the third office on the south side of the hall, counting east from s0")
+        .unwrap();
+    assert_eq!(goal(&g), "s3", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?} {:?}", g.top, g.ignored);
+    // Counted west from the last one, the count goes the other way.
+    let g = e
+        .ground("the first office on the south side of the hall counting west from s4")
+        .unwrap();
+    assert_eq!(goal(&g), "s3", "{:?}", g.top);
+}
+
+#[test]
 fn a_relation_word_is_no_misspelling_of_a_map_term() {
     let e = engine("maps/spine.geojson");
     // "halfway" is one edit from "hallway", but the rules know it (`middles`: "halfway along").

@@ -671,10 +671,20 @@ fn what_a_person_says_around_the_place_is_no_place() {
         "go to the kitchen and wait there",
         "go to the kitchen and wait",
         "go to the kitchen and stop, thanks",
+        // what to do with what is carried, at the very end, is no place either
+        "the kitchen - leave the box there",
+        "the kitchen, and drop the parcels off",
+        "put it in the kitchen",
     ] {
         let c = parse(input);
         assert_eq!(words(&c.destination), ["kitchen"], "{input:?}: {c:#?}");
         assert!(c.destination.appositions.is_empty(), "{input:?}");
         assert!(c.unread.is_none(), "{input:?}: {:?}", c.unread);
     }
+    // ...but where it is left is a place: the relation is kept, not dropped with the cargo.
+    let c = parse("the kitchen, and leave the box outside the door");
+    assert!(
+        !c.destination.appositions.is_empty() || !c.destination.constraints.is_empty(),
+        "{c:#?}"
+    );
 }
