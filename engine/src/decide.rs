@@ -213,10 +213,22 @@ fn ask_or_answer(e: &Ctx, ev: &Evaluated, b: &Belief, k: usize, n_close: usize) 
             question: Some(q),
             options,
         }
-    } else if !ev.ignored.is_empty() || !ev.unsure.is_empty() {
-        // A part not understood, or a kind the sentence model read without being sure: a
-        // best guess to confirm, not an answer to drive to.
-        let q = format!("{not_understood}is it {}?", top[0].label);
+    } else if !ev.ignored.is_empty()
+        || !ev.unsure.is_empty()
+        || top[0].p < e.rules.file.result.ok_min_probability
+    {
+        // A part not understood, a kind the sentence model read without being sure, or a
+        // belief spread so that its best area holds little of it: a best guess to confirm, not
+        // an answer to drive to.
+        let spread = if ev.ignored.is_empty() && ev.unsure.is_empty() {
+            format!(
+                " (it holds {:.0} % of the belief; the rest is spread over other areas)",
+                top[0].p * 100.0
+            )
+        } else {
+            String::new()
+        };
+        let q = format!("{not_understood}is it {}?{spread}", top[0].label);
         Verdict {
             status: Status::Partial,
             top,

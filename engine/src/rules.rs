@@ -221,6 +221,7 @@ impl RuleFile {
             ("result.ambiguity_ratio", self.result.ambiguity_ratio),
             ("result.unique_landmark", self.result.unique_landmark),
             ("result.contradiction", self.result.contradiction),
+            ("result.ok_min_probability", self.result.ok_min_probability),
         ];
         for (name, value) in fractions {
             if !(value.is_finite() && (0.0..=1.0).contains(&value)) {

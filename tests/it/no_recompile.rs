@@ -210,6 +210,33 @@ fn ambiguity_ratio_changes_the_status() {
 }
 
 #[test]
+fn ok_min_probability_changes_the_status() {
+    // The best area holds a little over half of the belief: `ok` by the default floor's side
+    // of it only when the floor is lower.
+    let phrase = "the meeting room at the north-west corner of the building";
+    let floor = |v: &str| {
+        default_rules_with(
+            "ok_min_probability: 0.6",
+            &format!("ok_min_probability: {v}"),
+        )
+    };
+    let g = eval_with(&floor("0.0"), phrase);
+    assert_eq!(g["status"], "ok", "{}", brief(&g));
+    let p = g["top"][0]["p"].as_f64().expect("p");
+    assert!(p < 0.9, "{}", brief(&g));
+    let g = eval_with(&floor("0.9"), phrase);
+    assert_eq!(g["status"], "partial", "{}", brief(&g));
+    assert_eq!(goal(&g), "112");
+    assert!(
+        g["question"]
+            .as_str()
+            .is_some_and(|q| q.contains("of the belief")),
+        "{}",
+        g["question"]
+    );
+}
+
+#[test]
 fn new_synonym_group_member() {
     let text = default_rules_with("\"boardroom\",", "\"boardroom\", \"war room\",");
     let g = eval_with(&text, "the war room near the north exit");

@@ -255,6 +255,10 @@ pub struct ResultParams {
     /// weight it gives its own best area is reported as contradicted (see `Eval::contradictions`).
     #[serde(default = "default_contradiction")]
     pub contradiction: f64,
+    /// An answer is `ok` only when its best area holds at least this share of the belief;
+    /// below, it is a best guess to confirm (`partial`). 0 (older rule files) never applies it.
+    #[serde(default)]
+    pub ok_min_probability: f64,
 }
 
 fn default_contradiction() -> f64 {
