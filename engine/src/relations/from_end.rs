@@ -56,7 +56,7 @@ impl Spatial for FromEnd {
             w[j] = 1.0;
         }
         let within = Belief::from_weights(w).ok_or("no area left to count")?;
-        let (b, note) = count_in_rows(cx, &within, rows(cx, line, &e), self.n)?;
+        let (b, note) = count_in_rows(cx, &within, rows(cx, line, &e), self.n, "that end")?;
         Spread::with(b, format!("within the place, {note}"))
     }
 }

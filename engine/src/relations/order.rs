@@ -2,12 +2,14 @@
 //! the west wing": the candidates (rooms only: `uncounted_categories` are passed over unless
 //! the head asks for them) sorted by distance from the reference; the n-th gets
 //! `exp(-(rank - n)^2 / 0.5)`. Negative ordinals count from the far end (-1 the last), 0 is
-//! the middle one.
+//! the middle one. From a reference midway along a row the count runs both ways, and an n-th
+//! each way is a question; "counting east from X" counts only what lies beyond X that way.
 
 use nalgebra::Vector2;
 
 use super::{Context, Outcome, Selector};
 use crate::belief::Belief;
+use crate::map::geometry::P2;
 
 pub(crate) struct Order {
     /// The head's ordinal (1 when the phrase gave none: "the room from X" is the first).
@@ -62,7 +64,7 @@ impl Selector for Order {
             let rows = rows(cx, line, &e);
             return match <[_; 1]>::try_from(rows) {
                 Ok([row]) => self.count(cx, candidates, row),
-                Err(rows) => self.count_rows(cx, candidates, rows),
+                Err(rows) => self.count_rows(cx, candidates, rows, "that end"),
             };
         }
         let Some(l) = landmark else {
@@ -96,8 +98,46 @@ impl Selector for Order {
                 .filter(|x| x.0.is_finite())
                 .collect(),
         };
+        if self.travel.is_none() && !self.side {
+            if let Some(ways) = both_ways(cx, l, &line) {
+                return self.count_rows(cx, candidates, ways, "the reference, each way");
+            }
+        }
         self.count(cx, candidates, line)
     }
+}
+
+/// A line is a row when its spread across its axis is under this fraction of its spread along.
+const ROW_SHAPE: f64 = 0.25;
+
+/// "the second classroom on the north side counting from the women's restroom", the restroom
+/// midway along the row: a count from a reference inside a row runs both ways from it, and
+/// where both ways have an n-th those are equally likely (the phrase did not say which way).
+/// The two ways (distance from the reference, area) when the candidates lie in a row (their
+/// spread across its axis under [`ROW_SHAPE`] of their spread along it) on both sides of the
+/// reference; `None` otherwise, for a count by distance alone.
+fn both_ways(cx: &Context, l: &Belief, line: &[(f64, usize)]) -> Option<Vec<Vec<(f64, usize)>>> {
+    let pts: Vec<P2> = line.iter().map(|x| cx.map.areas[x.1].centroid).collect();
+    let (mean, u) = super::principal_axis(&pts)?;
+    let across = Vector2::new(-u.y, u.x);
+    let spread = |v: &Vector2<f64>| {
+        let m = pts.iter().map(|p| (p - mean).dot(v).powi(2)).sum::<f64>() / pts.len() as f64;
+        m.sqrt()
+    };
+    if spread(&across) >= ROW_SHAPE * spread(&u) {
+        return None;
+    }
+    // The reference's likeliest place: a mixture's centre may lie mid-row between places.
+    let from = cx.map.areas[cx.support(l).first()?.0].centroid;
+    let (mut ahead, mut behind) = (Vec::new(), Vec::new());
+    for (&x, p) in line.iter().zip(&pts) {
+        if (p - from).dot(&u) >= 0.0 {
+            ahead.push(x);
+        } else {
+            behind.push(x);
+        }
+    }
+    (!ahead.is_empty() && !behind.is_empty()).then(|| vec![ahead, behind])
 }
 
 /// How much two areas' outlines must overlap across the direction of a count to stand in one
@@ -146,8 +186,9 @@ impl Order {
         cx: &Context,
         candidates: &Belief,
         rows: Vec<Vec<(f64, usize)>>,
+        whence: &str,
     ) -> Outcome {
-        match count_in_rows(cx, candidates, rows, self.n) {
+        match count_in_rows(cx, candidates, rows, self.n, whence) {
             Ok((b, note)) => Outcome::Applied(b, note),
             Err(why) => Outcome::Ignored(why),
         }
@@ -199,6 +240,7 @@ pub(super) fn count_in_rows(
     candidates: &Belief,
     rows: Vec<Vec<(f64, usize)>>,
     n: i64,
+    whence: &str,
 ) -> Result<(Belief, String), String> {
     let several = rows.len() > 1;
     let mut picked: Vec<(Vec<usize>, Vec<f64>, f64)> = Vec::new();
@@ -233,7 +275,7 @@ pub(super) fn count_in_rows(
             };
             let k = target as usize + 1;
             let note = format!(
-                "counted {what}, {} candidates, from that end: number {k} is {pick}",
+                "counted {what}, {} candidates, from {whence}: number {k} is {pick}",
                 ranked.len()
             );
             Ok((b, note))
@@ -252,7 +294,7 @@ pub(super) fn count_in_rows(
                 .map(|(ranked, _, target)| cx.label(ranked[*target as usize]))
                 .collect();
             let note = format!(
-                "counted each of {count} rows from that end: the count is {}",
+                "counted each of {count} rows from {whence}: the count is {}",
                 picks.join(" in one row, ")
             );
             Ok((b, note))

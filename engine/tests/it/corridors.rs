@@ -471,6 +471,40 @@ fn a_side_of_a_corridor_drawn_askew_is_its_row_by_the_corridors_axis() {
 }
 
 #[test]
+fn a_count_from_a_place_midway_along_a_row_runs_both_ways() {
+    // Offices a0 a1, then the restroom, then b0 b1, along the north side of a hall.
+    let mut areas = vec![rect("hall", "corridor", 0.0, 0.0, 30.0, 3.0)];
+    for (id, x) in [
+        ("a0", 0.0),
+        ("a1", 6.0),
+        ("wc", 12.0),
+        ("b0", 18.0),
+        ("b1", 24.0),
+    ] {
+        let kind = if id == "wc" { "restroom" } else { "office" };
+        areas.push(rect(id, kind, x, 3.0, x + 6.0, 8.0));
+    }
+    let e = engine_of(raw_map("row", areas));
+    // Each way has a second office: the phrase did not say which way, so it asks.
+    let g = e
+        .ground("the second office on the north side of the hall counting from the restroom")
+        .unwrap();
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
+    assert_eq!(top_two(&g), ["a0", "b1"], "{:?}", g.top);
+    // Said which way, it is one.
+    let g = e
+        .ground("the second office on the north side of the hall counting east from the restroom")
+        .unwrap();
+    assert_eq!(goal(&g), "b1", "{:?}", g.top);
+    // The first office is next to it both ways: still a question, not the nearer by a hair.
+    let g = e
+        .ground("the first office counting from the restroom")
+        .unwrap();
+    assert_eq!(top_two(&g), ["a1", "b0"], "{:?}", g.top);
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
+}
+
+#[test]
 fn a_relation_word_is_no_misspelling_of_a_map_term() {
     let e = engine("maps/spine.geojson");
     // "halfway" is one edit from "hallway", but the rules know it (`middles`: "halfway along").
