@@ -69,7 +69,7 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         .ok_similarity;
     for (phrase, kind) in [
         ("the photocopier", "print station"),
-        ("the supply cupboard", "storage"),
+        ("the supply locker", "storage"),
         ("the machine room with the blinking lights", "server room"),
         ("the refrigerator", "kitchen"),
     ] {
@@ -389,12 +389,16 @@ fn glosses_edited_in_a_rule_file_change_the_answer_without_recompiling() {
         text.contains(printer) && text.contains(storage),
         "glosses moved"
     );
-    // The photocopier now lives in the storage room, by the rule author's word.
+    // The photocopier now lives in the storage room, by the rule author's word (and copiers
+    // are no longer a word for the print station).
+    let copiers = r#""copier", "copy room", "#;
+    assert!(text.contains(copiers), "printer synonyms moved");
     let edited = text
         .replace(printer, r#""printer": "a toner cartridge","#)
+        .replace(copiers, "")
         .replace(
             storage,
-            r#""storage": "the room with the photocopier and the copying machines","#,
+            r#""storage": "the photocopier room, with the photocopiers and the copying machines","#,
         );
     let cache = tempfile::tempdir().unwrap();
     let before = default_spine(cache.path())
@@ -420,9 +424,9 @@ fn glosses_edited_in_a_rule_file_change_the_answer_without_recompiling() {
     let storage = e.kinds.kinds.iter().find(|k| k.label == "storage").unwrap();
     assert!(
         storage.description.starts_with("storage (")
-            && storage
-                .description
-                .ends_with(": the room with the photocopier and the copying machines"),
+            && storage.description.ends_with(
+                ": the photocopier room, with the photocopiers and the copying machines"
+            ),
         "{}",
         storage.description
     );
@@ -453,7 +457,7 @@ fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
     assert_eq!(first.matcher.embed_stats().words_embedded, 0);
     assert_eq!(files(), map_files);
     first
-        .ground("the cupboard toward the spare supplies")
+        .ground("the locker toward the spare supplies")
         .unwrap();
     let kinds = first.kinds.kinds.len();
     let sent_first = first.matcher.embed_stats().words_embedded;
@@ -465,7 +469,7 @@ fn kind_descriptions_are_embedded_once_through_the_disk_cache() {
     // A second engine on the same map and rules finds them on disk: only the query is embedded.
     let second = default_spine(cache.path());
     second
-        .ground("the cupboard toward the spare supplies")
+        .ground("the locker toward the spare supplies")
         .unwrap();
     let sent_second = second.matcher.embed_stats().words_embedded;
     assert_eq!(
