@@ -80,7 +80,7 @@ pub(crate) fn whole(map: &Map, j: usize) -> Vec<usize> {
 }
 
 /// The grid [`Axis::local`] samples has this many points from the centre to the edge of its disk.
-const LOCAL_STEPS: f64 = 12.0;
+const LOCAL_STEPS: f64 = 8.0;
 
 /// Fewer grid points than this in the disk: too little of the place to give it an axis.
 const LOCAL_MIN: usize = 12;
@@ -112,12 +112,23 @@ impl Axis {
     pub fn local(map: &Map, areas: &[usize], near: P2, radius: f64) -> Option<(Axis, f64)> {
         let step = radius / LOCAL_STEPS;
         let n = (2.0 * LOCAL_STEPS) as i32;
+        // Only the grid's points in the places' boxes are tested against their outlines.
+        let in_box = |p: &P2| {
+            areas.iter().any(|&j| {
+                let (lo, hi) = (map.areas[j].lo, map.areas[j].hi);
+                p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y
+            })
+        };
         let pts: Vec<P2> = (0..=n)
             .flat_map(|a| (0..=n).map(move |b| (a, b)))
             .map(|(a, b)| {
                 near + Vector2::new(f64::from(a) * step - radius, f64::from(b) * step - radius)
             })
-            .filter(|p| (p - near).norm() <= radius && areas.iter().any(|&j| map.contains(j, p)))
+            .filter(|p| {
+                (p - near).norm() <= radius
+                    && in_box(p)
+                    && areas.iter().any(|&j| map.contains(j, p))
+            })
             .collect();
         if pts.len() < LOCAL_MIN {
             return None;
