@@ -206,12 +206,16 @@ fn part(e: &Ctx, cmd: &Command, t: &Ranked, i: usize) -> Option<Goal> {
         angle,
         mode: DirMode::Inside,
         count: None,
+        end,
         ..
     } = sole(cmd)?.relation
     else {
         return None;
     };
-    let p = crate::spatial::towards(&e.map, i, angle)?;
+    let along = end
+        .then(|| crate::relations::pieces::Axis::end_towards(&e.map, i, angle))
+        .flatten();
+    let p = crate::spatial::towards(&e.map, i, along.unwrap_or(angle))?;
     Some(Goal {
         towards: Some(angle),
         ..at(t, p)

@@ -87,7 +87,7 @@ pub(crate) mod outline;
 mod outside;
 mod passes;
 mod past;
-mod pieces;
+pub(crate) mod pieces;
 mod proximity;
 mod superlative;
 mod vertical;

@@ -119,10 +119,14 @@ impl Axis {
                 p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y
             })
         };
+        // The grid runs east and north of the map's own north, so a map turned with its north
+        // is sampled at the same places.
+        let (east, north) = (map.direction(0.0), map.direction(90.0));
         let pts: Vec<P2> = (0..=n)
             .flat_map(|a| (0..=n).map(move |b| (a, b)))
             .map(|(a, b)| {
-                near + Vector2::new(f64::from(a) * step - radius, f64::from(b) * step - radius)
+                near + east * (f64::from(a) * step - radius)
+                    + north * (f64::from(b) * step - radius)
             })
             .filter(|p| {
                 (p - near).norm() <= radius
@@ -177,6 +181,21 @@ impl Axis {
             .map(|s| s.area())
             .sum();
         area / boxed
+    }
+
+    /// The compass direction (degrees) along the axis nearest to `angle`, for a long straight
+    /// place (at least twice as long as wide, filling half its box) and a direction within 60
+    /// degrees of its axis: "the east end" of a corridor drawn askew is the end of its axis, the
+    /// middle of its end wall, not its eastmost corner. `None` otherwise.
+    pub fn end_towards(map: &Map, i: usize, angle: f64) -> Option<f64> {
+        let axis = Axis::of(map, &[i])?;
+        let long = axis.hi - axis.lo >= 2.0 * axis.width && axis.fill(map, &[i]) >= 0.5;
+        let cos = axis.u.dot(&map.direction(angle));
+        if !long || cos.abs() < 0.5 {
+            return None;
+        }
+        let u = axis.u * cos.signum();
+        Some(super::facing::compass(map, u.y.atan2(u.x).to_degrees()))
     }
 
     /// The position of `p` along the axis.

@@ -582,3 +582,25 @@ fn past_a_place_along_a_hall_with_arms_is_along_its_arm_and_a_guess_by_the_bend(
         g.ignored
     );
 }
+
+#[test]
+fn the_end_of_a_corridor_drawn_askew_is_the_middle_of_its_end_wall() {
+    use crate::common::{engine_of, raw_map};
+    use beliefnav_engine::map::RawArea;
+    // A hall running north-east, 20 m by 3 m: its east end is the end wall at the top of its
+    // axis, not the one corner of that wall that lies farthest east.
+    let (c, s) = (45f64.to_radians().cos(), 45f64.to_radians().sin());
+    let at = |t: f64, a: f64| (t * c - a * s, t * s + a * c);
+    let hall = RawArea::new(
+        "hall",
+        "corridor",
+        vec![at(0.0, -1.5), at(20.0, -1.5), at(20.0, 1.5), at(0.0, 1.5)],
+    );
+    let e = engine_of(raw_map("askew", vec![hall]));
+    let g = e.ground("the east end of the hall").unwrap();
+    let p = point(&g);
+    let across = -p[0] * s + p[1] * c;
+    let along = p[0] * c + p[1] * s;
+    assert!(across.abs() < 0.5, "{p:?}: {across} m off the axis");
+    assert!(along > 17.0, "{p:?}: {along} m along");
+}
