@@ -5,7 +5,7 @@
 //! (behind the row, or past the corridor's end) keep a small share, `LINING_FLOOR`, so a place
 //! that only lies that way is still found when nothing lines the corridor there.
 
-use super::pieces::Axis;
+use super::pieces::{Axis, BESIDE};
 use super::{Context, Declared, Directional, On, Spatial, Spread};
 use crate::belief::Belief;
 use crate::result::StepKind;
@@ -14,13 +14,6 @@ use crate::result::StepKind;
 /// `support_cutoff` (0.02), so no later step spreads from it or counts it ("the last room at the
 /// east end of the row on the south side of F10"), and above 0, to answer when no row exists.
 const LINING_FLOOR: f64 = 0.01;
-
-/// How far (metres) a lining area lies from its corridor at most: a wall's thickness.
-const BESIDE: f64 = 1.0;
-
-/// A corridor filling less of its axis's box than this has arms (past.rs): its sides are read
-/// along the arm by each area ([`Axis::local`]).
-const ARMS: f64 = 0.5;
 
 /// The radius (metres) of the part of a corridor with arms whose axis sides an area by it.
 const LOCAL_REACH: f64 = 8.0;
@@ -111,7 +104,8 @@ impl Lining {
             let Some(whole) = Axis::of(map, &[j]) else {
                 continue;
             };
-            let straight = whole.fill(map, &[j]) >= ARMS;
+            // A corridor drawn with arms is sided along the arm by each area (`Axis::local`).
+            let straight = whole.straight(map, &[j]);
             for i in (0..map.len()).filter(|&i| i != j && on.w[i] > 0.0) {
                 if map.gap_within(i, j, BESIDE).is_none() {
                     continue;
@@ -122,7 +116,7 @@ impl Lining {
                 } else {
                     // By a junction the part has arms too: which arm's side is a guess.
                     match Axis::local(map, &[j], c, LOCAL_REACH) {
-                        Some((a, fill)) if fill >= ARMS => a,
+                        Some((a, true)) => a,
                         _ => continue,
                     }
                 };

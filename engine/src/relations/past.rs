@@ -18,19 +18,11 @@
 //! phrase is the beyond relation on the landmark times the on relation on the way (what is past
 //! X and opens onto the hallway).
 
-use super::pieces::{self, Axis};
+use super::pieces::{self, Axis, BESIDE};
 use super::{first, Beyond, Context, Declared, On, Placed, Spatial, Spread};
 use crate::belief::Belief;
 use crate::map::geometry::P2;
 use crate::result::{RelationStep, StepKind};
-
-/// How far from a landmark (metres) a corridor may lie to be the way past it when none is
-/// named: a wall's thickness, as real maps leave between a room and its corridor.
-const BESIDE: f64 = 1.0;
-
-/// A way filling less of its axis's box than this has arms (bench/points.py's `STRAIGHT`): the
-/// point along its one long axis may lie in the wrong arm, so it is a guess to confirm.
-const ARMS: f64 = 0.5;
 
 /// How far beyond the landmark's reach and the distance (metres) the arm of a way it is measured
 /// on runs: a corridor's width, so the arm's axis is the corridor's and not the room's wall.
@@ -213,7 +205,7 @@ impl Past {
 /// the part of the way within the landmark's reach, the distance and [`ARM_MARGIN`] of its
 /// centre. That is a guess only when the part has arms itself (the landmark by a junction).
 fn arm(cx: &Context, i: usize, way: &Way, metres: f64) -> (Axis, bool) {
-    if way.axis.fill(cx.map, &way.areas) >= ARMS {
+    if way.axis.straight(cx.map, &way.areas) {
         return (way.axis, false);
     }
     let area = &cx.map.areas[i];
@@ -231,7 +223,7 @@ fn arm(cx: &Context, i: usize, way: &Way, metres: f64) -> (Axis, bool) {
         .collect();
     let areas = if by.is_empty() { &way.areas } else { &by };
     match Axis::local(cx.map, areas, area.centroid, reach + metres + ARM_MARGIN) {
-        Some((local, fill)) => (local, fill < ARMS),
+        Some((local, straight)) => (local, !straight),
         None => (way.axis, true),
     }
 }

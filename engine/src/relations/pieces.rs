@@ -79,6 +79,14 @@ pub(crate) fn whole(map: &Map, j: usize) -> Vec<usize> {
     out
 }
 
+/// A place filling less of its axis's box than this has arms (an H or an L drawn as one area;
+/// bench/points.py's `STRAIGHT`): its one long axis is no arm's.
+const ARMS: f64 = 0.5;
+
+/// How far (metres) a room may lie from the corridor it lines: a wall's thickness, as real maps
+/// leave between a room and its corridor.
+pub(crate) const BESIDE: f64 = 1.0;
+
 /// The grid [`Axis::local`] samples has this many points from the centre to the edge of its disk.
 const LOCAL_STEPS: f64 = 8.0;
 
@@ -108,8 +116,9 @@ impl Axis {
     /// The axis of the part of `areas` within `radius` of `near`, from a grid of points inside
     /// them: the arm `near` lies by of a hall drawn as one H- or L-shaped area, whose own long
     /// axis is no arm's. `None` when fewer than [`LOCAL_MIN`] grid points fall in that part.
-    /// With it, its fill: the share of the axis's box the part fills.
-    pub fn local(map: &Map, areas: &[usize], near: P2, radius: f64) -> Option<(Axis, f64)> {
+    /// With it, whether the part is straight (fills [`ARMS`] of its axis's box; not by a
+    /// junction).
+    pub fn local(map: &Map, areas: &[usize], near: P2, radius: f64) -> Option<(Axis, bool)> {
         let step = radius / LOCAL_STEPS;
         let n = (2.0 * LOCAL_STEPS) as i32;
         // Only the grid's points in the places' boxes are tested against their outlines.
@@ -141,7 +150,7 @@ impl Axis {
         // Each point stands for a cell of the grid; half a cell more either way for the edges.
         let boxed = (axis.hi - axis.lo + step) * (axis.width + step);
         let fill = pts.len() as f64 * step * step / boxed;
-        Some((axis, fill))
+        Some((axis, fill >= ARMS))
     }
 
     /// The principal axis of `pts`, their extent along it and across.
@@ -167,10 +176,15 @@ impl Axis {
         })
     }
 
+    /// Whether the places fill [`ARMS`] of the box the axis spans: a straight corridor, not a
+    /// hall drawn with arms (an H or an L), whose long axis is no one arm's.
+    pub fn straight(&self, map: &Map, areas: &[usize]) -> bool {
+        self.fill(map, areas) >= ARMS
+    }
+
     /// How much of the box the axis spans (its extent along and across) the places fill: near
-    /// 1 for a straight corridor, under a half for a hall drawn with arms (an H or an L), whose
-    /// long axis is no one arm's.
-    pub fn fill(&self, map: &Map, areas: &[usize]) -> f64 {
+    /// 1 for a straight corridor, under a half for a hall drawn with arms.
+    fn fill(&self, map: &Map, areas: &[usize]) -> f64 {
         let boxed = (self.hi - self.lo) * self.width;
         if boxed <= 0.0 {
             return 1.0;
@@ -189,7 +203,7 @@ impl Axis {
     /// middle of its end wall, not its eastmost corner. `None` otherwise.
     pub fn end_towards(map: &Map, i: usize, angle: f64) -> Option<f64> {
         let axis = Axis::of(map, &[i])?;
-        let long = axis.hi - axis.lo >= 2.0 * axis.width && axis.fill(map, &[i]) >= 0.5;
+        let long = axis.hi - axis.lo >= 2.0 * axis.width && axis.straight(map, &[i]);
         let cos = axis.u.dot(&map.direction(angle));
         if !long || cos.abs() < 0.5 {
             return None;
