@@ -297,19 +297,24 @@ proptest! {
 fn rename_in(v: &serde_json::Value, old: &str, new: &str) -> serde_json::Value {
     use serde_json::Value;
     match v {
-        Value::String(s) => Value::String(
-            s.split(' ')
-                .map(|w| {
+        Value::String(s) => Value::String({
+            let words: Vec<&str> = s.split(' ').collect();
+            words
+                .iter()
+                .enumerate()
+                .map(|(k, w)| {
                     let core = w.trim_matches(|c: char| "(),?".contains(c));
-                    if core == old {
+                    // "this side is 205 deg": a number of degrees, not room 205.
+                    let angle = words.get(k + 1).is_some_and(|n| n.starts_with("deg"));
+                    if core == old && !angle {
                         w.replacen(old, new, 1)
                     } else {
                         w.to_string()
                     }
                 })
                 .collect::<Vec<_>>()
-                .join(" "),
-        ),
+                .join(" ")
+        }),
         Value::Array(xs) => Value::Array(xs.iter().map(|x| rename_in(x, old, new)).collect()),
         Value::Object(o) => Value::Object(
             o.iter()
