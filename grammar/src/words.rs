@@ -19,7 +19,14 @@ pub fn normalize_word(w: &str) -> String {
         && !s.ends_with("us")
         && !s.ends_with("is")
     {
-        s.pop();
+        // "classes", "boxes", "benches", "dishes": the plural adds "es" after a hissing end;
+        // "niches" and "caches" keep theirs (the singular ends in "e" there).
+        let es = ["sses", "xes", "shes", "tches", "nches", "rches", "oaches", "eaches", "uches"];
+        if es.iter().any(|e| s.ends_with(e)) {
+            s.truncate(s.len() - 2);
+        } else {
+            s.pop();
+        }
     }
     s
 }
@@ -40,4 +47,31 @@ pub fn words(text: &str) -> Vec<String> {
     .filter(|w| !w.is_empty())
     .map(normalize_word)
     .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalize_word as n;
+
+    #[test]
+    fn plurals_meet_their_singular() {
+        for (plural, one) in [
+            ("rooms", "room"),
+            ("classes", "class"),
+            ("boxes", "box"),
+            ("benches", "bench"),
+            ("dishes", "dish"),
+            ("switches", "switch"),
+            ("couches", "couch"),
+            ("niches", "niche"),
+            ("caches", "cache"),
+            ("Men's", "men"),
+        ] {
+            assert_eq!(n(plural), n(one), "{plural} / {one}");
+        }
+        // Not plurals: kept as written.
+        for w in ["glass", "campus", "analysis", "b3-117s"] {
+            assert_eq!(n(w), w.to_lowercase());
+        }
+    }
 }

@@ -18,7 +18,10 @@ impl Eval<'_> {
         let counts_for_head = nested && self.scope.rank.is_some() && d.head.ordinal.is_none();
         let float = nested && self.hands_back(d);
         let mut sorted = Sorted::default();
-        for c in &d.constraints {
+        // Written order, with the relations a contents clause's words carried spliced in after
+        // it ("the room for classes on the north side of the passage": the side is the room's).
+        let mut todo: std::collections::VecDeque<&'d Constraint> = d.constraints.iter().collect();
+        while let Some(c) = todo.pop_front() {
             match &c.relation {
                 // "from the west wing on the north side": the wing is unique, so its side
                 // belongs to the head.
@@ -27,7 +30,13 @@ impl Eval<'_> {
                     self.dummies(&c.dummies, "dummies");
                     sorted.regions.push((c, direction));
                 }
-                Relation::Unknown { .. } => sorted.clauses.extend(self.clause_or_unknown(c)),
+                Relation::Unknown { .. } => {
+                    let (clause, carried) = self.e.split_clause(c);
+                    sorted.clauses.extend(self.clause_or_unknown(&clause));
+                    for (i, r) in carried.into_iter().enumerate() {
+                        todo.insert(i, r);
+                    }
+                }
                 // "as you go east" orders the head's count (`counting_end`); alone it says
                 // nothing about where the place is.
                 Relation::Travel { .. } => self.travel(c, d, nested),

@@ -49,15 +49,7 @@ impl Ctx<'_> {
         else {
             return None;
         };
-        let opener = words(&c.phrase.text);
-        if !self
-            .rules
-            .file
-            .kinds
-            .clauses
-            .iter()
-            .any(|o| words(o) == opener)
-        {
+        if !self.clause_opener(c) {
             return None;
         }
         let text = clause_text(input, l);
@@ -87,6 +79,58 @@ impl Ctx<'_> {
             text,
             kinds,
         })
+    }
+}
+
+impl Ctx<'_> {
+    /// Whether `c`'s phrase opens a contents clause (RON `kinds.clauses`).
+    fn clause_opener(&self, c: &Constraint) -> bool {
+        let opener = words(&c.phrase.text);
+        self.rules
+            .file
+            .kinds
+            .clauses
+            .iter()
+            .any(|o| words(o) == opener)
+    }
+
+    /// A contents clause cut where the relations after its words begin, and those relations:
+    /// they are the head's, not the contents' ("the room for classes on the north side of the
+    /// passage", "the room with the whiteboard north of the stairs"). Any other constraint is
+    /// returned whole, with nothing carried.
+    pub(crate) fn split_clause<'d>(&self, c: &'d Constraint) -> (Constraint, Vec<&'d Constraint>) {
+        let Relation::Unknown {
+            landmark: Some(l),
+            why,
+        } = &c.relation
+        else {
+            return (c.clone(), Vec::new());
+        };
+        if !self.clause_opener(c) {
+            return (c.clone(), Vec::new());
+        }
+        let Some(head) = l.head.span else {
+            return (c.clone(), Vec::new());
+        };
+        let carried: Vec<&Constraint> = l
+            .constraints
+            .iter()
+            .filter(|r| r.span.start >= head.end)
+            .collect();
+        let Some(cut) = carried.iter().map(|r| r.span.start).min() else {
+            return (c.clone(), Vec::new());
+        };
+        let mut inner = (**l).clone();
+        inner.constraints.retain(|r| r.span.start < head.end);
+        inner.appositions.retain(|a| a.span.end <= cut);
+        inner.span = Span::new(inner.span.start, cut.max(inner.span.start));
+        let mut clause = c.clone();
+        clause.span = Span::new(c.span.start, cut.max(c.span.start));
+        clause.relation = Relation::Unknown {
+            landmark: Some(Box::new(inner)),
+            why: *why,
+        };
+        (clause, carried)
     }
 }
 

@@ -3,7 +3,7 @@
 //! `kinds.contents` lists, on a small hand-built map and on maps/office.ron.
 
 use beliefnav_engine::map::{Map, RawArea};
-use beliefnav_engine::result::{Grounding, Status};
+use beliefnav_engine::result::{Grounding, Status, StepKind};
 use beliefnav_engine::rules::Rules;
 use beliefnav_engine::{explain::explain, Engine, Query};
 
@@ -86,6 +86,42 @@ fn a_clause_of_contents_or_activities_picks_the_kind_that_holds_it() {
         );
         // The listed phrase is said in the trace, not taken as a typo of a relation word.
         assert!(g.typos.is_empty(), "{phrase}: {:?}", g.typos);
+    }
+}
+
+#[test]
+fn relations_after_a_clause_are_the_heads() {
+    // "the room for meetings next to the server room": the server room is beside the room,
+    // not a place the meetings hold; before, the clause's words swallowed the relation.
+    let e = engine_of(raw_map("contents", floor()));
+    for phrase in [
+        "the room for meetings next to the server room",
+        "the room with the big table right beside the server room",
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), "m1", "{phrase}: {:?}", g.top);
+        assert!(
+            g.trace.iter().any(|t| t.chain.kind == StepKind::Proximity),
+            "{phrase}: the relation is grounded"
+        );
+        assert!(
+            g.ignored.iter().all(|i| !i.text.contains("server")),
+            "{phrase}: {:?}",
+            g.ignored
+        );
+    }
+}
+
+#[test]
+fn a_plural_in_a_clause_meets_its_synonym() {
+    // "classes" is the plural of "class", a synonym of classroom: the clause names the kind.
+    let mut areas = floor();
+    areas.push(room("cl", "classroom", 48.0, 54.0));
+    let e = engine_of(raw_map("contents", areas));
+    for phrase in ["the room for classes", "the room for class"] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), "cl", "{phrase}: {:?}", g.top);
+        assert!(contents_note(&g).contains("classroom"), "{phrase}");
     }
 }
 
