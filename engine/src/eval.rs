@@ -20,6 +20,7 @@ pub use contents::CONTENTS_TERM;
 mod constraints;
 mod context;
 mod named;
+mod parts;
 mod phrase;
 mod place;
 mod record;

@@ -37,7 +37,10 @@ pub struct TermIndex {
 }
 
 impl TermIndex {
-    pub fn build(map: &Map, concepts: &Concepts) -> Self {
+    /// `locatives` are the words that, inside a name, start where the area is rather than what
+    /// it is ("Stairs in reading hall" is stairs, not a hall): the words after one give no
+    /// concept term (their plain words stay, for the name as written).
+    pub fn build(map: &Map, concepts: &Concepts, locatives: &[String]) -> Self {
         let mut by_text: HashMap<String, usize> = HashMap::new();
         let mut terms: Vec<String> = Vec::new();
         let mut area_terms = Vec::with_capacity(map.len());
@@ -79,7 +82,15 @@ impl TermIndex {
                 if !is_kind && ws.len() >= 2 {
                     add(name_term(&ws), &mut mine);
                 }
-                for hit in concepts.find(&ws) {
+                let what = if is_kind {
+                    ws.len()
+                } else {
+                    ws.iter()
+                        .skip(1)
+                        .position(|w| locatives.contains(w))
+                        .map_or(ws.len(), |i| i + 1)
+                };
+                for hit in concepts.find(&ws[..what]) {
                     let t = add(hit.concept, &mut mine);
                     if is_kind {
                         kinds.push(t);

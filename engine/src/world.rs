@@ -14,7 +14,7 @@ use crate::map::Map;
 use crate::plan::{DoorGraph, Planner};
 use crate::result::Plan;
 use crate::rules::Rules;
-use crate::text::Concepts;
+use crate::text::{words, Concepts};
 
 /// Where the robot is and where it faces, in map metres and degrees counter-clockwise from the
 /// map's +x axis: the frame of "on your left" and "in front of you".
@@ -50,7 +50,17 @@ impl World {
     /// Derives everything grounding reads from `map` under `rules`.
     pub fn new(map: Map, rules: &Rules) -> World {
         let concepts = Concepts::new(&rules.file.synonyms);
-        let index = TermIndex::build(&map, &concepts);
+        // One-word containment and proximity phrases ("in", "near") start a name's location.
+        let v = &rules.file.vocabulary;
+        let locatives: Vec<String> = v
+            .containment
+            .iter()
+            .chain(v.proximity.keys())
+            .map(|p| words(p))
+            .filter(|w| w.len() == 1)
+            .flatten()
+            .collect();
+        let index = TermIndex::build(&map, &concepts, &locatives);
         let graph = DoorGraph::new(&map);
         let kinds = MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
         let relation_words = crate::rules::relation_words(&rules.file.vocabulary);

@@ -86,10 +86,24 @@ impl Eval<'_> {
         self.fill_contents(np, &mut words, record, reads.contents);
         self.fill_phrase(np, &mut words, record, &reads.relations);
         let matched_any = words.req_weight > 0.0 || words.opt_weight > 0.0;
-        let mut w = self.word_weights(&words, prior.as_ref());
+        // "the top-left building" on a plan of separate buildings: one of them (eval/parts.rs).
+        let parts = (!matched_any)
+            .then(|| self.part_weights(np, regions, prior.as_ref()))
+            .flatten();
         let mut rules: Vec<String> = vec![format!("precise[{}]", self.e.matcher.name())];
         let mut info = std::mem::replace(&mut words.info, StepInfo::note(None));
-        let ranked = self.rank_adjectives(np, regions, record, &mut w, &mut rules, &mut info);
+        let (w, ranked) = match &parts {
+            Some((w, rule)) => {
+                rules.push(rule.clone());
+                (w.clone(), true)
+            }
+            None => {
+                let mut w = self.word_weights(&words, prior.as_ref());
+                let ranked =
+                    self.rank_adjectives(np, regions, record, &mut w, &mut rules, &mut info);
+                (w, ranked)
+            }
+        };
         let span = np
             .span
             .into_iter()
@@ -104,7 +118,12 @@ impl Eval<'_> {
         } else {
             prior.as_ref().map(|p| p.b.clone())
         };
-        if !matched_any && !np.words.is_empty() {
+        if parts.is_some() {
+            info.note = Some(format!(
+                "read as one of the plan's {} separate parts (areas no gap divides), each ranked as a whole",
+                self.e.map.parts.members.len()
+            ));
+        } else if !matched_any && !np.words.is_empty() {
             info.note = Some(if ranked {
                 // "the east wing" where no area is a wing: read as the east part of the map.
                 "no word of this phrase matched the map: only its adjectives rank".into()
@@ -140,7 +159,7 @@ impl Eval<'_> {
             return (node, Said::default());
         }
         let loose_group = group && ranked && prior.is_none() && !clear_band(&self.e.map, np);
-        if region && (!group || loose_group) {
+        if region && (!group || loose_group) && parts.is_none() {
             // "the west wing" where no area is a wing is read as the west part of the map: a
             // guess, to be confirmed before the robot drives to what it picks. So is a group
             // placed only by its adjectives ("the top row") when no band of areas lies clearly

@@ -12,6 +12,7 @@ pub mod imdf;
 mod imdf_places;
 pub mod osm;
 pub mod osm_tags;
+pub mod parts;
 pub(crate) mod outline;
 pub mod project;
 pub mod raw;
@@ -114,6 +115,8 @@ pub struct Map {
     pub doors_inferred: bool,
     /// Areas sharing a wall: `(other, shared length, wall midpoint)`.
     pub touching: Vec<Vec<(usize, f64, P2)>>,
+    /// The plan's separate parts (buildings drawn apart: [`parts::Parts`]).
+    pub parts: parts::Parts,
     pub lo: P2,
     pub hi: P2,
     by_id: HashMap<String, usize>,
@@ -232,12 +235,14 @@ impl Map {
             georef,
             doors_inferred: raw.doors.is_empty(),
             touching: Vec::new(),
+            parts: parts::Parts::default(),
             lo,
             hi,
             by_id,
             bvh,
         };
         map.touching = map.compute_touching(params)?;
+        map.parts = parts::Parts::of_map(&map);
         map.doors = if raw.doors.is_empty() {
             map.touching
                 .iter()

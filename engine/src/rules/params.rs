@@ -154,6 +154,10 @@ pub struct MatchParams {
     /// whose ends are its own (no area bordering it is at its end).
     #[serde(default)]
     pub group_heads: Vec<String>,
+    /// Head words for one of a plan's separate parts ("the top-left building", "the
+    /// southernmost block") when the plan has several (eval/parts.rs).
+    #[serde(default)]
+    pub part_heads: Vec<String>,
     /// Words that make a side written after a comma a side of the landmark just named, not of
     /// the head ("the restroom next to E001, on its west side": west of E001).
     #[serde(default)]

@@ -29,6 +29,7 @@ mod minilm;
 mod osm_real;
 mod outline;
 mod paper;
+mod parts;
 mod phrase_kinds;
 mod plan;
 mod points;

@@ -1,0 +1,62 @@
+//! The separate parts of a plan: groups of areas no gap divides, such as the buildings of a
+//! campus level drawn as islands ("the top-left building", "the southernmost block").
+//!
+//! Two areas are in one part when they share a wall or lie within `JOIN` metres of each other
+//! (a wall's thickness, or an area drawn inside another), on the same level. Most plans are
+//! one part; the evaluator reads a building word as a part only when the plan has several
+//! (eval/parts.rs).
+
+use super::Map;
+
+/// How close two areas must come to be one part (metres): a thick wall between two rooms of
+/// one building, not the courtyard between two buildings.
+const JOIN: f64 = 1.0;
+
+/// Each area's part, and each part's areas.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Parts {
+    /// Part index of each area.
+    pub of: Vec<usize>,
+    /// Areas of each part, in map order; parts in the order of their first area.
+    pub members: Vec<Vec<usize>>,
+}
+
+impl Parts {
+    pub fn of_map(map: &Map) -> Parts {
+        let n = map.len();
+        let mut root: Vec<usize> = (0..n).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
+            }
+            i
+        }
+        for i in 0..n {
+            let near = map
+                .touching[i]
+                .iter()
+                .map(|t| t.0)
+                .chain(map.around(i, JOIN).into_iter().filter(|&j| j != i && map.gap_within(i, j, JOIN).is_some()));
+            for j in near.collect::<Vec<_>>() {
+                let (a, b) = (find(&mut root, i), find(&mut root, j));
+                if a != b {
+                    root[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        let mut index = vec![usize::MAX; n];
+        let mut members: Vec<Vec<usize>> = Vec::new();
+        let mut of = vec![0; n];
+        for i in 0..n {
+            let r = find(&mut root, i);
+            if index[r] == usize::MAX {
+                index[r] = members.len();
+                members.push(Vec::new());
+            }
+            of[i] = index[r];
+            members[index[r]].push(i);
+        }
+        Parts { of, members }
+    }
+}
