@@ -32,16 +32,26 @@ impl Parts {
             }
             i
         }
+        let join = |root: &mut [usize], i: usize, j: usize| {
+            let (a, b) = (find(root, i), find(root, j));
+            if a != b {
+                root[a.max(b)] = a.min(b);
+            }
+        };
         for i in 0..n {
-            let near = map
-                .touching[i]
-                .iter()
-                .map(|t| t.0)
-                .chain(map.around(i, JOIN).into_iter().filter(|&j| j != i && map.gap_within(i, j, JOIN).is_some()));
-            for j in near.collect::<Vec<_>>() {
-                let (a, b) = (find(&mut root, i), find(&mut root, j));
-                if a != b {
-                    root[a.max(b)] = a.min(b);
+            for t in &map.touching[i] {
+                join(&mut root, i, t.0);
+            }
+        }
+        // Only then the polygon gaps, and only between areas not yet in one part: the gap is
+        // the costly test, and most neighbours share a wall.
+        for i in 0..n {
+            for j in map.around(i, JOIN) {
+                if j > i
+                    && find(&mut root, i) != find(&mut root, j)
+                    && map.gap_within(i, j, JOIN).is_some()
+                {
+                    join(&mut root, i, j);
                 }
             }
         }
