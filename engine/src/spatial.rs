@@ -16,6 +16,9 @@ use crate::rules::UpdateParams;
 /// near-equal areas stay near-equal instead of being stretched to [0, 1]. Shape and orientation
 /// come from each area's principal axes: elongation `el = 1 - l2/l1` of its outline's second
 /// moments, alignment `|cos(axis - angle)|`.
+/// The share of its hull an outline leaves empty that reads as a clear notch (a U, an L).
+const NOTCH: f64 = 0.25;
+
 pub(crate) fn rank_by_shape(
     map: &Map,
     u: &UpdateParams,
@@ -50,13 +53,32 @@ pub(crate) fn rank_by_shape(
         rank_by(w, along, u.beta, u.candidate_fraction, None);
         rules.push(format!("orientations[{:?}]", o.token.text));
     }
+    // "long" ranks over the candidates (the longest of them first, as a person picks the
+    // long one among rooms); the others on an absolute scale (the ratio form): "the square
+    // room" must not turn a room a little less square than its neighbour into the wrong one,
+    // and a corner count or a notch is there or not.
     for (t, order) in &np.shapes {
-        let sign = match order {
-            ShapeOrder::Elongated => 1.0,
-            ShapeOrder::Compact => -1.0,
+        let outline = |j: usize| &map.areas[j].shapes;
+        if *order == ShapeOrder::Elongated {
+            rank_by(w, |j| map.principal_axis(j).1, u.beta, u.candidate_fraction, None);
+            rules.push(format!("shapes[{:?}]", t.text));
+            continue;
+        }
+        let score: Box<dyn Fn(usize) -> f64> = match *order {
+            ShapeOrder::Elongated => unreachable!("ranked above"),
+            // Minus the log of the aspect ratio (sqrt of the axes' second moments): a room a
+            // tenth longer than wide costs a factor 0.6, one twice as long 0.03.
+            ShapeOrder::Compact => Box::new(|j| 0.5 * (1.0 - map.principal_axis(j).1).max(1e-3).ln()),
+            // One corner off costs exp(-beta / 2).
+            ShapeOrder::Sides(n) => Box::new(move |j| {
+                -0.5 * (crate::map::outline_shape::corners(outline(j)) as f64 - f64::from(n)).abs()
+            }),
+            // A notch of a quarter of the hull is a clear U or L.
+            ShapeOrder::Notched => Box::new(|j| {
+                (crate::map::outline_shape::notch(outline(j)) / NOTCH).min(1.0)
+            }),
         };
-        let elongation = |j: usize| sign * map.principal_axis(j).1;
-        rank_by(w, elongation, u.beta, u.candidate_fraction, None);
+        rank_by_ratio(w, score, u.beta, u.candidate_fraction);
         rules.push(format!("shapes[{:?}]", t.text));
     }
     rules

@@ -79,6 +79,10 @@ pub enum ShapeOrder {
     Elongated,
     /// "square", "round": compact areas first.
     Compact,
+    /// "octagonal", "eight-sided": areas whose outline has that many corners first.
+    Sides(u32),
+    /// "U-shaped", "L-shaped": areas with a notch in their outline first.
+    Notched,
 }
 
 /// Which end of the building's depth a depth adjective ranks first ("inner", "outermost").

@@ -14,6 +14,7 @@ pub mod osm;
 pub mod osm_tags;
 pub mod parts;
 pub(crate) mod outline;
+pub mod outline_shape;
 pub mod project;
 pub mod raw;
 pub(crate) mod validate;

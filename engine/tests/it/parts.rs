@@ -99,3 +99,63 @@ fn a_locative_in_a_name_says_where_not_what() {
     let g = ground(&e, "the stairs in reading hall");
     assert_eq!(goal(&g), "st", "{:?}", g.top);
 }
+
+/// A regular polygon of `n` corners, radius `r`, centred at (`x`, `y`).
+fn polygon(id: &str, sub: &str, n: usize, r: f64, x: f64, y: f64) -> RawArea {
+    let pts = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            (x + r * a.cos(), y + r * a.sin())
+        })
+        .collect();
+    kind(RawArea::new(id, "room", pts), sub)
+}
+
+#[test]
+fn outline_words_rank_by_corners_and_notches() {
+    // Three halls: an octagon, a hexagon, a rectangle; two stairs: a U and a plain one.
+    let u = RawArea::new(
+        "st-u",
+        "stairs",
+        vec![(0.0, 30.0), (6.0, 30.0), (6.0, 36.0), (4.0, 36.0), (4.0, 32.0), (2.0, 32.0), (2.0, 36.0), (0.0, 36.0)],
+    );
+    let e = engine_of(raw_map(
+        "outlines",
+        vec![
+            polygon("oct", "auditorium", 8, 10.0, 0.0, 0.0),
+            polygon("hex", "auditorium", 6, 10.0, 40.0, 0.0),
+            kind(rect("box", "room", 70.0, -10.0, 90.0, 10.0), "auditorium"),
+            kind(u, "stairs"),
+            kind(rect("st-i", "stairs", 20.0, 30.0, 26.0, 36.0), "stairs"),
+        ],
+    ));
+    for (phrase, want) in [
+        ("the octagonal lecture hall", "oct"),
+        ("the eight-sided auditorium", "oct"),
+        ("the hexagonal auditorium", "hex"),
+        ("the U-shaped stairs", "st-u"),
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}");
+    }
+}
+
+#[test]
+fn a_square_room_is_not_overruled_by_a_slightly_squarer_one() {
+    // Two rooms south-west of a hall, the nearer a tenth longer than wide, the farther square.
+    // "The square classroom south-west of the hall" is the nearer: both are square to the eye,
+    // and the squarer one only a little squarer.
+    let e = engine_of(raw_map(
+        "square",
+        vec![
+            kind(rect("hall", "room", 0.0, 0.0, 20.0, 10.0), "auditorium"),
+            kind(rect("sw", "room", -12.0, -13.0, -2.0, -2.0), "classroom"),
+            kind(rect("s", "room", -6.0, -31.0, 4.0, -21.0), "classroom"),
+        ],
+    ));
+    let g = ground(&e, "the classroom to the southwest of the auditorium");
+    assert_eq!(goal(&g), "sw", "without the shape word: {:?}", g.top);
+    let g = ground(&e, "the square classroom to the southwest of the auditorium");
+    assert_eq!(goal(&g), "sw", "{:?}", g.top);
+}
