@@ -411,6 +411,13 @@ impl RuleFile {
                 "size word",
             ),
             (
+                "size_superlatives",
+                &v.size_superlatives,
+                "sizes",
+                keys(&v.sizes),
+                "size word",
+            ),
+            (
                 "beyond",
                 &v.beyond,
                 "proximity",

@@ -16,6 +16,9 @@ use crate::rules::UpdateParams;
 /// near-equal areas stay near-equal instead of being stretched to [0, 1]. Shape and orientation
 /// come from each area's principal axes: elongation `el = 1 - l2/l1` of its outline's second
 /// moments, alignment `|cos(axis - angle)|`.
+/// What a superlative's set is: the areas whose weight is within this fraction of the best.
+const SET_FRACTION: f64 = 0.01;
+
 /// The share of its hull an outline leaves empty that reads as a clear notch (a U, an L).
 const NOTCH: f64 = 0.25;
 
@@ -40,6 +43,14 @@ pub(crate) fn rank_by_shape(
         if comparative {
             rules.push(format!("comparatives[{:?}] of the best two", s.token.text));
         } else {
+            if s.extreme {
+                // The set the rest of the phrase lets in, every member alike: a directional's
+                // falling weight away from its landmark must not hide the biggest one.
+                let top = w.iter().copied().fold(0.0, f64::max);
+                for x in w.iter_mut().filter(|x| **x >= SET_FRACTION * top) {
+                    *x = top;
+                }
+            }
             rank_by_ratio(w, size, u.size_beta, u.candidate_fraction);
             rules.push(format!("sizes[{:?}]", s.token.text));
         }

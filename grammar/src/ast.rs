@@ -113,6 +113,10 @@ pub struct SizeWord {
     /// the two best candidates rather than ranking every area.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub compares: bool,
+    /// A superlative (RON `size_superlatives`: "the biggest classroom west of the lift"): the
+    /// extreme of the set the rest of the phrase lets in, however far in it lies.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub extreme: bool,
 }
 
 /// The head of a description: what kind of place, by which words.

@@ -212,6 +212,7 @@ pub static CLASSES: &[Class] = &[
     // Lists that qualify or are read beside the grammar's classes.
     class!(vertical_prepositions, None, NONE, keys),
     class!(comparatives, None, NONE, list),
+    class!(size_superlatives, None, NONE, list),
     class!(end_nouns, None, NONE, list),
     class!(whole_map, None, NONE, list),
     class!(door_words, None, NONE, list),

@@ -615,6 +615,7 @@ impl<'a> Builder<'a> {
                         token,
                         order,
                         compares: false,
+                        extreme: false,
                     });
                 }
                 "K_ORIENT" => {

@@ -60,6 +60,11 @@ pub struct Vocabulary {
     /// be in `sizes`.
     #[serde(default)]
     pub comparatives: Vec<String>,
+    /// Size words that pick the extreme of a set ("the biggest classroom west of the lift"):
+    /// the rest of the phrase delimits the set, and how well each member fits it no longer
+    /// ranks them. Each must also be in `sizes`.
+    #[serde(default)]
+    pub size_superlatives: Vec<String>,
     /// Orientation adjectives with the axis they name, degrees ("east west" 0, "north south" 90):
     /// "the east-west corridor" ranks areas by how long they are along that axis.
     #[serde(default)]

@@ -78,3 +78,44 @@ fn a_comparative_that_is_not_a_size_word_is_refused_with_its_position() {
         "{label:?}"
     );
 }
+
+#[test]
+fn a_size_superlative_is_the_extreme_of_the_set_however_far_in_it_lies() {
+    // A row of rooms west of a lift, the smallest next to it and the biggest farthest away:
+    // "the biggest room west of the lift" is the far one, though "west of" weighs the nearest
+    // most; "the big room west of the lift" is no superlative and keeps that weighting.
+    use crate::common::{engine_of, raw_map, rect};
+    let mut lift = rect("lift", "elevator", 40.0, 0.0, 42.0, 4.0);
+    lift.subcategory = Some("elevator".into());
+    let room = |id: &str, x0: f64, x1: f64| {
+        let mut a = rect(id, "room", x0, 0.0, x1, 4.0);
+        a.subcategory = Some("office".into());
+        a
+    };
+    let e = engine_of(raw_map(
+        "row",
+        vec![room("far", 0.0, 14.0), room("mid", 14.0, 30.0), room("near", 30.0, 40.0), lift],
+    ));
+    let g = e.ground("the biggest office west of the lift").unwrap();
+    assert_eq!(g.goal.as_ref().unwrap().id, "mid", "{:?}", g.top);
+    assert!(size(&e, "mid") > size(&e, "far") && size(&e, "far") > size(&e, "near"));
+    let g = e.ground("the smallest office west of the lift").unwrap();
+    assert_eq!(g.goal.as_ref().unwrap().id, "near", "{:?}", g.top);
+}
+
+#[test]
+fn a_size_superlative_that_is_not_a_size_word_is_refused() {
+    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
+    let bad = text.replacen(
+        "size_superlatives: [\"biggest\"",
+        "size_superlatives: [\"tallest\", \"biggest\"",
+        1,
+    );
+    assert_ne!(bad, text);
+    let dir = std::env::temp_dir().join(format!("bn-superlative-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rules.ron");
+    std::fs::write(&path, bad).unwrap();
+    let msg = Rules::load(&path).err().expect("refused").to_string();
+    assert!(msg.contains("tallest") && msg.contains("size_superlatives"), "{msg}");
+}
