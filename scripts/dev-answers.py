@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Every dev-set query through `eval --format json` and `eval --format json --explain`, into one file.
 
-Usage: python3 scripts/dev-answers.py BINARY OUT [extra eval flags, e.g. --embedder minilm]
+Usage: python3 scripts/dev-answers.py BINARY OUT [--rules FILE] [extra eval flags, e.g. --embedder minilm]
 
 Run it with the binary from before a refactor and after it, and `diff` the two files: a refactor that
 changes no answer gives identical files (issue 24 was checked this way). Run from the repository root.
@@ -21,6 +21,12 @@ def main() -> None:
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     binary, out_path, extra = sys.argv[1], sys.argv[2], sys.argv[3:]
+    # `--rules FILE`: an older binary with the rule file of its commit (`git show REV:rules/default.ron`).
+    rules = "rules/default.ron"
+    if "--rules" in extra:
+        i = extra.index("--rules")
+        rules = extra[i + 1]
+        extra = extra[:i] + extra[i + 2:]
     with open(out_path, "w", encoding="utf-8") as out:
         for name, map_path, level in SETS:
             with open(f"bench/{name}.queries.jsonl", encoding="utf-8") as queries:
@@ -28,7 +34,7 @@ def main() -> None:
                     if not line.strip():
                         continue
                     q = json.loads(line)
-                    cmd = [binary, "eval", "rules/default.ron", q["text"], "--map", map_path,
+                    cmd = [binary, "eval", rules, q["text"], "--map", map_path,
                            *level, "--format", "json", *extra]
                     if q.get("from"):
                         cmd += ["--from", q["from"]]

@@ -53,6 +53,15 @@ impl Ctx<'_> {
                 covered[k + 1] = true;
             }
         }
+        // "the big corner room down in the bottom left": a particle ending a head of several
+        // words, naming nothing on the map, is how the sentence goes on, not a word of the place.
+        if let [.., (last, _)] = &ws[..] {
+            let k = ws.len() - 1;
+            let particle = self.rules.file.vocabulary.particles.iter().any(|p| p == last);
+            if k > 0 && !covered[k] && particle && self.index.get(last).is_none() {
+                covered[k] = true;
+            }
+        }
         for (k, (w, span)) in ws.iter().enumerate() {
             if !covered[k] {
                 required.push(Term {

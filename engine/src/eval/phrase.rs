@@ -33,7 +33,8 @@ impl Ctx<'_> {
                 Relation::Unknown { landmark: None, .. } => true,
                 _ => false,
             })
-            .map(|c| c.span)
+            // A clause's own words, not the relations after them (eval/contents.rs).
+            .map(|c| self.split_clause(c).0.span)
             .collect()
     }
 }

@@ -502,3 +502,27 @@ fn a_relation_to_the_whole_map_says_nothing_of_the_kind() {
     let note = phrase_note(&g).unwrap_or_default();
     assert!(note.contains("microwaves"), "{note}");
 }
+
+#[test]
+fn a_clause_read_with_the_head_stops_where_its_relations_begin() {
+    // "with the purple glitter" is no contents list's: it joins the head's phrase for the model,
+    // but "next to whitney" after it is the head's relation, not words of the phrase.
+    let cache = tempfile::tempdir().unwrap();
+    let e = default_spine(cache.path());
+    let g = e
+        .ground("the space with the purple glitter next to whitney")
+        .unwrap();
+    let read: Vec<&str> = g
+        .trace
+        .iter()
+        .flat_map(|t| &t.words)
+        .map(|w| w.word.as_str())
+        .filter(|w| w.contains("glitter"))
+        .collect();
+    assert!(!read.is_empty() && read.iter().all(|w| !w.contains("whitney")), "{read:?}");
+    assert!(
+        g.chain.iter().any(|c| c.rule.contains("next to")),
+        "{:?}",
+        g.chain
+    );
+}

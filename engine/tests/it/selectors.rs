@@ -814,3 +814,21 @@ fn an_id_the_importer_gave_a_level_is_said_without_it() {
         g.ignored
     );
 }
+
+#[test]
+fn a_particle_ending_the_head_is_how_the_sentence_goes_on() {
+    // "down" in "the kitchen down by whitney" names no place: the head is "the kitchen".
+    let e = engine("maps/spine.geojson");
+    for phrase in ["the kitchen down by whitney", "the lab over near the lobby"] {
+        let g = ground(&e, phrase);
+        assert!(
+            g.ignored.iter().all(|i| !matches!(i.text.as_str(), "down" | "over")),
+            "{phrase}: {:?}",
+            g.ignored
+        );
+        assert_ne!(g.status, Status::NoMatch, "{phrase}");
+    }
+    let g = ground(&e, "the kitchen down by whitney");
+    assert_eq!(goal_id(&g), "208", "{:?}", g.top);
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+}
