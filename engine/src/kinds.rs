@@ -217,24 +217,37 @@ fn gloss<'p>(label: &str, params: &'p KindParams, concepts: &Concepts) -> Option
 
 /// The entry of a table keyed by kind (`kinds.glosses`, `kinds.contents`) for a kind: under
 /// its own name, or under a phrase of the same synonym group.
+/// Not found so, a label ending in "room" or "area" is looked up without it: a map's "first aid
+/// room", "shower room" or "locker area" is the table's "first aid", "shower", "locker".
 fn listed<'p, V>(
     label: &str,
     table: &'p std::collections::BTreeMap<String, V>,
     concepts: &Concepts,
 ) -> Option<&'p V> {
     let ws = words(label);
-    let concept = whole_concept(&ws, concepts);
-    table
-        .iter()
-        .find(|(key, _)| words(key) == ws)
-        .or_else(|| {
-            let c = concept.as_ref()?;
-            table
-                .iter()
-                .find(|(key, _)| whole_concept(&words(key), concepts).as_ref() == Some(c))
-        })
-        .map(|(_, v)| v)
+    let find = |ws: &[String]| {
+        let concept = whole_concept(ws, concepts);
+        table
+            .iter()
+            .find(|(key, _)| words(key) == ws)
+            .or_else(|| {
+                let c = concept.as_ref()?;
+                table
+                    .iter()
+                    .find(|(key, _)| whole_concept(&words(key), concepts).as_ref() == Some(c))
+            })
+            .map(|(_, v)| v)
+    };
+    find(&ws).or_else(|| match ws.split_last() {
+        Some((last, rest)) if !rest.is_empty() && KIND_SUFFIXES.contains(&last.as_str()) => {
+            find(rest)
+        }
+        _ => None,
+    })
 }
+
+/// Words a kind's label may end with that say only that it is a place.
+const KIND_SUFFIXES: [&str; 2] = ["room", "area"];
 
 /// The other phrases of the synonym group `label` belongs to, as the rule file writes them.
 fn synonyms(label: &str, groups: &[Vec<String>], concepts: &Concepts) -> Vec<String> {

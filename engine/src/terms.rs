@@ -55,7 +55,9 @@ impl Ctx<'_> {
         }
         // "the big corner room down in the bottom left": a particle ending a head of several
         // words, naming nothing on the map, is how the sentence goes on, not a word of the place.
-        if let [.., (last, _)] = &ws[..] {
+        // Not after a count: "the third room up from the bottom" counts upwards.
+        let counted = np.ordinal.is_some() || np.count.is_some();
+        if let (false, [.., (last, _)]) = (counted, &ws[..]) {
             let k = ws.len() - 1;
             let particle = self.rules.file.vocabulary.particles.iter().any(|p| p == last);
             if k > 0 && !covered[k] && particle && self.index.get(last).is_none() {

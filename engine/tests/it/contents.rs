@@ -257,3 +257,20 @@ fn a_clause_opener_that_is_no_relation_is_refused() {
     );
     assert!(err.contains("unknown_relations"), "{err}");
 }
+
+#[test]
+fn a_kind_named_with_room_or_area_finds_the_list_without_it() {
+    // The map says "shower room" and "locker area"; the rule file lists "shower" and "locker".
+    let mut areas = floor();
+    areas.push(room("sh", "shower room", 48.0, 54.0));
+    areas.push(room("lk", "locker area", 54.0, 60.0));
+    let e = engine_of(raw_map("contents", areas));
+    for (phrase, want) in [
+        ("the room with the towels", "sh"),
+        ("where everybody stashes their helmets", "lk"),
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert!(!contents_note(&g).is_empty(), "{phrase}");
+    }
+}

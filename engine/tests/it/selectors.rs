@@ -831,4 +831,7 @@ fn a_particle_ending_the_head_is_how_the_sentence_goes_on() {
     let g = ground(&e, "the kitchen down by whitney");
     assert_eq!(goal_id(&g), "208", "{:?}", g.top);
     assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+    // After a count the particle says which way to count: not dropped (and not understood).
+    let g = ground(&e, "the second room up from the lobby");
+    assert!(g.ignored.iter().any(|i| i.text == "up"), "{:?}", g.ignored);
 }
