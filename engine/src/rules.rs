@@ -81,7 +81,7 @@ pub enum RulesError {
         #[source_code]
         src: Option<NamedSource<String>>,
         /// The key and its value in the file, when found.
-        #[label("out of range")]
+        #[label("{problem}")]
         span: Option<SourceSpan>,
     },
     #[error(transparent)]
