@@ -71,7 +71,13 @@ pub(crate) fn rank_by_shape(
     for (t, order) in &np.shapes {
         let outline = |j: usize| &map.areas[j].shapes;
         if *order == ShapeOrder::Elongated {
-            rank_by(w, |j| map.principal_axis(j).1, u.beta, u.candidate_fraction, None);
+            rank_by(
+                w,
+                |j| map.principal_axis(j).1,
+                u.beta,
+                u.candidate_fraction,
+                None,
+            );
             rules.push(format!("shapes[{:?}]", t.text));
             continue;
         }
@@ -79,15 +85,17 @@ pub(crate) fn rank_by_shape(
             ShapeOrder::Elongated => unreachable!("ranked above"),
             // Minus the log of the aspect ratio (sqrt of the axes' second moments): a room a
             // tenth longer than wide costs a factor 0.6, one twice as long 0.03.
-            ShapeOrder::Compact => Box::new(|j| 0.5 * (1.0 - map.principal_axis(j).1).max(1e-3).ln()),
+            ShapeOrder::Compact => {
+                Box::new(|j| 0.5 * (1.0 - map.principal_axis(j).1).max(1e-3).ln())
+            }
             // One corner off costs exp(-beta / 2).
             ShapeOrder::Sides(n) => Box::new(move |j| {
                 -0.5 * (crate::map::outline_shape::corners(outline(j)) as f64 - f64::from(n)).abs()
             }),
             // A notch of a quarter of the hull is a clear U or L.
-            ShapeOrder::Notched => Box::new(|j| {
-                (crate::map::outline_shape::notch(outline(j)) / NOTCH).min(1.0)
-            }),
+            ShapeOrder::Notched => {
+                Box::new(|j| (crate::map::outline_shape::notch(outline(j)) / NOTCH).min(1.0))
+            }
         };
         rank_by_ratio(w, score, u.beta, u.candidate_fraction);
         rules.push(format!("shapes[{:?}]", t.text));

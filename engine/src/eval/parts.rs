@@ -63,12 +63,27 @@ impl Eval<'_> {
         let mut said = Vec::new();
         for d in regions.iter().map(|r| r.1).chain(&np.directions) {
             let v = e.map.direction(d.angle);
-            rank_by(&mut pw, |p| centre[p].coords.dot(&v), u.beta, u.candidate_fraction, None);
+            rank_by(
+                &mut pw,
+                |p| centre[p].coords.dot(&v),
+                u.beta,
+                u.candidate_fraction,
+                None,
+            );
             said.push(format!("{:?}", d.token.text));
         }
         for s in &np.sizes {
-            let sign = if s.order == SizeOrder::Larger { 1.0 } else { -1.0 };
-            rank_by_ratio(&mut pw, |p| sign * size[p].ln(), u.size_beta, u.candidate_fraction);
+            let sign = if s.order == SizeOrder::Larger {
+                1.0
+            } else {
+                -1.0
+            };
+            rank_by_ratio(
+                &mut pw,
+                |p| sign * size[p].ln(),
+                u.size_beta,
+                u.candidate_fraction,
+            );
             said.push(format!("{:?}", s.token.text));
         }
         // A part is one of the candidates or not: the areas of the others are out, so that a
@@ -80,7 +95,11 @@ impl Eval<'_> {
             .iter()
             .map(|&p| if pw[p] >= cut { pw[p] } else { 0.0 })
             .collect();
-        let rule = format!("part_heads[{}] of {} parts", said.join(", "), parts.members.len());
+        let rule = format!(
+            "part_heads[{}] of {} parts",
+            said.join(", "),
+            parts.members.len()
+        );
         Some((w, rule))
     }
 }

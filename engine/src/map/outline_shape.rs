@@ -12,7 +12,10 @@ use super::geometry::{signed_area, Shape, P2};
 const CORNER_TURN: f64 = 20.0;
 
 fn hull(shapes: &[Shape]) -> Vec<P2> {
-    let pts: Vec<P2> = shapes.iter().flat_map(|s| s.outer.iter().copied()).collect();
+    let pts: Vec<P2> = shapes
+        .iter()
+        .flat_map(|s| s.outer.iter().copied())
+        .collect();
     if pts.len() < 3 {
         return pts;
     }

@@ -57,16 +57,17 @@ impl Parts {
         }
         let mut index = vec![usize::MAX; n];
         let mut members: Vec<Vec<usize>> = Vec::new();
-        let mut of = vec![0; n];
-        for i in 0..n {
-            let r = find(&mut root, i);
-            if index[r] == usize::MAX {
-                index[r] = members.len();
-                members.push(Vec::new());
-            }
-            of[i] = index[r];
-            members[index[r]].push(i);
-        }
+        let of: Vec<usize> = (0..n)
+            .map(|i| {
+                let r = find(&mut root, i);
+                if index[r] == usize::MAX {
+                    index[r] = members.len();
+                    members.push(Vec::new());
+                }
+                members[index[r]].push(i);
+                index[r]
+            })
+            .collect();
         Parts { of, members }
     }
 }

@@ -51,20 +51,24 @@ fn a_comparative_picks_between_the_two_best_fits_a_superlative_over_all() {
     assert_ne!(g.status, Status::NoMatch);
 }
 
-#[test]
-fn a_comparative_that_is_not_a_size_word_is_refused_with_its_position() {
+/// The shipped rule file with `from` written as `to`, and the error loading it gives.
+fn refused(from: &str, to: &str) -> (String, beliefnav_engine::rules::RulesError) {
     let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
-    let bad = text.replacen(
-        "comparatives: [\"bigger\"",
-        "comparatives: [\"taller\", \"bigger\"",
-        1,
-    );
+    let bad = text.replacen(from, to, 1);
     assert_ne!(bad, text);
-    let dir = std::env::temp_dir().join(format!("bn-comparative-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("rules.ron");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rules.ron");
     std::fs::write(&path, bad).unwrap();
     let err = Rules::load(&path).err().expect("refused");
+    (text, err)
+}
+
+#[test]
+fn a_comparative_that_is_not_a_size_word_is_refused_with_its_position() {
+    let (text, err) = refused(
+        "comparatives: [\"bigger\"",
+        "comparatives: [\"taller\", \"bigger\"",
+    );
     let msg = err.to_string();
     assert!(
         msg.contains("taller") && msg.contains("comparatives"),
@@ -94,7 +98,12 @@ fn a_size_superlative_is_the_extreme_of_the_set_however_far_in_it_lies() {
     };
     let e = engine_of(raw_map(
         "row",
-        vec![room("far", 0.0, 14.0), room("mid", 14.0, 30.0), room("near", 30.0, 40.0), lift],
+        vec![
+            room("far", 0.0, 14.0),
+            room("mid", 14.0, 30.0),
+            room("near", 30.0, 40.0),
+            lift,
+        ],
     ));
     let g = e.ground("the biggest office west of the lift").unwrap();
     assert_eq!(g.goal.as_ref().unwrap().id, "mid", "{:?}", g.top);
@@ -105,17 +114,13 @@ fn a_size_superlative_is_the_extreme_of_the_set_however_far_in_it_lies() {
 
 #[test]
 fn a_size_superlative_that_is_not_a_size_word_is_refused() {
-    let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
-    let bad = text.replacen(
+    let (_, err) = refused(
         "size_superlatives: [\"biggest\"",
         "size_superlatives: [\"tallest\", \"biggest\"",
-        1,
     );
-    assert_ne!(bad, text);
-    let dir = std::env::temp_dir().join(format!("bn-superlative-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("rules.ron");
-    std::fs::write(&path, bad).unwrap();
-    let msg = Rules::load(&path).err().expect("refused").to_string();
-    assert!(msg.contains("tallest") && msg.contains("size_superlatives"), "{msg}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("tallest") && msg.contains("size_superlatives"),
+        "{msg}"
+    );
 }

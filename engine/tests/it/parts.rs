@@ -17,9 +17,25 @@ fn kind(mut a: RawArea, sub: &str) -> RawArea {
 /// (`x`, `y`).
 fn building(tag: &str, x: f64, y: f64) -> Vec<RawArea> {
     vec![
-        kind(rect(&format!("{tag}-c"), "corridor", x, y + 6.0, x + 12.0, y + 8.0), "corridor"),
-        kind(rect(&format!("{tag}-n"), "room", x, y + 8.0, x + 12.0, y + 14.0), "classroom"),
-        kind(rect(&format!("{tag}-s"), "room", x, y, x + 12.0, y + 6.0), "classroom"),
+        kind(
+            rect(
+                &format!("{tag}-c"),
+                "corridor",
+                x,
+                y + 6.0,
+                x + 12.0,
+                y + 8.0,
+            ),
+            "corridor",
+        ),
+        kind(
+            rect(&format!("{tag}-n"), "room", x, y + 8.0, x + 12.0, y + 14.0),
+            "classroom",
+        ),
+        kind(
+            rect(&format!("{tag}-s"), "room", x, y, x + 12.0, y + 6.0),
+            "classroom",
+        ),
     ]
 }
 
@@ -27,7 +43,10 @@ fn building(tag: &str, x: f64, y: f64) -> Vec<RawArea> {
 /// the biggest: it has a lecture hall too.
 fn campus() -> Engine {
     let mut areas = building("w", 0.0, 40.0);
-    areas.push(kind(rect("w-hall", "room", 0.0, 54.0, 12.0, 70.0), "auditorium"));
+    areas.push(kind(
+        rect("w-hall", "room", 0.0, 54.0, 12.0, 70.0),
+        "auditorium",
+    ));
     areas.extend(building("e", 80.0, 40.0));
     areas.extend(building("se", 40.0, 0.0));
     engine_of(raw_map("campus", areas))
@@ -41,10 +60,19 @@ fn ground(e: &Engine, phrase: &str) -> Grounding {
 fn a_building_word_picks_one_part_of_a_plan_of_several() {
     let e = campus();
     for (phrase, want) in [
-        ("the classroom on the north side of the corridor in the western building", "w-n"),
-        ("the classroom south of the corridor in the east building", "e-s"),
+        (
+            "the classroom on the north side of the corridor in the western building",
+            "w-n",
+        ),
+        (
+            "the classroom south of the corridor in the east building",
+            "e-s",
+        ),
         ("the northern classroom in the southernmost block", "se-n"),
-        ("the classroom on the south side of the corridor in the biggest building", "w-s"),
+        (
+            "the classroom on the south side of the corridor in the biggest building",
+            "w-s",
+        ),
     ] {
         let g = ground(&e, phrase);
         assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
@@ -54,7 +82,10 @@ fn a_building_word_picks_one_part_of_a_plan_of_several() {
             .iter()
             .filter_map(|t| t.note.as_deref())
             .find(|n| n.contains("separate parts"));
-        assert!(note.is_some_and(|n| n.contains("3 separate parts")), "{phrase}");
+        assert!(
+            note.is_some_and(|n| n.contains("3 separate parts")),
+            "{phrase}"
+        );
     }
 }
 
@@ -65,7 +96,11 @@ fn the_part_is_the_whole_building_not_its_nearest_rooms() {
     let e = campus();
     let g = ground(&e, "the corridor in the east building");
     assert_eq!(goal(&g), "e-c", "{:?}", g.top);
-    assert!(g.top.iter().all(|r| r.id == "e-c" || r.p < 0.01), "{:?}", g.top);
+    assert!(
+        g.top.iter().all(|r| r.id == "e-c" || r.p < 0.01),
+        "{:?}",
+        g.top
+    );
 }
 
 #[test]
@@ -92,7 +127,10 @@ fn a_locative_in_a_name_says_where_not_what() {
     stairs.name = Some("Stairs in reading hall".into());
     let mut areas = building("w", 0.0, 0.0);
     areas.push(stairs);
-    areas.push(kind(rect("c2", "corridor", 12.0, 0.0, 40.0, 4.0), "corridor"));
+    areas.push(kind(
+        rect("c2", "corridor", 12.0, 0.0, 40.0, 4.0),
+        "corridor",
+    ));
     let e = engine_of(raw_map("names", areas));
     let g = ground(&e, "the little hallway");
     assert_eq!(goal(&g), "w-c", "{:?}", g.top);
@@ -117,7 +155,16 @@ fn outline_words_rank_by_corners_and_notches() {
     let u = RawArea::new(
         "st-u",
         "stairs",
-        vec![(0.0, 30.0), (6.0, 30.0), (6.0, 36.0), (4.0, 36.0), (4.0, 32.0), (2.0, 32.0), (2.0, 36.0), (0.0, 36.0)],
+        vec![
+            (0.0, 30.0),
+            (6.0, 30.0),
+            (6.0, 36.0),
+            (4.0, 36.0),
+            (4.0, 32.0),
+            (2.0, 32.0),
+            (2.0, 36.0),
+            (0.0, 36.0),
+        ],
     );
     let e = engine_of(raw_map(
         "outlines",
@@ -156,6 +203,9 @@ fn a_square_room_is_not_overruled_by_a_slightly_squarer_one() {
     ));
     let g = ground(&e, "the classroom to the southwest of the auditorium");
     assert_eq!(goal(&g), "sw", "without the shape word: {:?}", g.top);
-    let g = ground(&e, "the square classroom to the southwest of the auditorium");
+    let g = ground(
+        &e,
+        "the square classroom to the southwest of the auditorium",
+    );
     assert_eq!(goal(&g), "sw", "{:?}", g.top);
 }

@@ -519,7 +519,10 @@ fn a_clause_read_with_the_head_stops_where_its_relations_begin() {
         .map(|w| w.word.as_str())
         .filter(|w| w.contains("glitter"))
         .collect();
-    assert!(!read.is_empty() && read.iter().all(|w| !w.contains("whitney")), "{read:?}");
+    assert!(
+        !read.is_empty() && read.iter().all(|w| !w.contains("whitney")),
+        "{read:?}"
+    );
     assert!(
         g.chain.iter().any(|c| c.rule.contains("next to")),
         "{:?}",

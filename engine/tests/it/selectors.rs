@@ -822,7 +822,9 @@ fn a_particle_ending_the_head_is_how_the_sentence_goes_on() {
     for phrase in ["the kitchen down by whitney", "the lab over near the lobby"] {
         let g = ground(&e, phrase);
         assert!(
-            g.ignored.iter().all(|i| !matches!(i.text.as_str(), "down" | "over")),
+            g.ignored
+                .iter()
+                .all(|i| !matches!(i.text.as_str(), "down" | "over")),
             "{phrase}: {:?}",
             g.ignored
         );
