@@ -116,7 +116,10 @@ impl Resolver<'_> {
     fn np(&self, np: &mut NounPhrase) {
         for s in &mut np.sizes {
             s.compares = self.v.comparatives.contains(&s.token.text.to_lowercase());
-            s.extreme = self.v.size_superlatives.contains(&s.token.text.to_lowercase());
+            s.extreme = self
+                .v
+                .size_superlatives
+                .contains(&s.token.text.to_lowercase());
         }
         if !np.words.is_empty() {
             let said: Vec<String> = np.words.iter().flat_map(|t| words(&t.text)).collect();

@@ -21,7 +21,9 @@ pub fn normalize_word(w: &str) -> String {
     {
         // "classes", "boxes", "benches", "dishes": the plural adds "es" after a hissing end;
         // "niches" and "caches" keep theirs (the singular ends in "e" there).
-        let es = ["sses", "xes", "shes", "tches", "nches", "rches", "oaches", "eaches", "uches"];
+        let es = [
+            "sses", "xes", "shes", "tches", "nches", "rches", "oaches", "eaches", "uches",
+        ];
         if es.iter().any(|e| s.ends_with(e)) {
             s.truncate(s.len() - 2);
         } else {
