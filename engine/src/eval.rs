@@ -7,7 +7,7 @@
 //! by direction and size adjectives (Eq. 9); appositions refine the result further.
 
 use beliefnav_grammar::{
-    Command, Constraint, Description, DirMode, DirWord, Relation, Span, Token,
+    Command, Constraint, Description, DirMode, DirWord, NounPhrase, Relation, Span, Token,
 };
 
 use crate::belief::Belief;
@@ -754,4 +754,13 @@ pub(crate) fn shown_term(term: &str) -> String {
 /// Whether the normalised `word` is one of the RON words `list`.
 fn listed(list: &[String], word: &str) -> bool {
     list.iter().any(|g| crate::text::normalize_word(g) == word)
+}
+
+/// Whether `np` has words and each is one of the RON words `list` ("the block", "the row").
+fn made_of(np: &NounPhrase, list: &[String]) -> bool {
+    !np.words.is_empty()
+        && np
+            .words
+            .iter()
+            .all(|w| listed(list, &crate::text::normalize_word(&w.text)))
 }

@@ -9,6 +9,12 @@ use crate::map::geometry::P2;
 use crate::map::Map;
 use crate::rules::UpdateParams;
 
+/// What a superlative's set is: the areas whose weight is within this fraction of the best.
+const SET_FRACTION: f64 = 0.01;
+
+/// The share of its hull an outline leaves empty that reads as a clear notch (a U, an L).
+const NOTCH: f64 = 0.25;
+
 /// Ranks `w` by the size, orientation and shape adjectives of `np`, in that order; the rule of
 /// each one applied, for the chain.
 ///
@@ -16,12 +22,6 @@ use crate::rules::UpdateParams;
 /// near-equal areas stay near-equal instead of being stretched to [0, 1]. Shape and orientation
 /// come from each area's principal axes: elongation `el = 1 - l2/l1` of its outline's second
 /// moments, alignment `|cos(axis - angle)|`.
-/// What a superlative's set is: the areas whose weight is within this fraction of the best.
-const SET_FRACTION: f64 = 0.01;
-
-/// The share of its hull an outline leaves empty that reads as a clear notch (a U, an L).
-const NOTCH: f64 = 0.25;
-
 pub(crate) fn rank_by_shape(
     map: &Map,
     u: &UpdateParams,
@@ -69,35 +69,31 @@ pub(crate) fn rank_by_shape(
     // room" must not turn a room a little less square than its neighbour into the wrong one,
     // and a corner count or a notch is there or not.
     for (t, order) in &np.shapes {
+        use crate::map::outline_shape::{corners, notch};
         let outline = |j: usize| &map.areas[j].shapes;
-        if *order == ShapeOrder::Elongated {
-            rank_by(
-                w,
-                |j| map.principal_axis(j).1,
-                u.beta,
-                u.candidate_fraction,
-                None,
-            );
-            rules.push(format!("shapes[{:?}]", t.text));
-            continue;
-        }
-        let score: Box<dyn Fn(usize) -> f64> = match *order {
-            ShapeOrder::Elongated => unreachable!("ranked above"),
+        let (beta, fraction) = (u.beta, u.candidate_fraction);
+        match *order {
+            ShapeOrder::Elongated => rank_by(w, |j| map.principal_axis(j).1, beta, fraction, None),
             // Minus the log of the aspect ratio (sqrt of the axes' second moments): a room a
             // tenth longer than wide costs a factor 0.6, one twice as long 0.03.
-            ShapeOrder::Compact => {
-                Box::new(|j| 0.5 * (1.0 - map.principal_axis(j).1).max(1e-3).ln())
-            }
+            ShapeOrder::Compact => rank_by_ratio(
+                w,
+                |j| 0.5 * (1.0 - map.principal_axis(j).1).max(1e-3).ln(),
+                beta,
+                fraction,
+            ),
             // One corner off costs exp(-beta / 2).
-            ShapeOrder::Sides(n) => Box::new(move |j| {
-                -0.5 * (crate::map::outline_shape::corners(outline(j)) as f64 - f64::from(n)).abs()
-            }),
+            ShapeOrder::Sides(n) => rank_by_ratio(
+                w,
+                |j| -0.5 * (corners(outline(j)) as f64 - f64::from(n)).abs(),
+                beta,
+                fraction,
+            ),
             // A notch of a quarter of the hull is a clear U or L.
             ShapeOrder::Notched => {
-                Box::new(|j| (crate::map::outline_shape::notch(outline(j)) / NOTCH).min(1.0))
+                rank_by_ratio(w, |j| (notch(outline(j)) / NOTCH).min(1.0), beta, fraction)
             }
-        };
-        rank_by_ratio(w, score, u.beta, u.candidate_fraction);
+        }
         rules.push(format!("shapes[{:?}]", t.text));
     }
     rules

@@ -59,13 +59,14 @@ impl Ctx<'_> {
         let counted = np.ordinal.is_some() || np.count.is_some();
         if let (false, [.., (last, _)]) = (counted, &ws[..]) {
             let k = ws.len() - 1;
+            // Compared as normalised words, as the head's words are.
             let particle = self
                 .rules
                 .file
                 .vocabulary
                 .particles
                 .iter()
-                .any(|p| p == last);
+                .any(|p| crate::text::normalize_word(p) == *last);
             if k > 0 && !covered[k] && particle && self.index.get(last).is_none() {
                 covered[k] = true;
             }

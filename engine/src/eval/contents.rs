@@ -80,9 +80,7 @@ impl Ctx<'_> {
             kinds,
         })
     }
-}
 
-impl Ctx<'_> {
     /// Whether `c`'s phrase opens a contents clause (RON `kinds.clauses`).
     fn clause_opener(&self, c: &Constraint) -> bool {
         let opener = words(&c.phrase.text);
@@ -99,27 +97,26 @@ impl Ctx<'_> {
     /// passage", "the room with the whiteboard north of the stairs"). Any other constraint is
     /// returned whole, with nothing carried.
     pub(crate) fn split_clause<'d>(&self, c: &'d Constraint) -> (Constraint, Vec<&'d Constraint>) {
+        self.cut_clause(c)
+            .unwrap_or_else(|| (c.clone(), Vec::new()))
+    }
+
+    /// [`Ctx::split_clause`] for a contents clause with relations after its words.
+    fn cut_clause<'d>(&self, c: &'d Constraint) -> Option<(Constraint, Vec<&'d Constraint>)> {
         let Relation::Unknown {
             landmark: Some(l),
             why,
         } = &c.relation
         else {
-            return (c.clone(), Vec::new());
+            return None;
         };
-        if !self.clause_opener(c) {
-            return (c.clone(), Vec::new());
-        }
-        let Some(head) = l.head.span else {
-            return (c.clone(), Vec::new());
-        };
+        let head = l.head.span.filter(|_| self.clause_opener(c))?;
         let carried: Vec<&Constraint> = l
             .constraints
             .iter()
             .filter(|r| r.span.start >= head.end)
             .collect();
-        let Some(cut) = carried.iter().map(|r| r.span.start).min() else {
-            return (c.clone(), Vec::new());
-        };
+        let cut = carried.iter().map(|r| r.span.start).min()?;
         let mut inner = (**l).clone();
         inner.constraints.retain(|r| r.span.start < head.end);
         inner.appositions.retain(|a| a.span.end <= cut);
@@ -130,7 +127,7 @@ impl Ctx<'_> {
             landmark: Some(Box::new(inner)),
             why: *why,
         };
-        (clause, carried)
+        Some((clause, carried))
     }
 }
 

@@ -10,8 +10,7 @@
 
 use beliefnav_grammar::{Constraint, DirWord, NounPhrase, SizeOrder};
 
-use super::{listed, Eval, Node};
-use crate::map::geometry::P2;
+use super::{made_of, Eval, Node};
 use crate::spatial::{rank_by, rank_by_ratio};
 
 impl Eval<'_> {
@@ -25,12 +24,7 @@ impl Eval<'_> {
     ) -> Option<(Vec<f64>, String)> {
         let e = self.e;
         let parts = &e.map.parts;
-        let heads = &e.rules.file.matching.part_heads;
-        let building = !np.words.is_empty()
-            && np
-                .words
-                .iter()
-                .all(|w| listed(heads, &crate::text::normalize_word(&w.text)));
+        let building = made_of(np, &e.rules.file.matching.part_heads);
         let placed = !regions.is_empty() || !np.directions.is_empty() || !np.sizes.is_empty();
         if !building || !placed || parts.members.len() < 2 {
             return None;
@@ -44,22 +38,7 @@ impl Eval<'_> {
                 None => 1.0,
             })
             .collect();
-        let size: Vec<f64> = parts
-            .members
-            .iter()
-            .map(|m| m.iter().map(|&j| e.map.areas[j].size).sum::<f64>())
-            .collect();
-        let centre: Vec<P2> = parts
-            .members
-            .iter()
-            .zip(&size)
-            .map(|(m, &s)| {
-                let sum = m.iter().fold(nalgebra::Vector2::zeros(), |acc, &j| {
-                    acc + e.map.areas[j].centroid.coords * e.map.areas[j].size
-                });
-                P2::from(sum / s.max(f64::MIN_POSITIVE))
-            })
-            .collect();
+        let (size, centre) = (&parts.size, &parts.centre);
         let mut said = Vec::new();
         for d in regions.iter().map(|r| r.1).chain(&np.directions) {
             let v = e.map.direction(d.angle);

@@ -3,17 +3,15 @@
 
 use beliefnav_grammar::{Constraint, DirWord, NounPhrase, Span};
 
-use super::{contents, listed, round3, shown_term, written, Eval, Node, Reads, Said, StepInfo};
+use super::{
+    contents, listed, made_of, round3, shown_term, written, Eval, Node, Reads, Said, StepInfo,
+};
 use crate::belief::Belief;
 use crate::relations;
 use crate::result::*;
 use crate::spatial::{projection, rank_by};
 
 impl Eval<'_> {
-    pub(super) fn is_group_word(&self, word: &str) -> bool {
-        listed(&self.e.rules.file.matching.group_heads, word)
-    }
-
     pub(super) fn is_generic(&self, word: &str) -> bool {
         listed(&self.e.rules.file.matching.generic_heads, word)
     }
@@ -135,12 +133,7 @@ impl Eval<'_> {
             info.note =
                 Some("no area both matches these words and satisfies the constraints".into());
         }
-        let group = !matched_any
-            && !np.words.is_empty()
-            && np
-                .words
-                .iter()
-                .all(|w| self.is_group_word(&crate::text::normalize_word(&w.text)));
+        let group = !matched_any && made_of(np, &self.e.rules.file.matching.group_heads);
         let region = (!matched_any && ranked && !np.words.is_empty()) || group;
         // "the north side", only a direction: a part of the map too (one place, not a set of
         // alternatives), though no word of it went unmatched.

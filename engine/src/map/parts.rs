@@ -6,6 +6,7 @@
 //! one part; the evaluator reads a building word as a part only when the plan has several
 //! (eval/parts.rs).
 
+use super::geometry::P2;
 use super::Map;
 
 /// How close two areas must come to be one part (metres): a thick wall between two rooms of
@@ -19,6 +20,10 @@ pub struct Parts {
     pub of: Vec<usize>,
     /// Areas of each part, in map order; parts in the order of their first area.
     pub members: Vec<Vec<usize>>,
+    /// Floor area of each part (square metres).
+    pub size: Vec<f64>,
+    /// Centre of each part: its areas' centroids weighted by their size.
+    pub centre: Vec<P2>,
 }
 
 impl Parts {
@@ -68,6 +73,26 @@ impl Parts {
                 index[r]
             })
             .collect();
-        Parts { of, members }
+        let size: Vec<f64> = members
+            .iter()
+            .map(|m| m.iter().map(|&j| map.areas[j].size).sum())
+            .collect();
+        let centre = members
+            .iter()
+            .zip(&size)
+            .map(|(m, &s)| {
+                let sum: nalgebra::Vector2<f64> = m
+                    .iter()
+                    .map(|&j| map.areas[j].centroid.coords * map.areas[j].size)
+                    .sum();
+                P2::from(sum / s.max(f64::MIN_POSITIVE))
+            })
+            .collect();
+        Parts {
+            of,
+            members,
+            size,
+            centre,
+        }
     }
 }
