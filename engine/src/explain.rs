@@ -72,10 +72,19 @@ fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> Stri
             .unwrap_or(w.word.trim_start_matches('@'))
             .to_string()
     };
+    // A concept's words as written (`break`, `room` of `@kitchen`) only rank the areas the
+    // concept matched: shown in the trace, not here.
+    let restates = |w: &crate::result::WordMatch| {
+        w.optional
+            && t.words.iter().any(|c| {
+                c.term.starts_with('@') && c.span[0] <= w.span[0] && w.span[1] <= c.span[1]
+            })
+    };
     // A whole name ("=north exit") restates its words: shown in the trace, not here.
     let words: Vec<String> = t
         .words
         .iter()
+        .filter(|w| !restates(w))
         .filter(|w| !w.matched.is_empty() && !w.term.starts_with(crate::index::NAME_PREFIX))
         .map(|w| match w.term.starts_with(crate::eval::CONTENTS_TERM) {
             // A contents clause: which kinds' lists held its words ("listed for `kitchen`
@@ -91,7 +100,7 @@ fn precise(map: &Map, g: &Grounding, t: &TraceStep, kept: Option<usize>) -> Stri
     let ranked: Vec<String> = t
         .words
         .iter()
-        .filter(|w| w.optional && !w.matched.is_empty())
+        .filter(|w| w.optional && !w.matched.is_empty() && !restates(w))
         .map(|w| format!("`{}`", written(w)))
         .collect();
     let ranked = if ranked.is_empty() {

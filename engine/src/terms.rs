@@ -88,6 +88,14 @@ impl Ctx<'_> {
             });
         }
         required.sort_by_key(|t| t.span.start);
+        // The words a synonym concept covered, as written, boost the areas that carry them too:
+        // "the janitor's closet" is a storage room, and most of all the one labelled so.
+        let written: Vec<(String, Span)> = ws
+            .iter()
+            .zip(&covered)
+            .filter(|(_, &c)| c)
+            .map(|(w, _)| w.clone())
+            .collect();
         let optional = np
             .directions
             .iter()
@@ -95,6 +103,7 @@ impl Ctx<'_> {
             .chain(np.sizes.iter().map(|s| &s.token))
             .chain(np.depths.iter().map(|d| &d.0))
             .flat_map(|t| words(&t.text).into_iter().map(move |w| (w, t.span)))
+            .chain(written)
             .filter(|(w, _)| self.index.get(w).is_some())
             .map(|(text, span)| Term { text, span })
             .collect();

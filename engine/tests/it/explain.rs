@@ -62,9 +62,9 @@ fn counts_need_the_kept_beliefs() {
     let steps = g.step_beliefs.clone();
     let with = explain(&e.map, &g, &steps);
     let without = explain(&e.map, &g, &[]);
-    // The 4 exits of the office and the 6 other areas named "north ...": a count only the full
-    // beliefs give.
-    assert!(with.contains("in 10 areas"), "{with}");
+    // The 4 exits of the office: the 6 other areas named "north ..." are matched too but, not
+    // labelled "exit", stay below what counts as kept. A count only the full beliefs give.
+    assert!(with.contains("in 4 areas"), "{with}");
     assert!(!without.contains(" areas"), "{without}");
     assert!(
         without.contains("'near' spread the belief around exit-n"),

@@ -40,6 +40,7 @@ mod render;
 mod robust;
 mod selectors;
 mod synth;
+mod terms;
 mod trust;
 mod vertical;
 mod walking;

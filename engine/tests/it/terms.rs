@@ -1,0 +1,46 @@
+//! Query terms (engine/src/terms.rs): a synonym concept matches every area of its kind, and the
+//! words it covered, as written, rank first the areas labelled with them.
+
+use beliefnav_engine::map::RawArea;
+use beliefnav_engine::result::Status;
+use beliefnav_engine::{explain::explain, Query};
+
+use crate::common::{engine_of, goal, raw_map, rect};
+
+fn room(id: &str, kind: &str, x0: f64, x1: f64) -> RawArea {
+    let mut a = rect(id, "room", x0, 0.0, x1, 6.0);
+    a.subcategory = Some(kind.into());
+    a
+}
+
+/// Three store rooms on a corridor; the middle one labelled as the cleaners' own.
+fn floor() -> Vec<RawArea> {
+    vec![
+        rect("c", "corridor", 0.0, 6.0, 18.0, 8.0),
+        room("s1", "storage", 0.0, 6.0),
+        room("jc", "janitor's closet", 6.0, 12.0),
+        room("s2", "storage", 12.0, 18.0),
+    ]
+}
+
+#[test]
+fn a_concept_prefers_the_area_labelled_with_its_words() {
+    let e = engine_of(raw_map("terms", floor()));
+    for phrase in ["the janitor's closet", "go to the janitors closet"] {
+        let g = e.ground(Query::new(phrase)).unwrap();
+        assert_eq!(goal(&g), "jc", "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.top);
+    }
+    // The concept alone still means any store: "the storage room" is a question.
+    let g = e.ground(Query::new("the storage room")).unwrap();
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
+}
+
+#[test]
+fn the_explanation_names_the_concept_once() {
+    let e = engine_of(raw_map("terms", floor()));
+    let g = e.ground(Query::new("the janitor's closet")).unwrap();
+    let why = explain(&e.map, &g, &[]);
+    assert!(why.contains("matched `janitor's closet`;"), "{why}");
+    assert!(!why.contains("`janitor`"), "{why}");
+}
