@@ -44,6 +44,11 @@ impl Ctx<'_> {
                 .map(|t| vec![(t, 1.0)])
                 .unwrap_or_default();
         }
+        if self.place_words.contains(word) && self.index.get(word).is_none() {
+            // A word the rules know ("mail" of "mail room") is that word, on a map without it
+            // too: never corrected into another map term by its spelling ("main").
+            return self.matcher.similar_in_meaning(word, &self.index);
+        }
         self.matcher.similar(word, &self.index)
     }
 

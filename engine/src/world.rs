@@ -44,6 +44,9 @@ pub struct World {
     /// The words of the rules' relation phrases ("halfway", "between"): a word the rules know
     /// as such is no misspelling of a map term ("halfway" is not "hallway").
     pub(crate) relation_words: HashSet<String>,
+    /// The words of the rules' synonym groups, kind names and contents lists ("mail" of "mail
+    /// room"): a known word, not a misspelling of a map term of similar spelling.
+    pub(crate) place_words: HashSet<String>,
 }
 
 impl World {
@@ -64,6 +67,17 @@ impl World {
         let graph = DoorGraph::new(&map);
         let kinds = MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
         let relation_words = crate::rules::relation_words(&rules.file.vocabulary);
+        let k = &rules.file.kinds;
+        let place_words = rules
+            .file
+            .synonyms
+            .iter()
+            .flatten()
+            .chain(k.glosses.keys())
+            .chain(k.contents.keys())
+            .chain(k.contents.values().flatten())
+            .flat_map(|p| words(p))
+            .collect();
         World {
             map,
             index,
@@ -72,6 +86,7 @@ impl World {
             graph,
             outline: OnceLock::new(),
             relation_words,
+            place_words,
         }
     }
 

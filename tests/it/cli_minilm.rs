@@ -117,7 +117,7 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
         concat!(
             r#"{"qid": "a", "text": "the machine room", "target": "116"}"#,
             "\n",
-            r#"{"qid": "b", "text": "the conference room next to the photocopier", "target": "210"}"#,
+            r#"{"qid": "b", "text": "the conference room next to the xerox", "target": "210"}"#,
             "\n",
             r#"{"qid": "c", "text": "the kitchen"}"#,
             "\n"
@@ -180,7 +180,7 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
     assert_eq!(a["target_kind"], "server room");
     // A landmark's reading is not the destination's.
     let r = &b["readings"][0];
-    assert_eq!(r["text"], "photocopier", "{b:#}");
+    assert_eq!(r["text"], "xerox", "{b:#}");
     assert_eq!(r["destination"], false);
     assert_eq!(b["target_kind"], "phone booth");
     // Exact words need no reading; a query without a target has no target kind.

@@ -157,6 +157,13 @@ impl Matcher for MiniLmMatcher {
         out
     }
 
+    fn similar_in_meaning(&self, word: &str, index: &TermIndex) -> Vec<(usize, f64)> {
+        if !embeddable(word) {
+            return Vec::new();
+        }
+        self.embedded_matches(word, index)
+    }
+
     fn embed_stats(&self) -> EmbedStats {
         let state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
         EmbedStats {

@@ -38,6 +38,13 @@ pub trait Matcher: Send + Sync {
     fn name(&self) -> &'static str;
     /// `(term, similarity)` for every term the word matches, similarity in `(0, 1]`.
     fn similar(&self, word: &str, index: &TermIndex) -> Vec<(usize, f64)>;
+    /// The terms `word` matches by meaning alone, not by spelling: for a word the rules know as
+    /// a place word ("mail"), which is no misspelling of another map term ("main"). None for a
+    /// matcher without a model.
+    fn similar_in_meaning(&self, word: &str, index: &TermIndex) -> Vec<(usize, f64)> {
+        let _ = (word, index);
+        Vec::new()
+    }
     /// Embedding counters, for tests and diagnostics.
     fn embed_stats(&self) -> EmbedStats {
         EmbedStats::default()

@@ -274,3 +274,24 @@ fn a_kind_named_with_room_or_area_finds_the_list_without_it() {
         assert!(!contents_note(&g).is_empty(), "{phrase}");
     }
 }
+
+#[test]
+fn workshop_rooms_are_found_by_what_is_made_there() {
+    // The RON lists of a design office's making rooms: models, 3D prints, workbenches.
+    let mut areas = floor();
+    areas.push(room("mm", "model-making room", 48.0, 54.0));
+    areas.push(room("3d", "3d print room", 54.0, 60.0));
+    areas.push(room("ws", "workshop", 60.0, 66.0));
+    let e = engine_of(raw_map("contents", areas));
+    for (said, want) in [
+        ("the room where they build scale models out of foam", "mm"),
+        (
+            "the room where machines print plastic parts layer by layer",
+            "3d",
+        ),
+        ("the room with the workbench and the saws", "ws"),
+    ] {
+        let g = ground(&e, said);
+        assert_eq!(goal(&g), want, "{said}: {:?}", g.top);
+    }
+}

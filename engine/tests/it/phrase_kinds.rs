@@ -68,7 +68,7 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         .calibration(e.matcher.model())
         .ok_similarity;
     for (phrase, kind) in [
-        ("the photocopier", "print station"),
+        ("the scanning machine", "print station"),
         ("the supply locker", "storage"),
         ("the machine room with the blinking lights", "server room"),
         ("the refrigerator", "kitchen"),
@@ -392,10 +392,22 @@ fn glosses_edited_in_a_rule_file_change_the_answer_without_recompiling() {
     // The photocopier now lives in the storage room, by the rule author's word (and copiers
     // are no longer a word for the print station).
     let copiers = r#""copier", "copy room", "#;
-    assert!(text.contains(copiers), "printer synonyms moved");
+    // (nor are the other words for a copier)
+    let photocopiers = r#"
+         "copier room", "photocopier", "photocopy room", "printing room", "copy centre", "copy center""#;
+    assert!(
+        text.contains(copiers) && text.contains(photocopiers),
+        "printer synonyms moved"
+    );
+    // The storage room's description is its gloss and its first synonyms only.
+    let stores = r#", "supply closet", "supply cupboard", "cleaner's cupboard",
+         "cleaning cupboard""#;
+    assert!(text.contains(stores), "storage synonyms moved");
     let edited = text
         .replace(printer, r#""printer": "a toner cartridge","#)
         .replace(copiers, "")
+        .replace(photocopiers, "")
+        .replace(stores, "")
         .replace(
             storage,
             r#""storage": "the photocopier room, with the photocopiers and the copying machines","#,

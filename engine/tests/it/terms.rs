@@ -44,3 +44,19 @@ fn the_explanation_names_the_concept_once() {
     assert!(why.contains("matched `janitor's closet`;"), "{why}");
     assert!(!why.contains("`janitor`"), "{why}");
 }
+
+#[test]
+fn a_word_the_rules_know_is_not_a_misspelling() {
+    // "mail" (of the rules' "mail room") is one letter from "main": on a map with a main
+    // entrance and no mail room it is not understood, rather than read as "main".
+    let mut entrance = rect("e1", "exit", 18.0, 6.0, 20.0, 8.0);
+    entrance.subcategory = Some("main entrance".into());
+    let mut areas = floor();
+    areas.push(entrance);
+    let e = engine_of(raw_map("terms", areas));
+    let g = e.ground(Query::new("the mail")).unwrap();
+    assert_eq!(g.status, Status::NoMatch, "{:?}", g.top);
+    // A misspelling of a map word is still read as it: "mian" is no word the rules know.
+    let g = e.ground(Query::new("the mian entrance")).unwrap();
+    assert_eq!(goal(&g), "e1", "{:?}", g.top);
+}
