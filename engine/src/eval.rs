@@ -26,6 +26,7 @@ mod place;
 mod record;
 mod robot;
 mod select;
+mod sides;
 mod whole;
 mod words;
 

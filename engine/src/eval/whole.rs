@@ -3,7 +3,8 @@
 //!
 //! A landmark whose head is only a phrase of RON `vocabulary.whole_map` ("building", "floor")
 //! and whose words name no area of this map (a campus whose areas are buildings keeps them as
-//! landmarks) is the whole map. Before evaluation the destination is rewritten:
+//! landmarks; a word in front of what an area is, "plan" of an "open-plan studio", names none)
+//! is the whole map. Before evaluation the destination is rewritten:
 //!
 //! | written | read as |
 //! |---|---|
@@ -57,8 +58,31 @@ impl Ctx<'_> {
             .terms(h)
             .0
             .iter()
-            .any(|t| self.index.get(&t.text).is_some());
+            .any(|t| match self.index.get(&t.text) {
+                Some(k) => self.index.postings[k]
+                    .iter()
+                    .any(|&a| self.ends_with(a, &t.text)),
+                None => false,
+            });
         (listed && !named).then_some(said)
+    }
+
+    /// Whether one of area `a`'s labels (name, kind, category, alias) ends with the word
+    /// `term`, or the term is a concept or a whole name: what the area is, not a word in front
+    /// of it ("plan" of an "open-plan studio" is no plan).
+    fn ends_with(&self, a: usize, term: &str) -> bool {
+        if term.starts_with('@') || term.starts_with(crate::index::NAME_PREFIX) {
+            return true;
+        }
+        let area = &self.map.areas[a];
+        let labels = area
+            .name
+            .iter()
+            .chain(&area.subcategory)
+            .chain([&area.category]);
+        labels
+            .chain(&area.aliases)
+            .any(|l| crate::text::words(l).last().is_some_and(|w| w == term))
     }
 
     /// The destination of `cmd` with its whole-map landmarks rewritten (module doc), and what

@@ -381,6 +381,16 @@ impl Eval<'_> {
                 self.together(np, w, rules);
                 self.check_group(np, record, w);
             }
+            ranked = true;
+            let side = regions.get(k).is_some_and(|r| self.names_a_side(r.0));
+            if let Some((kept, c)) = side.then(|| self.corridor_side(w, d.angle)).flatten() {
+                w.copy_from_slice(&kept);
+                rules.push(format!(
+                    "directions[{:?}]: the row on that side of {}",
+                    d.token.text, e.map.areas[c].id
+                ));
+                continue;
+            }
             let v = e.map.direction(d.angle);
             rank_by(
                 w,
@@ -390,7 +400,6 @@ impl Eval<'_> {
                 Some(&e.map),
             );
             rules.push(format!("directions[{:?}]", d.token.text));
-            ranked = true;
         }
         if dirs.is_empty() {
             self.together(np, w, rules);

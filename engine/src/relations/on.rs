@@ -47,6 +47,11 @@ impl Spatial for On {
             let within = Containment { tight: self.tight }.apply(cx, landmarks)?;
             return Spread::with(within.b, "a side: the areas in it".into());
         }
+        if landmark.group {
+            // "the office on the top row": a row is the areas of it, not what opens onto it.
+            let within = Containment { tight: self.tight }.apply(cx, landmarks)?;
+            return Spread::with(within.b, "a group: the areas in it".into());
+        }
         let support = cx.support(landmark);
         let corridors: Vec<(usize, f64)> = support
             .iter()

@@ -515,6 +515,67 @@ fn plan_words_name_the_sides_of_the_drawing() {
     }
 }
 
+#[test]
+fn on_a_row_is_in_it() {
+    let e = two_rows();
+    // "on the top row" is what the row holds, not what lies near it (as "on the corridor" is
+    // what opens onto the corridor).
+    for (said, want) in [
+        ("the leftmost office on the top row", "n0"),
+        ("the office on the bottom row, at the east end", "s2"),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        let on = g.trace.iter().find(|t| t.chain.kind == StepKind::On);
+        let note = on.and_then(|t| t.note.as_deref()).unwrap_or_default();
+        assert_eq!(note, "a group: the areas in it", "{said}");
+    }
+}
+
+/// Two rows of five offices either side of a corridor, the whole drawn turned 25 degrees
+/// clockwise: the north row's west end lies south of the south row's east end.
+fn askew_rows() -> Engine {
+    use crate::common::{engine_of, raw_map};
+    let (s, c) = (-25f64).to_radians().sin_cos();
+    let turn = |x: f64, y: f64| (x * c - y * s, x * s + y * c);
+    let area = |id: &str, cat: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
+        let pts = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
+        beliefnav_engine::map::RawArea::new(id, cat, pts.iter().map(|p| turn(p.0, p.1)).collect())
+    };
+    let mut areas = vec![area("hall", "corridor", 0.0, 5.0, 50.0, 8.0)];
+    for k in 0..5 {
+        let x = 10.0 * k as f64;
+        areas.push(area(&format!("s{k}"), "office", x, 0.0, x + 10.0, 5.0));
+        areas.push(area(&format!("n{k}"), "office", x, 8.0, x + 10.0, 13.0));
+    }
+    engine_of(raw_map("askew rows", areas))
+}
+
+#[test]
+fn a_side_without_a_landmark_is_the_row_of_the_corridor() {
+    let e = askew_rows();
+    // "on the north side": the row lining the corridor on its north, by the corridor's axis,
+    // not the offices farthest north on the map (which mix both rows).
+    for (said, want) in [
+        (
+            "the fourth office on the north side, counting from the west end",
+            "n3",
+        ),
+        (
+            "the second office on the south side, counting from the east",
+            "s3",
+        ),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        let side = g
+            .trace
+            .iter()
+            .any(|t| t.chain.rule.contains("the row on that side of hall"));
+        assert!(side, "{said}: {:?}", g.trace);
+    }
+}
+
 /// A north-south corridor with rooms either side, stairs at the south-west, on one level.
 fn column() -> Engine {
     use crate::common::{engine_of, raw_map, rect};

@@ -172,3 +172,30 @@ fn out_is_a_particle_of_the_opener() {
     assert!(g.unmatched.is_empty(), "{:?}", g.unmatched);
     assert_eq!(g.status, Status::Ok);
 }
+
+#[test]
+fn a_word_in_front_of_what_an_area_is_does_not_name_it() {
+    // An open-plan studio holds the word "plan", but is no plan: "the bottom left corner of
+    // the plan" is the map's; a map with an area that *is* a plan keeps it as the landmark.
+    let office = |id: &str, x0: f64, y0: f64| rect(id, "office", x0, y0, x0 + 10.0, y0 + 5.0);
+    let mut studio = rect("st", "open area", 20.0, 0.0, 40.0, 10.0);
+    studio.subcategory = Some("open-plan studio".into());
+    let areas = vec![
+        rect("c", "corridor", 0.0, 10.0, 40.0, 13.0),
+        office("sw", 0.0, 0.0),
+        office("w2", 10.0, 0.0),
+        office("nw", 0.0, 13.0),
+        office("n2", 10.0, 13.0),
+        studio,
+    ];
+    let e = engine_of(raw_map("studio", areas));
+    let g = e
+        .ground("the office in the bottom left corner of the plan")
+        .unwrap();
+    assert_eq!(goal(&g), "sw", "{:?}", g.trace);
+    assert!(
+        rules_of(&g).iter().any(|r| r.contains("whole_map")),
+        "{:?}",
+        rules_of(&g)
+    );
+}

@@ -1,0 +1,110 @@
+//! "the fourth classroom on the north side, counting from the west end": a side named with no
+//! landmark, when the head's candidates line one corridor, is that corridor's side, the row that
+//! lines it there, by the corridor's own axis. On a plan drawn askew the map's north ranks the
+//! rooms of both rows together (the north row's west end lies south of the south row's east
+//! end); a person reading the plan means the row.
+//!
+//! Only where the reading is clear: a compass side (not a corner), most candidates have a door onto one straight corridor,
+//! the direction named runs across it (not along it: "the east side" of an east-west corridor
+//! is its east part), and rooms line it on both sides. Otherwise the side ranks by the map's
+//! direction, as before.
+
+use beliefnav_grammar::{Constraint, DirMode, Relation};
+
+use super::Eval;
+use crate::relations::pieces::Axis;
+
+/// The share of the candidates that must open onto the one corridor.
+const MOST: f64 = 0.5;
+/// The cosine between the direction named and the corridor's across-axis under which the
+/// direction runs along the corridor: more than 60 degrees off.
+const ACROSS: f64 = 0.5;
+/// How far from the corridor's axis (metres) an area's centre must lie to be on a side.
+const ON_AXIS: f64 = 0.5;
+/// What is kept of the candidates not lining the corridor on the side named: below the
+/// support cut-off, above 0 so that something answers when the row is empty.
+const FLOOR: f64 = 0.01;
+
+impl Eval<'_> {
+    /// Whether a region names a side: a RON `direction_nouns` word of mode `Auto` ("side",
+    /// "wall"), which is a side of a landmark, not a part of it ("the north part", "the east
+    /// end") nor a bare direction ("the eastern one").
+    pub(super) fn names_a_side(&self, c: &Constraint) -> bool {
+        let Relation::Region { end: false, .. } = c.relation else {
+            return false;
+        };
+        let nouns = &self.e.rules.file.vocabulary.direction_nouns;
+        nouns
+            .iter()
+            .filter(|(_, &m)| m == DirMode::Auto)
+            .any(|(n, _)| c.rule.contains(&format!("direction_nouns[{n:?}]")))
+    }
+
+    /// The weights `w` kept to the row lining the candidates' corridor on the side at `angle`,
+    /// and that corridor; `None` when no one corridor is what the candidates line.
+    pub(super) fn corridor_side(&self, w: &[f64], angle: f64) -> Option<(Vec<f64>, usize)> {
+        // A corner ("in the bottom left") is no side: only the four compass sides are.
+        if (angle / 90.0 - (angle / 90.0).round()).abs() > 1e-6 {
+            return None;
+        }
+        let map = &self.e.map;
+        let corridors = &self.e.rules.file.updates.corridor_categories;
+        let top = w.iter().copied().fold(0.0, f64::max);
+        let cands: Vec<usize> = (0..w.len())
+            .filter(|&j| w[j] > 0.02 * top && !map.areas[j].is_any_of(corridors))
+            .collect();
+        if cands.len() < 3 {
+            return None;
+        }
+        // Which corridor each candidate opens onto.
+        let mut opens: Vec<Vec<usize>> = vec![Vec::new(); map.len()];
+        for d in &map.doors {
+            for (a, b) in [(d.a, d.b), (d.b, d.a)] {
+                if map.areas[b].is_any_of(corridors) && map.areas[a].level == map.areas[b].level {
+                    opens[a].push(b);
+                }
+            }
+        }
+        let mut count = vec![0usize; map.len()];
+        for &j in &cands {
+            let mut seen = opens[j].clone();
+            seen.sort_unstable();
+            seen.dedup();
+            for k in seen {
+                count[k] += 1;
+            }
+        }
+        let k = (0..map.len()).max_by_key(|&k| (count[k], std::cmp::Reverse(k)))?;
+        if (count[k] as f64) < MOST * cands.len() as f64 {
+            return None;
+        }
+        let axis = Axis::of(map, &[k])?;
+        if !axis.straight(map, &[k]) {
+            return None;
+        }
+        let n = axis.across();
+        let cos = n.dot(&map.direction(angle));
+        if cos.abs() < ACROSS {
+            return None;
+        }
+        // An area whose centre lies on the axis (at the corridor's end) is on neither side.
+        let side = |j: usize| axis.off(&map.areas[j].centroid) * cos.signum() > ON_AXIS;
+        let lining: Vec<usize> = cands
+            .iter()
+            .copied()
+            .filter(|&j| opens[j].contains(&k))
+            .collect();
+        let on_side = lining.iter().filter(|&&j| side(j)).count();
+        // A corridor with rooms on one side only has no sides to tell apart.
+        if on_side == 0 || on_side == lining.len() {
+            return None;
+        }
+        let kept = (0..w.len())
+            .map(|j| {
+                let row = lining.contains(&j) && side(j);
+                w[j] * if row { 1.0 } else { FLOOR }
+            })
+            .collect();
+        Some((kept, k))
+    }
+}
