@@ -238,9 +238,20 @@ impl Eval<'_> {
         !d.head.is_empty() && !d.constraints.is_empty() && self.unique(&d.head)
     }
 
+    /// Whether a landmark's words pick one area. Its size and direction words that name no
+    /// area only rank ("the big open hall between A and B": "big" makes no hall unique, and the
+    /// between is the hall's); those that name one ("the main hallway", "the west wing") count.
     pub(super) fn unique(&mut self, np: &NounPhrase) -> bool {
         let threshold = self.e.rules.file.result.unique_landmark;
-        self.precise(np, &[], None, false)
+        let names = |t: &beliefnav_grammar::Token| {
+            crate::text::words(&t.text)
+                .iter()
+                .all(|w| self.e.index.get(w).is_some())
+        };
+        let mut said = np.clone();
+        said.sizes.retain(|s| names(&s.token));
+        said.directions.retain(|d| names(&d.token));
+        self.precise(&said, &[], None, false)
             .is_some_and(|n| n.b.max() >= threshold)
     }
 }

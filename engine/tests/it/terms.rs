@@ -1,5 +1,6 @@
 //! Query terms (engine/src/terms.rs): a synonym concept matches every area of its kind, and the
-//! words it covered, as written, rank first the areas labelled with them.
+//! words it covered, as written, rank first the areas labelled with them; a word the rules know
+//! is no misspelling; which words make a landmark unique (eval/constraints.rs).
 
 use beliefnav_engine::map::RawArea;
 use beliefnav_engine::result::Status;
@@ -59,4 +60,31 @@ fn a_word_the_rules_know_is_not_a_misspelling() {
     // A misspelling of a map word is still read as it: "mian" is no word the rules know.
     let g = e.ground(Query::new("the mian entrance")).unwrap();
     assert_eq!(goal(&g), "e1", "{:?}", g.top);
+}
+
+#[test]
+fn a_size_word_makes_no_landmark_unique() {
+    // Two halls: a big one away east, a small one between stores s1 and s2. In "north of the
+    // big hall between s1 and s2" the between is the hall's: "big" alone would make the big
+    // hall the landmark and hand the between to the office.
+    let hall = |id: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
+        let mut h = rect(id, "lobby", x0, y0, x1, y1);
+        h.subcategory = Some("hall".into());
+        h
+    };
+    let areas = vec![
+        room("s1", "storage", 0.0, 6.0),
+        hall("h1", 6.0, 0.0, 12.0, 6.0),
+        room("s2", "storage", 12.0, 18.0),
+        hall("h2", 30.0, 0.0, 60.0, 20.0),
+        rect("o1", "office", 6.0, 6.0, 12.0, 10.0),
+        rect("o2", "office", 40.0, 20.0, 46.0, 24.0),
+    ];
+    let e = engine_of(raw_map("halls", areas));
+    let g = e
+        .ground(Query::new(
+            "the office north of the big hall between s1 and s2",
+        ))
+        .unwrap();
+    assert_eq!(goal(&g), "o1", "{:?}", g.trace);
 }
