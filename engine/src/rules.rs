@@ -536,7 +536,7 @@ pub(crate) fn relation_words(v: &Vocabulary) -> std::collections::HashSet<String
 pub const MAX_RANK: usize = 1000;
 
 /// A [`RulesError::Value`] for parameter `name` (its span is added by [`locate_value`]).
-fn value_error(
+pub(crate) fn value_error(
     path: &str,
     name: &str,
     value: &dyn std::fmt::Display,

@@ -54,7 +54,8 @@ fn only_whole_map(d: &Description) -> bool {
 pub(crate) struct Fill {
     /// The term's weight in the coverage sum (an IDF over the areas it covers).
     pub weight: f64,
-    /// `(area, similarity)`: 1 for each area of the decided kind; none when undecided.
+    /// `(area, similarity)`: 1 for each area of the decided kind, `p_j / p_1` for those of a
+    /// runner-up kind within `kinds.runner_up_share`; none when undecided.
     pub areas: Vec<(usize, f64)>,
     /// The trace entry: the phrase and its best kinds with their cosines.
     pub word: WordMatch,
@@ -115,10 +116,15 @@ impl Ctx<'_> {
         // is then partial or no_match, as without the phrase), with the nearest kinds in the
         // trace; spreading it over several kinds would turn "the building" into exits.
         let areas: Vec<(usize, f64)> = if m.decided {
-            self.kinds.kinds[first]
-                .areas
+            // One score per area: the decided kind's areas in full, the runners-up's by how
+            // probable the model found them against it, so that what the other words say can
+            // still prefer a runner-up ("the group-work room between the first collaboration
+            // room and 212" is a project room there, though the phrase reads more like a team
+            // room).
+            m.ranked
                 .iter()
-                .map(|&a| (a, 1.0))
+                .filter(|r| r.2 >= self.rules.file.kinds.runner_up_share * p1)
+                .flat_map(|&(k, _, p)| self.kinds.kinds[k].areas.iter().map(move |&a| (a, p / p1)))
                 .collect()
         } else {
             Vec::new()
@@ -127,7 +133,7 @@ impl Ctx<'_> {
         let weight = if areas.is_empty() {
             0.0
         } else {
-            (1.0 + n / areas.len() as f64).ln()
+            (1.0 + n / self.kinds.kinds[first].areas.len() as f64).ln()
         };
         let label = |k: usize| self.kinds.kinds[k].label.clone();
         let start = np

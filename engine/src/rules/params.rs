@@ -51,6 +51,10 @@ pub struct KindParams {
     pub ok_similarity: f64,
     /// Per-model calibration, by model name: the six numbers above for that model.
     pub models: BTreeMap<String, Calibration>,
+    /// A decided phrase's term is held in full by its kind's areas and, by their probability
+    /// relative to it, by those of the runner-up kinds down to this share of it: the other
+    /// words of the phrase may still prefer a runner-up. 1 keeps the decided kind alone.
+    pub runner_up_share: f64,
     /// Kind name -> a short description of that kind of place, in everyday words.
     pub glosses: BTreeMap<String, String>,
     /// The openers of a clause that says what a place holds or is for ("with", "full of",
@@ -73,6 +77,7 @@ impl Default for KindParams {
             ok_probability: c.ok_probability,
             ok_similarity: c.ok_similarity,
             models: BTreeMap::new(),
+            runner_up_share: 1.0,
             glosses: BTreeMap::new(),
             clauses: Vec::new(),
             contents: BTreeMap::new(),

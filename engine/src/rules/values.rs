@@ -77,6 +77,16 @@ impl RuleFile {
         for (model, c) in &k.models {
             check_calibration(path, Some(model), c)?;
         }
+        let share = k.runner_up_share;
+        if !(share.is_finite() && share > 0.0 && share <= 1.0) {
+            return Err(crate::rules::value_error(
+                path,
+                "kinds.runner_up_share",
+                &share,
+                "must be above 0 and at most 1",
+                "a fraction of the decided kind's probability, such as 0.25; 1 keeps the decided kind alone".into(),
+            ));
+        }
         Ok(())
     }
 }

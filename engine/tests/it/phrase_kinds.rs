@@ -456,6 +456,16 @@ fn a_rule_file_without_kinds_loads_and_bad_values_point_at_the_field() {
     assert_ne!(bad, text);
     let err = Rules::from_str(&bad, "bad.ron").err().unwrap();
     assert!(err.to_string().contains("kinds.temperature"), "{err}");
+    for share in ["0.0", "1.5", "NaN"] {
+        let bad = text.replacen(
+            "runner_up_share: 0.25,",
+            &format!("runner_up_share: {share},"),
+            1,
+        );
+        assert_ne!(bad, text);
+        let err = Rules::from_str(&bad, "bad.ron").err().unwrap();
+        assert!(err.to_string().contains("kinds.runner_up_share"), "{err}");
+    }
 }
 
 #[test]
@@ -540,4 +550,40 @@ fn a_clause_read_with_the_head_stops_where_its_relations_begin() {
         "{:?}",
         g.chain
     );
+}
+
+fn wharf(rules: Rules, cache: &Path) -> Engine {
+    let rules = std::sync::Arc::new(rules);
+    let map = Map::load(
+        format!("{ROOT}/maps/wharf.geojson").as_ref(),
+        &rules.file.map,
+    )
+    .unwrap();
+    let choice = MatcherChoice::MiniLm {
+        model_dir: None,
+        cache_dir: Some(cache.to_path_buf()),
+    };
+    Engine::build(map, rules, choice).unwrap()
+}
+
+#[test]
+fn runner_up_kinds_share_a_decided_reading() {
+    // "group working room" reads most like the team room, next like the project rooms; next to
+    // 212 there is a project room and no team room. With the runner-ups sharing the reading
+    // (RON `kinds.runner_up_share`), the relation can prefer the project room; with the
+    // decided kind alone (1) the far team room wins.
+    let text = rule_text();
+    let share = "runner_up_share: 0.25,";
+    assert!(text.contains(share), "runner_up_share moved");
+    let cache = tempfile::tempdir().unwrap();
+    let phrase = "the group working room next to office 212";
+    let shared = wharf(Rules::from_str(&text, "default.ron").unwrap(), cache.path());
+    let alone = wharf(
+        Rules::from_str(&text.replace(share, "runner_up_share: 1.0,"), "edited.ron").unwrap(),
+        cache.path(),
+    );
+    let top = |e: &Engine| e.ground(phrase).unwrap().top[0].id.clone();
+    assert_eq!(kind_of(&shared, "211"), "project room");
+    assert_eq!(top(&shared), "211");
+    assert_eq!(kind_of(&alone, &top(&alone)), "team room");
 }
