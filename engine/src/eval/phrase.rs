@@ -27,15 +27,29 @@ impl Ctx<'_> {
         d.constraints
             .iter()
             .filter(|c| match &c.relation {
+                // "the open office with the phone booths carved out of it": a clause that names
+                // a kind of place of this map says what the place holds or is by, not what it
+                // is; read with the head, the model would take it for those places.
                 Relation::Unknown {
                     landmark: Some(l), ..
-                } => !only_whole_map(l),
+                } => !only_whole_map(l) && !self.names_places(&l.head),
                 Relation::Unknown { landmark: None, .. } => true,
                 _ => false,
             })
             // A clause's own words, not the relations after them (eval/contents.rs).
             .map(|c| self.split_clause(c).0.span)
             .collect()
+    }
+}
+
+impl Ctx<'_> {
+    /// Whether a noun phrase names a kind of place this map has: a synonym concept of it
+    /// ("phone booths") among its terms.
+    fn names_places(&self, np: &NounPhrase) -> bool {
+        let (required, _) = self.terms(np);
+        required
+            .iter()
+            .any(|t| t.text.starts_with('@') && self.index.get(&t.text).is_some())
     }
 }
 

@@ -587,3 +587,28 @@ fn runner_up_kinds_share_a_decided_reading() {
     assert_eq!(top(&shared), "211");
     assert_eq!(kind_of(&alone, &top(&alone)), "team room");
 }
+
+#[test]
+fn a_clause_naming_a_kind_of_the_map_is_not_read_as_the_place() {
+    // "with the phone booths built into it" says what the open-plan office holds: read with
+    // the head "one", the model would take the place for a phone booth.
+    let cache = tempfile::tempdir().unwrap();
+    let rules = Rules::from_str(&rule_text(), "default.ron").unwrap();
+    let rules = std::sync::Arc::new(rules);
+    let map = Map::load(format!("{ROOT}/maps/hq.geojson").as_ref(), &rules.file.map).unwrap();
+    let choice = MatcherChoice::MiniLm {
+        model_dir: None,
+        cache_dir: Some(cache.path().to_path_buf()),
+    };
+    let e = Engine::build(map, rules, choice).unwrap();
+    let g = e
+        .ground("the open plan area, the one with the phone booths built into it")
+        .unwrap();
+    let goal = g.goal.as_ref().expect("an answer");
+    assert_eq!(kind_of(&e, &goal.id), "open-plan office", "{:?}", g.trace);
+    assert!(
+        g.readings.iter().all(|r| !r.text.contains("phone")),
+        "{:?}",
+        g.readings
+    );
+}
