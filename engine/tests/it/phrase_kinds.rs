@@ -16,19 +16,20 @@ fn rule_text() -> String {
     std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap()
 }
 
-fn spine(rules: impl Into<std::sync::Arc<Rules>>, cache: &Path) -> Engine {
+/// An engine with the model on a map of the repository (`maps/FILE`).
+fn on_map(file: &str, rules: impl Into<std::sync::Arc<Rules>>, cache: &Path) -> Engine {
     let rules = rules.into();
-    let map = Map::load(
-        format!("{ROOT}/maps/spine.geojson").as_ref(),
-        &rules.file.map,
-    )
-    .unwrap();
+    let map = Map::load(format!("{ROOT}/maps/{file}").as_ref(), &rules.file.map).unwrap();
     let choice = MatcherChoice::MiniLm {
         model_dir: None,
         cache_dir: Some(cache.to_path_buf()),
     };
     Engine::build(map, rules, choice)
         .unwrap_or_else(|e| panic!("{e}: run scripts/fetch-model.sh first ({e:?})"))
+}
+
+fn spine(rules: impl Into<std::sync::Arc<Rules>>, cache: &Path) -> Engine {
+    on_map("spine.geojson", rules, cache)
 }
 
 fn default_spine(cache: &Path) -> Engine {
@@ -552,20 +553,6 @@ fn a_clause_read_with_the_head_stops_where_its_relations_begin() {
     );
 }
 
-fn wharf(rules: Rules, cache: &Path) -> Engine {
-    let rules = std::sync::Arc::new(rules);
-    let map = Map::load(
-        format!("{ROOT}/maps/wharf.geojson").as_ref(),
-        &rules.file.map,
-    )
-    .unwrap();
-    let choice = MatcherChoice::MiniLm {
-        model_dir: None,
-        cache_dir: Some(cache.to_path_buf()),
-    };
-    Engine::build(map, rules, choice).unwrap()
-}
-
 #[test]
 fn runner_up_kinds_share_a_decided_reading() {
     // "group working room" reads most like the team room, next like the project rooms; next to
@@ -577,9 +564,11 @@ fn runner_up_kinds_share_a_decided_reading() {
     assert!(text.contains(share), "runner_up_share moved");
     let cache = tempfile::tempdir().unwrap();
     let phrase = "the group working room next to office 212";
-    let shared = wharf(Rules::from_str(&text, "default.ron").unwrap(), cache.path());
-    let alone = wharf(
-        Rules::from_str(&text.replace(share, "runner_up_share: 1.0,"), "edited.ron").unwrap(),
+    let shared = on_map("wharf.geojson", crate::common::rules(), cache.path());
+    let edited = text.replace(share, "runner_up_share: 1.0,");
+    let alone = on_map(
+        "wharf.geojson",
+        Rules::from_str(&edited, "edited.ron").unwrap(),
         cache.path(),
     );
     let top = |e: &Engine| e.ground(phrase).unwrap().top[0].id.clone();
@@ -593,14 +582,7 @@ fn a_clause_naming_a_kind_of_the_map_is_not_read_as_the_place() {
     // "with the phone booths built into it" says what the open-plan office holds: read with
     // the head "one", the model would take the place for a phone booth.
     let cache = tempfile::tempdir().unwrap();
-    let rules = Rules::from_str(&rule_text(), "default.ron").unwrap();
-    let rules = std::sync::Arc::new(rules);
-    let map = Map::load(format!("{ROOT}/maps/hq.geojson").as_ref(), &rules.file.map).unwrap();
-    let choice = MatcherChoice::MiniLm {
-        model_dir: None,
-        cache_dir: Some(cache.path().to_path_buf()),
-    };
-    let e = Engine::build(map, rules, choice).unwrap();
+    let e = on_map("hq.geojson", crate::common::rules(), cache.path());
     let g = e
         .ground("the open plan area, the one with the phone booths built into it")
         .unwrap();
