@@ -1,5 +1,6 @@
 //! `Engine::ground` on the shipped office map: never a panic, a NaN, a probability outside
-//! [0, 1], a belief that does not sum to 1, or a goal outside its area.
+//! [0, 1], a belief that does not sum to 1, or a goal off its area (inside it, or on its
+//! boundary for a door).
 #![no_main]
 
 use std::sync::OnceLock;
@@ -35,7 +36,15 @@ fuzz_target!(|phrase: &str| {
     }
     if let Some(goal) = &g.goal {
         let i = e.map.index_of(&goal.id).expect("goal is an area");
-        assert!(e.map.contains(i, &P2::new(goal.point[0], goal.point[1])));
+        let at = P2::new(goal.point[0], goal.point[1]);
+        // A door asked for ("two doors down from ...") is on the area's boundary (as the
+        // robust.rs property says), else inside it.
+        let on_it = if goal.door {
+            (e.map.closest_point(i, &at) - at).norm() < 1e-3
+        } else {
+            e.map.contains(i, &at)
+        };
+        assert!(on_it, "goal point off {}", goal.id);
     }
     // Every number the JSON output carries is finite (serde would write NaN as `null`).
     let finite = |x: f64| assert!(x.is_finite(), "a non-finite number in the answer");

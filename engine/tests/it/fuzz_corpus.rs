@@ -92,10 +92,14 @@ fn ground_corpus() {
         }
         if let Some(goal) = &g.goal {
             let i = e.map.index_of(&goal.id).expect("goal is an area");
-            assert!(
-                e.map.contains(i, &P2::new(goal.point[0], goal.point[1])),
-                "{name}"
-            );
+            let at = P2::new(goal.point[0], goal.point[1]);
+            // A door asked for is on the area's boundary, else the point is inside it.
+            let on_it = if goal.door {
+                (e.map.closest_point(i, &at) - at).norm() < 1e-3
+            } else {
+                e.map.contains(i, &at)
+            };
+            assert!(on_it, "{name}");
         }
         for w in g.trace.iter().flat_map(|s| &s.words) {
             assert!(w.weight.is_finite(), "{name}");
