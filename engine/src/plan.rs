@@ -79,6 +79,22 @@ impl DoorGraph {
         }
     }
 
+    /// The areas area `a` has a door to.
+    pub fn door_neighbours<'a>(
+        &'a self,
+        map: &'a Map,
+        a: usize,
+    ) -> impl Iterator<Item = usize> + 'a {
+        let doors = &map.doors;
+        self.doors_of[a].iter().map(move |&k| {
+            if doors[k].a == a {
+                doors[k].b
+            } else {
+                doors[k].a
+            }
+        })
+    }
+
     /// Whether some door path joins areas `a` and `b`.
     pub fn joined(&self, a: usize, b: usize) -> bool {
         self.part[a] == self.part[b]

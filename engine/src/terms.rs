@@ -88,8 +88,10 @@ impl Ctx<'_> {
             });
         }
         required.sort_by_key(|t| t.span.start);
-        // The words a synonym concept covered, as written, boost the areas that carry them too:
-        // "the janitor's closet" is a storage room, and most of all the one labelled so.
+        // The words the required terms covered (a synonym concept's, an id's written in two
+        // tokens), as written, boost the areas that carry them too: "the janitor's closet" is a
+        // storage room, and most of all the one labelled so. A dropped particle names no map
+        // term, so it boosts nothing.
         let written: Vec<(String, Span)> = ws
             .iter()
             .zip(&covered)

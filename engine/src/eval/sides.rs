@@ -4,26 +4,20 @@
 //! rooms of both rows together (the north row's west end lies south of the south row's east
 //! end); a person reading the plan means the row.
 //!
-//! Only where the reading is clear: a compass side (not a corner), most candidates have a door onto one straight corridor,
-//! the direction named runs across it (not along it: "the east side" of an east-west corridor
+//! Only where the reading is clear: a compass side (not a corner), most candidates have a door
+//! onto one straight corridor, the direction named runs across it (not along it: "the east side" of an east-west corridor
 //! is its east part), and rooms line it on both sides. Otherwise the side ranks by the map's
 //! direction, as before.
 
 use beliefnav_grammar::{Constraint, DirMode, Relation};
 
 use super::Eval;
-use crate::relations::pieces::Axis;
+use crate::relations::{lining, pieces::Axis};
 
 /// The share of the candidates that must open onto the one corridor.
 const MOST: f64 = 0.5;
-/// The cosine between the direction named and the corridor's across-axis under which the
-/// direction runs along the corridor: more than 60 degrees off.
-const ACROSS: f64 = 0.5;
 /// How far from the corridor's axis (metres) an area's centre must lie to be on a side.
 const ON_AXIS: f64 = 0.5;
-/// What is kept of the candidates not lining the corridor on the side named: below the
-/// support cut-off, above 0 so that something answers when the row is empty.
-const FLOOR: f64 = 0.01;
 
 impl Eval<'_> {
     /// Whether a region names a side: a RON `direction_nouns` word of mode `Auto` ("side",
@@ -48,31 +42,32 @@ impl Eval<'_> {
             return None;
         }
         let map = &self.e.map;
-        let corridors = &self.e.rules.file.updates.corridor_categories;
+        let u = &self.e.rules.file.updates;
+        let corridors = &u.corridor_categories;
         let top = w.iter().copied().fold(0.0, f64::max);
         let cands: Vec<usize> = (0..w.len())
-            .filter(|&j| w[j] > 0.02 * top && !map.areas[j].is_any_of(corridors))
+            .filter(|&j| w[j] > u.support_cutoff * top && !map.areas[j].is_any_of(corridors))
             .collect();
         if cands.len() < 3 {
             return None;
         }
-        // Which corridor each candidate opens onto.
-        let mut opens: Vec<Vec<usize>> = vec![Vec::new(); map.len()];
-        for d in &map.doors {
-            for (a, b) in [(d.a, d.b), (d.b, d.a)] {
-                if map.areas[b].is_any_of(corridors) && map.areas[a].level == map.areas[b].level {
-                    opens[a].push(b);
-                }
-            }
-        }
+        // The corridors of its own level each candidate has a door onto.
+        let opens = |j: usize| {
+            let mut ks: Vec<usize> = self
+                .e
+                .graph
+                .door_neighbours(map, j)
+                .filter(|&k| map.areas[k].is_any_of(corridors))
+                .filter(|&k| map.areas[k].level == map.areas[j].level)
+                .collect();
+            ks.sort_unstable();
+            ks.dedup();
+            ks
+        };
+        let opening: Vec<Vec<usize>> = cands.iter().map(|&j| opens(j)).collect();
         let mut count = vec![0usize; map.len()];
-        for &j in &cands {
-            let mut seen = opens[j].clone();
-            seen.sort_unstable();
-            seen.dedup();
-            for k in seen {
-                count[k] += 1;
-            }
+        for &k in opening.iter().flatten() {
+            count[k] += 1;
         }
         let k = (0..map.len()).max_by_key(|&k| (count[k], std::cmp::Reverse(k)))?;
         if (count[k] as f64) < MOST * cands.len() as f64 {
@@ -84,26 +79,27 @@ impl Eval<'_> {
         }
         let n = axis.across();
         let cos = n.dot(&map.direction(angle));
-        if cos.abs() < ACROSS {
+        if cos.abs() < lining::ACROSS {
             return None;
         }
         // An area whose centre lies on the axis (at the corridor's end) is on neither side.
         let side = |j: usize| axis.off(&map.areas[j].centroid) * cos.signum() > ON_AXIS;
-        let lining: Vec<usize> = cands
-            .iter()
-            .copied()
-            .filter(|&j| opens[j].contains(&k))
-            .collect();
-        let on_side = lining.iter().filter(|&&j| side(j)).count();
+        let mut row = vec![false; w.len()];
+        let mut lined = 0;
+        for (&j, ks) in cands.iter().zip(&opening) {
+            if ks.contains(&k) {
+                lined += 1;
+                row[j] = side(j);
+            }
+        }
+        let on_side = row.iter().filter(|&&r| r).count();
         // A corridor with rooms on one side only has no sides to tell apart.
-        if on_side == 0 || on_side == lining.len() {
+        if on_side == 0 || on_side == lined {
             return None;
         }
+        // What does not line it there keeps the share a corridor's side leaves (lining.rs).
         let kept = (0..w.len())
-            .map(|j| {
-                let row = lining.contains(&j) && side(j);
-                w[j] * if row { 1.0 } else { FLOOR }
-            })
+            .map(|j| w[j] * if row[j] { 1.0 } else { lining::LINING_FLOOR })
             .collect();
         Some((kept, k))
     }

@@ -13,7 +13,7 @@ use crate::result::StepKind;
 /// The weight, relative to the row, of what lies on the side without lining the corridor: below
 /// `support_cutoff` (0.02), so no later step spreads from it or counts it ("the last room at the
 /// east end of the row on the south side of F10"), and above 0, to answer when no row exists.
-const LINING_FLOOR: f64 = 0.01;
+pub(crate) const LINING_FLOOR: f64 = 0.01;
 
 /// The radius (metres) of the part of a corridor with arms whose axis sides an area by it.
 const LOCAL_REACH: f64 = 8.0;
@@ -21,7 +21,7 @@ const LOCAL_REACH: f64 = 8.0;
 /// The cosine between the direction named and a corridor's side under which the direction runs
 /// along the corridor (more than 60 degrees off its sides): "the east side" of a corridor running
 /// east is not one of its sides.
-const ACROSS: f64 = 0.5;
+pub(crate) const ACROSS: f64 = 0.5;
 
 pub(crate) struct Lining {
     /// Compass degrees counter-clockwise from east, north at 90.

@@ -77,7 +77,7 @@ mod from_end;
 pub(crate) mod group;
 mod inside;
 mod kind;
-mod lining;
+pub(crate) mod lining;
 mod middle;
 mod offset;
 mod on;
