@@ -79,6 +79,10 @@ pub struct PointGoal {
     pub direction_deg: f64,
     pub frame: String,
     pub metres: f64,
+    /// How far off the distance may be (one standard deviation, metres) when it was said
+    /// vaguely ("about three metres", "a bit north of X"): a goal tolerance; absent when exact.
+    #[serde(skip_serializing_if = "crate::result::is_zero")]
+    pub spread: f64,
     /// The point fell in no area (a wall, outside the building) and was moved to the nearest
     /// walkable point, inside `id`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
@@ -340,4 +344,8 @@ pub const SCHEMA_VERSION: u32 = 1;
 /// Probabilities as answers carry them: rounded to six decimals.
 pub(crate) fn round6(x: f64) -> f64 {
     (x * 1e6).round() / 1e6
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }

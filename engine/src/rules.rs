@@ -339,6 +339,53 @@ impl RuleFile {
                 return Err(bad(&name, factor, "must be above 0 and at most 1", help));
             }
         }
+        // A distance's numbers: a NaN or a negative length would put the point nowhere.
+        let lengths = [
+            ("amounts", &self.vocabulary.amounts),
+            ("units", &self.vocabulary.units),
+        ];
+        for (class, map) in lengths {
+            for (field, x) in map {
+                if !(x.is_finite() && *x > 0.0) {
+                    let name = format!("vocabulary.{class}[{field:?}]");
+                    let help = match class {
+                        "units" => "give the unit's length in metres, e.g. 0.3048 for a foot",
+                        _ => "give the number the word says, e.g. 3.0 for \"three\"",
+                    };
+                    return Err(bad(&name, x, "must be a positive number", help.to_string()));
+                }
+            }
+        }
+        let fraction = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
+        for (field, x) in &self.vocabulary.approximations {
+            if !fraction(*x) {
+                let name = format!("vocabulary.approximations[{field:?}]");
+                let help = "give the spread as a fraction of the distance, e.g. 0.25".to_string();
+                return Err(bad(&name, x, "must be between 0 and 1", help));
+            }
+        }
+        for (field, v) in &self.vocabulary.vague_distances {
+            let name = format!("vocabulary.vague_distances[{field:?}]");
+            if !(v.metres.is_finite() && v.metres > 0.0) {
+                let help = "give the metres it stands for, e.g. (metres: 1.5, spread: 0.5)";
+                return Err(bad(
+                    &name,
+                    &v.metres,
+                    "must be a positive number of metres",
+                    help.to_string(),
+                ));
+            }
+            if !fraction(v.spread) {
+                let help =
+                    "give the spread as a fraction of the metres, e.g. (metres: 1.5, spread: 0.5)";
+                return Err(bad(
+                    &name,
+                    &v.spread,
+                    "has a spread that is not between 0 and 1",
+                    help.to_string(),
+                ));
+            }
+        }
         let angles = [
             ("directions", &self.vocabulary.directions),
             (

@@ -215,6 +215,11 @@ pub enum Relation {
         /// [`PlaceRelation::LandmarkFrame`]), not the map's.
         #[serde(default, skip_serializing_if = "std::ops::Not::not")]
         framed: bool,
+        /// "a bit north of the kitchen": the distance was said without a number (RON
+        /// `vague_distances`). Alone in the destination it is a point that far; with a place of
+        /// its own ("the office a bit north of X") it is the direction only.
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        vague: bool,
         landmark: Box<Description>,
     },
     /// "between X and Y"; `second` is `None` for one plural landmark ("between the stairs"),

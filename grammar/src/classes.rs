@@ -136,6 +136,7 @@ pub static CLASSES: &[Class] = &[
     class!(amounts, Some("K_AMOUNT"), NONE, keys),
     class!(units, Some("K_UNIT"), EXACT, keys),
     class!(approximations, Some("K_APPROX"), NONE, keys),
+    class!(vague_distances, Some("K_VAGUE"), NONE, keys),
     class!(nearest, Some("K_NEAR"), TYPO, list),
     class!(farthest, Some("K_FAR"), NONE, list),
     class!(ordinals, Some("K_ORDINAL"), NP.and(TYPO), keys),

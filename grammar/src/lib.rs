@@ -34,4 +34,4 @@ pub use ast::*;
 pub use classes::{Class, Roles, CLASSES};
 pub use error::{GrammarError, ParseError};
 pub use parser::{Grammar, STRUCTURE};
-pub use vocabulary::{phrase_key, Vocabulary};
+pub use vocabulary::{phrase_key, VagueDistance, Vocabulary};

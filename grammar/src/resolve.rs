@@ -169,11 +169,13 @@ impl Resolver<'_> {
 }
 
 /// Whether a relation has a point reading: the middle of the gap between two places, an end, a
-/// side or corner within a place, its middle, a distance past it along a way. ("three metres
-/// east of X" is a point whatever it stands in.)
+/// side or corner within a place, its middle, a distance past it along a way, a distance said
+/// without a number. ("three metres east of X" is a point whatever it stands in.)
 fn names_a_point(r: &Relation) -> bool {
     match r {
         Relation::Between { .. } | Relation::End { .. } => true,
+        // "a bit north of the kitchen" alone; with a place of its own, a direction (engine).
+        Relation::Offset { vague, .. } => *vague,
         Relation::Directional {
             mode, count: None, ..
         } => *mode != DirMode::Outside,

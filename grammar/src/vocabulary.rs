@@ -90,6 +90,12 @@ pub struct Vocabulary {
     /// the distance: the point's belief spreads along the way that far.
     #[serde(default)]
     pub approximations: BTreeMap<String, f64>,
+    /// Distances said without a number ("a bit north of the kitchen", "slightly west of the
+    /// printer"): the metres each stands for and its spread, a fraction of them. Alone in the
+    /// destination the phrase is a point that far beyond the landmark; with a place of its own
+    /// ("the office a bit north of X") it is the direction only.
+    #[serde(default)]
+    pub vague_distances: BTreeMap<String, VagueDistance>,
     /// Words that, first in a noun phrase, mean nearest to the robot ("the nearest restroom").
     #[serde(default)]
     pub nearest: Vec<String>,
@@ -259,6 +265,15 @@ fn default_max_relations() -> usize {
 
 fn default_max_parse_calls() -> usize {
     200_000
+}
+
+/// A distance said without a number: what it stands for.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VagueDistance {
+    pub metres: f64,
+    /// A fraction of `metres`, as for `approximations`.
+    pub spread: f64,
 }
 
 /// Word sets derived from the phrases once, on first use.

@@ -16,13 +16,18 @@ pub fn with_phrases(text: &str, field: &str, extra: &[String]) -> String {
         '[' => extra.iter().map(|p| format!("{p:?}, ")).collect(),
         '{' => {
             // `"key": value,`: the value runs up to the next comma or brace.
+            // A struct value (`(metres: 1.5, spread: 0.5)`) runs to its closing parenthesis.
             let colon = body.find(':').expect("a map entry");
-            let value = body[colon + 1..]
-                .split([',', '}'])
-                .next()
-                .expect("a value")
-                .trim()
-                .to_string();
+            let rest = body[colon + 1..].trim_start();
+            let value = match rest.strip_prefix('(') {
+                Some(inner) => format!("({}", &inner[..=inner.find(')').expect("a struct value")]),
+                None => rest
+                    .split([',', '}'])
+                    .next()
+                    .expect("a value")
+                    .trim()
+                    .to_string(),
+            };
             extra.iter().map(|p| format!("{p:?}: {value}, ")).collect()
         }
         other => panic!("`{field}` opens with `{other}`"),

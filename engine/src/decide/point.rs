@@ -97,28 +97,36 @@ fn offset(
 ) -> Option<Goal> {
     let own = std::iter::once(&cmd.destination).chain(&cmd.destination.appositions);
     let past_metres = e.rules.file.updates.past_metres;
-    let (c, metres, angle, frame) =
+    let (c, metres, spread, angle, frame) =
         own.flat_map(|d| &d.constraints)
             .find_map(|c| match c.relation {
                 Relation::Offset {
                     metres,
+                    spread,
                     angle,
                     framed,
                     ..
                 } => Some((
                     c,
                     metres,
+                    spread,
                     Some(angle),
                     if framed { "landmark" } else { "map" },
                 )),
                 Relation::Egocentric {
                     angle,
                     metres: Some(metres),
-                } => Some((c, metres, Some(angle), "robot")),
+                } => Some((c, metres, 0.0, Some(angle), "robot")),
                 Relation::Place {
-                    relation: PlaceRelation::Past { metres, .. },
+                    relation: PlaceRelation::Past { metres, spread },
                     ..
-                } => Some((c, metres.unwrap_or(past_metres * c.tight), None, "path")),
+                } => Some((
+                    c,
+                    metres.unwrap_or(past_metres * c.tight),
+                    spread,
+                    None,
+                    "path",
+                )),
                 _ => None,
             })?;
     let best = heaviest(placed_in(points, c, i))?;
@@ -134,6 +142,7 @@ fn offset(
             direction_deg: angle,
             frame: frame.to_string(),
             metres: round6(metres),
+            spread: round6(spread * metres),
             snapped: best.snapped,
         }),
         ..at(t, best.point)

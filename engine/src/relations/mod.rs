@@ -368,19 +368,7 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
                 }))
             }
         }
-        Relation::Offset {
-            metres,
-            spread,
-            angle,
-            framed,
-            ..
-        } => plain(Box::new(Offset {
-            metres: *metres,
-            spread: *spread,
-            angle: *angle,
-            framed: *framed,
-            pose: b.pose,
-        })),
+        Relation::Offset { .. } => offset_of(c, b).and_then(plain),
         Relation::Across { crossed, .. } => plain(Box::new(Across {
             crossed: crossed.is_some(),
         })),
@@ -431,6 +419,35 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         Relation::Place { relation, .. } => plain(placed(c, *relation, b)),
         _ => None,
     }
+}
+
+/// "three metres east of the kitchen": the point (offset.rs); "the office a bit north of the
+/// kitchen", a distance said without a number by a place of its own, is the direction only.
+fn offset_of(c: &Constraint, b: &Build) -> Option<Box<dyn Spatial>> {
+    let Relation::Offset {
+        metres,
+        spread,
+        angle,
+        framed,
+        vague,
+        ..
+    } = c.relation
+    else {
+        return None;
+    };
+    if vague && !framed && !c.point {
+        return Some(Box::new(Directional {
+            angle,
+            tight: c.tight,
+        }));
+    }
+    Some(Box::new(Offset {
+        metres,
+        spread,
+        angle,
+        framed,
+        pose: b.pose,
+    }))
 }
 
 /// The head's ordinal counted within the landmark from one of its ends (from_end.rs).

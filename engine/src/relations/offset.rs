@@ -61,7 +61,7 @@ impl Spatial for FromRobot {
 
     fn declared(&self) -> Declared {
         Declared {
-            phrases: &["amounts", "units", "egocentric"],
+            phrases: &["amounts", "units", "vague_distances", "egocentric"],
             params: &[],
         }
     }
@@ -119,7 +119,13 @@ impl Spatial for Offset {
 
     fn declared(&self) -> Declared {
         Declared {
-            phrases: &["amounts", "units", "directions"],
+            phrases: &[
+                "amounts",
+                "units",
+                "approximations",
+                "vague_distances",
+                "directions",
+            ],
             params: &["support_cutoff", "max_support"],
         }
     }
@@ -155,8 +161,14 @@ impl Spatial for Offset {
             .ok_or_else(|| "no walkable point lies that way from the landmark (or it has no side to face it by)".to_string())?;
         let moved = best.moved(SNAPPED);
         let frame = if self.framed { "landmark" } else { "map" };
+        let spread = self.spread * self.metres;
+        let vague = if spread > 0.0 {
+            format!(" (give or take {spread:.1} m)")
+        } else {
+            String::new()
+        };
         let note = format!(
-            "frame: {frame}; {:.1} m from {}'s wall at ({:.2}, {:.2}): the point ({:.2}, {:.2}) in {}{moved}",
+            "frame: {frame}; {:.1} m{vague} from {}'s wall at ({:.2}, {:.2}): the point ({:.2}, {:.2}) in {}{moved}",
             self.metres,
             cx.label(best.landmark),
             best.edge.x,

@@ -137,6 +137,31 @@ fn vocabulary_numbers_are_range_checked_at_their_place() {
             "vocabulary.tighteners[\"just\"]",
         ),
         (
+            "\"three\": 3.0",
+            "\"three\": NaN",
+            "vocabulary.amounts[\"three\"]",
+        ),
+        (
+            "\"feet\": 0.3048",
+            "\"feet\": -0.3048",
+            "vocabulary.units[\"feet\"]",
+        ),
+        (
+            "\"about\": 0.25",
+            "\"about\": 2.5",
+            "vocabulary.approximations[\"about\"]",
+        ),
+        (
+            "\"a bit\": (metres: 1.5",
+            "\"a bit\": (metres: inf",
+            "vocabulary.vague_distances[\"a bit\"]",
+        ),
+        (
+            "\"a tad\": (metres: 1.0, spread: 0.5)",
+            "\"a tad\": (metres: 1.0, spread: NaN)",
+            "vocabulary.vague_distances[\"a tad\"]",
+        ),
+        (
             "\"first\": 1",
             "\"first\": 1001",
             "vocabulary.ordinals[\"first\"]",

@@ -604,3 +604,39 @@ fn the_end_of_a_corridor_drawn_askew_is_the_middle_of_its_end_wall() {
     assert!(across.abs() < 0.5, "{p:?}: {across} m off the axis");
     assert!(along > 17.0, "{p:?}: {along} m along");
 }
+
+#[test]
+fn a_distance_without_a_number_is_a_spread_point_alone_and_a_direction_with_a_head() {
+    let e = office();
+    let v = &e.rules.file.vocabulary.vague_distances["a little"];
+    // 212's south wall is y = 31.5 at x = 15.
+    let g = ground(&e, "a little south of room 212");
+    let goal = g.goal.as_ref().expect("a goal");
+    let off = goal.offset.as_ref().expect("a point goal");
+    assert_eq!(off.landmark, "212");
+    assert!(close(off.edge, [15.0, 31.5]), "{:?}", off.edge);
+    assert!(
+        close(goal.point, [15.0, 31.5 - v.metres]),
+        "{:?}",
+        goal.point
+    );
+    assert!((off.spread - v.spread * v.metres).abs() < 1e-6, "{off:?}");
+    let at = area_at(&e.map, P2::new(15.0, 31.5 - v.metres)).unwrap();
+    assert_eq!(goal.id, e.map.areas[at].id);
+    // With a place of its own it is the direction only: an office south of 212, no point.
+    let g = ground(&e, "the office a little south of room 212");
+    let goal = g.goal.as_ref().expect("a goal");
+    assert!(goal.offset.is_none(), "{goal:?}");
+    assert!(goal.label.starts_with("office"), "{goal:?}");
+    let step = g
+        .chain
+        .iter()
+        .find(|c| c.rule.contains("vague_distances"))
+        .expect("the step names the rule");
+    assert_eq!(step.kind.name(), "directional", "{step:?}");
+    // Beyond the building's outline the point is moved back inside, and says so.
+    let g = ground(&e, "go a bit north of the kitchen");
+    let goal = g.goal.as_ref().expect("a goal");
+    assert_eq!(goal.id, "kitchen");
+    assert!(goal.offset.as_ref().unwrap().snapped, "{goal:?}");
+}

@@ -84,7 +84,12 @@ impl Builder<'_> {
                 let (metres, mut rule) = match distance {
                     Some(d) => {
                         let d = self.distance(d);
-                        (Some(d.metres), d.rule)
+                        let mut rule = d.rule;
+                        // "a bit to your left": what the distance stands for is the rule.
+                        if let Some((_, vague)) = d.approximation.filter(|_| d.vague) {
+                            rule.push(vague);
+                        }
+                        (Some(d.metres), rule)
                     }
                     None => (None, Vec::new()),
                 };
@@ -458,6 +463,7 @@ impl Builder<'_> {
             spread,
             angle,
             framed,
+            vague: d.vague,
             landmark,
         };
         (relation, rule.join(" + "))
@@ -471,6 +477,17 @@ impl Builder<'_> {
             let key = phrase_key(c.as_str());
             match c.as_rule() {
                 "decimal" => amount = key.parse().unwrap_or(0.0),
+                "K_VAGUE" => {
+                    let v = self
+                        .vocab
+                        .vague_distances
+                        .get(&key)
+                        .copied()
+                        .unwrap_or_default();
+                    (amount, unit) = (v.metres, 1.0);
+                    out.vague = true;
+                    out.approximation = Some((v.spread, format!("vague_distances[{key:?}]")));
+                }
                 "K_APPROX" => {
                     let spread = self.vocab.approximations.get(&key).copied().unwrap_or(0.0);
                     out.approximation = Some((spread, format!("approximations[{key:?}]")));
@@ -580,6 +597,8 @@ pub(super) struct Distance {
     pub(super) approximation: Option<(f64, String)>,
     /// The rules of its number word and unit.
     pub(super) rule: Vec<String>,
+    /// Said without a number ("a bit"): `approximation` holds its spread and rule.
+    pub(super) vague: bool,
 }
 
 /// The phrase key of a relation's first word (empty for a relation without words).
