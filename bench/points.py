@@ -17,6 +17,8 @@ What each kind of spec means (the rules the writer of the set had in mind, made 
   y north), on the landmark's interior point in the other axis; "2 m north of X" is 2 m past where a ray
   north from X's interior point leaves X (its northern extent for a room drawn square to the axes; short of
   it for one drawn askew).
+- vague {landmark, dir}: a distance without a number ("a bit north of X", "slightly west of X"): as
+  offset, 1 m beyond the wall (what a person standing there calls a bit).
 - middle {area}: the area's interior point: its centroid if that lies inside, else the inside point
   farthest from the boundary.
 - corner {area, corner}: the polygon's vertex farthest in that diagonal direction, moved 1 m in along both
@@ -60,7 +62,9 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RADIUS = {"end": 2.0, "halfway": 2.0, "past": 2.0}
 DEFAULT_RADIUS = 1.5
-KINDS = ["offset", "middle", "corner", "end", "halfway", "between", "past"]
+KINDS = ["offset", "middle", "corner", "end", "halfway", "between", "past", "vague"]
+# "a bit north of X", "slightly west of X": what a person standing there calls a bit, about a metre
+VAGUE_METRES = 1.0
 DIRS = {
     "north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0),
     "north-east": (1.0, 1.0), "north-west": (-1.0, 1.0), "south-east": (1.0, -1.0), "south-west": (-1.0, -1.0),
@@ -392,6 +396,8 @@ class Geometry:
     def target(self, kind, spec, from_id=None):
         if kind == "offset":
             p = offset_point(self.region(spec["landmark"]), spec["dir"], float(spec["metres"]))
+        elif kind == "vague":
+            p = offset_point(self.region(spec["landmark"]), spec["dir"], VAGUE_METRES)
         elif kind == "middle":
             p = interior_point(self.region(spec["area"]))
         elif kind == "corner":

@@ -4,8 +4,10 @@
 
 use beliefnav_grammar::{NounPhrase, Span};
 
+use beliefnav_grammar::Token;
+
 use crate::ctx::Ctx;
-use crate::text::words;
+use crate::text::{normalize_word, words};
 
 /// A query term: a word, or a synonym concept covering several words.
 pub(crate) struct Term {
@@ -18,12 +20,14 @@ impl Ctx<'_> {
     /// that some area is named with, such as "west" in "west wing").
     pub(crate) fn terms(&self, np: &NounPhrase) -> (Vec<Term>, Vec<Term>) {
         let mut ws: Vec<(String, Span)> = Vec::new();
-        for t in &np.words {
+        let mut soft = Vec::new();
+        for (t, door) in self.head_tokens(np) {
             for w in words(&t.text) {
                 ws.push((w, t.span));
+                soft.push(door);
             }
         }
-        let plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
+        let mut plain: Vec<String> = ws.iter().map(|w| w.0.clone()).collect();
         let mut required = Vec::new();
         let mut covered = vec![false; ws.len()];
         for hit in self.concepts.find(&plain) {
@@ -35,6 +39,17 @@ impl Ctx<'_> {
             covered[hit.start..hit.start + hit.len]
                 .iter_mut()
                 .for_each(|c| *c = true);
+        }
+        // A door word no synonym took ("the kitchen door", "the third door on the left") asks
+        // for a door (door.rs) or counts areas: no word of the place.
+        if soft.contains(&true) {
+            let keep: Vec<bool> = soft.iter().zip(&covered).map(|(s, c)| !s || *c).collect();
+            let mut k = keep.iter();
+            ws.retain(|_| *k.next().unwrap_or(&true));
+            let mut k = keep.iter();
+            covered.retain(|_| *k.next().unwrap_or(&true));
+            let mut k = keep.iter();
+            plain.retain(|_| *k.next().unwrap_or(&true));
         }
         // "aufzug 1", "tr 03": a word and the number after it that an id or name writes as
         // one token ("Aufzug1", "TR03") are that token.
@@ -110,5 +125,33 @@ impl Ctx<'_> {
             .map(|(text, span)| Term { text, span })
             .collect();
         (required, optional)
+    }
+}
+
+impl Ctx<'_> {
+    /// The head's words in the order written, with its door words (RON `door_words`, which
+    /// the grammar reads as dummies) marked `true`: "the front doors", "the alarm door" are
+    /// synonyms of a kind where the rules list them so.
+    pub(crate) fn head_tokens<'n>(&self, np: &'n NounPhrase) -> Vec<(&'n Token, bool)> {
+        let doors = &self.rules.file.vocabulary.door_words;
+        let is_door = |t: &Token| {
+            let w = normalize_word(&t.text);
+            doors.iter().any(|d| normalize_word(d) == w)
+        };
+        // "the third door up": counted doors are the rooms behind them, no kind of place.
+        let counted = np.ordinal.is_some() || np.count.is_some();
+        let mut out: Vec<(&Token, bool)> = np
+            .words
+            .iter()
+            .map(|t| (t, false))
+            .chain(
+                np.dummies
+                    .iter()
+                    .filter(|t| !counted && is_door(t))
+                    .map(|t| (t, true)),
+            )
+            .collect();
+        out.sort_by_key(|(t, _)| t.span.start);
+        out
     }
 }

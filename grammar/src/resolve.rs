@@ -60,6 +60,7 @@ struct Resolver<'a> {
 
 impl Resolver<'_> {
     fn description(&self, d: &mut Description, whole: &mut bool) {
+        self.doors_to_head(d);
         self.np(&mut d.head);
         *whole |= d.head.whole_map;
         for c in &mut d.constraints {
@@ -85,6 +86,47 @@ impl Resolver<'_> {
         }
         for a in &mut d.appositions {
             self.description(a, whole);
+        }
+    }
+
+    /// "the alarm door at the far west end": a door word read in front of the head's first
+    /// relation belongs to the head, where a synonym ("alarm door") may take it. Only when
+    /// nothing but spaces lies between: "the alarm, door at..." keeps it.
+    fn doors_to_head(&self, d: &mut Description) {
+        let Some(first) = d.constraints.first_mut() else {
+            return;
+        };
+        let mut end = d.head.span.map(|s| s.end);
+        while let (Some(t), Some(e)) = (first.dummies.first(), end) {
+            let between = self.input.get(e..t.span.start).unwrap_or(",");
+            if !between.trim().is_empty() || !self.n.door_words.contains(&normalize_word(&t.text)) {
+                break;
+            }
+            end = Some(t.span.end);
+            let t = first.dummies.remove(0);
+            d.head.dummies.push(t);
+        }
+    }
+
+    /// "the front doors of the building": a head's last words after "of" that are a `whole_map`
+    /// phrase say where the place is, the whole map, not what it is.
+    fn whole_map_tail(&self, np: &mut NounPhrase) {
+        for cut in 1..np.words.len() {
+            let tail: Vec<String> = np.words[cut..]
+                .iter()
+                .flat_map(|t| words(&t.text))
+                .collect();
+            if !self.n.whole_map.contains(&tail.join(" ")) {
+                continue;
+            }
+            let (before, after) = (np.words[cut - 1].span.end, np.words[cut].span.start);
+            let link = self.input.get(before..after).unwrap_or("");
+            if words(link).iter().any(|w| w == "of") {
+                let moved: Vec<_> = np.words.drain(cut..).collect();
+                np.dummies.extend(moved);
+                np.dummies.sort_by_key(|t| t.span.start);
+                return;
+            }
         }
     }
 
@@ -114,6 +156,7 @@ impl Resolver<'_> {
     }
 
     fn np(&self, np: &mut NounPhrase) {
+        self.whole_map_tail(np);
         for s in &mut np.sizes {
             s.compares = self.v.comparatives.contains(&s.token.text.to_lowercase());
             s.extreme = self

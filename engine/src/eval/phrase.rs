@@ -90,7 +90,7 @@ pub(crate) struct Fill {
 impl Ctx<'_> {
     /// The phrase match of a head whose required words `unmatched` (at `spans`) matched
     /// nothing, with the unknown relations `relations` of its description. `None` when there
-    /// is nothing to read, a word is an id, number or synonym concept, or the matcher has no
+    /// is nothing to read, a word is an id or number, or the matcher has no
     /// model.
     pub(crate) fn phrase_fill(
         &self,
@@ -101,15 +101,18 @@ impl Ctx<'_> {
         spans: &[Span],
     ) -> Option<Fill> {
         // A head with no words ("the one with the pool table") is read from its relations.
+        // A synonym concept this map has no area of ("the staff lounge": a lounge) names a kind
+        // the map lacks: the phrase is read, to find the kind of this map it means.
         let reads = !spans.is_empty() || (np.words.is_empty() && !relations.is_empty());
-        if !reads
-            || unmatched
-                .iter()
-                .any(|w| w.starts_with('@') || is_numeric(w))
-        {
+        if !reads || unmatched.iter().any(|w| is_numeric(w)) {
             return None;
         }
-        let mut parts: Vec<&str> = np.words.iter().map(|t| t.text.as_str()).collect();
+        // "the alarm door": the door words the grammar set aside say what kind of place it is.
+        let mut parts: Vec<&str> = self
+            .head_tokens(np)
+            .into_iter()
+            .map(|(t, _)| t.text.as_str())
+            .collect();
         parts.extend(relations.iter().map(|s| s.text(input).trim()));
         let phrase = parts.join(" ");
         let among = self.phrase_candidates(np);
@@ -124,6 +127,11 @@ impl Ctx<'_> {
             Some(Doubt::Redundant) => (m.decided, m.sure) = (false, false),
             Some(Doubt::Generic) => m.sure = false,
             None => {}
+        }
+        // "the crew room" where the map has no team room: the rules know the kind named, and
+        // the map lacks it, so the nearest kind here is a guess to ask about, never `ok`.
+        if unmatched.iter().any(|w| w.starts_with('@')) {
+            m.sure = false;
         }
         let (first, c1, p1) = m.ranked[0];
         // Only a decided kind counts: an unclear phrase keeps its words unmatched (the answer

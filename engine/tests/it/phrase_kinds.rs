@@ -237,6 +237,28 @@ fn a_phrase_of_generic_words_is_a_guess_never_sure() {
 }
 
 #[test]
+fn a_kind_the_rules_know_and_the_map_lacks_is_read_but_never_sure() {
+    // Every gate open, as above. hq has no team room; "crew room" is one (RON synonyms).
+    let cache = tempfile::tempdir().unwrap();
+    let e = on_map(
+        "hq.geojson",
+        with_minilm_entry(
+            "temperature: 0.092, min_probability: 0.0, min_margin: 0.0, min_similarity: -1.0, \
+             ok_probability: 0.0, ok_similarity: -1.0",
+        ),
+        cache.path(),
+    );
+    let g = e.ground("the crew room").unwrap();
+    assert!(
+        phrase_note(&g).is_some_and(|n| n.contains("read as the kind")),
+        "the phrase is read: {:?}",
+        g.trace
+    );
+    assert_ne!(g.status, Status::Ok, "{:?}", g.trace);
+    assert_eq!(g.unsure.len(), 1, "{:?}", g.trace);
+}
+
+#[test]
 fn a_reading_of_the_kind_the_head_already_names_explains_no_other_word() {
     // On this floor "room" names the kind `room` (and rooms of other kinds): a phrase reading
     // of "room glorp" as `room` says nothing of "glorp", which stays not understood.

@@ -88,3 +88,45 @@ fn a_size_word_makes_no_landmark_unique() {
         .unwrap();
     assert_eq!(goal(&g), "o1", "{:?}", g.trace);
 }
+
+/// A corridor with an emergency exit at each end and the main entrance in the middle.
+fn exits() -> Vec<RawArea> {
+    let mut ex_w = rect("ex-w", "exit", -2.0, 0.0, 0.0, 2.0);
+    ex_w.subcategory = Some("emergency exit".into());
+    let mut ex_e = rect("ex-e", "exit", 30.0, 0.0, 32.0, 2.0);
+    ex_e.subcategory = Some("emergency exit".into());
+    let mut main = rect("main", "exit", 14.0, -2.0, 16.0, 0.0);
+    main.subcategory = Some("main entrance".into());
+    vec![
+        rect("c", "corridor", 0.0, 0.0, 30.0, 2.0),
+        room("r1", "office", 0.0, 10.0),
+        ex_w,
+        ex_e,
+        main,
+    ]
+}
+
+#[test]
+fn a_door_word_is_a_word_of_a_synonym() {
+    let e = engine_of(raw_map("exits", exits()));
+    // "alarm door" is a synonym of an exit (RON); the grammar reads "door" as a dummy, and
+    // the head takes it back from the relation it was read in front of.
+    let g = e
+        .ground(Query::new(
+            "the alarm door at the far west end of the corridor",
+        ))
+        .unwrap();
+    assert_eq!(goal(&g), "ex-w", "{:?}", g.top);
+    // "of the building" is the whole map, not a word of the place.
+    let g = e
+        .ground(Query::new("the front doors of the building"))
+        .unwrap();
+    assert_ne!(g.status, Status::NoMatch, "{:?}", g.question);
+    assert!(
+        g.top
+            .iter()
+            .all(|t| t.id.starts_with("ex") || t.id == "main"),
+        "{:?}",
+        g.top
+    );
+}

@@ -127,3 +127,41 @@ fn a_destination_that_is_one_relation_naming_a_point_asks_for_that_point() {
         assert!(!point(input), "{input:?}");
     }
 }
+
+#[test]
+fn a_door_word_before_the_first_relation_belongs_to_the_head() {
+    let c = parse("the alarm door at the far west end of the corridor");
+    let texts = |ts: &[beliefnav_grammar::Token]| -> Vec<String> {
+        ts.iter().map(|t| t.text.to_lowercase()).collect()
+    };
+    assert!(texts(&c.destination.head.dummies).contains(&"door".to_string()));
+    assert!(!texts(&c.destination.constraints[0].dummies).contains(&"door".to_string()));
+    assert!(c.door);
+    // A comma between them keeps it where it is.
+    let c = parse("the alarm, door at the far west end of the corridor");
+    assert!(texts(&c.destination.head.dummies)
+        .iter()
+        .all(|d| d != "door"));
+}
+
+#[test]
+fn a_whole_map_phrase_after_of_ends_the_head() {
+    let c = parse("the front doors of the building");
+    let words: Vec<&str> = c
+        .destination
+        .head
+        .words
+        .iter()
+        .map(|t| t.text.as_str())
+        .collect();
+    assert_eq!(words, ["front"]);
+    // Not without "of", nor when it is all the head says.
+    let c = parse("the front building");
+    assert_eq!(
+        c.destination.head.words.len(),
+        2,
+        "{:?}",
+        c.destination.head.words
+    );
+    assert!(parse("the building").destination.head.whole_map);
+}
