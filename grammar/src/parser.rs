@@ -15,6 +15,7 @@ use crate::vm::{rule_index, Run};
 use crate::vocabulary::{phrase_key, Vocabulary};
 
 mod coordinate;
+mod counting;
 mod past;
 mod relation;
 
@@ -525,6 +526,7 @@ impl<'a> Builder<'a> {
         }
         let mut d = head.expect("grammar: destination starts with a description");
         d.appositions = appositions;
+        counting::attach_orders(&mut d);
         d
     }
 

@@ -104,6 +104,14 @@ impl Resolver<'_> {
             }
             end = Some(t.span.end);
             let t = first.dummies.remove(0);
+            // The relation now starts after it, and the head ends with it.
+            first.span.start = first
+                .dummies
+                .first()
+                .map_or(first.phrase.span.start, |n| n.span.start);
+            if let Some(h) = d.head.span.as_mut() {
+                h.end = t.span.end;
+            }
             d.head.dummies.push(t);
         }
     }

@@ -898,3 +898,24 @@ fn a_particle_ending_the_head_is_how_the_sentence_goes_on() {
     let g = ground(&e, "the second room up from the lobby");
     assert!(g.ignored.iter().any(|i| i.text == "up"), "{:?}", g.ignored);
 }
+
+#[test]
+fn how_to_count_may_come_first_or_between_the_parts() {
+    let e = crate::common::engine("maps/wharf.geojson");
+    let answer = |phrase: &str| {
+        let g = e
+            .ground(beliefnav_engine::Query::new(phrase))
+            .unwrap_or_else(|err| panic!("{phrase}: {err}"));
+        (g.status, g.goal.map(|g| g.id))
+    };
+    let said = answer(
+        "the second office on the south side of the south corridor, counting from the west end",
+    );
+    assert_eq!(said.0, beliefnav_engine::result::Status::Ok, "{said:?}");
+    for phrase in [
+        "counting from the west end, the second office on the south side of the south corridor",
+        "on the south side of the south corridor, counting from the west end, the second office",
+    ] {
+        assert_eq!(answer(phrase), said, "{phrase}");
+    }
+}

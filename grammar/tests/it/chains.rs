@@ -688,3 +688,16 @@ fn what_a_person_says_around_the_place_is_no_place() {
         "{c:#?}"
     );
 }
+
+#[test]
+fn a_part_that_only_says_how_to_count_orders_the_part_that_counts() {
+    let c = common::parse("counting from the west end, the second office on the south side");
+    let d = &c.destination;
+    assert!(d.head.ordinal.is_some(), "{d:?}");
+    assert!(d.appositions.is_empty(), "{:?}", d.appositions);
+    let kinds: Vec<&str> = d.constraints.iter().map(|c| c.relation.name()).collect();
+    assert!(kinds.contains(&"order"), "{kinds:?}");
+    // With nothing that counts, it stays a part of its own.
+    let c = common::parse("counting from the west end, the office on the south side");
+    assert_eq!(c.destination.appositions.len(), 1, "{:?}", c.destination);
+}

@@ -137,6 +137,12 @@ fn a_door_word_before_the_first_relation_belongs_to_the_head() {
     assert!(texts(&c.destination.head.dummies).contains(&"door".to_string()));
     assert!(!texts(&c.destination.constraints[0].dummies).contains(&"door".to_string()));
     assert!(c.door);
+    // The relation's span starts after it, the head's ends with it.
+    let input = "the alarm door at the far west end of the corridor";
+    let rel = c.destination.constraints[0].span;
+    assert!(input[rel.start..rel.end].starts_with("at the far"), "{rel:?}");
+    let head = c.destination.head.span.unwrap();
+    assert_eq!(&input[head.start..head.end], "the alarm door");
     // A comma between them keeps it where it is.
     let c = parse("the alarm, door at the far west end of the corridor");
     assert!(texts(&c.destination.head.dummies)
