@@ -2,8 +2,10 @@
 //! near side of the landmark as seen from where the robot is (its pose, else its area `--from`,
 //! else the map's start), counted from the landmark: the counted step of `counted.rs` in the
 //! direction from the landmark's strong support to the robot, `n = |ordinal|` for "the last"
-//! (1) or "the next-to-last" (2), else 1. With no robot position there is no near side, and
-//! the part is reported.
+//! (1) or "the next-to-last" (2), else 1. With no robot position there is no near side: the
+//! counted step on each of the four sides is taken, so the rest of the phrase may pick one
+//! ("the last classroom on the south side before the east stairs", with the stairs at the end
+//! of the row), and the part is reported as a guess, so the answer asks.
 
 use super::facing::compass;
 use super::{Context, Counted, Declared, Spatial, Spread};
@@ -35,9 +37,7 @@ impl Spatial for Before {
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
         let Some(from) = self.from else {
-            return Err(
-                "before it coming from where? give --from or the robot's pose (--at)".into(),
-            );
+            return self.either_side(cx, landmarks);
         };
         let at = super::support_centre(cx.map, cx.p.max_support, landmark)
             .ok_or(super::NO_AREA)?
@@ -66,5 +66,35 @@ impl Spatial for Before {
             points: s.points,
             doubt: s.doubt,
         })
+    }
+}
+
+impl Before {
+    /// With no robot position: the `n`-th area on every side of the landmark, each as likely.
+    fn either_side(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        const WHERE: &str = "before it coming from where? give --from or the robot's pose (--at)";
+        let mut w = vec![0.0f64; cx.map.len()];
+        for angle in [0.0, 90.0, 180.0, 270.0] {
+            let counted = Counted {
+                angle,
+                n: self.n,
+                like: None,
+            };
+            if let Ok(s) = counted.apply(cx, landmarks) {
+                for (x, y) in w.iter_mut().zip(&s.b.w) {
+                    *x = x.max(*y);
+                }
+            }
+        }
+        if w.iter().all(|x| *x <= 0.0) {
+            return Err(WHERE.into());
+        }
+        let note = format!(
+            "frame: none (no robot position); number {} from the landmark on each side",
+            self.n
+        );
+        let mut s = Spread::noted(w, note)?;
+        s.doubt = Some(format!("{WHERE}: read as on either side of it"));
+        Ok(s)
     }
 }

@@ -30,7 +30,7 @@ fn before_a_landmark_is_its_near_side_from_the_robot() {
 }
 
 #[test]
-fn before_with_the_robot_unknown_is_asked_for() {
+fn before_with_the_robot_unknown_is_either_side_and_asked_for() {
     // Spine has no start area: with no --from and no pose, "before" has no near side.
     let e = engine("maps/spine.geojson");
     assert!(e.map.start.is_none());
@@ -43,6 +43,23 @@ fn before_with_the_robot_unknown_is_asked_for() {
             .any(|i| i.reason.contains("coming from where")),
         "{:?}",
         g.ignored
+    );
+    assert_ne!(g.status, Status::Ok);
+    // The rooms either side of the lobby in its row (106 west, 111 east) are both read, and
+    // ahead of the rooms further along it.
+    let rank = |id: &str| g.top.iter().position(|t| t.id == id);
+    for id in ["106", "111"] {
+        assert!(rank(id).is_some_and(|r| r < 3), "{id}: {:?}", g.top);
+    }
+    // The rest of the phrase may then pick one side.
+    let g = e
+        .ground("the last room before the lobby, the one west of the lobby")
+        .unwrap();
+    assert_eq!(
+        g.goal.as_ref().map(|g| g.id.as_str()),
+        Some("106"),
+        "{:?}",
+        g.top
     );
     assert_ne!(g.status, Status::Ok);
 }

@@ -140,7 +140,10 @@ fn a_door_word_before_the_first_relation_belongs_to_the_head() {
     // The relation's span starts after it, the head's ends with it.
     let input = "the alarm door at the far west end of the corridor";
     let rel = c.destination.constraints[0].span;
-    assert!(input[rel.start..rel.end].starts_with("at the far"), "{rel:?}");
+    assert!(
+        input[rel.start..rel.end].starts_with("at the far"),
+        "{rel:?}"
+    );
     let head = c.destination.head.span.unwrap();
     assert_eq!(&input[head.start..head.end], "the alarm door");
     // A comma between them keeps it where it is.
