@@ -144,6 +144,9 @@ struct Dest {
     /// Where the robot comes from when the phrase says so ("coming from the west wing"): used
     /// instead of its pose or area by the relations measured from it.
     origin: Option<crate::map::geometry::P2>,
+    /// The direction of travel the phrase names anywhere ("..., going east"): with no robot
+    /// position, "past X" is X's far side that way and "before X" its near side.
+    heading: Option<f64>,
 }
 
 /// The head whose constraint is being grounded: what the constraint's relation may count
@@ -249,6 +252,9 @@ impl<'a> Eval<'a> {
             has_order: has_order(d),
             excludes: excludes(d),
             origin: None,
+            heading: std::iter::once(d)
+                .chain(&d.appositions)
+                .find_map(context::travel_in),
         };
         // "coming from X" anywhere in the phrase: grounded first, for every relation after it
         // (a second one is grounded from the first).
@@ -695,6 +701,7 @@ impl<'a> Eval<'a> {
             l: &l,
             pose: self.at.pose,
             robot,
+            heading: self.dest.heading,
             ordinal: self.scope.ordinal.as_ref(),
             last,
         };

@@ -61,6 +61,7 @@ impl Eval<'_> {
             l,
             pose: self.at.pose,
             robot: self.robot_point(),
+            heading: self.dest.heading,
             ordinal: None,
             last: None,
         }

@@ -21,6 +21,9 @@ pub(crate) const RON: Declared = Declared {
 pub(crate) struct Before {
     /// Where the robot is, map metres; `None` when unknown.
     pub from: Option<P2>,
+    /// The direction of travel the phrase names ("going east"), compass degrees: with no
+    /// robot position, before X is X's side it comes from.
+    pub heading: Option<f64>,
     /// Which one before the landmark, from 1 (the last one before it).
     pub n: usize,
 }
@@ -37,6 +40,23 @@ impl Spatial for Before {
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
         let Some(from) = self.from else {
+            if let Some(heading) = self.heading {
+                let counted = Counted {
+                    angle: heading + 180.0,
+                    n: self.n,
+                    like: None,
+                };
+                let s = counted.apply(cx, landmarks)?;
+                let seen = format!("frame: direction of travel, {heading:.0} deg");
+                return Ok(Spread {
+                    note: Some(
+                        s.note
+                            .clone()
+                            .map_or(seen.clone(), |n| format!("{seen}; {n}")),
+                    ),
+                    ..s
+                });
+            }
             return self.either_side(cx, landmarks);
         };
         let at = super::support_centre(cx.map, cx.p.max_support, landmark)

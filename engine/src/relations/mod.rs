@@ -269,6 +269,9 @@ pub(crate) struct Build<'b> {
     /// Where the robot is (its pose, else its area, or where the phrase says it comes from):
     /// what "past X", "the far end" and "before X" are measured from.
     pub robot: Option<P2>,
+    /// The direction of travel the phrase names ("going east"), compass degrees: with no robot
+    /// position, what "past X" and "before X" are measured along.
+    pub heading: Option<f64>,
     /// The head's ordinal and which areas are like the head, offered to a counted step.
     pub ordinal: Option<&'b (usize, Vec<bool>)>,
     /// The head's count from the far end ("the last room before X": 1).
@@ -302,6 +305,13 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             from: b.robot.expect("checked"),
             tight,
         })),
+        // "past the stairwell, going east": its east side.
+        Relation::Proximity { beyond: true, .. } if b.heading.is_some() => {
+            plain(Box::new(Directional {
+                angle: b.heading.expect("checked"),
+                tight,
+            }))
+        }
         Relation::Proximity { spread, .. } => plain(Box::new(Proximity {
             spread: *spread * tight,
         })),
@@ -388,6 +398,7 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         Relation::Before { .. } => Some(Built {
             rel: Box::new(Before {
                 from: b.robot,
+                heading: b.heading,
                 n: b.last.unwrap_or(1),
             }),
             counted: b.last.is_some(),

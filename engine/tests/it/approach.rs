@@ -107,3 +107,26 @@ fn coming_from_a_place_measures_from_it() {
         g.ignored
     );
 }
+
+#[test]
+fn with_no_robot_position_a_direction_of_travel_says_which_side_is_past_and_before() {
+    // Spine's north row, west to east: ... 207 208 (kitchen) 209 ...; no start area.
+    let e = engine("maps/spine.geojson");
+    let goal = |phrase: &str| {
+        let g = e.ground(phrase).unwrap();
+        (g.goal.map(|g| g.id), g.top.len())
+    };
+    let east = goal("the first room past the kitchen, going east");
+    let west = goal("the first room past the kitchen, going west");
+    assert_eq!(east.0.as_deref(), Some("209"), "{east:?}");
+    assert_eq!(west.0.as_deref(), Some("207"), "{west:?}");
+    assert_eq!(
+        goal("the last room before the kitchen, going east")
+            .0
+            .as_deref(),
+        Some("207")
+    );
+    // Without it, "past" has no side.
+    let g = e.ground("the first room past the kitchen").unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}

@@ -1,13 +1,13 @@
 //! "counting from the west end, the second office on the south side": a part of the
-//! destination that is only how to count (RON `orders` "counting from X", with or without a
-//! `travel` "going east") orders the count of the part that has one. People put it first, or between the
+//! destination that is only how to count (RON `orders` "counting from X", `travel` "going
+//! east") orders the count of the part that has one. People put it first, or between the
 //! parts; read as an apposition of its own it counted nothing ("number 1 from the west end"
 //! became a second place the answer had to be), and the ordinal counted from nowhere.
 
 use super::{Description, Relation};
 
-/// Moves the constraints of every part of `d` that is only a count's order (no head, an
-/// `Order` relation and maybe a `Travel` one) into the nearest part written after it, else before it,
+/// Moves the constraints of every part of `d` that is only a count's order (no head, only
+/// `Order` and `Travel` relations) into the nearest part written after it, else before it,
 /// that counts (an ordinal) and has no order of its own.
 pub(super) fn attach_orders(d: &mut Description) {
     let mut parts: Vec<Description> = std::iter::once(Description {
@@ -49,11 +49,6 @@ fn only_order(p: &Description) -> bool {
         && p.constraints
             .iter()
             .all(|c| matches!(c.relation, Relation::Order { .. } | Relation::Travel { .. }))
-        // A direction of travel alone ("going east, the second office past the stairs") is
-        // left where it is: it would order the count but not make "past" a side.
-        && p.constraints
-            .iter()
-            .any(|c| matches!(c.relation, Relation::Order { .. }))
 }
 
 /// An ordinal with no order of its own.
