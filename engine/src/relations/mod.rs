@@ -879,7 +879,14 @@ mod tests {
                 }),
             ),
             ("floor of", Box::new(Floor { step: 1 })),
-            ("before", Box::new(Before { from: None, n: 1 })),
+            (
+                "before",
+                Box::new(Before {
+                    from: None,
+                    heading: None,
+                    n: 1,
+                }),
+            ),
             ("outside", Box::new(Outside)),
             ("passes", Box::new(Passes { tight: 1.0 })),
             ("middle", Box::new(Middle { point: false })),
