@@ -1,8 +1,9 @@
 //! "the first room past the kitchen", "just beyond elbert": on the far side of the landmark as
 //! seen from where the robot is. The direction is the one from the robot (its pose, else its
 //! area `--from`, else the map's start) to the landmark's strong support, and the update is the
-//! directional one (Eq. 13) in that direction. With no robot position the phrase stays the
-//! proximity it is declared as in RON.
+//! directional one (Eq. 13) in that direction. With no robot position but a direction of travel
+//! in the phrase ("..., going east"), the directional one in that direction ([`AlongTravel`]);
+//! with neither, the phrase stays the proximity it is declared as in RON.
 
 use super::facing::compass;
 use super::{Context, Declared, Directional, Spatial, Spread};
@@ -60,6 +61,47 @@ impl Spatial for Beyond {
             }),
             points: s.points,
             doubt: s.doubt,
+        })
+    }
+}
+
+/// "the first room past the kitchen, going east" with no robot position: the far side of the
+/// landmark in the direction of travel the phrase names.
+pub(crate) struct AlongTravel {
+    /// Compass degrees of the direction of travel.
+    pub angle: f64,
+    pub tight: f64,
+}
+
+impl Spatial for AlongTravel {
+    fn kind(&self) -> StepKind {
+        StepKind::Directional
+    }
+
+    fn declared(&self) -> Declared {
+        Declared {
+            phrases: &["beyond", "travel"],
+            params: RON.params,
+        }
+    }
+
+    fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
+        let dir = Directional {
+            angle: self.angle,
+            tight: self.tight,
+        };
+        let s = dir.apply(cx, landmarks)?;
+        let seen = format!(
+            "frame: direction of travel; beyond the landmark going {:.0} deg",
+            self.angle.rem_euclid(360.0)
+        );
+        Ok(Spread {
+            note: Some(
+                s.note
+                    .clone()
+                    .map_or(seen.clone(), |n| format!("{seen}; {n}")),
+            ),
+            ..s
         })
     }
 }

@@ -307,7 +307,7 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         })),
         // "past the stairwell, going east": its east side.
         Relation::Proximity { beyond: true, .. } if b.heading.is_some() => {
-            plain(Box::new(Directional {
+            plain(Box::new(beyond::AlongTravel {
                 angle: b.heading.expect("checked"),
                 tight,
             }))
@@ -885,6 +885,13 @@ mod tests {
                     from: None,
                     heading: None,
                     n: 1,
+                }),
+            ),
+            (
+                "past going east",
+                Box::new(beyond::AlongTravel {
+                    angle: 0.0,
+                    tight: 1.0,
                 }),
             ),
             ("outside", Box::new(Outside)),

@@ -126,6 +126,18 @@ fn with_no_robot_position_a_direction_of_travel_says_which_side_is_past_and_befo
             .as_deref(),
         Some("207")
     );
+    // The trace says where the side came from.
+    let g = e
+        .ground("the first room past the kitchen, going east")
+        .unwrap();
+    assert!(
+        g.trace.iter().any(|t| t
+            .note
+            .as_deref()
+            .is_some_and(|n| n.starts_with("frame: direction of travel"))),
+        "{:?}",
+        g.trace
+    );
     // Without it, "past" has no side.
     let g = e.ground("the first room past the kitchen").unwrap();
     assert_ne!(g.status, Status::Ok, "{:?}", g.top);
