@@ -285,7 +285,8 @@ fn goal(
     points: &[(Span, Vec<Placed>)],
 ) -> Goal {
     let i = e.map.index_of(&t.id).expect("ranked ids exist");
-    if let Some(g) = point::goal(e, cmd, t, i, points) {
+    if let Some(mut g) = point::goal(e, cmd, t, i, points) {
+        g.point = point::inside(&e.map, i, g.point);
         return g;
     }
     let door = e

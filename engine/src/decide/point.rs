@@ -55,6 +55,30 @@ fn rounded(p: P2) -> [f64; 2] {
     [round(p.x), round(p.y)]
 }
 
+/// `p`, rounded to the centimetre, kept in area `i`: a point on or just inside its wall ("the
+/// end of" a printer nook 2 m wide) can round onto the wall or past it; then the nearest
+/// centimetre step that is inside.
+pub(super) fn inside(map: &crate::map::Map, i: usize, p: [f64; 2]) -> [f64; 2] {
+    let at = |q: [f64; 2]| map.contains(i, &P2::new(q[0], q[1]));
+    if at(p) {
+        return p;
+    }
+    let steps = [0.0, -0.01, 0.01];
+    let mut near: Vec<[f64; 2]> = steps
+        .iter()
+        .flat_map(|dx| {
+            steps
+                .iter()
+                .map(move |dy| [round(p[0] + dx), round(p[1] + dy)])
+        })
+        .collect();
+    near.sort_by(|a, b| {
+        let d = |q: &[f64; 2]| (q[0] - p[0]).abs() + (q[1] - p[1]).abs();
+        d(a).total_cmp(&d(b))
+    });
+    near.into_iter().find(|q| at(*q)).unwrap_or(p)
+}
+
 /// The points constraint `c` recorded in area `i`.
 fn placed_in<'p>(
     points: &'p [(Span, Vec<Placed>)],
