@@ -2,9 +2,7 @@
 //! found over several words, and the direction and size words that some area is also named
 //! with ("west" of "west wing"), which only boost what the required terms match.
 
-use beliefnav_grammar::{NounPhrase, Span};
-
-use beliefnav_grammar::Token;
+use beliefnav_grammar::{NounPhrase, Span, Token};
 
 use crate::ctx::Ctx;
 use crate::text::{normalize_word, words};
@@ -43,13 +41,14 @@ impl Ctx<'_> {
         // A door word no synonym took ("the kitchen door", "the third door on the left") asks
         // for a door (door.rs) or counts areas: no word of the place.
         if soft.contains(&true) {
-            let keep: Vec<bool> = soft.iter().zip(&covered).map(|(s, c)| !s || *c).collect();
-            let mut k = keep.iter();
-            ws.retain(|_| *k.next().unwrap_or(&true));
-            let mut k = keep.iter();
-            covered.retain(|_| *k.next().unwrap_or(&true));
-            let mut k = keep.iter();
-            plain.retain(|_| *k.next().unwrap_or(&true));
+            (ws, covered) = ws
+                .into_iter()
+                .zip(covered)
+                .zip(&soft)
+                .filter(|((_, c), s)| *c || !**s)
+                .map(|(kept, _)| kept)
+                .unzip();
+            plain = ws.iter().map(|w| w.0.clone()).collect();
         }
         // "aufzug 1", "tr 03": a word and the number after it that an id or name writes as
         // one token ("Aufzug1", "TR03") are that token.

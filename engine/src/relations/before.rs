@@ -46,16 +46,8 @@ impl Spatial for Before {
                     n: self.n,
                     like: None,
                 };
-                let s = counted.apply(cx, landmarks)?;
                 let seen = format!("frame: direction of travel, {heading:.0} deg");
-                return Ok(Spread {
-                    note: Some(
-                        s.note
-                            .clone()
-                            .map_or(seen.clone(), |n| format!("{seen}; {n}")),
-                    ),
-                    ..s
-                });
+                return Ok(counted.apply(cx, landmarks)?.framed(seen));
             }
             return self.either_side(cx, landmarks);
         };
@@ -80,12 +72,7 @@ impl Spatial for Before {
             from.y,
             map_deg.rem_euclid(360.0)
         );
-        Ok(Spread {
-            b: s.b,
-            note: Some(s.note.map_or(seen.clone(), |n| format!("{seen}; {n}"))),
-            points: s.points,
-            doubt: s.doubt,
-        })
+        Ok(s.framed(seen))
     }
 }
 

@@ -53,15 +53,7 @@ impl Spatial for Beyond {
             self.from.y,
             map_deg.rem_euclid(360.0)
         );
-        Ok(Spread {
-            b: s.b,
-            note: Some(match s.note {
-                Some(n) => format!("{seen}; {n}"),
-                None => seen,
-            }),
-            points: s.points,
-            doubt: s.doubt,
-        })
+        Ok(s.framed(seen))
     }
 }
 
@@ -95,13 +87,6 @@ impl Spatial for AlongTravel {
             "frame: direction of travel; beyond the landmark going {:.0} deg",
             self.angle.rem_euclid(360.0)
         );
-        Ok(Spread {
-            note: Some(
-                s.note
-                    .clone()
-                    .map_or(seen.clone(), |n| format!("{seen}; {n}")),
-            ),
-            ..s
-        })
+        Ok(s.framed(seen))
     }
 }

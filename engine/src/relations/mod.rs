@@ -205,6 +205,19 @@ impl Spread {
             ..s
         })
     }
+
+    /// The spread with `frame` ("frame: robot approach; ...") put before its own note: what a
+    /// relation built on another (a counted step, a directional) says it was measured from.
+    pub fn framed(self, frame: String) -> Spread {
+        let note = match self.note {
+            Some(n) => format!("{frame}; {n}"),
+            None => frame,
+        };
+        Spread {
+            note: Some(note),
+            ..self
+        }
+    }
 }
 
 /// The centre of a landmark's strong support (weight >= half the top), weighted: where "past

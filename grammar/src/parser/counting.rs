@@ -10,12 +10,12 @@ use super::{Description, Relation};
 /// `Order` and `Travel` relations) into the nearest part written after it, else before it,
 /// that counts (an ordinal) and has no order of its own.
 pub(super) fn attach_orders(d: &mut Description) {
-    let mut parts: Vec<Description> = std::iter::once(Description {
-        appositions: Vec::new(),
-        ..d.clone()
-    })
-    .chain(d.appositions.drain(..))
-    .collect();
+    // Most destinations have no such part: nothing to take apart then.
+    if !std::iter::once(&*d).chain(&d.appositions).any(only_order) {
+        return;
+    }
+    let rest = std::mem::take(&mut d.appositions);
+    let mut parts: Vec<Description> = std::iter::once(d.clone()).chain(rest).collect();
     let mut k = 0;
     while k < parts.len() {
         if !only_order(&parts[k]) {
