@@ -18,6 +18,9 @@ pub struct Belief {
     /// A group the rest of the phrase described, named by a group word ("the row on the south
     /// side of F10"): its ends are its own areas, not what borders it.
     pub group: bool,
+    /// The direction the place runs in (a unit vector), when it is one straight arm of a
+    /// building ("the west wing"): a side of it lies across that direction, not at its end.
+    pub axis: Option<[f64; 2]>,
 }
 
 impl Belief {
@@ -38,6 +41,7 @@ impl Belief {
             informative: false,
             region: false,
             group: false,
+            axis: None,
         }
     }
 
@@ -58,6 +62,7 @@ impl Belief {
             informative: true,
             region: false,
             group: false,
+            axis: None,
         })
     }
 

@@ -11,6 +11,7 @@
 use beliefnav_grammar::{Constraint, DirWord, NounPhrase, SizeOrder};
 
 use super::{made_of, Eval, Node};
+use crate::map::geometry::P2;
 use crate::spatial::{rank_by, rank_by_ratio};
 
 impl Eval<'_> {
@@ -21,24 +22,91 @@ impl Eval<'_> {
         np: &NounPhrase,
         regions: &[(&Constraint, &DirWord)],
         prior: Option<&Node>,
-    ) -> Option<(Vec<f64>, String)> {
+    ) -> Option<(Vec<f64>, String, Option<[f64; 2]>)> {
         let e = self.e;
         let parts = &e.map.parts;
         let building = made_of(np, &e.rules.file.matching.part_heads);
-        let placed = !regions.is_empty() || !np.directions.is_empty() || !np.sizes.is_empty();
-        if !building || !placed || parts.members.len() < 2 {
+        if !building || !placed(np, regions) || parts.members.len() < 2 {
             return None;
         }
+        let keep = e.rules.file.updates.candidate_fraction;
+        let (pw, said) = self.rank_wholes(
+            np,
+            regions,
+            prior,
+            (&parts.members, &parts.size, &parts.centre),
+            keep,
+        );
+        let w = parts.of.iter().map(|&p| pw[p]).collect();
+        let rule = format!(
+            "part_heads[{}] of {} parts",
+            said.join(", "),
+            parts.members.len()
+        );
+        Some((w, rule, None))
+    }
+
+    /// Like [`Eval::part_weights`] for a wing of a building ("the west wing", "the north end
+    /// of the east wing"): a head of RON `matching.wing_heads` words naming no area, placed by
+    /// its adjectives, is one of the wings the floor's shape gives (map/wings.rs), ranked as a
+    /// whole.
+    pub(super) fn wing_weights(
+        &self,
+        np: &NounPhrase,
+        regions: &[(&Constraint, &DirWord)],
+        prior: Option<&Node>,
+    ) -> Option<(Vec<f64>, String, Option<[f64; 2]>)> {
+        let e = self.e;
+        if !made_of(np, &e.rules.file.matching.wing_heads) || !placed(np, regions) {
+            return None;
+        }
+        let wings = e.map.wings();
+        if wings.members.len() < 2 {
+            return None;
+        }
+        let (ww, said) = self.rank_wholes(
+            np,
+            regions,
+            prior,
+            (&wings.members, &wings.size, &wings.centre),
+            WING_KEEP,
+        );
+        let w = wings.of.iter().map(|o| o.map_or(0.0, |k| ww[k])).collect();
+        let rule = format!(
+            "wing_heads[{}] of {} wings",
+            said.join(", "),
+            wings.members.len()
+        );
+        // The wing that ranks first lends its direction to the sides of the reading.
+        let top = (0..ww.len()).max_by(|&a, &b| ww[a].total_cmp(&ww[b]).then(b.cmp(&a)));
+        let axis = top.map(|k| {
+            let t = wings.axis[k].to_radians();
+            [t.cos(), t.sin()]
+        });
+        Some((w, rule, axis))
+    }
+
+    /// Each whole (a part, a wing) ranked as one place by the adjectives and regions of `np`:
+    /// its centre for a direction, its floor area for a size (the wholes given as their areas,
+    /// sizes and centres); then only those within `keep` of the best keep their weight. Also
+    /// what ranked them, for the rule.
+    fn rank_wholes(
+        &self,
+        np: &NounPhrase,
+        regions: &[(&Constraint, &DirWord)],
+        prior: Option<&Node>,
+        (members, size, centre): (&[Vec<usize>], &[f64], &[P2]),
+        keep: f64,
+    ) -> (Vec<f64>, Vec<String>) {
+        let e = self.e;
         let u = &e.rules.file.updates;
-        let mut pw: Vec<f64> = parts
-            .members
+        let mut pw: Vec<f64> = members
             .iter()
             .map(|m| match prior {
                 Some(p) => m.iter().map(|&j| p.b.w[j]).sum(),
                 None => 1.0,
             })
             .collect();
-        let (size, centre) = (&parts.size, &parts.centre);
         let mut said = Vec::new();
         for d in regions.iter().map(|r| r.1).chain(&np.directions) {
             let v = e.map.direction(d.angle);
@@ -65,20 +133,25 @@ impl Eval<'_> {
             );
             said.push(format!("{:?}", s.token.text));
         }
-        // A part is one of the candidates or not: the areas of the others are out, so that a
-        // side of the part named ("on the west side of the far-right block") is its own.
+        // A whole is one of the candidates or not: the areas of the others are out, so that a
+        // side of the one named ("on the west side of the far-right block") is its own.
         let best = pw.iter().copied().fold(0.0, f64::max);
-        let cut = u.candidate_fraction * best;
-        let w = parts
-            .of
-            .iter()
-            .map(|&p| if pw[p] >= cut { pw[p] } else { 0.0 })
-            .collect();
-        let rule = format!(
-            "part_heads[{}] of {} parts",
-            said.join(", "),
-            parts.members.len()
-        );
-        Some((w, rule))
+        let cut = keep * best;
+        for x in &mut pw {
+            if *x < cut {
+                *x = 0.0;
+            }
+        }
+        (pw, said)
     }
+}
+
+/// The wings kept for "the west wing": those nearly as far west as the farthest (half its
+/// weight). A building has few wings and a person names the one at that end; the central
+/// block half-way along is not a reading of it, though buildings of a campus may be.
+const WING_KEEP: f64 = 0.5;
+
+/// Whether `np` has an adjective or region that places or sizes what it names.
+fn placed(np: &NounPhrase, regions: &[(&Constraint, &DirWord)]) -> bool {
+    !regions.is_empty() || !np.directions.is_empty() || !np.sizes.is_empty()
 }

@@ -85,13 +85,17 @@ impl Eval<'_> {
         self.fill_phrase(np, &mut words, record, &reads.relations);
         let matched_any = words.req_weight > 0.0 || words.opt_weight > 0.0;
         // "the top-left building" on a plan of separate buildings: one of them (eval/parts.rs).
+        // "the west wing" where no area is a wing: one of the building's arms (map/wings.rs).
         let parts = (!matched_any)
-            .then(|| self.part_weights(np, regions, prior.as_ref()))
+            .then(|| {
+                self.part_weights(np, regions, prior.as_ref())
+                    .or_else(|| self.wing_weights(np, regions, prior.as_ref()))
+            })
             .flatten();
         let mut rules: Vec<String> = vec![format!("precise[{}]", self.e.matcher.name())];
         let mut info = std::mem::replace(&mut words.info, StepInfo::note(None));
         let (w, ranked) = match &parts {
-            Some((w, rule)) => {
+            Some((w, rule, _)) => {
                 rules.push(rule.clone());
                 (w.clone(), true)
             }
@@ -116,11 +120,18 @@ impl Eval<'_> {
         } else {
             prior.as_ref().map(|p| p.b.clone())
         };
-        if parts.is_some() {
-            info.note = Some(format!(
-                "read as one of the plan's {} separate parts (areas no gap divides), each ranked as a whole",
-                self.e.map.parts.members.len()
-            ));
+        if let Some((_, rule, _)) = &parts {
+            info.note = Some(if rule.starts_with("wing_heads") {
+                format!(
+                    "read as one of the building's {} wings (its straight arms, from the floor's shape), each ranked as a whole",
+                    self.e.map.wings().members.len()
+                )
+            } else {
+                format!(
+                    "read as one of the plan's {} separate parts (areas no gap divides), each ranked as a whole",
+                    self.e.map.parts.members.len()
+                )
+            });
         } else if !matched_any && !np.words.is_empty() {
             info.note = Some(if ranked {
                 // "the east wing" where no area is a wing: read as the east part of the map.
@@ -138,10 +149,12 @@ impl Eval<'_> {
         // "the north side", only a direction: a part of the map too (one place, not a set of
         // alternatives), though no word of it went unmatched.
         let part = region || (ranked && !matched_any && np.words.is_empty());
+        let axis = parts.as_ref().and_then(|p| p.2);
         let b = b.map(|mut b| {
             b.informative = informative;
             b.region = part;
             b.group = group;
+            b.axis = axis;
             b
         });
         if !record {
@@ -152,17 +165,22 @@ impl Eval<'_> {
             return (node, Said::default());
         }
         let loose_group = group && ranked && prior.is_none() && !clear_band(&self.e.map, np);
-        if region && (!group || loose_group) && parts.is_none() {
-            // "the west wing" where no area is a wing is read as the west part of the map: a
-            // guess, to be confirmed before the robot drives to what it picks. So is a group
-            // placed only by its adjectives ("the top row") when no band of areas lies clearly
-            // farthest that way (a building drawn askew).
+        let wing = axis.is_some();
+        if (region && (!group || loose_group) && parts.is_none()) || wing {
+            // "the west wing" where no area is a wing is read as the west part of the map, or
+            // as the arm of the building at that end (map/wings.rs): a guess either way, to be
+            // confirmed before the robot drives to what it picks, as the floor's shape says
+            // where a wing ends only roughly. So is a group placed only by its adjectives ("the
+            // top row") when no band of areas lies clearly farthest that way (a building drawn
+            // askew).
             let (first, last) = (&np.words[0], &np.words[np.words.len() - 1]);
             let what = Span::new(first.span.start, last.span.end);
-            let reason = format!(
-                "no area is a `{}`: read as the part of the map its adjectives name",
-                self.text(what)
-            );
+            let reading = if wing {
+                "the wing at that end of the building, from the floor's shape"
+            } else {
+                "the part of the map its adjectives name"
+            };
+            let reason = format!("no area is a `{}`: read as {reading}", self.text(what));
             self.ignore(what, reason);
         }
         // "along corridor w999999": a number or id no area has is a name the map lacks, and

@@ -18,6 +18,7 @@ pub mod parts;
 pub mod project;
 pub mod raw;
 pub(crate) mod validate;
+pub mod wings;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -118,6 +119,8 @@ pub struct Map {
     pub touching: Vec<Vec<(usize, f64, P2)>>,
     /// The plan's separate parts (buildings drawn apart: [`parts::Parts`]).
     pub parts: parts::Parts,
+    /// The straight arms of its buildings, computed on first use ([`Map::wings`]).
+    wings: std::sync::OnceLock<wings::Wings>,
     pub lo: P2,
     pub hi: P2,
     by_id: HashMap<String, usize>,
@@ -237,6 +240,7 @@ impl Map {
             doors_inferred: raw.doors.is_empty(),
             touching: Vec::new(),
             parts: parts::Parts::default(),
+            wings: std::sync::OnceLock::new(),
             lo,
             hi,
             by_id,
@@ -403,6 +407,12 @@ impl Map {
             }
         }
         Ok(touching)
+    }
+
+    /// The wings of the plan's buildings ([`wings::Wings`]), read from the floor's shape the
+    /// first time a command names one.
+    pub fn wings(&self) -> &wings::Wings {
+        self.wings.get_or_init(|| wings::Wings::of_map(self))
     }
 
     pub fn len(&self) -> usize {

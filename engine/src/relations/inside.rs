@@ -48,6 +48,11 @@ pub(crate) const RON: Declared = Declared {
     ],
 };
 
+/// A side is across an arm when its direction is within 45 degrees of square to the arm.
+const ACROSS_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
+/// How soft the step across an arm's centre line is, as a share of the arm's width.
+const SIDE_SOFTNESS: f64 = 0.1;
+
 pub(crate) struct Inside {
     /// Compass degrees counter-clockwise from east, north at 90.
     pub angle: f64,
@@ -121,10 +126,25 @@ impl Inside {
         // it is not at its end.
         let open = !landmark.group
             && (!contained || support.first().is_some_and(|&(i, _)| cx.is_corridor(i)));
-        if open || landmark.group {
+        // An arm of the building ("the west wing") is its own areas, whatever some of them
+        // hold.
+        if open || landmark.group || landmark.axis.is_some() {
             for &(i, li) in support {
                 base[i] += li;
             }
+        }
+        // A side across a straight arm ("the west side of the west wing", the wing running
+        // north-south) is the half of it on that side of its centre line, along its whole
+        // length: measured square to the arm, not along `e`, so a wing drawn askew does not
+        // end up as its one corner farthest west.
+        let across = landmark
+            .axis
+            .map(|a| Vector2::new(-a[1], a[0]))
+            .filter(|n| self.beside && !self.point && n.dot(e).abs() >= ACROSS_COS)
+            .map(|n| n * n.dot(e).signum());
+        if let Some(n) = across {
+            half_across(cx, &mut base, &n);
+            return base;
         }
         rank_by(
             &mut base,
@@ -141,6 +161,46 @@ impl Inside {
             }
         }
         base
+    }
+}
+
+/// The half of an arm on the side `n` (a unit vector square to it) of its centre line, as a
+/// soft step: an area on the line keeps half its weight, one a tenth of the arm's width
+/// beyond it nearly all, one as far short of it nearly none. The centre line is taken near
+/// each area (the arm's areas within its width along it), so an arm that bends a little, or
+/// whose direction is a few degrees off, keeps both its sides along its whole length.
+fn half_across(cx: &Context, base: &mut [f64], n: &Vector2<f64>) {
+    let a = Vector2::new(n[1], -n[0]);
+    let held: Vec<usize> = (0..base.len()).filter(|&j| base[j] > 0.0).collect();
+    let c = |j: usize| cx.map.areas[j].centroid.coords;
+    let (lo, hi) = held
+        .iter()
+        .map(|&j| c(j).dot(n))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+            (l.min(x), h.max(x))
+        });
+    if held.is_empty() || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return;
+    }
+    let width = hi - lo;
+    let soft = (SIDE_SOFTNESS * width).max(TIE_METRES);
+    let weight = |k: usize| base[k] * cx.map.areas[k].size;
+    let step: Vec<(usize, f64)> = held
+        .iter()
+        .map(|&j| {
+            let near: Vec<usize> = held
+                .iter()
+                .copied()
+                .filter(|&k| (c(k) - c(j)).dot(&a).abs() <= width / 2.0)
+                .collect();
+            let total: f64 = near.iter().map(|&k| weight(k)).sum();
+            let mid = near.iter().map(|&k| weight(k) * c(k).dot(n)).sum::<f64>()
+                / total.max(f64::MIN_POSITIVE);
+            (j, 1.0 / (1.0 + (-(c(j).dot(n) - mid) / soft).exp()))
+        })
+        .collect();
+    for (j, x) in step {
+        base[j] *= x;
     }
 }
 

@@ -163,6 +163,10 @@ pub struct MatchParams {
     /// southernmost block") when the plan has several (eval/parts.rs).
     #[serde(default)]
     pub part_heads: Vec<String>,
+    /// Head words for one wing of a building ("the west wing"), the straight arms its floor's
+    /// shape gives (map/wings.rs), when no area bears the word.
+    #[serde(default)]
+    pub wing_heads: Vec<String>,
     /// Words that make a side written after a comma a side of the landmark just named, not of
     /// the head ("the restroom next to E001, on its west side": west of E001).
     #[serde(default)]

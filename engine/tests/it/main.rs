@@ -46,3 +46,4 @@ mod vertical;
 mod walking;
 mod walls;
 mod whole_map;
+mod wings;
