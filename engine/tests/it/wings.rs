@@ -209,3 +209,42 @@ fn a_side_of_a_wing_drawn_askew_runs_its_whole_length() {
     let (foot, head) = (p("w-W1"), p("w-W9"));
     assert!(foot > 0.5 * head && head > 0.5 * foot, "{foot} {head}");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+
+    /// Whatever the plan (rooms of any size strewn anywhere, on one level or two), the wings
+    /// are a partition of the areas they reach, each wing's centre and direction are finite,
+    /// and "the west wing" grounds without a panic.
+    #[test]
+    fn any_plan_gives_wings_that_partition_its_areas(
+        rooms in proptest::collection::vec((-200.0f64..200.0, -200.0f64..200.0, 0.2f64..60.0, 0.2f64..60.0, proptest::bool::ANY), 1..40),
+    ) {
+        let areas: Vec<RawArea> = rooms
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y, w, h, up))| {
+                let mut a = room(&format!("r{k}"), "office", (x, y, x + w, y + h), 0.0);
+                a.level = Some(if up { "1" } else { "0" }.into());
+                a
+            })
+            .collect();
+        let e = engine_of(raw_map("strewn", areas));
+        let map = &e.world.map;
+        let wings = map.wings();
+        proptest::prop_assert_eq!(wings.of.len(), map.len());
+        for (i, w) in wings.of.iter().enumerate() {
+            if let Some(w) = w {
+                proptest::prop_assert!(wings.members[*w].contains(&i));
+            }
+        }
+        let total: usize = wings.members.iter().map(Vec::len).sum();
+        proptest::prop_assert_eq!(total, wings.of.iter().flatten().count());
+        for (c, a) in wings.centre.iter().zip(&wings.axis) {
+            proptest::prop_assert!(c.x.is_finite() && c.y.is_finite() && a.is_finite());
+            proptest::prop_assert!((0.0..180.0).contains(a), "{a}");
+        }
+        let g = e.ground(Query::new("the office at the north end of the west wing")).unwrap();
+        proptest::prop_assert!(g.belief.iter().all(|(_, p)| p.is_finite()));
+    }
+}
