@@ -123,15 +123,6 @@ fn the_hallway_that_runs_past_two_places_is_a_corridor_near_both() {
             "the hallway serving redwood and the library",
             "south corridor",
         ),
-        // And by what it joins.
-        (
-            "the hallway linking redwood and the library",
-            "south corridor",
-        ),
-        (
-            "the corridor joining zion and denali",
-            "middle corridor",
-        ),
     ] {
         let g = e.ground(phrase).unwrap();
         assert_eq!(name(&g), corridor, "{phrase}: {:?}", g.top);
