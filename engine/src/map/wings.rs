@@ -3,12 +3,23 @@
 //!
 //! No map draws a wing as an area, and its rooms are not the ones farthest west: the rooms of
 //! a west wing running north-south reach east as far as the main corridor meets it. A wing is
-//! read from the shape of the floor instead. The level is sampled on a grid; at each cell the
-//! longest straight chord through the floor gives the run it lies in, when that chord is
-//! clearly longer than every chord across it (a cell where two arms cross takes the run of the
-//! nearest cell that is clear). Neighbouring cells whose runs point the same way are one
-//! wing, and each area belongs to the wing of most of its cells. A plain rectangle is one run
-//! and so has no wings; a U-shaped building has three.
+//! read from the shape of the floor instead, in four steps:
+//!
+//! 1. The level is sampled on a grid laid in the plan's frame (`Grid`).
+//! 2. Each cell takes the mean direction of the chords through it, each counted by its shorter
+//!    half, when those directions agree (`runs`): in an arm the chords that run on both sides
+//!    of a cell run along the arm; where arms cross, or in a hall as wide as it is long, they
+//!    disagree, and the cell takes the run of the nearest cell that is clear.
+//! 3. Cells running one way are grouped, each group grown from its clearest cell (`groups`);
+//!    neighbouring groups alike in direction merge (`join_alike`), the two halves of an arm
+//!    that another crosses merge again (`join_across`), the ends of an arm that lie in line
+//!    with another arm go to it (`give_ends`), and groups that are small, stubby or do not
+//!    stick out of their neighbour join the neighbour they border most.
+//! 4. Each area belongs to the group of most of its cells (`Wings::add_level`).
+//!
+//! A plain rectangle is one run and so has no wings; a U-shaped building has three. The
+//! reading is rough where a block stands across the end of a long corridor (the corridor's
+//! chords cut it), so the evaluator reports a wing reading as a guess.
 //!
 //! It is computed on first use (`Map::wings`): most commands never name a wing.
 
@@ -262,8 +273,8 @@ fn runs(g: &Grid) -> (Vec<Option<f64>>, Vec<f64>) {
     (run, clear)
 }
 
-/// Connected groups of cells running the same way; groups smaller than `MIN_SHARE` of the
-/// floor join the neighbour they border most.
+/// Connected groups of cells running the same way, joined and folded into wings (step 3 of
+/// the module's reading).
 fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
     let n = run.len();
     let mut group = vec![None; n];
@@ -298,9 +309,14 @@ fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
     // small.
     join_across(g, run, &mut group);
     give_ends(g, run, &mut group);
-    for c in count.iter_mut() {
-        *c = 0;
-    }
+    fold_in(g, run, &mut group, count.len());
+    group
+}
+
+/// Groups that are no wing of their own join the neighbour they border most, smallest first,
+/// until every group left is one.
+fn fold_in(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>], ids: usize) {
+    let mut count = vec![0usize; ids];
     for w in group.iter().flatten() {
         count[*w] += 1;
     }
@@ -360,7 +376,6 @@ fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
         }
         count[c] = 0;
     }
-    group
 }
 
 /// Neighbouring groups whose cells run the same way on the whole are one: each group grew
