@@ -408,11 +408,13 @@ fn join_alike(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
     }
 }
 
-/// The ends of one arm that lie in line with another arm, beyond that arm's end, are that
-/// arm's: a block across the end of the main corridor ("the west wing" of a building whose
-/// main corridor runs into it) is cut by the corridor's long chords, and the block's rooms on
-/// the far side of the corridor are the block's, not the corridor's.
-fn give_ends(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
+/// The cells of each group, and each group seen along its own direction (`None` for a group
+/// left without cells).
+fn strips_of(
+    g: &Grid,
+    run: &[Option<f64>],
+    group: &[Option<usize>],
+) -> (Vec<Vec<usize>>, Vec<Option<Strip>>) {
     let ids = group.iter().flatten().max().map_or(0, |m| m + 1);
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); ids];
     for (k, w) in group.iter().enumerate() {
@@ -420,10 +422,19 @@ fn give_ends(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
             cells[*w].push(k);
         }
     }
-    let strips: Vec<Option<Strip>> = cells
+    let strips = cells
         .iter()
         .map(|c| (!c.is_empty()).then(|| Strip::of(g, run, c)))
         .collect();
+    (cells, strips)
+}
+
+/// The ends of one arm that lie in line with another arm, beyond that arm's end, are that
+/// arm's: a block across the end of the main corridor ("the west wing" of a building whose
+/// main corridor runs into it) is cut by the corridor's long chords, and the block's rooms on
+/// the far side of the corridor are the block's, not the corridor's.
+fn give_ends(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
+    let (cells, strips) = strips_of(g, run, group);
     let pos = |k: usize| ((k % g.nx) as f64, (k / g.nx) as f64);
     for (h, sh) in strips.iter().enumerate() {
         let Some(sh) = sh else { continue };
@@ -505,17 +516,8 @@ impl Strip {
 /// no more than two widths between them, are one, and the cells between them on that line are
 /// theirs.
 fn join_across(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
-    let ids = group.iter().flatten().max().map_or(0, |m| m + 1);
-    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); ids];
-    for (k, w) in group.iter().enumerate() {
-        if let Some(w) = w {
-            cells[*w].push(k);
-        }
-    }
-    let strips: Vec<Option<Strip>> = cells
-        .iter()
-        .map(|c| (!c.is_empty()).then(|| Strip::of(g, run, c)))
-        .collect();
+    let (cells, strips) = strips_of(g, run, group);
+    let ids = cells.len();
     let mut gone = vec![false; ids];
     for a in 0..ids {
         for b in a + 1..ids {
