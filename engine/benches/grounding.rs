@@ -183,6 +183,12 @@ fn load(c: &mut Criterion) {
                 BatchSize::LargeInput,
             )
         });
+        // The wings ("the west wing"), read from the floor's shape the first time a command
+        // names one (map/wings.rs): computed afresh each iteration, not from the map's cache.
+        let map = Map::from_raw(raw.clone(), &params).expect("valid");
+        g.bench_function(format!("{name}-wings"), |b| {
+            b.iter(|| beliefnav_engine::map::wings::Wings::of_map(black_box(&map)))
+        });
         g.bench_function(format!("{name}-engine"), |b| {
             b.iter_batched(
                 || (raw.clone(), fresh()),

@@ -23,17 +23,22 @@
 //!
 //! It is computed on first use (`Map::wings`): most commands never name a wing.
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 
 use super::geometry::P2;
 use super::Map;
 
-/// At most this many grid cells per level: the cell grows on larger plans, so the cost stays
-/// a few milliseconds whatever the map.
+/// At most this many grid cells over the whole map, shared among its levels (but at least
+/// `MIN_LEVEL_CELLS` each): the cell grows on larger plans, so the cost stays some tens of
+/// milliseconds for a level, and bounded for a map of a hundred.
 const MAX_CELLS: f64 = 20_000.0;
+const MIN_LEVEL_CELLS: f64 = 2_000.0;
 /// At most this many cells along either side, so that no chord is longer (a plan drawn as a
 /// thin line would otherwise have a grid as long as the line).
 const MAX_SIDE: f64 = 400.0;
+/// A chord is followed at most this many cells each way: an arm this long is long, whatever
+/// lies beyond.
+const MAX_REACH: usize = 120;
 /// The finest cell (metres): finer than a wall's gap only adds cost.
 const MIN_CELL: f64 = 0.5;
 /// Chord directions sampled over half a turn (7.5 degrees apart).
@@ -84,7 +89,7 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(map: &Map, areas: &[usize]) -> Grid {
+    fn new(map: &Map, areas: &[usize], budget: f64) -> Grid {
         // The grid is laid in the plan's own frame (north up), so that a map turned with its
         // north gives the same grid and the same wings.
         let (north, east) = (map.north, nalgebra::Vector2::new(map.north.y, -map.north.x));
@@ -110,7 +115,7 @@ impl Grid {
             hi = hi.sup(&b.1);
         }
         let (w, h) = ((hi.x - lo.x).max(MIN_CELL), (hi.y - lo.y).max(MIN_CELL));
-        let cell = (w * h / MAX_CELLS)
+        let cell = (w * h / budget)
             .sqrt()
             .max(w.max(h) / MAX_SIDE)
             .max(MIN_CELL);
@@ -167,22 +172,26 @@ impl Grid {
         cx < self.nx && cy < self.ny && self.owner[cy * self.nx + cx].is_some()
     }
 
-    /// Cells of floor from cell `k` along direction `d` (in cells), each way; one empty cell
-    /// is stepped over, as a wall between two rooms may leave a gap on the grid.
-    fn reach(&self, k: usize, d: (f64, f64)) -> [usize; 2] {
+    /// The shorter of the two runs of floor from cell `k` along direction `d` and against it
+    /// (in cells), at most `cap`; one empty cell is stepped over, as a wall between two rooms
+    /// may leave a gap on the grid. The second run is walked no farther than the first.
+    fn half_chord(&self, k: usize, d: (f64, f64), cap: usize) -> usize {
         let (x0, y0) = ((k % self.nx) as f64 + 0.5, (k / self.nx) as f64 + 0.5);
-        [1.0, -1.0].map(|s| {
+        let walk = |s: f64, cap: usize| {
             let (mut n, mut t) = (0, 1.0);
-            loop {
+            while n < cap {
                 let (x, y) = (x0 + s * t * d.0, y0 + s * t * d.1);
                 if self.full(x, y) {
                     n += 1;
                 } else if !self.full(x + s * d.0, y + s * d.1) {
-                    break n;
+                    break;
                 }
                 t += 1.0;
             }
-        })
+            n
+        };
+        let ahead = walk(1.0, cap);
+        walk(-1.0, ahead)
     }
 
     fn neighbours(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
@@ -242,10 +251,7 @@ fn runs(g: &Grid) -> (Vec<Option<f64>>, Vec<f64>) {
         // cells are few and join it.
         let len: Vec<f64> = dirs
             .iter()
-            .map(|&(x, y, _)| {
-                let [a, b] = g.reach(k, (x, y));
-                (2 * a.min(b) + 1) as f64
-            })
+            .map(|&(x, y, _)| (2 * g.half_chord(k, (x, y), MAX_REACH) + 1) as f64)
             .collect();
         let top = len.iter().copied().fold(1.0, f64::max);
         let (mut c, mut s, mut total) = (0.0, 0.0, 0.0);
@@ -314,96 +320,117 @@ fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
 }
 
 /// Groups that are no wing of their own join the neighbour they border most, smallest first,
-/// until every group left is one.
+/// until every group left is one. The borders between groups are counted once and carried
+/// along as groups merge, and a group's strip is read again only when it grew: a campus of
+/// many buildings has many groups.
 fn fold_in(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>], ids: usize) {
-    let mut count = vec![0usize; ids];
-    for w in group.iter().flatten() {
-        count[*w] += 1;
-    }
-    let total: usize = count.iter().sum();
-    loop {
-        let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count.len()];
-        for (k, w) in group.iter().enumerate() {
-            if let Some(w) = w {
-                cells[*w].push(k);
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); ids];
+    let mut border: Vec<BTreeMap<usize, usize>> = vec![BTreeMap::new(); ids];
+    for (k, w) in group.iter().enumerate() {
+        let Some(a) = *w else { continue };
+        cells[a].push(k);
+        for j in g.neighbours(k) {
+            if let Some(b) = group[j].filter(|&b| b != a) {
+                *border[a].entry(b).or_default() += 1;
             }
         }
-        let borders = |c: usize| {
-            let mut border = vec![0usize; count.len()];
-            for &k in &cells[c] {
-                for j in g.neighbours(k) {
-                    if let Some(o) = group[j].filter(|&o| o != c) {
-                        border[o] += 1;
-                    }
-                }
-            }
-            border
-        };
+    }
+    let total: usize = cells.iter().map(Vec::len).sum();
+    let mut strips: Vec<Option<Strip>> = vec![None; ids];
+    let most = |border: &BTreeMap<usize, usize>| {
+        border
+            .iter()
+            .max_by_key(|(&o, &n)| (n, std::cmp::Reverse(o)))
+            .map(|(&o, _)| o)
+    };
+    loop {
         // A group that is small, no longer its own way than across, or no longer than the
         // group it borders most is wide (the cells at the end of an arm, where its own chords
         // are short, do not stick out of it), is no wing.
-        let no_wing = |c: usize| {
-            if (count[c] as f64) < MIN_SHARE * total as f64 {
-                return true;
+        let mut pick: Option<usize> = None;
+        for c in (0..ids).filter(|&c| !cells[c].is_empty()) {
+            let no_wing = (cells[c].len() as f64) < MIN_SHARE * total as f64 || {
+                let s = strips[c]
+                    .get_or_insert_with(|| Strip::of(g, run, &cells[c]))
+                    .clone();
+                let long = s.along.1 - s.along.0;
+                long < ELONGATION * (s.across.1 - s.across.0)
+                    || most(&border[c]).is_some_and(|o| {
+                        let t = strips[o].get_or_insert_with(|| Strip::of(g, run, &cells[o]));
+                        long <= STICK_OUT * (t.across.1 - t.across.0)
+                    })
+            };
+            if no_wing && pick.is_none_or(|p| cells[c].len() < cells[p].len()) {
+                pick = Some(c);
             }
-            let s = Strip::of(g, run, &cells[c]);
-            let long = s.along.1 - s.along.0;
-            if long < ELONGATION * (s.across.1 - s.across.0) {
-                return true;
+        }
+        let Some(c) = pick else { break };
+        let to = most(&border[c]);
+        let moved = std::mem::take(&mut cells[c]);
+        for &k in &moved {
+            group[k] = to;
+        }
+        for (x, n) in std::mem::take(&mut border[c]) {
+            border[x].remove(&c);
+            if let Some(o) = to.filter(|&o| o != x) {
+                *border[o].entry(x).or_default() += n;
+                *border[x].entry(o).or_default() += n;
             }
-            let border = borders(c);
-            let o = (0..count.len())
-                .filter(|&o| border[o] > 0)
-                .max_by_key(|&o| border[o]);
-            o.is_some_and(|o| {
-                let t = Strip::of(g, run, &cells[o]);
-                long <= STICK_OUT * (t.across.1 - t.across.0)
-            })
-        };
-        let small = (0..count.len())
-            .filter(|&c| count[c] > 0 && no_wing(c))
-            .min_by_key(|&c| count[c]);
-        let Some(c) = small else { break };
-        let border = borders(c);
-        let to = (0..count.len())
-            .filter(|&o| border[o] > 0)
-            .max_by_key(|&o| border[o]);
-        for x in group.iter_mut().filter(|x| **x == Some(c)) {
-            *x = to;
         }
         if let Some(o) = to {
-            count[o] += count[c];
+            cells[o].extend(moved);
+            strips[o] = None;
         }
-        count[c] = 0;
     }
 }
 
 /// Neighbouring groups whose cells run the same way on the whole are one: each group grew
 /// from one cell, and an arm read near its two ends leans a little one way at one end and
-/// the other way at the other.
+/// the other way at the other. Groups are joined pair by pair along their borders, each
+/// joined group's direction the mean of all its cells, until no two neighbours are alike.
 fn join_alike(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
-    loop {
-        let ids = group.iter().flatten().max().map_or(0, |m| m + 1);
-        let mut angles: Vec<Vec<f64>> = vec![Vec::new(); ids];
-        for (k, w) in group.iter().enumerate() {
-            if let (Some(w), Some(r)) = (w, run[k]) {
-                angles[*w].push(r);
+    let ids = group.iter().flatten().max().map_or(0, |m| m + 1);
+    let mut sum = vec![(0.0f64, 0.0f64); ids];
+    let mut pairs = std::collections::BTreeSet::new();
+    for (k, w) in group.iter().enumerate() {
+        let Some(a) = *w else { continue };
+        if let Some(r) = run[k] {
+            sum[a].0 += (2.0 * r).cos();
+            sum[a].1 += (2.0 * r).sin();
+        }
+        for j in g.neighbours(k) {
+            if let Some(b) = group[j].filter(|&b| b != a) {
+                pairs.insert((a.min(b), a.max(b)));
             }
         }
-        let dir: Vec<f64> = angles
-            .iter()
-            .map(|a| mean_direction(a.iter().copied()))
-            .collect();
-        let pair = (0..group.len()).find_map(|k| {
-            let a = group[k]?;
-            g.neighbours(k)
-                .filter_map(|j| group[j])
-                .find(|&b| b != a && apart(dir[a], dir[b]) <= SAME_WAY)
-                .map(|b| (a.min(b), a.max(b)))
-        });
-        let Some((a, b)) = pair else { return };
-        for w in group.iter_mut().filter(|w| **w == Some(b)) {
-            *w = Some(a);
+    }
+    let mut root: Vec<usize> = (0..ids).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    let dir = |s: (f64, f64)| (0.5 * s.1.atan2(s.0)).rem_euclid(std::f64::consts::PI);
+    loop {
+        let mut joined = false;
+        for &(a, b) in &pairs {
+            let (ra, rb) = (find(&mut root, a), find(&mut root, b));
+            if ra != rb && apart(dir(sum[ra]), dir(sum[rb])) <= SAME_WAY {
+                let (keep, gone) = (ra.min(rb), ra.max(rb));
+                root[gone] = keep;
+                sum[keep] = (sum[keep].0 + sum[gone].0, sum[keep].1 + sum[gone].1);
+                joined = true;
+            }
+        }
+        if !joined {
+            break;
+        }
+    }
+    for w in group.iter_mut() {
+        if let Some(a) = *w {
+            *w = Some(find(&mut root, a));
         }
     }
 }
@@ -468,6 +495,7 @@ fn give_ends(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
 /// One group's cells seen along its own direction: its centre, direction, and the range of
 /// its cells along and across it (cell units, the 5th to 95th percentile, so a room jutting
 /// out does not widen it).
+#[derive(Clone)]
 struct Strip {
     centre: (f64, f64),
     dir: f64,
@@ -577,14 +605,15 @@ impl Wings {
             of: vec![None; map.len()],
             ..Wings::default()
         };
+        let budget = (MAX_CELLS / levels.len().max(1) as f64).max(MIN_LEVEL_CELLS);
         for (_, areas) in &levels {
-            wings.add_level(map, areas);
+            wings.add_level(map, areas, budget);
         }
         wings
     }
 
-    fn add_level(&mut self, map: &Map, areas: &[usize]) {
-        let g = Grid::new(map, areas);
+    fn add_level(&mut self, map: &Map, areas: &[usize], budget: f64) {
+        let g = Grid::new(map, areas, budget);
         let (run, clear) = runs(&g);
         let group = groups(&g, &run, &clear);
         let groups = group.iter().flatten().max().map_or(0, |m| m + 1);
