@@ -14,6 +14,16 @@ use super::{made_of, Eval, Node};
 use crate::map::geometry::P2;
 use crate::spatial::{rank_by, rank_by_ratio};
 
+/// One of a plan's wholes (a separate part, a wing) that a head names: the area weights it
+/// gives, the rule and note the trace shows, and, for a wing, the direction it runs in.
+pub(super) struct Whole {
+    pub w: Vec<f64>,
+    pub rule: String,
+    pub note: String,
+    /// The wing's direction (a unit vector); `None` for a separate part.
+    pub axis: Option<[f64; 2]>,
+}
+
 impl Eval<'_> {
     /// The area weights of the parts `np` picks, and the rule that says so; `None` when `np`
     /// is not a building word, or the plan is one part, or nothing ranks the parts.
@@ -22,7 +32,7 @@ impl Eval<'_> {
         np: &NounPhrase,
         regions: &[(&Constraint, &DirWord)],
         prior: Option<&Node>,
-    ) -> Option<(Vec<f64>, String, Option<[f64; 2]>)> {
+    ) -> Option<Whole> {
         let e = self.e;
         let parts = &e.map.parts;
         let building = made_of(np, &e.rules.file.matching.part_heads);
@@ -37,13 +47,15 @@ impl Eval<'_> {
             (&parts.members, &parts.size, &parts.centre),
             keep,
         );
-        let w = parts.of.iter().map(|&p| pw[p]).collect();
-        let rule = format!(
-            "part_heads[{}] of {} parts",
-            said.join(", "),
-            parts.members.len()
-        );
-        Some((w, rule, None))
+        let n = parts.members.len();
+        Some(Whole {
+            w: parts.of.iter().map(|&p| pw[p]).collect(),
+            rule: format!("part_heads[{}] of {n} parts", said.join(", ")),
+            note: format!(
+                "read as one of the plan's {n} separate parts (areas no gap divides), each ranked as a whole"
+            ),
+            axis: None,
+        })
     }
 
     /// Like [`Eval::part_weights`] for a wing of a building ("the west wing", "the north end
@@ -55,7 +67,7 @@ impl Eval<'_> {
         np: &NounPhrase,
         regions: &[(&Constraint, &DirWord)],
         prior: Option<&Node>,
-    ) -> Option<(Vec<f64>, String, Option<[f64; 2]>)> {
+    ) -> Option<Whole> {
         let e = self.e;
         if !made_of(np, &e.rules.file.matching.wing_heads) || !placed(np, regions) {
             return None;
@@ -71,19 +83,21 @@ impl Eval<'_> {
             (&wings.members, &wings.size, &wings.centre),
             WING_KEEP,
         );
-        let w = wings.of.iter().map(|o| o.map_or(0.0, |k| ww[k])).collect();
-        let rule = format!(
-            "wing_heads[{}] of {} wings",
-            said.join(", "),
-            wings.members.len()
-        );
         // The wing that ranks first lends its direction to the sides of the reading.
         let top = (0..ww.len()).max_by(|&a, &b| ww[a].total_cmp(&ww[b]).then(b.cmp(&a)));
         let axis = top.map(|k| {
             let t = wings.axis[k].to_radians();
             [t.cos(), t.sin()]
         });
-        Some((w, rule, axis))
+        let n = wings.members.len();
+        Some(Whole {
+            w: wings.of.iter().map(|o| o.map_or(0.0, |k| ww[k])).collect(),
+            rule: format!("wing_heads[{}] of {n} wings", said.join(", ")),
+            note: format!(
+                "read as one of the building's {n} wings (its straight arms, from the floor's shape), each ranked as a whole"
+            ),
+            axis,
+        })
     }
 
     /// Each whole (a part, a wing) ranked as one place by the adjectives and regions of `np`:

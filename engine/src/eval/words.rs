@@ -95,9 +95,9 @@ impl Eval<'_> {
         let mut rules: Vec<String> = vec![format!("precise[{}]", self.e.matcher.name())];
         let mut info = std::mem::replace(&mut words.info, StepInfo::note(None));
         let (w, ranked) = match &parts {
-            Some((w, rule, _)) => {
-                rules.push(rule.clone());
-                (w.clone(), true)
+            Some(whole) => {
+                rules.push(whole.rule.clone());
+                (whole.w.clone(), true)
             }
             None => {
                 let mut w = self.word_weights(&words, prior.as_ref());
@@ -120,18 +120,8 @@ impl Eval<'_> {
         } else {
             prior.as_ref().map(|p| p.b.clone())
         };
-        if let Some((_, rule, _)) = &parts {
-            info.note = Some(if rule.starts_with("wing_heads") {
-                format!(
-                    "read as one of the building's {} wings (its straight arms, from the floor's shape), each ranked as a whole",
-                    self.e.map.wings().members.len()
-                )
-            } else {
-                format!(
-                    "read as one of the plan's {} separate parts (areas no gap divides), each ranked as a whole",
-                    self.e.map.parts.members.len()
-                )
-            });
+        if let Some(whole) = &parts {
+            info.note = Some(whole.note.clone());
         } else if !matched_any && !np.words.is_empty() {
             info.note = Some(if ranked {
                 // "the east wing" where no area is a wing: read as the east part of the map.
@@ -149,7 +139,7 @@ impl Eval<'_> {
         // "the north side", only a direction: a part of the map too (one place, not a set of
         // alternatives), though no word of it went unmatched.
         let part = region || (ranked && !matched_any && np.words.is_empty());
-        let axis = parts.as_ref().and_then(|p| p.2);
+        let axis = parts.as_ref().and_then(|p| p.axis);
         let b = b.map(|mut b| {
             b.informative = informative;
             b.region = part;

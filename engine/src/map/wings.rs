@@ -215,12 +215,16 @@ fn apart(a: f64, b: f64) -> f64 {
     d.min(180.0 - d)
 }
 
+/// The undirected direction (radians in `[0, pi)`) of a doubled-angle sum `(cos, sin)`.
+fn half_angle((c, s): (f64, f64)) -> f64 {
+    (0.5 * s.atan2(c)).rem_euclid(std::f64::consts::PI)
+}
+
 /// The mean of undirected directions: the half angle of their doubled-angle sum.
 fn mean_direction(angles: impl Iterator<Item = f64>) -> f64 {
-    let (c, s) = angles.fold((0.0, 0.0), |(c, s), a| {
+    half_angle(angles.fold((0.0, 0.0), |(c, s), a| {
         (c + (2.0 * a).cos(), s + (2.0 * a).sin())
-    });
-    (0.5 * s.atan2(c)).rem_euclid(std::f64::consts::PI)
+    }))
 }
 
 /// The run each cell lies in, as a direction (radians): the mean of the directions of the
@@ -263,7 +267,7 @@ fn runs(g: &Grid) -> (Vec<Option<f64>>, Vec<f64>) {
         }
         let agree = (c * c + s * s).sqrt() / total;
         if agree >= CLEAR {
-            run[k] = Some((0.5 * s.atan2(c)).rem_euclid(std::f64::consts::PI));
+            run[k] = Some(half_angle((c, s)));
             clear[k] = agree;
             queue.push_back(k);
         }
@@ -284,7 +288,7 @@ fn runs(g: &Grid) -> (Vec<Option<f64>>, Vec<f64>) {
 fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
     let n = run.len();
     let mut group = vec![None; n];
-    let mut count = Vec::new();
+    let mut ids = 0;
     // Each group grows from its clearest cell and takes the cells running its way: compared
     // with that cell, not with each neighbour, so that directions turning a little at a time
     // round a corner do not chain two arms into one.
@@ -294,13 +298,12 @@ fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
         if run[s].is_none() || group[s].is_some() {
             continue;
         }
-        let id = count.len();
+        let id = ids;
+        ids += 1;
         group[s] = Some(id);
-        let mut cells = 0;
         let r = run[s].unwrap_or(0.0);
         let mut queue = VecDeque::from([s]);
         while let Some(k) = queue.pop_front() {
-            cells += 1;
             for j in g.neighbours(k).collect::<Vec<_>>() {
                 if group[j].is_none() && run[j].is_some_and(|q| apart(q, r) <= SAME_WAY) {
                     group[j] = Some(id);
@@ -308,14 +311,13 @@ fn groups(g: &Grid, run: &[Option<f64>], clear: &[f64]) -> Vec<Option<usize>> {
                 }
             }
         }
-        count.push(cells);
     }
     join_alike(g, run, &mut group);
     // Before the small groups go: the two halves of an arm that another crosses may each be
     // small.
     join_across(g, run, &mut group);
     give_ends(g, run, &mut group);
-    fold_in(g, run, &mut group, count.len());
+    fold_in(g, run, &mut group, ids);
     group
 }
 
@@ -412,12 +414,11 @@ fn join_alike(g: &Grid, run: &[Option<f64>], group: &mut [Option<usize>]) {
         }
         i
     }
-    let dir = |s: (f64, f64)| (0.5 * s.1.atan2(s.0)).rem_euclid(std::f64::consts::PI);
     loop {
         let mut joined = false;
         for &(a, b) in &pairs {
             let (ra, rb) = (find(&mut root, a), find(&mut root, b));
-            if ra != rb && apart(dir(sum[ra]), dir(sum[rb])) <= SAME_WAY {
+            if ra != rb && apart(half_angle(sum[ra]), half_angle(sum[rb])) <= SAME_WAY {
                 let (keep, gone) = (ra.min(rb), ra.max(rb));
                 root[gone] = keep;
                 sum[keep] = (sum[keep].0 + sum[gone].0, sum[keep].1 + sum[gone].1);
@@ -617,20 +618,24 @@ impl Wings {
         let (run, clear) = runs(&g);
         let group = groups(&g, &run, &clear);
         let groups = group.iter().flatten().max().map_or(0, |m| m + 1);
-        // Each area's cells vote; an area too small to hold a cell takes the cell under its
-        // centroid, or none.
-        let mut votes = vec![vec![0usize; groups]; map.len()];
+        // Each area's cells vote (the level's areas only, in their order here); an area too
+        // small to hold a cell takes the cell under its centroid, or none.
+        let mut slot = std::collections::HashMap::with_capacity(areas.len());
+        for (n, &i) in areas.iter().enumerate() {
+            slot.insert(i, n);
+        }
+        let mut votes = vec![vec![0usize; groups]; areas.len()];
         for (k, o) in g.owner.iter().enumerate() {
             if let (Some(i), Some(w)) = (o, group[k]) {
-                votes[*i][w] += 1;
+                votes[slot[i]][w] += 1;
             }
         }
         let first = self.members.len();
         let mut index = vec![usize::MAX; groups];
-        for &i in areas {
+        for (&i, votes) in areas.iter().zip(&votes) {
             let w = (0..groups)
-                .filter(|&w| votes[i][w] > 0)
-                .max_by_key(|&w| votes[i][w]);
+                .filter(|&w| votes[w] > 0)
+                .max_by_key(|&w| votes[w]);
             let w = w.or_else(|| {
                 let (x, y) = g.cell_of(&map.areas[i].centroid);
                 (x >= 0.0 && y >= 0.0 && (x as usize) < g.nx && (y as usize) < g.ny)
