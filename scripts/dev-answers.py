@@ -27,6 +27,9 @@ def main() -> None:
         i = extra.index("--rules")
         rules = extra[i + 1]
         extra = extra[:i] + extra[i + 2:]
+    # Lexical unless told, whichever matcher the rule file's default (auto) would find.
+    if "--embedder" not in extra:
+        extra = [*extra, "--embedder", "lexical"]
     with open(out_path, "w", encoding="utf-8") as out:
         for name, map_path, level in SETS:
             with open(f"bench/{name}.queries.jsonl", encoding="utf-8") as queries:

@@ -40,7 +40,9 @@ impl TermIndex {
     /// `locatives` are the words that, inside a name, start where the area is rather than what
     /// it is ("Stairs in reading hall" is stairs, not a hall): the words after one give no
     /// concept term (their plain words stay, for the name as written).
-    pub fn build(map: &Map, concepts: &Concepts, locatives: &[String]) -> Self {
+    /// `concepts` are the synonym groups and then the senses: a sense is one more term of the
+    /// areas named with it, never a kind term (a kind is what its synonym group says).
+    pub fn build(map: &Map, [concepts, senses]: [&Concepts; 2], locatives: &[String]) -> Self {
         let mut by_text: HashMap<String, usize> = HashMap::new();
         let mut terms: Vec<String> = Vec::new();
         let mut area_terms = Vec::with_capacity(map.len());
@@ -95,6 +97,9 @@ impl TermIndex {
                     if is_kind {
                         kinds.push(t);
                     }
+                }
+                for hit in senses.find(&ws[..what]) {
+                    add(hit.concept, &mut mine);
                 }
                 for w in ws {
                     let t = add(w, &mut mine);

@@ -231,10 +231,18 @@ fn listed<'p, V>(
             .iter()
             .find(|(key, _)| words(key) == ws)
             .or_else(|| {
+                // Under the group's own name first ("kitchen" for a "staff kitchen"), else
+                // under any other phrase of the group.
                 let c = concept.as_ref()?;
+                let head = c.trim_start_matches('@');
                 table
                     .iter()
-                    .find(|(key, _)| whole_concept(&words(key), concepts).as_ref() == Some(c))
+                    .find(|(key, _)| words(key).join(" ") == head)
+                    .or_else(|| {
+                        table.iter().find(|(key, _)| {
+                            whole_concept(&words(key), concepts).as_ref() == Some(c)
+                        })
+                    })
             })
             .map(|(_, v)| v)
     };

@@ -65,6 +65,14 @@ pub use world::{Pose, World};
 pub enum MatcherChoice {
     /// Exact words, synonyms and typos: no files needed.
     Lexical,
+    /// The minilm matcher when its model folder is there and complete, else the lexical one
+    /// ([`Engine::matcher_note`] then says why and how to install the model).
+    Auto {
+        /// As for [`MatcherChoice::MiniLm`].
+        model_dir: Option<PathBuf>,
+        /// As for [`MatcherChoice::MiniLm`].
+        cache_dir: Option<PathBuf>,
+    },
     /// all-MiniLM-L6-v2 word embeddings on top of the lexical matcher.
     MiniLm {
         /// The folder `scripts/fetch-model.sh` filled; default
@@ -81,11 +89,59 @@ impl MatcherChoice {
     pub fn named(name: &str) -> Option<MatcherChoice> {
         match name {
             "lexical" => Some(MatcherChoice::Lexical),
+            "auto" => Some(MatcherChoice::Auto {
+                model_dir: None,
+                cache_dir: None,
+            }),
             "minilm" => Some(MatcherChoice::MiniLm {
                 model_dir: None,
                 cache_dir: None,
             }),
             _ => None,
+        }
+    }
+
+    /// `Auto` decided: minilm when its model folder opens (the one given, else the default
+    /// one), else lexical with the reason and how to install the model. Other choices stay.
+    fn resolved(self) -> (MatcherChoice, Option<String>) {
+        let MatcherChoice::Auto {
+            model_dir,
+            cache_dir,
+        } = self
+        else {
+            return (self, None);
+        };
+        #[cfg(feature = "minilm")]
+        {
+            let found = match &model_dir {
+                Some(d) => beliefnav_embed::ModelDir::open(d),
+                None => beliefnav_embed::ModelDir::locate(),
+            };
+            match found {
+                Ok(_) => (
+                    MatcherChoice::MiniLm {
+                        model_dir,
+                        cache_dir,
+                    },
+                    None,
+                ),
+                Err(e) => (
+                    MatcherChoice::Lexical,
+                    Some(format!(
+                        "matching words lexically: the learned matcher's model is not installed \
+                         ({e}); run `bash scripts/fetch-model.sh` from the beliefnav repository \
+                         to install it, or pass `--embedder lexical` to say so"
+                    )),
+                ),
+            }
+        }
+        #[cfg(not(feature = "minilm"))]
+        {
+            let _ = (model_dir, cache_dir);
+            (
+                MatcherChoice::Lexical,
+                Some("matching words lexically: this build has no learned matcher".into()),
+            )
         }
     }
 
@@ -120,6 +176,9 @@ pub struct Engine {
     pub rules: std::sync::Arc<Rules>,
     pub world: std::sync::Arc<World>,
     pub matcher: Box<dyn Matcher>,
+    /// Why [`MatcherChoice::Auto`] matched lexically (no model installed), with how to
+    /// install it; `None` for any other choice and when the model was found.
+    pub matcher_note: Option<String>,
 }
 
 impl std::ops::Deref for Engine {
@@ -149,6 +208,7 @@ impl Engine {
             rules,
             world,
             matcher,
+            matcher_note: None,
         }
     }
 
@@ -172,8 +232,11 @@ impl Engine {
         choice: MatcherChoice,
     ) -> Result<Self, EngineError> {
         let rules = rules.into();
+        let (choice, matcher_note) = choice.resolved();
         let matcher: Box<dyn Matcher> = match choice {
-            MatcherChoice::Lexical => Box::new(Lexical::new(&rules.file.matching)),
+            MatcherChoice::Lexical | MatcherChoice::Auto { .. } => {
+                Box::new(Lexical::new(&rules.file.matching))
+            }
             #[cfg(feature = "minilm")]
             MatcherChoice::MiniLm {
                 model_dir,
@@ -191,6 +254,7 @@ impl Engine {
             rules,
             world,
             matcher,
+            matcher_note,
         })
     }
 

@@ -25,6 +25,11 @@ pub struct RuleFile {
     pub vocabulary: Vocabulary,
     /// Groups of phrases naming the same kind of place.
     pub synonyms: Vec<Vec<String>>,
+    /// Narrower meanings inside synonym groups (optional): "front door" is an exit, and most
+    /// of all the main entrance. A phrase of a sense boosts the areas named with another of
+    /// its phrases; it never narrows what the synonym group matches.
+    #[serde(default)]
+    pub senses: Vec<Vec<String>>,
     pub matching: MatchParams,
     pub updates: UpdateParams,
     pub result: ResultParams,

@@ -106,11 +106,17 @@ impl Ctx<'_> {
         // tokens), as written, boost the areas that carry them too: "the janitor's closet" is a
         // storage room, and most of all the one labelled so. A dropped particle names no map
         // term, so it boosts nothing.
+        // A narrower sense of those words (RON `senses`: "front door" is most of all the main
+        // entrance) boosts the areas named with another phrase of it.
         let written: Vec<(String, Span)> = ws
             .iter()
             .zip(&covered)
             .filter(|(_, &c)| c)
             .map(|(w, _)| w.clone())
+            .chain(self.senses.find(&plain).into_iter().map(|h| {
+                let span = Span::new(ws[h.start].1.start, ws[h.start + h.len - 1].1.end);
+                (h.concept, span)
+            }))
             .collect();
         let optional = np
             .directions

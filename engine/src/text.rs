@@ -25,10 +25,16 @@ pub struct ConceptHit {
 
 impl Concepts {
     pub fn new(groups: &[Vec<String>]) -> Self {
+        Self::with_prefix(groups, "@")
+    }
+
+    /// Concepts named `prefix` + the group's first phrase: the rule file's `senses` (narrower
+    /// meanings inside a synonym group) take `~`, so no sense is mistaken for a group.
+    pub fn with_prefix(groups: &[Vec<String>], prefix: &str) -> Self {
         let mut by_first: HashMap<String, Vec<(Vec<String>, String)>> = HashMap::new();
         for group in groups {
             let Some(first) = group.first() else { continue };
-            let concept = format!("@{}", words(first).join(" "));
+            let concept = format!("{prefix}{}", words(first).join(" "));
             for phrase in group {
                 let w = words(phrase);
                 if let Some(head) = w.first() {

@@ -36,6 +36,8 @@ pub struct World {
     pub map: Map,
     pub index: TermIndex,
     pub concepts: Concepts,
+    /// The rule file's `senses`, narrower meanings inside synonym groups (`~main entrance`).
+    pub senses: Concepts,
     /// The map's kinds of place, described for phrase-level matching.
     pub kinds: MapKinds,
     pub(crate) graph: DoorGraph,
@@ -63,7 +65,8 @@ impl World {
             .filter(|w| w.len() == 1)
             .flatten()
             .collect();
-        let index = TermIndex::build(&map, &concepts, &locatives);
+        let senses = Concepts::with_prefix(&rules.file.senses, "~");
+        let index = TermIndex::build(&map, [&concepts, &senses], &locatives);
         let graph = DoorGraph::new(&map);
         let kinds = MapKinds::build(&map, &rules.file.kinds, &rules.file.synonyms, &concepts);
         let relation_words = crate::rules::relation_words(&rules.file.vocabulary);
@@ -72,6 +75,7 @@ impl World {
             .file
             .synonyms
             .iter()
+            .chain(&rules.file.senses)
             .flatten()
             .chain(k.glosses.keys())
             .chain(k.contents.keys())
@@ -82,6 +86,7 @@ impl World {
             map,
             index,
             concepts,
+            senses,
             kinds,
             graph,
             outline: OnceLock::new(),

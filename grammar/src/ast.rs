@@ -494,6 +494,12 @@ pub enum PlaceRelation {
     /// "the room diagonally across from the kitchen": across the corridor from the landmark,
     /// one place along.
     Diagonal,
+    /// "on the inner side of the west wing": the landmark's side that faces the middle of its
+    /// floor (the courtyard of a U, the core a ring corridor runs round).
+    Inner,
+    /// "along the outer side of the east wing": the landmark's side that faces away from the
+    /// middle of its floor.
+    Outer,
     /// "three metres past the kitchen along the north corridor", "just past X down the
     /// hallway": a point `metres` beyond the first landmark on the way, the second (when named),
     /// as the robot comes. With no distance ("just past"), the rule file's `past_metres`.

@@ -185,26 +185,13 @@ impl Config {
             .map_err(|e| Failure::of(Kind::Rules, &e))?;
         let map = Map::load_with(&self.map, &self.load_options(), &rules.file.map)
             .map_err(|e| Failure::of(Kind::Map, &e))?;
-        let choice = match self.embedder.as_str() {
-            "lexical" => MatcherChoice::Lexical,
-            "minilm" => MatcherChoice::MiniLm {
-                model_dir: None,
-                cache_dir: None,
-            },
-            _ if model_found() => MatcherChoice::MiniLm {
-                model_dir: None,
-                cache_dir: None,
-            },
-            _ => MatcherChoice::Lexical,
-        };
+        // "lexical", "minilm", and anything else as "auto": minilm when its model is there.
+        let choice = MatcherChoice::named(&self.embedder).unwrap_or(MatcherChoice::Auto {
+            model_dir: None,
+            cache_dir: None,
+        });
         Engine::build(map, rules, choice).map_err(|e| Failure::of(Kind::Other, &e))
     }
-}
-
-/// Whether the minilm model folder (`$BELIEFNAV_MODEL_DIR`, else
-/// `${XDG_CACHE_HOME:-~/.cache}/beliefnav/minilm`) is there and complete.
-fn model_found() -> bool {
-    beliefnav_embed::ModelDir::locate().is_ok()
 }
 
 /// Grounds like `beliefnav eval --format json`: the grounding, its plan and its nav2 pose.
@@ -446,7 +433,8 @@ impl PyEngine {
 /// Whether the minilm model folder is there (what `embedder="auto"` looks for).
 #[pyfunction]
 fn minilm_available() -> bool {
-    model_found()
+    // `$BELIEFNAV_MODEL_DIR`, else `${XDG_CACHE_HOME:-~/.cache}/beliefnav/minilm`, complete.
+    beliefnav_embed::ModelDir::locate().is_ok()
 }
 
 #[pymodule]

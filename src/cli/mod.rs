@@ -74,6 +74,8 @@ enum PlannerArg {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum EmbedderArg {
+    /// minilm when its model is installed, else lexical (saying so once on stderr)
+    Auto,
     /// Exact words, synonyms and typos (no files needed)
     Lexical,
     /// all-MiniLM-L6-v2 word embeddings (run scripts/fetch-model.sh once)
@@ -83,8 +85,9 @@ enum EmbedderArg {
 /// How query words are matched to area words.
 #[derive(Args)]
 struct MatcherArgs {
-    /// Word matcher [default: the rule file's `matching.default_matcher`]
-    #[arg(long, value_enum)]
+    /// Word matcher [default: $BELIEFNAV_EMBEDDER, else the rule file's
+    /// `matching.default_matcher`]
+    #[arg(long, value_enum, env = "BELIEFNAV_EMBEDDER", hide_env = true)]
     embedder: Option<EmbedderArg>,
     /// Folder of the minilm model, or of another sentence model described by its
     /// beliefnav-model.json (scripts/fetch-model.sh --list) [default: $BELIEFNAV_MODEL_DIR,
@@ -168,6 +171,10 @@ fn engine_with(
     let map = Map::load_with(map, &opts, &map_params(&rules, max_bytes))?;
     let choice = match m.embedder {
         Some(EmbedderArg::Lexical) => MatcherChoice::Lexical,
+        Some(EmbedderArg::Auto) => MatcherChoice::Auto {
+            model_dir: None,
+            cache_dir: None,
+        },
         Some(EmbedderArg::Minilm) => MatcherChoice::MiniLm {
             model_dir: None,
             cache_dir: None,
@@ -180,9 +187,17 @@ fn engine_with(
             model_dir: m.model_dir,
             cache_dir,
         },
+        MatcherChoice::Auto { cache_dir, .. } => MatcherChoice::Auto {
+            model_dir: m.model_dir,
+            cache_dir,
+        },
         MatcherChoice::Lexical => MatcherChoice::Lexical,
     };
-    Ok(Engine::build(map, rules, choice)?)
+    let engine = Engine::build(map, rules, choice)?;
+    if let Some(note) = &engine.matcher_note {
+        eprintln!("note: {note}");
+    }
+    Ok(engine)
 }
 
 fn load_rules(path: &std::path::Path, max_bytes: Option<u64>) -> Result<Rules> {

@@ -44,6 +44,7 @@ fn closed_stdout_is_not_a_panic() {
     let bin = assert_cmd::cargo::cargo_bin!("beliefnav");
     let mut child = Command::new(bin)
         .current_dir(common::ROOT)
+        .env("BELIEFNAV_EMBEDDER", "lexical")
         .args(["bench", "synth", "--map", "maps/office.ron", "--k", "1"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

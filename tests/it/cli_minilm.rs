@@ -187,3 +187,85 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
     assert_eq!(c["readings"], serde_json::json!([]));
     assert!(c["target_kind"].is_null());
 }
+
+/// `eval --format json` of "the urinal" on the office map with `extra` flags: the JSON answer
+/// and stderr.
+fn urinal(cache: &std::path::Path, extra: &[&str]) -> (serde_json::Value, String) {
+    let out = beliefnav(cache)
+        .env_remove("BELIEFNAV_EMBEDDER")
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the urinal",
+            "--map",
+            "maps/office.ron",
+            "--format",
+            "json",
+        ])
+        .args(extra)
+        .output()
+        .unwrap();
+    let g = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    (g, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn auto_uses_the_model_when_it_is_installed_and_says_so_when_not() {
+    let cache = tempfile::tempdir().unwrap();
+    let model = model_dir();
+    let model = model.to_str().unwrap();
+    // The shipped rules default to `auto`: with the model there, minilm answers, silently.
+    let (g, err) = urinal(cache.path(), &["--model-dir", model]);
+    assert_eq!(g["matcher"], "minilm", "{err}");
+    assert!(!err.contains("note:"), "{err}");
+    let (g, _) = urinal(cache.path(), &["--embedder", "auto", "--model-dir", model]);
+    assert_eq!(g["matcher"], "minilm");
+    // Without it, lexical answers and stderr says once how to install the model.
+    let nowhere = cache.path().join("nowhere");
+    let (g, err) = urinal(cache.path(), &["--model-dir", nowhere.to_str().unwrap()]);
+    assert_eq!(g["matcher"], "lexical", "{err}");
+    assert_eq!(
+        err.matches("note: matching words lexically").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("scripts/fetch-model.sh"), "{err}");
+    // BELIEFNAV_EMBEDDER chooses as --embedder does; the flag wins over it.
+    let out = beliefnav(cache.path())
+        .env("BELIEFNAV_EMBEDDER", "lexical")
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the urinal",
+            "--map",
+            "maps/office.ron",
+            "--format",
+            "json",
+            "--model-dir",
+            model,
+        ])
+        .output()
+        .unwrap();
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(g["matcher"], "lexical");
+    let out = beliefnav(cache.path())
+        .env("BELIEFNAV_EMBEDDER", "lexical")
+        .args([
+            "eval",
+            "rules/default.ron",
+            "the urinal",
+            "--map",
+            "maps/office.ron",
+            "--format",
+            "json",
+            "--embedder",
+            "minilm",
+            "--model-dir",
+            model,
+        ])
+        .output()
+        .unwrap();
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(g["matcher"], "minilm");
+}

@@ -10,6 +10,7 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn beliefnav() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_beliefnav"));
+    c.env("BELIEFNAV_EMBEDDER", "lexical");
     c.current_dir(ROOT).env("NO_COLOR", "1");
     c
 }

@@ -18,6 +18,8 @@ pub fn beliefnav_in(dir: &Path) -> assert_cmd::Command {
         .env("NO_COLOR", "1")
         .env("COLUMNS", "100")
         .env("TERM", "dumb")
+        // The golden outputs are the lexical matcher's, whether or not the model is installed.
+        .env("BELIEFNAV_EMBEDDER", "lexical")
         .env_remove("FORCE_COLOR")
         .env_remove("CLICOLOR_FORCE")
         .env_remove("NO_GRAPHICS")

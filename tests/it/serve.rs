@@ -207,6 +207,7 @@ fn the_map_file_can_carry_the_robot_frame_and_the_flag_overrides_it() {
     );
     std::fs::write(dir.path().join("bad.ron"), bad).expect("write map");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_beliefnav"))
+        .env("BELIEFNAV_EMBEDDER", "lexical")
         .args(["eval", "rules/default.ron", "the kitchen", "--map"])
         .arg(dir.path().join("bad.ron"))
         .current_dir(ROOT)

@@ -31,6 +31,7 @@ fn fleet_dir() -> tempfile::TempDir {
 /// `beliefnav gen campus --areas 40 --floors 1 --seed SEED -o PATH`.
 fn gen_campus(path: &Path, seed: u32) {
     let ok = std::process::Command::new(env!("CARGO_BIN_EXE_beliefnav"))
+        .env("BELIEFNAV_EMBEDDER", "lexical")
         .args(["gen", "campus", "--areas", "40", "--floors", "1"])
         .args(["--seed", &seed.to_string(), "-o"])
         .arg(path)

@@ -160,6 +160,7 @@ fn every_error_is_json_with_a_code_and_a_message() {
 /// that starts anyway (and would answer every request 503) is killed after 30 s and fails.
 fn refused_start(args: &[&str]) -> (Option<i32>, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_beliefnav"))
+        .env("BELIEFNAV_EMBEDDER", "lexical")
         .current_dir(ROOT)
         .args([
             "serve",

@@ -28,6 +28,7 @@ impl Server {
 
     pub fn start_in(dir: &Path, args: &[&str]) -> Server {
         let mut child = Command::new(env!("CARGO_BIN_EXE_beliefnav"))
+            .env("BELIEFNAV_EMBEDDER", "lexical")
             .current_dir(dir)
             .args(["serve", "--addr", "127.0.0.1:0", "--embedder", "lexical"])
             .args(args)

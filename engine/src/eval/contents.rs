@@ -6,11 +6,11 @@
 //! of RON `kinds.clauses`. Its words are matched, lexically, against each kind's list in RON
 //! `kinds.contents` (what such a place holds and what is done there): a listed phrase matches
 //! when each of its tokens is among the clause's ([`crate::text::stems`]: normalised words,
-//! synonym concepts, rough stems, so "making coffee" meets "make coffee"). A kind's score is how
-//! many of the clause's tokens its matched phrases cover; the areas of the kinds the head allows
-//! get one more required term in the head's precise update (paper Eq. 7), weighted like a
-//! word by the IDF of the best kinds' areas, each area by its kind's score over the best. So the
-//! clause restricts (a head with no words, or a generic one) or ranks (a head naming several
+//! synonym concepts, rough stems, so "making coffee" meets "make coffee"). A kind's score is the
+//! clause's tokens its matched phrases cover, each by its IDF over the map's kinds' lists; the
+//! areas of the kinds the head allows get one more required term in the head's precise update
+//! (paper Eq. 7), weighted like a word by the IDF of the best kinds' areas, each area by its
+//! kind's score over the best. So the clause restricts (a head with no words, or a generic one) or ranks (a head naming several
 //! kinds) the head's candidates; a head naming an area by its own name or id keeps it: the
 //! clause then only ranks among what those words matched. A clause matched this way is
 //! understood (not `ignored`) and leaves the sentence model's phrase (`phrase.rs`), so the two
@@ -28,6 +28,9 @@ use crate::text::{stems, words};
 /// The prefix of a contents clause's term in the trace (`contents[with]`).
 pub const CONTENTS_TERM: &str = "contents[";
 
+/// A kind whose contents list matched: `(kind index, score, the listed phrases it matched)`.
+type KindMatch = (usize, f64, Vec<String>);
+
 /// A contents clause some kind's list matched, waiting for its head's precise update.
 #[derive(Debug, Clone)]
 pub(crate) struct Clause {
@@ -36,7 +39,7 @@ pub(crate) struct Clause {
     /// The clause's words as written ("the foosball table").
     text: String,
     /// `(kind, score, listed phrases it matched)`, by kind index.
-    kinds: Vec<(usize, f64, Vec<String>)>,
+    kinds: Vec<KindMatch>,
 }
 
 impl Ctx<'_> {
@@ -53,27 +56,7 @@ impl Ctx<'_> {
             return None;
         }
         let text = clause_text(input, l);
-        let tokens = stems(&text, &self.concepts);
-        let mut kinds = Vec::new();
-        for (k, kind) in self.kinds.kinds.iter().enumerate() {
-            let mut covered = vec![false; tokens.len()];
-            let mut hits = Vec::new();
-            for listed in &kind.contents {
-                let at: Option<Vec<usize>> = listed
-                    .tokens
-                    .iter()
-                    .map(|t| tokens.iter().position(|x| x == t))
-                    .collect();
-                if let Some(at) = at {
-                    at.into_iter().for_each(|i| covered[i] = true);
-                    hits.push(listed.text.clone());
-                }
-            }
-            let score = covered.iter().filter(|&&x| x).count();
-            if score > 0 {
-                kinds.push((k, score as f64, hits));
-            }
-        }
+        let kinds = self.listing_kinds(&stems(&text, &self.concepts));
         (!kinds.is_empty()).then(|| Clause {
             constraint: c.clone(),
             text,
@@ -90,6 +73,59 @@ impl Ctx<'_> {
             .clauses
             .iter()
             .any(|o| words(o) == opener)
+    }
+
+    /// The kinds whose contents lists hold some of `tokens`: `(kind, score, listed phrases
+    /// it matched)`, by kind index, and which of the tokens some kind's list covered.
+    fn listing_kinds(&self, tokens: &[String]) -> Vec<KindMatch> {
+        self.listing(tokens).0
+    }
+
+    /// [`Ctx::listing_kinds`], with which of the tokens some kind's list covered.
+    fn listing(&self, tokens: &[String]) -> (Vec<KindMatch>, Vec<bool>) {
+        // A word many kinds list ("up" of "heat up", "wash up", "go up") says less than one
+        // only a kind lists ("cyclist"): each covered word counts by its IDF over the map's
+        // kinds' lists.
+        let listing = |t: &String| {
+            self.kinds
+                .kinds
+                .iter()
+                .filter(|k| k.contents.iter().any(|l| l.tokens.contains(t)))
+                .count()
+        };
+        let n_kinds = self.kinds.kinds.len() as f64;
+        let idf: Vec<f64> = tokens
+            .iter()
+            .map(|t| (1.0 + n_kinds / listing(t).max(1) as f64).ln())
+            .collect();
+        let mut any = vec![false; tokens.len()];
+        let mut kinds = Vec::new();
+        for (k, kind) in self.kinds.kinds.iter().enumerate() {
+            let mut covered = vec![false; tokens.len()];
+            let mut hits = Vec::new();
+            for listed in &kind.contents {
+                let at: Option<Vec<usize>> = listed
+                    .tokens
+                    .iter()
+                    .map(|t| tokens.iter().position(|x| x == t))
+                    .collect();
+                if let Some(at) = at {
+                    at.into_iter().for_each(|i| covered[i] = true);
+                    hits.push(listed.text.clone());
+                }
+            }
+            let score: f64 = covered
+                .iter()
+                .zip(&idf)
+                .filter(|(&c, _)| c)
+                .map(|(_, w)| w)
+                .sum();
+            if score > 0.0 {
+                any.iter_mut().zip(&covered).for_each(|(a, c)| *a |= c);
+                kinds.push((k, score, hits));
+            }
+        }
+        (kinds, any)
     }
 
     /// A contents clause cut where the relations after its words begin, and those relations:
@@ -186,7 +222,7 @@ impl Eval<'_> {
         let mut notes = Vec::new();
         let mut used = false;
         for clause in clauses {
-            let scores = self.clause_scores(&clause, &allowed, &matched, by_name);
+            let scores = self.clause_scores(&clause.kinds, &allowed, &matched, by_name);
             let best = scores.iter().copied().fold(0.0, f64::max);
             if best <= 0.0 {
                 self.unknown_relation(&clause.constraint);
@@ -199,7 +235,8 @@ impl Eval<'_> {
             for (a, s) in scores.iter().enumerate() {
                 words.req_score[a] += weight * s / best;
             }
-            let (shown, note) = self.clause_note(&clause, &scores, best);
+            let said = format!("{} {}", clause.constraint.phrase.text.trim(), clause.text);
+            let (shown, note) = self.clause_note(&said, &clause.kinds, &scores, best);
             notes.push(note);
             // From the opener: a dummy before it ("the spot with ...") is the head's.
             let c = &clause.constraint;
@@ -221,21 +258,12 @@ impl Eval<'_> {
         }
         if used {
             // A generic head ("the spot", "somewhere") says a place; the clause says which.
-            let generic: Vec<bool> = words
+            let keep: Vec<bool> = words
                 .unmatched_terms
                 .iter()
-                .map(|t| self.is_generic(t))
+                .map(|t| !self.is_generic(t))
                 .collect();
-            let mut keep = generic.iter().map(|g| !g);
-            words
-                .unmatched_spans
-                .retain(|_| keep.next().unwrap_or(true));
-            let mut keep = generic.iter().map(|g| !g);
-            words.info.unmatched.retain(|_| keep.next().unwrap_or(true));
-            let mut keep = generic.iter().map(|g| !g);
-            words
-                .unmatched_terms
-                .retain(|_| keep.next().unwrap_or(true));
+            retain_unmatched(words, &keep);
         }
         if !notes.is_empty() {
             let note = notes.join("; ");
@@ -246,18 +274,103 @@ impl Eval<'_> {
         }
     }
 
+    /// Head words no area matched, read against the kinds' contents lists as a clause's words
+    /// are: "the sofa nook" is where the sofas are, "the tea and snack nook" where tea is made.
+    /// The words a list covers are understood (one more required term, weighted as a clause's);
+    /// the others stay unmatched.
+    pub(super) fn fill_head_contents(&mut self, np: &NounPhrase, words: &mut Words, record: bool) {
+        if !record || words.unmatched_terms.is_empty() {
+            return;
+        }
+        // A head that is one word in "-ing" is how the sentence goes on ("walking along the
+        // south corridor, ..."), not a thing the place holds: it is not read so ("the teaching
+        // space" is).
+        let alone = np.words.len() == 1;
+        let per_word: Vec<Vec<String>> = words
+            .unmatched_terms
+            .iter()
+            .map(|t| {
+                if alone && t.len() > 5 && t.ends_with("ing") {
+                    Vec::new()
+                } else {
+                    stems(t, &self.e.concepts)
+                }
+            })
+            .collect();
+        let tokens = per_word.concat();
+        let (kinds, covered) = self.e.listing(&tokens);
+        if kinds.is_empty() {
+            return;
+        }
+        let allowed = self.e.phrase_candidates(np);
+        let matched: Vec<bool> = words.req_score.iter().map(|&s| s > 0.0).collect();
+        let scores = self.clause_scores(&kinds, &allowed, &matched, false);
+        let best = scores.iter().copied().fold(0.0, f64::max);
+        if best <= 0.0 {
+            return;
+        }
+        // Which unmatched words some list covered (each word's tokens in turn).
+        let mut at = 0;
+        let understood: Vec<bool> = per_word
+            .iter()
+            .map(|w| {
+                let hit = covered[at..at + w.len()].contains(&true);
+                at += w.len();
+                hit
+            })
+            .collect();
+        let said: Vec<&str> = words
+            .info
+            .unmatched
+            .iter()
+            .zip(&understood)
+            .filter(|(_, &u)| u)
+            .map(|(w, _)| w.as_str())
+            .collect();
+        let span = words
+            .unmatched_spans
+            .iter()
+            .zip(&understood)
+            .filter(|(_, &u)| u)
+            .map(|(s, _)| *s)
+            .reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end)))
+            .unwrap_or(Span::new(0, 0));
+        let (shown, note) = self.clause_note(&said.join(" "), &kinds, &scores, best);
+        let n = self.e.map.len();
+        let top = scores.iter().filter(|&&s| s >= best).count();
+        let weight = (1.0 + n as f64 / top as f64).ln();
+        words.req_weight += weight;
+        for (a, s) in scores.iter().enumerate() {
+            words.req_score[a] += weight * s / best;
+        }
+        words.info.words.push(WordMatch {
+            word: said.join(" "),
+            term: format!("{CONTENTS_TERM}head]"),
+            span: [span.start, span.end],
+            weight: round3(weight),
+            matched: shown,
+            optional: false,
+        });
+        let keep: Vec<bool> = understood.iter().map(|u| !u).collect();
+        retain_unmatched(words, &keep);
+        words.info.note = Some(match words.info.note.take() {
+            Some(n) => format!("{n}; {note}"),
+            None => note,
+        });
+    }
+
     /// Per area, the score of its kind for the clause (0 outside the kinds it matched), kept
     /// to the kinds the head allows or the areas its words matched, and to the latter alone
     /// when the head names a place by name or id.
     fn clause_scores(
         &self,
-        clause: &Clause,
+        kinds: &[KindMatch],
         allowed: &[usize],
         matched: &[bool],
         by_name: bool,
     ) -> Vec<f64> {
         let mut scores = vec![0.0; self.e.map.len()];
-        for &(k, score, _) in &clause.kinds {
+        for &(k, score, _) in kinds {
             let kind_allowed = allowed.contains(&k) && !by_name;
             for &a in &self.e.kinds.kinds[k].areas {
                 if kind_allowed || matched[a] {
@@ -272,12 +385,12 @@ impl Eval<'_> {
     /// the note naming the clause, each kind and what its list held.
     fn clause_note(
         &self,
-        clause: &Clause,
+        said_text: &str,
+        kinds: &[KindMatch],
         scores: &[f64],
         best: f64,
     ) -> (Vec<(String, f64)>, String) {
-        let mut kinds: Vec<&(usize, f64, Vec<String>)> = clause
-            .kinds
+        let mut kinds: Vec<&KindMatch> = kinds
             .iter()
             .filter(|(k, _, _)| {
                 self.e.kinds.kinds[*k]
@@ -306,9 +419,7 @@ impl Eval<'_> {
             })
             .collect();
         let note = format!(
-            "`{} {}` says what the place holds or is for: listed for {}",
-            clause.constraint.phrase.text.trim(),
-            clause.text,
+            "`{said_text}` says what the place holds or is for: listed for {}",
             said.join(", ")
         );
         (shown, note)
@@ -350,4 +461,14 @@ pub(super) fn spans(words: &[WordMatch]) -> impl Iterator<Item = Span> + '_ {
 
 fn round3(x: f64) -> f64 {
     (x * 1000.0).round() / 1000.0
+}
+
+/// Keeps the unmatched words of `words` whose `keep` is true (the three lists stay aligned).
+fn retain_unmatched(words: &mut Words, keep: &[bool]) {
+    let mut k = keep.iter();
+    words.unmatched_spans.retain(|_| *k.next().unwrap_or(&true));
+    let mut k = keep.iter();
+    words.info.unmatched.retain(|_| *k.next().unwrap_or(&true));
+    let mut k = keep.iter();
+    words.unmatched_terms.retain(|_| *k.next().unwrap_or(&true));
 }

@@ -82,6 +82,7 @@ impl Eval<'_> {
     ) -> (Option<Node>, Said) {
         let mut words = self.match_words(np, record);
         self.fill_contents(np, &mut words, record, reads.contents);
+        self.fill_head_contents(np, &mut words, record);
         self.fill_phrase(np, &mut words, record, &reads.relations);
         let matched_any = words.req_weight > 0.0 || words.opt_weight > 0.0;
         // "the top-left building" on a plan of separate buildings: one of them (eval/parts.rs).

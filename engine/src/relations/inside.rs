@@ -81,7 +81,19 @@ impl Spatial for Inside {
 
     fn apply(&self, cx: &Context, landmarks: &[&Belief]) -> Result<Spread, String> {
         let landmark = super::first(landmarks)?;
-        let e = cx.map.direction(self.angle);
+        self.along(cx, landmark, &cx.map.direction(self.angle))
+    }
+}
+
+impl Inside {
+    /// The areas of `landmark` (or bordering it) that lie farthest along the unit vector `e`,
+    /// in map coordinates: the side, end or part of it that way.
+    pub(crate) fn along(
+        &self,
+        cx: &Context,
+        landmark: &Belief,
+        e: &Vector2<f64>,
+    ) -> Result<Spread, String> {
         let support = cx.support(landmark);
         // Each place of the support is ranked on its own: "the west end of the bottom corridor"
         // is the west end of whichever corridor is the bottom one, not the corridor farthest
@@ -93,15 +105,13 @@ impl Spatial for Inside {
         };
         let mut base = vec![0.0; cx.map.len()];
         for place in &places {
-            for (b, x) in base.iter_mut().zip(self.end_of(cx, landmark, place, &e)) {
+            for (b, x) in base.iter_mut().zip(self.end_of(cx, landmark, place, e)) {
                 *b += x;
             }
         }
         Spread::of(base)
     }
-}
 
-impl Inside {
     /// The areas of one place of the landmark's support (its areas, what is inside them, what
     /// borders them), ranked by how far they lie along `e`.
     fn end_of(

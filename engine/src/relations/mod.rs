@@ -43,6 +43,7 @@
 //! | offset | "three metres east of the kitchen" (a point) | `amounts`, `units`, `directions` | `Spatial` | `offset.rs` |
 //! | past | "three metres past the kitchen along the north corridor" (a point on a way) | `beyond`, `past_ways`, `amounts`, `units` | `Spatial` | `past.rs` |
 //! | diagonal | "the room diagonally across from the kitchen" | `relations` (`Diagonal`) | `Spatial` | `diagonal.rs` |
+//! | inner / outer side | "on the inner side of the west wing" (facing the middle of the floor) | `relations` (`Inner`, `Outer`) | `Spatial` | `inward.rs` |
 //!
 //! A spatial relation declares its RON ([`Declared`]: the vocabulary classes whose phrases fire
 //! it, the `updates` parameters it reads; a test checks both exist in the shipped rules), and
@@ -76,6 +77,7 @@ mod facing;
 mod from_end;
 pub(crate) mod group;
 mod inside;
+mod inward;
 mod kind;
 pub(crate) mod lining;
 mod middle;
@@ -110,6 +112,7 @@ pub(crate) use facing::{compass, LandmarkFrame};
 pub(crate) use from_end::FromEnd;
 pub(crate) use group::Group;
 pub(crate) use inside::{is_container, Inside};
+pub(crate) use inward::Inward;
 pub(crate) use kind::{kind_mask, named_kind};
 pub(crate) use lining::Lining;
 pub(crate) use middle::Middle;
@@ -361,36 +364,8 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
             end: true,
             ..
         } if b.ordinal.is_some() => from_end(*angle, b),
-        Relation::Directional { angle, mode, .. } => {
-            let inside = match mode {
-                DirMode::Inside => true,
-                DirMode::Outside => false,
-                // "the east side of the east wing" where no area is a wing: within that part.
-                // A corridor's side is the row lining it, even where rooms are drawn inside it.
-                DirMode::Auto => {
-                    (is_container(cx, b.l[0]) && !lines_a_corridor(cx, b.l[0])) || b.l[0].region
-                }
-            };
-            if inside {
-                plain(Box::new(Inside {
-                    angle: *angle,
-                    point: c.point,
-                    // "the restrooms on the north-east side of the foyer": a side of a place
-                    // that holds others is also what borders it there.
-                    beside: *mode == DirMode::Auto,
-                }))
-            } else if *mode == DirMode::Auto && lines_a_corridor(cx, b.l[0]) {
-                plain(Box::new(Lining {
-                    angle: *angle,
-                    tight,
-                }))
-            } else {
-                plain(Box::new(Directional {
-                    angle: *angle,
-                    tight,
-                }))
-            }
-        }
+        Relation::Directional { angle, mode, .. } => plain(toward(*angle, *mode, c, cx, b)),
+
         Relation::Offset { .. } => offset_of(c, b).and_then(plain),
         Relation::Across { crossed, .. } => plain(Box::new(Across {
             crossed: crossed.is_some(),
@@ -440,8 +415,36 @@ pub(crate) fn build(c: &Constraint, cx: &Context, b: &Build) -> Option<Built> {
         {
             counted_by_ordinal(*angle, b)
         }
-        Relation::Place { relation, .. } => plain(placed(c, *relation, b)),
+        Relation::Place { relation, .. } => plain(placed(c, *relation, cx, b)),
         _ => None,
+    }
+}
+
+/// The paper's directional `angle` with the preposition's `mode`, as the landmark calls for:
+/// "inside" towards that side, the row lining a corridor on that side, or beyond the landmark.
+fn toward(angle: f64, mode: DirMode, c: &Constraint, cx: &Context, b: &Build) -> Box<dyn Spatial> {
+    let inside = match mode {
+        DirMode::Inside => true,
+        DirMode::Outside => false,
+        // "the east side of the east wing" where no area is a wing: within that part.
+        // A corridor's side is the row lining it, even where rooms are drawn inside it.
+        DirMode::Auto => {
+            (is_container(cx, b.l[0]) && !lines_a_corridor(cx, b.l[0])) || b.l[0].region
+        }
+    };
+    let tight = c.tight;
+    if inside {
+        Box::new(Inside {
+            angle,
+            point: c.point,
+            // "the restrooms on the north-east side of the foyer": a side of a place that
+            // holds others is also what borders it there.
+            beside: mode == DirMode::Auto,
+        })
+    } else if mode == DirMode::Auto && lines_a_corridor(cx, b.l[0]) {
+        Box::new(Lining { angle, tight })
+    } else {
+        Box::new(Directional { angle, tight })
     }
 }
 
@@ -502,7 +505,7 @@ fn counted_by_ordinal(angle: f64, b: &Build) -> Option<Built> {
 }
 
 /// The relation a [`Relation::Place`] names.
-fn placed(c: &Constraint, relation: PlaceRelation, b: &Build) -> Box<dyn Spatial> {
+fn placed(c: &Constraint, relation: PlaceRelation, cx: &Context, b: &Build) -> Box<dyn Spatial> {
     let (tight, pose) = (c.tight, b.pose);
     match relation {
         PlaceRelation::LandmarkFrame { angle } => Box::new(LandmarkFrame { angle, tight, pose }),
@@ -520,6 +523,10 @@ fn placed(c: &Constraint, relation: PlaceRelation, b: &Build) -> Box<dyn Spatial
             from: b.robot,
         }),
         PlaceRelation::Diagonal => Box::new(Diagonal { tight }),
+        // "on the inner side of the west wing": its side towards the middle of the floor,
+        // read as "on the <that way> side of" is.
+        PlaceRelation::Inner => Box::new(Inward::build(false, c, cx, b)),
+        PlaceRelation::Outer => Box::new(Inward::build(true, c, cx, b)),
         PlaceRelation::On => Box::new(On {
             tight,
             // "along the east side of the east wing": a side (no head of its own) is where

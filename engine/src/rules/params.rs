@@ -139,7 +139,7 @@ impl KindParams {
 
 /// The matcher names `matching.default_matcher` and `--embedder` accept (the matchers
 /// themselves live above the lexicon, in the engine's `matcher` module).
-pub const MATCHERS: [&str; 2] = ["lexical", "minilm"];
+pub const MATCHERS: [&str; 3] = ["auto", "lexical", "minilm"];
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]

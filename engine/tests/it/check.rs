@@ -430,7 +430,7 @@ fn bad_rule_values_point_at_the_key() {
     );
     let (_dir, path) = edited_rules(|t| {
         t.replacen(
-            "default_matcher: \"lexical\"",
+            "default_matcher: \"auto\"",
             "default_matcher: \"lexcal\"",
             1,
         )

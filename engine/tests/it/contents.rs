@@ -90,6 +90,62 @@ fn a_clause_of_contents_or_activities_picks_the_kind_that_holds_it() {
 }
 
 #[test]
+fn a_word_many_kinds_list_says_less_than_a_word_one_kind_lists() {
+    // "wash up" (a kitchen's) covers as many words as "wash" and "cyclist" (a shower room's),
+    // but "up" is listed by many kinds ("heat up", "go up") and "cyclist" by one.
+    let mut areas = floor();
+    areas.push(room("sh", "shower room", 48.0, 54.0));
+    let e = engine_of(raw_map("contents", areas));
+    let g = ground(&e, "go to where the cyclists wash up");
+    assert_eq!(goal(&g), "sh", "{:?}", g.top);
+    let second = g.top.get(1).map_or(0.0, |t| t.p);
+    assert!(g.top[0].p > 2.0 * second, "{:?}", g.top);
+    // A clause opened by "where" alone reads too: "the place where meals get cooked".
+    let g = ground(&e, "the place where meals get cooked");
+    assert_eq!(goal(&g), "k", "{:?}", g.top);
+    assert!(
+        contents_note(&g).contains("`kitchen`"),
+        "{}",
+        contents_note(&g)
+    );
+}
+
+#[test]
+fn head_words_no_area_matches_are_read_as_what_the_place_holds() {
+    // "the refrigerator", "the foosball nook": no area is named so, but the kinds' contents
+    // lists hold the words; a word no list holds ("nook") stays not understood.
+    let e = engine_of(raw_map("contents", floor()));
+    for (phrase, want, kind) in [
+        ("the refrigerator", "k", "kitchen"),
+        ("the foosball nook", "g", "entertainment area"),
+        ("the server racks", "s", "server room"),
+    ] {
+        let g = ground(&e, phrase);
+        assert_eq!(goal(&g), want, "{phrase}: {:?}", g.top);
+        assert!(
+            contents_note(&g).contains(&format!("`{kind}`")),
+            "{phrase}: {}",
+            contents_note(&g)
+        );
+    }
+    let g = ground(&e, "the foosball nook");
+    assert_eq!(g.unmatched, ["nook"], "{:?}", g.top);
+    assert_ne!(g.status, Status::Ok);
+    // "the projector room": a room with a projector, which a meeting room's list holds; the
+    // two meeting rooms tie, so that is a question.
+    let g = ground(&e, "the projector room");
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
+    assert!(
+        g.top[..2].iter().all(|t| t.id.starts_with('m')),
+        "{:?}",
+        g.top
+    );
+    // A word no list holds stays not understood.
+    let g = ground(&e, "the glorp room");
+    assert_eq!(g.unmatched, ["glorp"], "{:?}", g.top);
+}
+
+#[test]
 fn relations_after_a_clause_are_the_heads() {
     // "the room for meetings next to the server room": the server room is beside the room,
     // not a place the meetings hold; before, the clause's words swallowed the relation.

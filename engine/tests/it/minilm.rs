@@ -37,6 +37,15 @@ fn lexical() -> Engine {
     Engine::build(map, rules, MatcherChoice::Lexical).unwrap()
 }
 
+/// A lexical engine whose rules list no contents: "urinal" is in the restroom's list
+/// (eval/contents.rs reads it lexically), and these tests hold the word matcher alone.
+fn without_contents() -> Engine {
+    let mut rules = (*rules()).clone();
+    rules.file.kinds.contents.clear();
+    let map = office(&rules);
+    Engine::build(map, rules, MatcherChoice::Lexical).unwrap()
+}
+
 /// What the precise steps of `g` matched for `word`.
 fn matched<'g>(g: &'g Grounding, word: &str) -> Vec<&'g (String, f64)> {
     g.trace
@@ -68,7 +77,7 @@ fn words_outside_the_synonyms_match_only_by_embedding() {
     }
     let lambda = rules.file.matching.lambda;
     let cache = tempfile::tempdir().unwrap();
-    let (lex, emb) = (lexical(), minilm(cache.path()));
+    let (lex, emb) = (without_contents(), minilm(cache.path()));
 
     let g = lex.ground("the urinal").unwrap();
     assert_eq!(g.status, Status::NoMatch, "{g:?}");
@@ -217,12 +226,9 @@ fn a_missing_model_folder_says_how_to_fetch_it() {
 #[test]
 fn the_rule_file_chooses_the_default_matcher() {
     let text = std::fs::read_to_string(format!("{ROOT}/rules/default.ron")).unwrap();
-    assert!(text.contains("default_matcher: \"lexical\""));
+    assert!(text.contains("default_matcher: \"auto\""));
     let r = Rules::from_str(
-        &text.replace(
-            "default_matcher: \"lexical\"",
-            "default_matcher: \"minilm\"",
-        ),
+        &text.replace("default_matcher: \"auto\"", "default_matcher: \"minilm\""),
         "t.ron",
     )
     .unwrap();
@@ -233,10 +239,16 @@ fn the_rule_file_chooses_the_default_matcher() {
             cache_dir: None
         }
     );
-    assert_eq!(MatcherChoice::from_rules(&rules()), MatcherChoice::Lexical);
+    assert_eq!(
+        MatcherChoice::from_rules(&rules()),
+        MatcherChoice::Auto {
+            model_dir: None,
+            cache_dir: None
+        }
+    );
 
     let err = Rules::from_str(
-        &text.replace("default_matcher: \"lexical\"", "default_matcher: \"minlm\""),
+        &text.replace("default_matcher: \"auto\"", "default_matcher: \"minlm\""),
         "t.ron",
     )
     .err()
@@ -246,4 +258,27 @@ fn the_rule_file_chooses_the_default_matcher() {
         .map(|h| h.to_string())
         .unwrap_or_default();
     assert!(help.contains("did you mean `minilm`?"), "{help}");
+}
+
+#[test]
+fn auto_opens_the_model_when_it_is_there_and_says_why_not_otherwise() {
+    let rules = rules();
+    let cache = tempfile::tempdir().unwrap();
+    let auto = |dir: Option<PathBuf>| {
+        let choice = MatcherChoice::Auto {
+            model_dir: dir,
+            cache_dir: Some(cache.path().to_path_buf()),
+        };
+        Engine::build(office(&rules), rules.clone(), choice).unwrap()
+    };
+    let found = auto(None);
+    assert_eq!(found.matcher.name(), "minilm");
+    assert_eq!(found.matcher_note, None);
+    let missing = auto(Some(cache.path().join("no-model-here")));
+    assert_eq!(missing.matcher.name(), "lexical");
+    let note = missing.matcher_note.expect("says why it matched lexically");
+    assert!(
+        note.contains("fetch-model.sh") && note.contains("no-model-here"),
+        "{note}"
+    );
 }

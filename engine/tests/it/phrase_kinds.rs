@@ -72,7 +72,6 @@ fn own_paraphrases_find_their_kind_on_the_spine_map() {
         ("the scanning machine", "print station"),
         ("the supply locker", "storage"),
         ("the machine room with the blinking lights", "server room"),
-        ("the refrigerator", "kitchen"),
     ] {
         // Without the phrase match no word of these names a kind of the map.
         let before = lexical.ground(phrase).unwrap();
@@ -435,6 +434,10 @@ fn glosses_edited_in_a_rule_file_change_the_answer_without_recompiling() {
             storage,
             r#""storage": "the photocopier room, with the photocopiers and the copying machines","#,
         );
+    // (nor is the print station's contents list, which reads the word lexically)
+    let listed = r#""copier", "photocopier", "scanner", "#;
+    assert!(text.contains(listed), "printer contents moved");
+    let edited = edited.replace(listed, r#""scanner", "#);
     let cache = tempfile::tempdir().unwrap();
     let before = default_spine(cache.path())
         .ground("the photocopier")

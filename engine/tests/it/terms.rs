@@ -2,9 +2,9 @@
 //! words it covered, as written, rank first the areas labelled with them; a word the rules know
 //! is no misspelling; which words make a landmark unique (eval/constraints.rs).
 
-use beliefnav_engine::map::RawArea;
+use beliefnav_engine::map::{Map, RawArea};
 use beliefnav_engine::result::Status;
-use beliefnav_engine::{explain::explain, Query};
+use beliefnav_engine::{explain::explain, Engine, Query};
 
 use crate::common::{engine_of, goal, raw_map, rect};
 
@@ -129,4 +129,31 @@ fn a_door_word_is_a_word_of_a_synonym() {
         "{:?}",
         g.top
     );
+}
+
+#[test]
+fn a_narrower_sense_ranks_first_the_areas_named_with_it() {
+    let e = engine_of(raw_map("exits", exits()));
+    // "front door" is an exit (the synonym group) and most of all the main entrance (RON
+    // `senses`): the main entrance ranks first, the emergency exits stay candidates.
+    let g = e.ground(Query::new("the front door")).unwrap();
+    assert_eq!(goal(&g), "main", "{:?}", g.top);
+    assert!(g.top.iter().any(|t| t.id == "ex-w"), "{:?}", g.top);
+    // "fire door" is the other sense: an emergency exit, not the main entrance.
+    let g = e.ground(Query::new("the fire door")).unwrap();
+    assert!(goal(&g).starts_with("ex-"), "{:?}", g.top);
+    // The group alone still means any exit: "the exit" names no sense, so no exit is first.
+    let g = e.ground(Query::new("the exit")).unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+}
+
+#[test]
+fn senses_are_read_from_the_rule_file() {
+    // Without the section, "front door" is just an exit: the three tie, and that is a question.
+    let mut rules = (*crate::common::rules()).clone();
+    rules.file.senses.clear();
+    let map = Map::from_raw(raw_map("exits", exits()), &rules.file.map).unwrap();
+    let e = Engine::new(map, rules);
+    let g = e.ground(Query::new("the front door")).unwrap();
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
 }

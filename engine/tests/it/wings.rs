@@ -248,3 +248,72 @@ proptest::proptest! {
         proptest::prop_assert!(g.belief.iter().all(|(_, p)| p.is_finite()));
     }
 }
+
+#[test]
+fn the_inner_side_of_a_wing_faces_the_middle_of_the_floor() {
+    // The U's courtyard lies east of its west arm and west of its east arm, whichever way the
+    // plan is turned: the inner side of the west wing is the row east of its corridor.
+    for turn in [0.0, 25.0] {
+        let e = engine_of(raw_map("u", u_floor(turn)));
+        for (phrase, row) in [
+            ("the office on the inner side of the west wing", "w-E"),
+            ("the office on the outer side of the west wing", "w-W"),
+            ("the office on the inner side of the east wing", "e-W"),
+            ("the office along the outer side of the east wing", "e-E"),
+        ] {
+            let g = ground(&e, phrase);
+            assert!(
+                g.top.len() >= 3 && g.top.iter().all(|t| t.id.starts_with(row)),
+                "{phrase} (turned {turn}): {:?}",
+                g.top
+            );
+            let note = g
+                .trace
+                .iter()
+                .filter_map(|t| t.note.as_deref())
+                .find(|n| n.contains("middle of the floor"));
+            assert!(
+                note.is_some(),
+                "{phrase}: the trace says where the middle is"
+            );
+            // The middle is read from the plan's shape: a guess, so the answer asks.
+            assert_ne!(
+                g.status,
+                beliefnav_engine::result::Status::Ok,
+                "{phrase}: {:?}",
+                g.top
+            );
+        }
+    }
+}
+
+#[test]
+fn a_landmark_in_the_middle_of_its_floor_has_no_inner_side() {
+    // A square room with rooms all round it: its centre is the floor's; no side faces it, and
+    // the phrase says so rather than picking one.
+    let mut areas = vec![room("core", "meeting room", (0.0, 0.0, 10.0, 10.0), 0.0)];
+    for (k, r) in [
+        (-10.0, 0.0, 0.0, 10.0),
+        (10.0, 0.0, 20.0, 10.0),
+        (0.0, -10.0, 10.0, 0.0),
+        (0.0, 10.0, 10.0, 20.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        areas.push(room(&format!("o{k}"), "office", r, 0.0));
+    }
+    let e = engine_of(raw_map("square", areas));
+    let g = ground(&e, "the office on the inner side of the meeting room");
+    assert_ne!(
+        g.status,
+        beliefnav_engine::result::Status::Ok,
+        "{:?}",
+        g.top
+    );
+    assert!(
+        g.ignored.iter().any(|i| i.text.contains("inner side")),
+        "{:?}",
+        g.ignored
+    );
+}

@@ -385,13 +385,13 @@ fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
 
 #[test]
 fn a_sentence_whose_first_words_cannot_be_read_is_read_from_the_next_word() {
-    // "where are" is no opener of the rules: the rest reads, and the first word is kept to be
+    // "which are" is no opener of the rules: the rest reads, and the first word is kept to be
     // reported (the evaluator lists it as ignored, so the answer is never `ok`).
-    let input = "where are the toilets at the west end of the hallway";
+    let input = "which are the toilets at the west end of the hallway";
     let c = parse(input);
     let skipped = c.skipped.expect("the beginning is kept");
-    assert_eq!(at(input, skipped.span), "where");
-    assert_eq!(skipped.text, "where");
+    assert_eq!(at(input, skipped.span), "which");
+    assert_eq!(skipped.text, "which");
     assert_eq!(words(&c.destination), ["toilets"]);
     // Both ends at once: a beginning and an end that do not read.
     let input = "and the office next to the kitchen, not that one but the next";
