@@ -212,6 +212,8 @@ pub static CLASSES: &[Class] = &[
     class!(past_ways, Some("K_WAY"), EXACT, list),
     // Lists that qualify or are read beside the grammar's classes.
     class!(vertical_prepositions, None, NONE, keys),
+    // Read before parsing: a hyphenated pair of them stays one word ("cut-through").
+    class!(compounds, None, NONE, list),
     class!(comparatives, None, NONE, list),
     class!(size_superlatives, None, NONE, list),
     class!(end_nouns, None, NONE, list),

@@ -132,6 +132,44 @@ impl Normalized {
 }
 
 /// Whether the whitespace-delimited token around `chars[k]` contains an ASCII digit.
+impl Normalized {
+    /// Keeps a hyphen inside a word when the words on both sides of it make one of the
+    /// compounds `is_compound` knows (given as "cut through", lower case): "cut-through",
+    /// "check-in" are one word, not a head and a relation; "north-east" still splits. The kept
+    /// hyphen is the non-breaking one ids keep, so the words of the place split there again.
+    pub fn join_compounds(&mut self, is_compound: &dyn Fn(&str) -> bool) {
+        let mut tokens = Vec::new();
+        let bytes = self.text.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            let start = i;
+            while i < bytes.len() && !matches!(bytes[i], b' ' | b',' | b';') {
+                i += 1;
+            }
+            if self.text[start..i].contains('-') {
+                tokens.push((start, i));
+            }
+            i += 1;
+        }
+        // From the end, so the earlier tokens' offsets stay valid.
+        for (start, end) in tokens.into_iter().rev() {
+            let token = self.text[start..end].to_string();
+            let parts: Vec<&str> = token.split('-').collect();
+            let mut out = String::with_capacity(token.len() + 4);
+            for (k, part) in parts.iter().enumerate() {
+                if k > 0 {
+                    let pair = format!("{} {}", parts[k - 1], part).to_lowercase();
+                    out.push(if is_compound(&pair) { '\u{2011}' } else { '-' });
+                }
+                out.push_str(part);
+            }
+            if out != token {
+                self.replace(start, end, &out);
+            }
+        }
+    }
+}
+
 fn token_has_digit(chars: &[(usize, char)], k: usize) -> bool {
     let breaks = |c: char| c.is_whitespace() || matches!(c, ',' | ';');
     let left = chars[..k].iter().rev().take_while(|x| !breaks(x.1));

@@ -103,6 +103,7 @@ impl Grammar {
             ));
         }
         let mut norm = Normalized::new(input);
+        norm.join_compounds(&|w| self.vocab.compounds.iter().any(|c| phrase_key(c) == w));
         norm.split_units(&|w| self.vocab.units.contains_key(w), is_place_word);
         let corrections = self.correct_typos(&mut norm, input, is_place_word);
         let relations = norm

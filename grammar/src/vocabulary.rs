@@ -24,6 +24,10 @@ pub struct Vocabulary {
     pub particles: Vec<String>,
     /// Words ignored anywhere in a noun phrase: "please", "thanks".
     pub fillers: Vec<String>,
+    /// Two words that, written with a hyphen, are one word of a place though the second is a
+    /// relation word: "cut-through", "check-in" (optional).
+    #[serde(default)]
+    pub compounds: Vec<String>,
     pub articles: Vec<String>,
     /// Identity modifiers (the paper's dummy update): "right", "just", "one", "that sits".
     pub dummies: Vec<String>,

@@ -42,7 +42,9 @@ pub fn words(text: &str) -> Vec<String> {
     .flat_map(|piece| {
         let keep = piece.chars().any(|c| c.is_ascii_digit());
         piece
-            .split(move |c: char| !keep && c == '-')
+            // A hyphen the parser kept inside a compound ("cut-through": non-breaking) splits
+            // here too: the place's words are "cut" and "through".
+            .split(move |c: char| !keep && (c == '-' || c == '\u{2011}'))
             .collect::<Vec<_>>()
     })
     .map(|w| w.trim_matches(|c: char| matches!(c, '.' | '\'' | '-' | '#')))

@@ -157,3 +157,16 @@ fn senses_are_read_from_the_rule_file() {
     let g = e.ground(Query::new("the front door")).unwrap();
     assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
 }
+
+#[test]
+fn a_hyphenated_compound_is_the_synonym_it_spells() {
+    // "cut-through" (RON `compounds`) is one word for the grammar and "cut through", a
+    // corridor synonym, for the terms; before, "through" opened an unknown relation and "the
+    // cut" matched nothing.
+    let e = engine_of(raw_map("exits", exits()));
+    let g = e
+        .ground(Query::new("the cut-through by the office"))
+        .unwrap();
+    assert_eq!(goal(&g), "c", "{:?}", g.top);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+}

@@ -338,6 +338,32 @@ fn hyphenated_direction_reads_as_two_words() {
 }
 
 #[test]
+fn a_hyphenated_compound_is_one_word_though_its_second_word_is_a_relation() {
+    // RON `compounds`: "cut-through" is a place, not "the cut" and an unknown "through".
+    let input = "the little cut-through between the stairs and the lifts";
+    let d = parse(input).destination;
+    assert_eq!(d.head.words.len(), 1, "{:?}", d.head.words);
+    assert_eq!(at(input, d.head.words[0].span), "cut-through");
+    assert!(matches!(
+        d.constraints[0].relation,
+        Relation::Between { .. }
+    ));
+    // Written apart, "through" is the relation it always was.
+    let d = parse("the shortcut through the middle block").destination;
+    assert_eq!(words(&d), ["shortcut"]);
+    assert!(matches!(
+        d.constraints[0].relation,
+        Relation::Unknown { .. }
+    ));
+    // A pair the rules do not list still splits at its hyphen.
+    let mut v = vocabulary();
+    v.compounds.clear();
+    let g = Grammar::compile(v).unwrap();
+    let d = g.parse("the cut-through").unwrap().destination;
+    assert_eq!(words(&d), ["cut"]);
+}
+
+#[test]
 fn curly_apostrophe_spans_point_into_the_original() {
     let input = "go to the men’s room near the kitchen";
     let d = parse(input).destination;
