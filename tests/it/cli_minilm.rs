@@ -188,11 +188,19 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
     assert!(c["target_kind"].is_null());
 }
 
-/// `eval --format json` of "the urinal" on the office map with `extra` flags: the JSON answer
-/// and stderr.
-fn urinal(cache: &std::path::Path, extra: &[&str]) -> (serde_json::Value, String) {
-    let out = beliefnav(cache)
-        .env_remove("BELIEFNAV_EMBEDDER")
+/// `eval --format json` of "the urinal" on the office map with `extra` flags and
+/// BELIEFNAV_EMBEDDER set to `env` (unset for `None`): the JSON answer and stderr.
+fn urinal(
+    cache: &std::path::Path,
+    env: Option<&str>,
+    extra: &[&str],
+) -> (serde_json::Value, String) {
+    let mut cmd = beliefnav(cache);
+    match env {
+        Some(v) => cmd.env("BELIEFNAV_EMBEDDER", v),
+        None => cmd.env_remove("BELIEFNAV_EMBEDDER"),
+    };
+    let out = cmd
         .args([
             "eval",
             "rules/default.ron",
@@ -216,14 +224,22 @@ fn auto_uses_the_model_when_it_is_installed_and_says_so_when_not() {
     let model = model_dir();
     let model = model.to_str().unwrap();
     // The shipped rules default to `auto`: with the model there, minilm answers, silently.
-    let (g, err) = urinal(cache.path(), &["--model-dir", model]);
+    let (g, err) = urinal(cache.path(), None, &["--model-dir", model]);
     assert_eq!(g["matcher"], "minilm", "{err}");
     assert!(!err.contains("note:"), "{err}");
-    let (g, _) = urinal(cache.path(), &["--embedder", "auto", "--model-dir", model]);
+    let (g, _) = urinal(
+        cache.path(),
+        None,
+        &["--embedder", "auto", "--model-dir", model],
+    );
     assert_eq!(g["matcher"], "minilm");
     // Without it, lexical answers and stderr says once how to install the model.
     let nowhere = cache.path().join("nowhere");
-    let (g, err) = urinal(cache.path(), &["--model-dir", nowhere.to_str().unwrap()]);
+    let (g, err) = urinal(
+        cache.path(),
+        None,
+        &["--model-dir", nowhere.to_str().unwrap()],
+    );
     assert_eq!(g["matcher"], "lexical", "{err}");
     assert_eq!(
         err.matches("note: matching words lexically").count(),
@@ -232,40 +248,9 @@ fn auto_uses_the_model_when_it_is_installed_and_says_so_when_not() {
     );
     assert!(err.contains("scripts/fetch-model.sh"), "{err}");
     // BELIEFNAV_EMBEDDER chooses as --embedder does; the flag wins over it.
-    let out = beliefnav(cache.path())
-        .env("BELIEFNAV_EMBEDDER", "lexical")
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the urinal",
-            "--map",
-            "maps/office.ron",
-            "--format",
-            "json",
-            "--model-dir",
-            model,
-        ])
-        .output()
-        .unwrap();
-    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (g, _) = urinal(cache.path(), Some("lexical"), &["--model-dir", model]);
     assert_eq!(g["matcher"], "lexical");
-    let out = beliefnav(cache.path())
-        .env("BELIEFNAV_EMBEDDER", "lexical")
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the urinal",
-            "--map",
-            "maps/office.ron",
-            "--format",
-            "json",
-            "--embedder",
-            "minilm",
-            "--model-dir",
-            model,
-        ])
-        .output()
-        .unwrap();
-    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let flags = ["--embedder", "minilm", "--model-dir", model];
+    let (g, _) = urinal(cache.path(), Some("lexical"), &flags);
     assert_eq!(g["matcher"], "minilm");
 }
