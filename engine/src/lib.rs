@@ -127,10 +127,10 @@ impl MatcherChoice {
                 ),
                 Err(e) => (
                     MatcherChoice::Lexical,
+                    // The error names the folder and the fetch command.
                     Some(format!(
-                        "matching words lexically: the learned matcher's model is not installed \
-                         ({e}); run `bash scripts/fetch-model.sh` from the beliefnav repository \
-                         to install it, or pass `--embedder lexical` to say so"
+                        "matching words lexically, as the learned matcher's model is not \
+                         installed: {e}; or pass `--embedder lexical` to say so"
                     )),
                 ),
             }
