@@ -145,6 +145,21 @@ impl MatcherChoice {
         }
     }
 
+    /// The same choice with the model folder `dir` (for minilm, and for auto's look for it).
+    pub fn with_model_dir(self, dir: Option<PathBuf>) -> MatcherChoice {
+        match self {
+            MatcherChoice::MiniLm { cache_dir, .. } => MatcherChoice::MiniLm {
+                model_dir: dir,
+                cache_dir,
+            },
+            MatcherChoice::Auto { cache_dir, .. } => MatcherChoice::Auto {
+                model_dir: dir,
+                cache_dir,
+            },
+            MatcherChoice::Lexical => MatcherChoice::Lexical,
+        }
+    }
+
     /// The rule file's `matching.default_matcher` (validated when the rules were loaded).
     pub fn from_rules(rules: &Rules) -> MatcherChoice {
         MatcherChoice::named(&rules.file.matching.default_matcher).unwrap_or(MatcherChoice::Lexical)
@@ -234,6 +249,7 @@ impl Engine {
         let rules = rules.into();
         let (choice, matcher_note) = choice.resolved();
         let matcher: Box<dyn Matcher> = match choice {
+            // (`resolved` never leaves `Auto`.)
             MatcherChoice::Lexical | MatcherChoice::Auto { .. } => {
                 Box::new(Lexical::new(&rules.file.matching))
             }

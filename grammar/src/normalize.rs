@@ -129,10 +129,7 @@ impl Normalized {
         let next = self.origin[end..].iter().copied().find(|&o| o > last);
         next.unwrap_or_else(|| self.origin.last().copied().unwrap_or(0))
     }
-}
 
-/// Whether the whitespace-delimited token around `chars[k]` contains an ASCII digit.
-impl Normalized {
     /// Keeps a hyphen inside a word when the words on both sides of it make one of the
     /// compounds `is_compound` knows (given as "cut through", lower case): "cut-through",
     /// "check-in" are one word, not a head and a relation; "north-east" still splits. The kept
@@ -170,6 +167,7 @@ impl Normalized {
     }
 }
 
+/// Whether the whitespace-delimited token around `chars[k]` contains an ASCII digit.
 fn token_has_digit(chars: &[(usize, char)], k: usize) -> bool {
     let breaks = |c: char| c.is_whitespace() || matches!(c, ',' | ';');
     let left = chars[..k].iter().rev().take_while(|x| !breaks(x.1));

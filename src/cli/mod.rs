@@ -181,18 +181,8 @@ fn engine_with(
         },
         None => MatcherChoice::from_rules(&rules),
     };
-    // --model-dir applies to whichever way minilm was chosen.
-    let choice = match choice {
-        MatcherChoice::MiniLm { cache_dir, .. } => MatcherChoice::MiniLm {
-            model_dir: m.model_dir,
-            cache_dir,
-        },
-        MatcherChoice::Auto { cache_dir, .. } => MatcherChoice::Auto {
-            model_dir: m.model_dir,
-            cache_dir,
-        },
-        MatcherChoice::Lexical => MatcherChoice::Lexical,
-    };
+    // --model-dir applies to whichever way minilm (or auto) was chosen.
+    let choice = choice.with_model_dir(m.model_dir);
     let engine = Engine::build(map, rules, choice)?;
     if let Some(note) = &engine.matcher_note {
         eprintln!("note: {note}");

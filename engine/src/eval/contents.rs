@@ -10,9 +10,9 @@
 //! clause's tokens its matched phrases cover, each by its IDF over the map's kinds' lists; the
 //! areas of the kinds the head allows get one more required term in the head's precise update
 //! (paper Eq. 7), weighted like a word by the IDF of the best kinds' areas, each area by its
-//! kind's score over the best. So the clause restricts (a head with no words, or a generic one) or ranks (a head naming several
-//! kinds) the head's candidates; a head naming an area by its own name or id keeps it: the
-//! clause then only ranks among what those words matched. A clause matched this way is
+//! kind's score over the best. So the clause restricts (a head with no words, or a generic
+//! one) or ranks (a head naming several kinds) the head's candidates; a head naming an area by
+//! its own name or id keeps it: the clause then only ranks among what those words matched. A clause matched this way is
 //! understood (not `ignored`) and leaves the sentence model's phrase (`phrase.rs`), so the two
 //! never count the same words twice; a clause no list matches, or only lists of kinds the head
 //! excludes, stays an unknown relation, reported as not understood.
@@ -56,7 +56,7 @@ impl Ctx<'_> {
             return None;
         }
         let text = clause_text(input, l);
-        let kinds = self.listing_kinds(&stems(&text, &self.concepts));
+        let (kinds, _) = self.listing(&stems(&text, &self.concepts));
         (!kinds.is_empty()).then(|| Clause {
             constraint: c.clone(),
             text,
@@ -75,13 +75,8 @@ impl Ctx<'_> {
             .any(|o| words(o) == opener)
     }
 
-    /// The kinds whose contents lists hold some of `tokens`: `(kind, score, listed phrases
-    /// it matched)`, by kind index, and which of the tokens some kind's list covered.
-    fn listing_kinds(&self, tokens: &[String]) -> Vec<KindMatch> {
-        self.listing(tokens).0
-    }
-
-    /// [`Ctx::listing_kinds`], with which of the tokens some kind's list covered.
+    /// The kinds whose contents lists hold some of `tokens`, by kind index, and which of the
+    /// tokens some kind's list covered.
     fn listing(&self, tokens: &[String]) -> (Vec<KindMatch>, Vec<bool>) {
         // A word many kinds list ("up" of "heat up", "wash up", "go up") says less than one
         // only a kind lists ("cyclist"): each covered word counts by its IDF over the map's
@@ -208,7 +203,6 @@ impl Eval<'_> {
         if !record || clauses.is_empty() {
             return;
         }
-        let n = self.e.map.len();
         let allowed = self.e.phrase_candidates(np);
         // Areas the head's words matched (a kind named loosely, "the room" for a game room
         // named so), and whether a word among them is a name or an id, which then decides.
@@ -229,12 +223,7 @@ impl Eval<'_> {
                 continue;
             }
             used = true;
-            let top = scores.iter().filter(|&&s| s >= best).count();
-            let weight = (1.0 + n as f64 / top as f64).ln();
-            words.req_weight += weight;
-            for (a, s) in scores.iter().enumerate() {
-                words.req_score[a] += weight * s / best;
-            }
+            let weight = add_listed_term(words, &scores, best);
             let said = format!("{} {}", clause.constraint.phrase.text.trim(), clause.text);
             let (shown, note) = self.clause_note(&said, &clause.kinds, &scores, best);
             notes.push(note);
@@ -266,11 +255,7 @@ impl Eval<'_> {
             retain_unmatched(words, &keep);
         }
         if !notes.is_empty() {
-            let note = notes.join("; ");
-            words.info.note = Some(match words.info.note.take() {
-                Some(n) => format!("{n}; {note}"),
-                None => note,
-            });
+            add_note(words, notes.join("; "));
         }
     }
 
@@ -319,14 +304,15 @@ impl Eval<'_> {
                 hit
             })
             .collect();
-        let said: Vec<&str> = words
+        let said: String = words
             .info
             .unmatched
             .iter()
             .zip(&understood)
             .filter(|(_, &u)| u)
             .map(|(w, _)| w.as_str())
-            .collect();
+            .collect::<Vec<_>>()
+            .join(" ");
         let span = words
             .unmatched_spans
             .iter()
@@ -335,16 +321,10 @@ impl Eval<'_> {
             .map(|(s, _)| *s)
             .reduce(|a, b| Span::new(a.start.min(b.start), a.end.max(b.end)))
             .unwrap_or(Span::new(0, 0));
-        let (shown, note) = self.clause_note(&said.join(" "), &kinds, &scores, best);
-        let n = self.e.map.len();
-        let top = scores.iter().filter(|&&s| s >= best).count();
-        let weight = (1.0 + n as f64 / top as f64).ln();
-        words.req_weight += weight;
-        for (a, s) in scores.iter().enumerate() {
-            words.req_score[a] += weight * s / best;
-        }
+        let (shown, note) = self.clause_note(&said, &kinds, &scores, best);
+        let weight = add_listed_term(words, &scores, best);
         words.info.words.push(WordMatch {
-            word: said.join(" "),
+            word: said,
             term: format!("{CONTENTS_TERM}head]"),
             span: [span.start, span.end],
             weight: round3(weight),
@@ -353,10 +333,7 @@ impl Eval<'_> {
         });
         let keep: Vec<bool> = understood.iter().map(|u| !u).collect();
         retain_unmatched(words, &keep);
-        words.info.note = Some(match words.info.note.take() {
-            Some(n) => format!("{n}; {note}"),
-            None => note,
-        });
+        add_note(words, note);
     }
 
     /// Per area, the score of its kind for the clause (0 outside the kinds it matched), kept
@@ -471,4 +448,24 @@ fn retain_unmatched(words: &mut Words, keep: &[bool]) {
     words.info.unmatched.retain(|_| *k.next().unwrap_or(&true));
     let mut k = keep.iter();
     words.unmatched_terms.retain(|_| *k.next().unwrap_or(&true));
+}
+
+/// Adds the areas' scores for a matched list (`best` the highest) as one required term of the
+/// head, weighted like a word by the IDF of the best-scoring areas; returns that weight.
+fn add_listed_term(words: &mut Words, scores: &[f64], best: f64) -> f64 {
+    let top = scores.iter().filter(|&&s| s >= best).count();
+    let weight = (1.0 + scores.len() as f64 / top as f64).ln();
+    words.req_weight += weight;
+    for (a, s) in scores.iter().enumerate() {
+        words.req_score[a] += weight * s / best;
+    }
+    weight
+}
+
+/// Appends `note` to the step's note.
+fn add_note(words: &mut Words, note: String) {
+    words.info.note = Some(match words.info.note.take() {
+        Some(n) => format!("{n}; {note}"),
+        None => note,
+    });
 }

@@ -4,10 +4,10 @@
 //! landmark's level, each by its size): the courtyard of a U-shaped building, the core a ring
 //! corridor runs round. The side is then read as "on the <that way> side of X" is, with the
 //! direction from the landmark's centre (a group's or a wing's support by weight, else its
-//! likeliest area) to that middle: the row
-//! lining a corridor on that side (lining.rs), the half of a wing on that side of its centre
-//! line (inside.rs), or what lies beyond the landmark that way (directional.rs). The middle
-//! is read from the plan's shape, so the reading is a guess: the answer is at most `partial`.
+//! likeliest area) to that middle: the row lining a corridor on that side (lining.rs), the
+//! half of a wing on that side of its centre line (inside.rs), or what lies beyond the
+//! landmark that way (directional.rs). The middle is read from the plan's shape, so the
+//! reading is a guess: the answer is at most `partial`.
 
 use beliefnav_grammar::{Constraint, DirMode};
 use nalgebra::Vector2;
@@ -70,7 +70,7 @@ fn facing(cx: &Context, landmark: &Belief) -> Result<(Vector2<f64>, Vector2<f64>
     let at = if landmark.group || landmark.axis.is_some() {
         mean(support.iter().copied(), cx)
     } else {
-        mean(std::iter::once((top, 1.0)), cx)
+        Some(cx.map.areas[top].centroid.coords)
     };
     let floor = (0..cx.map.len())
         .filter(|&j| cx.map.same_level(top, j))
