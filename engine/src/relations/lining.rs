@@ -5,9 +5,12 @@
 //! (behind the row, or past the corridor's end) keep a small share, `LINING_FLOOR`, so a place
 //! that only lies that way is still found when nothing lines the corridor there.
 
+use nalgebra::Vector2;
+
 use super::pieces::{Axis, BESIDE};
 use super::{Context, Declared, Directional, On, Spatial, Spread};
 use crate::belief::Belief;
+use crate::map::Map;
 use crate::result::StepKind;
 
 /// The weight, relative to the row, of what lies on the side without lining the corridor: below
@@ -89,9 +92,10 @@ impl Lining {
     /// For each area lining a corridor of the landmark's support, the share of those corridors'
     /// weight on whose named side it lies, by the corridor's own axis there: a corridor drawn
     /// askew has its rooms on the north side partly south of those on the south side. `None`
-    /// for an area no corridor's axis sides: not lining one, past its ends, by a junction of a
-    /// corridor drawn with arms, or where the direction named runs along the corridor (more
-    /// than [`ACROSS`] off its sides).
+    /// for an area no corridor sides: not lining one, past its ends, or where the direction
+    /// named runs along the corridor (more than [`ACROSS`] off its sides). By a junction of a
+    /// corridor drawn with arms, where no one arm's axis holds, the walls the area turns to the
+    /// corridor side it ([`contact_side`]).
     fn sides(&self, cx: &Context, landmark: &Belief, on: &Belief) -> Vec<Option<f64>> {
         let map = cx.map;
         let e = map.direction(self.angle);
@@ -114,10 +118,17 @@ impl Lining {
                 let axis = if straight {
                     whole
                 } else {
-                    // By a junction the part has arms too: which arm's side is a guess.
                     match Axis::local(map, &[j], c, LOCAL_REACH) {
                         Some((a, true)) => a,
-                        _ => continue,
+                        // By a junction the part has arms too, and no one arm's axis sides the
+                        // room: the way from where it meets the corridor into the room does.
+                        _ => {
+                            if let Some(s) = contact_side(map, i, j, &e) {
+                                lined[i] += lj;
+                                on_side[i] += lj * s;
+                            }
+                            continue;
+                        }
                     }
                 };
                 let t = axis.t(&c);
@@ -142,4 +153,48 @@ impl Lining {
             .map(|(&l, &s)| (l > 0.0).then(|| s / l))
             .collect()
     }
+}
+
+/// Points sampled along each of a room's walls to tell how much of the wall faces the corridor.
+const WALL_SAMPLES: u32 = 5;
+
+/// Which side of corridor `j` area `i` lies on, by the walls where they meet: a wall of `i` with
+/// the corridor beyond it faces the corridor (weighted by its length and how much of it does),
+/// and the way into the room across that wall is the side. The share of those walls whose way points
+/// where `e` points, counting only walls whose way runs across `e`'s sides; `None` when none
+/// does (a room at the end of an arm, or in a corner between two arms that both run along `e`).
+fn contact_side(map: &Map, i: usize, j: usize, e: &Vector2<f64>) -> Option<f64> {
+    let c = map.areas[i].centroid;
+    let (mut toward, mut across) = (0.0, 0.0);
+    for seg in map.areas[i].shapes.iter().flat_map(|s| s.segments()) {
+        let d = seg.b - seg.a;
+        let len = d.norm();
+        if len < 1e-9 {
+            continue;
+        }
+        let mut n = Vector2::new(-d.y, d.x) / len;
+        if n.dot(&(c - seg.a)) < 0.0 {
+            n = -n;
+        }
+        // A wall faces the corridor where the corridor lies just beyond it: a wall's thickness
+        // out, and half a metre into the corridor. A room's side walls end at the corridor but
+        // have the next room beyond them.
+        let near = (0..WALL_SAMPLES)
+            .map(|k| seg.a + d * ((f64::from(k) + 0.5) / f64::from(WALL_SAMPLES)))
+            .filter(|p| map.contains(j, &(p - n * (BESIDE + 0.5))))
+            .count();
+        if near == 0 {
+            continue;
+        }
+        let cos = n.dot(e);
+        if cos.abs() < ACROSS {
+            continue;
+        }
+        let w = len * near as f64;
+        across += w;
+        if cos > 0.0 {
+            toward += w;
+        }
+    }
+    (across > 0.0).then(|| toward / across)
 }

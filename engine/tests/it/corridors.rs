@@ -636,3 +636,56 @@ fn the_end_of_a_place_is_the_end_of_the_place_its_words_name_best() {
         .unwrap();
     assert_eq!(crate::common::goal(&g), "bw", "{:?}", g.top);
 }
+
+/// A hall drawn as one polygon shaped like a Γ: an arm running north, x 0-3, and at its top an
+/// arm running east, y 37-40. Offices e0 (top, in the corner under the east arm) to e4 line the
+/// north arm's east side, w0-w4 its west side, and n0, n1 lie north of the east arm.
+fn gamma_hall() -> Engine {
+    let hall = beliefnav_engine::map::RawArea::new(
+        "hall",
+        "corridor",
+        vec![
+            (0.0, 0.0),
+            (3.0, 0.0),
+            (3.0, 37.0),
+            (20.0, 37.0),
+            (20.0, 40.0),
+            (0.0, 40.0),
+        ],
+    );
+    let mut areas = vec![hall];
+    for k in 0..5 {
+        let top = 37.0 - 6.0 * f64::from(k);
+        areas.push(rect(&format!("e{k}"), "office", 3.0, top - 6.0, 9.0, top));
+        areas.push(rect(&format!("w{k}"), "office", -6.0, top - 6.0, 0.0, top));
+    }
+    areas.push(rect("n0", "office", 3.0, 40.0, 9.0, 46.0));
+    areas.push(rect("n1", "office", 9.0, 40.0, 15.0, 46.0));
+    engine_of(raw_map("gamma", areas))
+}
+
+#[test]
+fn a_room_by_a_corridors_bend_is_sided_by_the_wall_it_turns_to_it() {
+    let e = gamma_hall();
+    // e0 lies by the bend, where neither arm's axis holds: its west wall faces the hall, so it
+    // is on the east side, and n0 (which faces the east arm from the north) is not.
+    let g = e.ground("the office on the east side of the hall").unwrap();
+    let east: f64 = g
+        .top
+        .iter()
+        .filter(|t| t.id.starts_with('e'))
+        .map(|t| t.p)
+        .sum();
+    assert!(east > 0.95, "{:?}", g.top);
+    let p = |id: &str| g.top.iter().find(|t| t.id == id).map_or(0.0, |t| t.p);
+    assert!((p("e0") - p("e2")).abs() < 0.02, "{:?}", g.top);
+    // Counted from the top, the corner office is the first.
+    let g = e
+        .ground("the second office from the top on the east side of the hall")
+        .unwrap();
+    assert_eq!(goal(&g), "e1", "{:?}", g.top);
+    let g = e
+        .ground("the first office from the top on the west side of the hall")
+        .unwrap();
+    assert_eq!(goal(&g), "w0", "{:?}", g.top);
+}
