@@ -463,6 +463,13 @@ impl RuleFile {
                 "size word",
             ),
             (
+                "direction_picks",
+                &v.direction_picks,
+                "directions",
+                keys(&v.directions),
+                "direction word",
+            ),
+            (
                 "size_superlatives",
                 &v.size_superlatives,
                 "sizes",

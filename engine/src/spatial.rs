@@ -15,8 +15,19 @@ const SET_FRACTION: f64 = 0.01;
 /// The share of its hull an outline leaves empty that reads as a clear notch (a U, an L).
 const NOTCH: f64 = 0.25;
 
-/// Ranks `w` by the size, orientation and shape adjectives of `np`, in that order; the rule of
-/// each one applied, for the chain.
+/// Which of a noun phrase's size, orientation and shape adjectives [`rank_by_shape`] applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Adjectives {
+    /// Those that say which areas the phrase speaks of ("the two long east-west corridors"):
+    /// plain sizes, orientations and shapes. They go before a direction picks among the areas
+    /// ("the lower of ...") and before a group's count is checked.
+    Restrictive,
+    /// Those that pick among them: comparatives and superlatives of size.
+    Picking,
+}
+
+/// Ranks `w` by the size, orientation and shape adjectives of `np` of the one sort (`which`),
+/// in that order; the rule of each one applied, for the chain.
 ///
 /// Sizes are already scale-free: `(size / best size)^size_beta` among the candidates, so
 /// near-equal areas stay near-equal instead of being stretched to [0, 1]. Shape and orientation
@@ -27,9 +38,15 @@ pub(crate) fn rank_by_shape(
     u: &UpdateParams,
     np: &NounPhrase,
     w: &mut [f64],
+    which: Adjectives,
 ) -> Vec<String> {
     let mut rules = Vec::new();
-    for s in &np.sizes {
+    let picking = |s: &&beliefnav_grammar::SizeWord| s.compares || s.extreme;
+    let sizes = np
+        .sizes
+        .iter()
+        .filter(|s| picking(s) == (which == Adjectives::Picking));
+    for s in sizes {
         let sign = if s.order == SizeOrder::Larger {
             1.0
         } else {
@@ -54,6 +71,9 @@ pub(crate) fn rank_by_shape(
             rank_by_ratio(w, size, u.size_beta, u.candidate_fraction);
             rules.push(format!("sizes[{:?}]", s.token.text));
         }
+    }
+    if which == Adjectives::Picking {
+        return rules;
     }
     for o in &np.orientations {
         let v = map.direction(o.angle);

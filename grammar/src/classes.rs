@@ -119,6 +119,7 @@ pub static CLASSES: &[Class] = &[
         list
     ),
     class!(directions, Some("K_DIR"), NP.and(TYPO), keys),
+    class!(direction_picks, Some("K_DIRPICK"), NONE, list),
     class!(direction_prefixes, Some("K_DIRPREFIX"), NONE, keys),
     class!(direction_nouns, Some("K_DIRNOUN"), TYPO, keys),
     class!(direction_links, Some("K_LINK"), NONE, list),

@@ -64,6 +64,11 @@ pub struct Vocabulary {
     /// be in `sizes`.
     #[serde(default)]
     pub comparatives: Vec<String>,
+    /// Direction words that, followed by "of", pick one of what follows ("the northernmost of
+    /// the corridors", like "the northernmost corridor") instead of naming a side of it ("north
+    /// of the kitchen"). Each must also be in `directions`.
+    #[serde(default)]
+    pub direction_picks: Vec<String>,
     /// Size words that pick the extreme of a set ("the biggest classroom west of the lift"):
     /// the rest of the phrase delimits the set, and how well each member fits it no longer
     /// ranks them. Each must also be in `sizes`.

@@ -9,7 +9,7 @@ use super::{
 use crate::belief::Belief;
 use crate::relations;
 use crate::result::*;
-use crate::spatial::{projection, rank_by};
+use crate::spatial::{projection, rank_by, rank_by_shape, Adjectives};
 
 impl Eval<'_> {
     pub(super) fn is_generic(&self, word: &str) -> bool {
@@ -27,6 +27,16 @@ impl Eval<'_> {
                 self.ignore(tok.span, note);
             }
         }
+    }
+
+    /// The adjectives that say which areas the phrase speaks of ("the two long east-west
+    /// corridors"), before a direction picks among them or their count is checked; whether any
+    /// ranked.
+    fn restrict(&self, np: &NounPhrase, w: &mut [f64], rules: &mut Vec<String>) -> bool {
+        let u = &self.e.rules.file.updates;
+        let shaped = rank_by_shape(&self.e.map, u, np, w, Adjectives::Restrictive);
+        rules.extend_from_slice(&shaped);
+        !shaped.is_empty()
     }
 
     /// "the two side-by-side offices": of the candidates (within `candidate_fraction` of the
@@ -388,6 +398,7 @@ impl Eval<'_> {
         for (k, d) in region_dirs.iter().chain(&dirs).enumerate() {
             if k == region_dirs.len() {
                 self.together(np, w, rules);
+                self.restrict(np, w, rules);
                 self.check_group(np, record, w);
             }
             ranked = true;
@@ -412,9 +423,10 @@ impl Eval<'_> {
         }
         if dirs.is_empty() {
             self.together(np, w, rules);
+            ranked |= self.restrict(np, w, rules);
             self.check_group(np, record, w);
         }
-        let shaped = crate::spatial::rank_by_shape(&e.map, u, np, w);
+        let shaped = rank_by_shape(&e.map, u, np, w, Adjectives::Picking);
         ranked |= !shaped.is_empty();
         rules.extend(shaped);
         let Some(near) = &np.nearest else {

@@ -5,7 +5,11 @@
 //! `sigma = max(between_width |c_i c_k|, between_sigma_min)`. Each pair spreads its mass
 //! `L1(i) L2(k) / (|c_i c_k|^2 + between_sigma_min^2)` over its band, so a tight pair ("the
 //! office between 113 and 115") concentrates while a far pair spreads thin, and of an ambiguous
-//! landmark ("between 108 and the stairs") the pair closest together weighs most.
+//! landmark ("between 108 and the stairs") the pair closest together weighs most. Two places
+//! that face each other along a stretch (a hall and the corridor beside it) also have between
+//! them every area mostly inside the convex hull of their outlines with the two on opposite
+//! sides ([`hull_band`]), each as if on the segment: "the three little rooms between the
+//! open-plan office and the east corridor" are all three, not the one the segment crosses.
 //!
 //! When the destination is the point between them ("halfway between A and B", "the spot
 //! between A and B", "stop between A and B": `Constraint::point`), each pair gives instead the
@@ -100,6 +104,12 @@ impl Spatial for Between {
                     let d2 = d * d + cx.p.centroid_weight * perp * perp;
                     band.push((j, (-d2 / (2.0 * sigma * sigma)).exp()));
                 }
+                for (j, f) in hull_band(cx, i, k) {
+                    match band.iter_mut().find(|x| x.0 == j) {
+                        Some(x) => x.1 = x.1.max(f),
+                        None => band.push((j, f)),
+                    }
+                }
                 let total: f64 = band.iter().map(|x| x.1).sum();
                 if total > 0.0 {
                     for (j, v) in band {
@@ -112,6 +122,87 @@ impl Spatial for Between {
         s.points = points;
         Ok(s)
     }
+}
+
+/// Grid points per side sampled over an area's box to measure how much of it a hull holds.
+const HULL_SAMPLES: u32 = 6;
+
+/// An area lies between two others along a stretch when at least this share of it is inside
+/// the convex hull of their outlines.
+const HULL_MIN: f64 = 0.5;
+
+/// The cosine under which the ways from an area to the two landmarks point apart: it lies
+/// between them, not beside both.
+const APART: f64 = -0.5;
+
+/// The areas mostly inside the convex hull of the outlines of `i` and `k` that have the two on
+/// opposite sides, each with the share of it the hull holds: what lies between two places that
+/// face each other along a stretch ("the three little rooms between the open-plan office and
+/// the east corridor"), where the segment between their centres crosses only one of them.
+fn hull_band(cx: &Context, i: usize, k: usize) -> Vec<(usize, f64)> {
+    let map = cx.map;
+    let pts: Vec<geometry::P2> = [i, k]
+        .iter()
+        .flat_map(|&a| map.areas[a].shapes.iter())
+        .flat_map(|s| s.outer.iter().copied())
+        .collect();
+    let hull = parry2d_f64::transformation::convex_hull(&pts);
+    if hull.len() < 3 {
+        return Vec::new();
+    }
+    let (lo, hi) = geometry::bounds(&hull);
+    let mut out = Vec::new();
+    for j in map.within_box(lo, hi, 0.0) {
+        if j == i || j == k || !map.same_level(i, j) {
+            continue;
+        }
+        let area = &map.areas[j];
+        // A grid over the area's box in the map's own north: the same points however the map
+        // is turned.
+        let (east, north) = (map.direction(0.0), map.direction(90.0));
+        let extent = |v: &nalgebra::Vector2<f64>| {
+            area.shapes
+                .iter()
+                .flat_map(|s| s.outer.iter())
+                .map(|p| p.coords.dot(v))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+        };
+        let ((e0, e1), (n0, n1)) = (extent(&east), extent(&north));
+        let (mut whole, mut held) = (0u32, 0u32);
+        for a in 0..HULL_SAMPLES {
+            for b in 0..HULL_SAMPLES {
+                let t = |n: u32| (f64::from(n) + 0.5) / f64::from(HULL_SAMPLES);
+                let p = geometry::P2::from(
+                    east * (e0 + (e1 - e0) * t(a)) + north * (n0 + (n1 - n0) * t(b)),
+                );
+                if map.contains(j, &p) {
+                    whole += 1;
+                    held += u32::from(in_hull(&p, &hull));
+                }
+            }
+        }
+        if whole == 0 {
+            continue;
+        }
+        let f = f64::from(held) / f64::from(whole);
+        let (gi, ui) = map.offset_from(i, &area.centroid);
+        let (gk, uk) = map.offset_from(k, &area.centroid);
+        if f < HULL_MIN - TIE_METRES || gi <= 0.0 || gk <= 0.0 || ui.dot(&uk) / (ui.norm() * uk.norm()) > APART {
+            continue;
+        }
+        out.push((j, f));
+    }
+    out
+}
+
+/// Whether `p` lies in the convex polygon `hull`, or within [`TIE_METRES`] of it: a point on its
+/// edge is in whichever way rounding falls after the map is turned.
+fn in_hull(p: &geometry::P2, hull: &[geometry::P2]) -> bool {
+    let sign = geometry::signed_area(hull).signum();
+    hull.iter().zip(hull.iter().cycle().skip(1)).all(|(a, b)| {
+        let edge = b - a;
+        sign * edge.perp(&(p - a)) >= -TIE_METRES * edge.norm()
+    })
 }
 
 /// The middle of the gap between areas `i` and `k`, where a robot can stand.

@@ -124,3 +124,16 @@ fn a_size_superlative_that_is_not_a_size_word_is_refused() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_direction_pick_that_is_not_a_direction_is_refused() {
+    let (_, err) = refused(
+        "direction_picks: [\"easternmost\"",
+        "direction_picks: [\"furthest\", \"easternmost\"",
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains("furthest") && msg.contains("direction_picks"),
+        "{msg}"
+    );
+}

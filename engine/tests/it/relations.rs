@@ -360,3 +360,58 @@ fn a_side_of_a_place_that_holds_others_includes_what_borders_it_there() {
         .unwrap();
     assert_eq!(goal(&g), "desk", "{:?}", g.top);
 }
+
+/// A hall (x 0-10, y 0-12) with a notch on its east side (x 8-10, y 2-10) holding three small
+/// rooms n (north), m, s, and a corridor along the east (x 10-12, y -5 to 20); an office east
+/// of the corridor.
+fn notched_hall() -> Engine {
+    use crate::common::{engine_of, raw_map, rect};
+    let hall = beliefnav_engine::map::RawArea::new(
+        "hall",
+        "meeting room",
+        vec![
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 2.0),
+            (8.0, 2.0),
+            (8.0, 10.0),
+            (10.0, 10.0),
+            (10.0, 12.0),
+            (0.0, 12.0),
+        ],
+    );
+    let areas = vec![
+        hall,
+        rect("s", "storage", 8.0, 2.0, 10.0, 4.6),
+        rect("m", "storage", 8.0, 4.6, 10.0, 7.3),
+        rect("n", "storage", 8.0, 7.3, 10.0, 10.0),
+        rect("corridor", "corridor", 10.0, -5.0, 12.0, 20.0),
+        rect("office", "office", 12.0, 0.0, 18.0, 12.0),
+    ];
+    engine_of(raw_map("notched hall", areas))
+}
+
+#[test]
+fn between_two_places_facing_along_a_stretch_is_every_area_along_it() {
+    let e = notched_hall();
+    // The line between the hall's and the corridor's centres crosses only the middle room;
+    // all three lie between the two.
+    let g = e
+        .ground("the storage room between the meeting room and the corridor")
+        .unwrap();
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    let p = |id: &str| g.top.iter().find(|t| t.id == id).map_or(0.0, |t| t.p);
+    assert!(p("n") > 0.3 && p("m") > 0.3 && p("s") > 0.3, "{:?}", g.top);
+    let g = e
+        .ground(
+            "the northernmost of the three storage rooms between the meeting room and the corridor",
+        )
+        .unwrap();
+    assert_eq!(
+        g.goal.as_ref().map(|g| g.id.as_str()),
+        Some("n"),
+        "{:?}",
+        g.top
+    );
+    assert_eq!(g.status, Status::Ok, "{:?}", g.question);
+}

@@ -81,6 +81,53 @@ fn a_group_pick_ranks_inside_the_group() {
     );
 }
 
+/// Two corridors running east-west, north (y 9-11) and south (y 0-2), and a third running
+/// north-south far below them (x 40-42, y -30 to 0), with rooms along them.
+fn three_corridors() -> Engine {
+    use crate::common::{engine_of, raw_map, rect};
+    let mut areas = vec![
+        rect("cn", "corridor", 0.0, 9.0, 40.0, 11.0),
+        rect("cs", "corridor", 0.0, 0.0, 40.0, 2.0),
+        rect("cw", "corridor", 40.0, -30.0, 42.0, 11.0),
+    ];
+    for k in 0..4 {
+        let x = 10.0 * f64::from(k);
+        areas.push(rect(&format!("r{k}"), "office", x, 2.0, x + 10.0, 9.0));
+        areas.push(rect(
+            &format!("s{k}"),
+            "office",
+            42.0,
+            -30.0 + 7.5 * f64::from(k),
+            50.0,
+            -22.5 + 7.5 * f64::from(k),
+        ));
+    }
+    engine_of(raw_map("three corridors", areas))
+}
+
+#[test]
+fn the_words_that_say_which_areas_go_before_the_pick_among_them() {
+    let e = three_corridors();
+    // The group is the two corridors running east-west; "the lower" of them is the south one,
+    // though the north-south corridor reaches much lower. The count fits the group.
+    is!(e, "the lower of the two long east-west corridors" => "cs", StepKind::Precise);
+    is!(e, "the southern of the two east-west corridors" => "cs", StepKind::Precise);
+    // A picking direction needs no count ("the northernmost of ...").
+    is!(e, "the northernmost of the east-west corridors" => "cn", StepKind::Precise);
+    let g = ground(&e, "the southernmost of the corridors");
+    assert_eq!(
+        g.goal.as_ref().map(|g| g.id.as_str()),
+        Some("cw"),
+        "{:?}",
+        g.top
+    );
+    assert!(
+        g.chain.iter().all(|c| c.kind != StepKind::Directional),
+        "{:?}",
+        g.chain
+    );
+}
+
 #[test]
 fn exclusion_takes_the_described_place_out_of_the_candidates() {
     let e = engine("maps/spine.geojson");

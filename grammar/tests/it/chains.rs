@@ -504,6 +504,31 @@ fn group_picks_are_noun_phrases_not_directions() {
 }
 
 #[test]
+fn a_picking_direction_picks_from_a_group_with_no_count() {
+    // RON `direction_picks`: "the northernmost of the corridors" is the northernmost corridor;
+    // a direction that is no pick stays a side of its landmark ("the north of the building").
+    let c = parse("the northernmost of the east-west corridors");
+    assert!(c.destination.constraints.is_empty(), "{:?}", c.destination);
+    assert_eq!(c.destination.head.directions[0].angle, 90.0);
+    assert_eq!(words(&c.destination), ["corridor"]);
+    assert_eq!(c.destination.head.orientations[0].angle, 0.0);
+    for phrase in ["the north of the building", "north of the kitchen"] {
+        let c = parse(phrase);
+        assert!(
+            matches!(
+                c.destination.constraints[..],
+                [Constraint {
+                    relation: Relation::Directional { angle: 90.0, .. },
+                    ..
+                }]
+            ),
+            "{phrase}: {:?}",
+            c.destination
+        );
+    }
+}
+
+#[test]
 fn after_a_head_word_a_direction_of_a_counted_group_is_a_relation_to_it() {
     // The group pick reads before the first head word only: after one, "north of the two
     // phone booths" places the head relative to the pair.
