@@ -197,6 +197,10 @@ pub static CLASSES: &[Class] = &[
         REL.and(START).and(TYPO).and(EXACT),
         list
     ),
+    class!(runs, Some("K_RUNS"), NONE, list),
+    class!(runs_past, Some("K_RUNPAST"), NONE, list),
+    class!(connects, Some("K_CONNECTS"), NONE, list),
+    class!(connects_to, Some("K_CONNECTTO"), NONE, list),
     class!(
         relations,
         Some("K_RELATION"),

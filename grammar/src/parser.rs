@@ -535,13 +535,25 @@ impl<'a> Builder<'a> {
         let span = self.span(&p);
         let mut head = NounPhrase::default();
         let mut constraints = Vec::new();
+        let mut ways = Vec::new();
         for c in p.into_inner() {
             match c.as_rule() {
-                "np" | "side_np" | "way_np" => head = self.np(c),
-                "constraint" => constraints.push(self.constraint(c)),
+                "np" | "side_np" | "way_np" | "joined_np" => head = self.np(c),
+                "constraint" => match self.run_way(&c) {
+                    // The way is the head's: "the corridor that runs north-south" is "the
+                    // north-south corridor"; what it runs past stays a relation.
+                    Some((way, past)) => {
+                        ways.push(way);
+                        if past {
+                            constraints.push(self.constraint(c));
+                        }
+                    }
+                    None => constraints.push(self.constraint(c)),
+                },
                 _ => {}
             }
         }
+        head.orientations.extend(ways);
         Description {
             span,
             head,
@@ -588,6 +600,26 @@ impl<'a> Builder<'a> {
         };
         d.constraints.push(c);
         d
+    }
+
+    /// The axis a `runs` clause gives its head ("that runs north-south"; "running east" runs
+    /// east-west), and whether it names what the head runs past.
+    fn run_way(&self, c: &P) -> Option<(DirWord, bool)> {
+        let runs = c.clone().into_inner().find(|k| k.as_rule() == "runs")?;
+        let mut parts = runs.into_inner();
+        let way = parts.find(|k| matches!(k.as_rule(), "K_ORIENT" | "K_DIR"))?;
+        let token = self.token(&way);
+        let angle = if way.as_rule() == "K_ORIENT" {
+            self.vocab.orientations.get(&token.text).copied()
+        } else {
+            self.vocab
+                .directions
+                .get(&token.text)
+                .map(|a| a.rem_euclid(180.0))
+        }
+        .unwrap_or(0.0);
+        let past = parts.any(|k| k.as_rule() == "landmark");
+        Some((DirWord { token, angle }, past))
     }
 
     fn np(&self, p: P) -> NounPhrase {

@@ -227,6 +227,22 @@ pub struct Vocabulary {
     /// "the hallway that runs past A and B": a corridor next to each landmark.
     #[serde(default)]
     pub passes: Vec<String>,
+    /// "the corridor that runs north-south", "the corridors running east-west": before an
+    /// orientation or a direction, the axis the head runs along, as "the north-south corridor"
+    /// says it.
+    #[serde(default)]
+    pub runs: Vec<String>,
+    /// After such a way, what the head runs past: "the corridor that runs east past the pantry
+    /// and the print room" is also a corridor next to each (as `passes`).
+    #[serde(default)]
+    pub runs_past: Vec<String>,
+    /// "the hallway leading up to the north exit", "the passage connecting the west corridor to
+    /// the west exit": a corridor next to each landmark (as `passes`), the second after one of
+    /// `connects_to`. Not typo targets: "leading" is one letter from "loading".
+    #[serde(default)]
+    pub connects: Vec<String>,
+    #[serde(default)]
+    pub connects_to: Vec<String>,
     /// Relations to one landmark, each evaluated by one file of `engine/src/relations/`:
     /// `"diagonally across from": Diagonal`. The value is the relation (a
     /// [`PlaceRelation`], with its parameters when it has any); the grammar reads every phrase

@@ -165,7 +165,9 @@ fn hull_band(cx: &Context, i: usize, k: usize) -> Vec<(usize, f64)> {
                 .iter()
                 .flat_map(|s| s.outer.iter())
                 .map(|p| p.coords.dot(v))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x), hi.max(x))
+                })
         };
         let ((e0, e1), (n0, n1)) = (extent(&east), extent(&north));
         let (mut whole, mut held) = (0u32, 0u32);
@@ -187,7 +189,11 @@ fn hull_band(cx: &Context, i: usize, k: usize) -> Vec<(usize, f64)> {
         let f = f64::from(held) / f64::from(whole);
         let (gi, ui) = map.offset_from(i, &area.centroid);
         let (gk, uk) = map.offset_from(k, &area.centroid);
-        if f < HULL_MIN - TIE_METRES || gi <= 0.0 || gk <= 0.0 || ui.dot(&uk) / (ui.norm() * uk.norm()) > APART {
+        if f < HULL_MIN - TIE_METRES
+            || gi <= 0.0
+            || gk <= 0.0
+            || ui.dot(&uk) / (ui.norm() * uk.norm()) > APART
+        {
             continue;
         }
         out.push((j, f));

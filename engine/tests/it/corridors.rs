@@ -689,3 +689,30 @@ fn a_room_by_a_corridors_bend_is_sided_by_the_wall_it_turns_to_it() {
         .unwrap();
     assert_eq!(goal(&g), "w0", "{:?}", g.top);
 }
+
+#[test]
+fn a_corridor_named_by_the_places_it_joins_is_the_one_next_to_each() {
+    // maps/annex.geojson: C6 joins the west corridor C2 to the west exit, C8 leads to the north
+    // emergency exit, C7 passes the pantry and the print station.
+    let e = engine("maps/annex.geojson");
+    for (phrase, id) in [
+        (
+            "the short hallway connecting the west corridor to the west exit",
+            "C6",
+        ),
+        ("the hallway leading up to the north emergency exit", "C8"),
+        (
+            "the corridor linking the pantry and the print station",
+            "C7",
+        ),
+    ] {
+        let g = e.ground(phrase).unwrap();
+        assert_eq!(goal(&g), id, "{phrase}: {:?}", g.top);
+        assert_eq!(g.status, Status::Ok, "{phrase}: {:?}", g.question);
+        assert!(
+            g.chain.iter().any(|c| c.rule.starts_with("connects[")),
+            "{phrase}: {:?}",
+            g.chain
+        );
+    }
+}

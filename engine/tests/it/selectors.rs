@@ -129,6 +129,17 @@ fn the_words_that_say_which_areas_go_before_the_pick_among_them() {
 }
 
 #[test]
+fn the_way_a_corridor_runs_and_what_it_runs_past_pick_it() {
+    let e = three_corridors();
+    is!(e, "the corridor that runs north-south" => "cw", StepKind::Precise);
+    is!(e, "the southernmost of the corridors running east-west" => "cs", StepKind::Precise);
+    // Both east-west corridors pass r0; only the north-south one passes s1 too.
+    let g = ground(&e, "the corridor running east past r0");
+    assert_ne!(g.status, Status::Ok, "{:?}", g.top);
+    is!(e, "the corridor that runs north past s1 and s2" => "cw", StepKind::Precise);
+}
+
+#[test]
 fn exclusion_takes_the_described_place_out_of_the_candidates() {
     let e = engine("maps/spine.geojson");
     is!(e, "the phone booth on the north side that is not next to whitney" => "203", StepKind::Exclusion);

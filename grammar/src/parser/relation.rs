@@ -18,8 +18,10 @@ impl Builder<'_> {
             | "order" | "origin" | "before" => {
                 self.landmark_relation(kind, &parts, lm.next().expect("landmark"))
             }
-            "floor_of" | "wall" | "outside" | "on_place" | "middle" | "passes"
-            | "landmark_frame" => self.place_relation(kind, &parts, lm.map(|l| *l).collect()),
+            "floor_of" | "wall" | "outside" | "on_place" | "middle" | "passes" | "runs"
+            | "connects" | "landmark_frame" => {
+                self.place_relation(kind, &parts, lm.map(|l| *l).collect())
+            }
             "named" => {
                 let key = first_key(&parts);
                 let relation = self.vocab.relations.get(&key).copied();
@@ -160,7 +162,12 @@ impl Builder<'_> {
         let is_landmark = |c: &P| {
             matches!(
                 c.as_rule(),
-                "landmark" | "side_landmark" | "framed_landmark" | "crossed" | "way_landmark"
+                "landmark"
+                    | "side_landmark"
+                    | "framed_landmark"
+                    | "crossed"
+                    | "way_landmark"
+                    | "joined_landmark"
             )
         };
         let landmarks: Vec<Box<Description>> = parts
@@ -306,6 +313,8 @@ impl Builder<'_> {
                 (PlaceRelation::Middle, format!("{class}[{key:?}]"))
             }
             "passes" => (PlaceRelation::Passes, format!("passes[{key:?}]")),
+            "runs" => (PlaceRelation::Passes, format!("runs[{key:?}] + runs_past")),
+            "connects" => (PlaceRelation::Passes, format!("connects[{key:?}]")),
             "landmark_frame" => {
                 let angle = self.vocab.landmark_frame.get(&key).copied().unwrap_or(0.0);
                 let hint = parts

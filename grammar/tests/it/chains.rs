@@ -529,6 +529,62 @@ fn a_picking_direction_picks_from_a_group_with_no_count() {
 }
 
 #[test]
+fn the_way_a_head_runs_is_its_orientation_and_what_it_runs_past_a_relation() {
+    // RON `runs`: "the corridor that runs north-south" is "the north-south corridor".
+    let c = parse("the corridor that runs north-south");
+    assert!(c.destination.constraints.is_empty(), "{:?}", c.destination);
+    assert_eq!(c.destination.head.orientations[0].angle, 90.0);
+    // A direction gives its axis: running east is running east-west.
+    let c = parse("the corridor running west past the pantry and the print room");
+    assert_eq!(c.destination.head.orientations[0].angle, 0.0);
+    match &c.destination.constraints[..] {
+        [k] => match &k.relation {
+            Relation::Place { landmarks, .. } => {
+                assert_eq!(words(&landmarks[0]), ["pantry"]);
+                assert_eq!(words(&landmarks[1]), ["print", "room"]);
+            }
+            r => panic!("{r:?}"),
+        },
+        ks => panic!("{ks:?}"),
+    }
+    // "going east" stays the way the robot walks, and "runs north of X" no way of running.
+    let c = parse("the first office on the south corridor going east");
+    assert!(
+        c.destination.head.orientations.is_empty(),
+        "{:?}",
+        c.destination
+    );
+    let c = parse("the corridor that runs north of the kitchen");
+    assert!(
+        c.destination.head.orientations.is_empty(),
+        "{:?}",
+        c.destination
+    );
+}
+
+#[test]
+fn the_places_a_corridor_joins_are_its_landmarks_but_a_connecting_passage_is_a_name() {
+    let c = parse("the passage connecting the west corridor to the west exit by the lifts");
+    match &c.destination.constraints[..] {
+        // The relation after the places joined is the head's.
+        [k, by] => {
+            match &k.relation {
+                Relation::Place { landmarks, .. } => {
+                    assert_eq!(words(&landmarks[0]), ["corridor"]);
+                    assert_eq!(words(&landmarks[1]), ["exit"]);
+                }
+                r => panic!("{r:?}"),
+            }
+            assert_eq!(by.phrase.text, "by");
+        }
+        ks => panic!("{ks:?}"),
+    }
+    let c = parse("the small connecting passage");
+    assert_eq!(words(&c.destination), ["connecting", "passage"]);
+    assert!(c.destination.constraints.is_empty());
+}
+
+#[test]
 fn after_a_head_word_a_direction_of_a_counted_group_is_a_relation_to_it() {
     // The group pick reads before the first head word only: after one, "north of the two
     // phone booths" places the head relative to the pair.
