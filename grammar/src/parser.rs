@@ -511,7 +511,7 @@ impl<'a> Builder<'a> {
             match c.as_rule() {
                 "description" => head = Some(self.description(c)),
                 "attachment" => {
-                    if let Some(d) = c.into_inner().next() {
+                    if let Some(d) = c.into_inner().find(|d| d.as_rule() == "description") {
                         let a = self.clause_landmark(self.description(d));
                         let a = match appositions.last_mut().or(head.as_mut()) {
                             Some(part) if self.only_conjunction(link) => {

@@ -716,3 +716,22 @@ fn a_corridor_named_by_the_places_it_joins_is_the_one_next_to_each() {
         );
     }
 }
+
+#[test]
+fn a_place_said_before_the_verb_is_where_the_rest_is() {
+    let e = office();
+    let plain = e
+        .ground("the second office on the north side of the south corridor counting from the west")
+        .unwrap();
+    let fronted = e
+        .ground("on the north side of the south corridor, go to the second office counting from the west")
+        .unwrap();
+    assert_eq!(goal(&fronted), goal(&plain), "{:?}", fronted.top);
+    assert_eq!(
+        fronted.status,
+        Status::Ok,
+        "{:?} {:?}",
+        fronted.question,
+        fronted.unmatched
+    );
+}

@@ -65,6 +65,29 @@ fn opener_is_stripped() {
 }
 
 #[test]
+fn a_verb_after_a_place_said_first_opens_the_rest() {
+    // "on the north side of the south corridor, go to the second office": the place said first
+    // is the head, the rest an apposition of it, and "go to" no word of the office.
+    let input = "on the north side of the south corridor, go to the second office";
+    let c = parse(input);
+    assert!(matches!(
+        c.destination.constraints[..],
+        [Constraint {
+            relation: Relation::Directional { angle: 90.0, .. },
+            ..
+        }]
+    ));
+    let [office] = &c.destination.appositions[..] else {
+        panic!("{:?}", c.destination.appositions)
+    };
+    assert_eq!(words(office), ["office"]);
+    assert_eq!(at(input, office.span), "the second office");
+    // The same after a carry verb: what is carried is no place either.
+    let c = parse("in the west wing, take the parcels to the meeting room");
+    assert_eq!(words(&c.destination.appositions[0]), ["meeting", "room"]);
+}
+
+#[test]
 fn what_a_carry_verb_carries_is_part_of_the_opener() {
     let input = "take the spare cables to the team room beside the rack room";
     let c = parse(input);
