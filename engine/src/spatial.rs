@@ -41,11 +41,11 @@ pub(crate) fn rank_by_shape(
     which: Adjectives,
 ) -> Vec<String> {
     let mut rules = Vec::new();
-    let picking = |s: &&beliefnav_grammar::SizeWord| s.compares || s.extreme;
+    let picking = which == Adjectives::Picking;
     let sizes = np
         .sizes
         .iter()
-        .filter(|s| picking(s) == (which == Adjectives::Picking));
+        .filter(|s| (s.compares || s.extreme) == picking);
     for s in sizes {
         let sign = if s.order == SizeOrder::Larger {
             1.0
@@ -72,7 +72,7 @@ pub(crate) fn rank_by_shape(
             rules.push(format!("sizes[{:?}]", s.token.text));
         }
     }
-    if which == Adjectives::Picking {
+    if picking {
         return rules;
     }
     for o in &np.orientations {

@@ -32,32 +32,19 @@ fn beliefnav(cache_home: &std::path::Path) -> Command {
 #[test]
 fn eval_with_minilm_matches_by_meaning() {
     let cache = tempfile::tempdir().unwrap();
-    let out = beliefnav(cache.path())
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the urinal",
-            "--map",
-            "maps/office.ron",
+    let model = model_dir();
+    let out = urinal_output(
+        cache.path(),
+        None,
+        &[
             "--embedder",
             "minilm",
-            "--format",
-            "json",
             "--model-dir",
-        ])
-        .arg(model_dir())
-        .output()
-        .unwrap();
-    let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // An answer, either restroom: `ok` (exit 0) or `ambiguous` between the two (exit 4).
-    let code = out.status.code();
-    let expected = if g["status"] == "ambiguous" { 4 } else { 0 };
-    assert_eq!(
-        code,
-        Some(expected),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+            model.to_str().unwrap(),
+        ],
     );
+    let g: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
     assert_eq!(g["matcher"], "minilm");
     // Two restrooms match `urinal`: ok (exit 0) or ambiguous (exit 4), nothing else.
     let code = match g["status"].as_str() {
@@ -65,7 +52,12 @@ fn eval_with_minilm_matches_by_meaning() {
         Some("ambiguous") => 4,
         other => panic!("status {other:?}: {g:#}"),
     };
-    assert_eq!(out.status.code(), Some(code), "{g:#}");
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{g:#} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let goal = g["goal"]["id"].as_str().unwrap_or_default();
     assert!(goal == "wc-m" || goal == "wc-w", "{g:#}");
     let word = g["trace"]
@@ -189,30 +181,38 @@ fn bench_phrase_readings_list_every_kind_for_calibration() {
 }
 
 /// `eval --format json` of "the urinal" on the office map with `extra` flags and
-/// BELIEFNAV_EMBEDDER set to `env` (unset for `None`): the JSON answer and stderr.
-fn urinal(
+/// BELIEFNAV_EMBEDDER set to `env` (unset for `None`): the process's output.
+fn urinal_output(
     cache: &std::path::Path,
     env: Option<&str>,
     extra: &[&str],
-) -> (serde_json::Value, String) {
+) -> std::process::Output {
     let mut cmd = beliefnav(cache);
     match env {
         Some(v) => cmd.env("BELIEFNAV_EMBEDDER", v),
         None => cmd.env_remove("BELIEFNAV_EMBEDDER"),
     };
-    let out = cmd
-        .args([
-            "eval",
-            "rules/default.ron",
-            "the urinal",
-            "--map",
-            "maps/office.ron",
-            "--format",
-            "json",
-        ])
-        .args(extra)
-        .output()
-        .unwrap();
+    cmd.args([
+        "eval",
+        "rules/default.ron",
+        "the urinal",
+        "--map",
+        "maps/office.ron",
+        "--format",
+        "json",
+    ])
+    .args(extra)
+    .output()
+    .unwrap()
+}
+
+/// [`urinal_output`]'s JSON answer and stderr.
+fn urinal(
+    cache: &std::path::Path,
+    env: Option<&str>,
+    extra: &[&str],
+) -> (serde_json::Value, String) {
+    let out = urinal_output(cache, env, extra);
     let g = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
     (g, String::from_utf8_lossy(&out.stderr).into_owned())

@@ -577,6 +577,24 @@ impl Map {
         self.areas[i].shapes.iter().any(|s| s.contains(p))
     }
 
+    /// The unit normal of area `i`'s wall from `p` to `q` that leaves the area: one side of a
+    /// wall is in it along all of the wall (tested at its middle, so a concave outline's wall is
+    /// judged right, where the direction from the centre may point the other way). `None` for a
+    /// wall of no length.
+    pub(crate) fn outward_normal(&self, i: usize, p: P2, q: P2) -> Option<nalgebra::Vector2<f64>> {
+        let len = (q - p).norm();
+        if len < 1e-9 {
+            return None;
+        }
+        let n = nalgebra::Vector2::new(-(q - p).y, (q - p).x) / len;
+        let mid = P2::from((p.coords + q.coords) / 2.0);
+        Some(if self.contains(i, &(mid + n * 1e-3)) {
+            -n
+        } else {
+            n
+        })
+    }
+
     /// The point of area `area`'s door nearest `at`; `None` for an area with no door.
     pub fn nearest_door(&self, area: usize, at: &P2) -> Option<P2> {
         self.doors

@@ -47,20 +47,10 @@ pub(crate) fn whole(map: &Map, probe: f64) -> Vec<Piece> {
             for ring in std::iter::once(&shape.outer).chain(&shape.holes) {
                 for k in 0..ring.len() {
                     let (p, q) = (ring[k], ring[(k + 1) % ring.len()]);
-                    let len = (q - p).norm();
-                    if len < 1e-9 {
+                    let Some(n) = map.outward_normal(i, p, q) else {
                         continue;
-                    }
-                    let pieces = (len / PIECE).ceil().clamp(1.0, 64.0) as usize;
-                    let n0 = Vector2::new(-(q - p).y, (q - p).x) / len;
-                    // The normal that leaves this area: one side of a wall is in it, along all
-                    // of the wall.
-                    let mid = P2::from((p.coords + q.coords) / 2.0);
-                    let n = if map.contains(i, &(mid + n0 * 1e-3)) {
-                        -n0
-                    } else {
-                        n0
                     };
+                    let pieces = ((q - p).norm() / PIECE).ceil().clamp(1.0, 64.0) as usize;
                     for s in 0..pieces {
                         let a0 = p + (q - p) * (s as f64 / pieces as f64);
                         let b0 = p + (q - p) * ((s + 1) as f64 / pieces as f64);

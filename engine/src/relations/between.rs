@@ -151,15 +151,16 @@ fn hull_band(cx: &Context, i: usize, k: usize) -> Vec<(usize, f64)> {
         return Vec::new();
     }
     let (lo, hi) = geometry::bounds(&hull);
+    // A grid over each area's box in the map's own north: the same points however the map is
+    // turned.
+    let (east, north) = (map.direction(0.0), map.direction(90.0));
+    let t = |n: u32| (f64::from(n) + 0.5) / f64::from(HULL_SAMPLES);
     let mut out = Vec::new();
     for j in map.within_box(lo, hi, 0.0) {
         if j == i || j == k || !map.same_level(i, j) {
             continue;
         }
         let area = &map.areas[j];
-        // A grid over the area's box in the map's own north: the same points however the map
-        // is turned.
-        let (east, north) = (map.direction(0.0), map.direction(90.0));
         let extent = |v: &nalgebra::Vector2<f64>| {
             area.shapes
                 .iter()
@@ -173,7 +174,6 @@ fn hull_band(cx: &Context, i: usize, k: usize) -> Vec<(usize, f64)> {
         let (mut whole, mut held) = (0u32, 0u32);
         for a in 0..HULL_SAMPLES {
             for b in 0..HULL_SAMPLES {
-                let t = |n: u32| (f64::from(n) + 0.5) / f64::from(HULL_SAMPLES);
                 let p = geometry::P2::from(
                     east * (e0 + (e1 - e0) * t(a)) + north * (n0 + (n1 - n0) * t(b)),
                 );

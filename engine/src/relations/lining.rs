@@ -164,18 +164,13 @@ const WALL_SAMPLES: u32 = 5;
 /// where `e` points, counting only walls whose way runs across `e`'s sides; `None` when none
 /// does (a room at the end of an arm, or in a corner between two arms that both run along `e`).
 fn contact_side(map: &Map, i: usize, j: usize, e: &Vector2<f64>) -> Option<f64> {
-    let c = map.areas[i].centroid;
     let (mut toward, mut across) = (0.0, 0.0);
     for seg in map.areas[i].shapes.iter().flat_map(|s| s.segments()) {
-        let d = seg.b - seg.a;
-        let len = d.norm();
-        if len < 1e-9 {
+        // Into the room across the wall.
+        let Some(n) = map.outward_normal(i, seg.a, seg.b).map(|n| -n) else {
             continue;
-        }
-        let mut n = Vector2::new(-d.y, d.x) / len;
-        if n.dot(&(c - seg.a)) < 0.0 {
-            n = -n;
-        }
+        };
+        let (d, len) = (seg.b - seg.a, (seg.b - seg.a).norm());
         // A wall faces the corridor where the corridor lies just beyond it: a wall's thickness
         // out, and half a metre into the corridor. A room's side walls end at the corridor but
         // have the next room beyond them.
