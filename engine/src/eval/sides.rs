@@ -1,12 +1,13 @@
 //! "the fourth classroom on the north side, counting from the west end": a side named with no
 //! landmark, when the head's candidates line one corridor, is that corridor's side, the row that
-//! lines it there, by the corridor's own axis. On a plan drawn askew the map's north ranks the
+//! lines it there, by the corridor's own axis (by the arm of it by each room, where it is drawn
+//! with arms or widens at an end). On a plan drawn askew the map's north ranks the
 //! rooms of both rows together (the north row's west end lies south of the south row's east
 //! end); a person reading the plan means the row.
 //!
 //! Only where the reading is clear: a compass side (not a corner), most candidates have a door
-//! onto one straight corridor, the direction named runs across it (not along it: "the east side" of an east-west corridor
-//! is its east part), and rooms line it on both sides. Otherwise the side ranks by the map's
+//! onto one corridor, the direction named runs across it (not along it: "the east side" of an
+//! east-west corridor is its east part), and rooms line it on both sides. Otherwise the side ranks by the map's
 //! direction, as before.
 
 use beliefnav_grammar::{Constraint, DirMode, Relation};
@@ -74,22 +75,20 @@ impl Eval<'_> {
             return None;
         }
         let axis = Axis::of(map, &[k])?;
-        if !axis.straight(map, &[k]) {
+        // A corridor drawn with arms, or widening at an end, is sided by each room's arm of it
+        // (lining.rs); a straight one by its own axis, across which the direction must run.
+        let straight = axis.straight(map, &[k]);
+        let e = map.direction(angle);
+        if straight && axis.across().dot(&e).abs() < lining::ACROSS {
             return None;
         }
-        let n = axis.across();
-        let cos = n.dot(&map.direction(angle));
-        if cos.abs() < lining::ACROSS {
-            return None;
-        }
-        // An area whose centre lies on the axis (at the corridor's end) is on neither side.
-        let side = |j: usize| axis.off(&map.areas[j].centroid) * cos.signum() > ON_AXIS;
         let mut row = vec![false; w.len()];
         let mut lined = 0;
         for (&j, ks) in cands.iter().zip(&opening) {
             if ks.contains(&k) {
                 lined += 1;
-                row[j] = side(j);
+                row[j] = lining::side_of(map, k, &axis, straight, j, &e, ON_AXIS)
+                    .is_some_and(|s| s > 0.5);
             }
         }
         let on_side = row.iter().filter(|&&r| r).count();

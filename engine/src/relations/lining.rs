@@ -114,36 +114,9 @@ impl Lining {
                 if map.gap_within(i, j, BESIDE).is_none() {
                     continue;
                 }
-                let c = map.areas[i].centroid;
-                let axis = if straight {
-                    whole
-                } else {
-                    match Axis::local(map, &[j], c, LOCAL_REACH) {
-                        Some((a, true)) => a,
-                        // By a junction the part has arms too, and no one arm's axis sides the
-                        // room: the way from where it meets the corridor into the room does.
-                        _ => {
-                            if let Some(s) = contact_side(map, i, j, &e) {
-                                lined[i] += lj;
-                                on_side[i] += lj * s;
-                            }
-                            continue;
-                        }
-                    }
-                };
-                let t = axis.t(&c);
-                if t < axis.lo || t > axis.hi {
-                    continue;
-                }
-                let n = axis.across();
-                let cos = n.dot(&e);
-                if cos.abs() < ACROSS {
-                    continue;
-                }
-                let off = axis.off(&c);
-                lined[i] += lj;
-                if off * cos > 0.0 {
-                    on_side[i] += lj;
+                if let Some(s) = side_of(map, j, &whole, straight, i, &e, 0.0) {
+                    lined[i] += lj;
+                    on_side[i] += lj * s;
                 }
             }
         }
@@ -153,6 +126,47 @@ impl Lining {
             .map(|(&l, &s)| (l > 0.0).then(|| s / l))
             .collect()
     }
+}
+
+/// How much of area `i`, which lines corridor `j` (whose whole axis is `whole`, `straight` or
+/// drawn with arms), lies on the side of `j` that `e` points to: 1 or 0 by the corridor's axis
+/// where `i` is (its centre more than `margin` metres off it), a share by the walls `i` turns to
+/// the corridor by a junction ([`contact_side`]). `None` where no axis sides it: past the
+/// corridor's ends, on its axis, or where `e` runs along the corridor there (more than
+/// [`ACROSS`] off its sides).
+pub(crate) fn side_of(
+    map: &Map,
+    j: usize,
+    whole: &Axis,
+    straight: bool,
+    i: usize,
+    e: &Vector2<f64>,
+    margin: f64,
+) -> Option<f64> {
+    let c = map.areas[i].centroid;
+    let axis = if straight {
+        *whole
+    } else {
+        match Axis::local(map, &[j], c, LOCAL_REACH) {
+            Some((a, true)) => a,
+            // By a junction the part has arms too, and no one arm's axis sides the room: the
+            // way from where it meets the corridor into the room does.
+            _ => return contact_side(map, i, j, e),
+        }
+    };
+    let t = axis.t(&c);
+    if t < axis.lo || t > axis.hi {
+        return None;
+    }
+    let cos = axis.across().dot(e);
+    if cos.abs() < ACROSS {
+        return None;
+    }
+    let off = axis.off(&c) * cos.signum();
+    if off.abs() < margin {
+        return None;
+    }
+    Some(if off > 0.0 { 1.0 } else { 0.0 })
 }
 
 /// Points sampled along each of a room's walls to tell how much of the wall faces the corridor.

@@ -591,8 +591,10 @@ fn on_a_row_is_in_it() {
 }
 
 /// Two rows of five offices either side of a corridor, the whole drawn turned 25 degrees
-/// clockwise: the north row's west end lies south of the south row's east end.
-fn askew_rows() -> Engine {
+/// clockwise: the north row's west end lies south of the south row's east end. With `lobby` the
+/// corridor widens at its west end into a lobby drawn as part of it, so it fills less than half
+/// of its axis's box (as the real corridor of IMDF level 3:2 does).
+fn askew_rows_with(lobby: bool) -> Engine {
     use crate::common::{engine_of, raw_map};
     let (s, c) = (-25f64).to_radians().sin_cos();
     let turn = |x: f64, y: f64| (x * c - y * s, x * s + y * c);
@@ -600,7 +602,24 @@ fn askew_rows() -> Engine {
         let pts = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
         beliefnav_engine::map::RawArea::new(id, cat, pts.iter().map(|p| turn(p.0, p.1)).collect())
     };
-    let mut areas = vec![area("hall", "corridor", 0.0, 5.0, 50.0, 8.0)];
+    let hall = if lobby {
+        let pts = [
+            (-12.0, -4.0),
+            (0.0, -4.0),
+            (0.0, 5.0),
+            (50.0, 5.0),
+            (50.0, 8.0),
+            (-12.0, 8.0),
+        ];
+        beliefnav_engine::map::RawArea::new(
+            "hall",
+            "corridor",
+            pts.iter().map(|p| turn(p.0, p.1)).collect(),
+        )
+    } else {
+        area("hall", "corridor", 0.0, 5.0, 50.0, 8.0)
+    };
+    let mut areas = vec![hall];
     for k in 0..5 {
         let x = 10.0 * k as f64;
         areas.push(area(&format!("s{k}"), "office", x, 0.0, x + 10.0, 5.0));
@@ -611,26 +630,34 @@ fn askew_rows() -> Engine {
 
 #[test]
 fn a_side_without_a_landmark_is_the_row_of_the_corridor() {
-    let e = askew_rows();
     // "on the north side": the row lining the corridor on its north, by the corridor's axis,
-    // not the offices farthest north on the map (which mix both rows).
-    for (said, want) in [
-        (
-            "the fourth office on the north side, counting from the west end",
-            "n3",
-        ),
-        (
-            "the second office on the south side, counting from the east",
-            "s3",
-        ),
-    ] {
-        let g = e.ground(said).unwrap();
-        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
-        let side = g
-            .trace
-            .iter()
-            .any(|t| t.chain.rule.contains("the row on that side of hall"));
-        assert!(side, "{said}: {:?}", g.trace);
+    // not the offices farthest north on the map (which mix both rows). A corridor that widens
+    // at one end is sided by the arm of it by each office.
+    for lobby in [false, true] {
+        let e = askew_rows_with(lobby);
+        for (said, want) in [
+            (
+                "the fourth office on the north side, counting from the west end",
+                "n3",
+            ),
+            (
+                "the second office on the south side, counting from the east",
+                "s3",
+            ),
+        ] {
+            let g = e.ground(said).unwrap();
+            assert_eq!(
+                crate::common::goal(&g),
+                want,
+                "{said} ({lobby}): {:?}",
+                g.top
+            );
+            let side = g
+                .trace
+                .iter()
+                .any(|t| t.chain.rule.contains("the row on that side of hall"));
+            assert!(side, "{said} ({lobby}): {:?}", g.trace);
+        }
     }
 }
 
