@@ -13,7 +13,10 @@
 use beliefnav_grammar::{Constraint, DirMode, Relation};
 
 use super::Eval;
-use crate::relations::{lining, pieces::Axis};
+use crate::relations::{
+    lining,
+    pieces::{Axis, BESIDE},
+};
 
 /// The share of the candidates that must open onto the one corridor.
 const MOST: f64 = 0.5;
@@ -84,8 +87,10 @@ impl Eval<'_> {
         }
         let mut row = vec![false; w.len()];
         let mut lined = 0;
+        // A room lines the corridor by a door onto it or a wall on it: a room entered through
+        // a lobby of its own still stands in the row ("the last classroom before the toilets").
         for (&j, ks) in cands.iter().zip(&opening) {
-            if ks.contains(&k) {
+            if ks.contains(&k) || map.gap_within(j, k, BESIDE).is_some() {
                 lined += 1;
                 row[j] = lining::side_of(map, k, &axis, straight, j, &e, ON_AXIS)
                     .is_some_and(|s| s > 0.5);

@@ -27,6 +27,18 @@ pub fn engine(map: &str) -> Engine {
     Engine::new(map, rules)
 }
 
+/// One level of the real PolyMap IMDF folder (maps/polymap-imdf, Apache-2.0).
+pub fn imdf_level(level: &str) -> Engine {
+    let rules = rules();
+    let opts = beliefnav_engine::map::LoadOptions {
+        level: Some(level),
+        ..Default::default()
+    };
+    let path = format!("{ROOT}/maps/polymap-imdf");
+    let map = Map::load_with(path.as_ref(), &opts, &rules.file.map).unwrap();
+    Engine::new(map, rules)
+}
+
 pub fn engine_of(raw: RawMap) -> Engine {
     let rules = rules();
     let map = Map::from_raw(raw, &rules.file.map).unwrap();

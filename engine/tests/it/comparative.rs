@@ -2,21 +2,13 @@
 //! "east of Y" best, while "the smallest X east of Y" ranks every area east of Y. On the real
 //! PolyMap IMDF level (maps/polymap-imdf, Apache-2.0).
 
-use beliefnav_engine::map::{LoadOptions, Map};
 use beliefnav_engine::result::Status;
 use beliefnav_engine::{rules::Rules, Engine};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn polymap() -> Engine {
-    let rules = crate::common::rules();
-    let opts = LoadOptions {
-        level: Some("Academic building №3:1"),
-        ..LoadOptions::default()
-    };
-    let path = format!("{ROOT}/maps/polymap-imdf");
-    let map = Map::load_with(path.as_ref(), &opts, &rules.file.map).unwrap();
-    Engine::new(map, rules)
+    crate::common::imdf_level("Academic building №3:1")
 }
 
 fn size(e: &Engine, id: &str) -> f64 {

@@ -735,3 +735,27 @@ fn a_place_said_before_the_verb_is_where_the_rest_is() {
         fronted.unmatched
     );
 }
+
+#[test]
+fn a_room_entered_through_its_own_lobby_still_stands_in_the_row() {
+    // The real IMDF level 3:5: classroom 509в, by the men's toilets, has no door onto the
+    // corridor (it is entered through 509) but its wall is on it, so it is in the north row.
+    let e = common::imdf_level("Academic building №3:5");
+    let g = e
+        .ground("the last classroom on the north side before you hit the men's toilets")
+        .unwrap();
+    assert!(
+        g.chain
+            .iter()
+            .any(|c| c.rule.contains("the row on that side of")),
+        "{:?}",
+        g.chain
+    );
+    let p = |label: &str| {
+        g.top
+            .iter()
+            .find(|t| t.label.contains(label))
+            .map_or(0.0, |t| t.p)
+    };
+    assert!(p("Classroom 509в") > 0.3, "{:?}", g.top);
+}
