@@ -90,6 +90,7 @@ pub static CLASSES: &[Class] = &[
     class!(particles, Some("K_PARTICLE"), NONE, list),
     class!(fillers, Some("K_FILLER"), NP.and(TYPO), list),
     class!(articles, Some("K_ARTICLE"), NP, list),
+    class!(demonstratives, Some("K_DEM"), NONE, list),
     class!(dummies, Some("K_DUMMY"), NP.and(TYPO), list),
     class!(clause_openers, Some("K_CLAUSE"), NP.and(TYPO), list),
     class!(conjunctions, Some("K_AND"), NP, list),

@@ -29,6 +29,10 @@ pub struct Vocabulary {
     #[serde(default)]
     pub compounds: Vec<String>,
     pub articles: Vec<String>,
+    /// "that", "those": the article of a noun phrase they begin ("west of that lonely room");
+    /// after a head word "that" is a clause opener.
+    #[serde(default)]
+    pub demonstratives: Vec<String>,
     /// Identity modifiers (the paper's dummy update): "right", "just", "one", "that sits".
     pub dummies: Vec<String>,
     /// Relative-clause openers; what follows them attaches to the head: "that", "which".

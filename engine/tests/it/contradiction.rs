@@ -84,16 +84,20 @@ fn a_sentence_read_only_in_part_is_answered_partial_with_the_rest_ignored() {
         .ground(input)
         .expect("a person's sentence is no parse error");
     assert_eq!(g.status, Status::Partial, "{:?}", g.ignored);
+    // "not that one" reads as taking the kitchen out, which would leave nothing; the rest
+    // cannot be read at all.
     let rest = g
         .ignored
         .iter()
-        .find(|i| i.text == "not that one but the next")
+        .find(|i| i.text == "but the next")
         .unwrap_or_else(|| panic!("the rest is ignored: {:?}", g.ignored));
-    assert_eq!(
-        &input[rest.span[0]..rest.span[1]],
-        "not that one but the next"
-    );
+    assert_eq!(&input[rest.span[0]..rest.span[1]], "but the next");
     assert!(rest.reason.contains("could not be read"), "{}", rest.reason);
+    assert!(
+        g.ignored.iter().any(|i| i.text == "not that one"),
+        "{:?}",
+        g.ignored
+    );
     let read = e.ground("the kitchen next to the lobby").unwrap();
     assert_eq!(
         g.goal.as_ref().map(|x| x.id.clone()),

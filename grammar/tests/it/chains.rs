@@ -831,3 +831,25 @@ fn a_part_that_only_says_how_to_count_orders_the_part_that_counts() {
     let c = common::parse("counting from the west end, the office on the south side");
     assert_eq!(c.destination.appositions.len(), 1, "{:?}", c.destination);
 }
+
+#[test]
+fn a_demonstrative_opens_a_landmark_and_that_after_a_head_opens_a_clause() {
+    // "of that lonely little classroom": the landmark of the relation, "that" its article.
+    let input = "the stairs to the west of that lonely little classroom";
+    let c = parse(input);
+    let [west] = &c.destination.constraints[..] else {
+        panic!("{:?}", c.destination.constraints)
+    };
+    assert!(matches!(west.relation, Relation::Directional { angle, .. } if angle == 180.0));
+    let room = landmark(west);
+    assert_eq!(words(room), ["classroom"]);
+    assert_eq!(
+        at(input, room.head.span.unwrap()),
+        "that lonely little classroom"
+    );
+    head!("go to those stairs" => ["stairs"]);
+    // After a head word "that" still opens a clause about it.
+    let c = parse("the room that faces the lobby");
+    assert_eq!(words(&c.destination), ["room"]);
+    assert_eq!(c.destination.appositions.len(), 1, "{:?}", c.destination);
+}

@@ -367,7 +367,7 @@ fn nested_plural_betweens_grow_the_tree_linearly() {
 fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
     // A person's sentence is no parse error: what reads is the destination, the rest is
     // reported (the evaluator lists it as ignored, so the answer is never `ok`).
-    let input = "the office next to the kitchen, not that one but the next";
+    let input = "the office next to the kitchen, not which one but the next";
     let c = parse(input);
     assert_eq!(words(&c.destination), ["office"]);
     assert_eq!(
@@ -375,8 +375,8 @@ fn a_sentence_that_cannot_be_read_on_keeps_its_readable_beginning() {
         "kitchen"
     );
     let unread = c.unread.expect("the rest is kept");
-    assert_eq!(at(input, unread.span), "not that one but the next");
-    assert_eq!(unread.text, "not that one but the next");
+    assert_eq!(at(input, unread.span), "not which one but the next");
+    assert_eq!(unread.text, "not which one but the next");
     // A phrase that reads to its end has nothing unread...
     assert!(parse("the office next to the kitchen").unread.is_none());
     // ...and one cut short ends in a relation with no place.
@@ -394,10 +394,10 @@ fn a_sentence_whose_first_words_cannot_be_read_is_read_from_the_next_word() {
     assert_eq!(skipped.text, "which");
     assert_eq!(words(&c.destination), ["toilets"]);
     // Both ends at once: a beginning and an end that do not read.
-    let input = "and the office next to the kitchen, not that one but the next";
+    let input = "and the office next to the kitchen, not which one but the next";
     let c = parse(input);
     assert_eq!(at(input, c.skipped.expect("beginning").span), "and");
-    assert_eq!(c.unread.expect("end").text, "not that one but the next");
+    assert_eq!(c.unread.expect("end").text, "not which one but the next");
     assert_eq!(words(&c.destination), ["office"]);
     // A phrase that reads from its first word skips nothing...
     assert!(parse("the toilets at the west end").skipped.is_none());
