@@ -58,8 +58,9 @@ pub struct Listed {
 #[derive(Debug, Default)]
 pub struct MapKinds {
     pub kinds: Vec<Kind>,
-    /// The normalised words of every kind's contents list: words the typo correction of
-    /// relation words leaves alone ("racks" is not "backs" in "full of computer racks").
+    /// The normalised words of every kind's contents list, and their stems: words the typo
+    /// correction of relation words leaves alone ("racks" is not "backs" in "full of computer
+    /// racks", nor "cooking" "looking").
     pub content_words: std::collections::HashSet<String>,
     vectors: OnceLock<Option<Vec<Vec<f32>>>>,
 }
@@ -128,10 +129,12 @@ impl MapKinds {
                 .filter(|l| !l.tokens.is_empty())
                 .collect();
         }
+        // Their stems too: "cooking" is the "cook" of a kitchen's list, not "looking".
         let content_words = kinds
             .iter()
             .flat_map(|k| &k.contents)
             .flat_map(|l| words(&l.text))
+            .flat_map(|w| [crate::text::stem(&w), w])
             .collect();
         MapKinds {
             kinds,

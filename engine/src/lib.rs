@@ -323,7 +323,10 @@ impl Engine {
     pub fn parse(&self, phrase: &str) -> Result<Command, ParseError> {
         let known = |w: &str| {
             let w = text::normalize_word(w);
-            self.index.get(&w).is_some() || self.kinds.content_words.contains(&w)
+            let content = &self.kinds.content_words;
+            self.index.get(&w).is_some()
+                || content.contains(&w)
+                || content.contains(&text::stem(&w))
         };
         self.rules.grammar.parse_with(phrase, &known)
     }

@@ -143,8 +143,15 @@ impl Ctx<'_> {
             let w = normalize_word(&t.text);
             doors.iter().any(|d| normalize_word(d) == w)
         };
-        // "the third door up": counted doors are the rooms behind them, no kind of place.
+        // "the third door up": counted doors are the rooms behind them, no kind of place; but
+        // "the two alarm doors" counts alarm doors, a door word right after a word of the head
+        // (which a synonym may take with it).
         let counted = np.ordinal.is_some() || np.count.is_some();
+        let after_word = |t: &Token| {
+            np.words
+                .iter()
+                .any(|w| w.span.end < t.span.start && t.span.start <= w.span.end + 1)
+        };
         let mut out: Vec<(&Token, bool)> = np
             .words
             .iter()
@@ -152,7 +159,7 @@ impl Ctx<'_> {
             .chain(
                 np.dummies
                     .iter()
-                    .filter(|t| !counted && is_door(t))
+                    .filter(|t| is_door(t) && (!counted || after_word(t)))
                     .map(|t| (t, true)),
             )
             .collect();

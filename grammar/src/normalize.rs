@@ -132,7 +132,8 @@ impl Normalized {
 
     /// Keeps a hyphen inside a word when the words on both sides of it make one of the
     /// compounds `is_compound` knows (given as "cut through", lower case): "cut-through",
-    /// "check-in" are one word, not a head and a relation; "north-east" still splits. The kept
+    /// "check-in", "back-of-house" are one word, not a head and a relation; "north-east" still
+    /// splits. The kept
     /// hyphen is the non-breaking one ids keep, so the words of the place split there again.
     pub fn join_compounds(&mut self, is_compound: &dyn Fn(&str) -> bool) {
         let mut tokens = Vec::new();
@@ -152,11 +153,17 @@ impl Normalized {
         for (start, end) in tokens.into_iter().rev() {
             let token = self.text[start..end].to_string();
             let parts: Vec<&str> = token.split('-').collect();
+            // The whole token ("back-of-house") or two words of it ("cut-through").
+            let whole = parts.len() > 2 && is_compound(&parts.join(" ").to_lowercase());
             let mut out = String::with_capacity(token.len() + 4);
             for (k, part) in parts.iter().enumerate() {
                 if k > 0 {
                     let pair = format!("{} {}", parts[k - 1], part).to_lowercase();
-                    out.push(if is_compound(&pair) { '\u{2011}' } else { '-' });
+                    out.push(if whole || is_compound(&pair) {
+                        '\u{2011}'
+                    } else {
+                        '-'
+                    });
                 }
                 out.push_str(part);
             }

@@ -170,3 +170,44 @@ fn a_hyphenated_compound_is_the_synonym_it_spells() {
     assert_eq!(goal(&g), "c", "{:?}", g.top);
     assert!(g.ignored.is_empty(), "{:?}", g.ignored);
 }
+
+#[test]
+fn a_form_of_a_word_the_rules_list_is_not_a_misspelling() {
+    // "cooking" is one letter from "looking" (of "looking onto"), and a form of the "cook" a
+    // kitchen's contents list: the word is kept, and it finds the kitchen.
+    let e = crate::common::engine("maps/wharf.geojson");
+    let g = e.ground("the cooking spot beside the dining room").unwrap();
+    assert!(g.typos.is_empty(), "{:?}", g.typos);
+    assert!(g.top[0].label.contains("kitchen"), "{:?}", g.top);
+}
+
+#[test]
+fn a_counted_door_word_after_a_word_of_the_head_is_a_word_of_it() {
+    // "the two alarm doors" counts alarm doors (a synonym of emergency exits); "the third door"
+    // counts the rooms behind doors, no door of a kind.
+    let e = crate::common::engine("maps/wharf.geojson");
+    let g = e.ground("the two alarm doors").unwrap();
+    assert_ne!(g.status, Status::NoMatch, "{:?}", g.top);
+    assert!(
+        g.top[..2]
+            .iter()
+            .all(|t| t.label.contains("emergency exit")),
+        "{:?}",
+        g.top
+    );
+}
+
+#[test]
+fn a_hyphenated_compound_of_three_words_is_one_word() {
+    // RON compounds: "back-of-house" is one word of the place, not "back" and a relation.
+    let e = crate::common::engine("maps/wharf.geojson");
+    let cmd = e.parse("the back-of-house kitchen").unwrap();
+    let words: Vec<&str> = cmd
+        .destination
+        .head
+        .words
+        .iter()
+        .map(|w| w.text.as_str())
+        .collect();
+    assert_eq!(words, ["back\u{2011}of\u{2011}house", "kitchen"]);
+}
