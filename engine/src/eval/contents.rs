@@ -56,7 +56,10 @@ impl Ctx<'_> {
             return None;
         }
         let text = clause_text(input, l);
-        let (kinds, _) = self.listing(&stems(&text, &self.concepts));
+        // The opener's words after its first say who is there ("where visitors check in").
+        let opener = words(&c.phrase.text);
+        let said = format!("{} {text}", opener.get(1..).unwrap_or_default().join(" "));
+        let (kinds, _) = self.listing(&stems(&said, &self.concepts));
         (!kinds.is_empty()).then(|| Clause {
             constraint: c.clone(),
             text,
@@ -89,9 +92,19 @@ impl Ctx<'_> {
                 .count()
         };
         let n_kinds = self.kinds.kinds.len() as f64;
+        // A particle ("up" of "wash up", "in" of "check in") completes a listed phrase but
+        // says nothing of the place by itself.
+        let particles = &self.rules.file.vocabulary.particles;
+        let particle = |t: &String| particles.iter().any(|p| p == t);
         let idf: Vec<f64> = tokens
             .iter()
-            .map(|t| (1.0 + n_kinds / listing(t).max(1) as f64).ln())
+            .map(|t| {
+                if particle(t) {
+                    0.0
+                } else {
+                    (1.0 + n_kinds / listing(t).max(1) as f64).ln()
+                }
+            })
             .collect();
         let mut any = vec![false; tokens.len()];
         let mut kinds = Vec::new();
@@ -125,7 +138,8 @@ impl Ctx<'_> {
 
     /// A contents clause cut where the relations after its words begin, and those relations:
     /// they are the head's, not the contents' ("the room for classes on the north side of the
-    /// passage", "the room with the whiteboard north of the stairs"). Any other constraint is
+    /// passage", "the room with the whiteboard north of the stairs"). A particle that ends the
+    /// sentence stays the clause's ("where visitors check in"). Any other constraint is
     /// returned whole, with nothing carried.
     pub(crate) fn split_clause<'d>(&self, c: &'d Constraint) -> (Constraint, Vec<&'d Constraint>) {
         self.cut_clause(c)
@@ -142,10 +156,16 @@ impl Ctx<'_> {
             return None;
         };
         let head = l.head.span.filter(|_| self.clause_opener(c))?;
+        // A particle ending the sentence is the clause's verb's ("where visitors check in"),
+        // not a relation of the head: it stays in the clause's words.
+        let particle = |r: &Constraint| {
+            matches!(r.relation, Relation::Unknown { landmark: None, .. })
+                && words(&r.phrase.text).len() == 1
+        };
         let carried: Vec<&Constraint> = l
             .constraints
             .iter()
-            .filter(|r| r.span.start >= head.end)
+            .filter(|r| r.span.start >= head.end && !particle(r))
             .collect();
         let cut = carried.iter().map(|r| r.span.start).min()?;
         let mut inner = (**l).clone();

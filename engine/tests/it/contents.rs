@@ -351,3 +351,16 @@ fn workshop_rooms_are_found_by_what_is_made_there() {
         assert_eq!(goal(&g), want, "{said}: {:?}", g.top);
     }
 }
+
+#[test]
+fn who_the_opener_names_and_the_verbs_particle_are_words_of_the_clause() {
+    // "where visitors check in": "visitors" is a word of the opener, "in" ends the sentence
+    // as the verb's particle, not a relation of the head; the clause reads whole.
+    let e = engine("maps/spine.geojson");
+    let g = ground(&e, "the welcome area where visitors check in");
+    assert_eq!(g.status, Status::Ok, "{:?}", g.ignored);
+    assert!(g.ignored.is_empty(), "{:?}", g.ignored);
+    let note = contents_note(&g);
+    assert!(note.contains("`where visitors check in`"), "{note}");
+    assert!(note.contains("(`visitor`)"), "{note}");
+}
