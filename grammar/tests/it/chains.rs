@@ -853,3 +853,31 @@ fn a_demonstrative_opens_a_landmark_and_that_after_a_head_opens_a_clause() {
     assert_eq!(words(&c.destination), ["room"]);
     assert_eq!(c.destination.appositions.len(), 1, "{:?}", c.destination);
 }
+
+#[test]
+fn a_wish_for_the_place_opens_a_command() {
+    // "i need the quiet hall", "i need to get to the lab": what the person wants is the place.
+    for (input, opener, head) in [
+        ("i need the quiet hall", "i need", vec!["quiet", "hall"]),
+        ("I need to get to the lab", "I need to get to", vec!["lab"]),
+        (
+            "i'm looking for the kitchen",
+            "i'm looking for",
+            vec!["kitchen"],
+        ),
+        // The longer wish with a person still wins.
+        (
+            "i need you at the kitchen",
+            "i need you at",
+            vec!["kitchen"],
+        ),
+    ] {
+        let c = parse(input);
+        assert_eq!(
+            at(input, c.opener.expect("an opener").span),
+            opener,
+            "{input}"
+        );
+        assert_eq!(words(&c.destination), head, "{input}");
+    }
+}
