@@ -47,12 +47,11 @@ pub(crate) fn rank_by_shape(
         .iter()
         .filter(|s| (s.compares || s.extreme) == picking);
     for s in sizes {
-        let sign = if s.order == SizeOrder::Larger {
-            1.0
-        } else {
-            -1.0
+        let size = |j: usize| match s.order {
+            SizeOrder::Larger => map.areas[j].size.ln(),
+            SizeOrder::Smaller => -map.areas[j].size.ln(),
+            SizeOrder::Shorter => -length(map, j).ln(),
         };
-        let size = |j: usize| sign * map.areas[j].size.ln();
         // A comparative compares two (relations/comparative.rs); with no pair it ranks all.
         let comparative = s.compares
             && crate::relations::comparative::rank_pair(w, size, u.size_beta, u.candidate_fraction)
@@ -150,6 +149,14 @@ pub fn rank_by(
             *x *= (beta * (t - 1.0)).exp();
         }
     }
+}
+
+/// The extent of area `j` along its long axis, metres (its floor area's square root when it
+/// has no axis), at least a centimetre.
+fn length(map: &Map, j: usize) -> f64 {
+    crate::relations::pieces::Axis::of(map, &[j])
+        .map_or(map.areas[j].size.sqrt(), |a| a.hi - a.lo)
+        .max(0.01)
 }
 
 /// Multiplies `w` by exp(beta (score - best score)) over the candidates: for log-sizes this is

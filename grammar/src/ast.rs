@@ -52,6 +52,9 @@ pub enum DirMode {
 pub enum SizeOrder {
     Larger,
     Smaller,
+    /// Less long: measured along the area's long axis, not by its floor area ("the short
+    /// corridor stub" is the stub, not the narrowest corridor).
+    Shorter,
 }
 
 /// Which end of a distance ranking a superlative picks.

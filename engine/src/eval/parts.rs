@@ -134,6 +134,7 @@ impl Eval<'_> {
             said.push(format!("{:?}", d.token.text));
         }
         for s in &np.sizes {
+            // A part of the map is sized by its floor area, short or small alike.
             let sign = if s.order == SizeOrder::Larger {
                 1.0
             } else {

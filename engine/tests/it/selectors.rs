@@ -1004,3 +1004,28 @@ fn how_to_count_may_come_first_or_between_the_parts() {
         assert_eq!(answer(phrase), said, "{phrase}");
     }
 }
+
+#[test]
+fn short_is_measured_along_the_long_axis_not_by_floor_area() {
+    use crate::common::{engine_of, raw_map, rect};
+    // A long narrow corridor of 60 m2 and a short wide one of 72 m2, a room between them.
+    let e = engine_of(raw_map(
+        "two corridors",
+        vec![
+            rect("long", "corridor", 0.0, 0.0, 30.0, 2.0),
+            rect("room", "office", 0.0, 2.0, 12.0, 8.0),
+            rect("stub", "corridor", 0.0, 8.0, 12.0, 14.0),
+        ],
+    ));
+    for said in [
+        "the short corridor",
+        "the shorter corridor",
+        "the shortest corridor",
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(crate::common::goal(&g), "stub", "{said}: {:?}", g.top);
+    }
+    // "small" still goes by floor area.
+    let g = e.ground("the smallest corridor").unwrap();
+    assert_eq!(crate::common::goal(&g), "long", "{:?}", g.top);
+}

@@ -301,6 +301,11 @@ fn size_adjectives() {
         d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(),
         [SizeOrder::Smaller]
     );
+    let d = head!("the short corridor" => ["corridor"]).destination;
+    assert_eq!(
+        d.head.sizes.iter().map(|s| s.order).collect::<Vec<_>>(),
+        [SizeOrder::Shorter]
+    );
 }
 
 #[test]
