@@ -7,8 +7,8 @@
 //!
 //! Only where the reading is clear: a compass side (not a corner), most candidates have a door
 //! onto one corridor, the direction named runs across it (not along it: "the east side" of an
-//! east-west corridor is its east part), and rooms line it on both sides. Otherwise the side ranks by the map's
-//! direction, as before.
+//! east-west corridor is its east part), and rooms line it on both sides. A room lines it by a
+//! door or a wall on it. Otherwise the side ranks by the map's direction, as before.
 
 use beliefnav_grammar::{Constraint, DirMode, Relation};
 

@@ -39,6 +39,12 @@ pub fn imdf_level(level: &str) -> Engine {
     Engine::new(map, rules)
 }
 
+/// The words of a parsed command's head, as read.
+pub fn head_words(c: &beliefnav_grammar::Command) -> Vec<&str> {
+    let head = &c.destination.head;
+    head.words.iter().map(|w| w.text.as_str()).collect()
+}
+
 pub fn engine_of(raw: RawMap) -> Engine {
     let rules = rules();
     let map = Map::from_raw(raw, &rules.file.map).unwrap();

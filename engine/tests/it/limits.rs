@@ -322,13 +322,7 @@ fn a_class_at_its_limit_loads_and_its_last_phrase_is_read() {
         .grammar
         .parse(&format!("{last} kitchen"))
         .expect("parses");
-    let words: Vec<&str> = cmd
-        .destination
-        .head
-        .words
-        .iter()
-        .map(|w| w.text.as_str())
-        .collect();
+    let words = crate::common::head_words(&cmd);
     assert_eq!(words, ["kitchen"], "`{last}` is read as an article");
 }
 

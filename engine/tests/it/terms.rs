@@ -202,12 +202,6 @@ fn a_hyphenated_compound_of_three_words_is_one_word() {
     // RON compounds: "back-of-house" is one word of the place, not "back" and a relation.
     let e = crate::common::engine("maps/wharf.geojson");
     let cmd = e.parse("the back-of-house kitchen").unwrap();
-    let words: Vec<&str> = cmd
-        .destination
-        .head
-        .words
-        .iter()
-        .map(|w| w.text.as_str())
-        .collect();
+    let words = crate::common::head_words(&cmd);
     assert_eq!(words, ["back\u{2011}of\u{2011}house", "kitchen"]);
 }
