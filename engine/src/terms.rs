@@ -69,9 +69,15 @@ impl Ctx<'_> {
         }
         // "the big corner room down in the bottom left": a particle ending a head of several
         // words, naming nothing on the map, is how the sentence goes on, not a word of the place.
-        // Not after a count: "the third room up from the bottom" counts upwards.
+        // After a count only a RON `count_directions` word: "the second office down from Elbe"
+        // says the way the count goes (eval/select.rs).
         let counted = np.ordinal.is_some() || np.count.is_some();
-        if let (false, [.., (last, _)]) = (counted, &ws[..]) {
+        let counts_a_way = |w: &str| {
+            let ways = &self.rules.file.vocabulary.count_directions;
+            ways.keys().any(|p| crate::text::normalize_word(p) == w)
+        };
+        let counts = ws.last().is_some_and(|(w, _)| counts_a_way(w));
+        if let (true, [.., (last, _)]) = (!counted || counts, &ws[..]) {
             let k = ws.len() - 1;
             // Compared as normalised words, as the head's words are.
             let particle = self

@@ -220,6 +220,7 @@ pub static CLASSES: &[Class] = &[
     class!(vertical_prepositions, None, NONE, keys),
     // Read before parsing: a hyphenated pair of them stays one word ("cut-through").
     class!(compounds, None, NONE, list),
+    class!(count_directions, None, NONE, keys),
     class!(comparatives, None, NONE, list),
     class!(size_superlatives, None, NONE, list),
     class!(end_nouns, None, NONE, list),

@@ -33,6 +33,11 @@ pub struct Vocabulary {
     /// after a head word "that" is a clause opener.
     #[serde(default)]
     pub demonstratives: Vec<String>,
+    /// "the second office down from Elbe": a particle ending a counted head is the way the
+    /// count goes along the row from its reference (compass degrees, north 90; a plan's up is
+    /// north). Read by the engine, not the grammar.
+    #[serde(default)]
+    pub count_directions: BTreeMap<String, f64>,
     /// Identity modifiers (the paper's dummy update): "right", "just", "one", "that sits".
     pub dummies: Vec<String>,
     /// Relative-clause openers; what follows them attaches to the head: "that", "which".

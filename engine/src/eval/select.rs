@@ -201,6 +201,7 @@ impl Eval<'_> {
                 side: true,
                 end: Some(angle),
                 travel: None,
+                way: None,
             };
             return self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, None);
         }
@@ -216,8 +217,32 @@ impl Eval<'_> {
             end: None,
             // "counting east from the admin office": only what lies beyond it that way.
             travel: super::context::travel_in(d),
+            way: self.count_direction(&d.head),
         };
-        self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l)
+        let node = self.select(&sel, StepKind::Order, c.span, c.rule.clone(), n, l);
+        // The way said only chooses between the two ways a count from mid-row runs; anywhere
+        // else it is reported, not silently dropped.
+        if let (Some(_), Some(tok)) = (sel.way, d.head.words.last()) {
+            let note = self.rec.trace.last().and_then(|t| t.note.as_deref());
+            if !note.is_some_and(|n| n.contains(relations::order::WAY_NOTE)) {
+                let reason = "the count runs one way only from here: the way said chose nothing";
+                self.ignore(tok.span, reason.into());
+            }
+        }
+        node
+    }
+}
+
+impl Eval<'_> {
+    /// The way a counted head's last word says the count goes (RON `count_directions`: "the
+    /// second office down from Elbe" counts south along the row).
+    fn count_direction(&self, h: &NounPhrase) -> Option<f64> {
+        h.ordinal.as_ref()?;
+        let last = crate::text::normalize_word(&h.words.last()?.text);
+        let ways = &self.e.rules.file.vocabulary.count_directions;
+        ways.iter()
+            .find(|(p, _)| crate::text::normalize_word(p) == last)
+            .map(|(_, &a)| a)
     }
 }
 

@@ -84,7 +84,7 @@ mod middle;
 mod offset;
 mod on;
 mod opens;
-mod order;
+pub(crate) mod order;
 pub(crate) mod outline;
 mod outside;
 mod passes;

@@ -23,6 +23,9 @@ pub(crate) struct Order {
     /// "counting east from the admin office": the direction the count goes from the reference
     /// (compass degrees); only what lies beyond the reference that way is counted, by how far.
     pub travel: Option<f64>,
+    /// "the second office down from Elbe": the way the head says the count goes (compass
+    /// degrees), which picks one of the two ways a count from mid-row runs.
+    pub way: Option<f64>,
 }
 
 /// The 0-based index an ordinal names among `len` ranked areas.
@@ -99,13 +102,34 @@ impl Selector for Order {
                 .collect(),
         };
         if self.travel.is_none() && !self.side {
-            if let Some(ways) = both_ways(cx, l, &line) {
-                return self.count_rows(cx, candidates, ways, "the reference, each way");
+            if let Some((u, ways)) = both_ways(cx, l, &line) {
+                // The way said ("down from Elbe") keeps the way along the row it points.
+                let said = self.way.map(|a| u.dot(&cx.map.direction(a)));
+                return match said.filter(|c| c.abs() >= WAY_ALONG) {
+                    Some(c) => {
+                        let [ahead, behind]: [Vec<(f64, usize)>; 2] =
+                            ways.try_into().expect("both_ways gives two ways");
+                        match self.count(cx, candidates, if c > 0.0 { ahead } else { behind }) {
+                            Outcome::Applied(b, note) => {
+                                Outcome::Applied(b, format!("{note}; {WAY_NOTE}"))
+                            }
+                            ignored => ignored,
+                        }
+                    }
+                    None => self.count_rows(cx, candidates, ways, "the reference, each way"),
+                };
             }
         }
         self.count(cx, candidates, line)
     }
 }
+
+/// The trace note's words when the way said chose the way counted.
+pub(crate) const WAY_NOTE: &str = "counted the way said, along the row";
+
+/// The cosine between the way said and the row's axis above which the way picks one side
+/// (within 60 degrees of the row).
+const WAY_ALONG: f64 = 0.5;
 
 /// A line is a row when its spread across its axis is under this fraction of its spread along.
 const ROW_SHAPE: f64 = 0.25;
@@ -115,8 +139,14 @@ const ROW_SHAPE: f64 = 0.25;
 /// where both ways have an n-th those are equally likely (the phrase did not say which way).
 /// The two ways (distance from the reference, area) when the candidates lie in a row (their
 /// spread across its axis under [`ROW_SHAPE`] of their spread along it) on both sides of the
-/// reference; `None` otherwise, for a count by distance alone.
-fn both_ways(cx: &Context, l: &Belief, line: &[(f64, usize)]) -> Option<Vec<Vec<(f64, usize)>>> {
+/// reference, with the row's axis (the first way lies along it); `None` otherwise, for a count
+/// by distance alone.
+#[allow(clippy::type_complexity)]
+fn both_ways(
+    cx: &Context,
+    l: &Belief,
+    line: &[(f64, usize)],
+) -> Option<(Vector2<f64>, Vec<Vec<(f64, usize)>>)> {
     let pts: Vec<P2> = line.iter().map(|x| cx.map.areas[x.1].centroid).collect();
     let (mean, u) = super::principal_axis(&pts)?;
     let across = Vector2::new(-u.y, u.x);
@@ -137,7 +167,7 @@ fn both_ways(cx: &Context, l: &Belief, line: &[(f64, usize)]) -> Option<Vec<Vec<
             behind.push(x);
         }
     }
-    (!ahead.is_empty() && !behind.is_empty()).then(|| vec![ahead, behind])
+    (!ahead.is_empty() && !behind.is_empty()).then(|| (u, vec![ahead, behind]))
 }
 
 /// How much two areas' outlines must overlap across the direction of a count to stand in one

@@ -979,9 +979,15 @@ fn a_particle_ending_the_head_is_how_the_sentence_goes_on() {
     let g = ground(&e, "the kitchen down by whitney");
     assert_eq!(goal_id(&g), "208", "{:?}", g.top);
     assert_eq!(g.status, Status::Ok, "{:?}", g.question);
-    // After a count the particle says which way to count: not dropped (and not understood).
+    // After a count the particle says which way to count; where the count runs one way only
+    // it chooses nothing, and is reported.
     let g = ground(&e, "the second room up from the lobby");
-    assert!(g.ignored.iter().any(|i| i.text == "up"), "{:?}", g.ignored);
+    let up = g.ignored.iter().find(|i| i.text == "up");
+    assert!(
+        up.is_some_and(|i| i.reason.contains("chose nothing")),
+        "{:?}",
+        g.ignored
+    );
 }
 
 #[test]
@@ -1028,4 +1034,30 @@ fn short_is_measured_along_the_long_axis_not_by_floor_area() {
     // "small" still goes by floor area.
     let g = e.ground("the smallest corridor").unwrap();
     assert_eq!(crate::common::goal(&g), "long", "{:?}", g.top);
+}
+
+#[test]
+fn up_or_down_after_a_counted_head_picks_the_way_the_count_goes() {
+    // Counted from e2, midway along the east row, the first office each way is e1 or e3; "up"
+    // (north on the plan) and "down" say which, and are understood.
+    let e = column();
+    for (said, want) in [
+        (
+            "the first office up from e2 on the east side of the hall",
+            "e3",
+        ),
+        (
+            "the first office down from e2 on the east side of the hall",
+            "e1",
+        ),
+    ] {
+        let g = e.ground(said).unwrap();
+        assert_eq!(crate::common::goal(&g), want, "{said}: {:?}", g.top);
+        assert!(g.ignored.is_empty(), "{said}: {:?}", g.ignored);
+    }
+    // Without the way the count is a question.
+    let g = e
+        .ground("the first office from e2 on the east side of the hall")
+        .unwrap();
+    assert_eq!(g.status, Status::Ambiguous, "{:?}", g.top);
 }
