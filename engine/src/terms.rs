@@ -72,11 +72,7 @@ impl Ctx<'_> {
         // After a count only a RON `count_directions` word: "the second office down from Elbe"
         // says the way the count goes (eval/select.rs).
         let counted = np.ordinal.is_some() || np.count.is_some();
-        let counts_a_way = |w: &str| {
-            let ways = &self.rules.file.vocabulary.count_directions;
-            ways.keys().any(|p| crate::text::normalize_word(p) == w)
-        };
-        let counts = ws.last().is_some_and(|(w, _)| counts_a_way(w));
+        let counts = ws.last().is_some_and(|(w, _)| self.count_way(w).is_some());
         if let (true, [.., (last, _)]) = (!counted || counts, &ws[..]) {
             let k = ws.len() - 1;
             // Compared as normalised words, as the head's words are.
@@ -140,6 +136,15 @@ impl Ctx<'_> {
 }
 
 impl Ctx<'_> {
+    /// The way (compass degrees) a normalised word ending a counted head says the count goes
+    /// (RON `count_directions`: "up", "down"), if it is one.
+    pub(crate) fn count_way(&self, word: &str) -> Option<f64> {
+        let ways = &self.rules.file.vocabulary.count_directions;
+        ways.iter()
+            .find(|(p, _)| normalize_word(p) == word)
+            .map(|(_, &a)| a)
+    }
+
     /// The head's words in the order written, with its door words (RON `door_words`, which
     /// the grammar reads as dummies) marked `true`: "the front doors", "the alarm door" are
     /// synonyms of a kind where the rules list them so.

@@ -231,18 +231,13 @@ impl Eval<'_> {
         }
         node
     }
-}
 
-impl Eval<'_> {
     /// The way a counted head's last word says the count goes (RON `count_directions`: "the
     /// second office down from Elbe" counts south along the row).
     fn count_direction(&self, h: &NounPhrase) -> Option<f64> {
         h.ordinal.as_ref()?;
-        let last = crate::text::normalize_word(&h.words.last()?.text);
-        let ways = &self.e.rules.file.vocabulary.count_directions;
-        ways.iter()
-            .find(|(p, _)| crate::text::normalize_word(p) == last)
-            .map(|(_, &a)| a)
+        self.e
+            .count_way(&crate::text::normalize_word(&h.words.last()?.text))
     }
 }
 
